@@ -1,0 +1,117 @@
+//! Criterion benchmarks: harvest, ridge and RLS at N = 100, 500, 1000. Each group also
+//! times a naive baseline in the same process (nalgebra dense gemv for the harvest,
+//! per-row rank-1 updates for ridge) so the printed ratio is measured, not quoted.
+#![cfg_attr(target_arch = "wasm32", allow(unused))]
+
+#[cfg(not(target_arch = "wasm32"))]
+mod native {
+    use criterion::{BenchmarkId, Criterion};
+    use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
+    use echoleg::experiments::bench::synthetic;
+    use nalgebra::{DMatrix, DVector};
+    use std::hint::black_box;
+
+    const STEPS: usize = 5_000;
+
+    fn naive_harvest(
+        w: &DMatrix<f64>,
+        w_in: &DMatrix<f64>,
+        bias: &DVector<f64>,
+        inputs: &[f64],
+        lr: f64,
+    ) -> f64 {
+        let n = w.nrows();
+        let mut x = DVector::<f64>::zeros(n);
+        let mut acc = 0.0;
+        for u in inputs.chunks_exact(8) {
+            let u = DVector::from_column_slice(u);
+            let pre = w * &x + w_in * u + bias;
+            x = pre.map(f64::tanh) * lr + x * (1.0 - lr);
+            acc += x[0];
+        }
+        acc
+    }
+
+    pub fn benches(c: &mut Criterion) {
+        let data = synthetic(STEPS);
+        let mut g = c.benchmark_group("harvest_5000_steps");
+        g.sample_size(10);
+        for units in [100usize, 500, 1000] {
+            let p = ReservoirParams {
+                units,
+                ..Default::default()
+            };
+            let mut r = Reservoir::new(&p, 8).expect("reservoir");
+            g.bench_with_input(BenchmarkId::new("echoleg", units), &units, |b, _| {
+                b.iter(|| {
+                    r.reset();
+                    black_box(r.harvest(&data.inputs).expect("harvest"))
+                })
+            });
+            let w = DMatrix::from_row_slice(units, units, &r.w_dense());
+            let w_in = DMatrix::from_row_slice(units, 8, r.w_in());
+            let bias = DVector::from_column_slice(r.bias());
+            g.bench_with_input(
+                BenchmarkId::new("naive_nalgebra_gemv", units),
+                &units,
+                |b, _| b.iter(|| black_box(naive_harvest(&w, &w_in, &bias, &data.inputs, 0.3))),
+            );
+        }
+        g.finish();
+        let mut g = c.benchmark_group("readout_5000_steps");
+        g.sample_size(10);
+        for units in [100usize, 500, 1000] {
+            let p = ReservoirParams {
+                units,
+                ..Default::default()
+            };
+            let mut r = Reservoir::new(&p, 8).expect("reservoir");
+            let states = r.harvest(&data.inputs).expect("harvest");
+            for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
+                if kind == ReadoutKind::Rls && units > 500 {
+                    continue; // O(N²) per step: 1000 units × 5000 steps is minutes under criterion.
+                }
+                let rp = ReadoutParams {
+                    kind,
+                    ..Default::default()
+                };
+                g.bench_with_input(
+                    BenchmarkId::new(format!("{kind:?}"), units),
+                    &units,
+                    |b, _| {
+                        b.iter(|| {
+                            black_box(Readout::fit(&rp, &states, &data.targets, 4).expect("fit"))
+                        })
+                    },
+                );
+            }
+            // Baseline for ridge: XᵀX by one rank-1 update per row.
+            g.bench_with_input(
+                BenchmarkId::new("naive_rank1_gram", units),
+                &units,
+                |b, _| {
+                    b.iter(|| {
+                        let mut g = vec![0.0; units * units];
+                        for x in states.chunks_exact(units) {
+                            for i in 0..units {
+                                for j in 0..units {
+                                    g[i * units + j] += x[i] * x[j];
+                                }
+                            }
+                        }
+                        black_box(g)
+                    })
+                },
+            );
+        }
+        g.finish();
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_group!(group, native::benches);
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_main!(group);
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}

@@ -1,0 +1,154 @@
+//! Regression and classification scores.
+
+use serde::{Deserialize, Serialize};
+
+/// Mean squared error.
+pub fn mse(pred: &[f64], truth: &[f64]) -> f64 {
+    let n = pred.len().min(truth.len());
+    if n == 0 {
+        return f64::NAN;
+    }
+    pred.iter()
+        .zip(truth)
+        .map(|(p, t)| (p - t) * (p - t))
+        .sum::<f64>()
+        / n as f64
+}
+
+/// Variance (population) of `v`.
+pub fn variance(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / n
+}
+
+/// MSE divided by the variance of the truth.
+pub fn nmse(pred: &[f64], truth: &[f64]) -> f64 {
+    mse(pred, truth) / variance(truth)
+}
+
+/// Pearson correlation coefficient; NaN when either side is constant.
+pub fn pearson_r(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    if n < 2 {
+        return f64::NAN;
+    }
+    let (a, b) = (&a[..n], &b[..n]);
+    let ma = a.iter().sum::<f64>() / n as f64;
+    let mb = b.iter().sum::<f64>() / n as f64;
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    sab / (saa * sbb).sqrt()
+}
+
+/// Scores of one output channel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scores {
+    /// Channel name.
+    pub name: String,
+    /// MSE in normalised units.
+    pub mse: f64,
+    /// NMSE (MSE / variance of the truth).
+    pub nmse: f64,
+    /// Pearson R.
+    pub pearson_r: f64,
+    /// RMSE in original units (e.g. newtons).
+    pub rmse: f64,
+}
+
+/// Scores of T × M predictions against truth, per column. `scale` converts normalised
+/// units back to original ones (for RMSE).
+pub fn score_columns(pred: &[f64], truth: &[f64], names: &[String], scale: &[f64]) -> Vec<Scores> {
+    let m = names.len();
+    (0..m)
+        .map(|c| {
+            let p: Vec<f64> = pred.iter().skip(c).step_by(m).copied().collect();
+            let t: Vec<f64> = truth.iter().skip(c).step_by(m).copied().collect();
+            let e = mse(&p, &t);
+            Scores {
+                name: names[c].clone(),
+                mse: e,
+                nmse: e / variance(&t),
+                pearson_r: pearson_r(&p, &t),
+                rmse: e.sqrt() * scale.get(c).copied().unwrap_or(1.0),
+            }
+        })
+        .collect()
+}
+
+/// Mean of `f` over scores, ignoring NaN.
+pub fn mean_of(scores: &[Scores], f: impl Fn(&Scores) -> f64) -> f64 {
+    let v: Vec<f64> = scores.iter().map(f).filter(|v| v.is_finite()).collect();
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+/// A k × k confusion matrix, rows = true class, columns = predicted class.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Confusion {
+    /// Class labels.
+    pub labels: Vec<String>,
+    /// Counts, `counts[true][predicted]`.
+    pub counts: Vec<Vec<usize>>,
+}
+
+impl Confusion {
+    /// Counts pairs of (true, predicted) class indices.
+    pub fn from_pairs(labels: &[&str], pairs: impl IntoIterator<Item = (usize, usize)>) -> Self {
+        let k = labels.len();
+        let mut counts = vec![vec![0; k]; k];
+        for (t, p) in pairs {
+            if t < k && p < k {
+                counts[t][p] += 1;
+            }
+        }
+        Self {
+            labels: labels.iter().map(|s| s.to_string()).collect(),
+            counts,
+        }
+    }
+    /// Number of items.
+    pub fn total(&self) -> usize {
+        self.counts.iter().flatten().sum()
+    }
+    /// Fraction on the diagonal.
+    pub fn accuracy(&self) -> f64 {
+        let diag: usize = (0..self.counts.len()).map(|i| self.counts[i][i]).sum();
+        diag as f64 / self.total().max(1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn textbook_values() {
+        let t = [1.0, 2.0, 3.0, 4.0];
+        let p = [1.5, 2.0, 2.5, 4.0];
+        assert!((mse(&p, &t) - 0.125).abs() < 1e-15);
+        assert!((nmse(&p, &t) - 0.1).abs() < 1e-15);
+        assert!((pearson_r(&t, &t) - 1.0).abs() < 1e-15);
+        let neg: Vec<f64> = t.iter().map(|v| -2.0 * v + 1.0).collect();
+        assert!((pearson_r(&t, &neg) + 1.0).abs() < 1e-15);
+        assert!(pearson_r(&t, &[1.0; 4]).is_nan());
+    }
+
+    #[test]
+    fn confusion_counts_and_accuracy() {
+        let c = Confusion::from_pairs(&["a", "b"], [(0, 0), (0, 1), (1, 1), (1, 1)]);
+        assert_eq!(c.counts, vec![vec![1, 1], vec![0, 2]]);
+        assert_eq!(c.total(), 4);
+        assert!((c.accuracy() - 0.75).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,9 @@
+//! What turns logs into matrices and matrices into numbers.
+
+pub mod faults;
+pub mod filter;
+pub mod log;
+pub mod metrics;
+pub mod normalize;
+
+pub use log::{ColumnMapping, Dataset, Table, Terrain};

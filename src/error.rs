@@ -1,0 +1,94 @@
+//! The one error type of echoleg. Every fallible function returns [`Result`];
+//! the Wasm bindings turn an [`Error`] into a `JsError` carrying the same message.
+
+use thiserror::Error as ThisError;
+
+/// Everything that can go wrong in echoleg, each with enough context for a user
+/// to find the cause: the parameter and its value, or the file, row and column.
+#[derive(Debug, Clone, PartialEq, ThisError)]
+pub enum Error {
+    /// A hyperparameter or option is out of range.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidParam {
+        /// The parameter's name, as spelled in the params struct.
+        name: &'static str,
+        /// The offending value, printed.
+        value: String,
+        /// What the value must be.
+        reason: String,
+    },
+    /// A cell in a log file is unusable. `row` is the 1-based line of the file
+    /// (the header is row 1), so it matches what an editor shows.
+    #[error("{file}: row {row}, column '{column}': {message}")]
+    Cell {
+        /// File name as the user gave it.
+        file: String,
+        /// 1-based row, header = 1.
+        row: usize,
+        /// Column name from the header.
+        column: String,
+        /// What is wrong with the cell.
+        message: String,
+    },
+    /// A problem with a whole file or one of its rows (empty, no header, ragged row).
+    #[error("{file}: {message}")]
+    File {
+        /// File name as the user gave it.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A column mapping names columns that are not there, or none at all.
+    #[error("{file}: {message}")]
+    Mapping {
+        /// File name as the user gave it.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// Arrays of incompatible sizes were passed.
+    #[error("shape mismatch: {0}")]
+    Shape(String),
+    /// Not enough samples for what was asked.
+    #[error("not enough data: {0}")]
+    NotEnoughData(String),
+    /// A readout or reservoir was used before it was trained or built.
+    #[error("{0}")]
+    NotReady(String),
+    /// RLS lost positive definiteness or produced a non-finite value.
+    #[error("RLS diverged at training sample {step}: {reason}")]
+    RlsDiverged {
+        /// Index of the sample at which it was detected.
+        step: usize,
+        /// What was detected.
+        reason: String,
+    },
+    /// A linear algebra routine did not converge.
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+    /// A saved model could not be read.
+    #[error("model file {file}: {message}")]
+    Model {
+        /// File name as the user gave it.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The physics simulation failed (robot fell, invalid set-up).
+    #[error("simulation: {0}")]
+    Simulation(String),
+}
+
+/// `Result` with echoleg's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParam`].
+    pub fn param(name: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {
+        Error::InvalidParam {
+            name,
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}

@@ -1,0 +1,296 @@
+//! Hyperparameters of the reservoir and the readouts, with the paper's Table 1 as defaults.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// How the two connectivity numbers of [`ReservoirParams`] are read.
+///
+/// The paper's text calls the 20 % "the probability of connections from the input to the
+/// network"; the authors' `ESNetwork` code treats "sparsity" as the percentage of
+/// connections that are *absent* (`rand() % 100 >= sparsity` keeps a weight). The two
+/// readings agree for the recurrent 50 % and differ for the input 20 % (20 % vs 80 % of
+/// input weights present). echoleg's default is [`SparsityConvention::Connectivity`], the
+/// paper's own words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SparsityConvention {
+    /// The number is the probability that a connection exists (paper's text; default).
+    #[default]
+    Connectivity,
+    /// The number is the fraction of connections that are absent (authors' code).
+    Sparsity,
+}
+
+/// Hyperparameters of an echo state network reservoir.
+///
+/// | Name | Default | Meaning | Range |
+/// |---|---|---|---|
+/// | `units` | 100 | reservoir neurons N | 1 ..= 4000 |
+/// | `leak_rate` | 0.3 | λ in x(n) = λ·tanh(·) + (1−λ)·x(n−1) | (0, 1] |
+/// | `spectral_radius` | 0.95 | largest eigenvalue modulus of W after scaling | (0, 10] |
+/// | `input_scaling` | 1.0 | W_in entries uniform in ±input_scaling | (0, 100] |
+/// | `input_connectivity` | 0.2 | input → reservoir density, read per `sparsity_convention` | [0, 1] |
+/// | `recurrent_connectivity` | 0.5 | reservoir → reservoir density, read per `sparsity_convention` | [0, 1] |
+/// | `sparsity_convention` | `connectivity` | how the two densities above are read | `connectivity`, `sparsity` |
+/// | `bias_range` | 0.001 | fixed per-neuron bias uniform in ±bias_range (Table 1's "noise bias") | [0, 10] |
+/// | `state_noise` | 0.0 | uniform noise in ±state_noise added inside tanh every step | [0, 1] |
+/// | `washout` | 100 | samples at the start of each sequence left out of training and scores | 0 ..= 100 000 |
+/// | `seed` | 42 | seeds W_in, W, the bias and the noise stream | any u64 |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ReservoirParams {
+    /// Reservoir neurons N.
+    pub units: usize,
+    /// Leak rate λ of eq. (1).
+    pub leak_rate: f64,
+    /// Target spectral radius of W.
+    pub spectral_radius: f64,
+    /// Scale of the input weights.
+    pub input_scaling: f64,
+    /// Input density (see [`SparsityConvention`]).
+    pub input_connectivity: f64,
+    /// Recurrent density (see [`SparsityConvention`]).
+    pub recurrent_connectivity: f64,
+    /// How the densities are read.
+    pub sparsity_convention: SparsityConvention,
+    /// Half-width of the fixed per-neuron bias.
+    pub bias_range: f64,
+    /// Half-width of the per-step state noise (0 = none).
+    pub state_noise: f64,
+    /// Samples dropped at the start of each sequence.
+    pub washout: usize,
+    /// Seed of every random draw of the reservoir.
+    pub seed: u64,
+}
+
+impl Default for ReservoirParams {
+    fn default() -> Self {
+        Self {
+            units: 100,
+            leak_rate: 0.3,
+            spectral_radius: 0.95,
+            input_scaling: 1.0,
+            input_connectivity: 0.2,
+            recurrent_connectivity: 0.5,
+            sparsity_convention: SparsityConvention::Connectivity,
+            bias_range: 0.001,
+            state_noise: 0.0,
+            washout: 100,
+            seed: 42,
+        }
+    }
+}
+
+/// Maximum reservoir size accepted by [`ReservoirParams::check`].
+pub const MAX_UNITS: usize = 4000;
+
+fn in_range(name: &'static str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Result<()> {
+    let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
+    if ok {
+        Ok(())
+    } else {
+        let l = if lo_open { "(" } else { "[" };
+        Err(Error::param(
+            name,
+            v,
+            format!("must be a number in {l}{lo}, {hi}]"),
+        ))
+    }
+}
+
+impl ReservoirParams {
+    /// Rejects values out of range, naming the value.
+    pub fn check(&self) -> Result<()> {
+        if self.units == 0 || self.units > MAX_UNITS {
+            return Err(Error::param(
+                "units",
+                self.units,
+                format!("must be between 1 and {MAX_UNITS}"),
+            ));
+        }
+        in_range("leak_rate", self.leak_rate, 0.0, 1.0, true)?;
+        in_range("spectral_radius", self.spectral_radius, 0.0, 10.0, true)?;
+        in_range("input_scaling", self.input_scaling, 0.0, 100.0, true)?;
+        in_range(
+            "input_connectivity",
+            self.input_connectivity,
+            0.0,
+            1.0,
+            false,
+        )?;
+        in_range(
+            "recurrent_connectivity",
+            self.recurrent_connectivity,
+            0.0,
+            1.0,
+            false,
+        )?;
+        in_range("bias_range", self.bias_range, 0.0, 10.0, false)?;
+        in_range("state_noise", self.state_noise, 0.0, 1.0, false)?;
+        if self.washout > 100_000 {
+            return Err(Error::param(
+                "washout",
+                self.washout,
+                "must be at most 100000",
+            ));
+        }
+        if self.recurrent_density() == 0.0 {
+            return Err(Error::param(
+                "recurrent_connectivity",
+                self.recurrent_connectivity,
+                "leaves the reservoir without recurrent weights",
+            ));
+        }
+        if self.input_density() == 0.0 {
+            return Err(Error::param(
+                "input_connectivity",
+                self.input_connectivity,
+                "leaves the reservoir without input weights",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Probability that an input weight exists, after applying the convention.
+    pub fn input_density(&self) -> f64 {
+        self.density(self.input_connectivity)
+    }
+
+    /// Probability that a recurrent weight exists, after applying the convention.
+    pub fn recurrent_density(&self) -> f64 {
+        self.density(self.recurrent_connectivity)
+    }
+
+    fn density(&self, v: f64) -> f64 {
+        match self.sparsity_convention {
+            SparsityConvention::Connectivity => v,
+            SparsityConvention::Sparsity => 1.0 - v,
+        }
+    }
+}
+
+/// Which learning rule trains a readout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReadoutKind {
+    /// Recursive least squares, one pass over the data (the paper's choice).
+    #[default]
+    Rls,
+    /// Ridge regression from accumulated XᵀX and XᵀY.
+    Ridge,
+}
+
+/// Hyperparameters of a linear readout.
+///
+/// | Name | Default | Meaning | Range |
+/// |---|---|---|---|
+/// | `kind` | `rls` | learning rule: `rls` or `ridge` | — |
+/// | `ridge` | 1e-6 | ridge β on the weights (never on the bias) | [0, 1e6] |
+/// | `forgetting` | 1.0 | RLS forgetting factor (Table 1's "learning rate"; 1 = none) | [0.9, 1] |
+/// | `delta` | 1000 | RLS initial P = delta·I (authors' `autocorr`) | (0, 1e12] |
+/// | `bias` | true | learn an output bias | — |
+/// | `direct_inputs` | false | feed the inputs straight to the readout beside the states | — |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ReadoutParams {
+    /// Learning rule.
+    pub kind: ReadoutKind,
+    /// Ridge regularisation β.
+    pub ridge: f64,
+    /// RLS forgetting factor λ.
+    pub forgetting: f64,
+    /// RLS initial inverse-correlation scale δ.
+    pub delta: f64,
+    /// Learn a bias term.
+    pub bias: bool,
+    /// Also use the raw inputs as readout features.
+    pub direct_inputs: bool,
+}
+
+impl Default for ReadoutParams {
+    fn default() -> Self {
+        Self {
+            kind: ReadoutKind::Rls,
+            ridge: 1e-6,
+            forgetting: 1.0,
+            delta: 1e3,
+            bias: true,
+            direct_inputs: false,
+        }
+    }
+}
+
+impl ReadoutParams {
+    /// Rejects values out of range, naming the value.
+    pub fn check(&self) -> Result<()> {
+        in_range("ridge", self.ridge, 0.0, 1e6, false)?;
+        in_range("forgetting", self.forgetting, 0.9, 1.0, false)?;
+        in_range("delta", self.delta, 0.0, 1e12, true)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_table_1_and_valid() {
+        let p = ReservoirParams::default();
+        assert_eq!(p.units, 100);
+        assert_eq!(p.leak_rate, 0.3);
+        assert_eq!(p.spectral_radius, 0.95);
+        assert_eq!(p.washout, 100);
+        assert_eq!(p.bias_range, 0.001);
+        assert!((p.input_density() - 0.2).abs() < 1e-15);
+        assert!((p.recurrent_density() - 0.5).abs() < 1e-15);
+        p.check().unwrap();
+        ReadoutParams::default().check().unwrap();
+    }
+
+    #[test]
+    fn sparsity_convention_flips_density() {
+        let p = ReservoirParams {
+            sparsity_convention: SparsityConvention::Sparsity,
+            ..Default::default()
+        };
+        assert!((p.input_density() - 0.8).abs() < 1e-15);
+        assert!((p.recurrent_density() - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn check_names_the_bad_value() {
+        let p = ReservoirParams {
+            leak_rate: 1.5,
+            ..Default::default()
+        };
+        let msg = p.check().unwrap_err().to_string();
+        assert!(msg.contains("leak_rate") && msg.contains("1.5"), "{msg}");
+        let p = ReservoirParams {
+            units: 0,
+            ..Default::default()
+        };
+        assert!(p.check().unwrap_err().to_string().contains("units = 0"));
+        let p = ReservoirParams {
+            spectral_radius: f64::NAN,
+            ..Default::default()
+        };
+        assert!(
+            p.check()
+                .unwrap_err()
+                .to_string()
+                .contains("spectral_radius")
+        );
+        let r = ReadoutParams {
+            forgetting: 0.5,
+            ..Default::default()
+        };
+        assert!(
+            r.check()
+                .unwrap_err()
+                .to_string()
+                .contains("forgetting = 0.5")
+        );
+    }
+}

@@ -1,0 +1,279 @@
+//! Linear readouts y = W·f + b on the reservoir's features f (the state, optionally
+//! followed by the inputs). Two learning rules produce the same [`LinearMap`]:
+//! [`Ridge`] (batch, from accumulated XᵀX and XᵀY) and [`Rls`] (online, the paper's).
+
+mod ridge;
+mod rls;
+
+pub use ridge::{Cross, Gram, Ridge};
+pub use rls::Rls;
+
+use serde::{Deserialize, Serialize};
+
+use super::params::{ReadoutKind, ReadoutParams};
+use crate::error::{Error, Result};
+
+/// A trained linear map from F features to M outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinearMap {
+    /// Number of features F.
+    pub features: usize,
+    /// Number of outputs M.
+    pub outputs: usize,
+    /// Weights, M × F row-major (one row per output).
+    pub weights: Vec<f64>,
+    /// Output bias, M values (zeros when no bias was learned).
+    pub bias: Vec<f64>,
+}
+
+impl LinearMap {
+    /// Checks sizes and finiteness (used when a model file is read).
+    pub fn validate(&self) -> Result<()> {
+        if self.weights.len() != self.features * self.outputs || self.bias.len() != self.outputs {
+            return Err(Error::Shape(format!(
+                "readout of {} outputs × {} features has {} weights and {} biases",
+                self.outputs,
+                self.features,
+                self.weights.len(),
+                self.bias.len()
+            )));
+        }
+        if let Some(i) = self
+            .weights
+            .iter()
+            .chain(&self.bias)
+            .position(|v| !v.is_finite())
+        {
+            return Err(Error::Numerical(format!("readout value {i} is not finite")));
+        }
+        Ok(())
+    }
+
+    /// y = W·f + b for one feature row.
+    pub fn predict_into(&self, f: &[f64], y: &mut [f64]) {
+        for (o, yo) in y.iter_mut().enumerate().take(self.outputs) {
+            let row = &self.weights[o * self.features..(o + 1) * self.features];
+            *yo = crate::esn::reservoir::dot(row, f) + self.bias[o];
+        }
+    }
+
+    /// Predictions for T feature rows (T × F) as T × M.
+    pub fn predict(&self, features: &[f64]) -> Result<Vec<f64>> {
+        if self.features == 0 || features.len() % self.features != 0 {
+            return Err(Error::Shape(format!(
+                "{} feature values do not make rows of {}",
+                features.len(),
+                self.features
+            )));
+        }
+        let t = features.len() / self.features;
+        let mut out = vec![0.0; t * self.outputs];
+        for (f, y) in features
+            .chunks_exact(self.features)
+            .zip(out.chunks_exact_mut(self.outputs))
+        {
+            self.predict_into(f, y);
+        }
+        Ok(out)
+    }
+}
+
+/// A readout trainer: ridge or RLS, chosen by [`ReadoutParams::kind`].
+#[derive(Debug, Clone)]
+pub enum Readout {
+    /// Ridge regression.
+    Ridge(Ridge),
+    /// Recursive least squares.
+    Rls(Rls),
+}
+
+impl Readout {
+    /// A trainer for F features and M outputs.
+    pub fn new(params: &ReadoutParams, features: usize, outputs: usize) -> Result<Self> {
+        params.check()?;
+        Ok(match params.kind {
+            ReadoutKind::Ridge => Readout::Ridge(Ridge::new(params, features, outputs)?),
+            ReadoutKind::Rls => Readout::Rls(Rls::new(params, features, outputs)?),
+        })
+    }
+
+    /// Feeds T rows of features (T × F) and targets (T × M).
+    pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
+        match self {
+            Readout::Ridge(r) => r.partial_fit(features, targets),
+            Readout::Rls(r) => r.partial_fit(features, targets),
+        }
+    }
+
+    /// The trained map.
+    pub fn finish(&self) -> Result<LinearMap> {
+        match self {
+            Readout::Ridge(r) => r.solve(),
+            Readout::Rls(r) => r.map(),
+        }
+    }
+
+    /// One-shot training on all rows.
+    pub fn fit(
+        params: &ReadoutParams,
+        features: &[f64],
+        targets: &[f64],
+        outputs: usize,
+    ) -> Result<LinearMap> {
+        let t = if outputs == 0 {
+            0
+        } else {
+            targets.len() / outputs
+        };
+        if t == 0 {
+            return Err(Error::NotEnoughData("no training rows".into()));
+        }
+        if features.len() % t != 0 {
+            return Err(Error::Shape(format!(
+                "{} feature values for {t} target rows",
+                features.len()
+            )));
+        }
+        let mut r = Readout::new(params, features.len() / t, outputs)?;
+        r.partial_fit(features, targets)?;
+        r.finish()
+    }
+}
+
+pub(crate) fn check_rows(features: &[f64], targets: &[f64], f: usize, m: usize) -> Result<usize> {
+    if f == 0 || m == 0 || features.len() % f != 0 || targets.len() % m != 0 {
+        return Err(Error::Shape(format!(
+            "{} features / {} targets do not make rows of {f} / {m}",
+            features.len(),
+            targets.len()
+        )));
+    }
+    let t = features.len() / f;
+    if targets.len() / m != t {
+        return Err(Error::Shape(format!(
+            "{t} feature rows but {} target rows",
+            targets.len() / m
+        )));
+    }
+    if let Some(i) = features.iter().chain(targets).position(|v| !v.is_finite()) {
+        return Err(Error::Numerical(format!(
+            "training value {i} is not finite"
+        )));
+    }
+    Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha12Rng as StdRng;
+
+    fn linear_data(
+        t: usize,
+        f: usize,
+        m: usize,
+        noise: f64,
+        seed: u64,
+    ) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let w: Vec<f64> = (0..m * f).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let b: Vec<f64> = (0..m).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let x: Vec<f64> = (0..t * f).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let mut y = vec![0.0; t * m];
+        for r in 0..t {
+            for o in 0..m {
+                let mut s = b[o];
+                for k in 0..f {
+                    s += w[o * f + k] * x[r * f + k];
+                }
+                y[r * m + o] = s + noise * rng.random_range(-1.0..1.0);
+            }
+        }
+        (x, y, w, b)
+    }
+
+    #[test]
+    fn both_recover_a_known_linear_map() {
+        let (x, y, w, b) = linear_data(2000, 12, 3, 0.0, 3);
+        for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
+            let p = ReadoutParams {
+                kind,
+                ridge: 1e-12,
+                delta: 1e8,
+                ..Default::default()
+            };
+            let map = Readout::fit(&p, &x, &y, 3).unwrap();
+            for (a, e) in map.weights.iter().zip(&w) {
+                assert!((a - e).abs() < 1e-6, "{kind:?}: {a} vs {e}");
+            }
+            for (a, e) in map.bias.iter().zip(&b) {
+                assert!((a - e).abs() < 1e-6, "{kind:?}: {a} vs {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn ridge_and_rls_converge_to_the_same_weights() {
+        let (x, y, _, _) = linear_data(5000, 20, 4, 0.3, 4);
+        let ridge = Readout::fit(
+            &ReadoutParams {
+                kind: ReadoutKind::Ridge,
+                ridge: 1e-9,
+                ..Default::default()
+            },
+            &x,
+            &y,
+            4,
+        )
+        .unwrap();
+        let rls = Readout::fit(
+            &ReadoutParams {
+                kind: ReadoutKind::Rls,
+                forgetting: 1.0,
+                delta: 1e6,
+                ..Default::default()
+            },
+            &x,
+            &y,
+            4,
+        )
+        .unwrap();
+        for (a, b) in ridge
+            .weights
+            .iter()
+            .zip(&rls.weights)
+            .chain(ridge.bias.iter().zip(&rls.bias))
+        {
+            assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn streaming_equals_one_shot() {
+        let (x, y, _, _) = linear_data(999, 7, 2, 0.1, 5);
+        for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
+            let p = ReadoutParams {
+                kind,
+                ..Default::default()
+            };
+            let whole = Readout::fit(&p, &x, &y, 2).unwrap();
+            let mut r = Readout::new(&p, 7, 2).unwrap();
+            r.partial_fit(&x[..7 * 300], &y[..2 * 300]).unwrap();
+            r.partial_fit(&x[7 * 300..], &y[2 * 300..]).unwrap();
+            let parts = r.finish().unwrap();
+            for (a, b) in whole.weights.iter().zip(&parts.weights) {
+                assert!((a - b).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn bad_shapes_and_values_are_errors() {
+        let p = ReadoutParams::default();
+        assert!(Readout::fit(&p, &[1.0, 2.0, 3.0], &[1.0, 2.0], 1).is_err());
+        assert!(Readout::fit(&p, &[1.0, f64::NAN], &[1.0, 2.0], 1).is_err());
+        let map = Readout::fit(&p, &[1.0, 2.0, 3.0, 4.0], &[1.0, 2.0], 1).unwrap();
+        assert!(map.predict(&[1.0, 2.0, 3.0]).is_err());
+    }
+}

@@ -1,0 +1,424 @@
+//! The reservoir: random input and recurrent weights and the leaky-tanh state update of
+//! the paper's eq. (1), x(n) = λ·tanh(W_in·u(n) + W·x(n−1) + b) + (1 − λ)·x(n−1).
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha12Rng as StdRng;
+use serde::{Deserialize, Serialize};
+
+use super::params::ReservoirParams;
+use super::spectral;
+use crate::error::{Error, Result};
+
+/// Below this density (and above [`CSR_MIN_UNITS`] units) W is stored as CSR.
+pub const CSR_MAX_DENSITY: f64 = 0.3;
+/// Smallest reservoir stored as CSR; below it dense rows are faster whatever the density.
+pub const CSR_MIN_UNITS: usize = 200;
+
+/// Dot product with four independent accumulators: the same order of operations on every
+/// target, so native and Wasm give the same bits, and enough parallelism to vectorise.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0f64; 4];
+    let chunks = n / 4;
+    for k in 0..chunks {
+        let i = 4 * k;
+        s[0] += a[i] * b[i];
+        s[1] += a[i + 1] * b[i + 1];
+        s[2] += a[i + 2] * b[i + 2];
+        s[3] += a[i + 3] * b[i + 3];
+    }
+    let mut tail = 0.0;
+    for i in 4 * chunks..n {
+        tail += a[i] * b[i];
+    }
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
+}
+
+/// Storage of the recurrent matrix W (N × N).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Weights {
+    /// Row-major dense values.
+    Dense(Vec<f64>),
+    /// Compressed sparse rows.
+    Csr {
+        /// Row start offsets, N + 1 entries.
+        indptr: Vec<u32>,
+        /// Column of each stored value.
+        indices: Vec<u32>,
+        /// Stored values.
+        values: Vec<f64>,
+    },
+}
+
+/// An echo state network reservoir with its current state.
+///
+/// The weights are drawn once from [`ReservoirParams::seed`]: W_in and W uniform in
+/// ±input_scaling and ±1 at the requested densities, W then scaled so that its spectral
+/// radius equals [`ReservoirParams::spectral_radius`]; the bias is fixed per neuron,
+/// uniform in ±bias_range.
+#[derive(Debug, Clone)]
+pub struct Reservoir {
+    params: ReservoirParams,
+    inputs: usize,
+    w_in: Vec<f64>,
+    w: Weights,
+    bias: Vec<f64>,
+    state: Vec<f64>,
+    pre: Vec<f64>,
+    noise: StdRng,
+}
+
+impl Reservoir {
+    /// Builds a reservoir for `inputs` input channels.
+    pub fn new(params: &ReservoirParams, inputs: usize) -> Result<Self> {
+        params.check()?;
+        if inputs == 0 {
+            return Err(Error::param(
+                "inputs",
+                0,
+                "a reservoir needs at least one input",
+            ));
+        }
+        let n = params.units;
+        let mut rng = StdRng::seed_from_u64(params.seed);
+        let p_in = params.input_density();
+        let mut w_in = vec![0.0; n * inputs];
+        for v in w_in.iter_mut() {
+            let keep: f64 = rng.random();
+            let x: f64 = rng.random_range(-1.0..1.0);
+            if keep < p_in {
+                *v = x * params.input_scaling;
+            }
+        }
+        let p = params.recurrent_density();
+        let mut dense = vec![0.0; n * n];
+        for v in dense.iter_mut() {
+            let keep: f64 = rng.random();
+            let x: f64 = rng.random_range(-1.0..1.0);
+            if keep < p {
+                *v = x;
+            }
+        }
+        let bias: Vec<f64> = (0..n)
+            .map(|_| rng.random_range(-1.0..1.0) * params.bias_range)
+            .collect();
+        let rho = spectral::spectral_radius(&dense, n)?;
+        if rho < 1e-12 {
+            return Err(Error::param(
+                "recurrent_connectivity",
+                params.recurrent_connectivity,
+                format!(
+                    "the random W of {n} units has spectral radius 0; use more units or a higher connectivity"
+                ),
+            ));
+        }
+        let scale = params.spectral_radius / rho;
+        dense.iter_mut().for_each(|v| *v *= scale);
+        let w = if n >= CSR_MIN_UNITS && p <= CSR_MAX_DENSITY {
+            to_csr(&dense, n)
+        } else {
+            Weights::Dense(dense)
+        };
+        Ok(Self {
+            params: params.clone(),
+            inputs,
+            w_in,
+            w,
+            bias,
+            state: vec![0.0; n],
+            pre: vec![0.0; n],
+            noise: StdRng::seed_from_u64(noise_seed(params.seed)),
+        })
+    }
+
+    /// The parameters it was built from.
+    pub fn params(&self) -> &ReservoirParams {
+        &self.params
+    }
+    /// Number of neurons N.
+    pub fn units(&self) -> usize {
+        self.params.units
+    }
+    /// Number of input channels.
+    pub fn inputs(&self) -> usize {
+        self.inputs
+    }
+    /// Input weights, N × inputs row-major.
+    pub fn w_in(&self) -> &[f64] {
+        &self.w_in
+    }
+    /// Fixed per-neuron bias.
+    pub fn bias(&self) -> &[f64] {
+        &self.bias
+    }
+    /// The current state x(n).
+    pub fn state(&self) -> &[f64] {
+        &self.state
+    }
+    /// Storage of W.
+    pub fn weights(&self) -> &Weights {
+        &self.w
+    }
+    /// W as a dense row-major N × N matrix (for inspection and eigenvalues).
+    pub fn w_dense(&self) -> Vec<f64> {
+        let n = self.units();
+        match &self.w {
+            Weights::Dense(v) => v.clone(),
+            Weights::Csr {
+                indptr,
+                indices,
+                values,
+            } => {
+                let mut d = vec![0.0; n * n];
+                for r in 0..n {
+                    for k in indptr[r] as usize..indptr[r + 1] as usize {
+                        d[r * n + indices[k] as usize] = values[k];
+                    }
+                }
+                d
+            }
+        }
+    }
+
+    /// Sets x to zero and restarts the noise stream: what follows behaves as the start of
+    /// a new sequence, identically every time.
+    pub fn reset(&mut self) {
+        self.state.iter_mut().for_each(|v| *v = 0.0);
+        self.noise = StdRng::seed_from_u64(noise_seed(self.params.seed));
+    }
+
+    /// Advances one sample with input `u` and returns the new state.
+    pub fn step(&mut self, u: &[f64]) -> Result<&[f64]> {
+        if u.len() != self.inputs {
+            return Err(Error::Shape(format!(
+                "input of {} values, the reservoir takes {}",
+                u.len(),
+                self.inputs
+            )));
+        }
+        self.advance(u);
+        Ok(&self.state)
+    }
+
+    fn advance(&mut self, u: &[f64]) {
+        let n = self.params.units;
+        let m = self.inputs;
+        let lr = self.params.leak_rate;
+        match &self.w {
+            Weights::Dense(w) => {
+                for i in 0..n {
+                    self.pre[i] = dot(&w[i * n..(i + 1) * n], &self.state);
+                }
+            }
+            Weights::Csr {
+                indptr,
+                indices,
+                values,
+            } => {
+                for i in 0..n {
+                    let mut s = 0.0;
+                    for k in indptr[i] as usize..indptr[i + 1] as usize {
+                        s += values[k] * self.state[indices[k] as usize];
+                    }
+                    self.pre[i] = s;
+                }
+            }
+        }
+        let noise = self.params.state_noise;
+        for i in 0..n {
+            let mut a = self.pre[i] + self.bias[i];
+            let row = &self.w_in[i * m..(i + 1) * m];
+            for j in 0..m {
+                a += row[j] * u[j];
+            }
+            if noise > 0.0 {
+                a += noise * self.noise.random_range(-1.0..1.0);
+            }
+            self.state[i] = lr * a.tanh() + (1.0 - lr) * self.state[i];
+        }
+    }
+
+    /// Runs the reservoir over `inputs` (T × inputs, row-major) from its current state,
+    /// calling `visit(t, x(t))` after each step. Allocation-free.
+    pub fn run(&mut self, inputs: &[f64], mut visit: impl FnMut(usize, &[f64])) -> Result<()> {
+        if inputs.len() % self.inputs != 0 {
+            return Err(Error::Shape(format!(
+                "{} input values do not make rows of {}",
+                inputs.len(),
+                self.inputs
+            )));
+        }
+        for (t, u) in inputs.chunks_exact(self.inputs).enumerate() {
+            self.advance(u);
+            visit(t, &self.state);
+        }
+        Ok(())
+    }
+
+    /// Runs over `inputs` from the current state and returns every state (T × N, row-major).
+    pub fn harvest(&mut self, inputs: &[f64]) -> Result<Vec<f64>> {
+        let n = self.units();
+        let t = inputs.len() / self.inputs.max(1);
+        let mut out = Vec::with_capacity(t * n);
+        self.run(inputs, |_, x| out.extend_from_slice(x))?;
+        Ok(out)
+    }
+}
+
+fn noise_seed(seed: u64) -> u64 {
+    seed ^ 0x9E37_79B9_7F4A_7C15
+}
+
+fn to_csr(dense: &[f64], n: usize) -> Weights {
+    let mut indptr = Vec::with_capacity(n + 1);
+    let mut indices = Vec::new();
+    let mut values = Vec::new();
+    indptr.push(0u32);
+    for r in 0..n {
+        for c in 0..n {
+            let v = dense[r * n + c];
+            if v != 0.0 {
+                indices.push(c as u32);
+                values.push(v);
+            }
+        }
+        indptr.push(indices.len() as u32);
+    }
+    Weights::Csr {
+        indptr,
+        indices,
+        values,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spectral_radius_after_scaling_equals_target() {
+        for (units, rho) in [(50, 0.95), (100, 0.95), (120, 1.3)] {
+            let p = ReservoirParams {
+                units,
+                spectral_radius: rho,
+                ..Default::default()
+            };
+            let r = Reservoir::new(&p, 8).unwrap();
+            let got = spectral::spectral_radius(&r.w_dense(), units).unwrap();
+            assert!((got - rho).abs() < 1e-10, "{units}: {got} vs {rho}");
+        }
+    }
+
+    #[test]
+    fn densities_follow_the_params() {
+        let p = ReservoirParams {
+            units: 300,
+            ..Default::default()
+        };
+        let r = Reservoir::new(&p, 10).unwrap();
+        let nz_in = r.w_in().iter().filter(|v| **v != 0.0).count() as f64 / 3000.0;
+        let nz = r.w_dense().iter().filter(|v| **v != 0.0).count() as f64 / 90_000.0;
+        assert!((nz_in - 0.2).abs() < 0.03, "{nz_in}");
+        assert!((nz - 0.5).abs() < 0.01, "{nz}");
+        assert!(r.bias().iter().all(|b| b.abs() <= 0.001));
+    }
+
+    #[test]
+    fn update_is_equation_1() {
+        let p = ReservoirParams {
+            units: 20,
+            ..Default::default()
+        };
+        let mut r = Reservoir::new(&p, 3).unwrap();
+        let x0 = {
+            r.step(&[0.3, -0.2, 0.9]).unwrap();
+            r.state().to_vec()
+        };
+        let u = [0.1, 0.5, -0.4];
+        let w = r.w_dense();
+        let expected: Vec<f64> = (0..20)
+            .map(|i| {
+                let mut a = r.bias()[i];
+                for j in 0..20 {
+                    a += w[i * 20 + j] * x0[j];
+                }
+                for j in 0..3 {
+                    a += r.w_in()[i * 3 + j] * u[j];
+                }
+                0.3 * a.tanh() + 0.7 * x0[i]
+            })
+            .collect();
+        r.step(&u).unwrap();
+        for (a, b) in r.state().iter().zip(&expected) {
+            assert!((a - b).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn csr_and_dense_agree() {
+        let p = ReservoirParams {
+            units: 250,
+            recurrent_connectivity: 0.1,
+            ..Default::default()
+        };
+        let mut sparse = Reservoir::new(&p, 4).unwrap();
+        assert!(matches!(sparse.weights(), Weights::Csr { .. }));
+        let mut dense = sparse.clone();
+        dense.w = Weights::Dense(sparse.w_dense());
+        let inputs: Vec<f64> = (0..400).map(|i| (i as f64 * 0.37).sin()).collect();
+        let a = sparse.harvest(&inputs).unwrap();
+        let b = dense.harvest(&inputs).unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn same_seed_same_reservoir_and_reset_repeats() {
+        let p = ReservoirParams::default();
+        let mut a = Reservoir::new(&p, 8).unwrap();
+        let b = Reservoir::new(&p, 8).unwrap();
+        assert_eq!(a.w_dense(), b.w_dense());
+        assert_eq!(a.w_in(), b.w_in());
+        let inputs: Vec<f64> = (0..800).map(|i| (i as f64 * 0.1).cos()).collect();
+        let s1 = a.harvest(&inputs).unwrap();
+        a.reset();
+        let s2 = a.harvest(&inputs).unwrap();
+        assert_eq!(s1, s2);
+        let other = Reservoir::new(&ReservoirParams { seed: 7, ..p }, 8).unwrap();
+        assert_ne!(other.w_dense(), b.w_dense());
+    }
+
+    #[test]
+    fn state_noise_is_seeded_and_reset() {
+        let p = ReservoirParams {
+            units: 30,
+            state_noise: 0.01,
+            ..Default::default()
+        };
+        let mut a = Reservoir::new(&p, 2).unwrap();
+        let inputs = vec![0.5; 100];
+        let s1 = a.harvest(&inputs).unwrap();
+        a.reset();
+        let s2 = a.harvest(&inputs).unwrap();
+        assert_eq!(s1, s2);
+        let mut quiet = Reservoir::new(
+            &ReservoirParams {
+                state_noise: 0.0,
+                ..p
+            },
+            2,
+        )
+        .unwrap();
+        assert_ne!(quiet.harvest(&inputs).unwrap(), s1);
+    }
+
+    #[test]
+    fn wrong_input_width_is_an_error() {
+        let mut r = Reservoir::new(&ReservoirParams::default(), 8).unwrap();
+        assert!(matches!(r.step(&[1.0; 7]), Err(Error::Shape(_))));
+        assert!(matches!(r.harvest(&[1.0; 9]), Err(Error::Shape(_))));
+    }
+}

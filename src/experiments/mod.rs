@@ -1,0 +1,8 @@
+//! The paper's experiments built from the core: training, evaluation, model files.
+
+pub mod bench;
+pub mod model;
+pub mod pipeline;
+pub mod session;
+
+pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate};

@@ -1,0 +1,184 @@
+//! Versioned JSON model files: configuration (with seeds), scalings, readout weights and
+//! the column mapping. The reservoir is rebuilt from its seed and checked against a
+//! fingerprint of its weights, so a file is small and cannot silently load wrong.
+
+use serde::{Deserialize, Serialize};
+
+use super::pipeline::{SoftSensor, TrainConfig};
+use crate::data::log::ColumnMapping;
+use crate::data::normalize::Normalizer;
+use crate::error::{Error, Result};
+use crate::esn::{LinearMap, Reservoir};
+
+/// The `format` field of every model file.
+pub const FORMAT: &str = "echoleg-model";
+/// The current file version.
+pub const VERSION: u32 = 1;
+
+/// Sum and sum of squares of W and W_in: equal to rounding on every platform.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Fingerprint {
+    /// Σ W + Σ W_in.
+    pub sum: f64,
+    /// Σ W² + Σ W_in².
+    pub sum_sq: f64,
+}
+
+impl Fingerprint {
+    /// Of a reservoir.
+    pub fn of(r: &Reservoir) -> Self {
+        let w = r.w_dense();
+        let all = w.iter().chain(r.w_in());
+        let (sum, sum_sq) = all.fold((0.0, 0.0), |(s, q), v| (s + v, q + v * v));
+        Self { sum, sum_sq }
+    }
+    fn matches(&self, other: &Self) -> bool {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+        close(self.sum, other.sum) && close(self.sum_sq, other.sum_sq)
+    }
+}
+
+/// The file's contents.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// File version, [`VERSION`].
+    pub version: u32,
+    /// Hyperparameters and seed.
+    pub config: TrainConfig,
+    /// How the columns of a log were mapped when the model was trained.
+    pub mapping: ColumnMapping,
+    /// Input names, in order.
+    pub input_names: Vec<String>,
+    /// Target names, in order.
+    pub target_names: Vec<String>,
+    /// Input scaling.
+    pub input_norm: Normalizer,
+    /// Target scaling.
+    pub target_norm: Normalizer,
+    /// Target readout.
+    pub readout: LinearMap,
+    /// Terrain readout.
+    pub terrain: Option<LinearMap>,
+    /// Checks the rebuilt reservoir.
+    pub reservoir_fingerprint: Fingerprint,
+}
+
+/// Serialises a sensor.
+pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
+    let file = ModelFile {
+        format: FORMAT.into(),
+        version: VERSION,
+        config: sensor.config.clone(),
+        mapping: mapping.clone(),
+        input_names: sensor.input_names.clone(),
+        target_names: sensor.target_names.clone(),
+        input_norm: sensor.input_norm.clone(),
+        target_norm: sensor.target_norm.clone(),
+        readout: sensor.readout.clone(),
+        terrain: sensor.terrain.clone(),
+        reservoir_fingerprint: Fingerprint::of(&sensor.reservoir),
+    };
+    serde_json::to_string_pretty(&file).map_err(|e| Error::Model {
+        file: "(new)".into(),
+        message: e.to_string(),
+    })
+}
+
+/// Reads and validates a model file; `name` is used in errors.
+pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
+    let err = |message: String| Error::Model {
+        file: name.to_string(),
+        message,
+    };
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        err(format!(
+            "is not JSON (line {}, column {}): {e}",
+            e.line(),
+            e.column()
+        ))
+    })?;
+    match value.get("format").and_then(|v| v.as_str()) {
+        Some(FORMAT) => {}
+        _ => {
+            return Err(err(format!(
+                "is not an echoleg model (no \"format\": \"{FORMAT}\")"
+            )));
+        }
+    }
+    match value.get("version").and_then(|v| v.as_u64()) {
+        Some(v) if v == u64::from(VERSION) => {}
+        v => {
+            return Err(err(format!(
+                "has version {v:?}; this echoleg reads version {VERSION}"
+            )));
+        }
+    }
+    let f: ModelFile =
+        serde_json::from_value(value).map_err(|e| err(format!("has a bad field: {e}")))?;
+    f.config.reservoir.check().map_err(|e| err(e.to_string()))?;
+    f.config.readout.check().map_err(|e| err(e.to_string()))?;
+    let (ni, nt) = (f.input_names.len(), f.target_names.len());
+    if ni == 0 || nt == 0 {
+        return Err(err("names no inputs or no targets".into()));
+    }
+    for (what, n, norm) in [("input", ni, &f.input_norm), ("target", nt, &f.target_norm)] {
+        if norm.offset.len() != n || norm.scale.len() != n {
+            return Err(err(format!(
+                "{what} scaling has {} columns, expected {n}",
+                norm.offset.len()
+            )));
+        }
+        if norm
+            .offset
+            .iter()
+            .chain(&norm.scale)
+            .any(|v| !v.is_finite())
+            || norm.scale.iter().any(|s| *s == 0.0)
+        {
+            return Err(err(format!(
+                "{what} scaling has a non-finite or zero value"
+            )));
+        }
+    }
+    let feats = f.config.reservoir.units
+        + if f.config.readout.direct_inputs {
+            ni
+        } else {
+            0
+        };
+    for (what, map, outs) in [
+        ("readout", Some(&f.readout), nt),
+        ("terrain readout", f.terrain.as_ref(), 1),
+    ] {
+        if let Some(m) = map {
+            m.validate().map_err(|e| err(format!("{what}: {e}")))?;
+            if m.features != feats || m.outputs != outs {
+                return Err(err(format!(
+                    "{what} maps {} features to {} outputs, expected {feats} to {outs}",
+                    m.features, m.outputs
+                )));
+            }
+        }
+    }
+    let reservoir = Reservoir::new(&f.config.reservoir, ni).map_err(|e| err(e.to_string()))?;
+    if !Fingerprint::of(&reservoir).matches(&f.reservoir_fingerprint) {
+        return Err(err(
+            "its reservoir weights do not match the ones rebuilt from its seed".into(),
+        ));
+    }
+    Ok((
+        SoftSensor {
+            reservoir,
+            config: f.config,
+            input_names: f.input_names,
+            target_names: f.target_names,
+            input_norm: f.input_norm,
+            target_norm: f.target_norm,
+            readout: f.readout,
+            terrain: f.terrain,
+        },
+        f.mapping,
+    ))
+}

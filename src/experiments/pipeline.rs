@@ -1,0 +1,485 @@
+//! Train / evaluate pipelines shared by the CLI, the page and the report: normalise,
+//! harvest once, train one or more readouts on the same states, predict with faults.
+
+use serde::{Deserialize, Serialize};
+
+use crate::data::faults::{self, FaultWindow};
+use crate::data::filter::Sos;
+use crate::data::log::{Dataset, Terrain};
+use crate::data::metrics::{self, Confusion, Scores};
+use crate::data::normalize::{Normalizer, Scaling};
+use crate::error::{Error, Result};
+use crate::esn::{self, LinearMap, Readout, ReadoutParams, Reservoir, ReservoirParams};
+
+/// Everything that decides a trained model apart from the data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct TrainConfig {
+    /// Reservoir hyperparameters.
+    pub reservoir: ReservoirParams,
+    /// Readout hyperparameters.
+    pub readout: ReadoutParams,
+    /// Input and target scaling (min–max to [0, 1] as in the paper).
+    pub scaling: Scaling,
+}
+
+/// A trained soft sensor: reservoir, scalings and the GRF readout (and optionally the
+/// terrain readout, trained on the same states).
+#[derive(Debug, Clone)]
+pub struct SoftSensor {
+    /// The reservoir (its state is reset before each sequence).
+    pub reservoir: Reservoir,
+    /// The configuration it was trained with.
+    pub config: TrainConfig,
+    /// Input column names.
+    pub input_names: Vec<String>,
+    /// Target column names.
+    pub target_names: Vec<String>,
+    /// Input scaling fitted on the training rows.
+    pub input_norm: Normalizer,
+    /// Target scaling fitted on the training rows.
+    pub target_norm: Normalizer,
+    /// Target readout.
+    pub readout: LinearMap,
+    /// Terrain readout (one output: 0 downhill, 0.5 flat, 1 uphill), if trained.
+    pub terrain: Option<LinearMap>,
+}
+
+/// One training sequence: rows `washout .. train_end` of `data` are learned.
+#[derive(Debug, Clone, Copy)]
+pub struct TrainPart<'a> {
+    /// The sequence.
+    pub data: &'a Dataset,
+    /// One past the last training row.
+    pub train_end: usize,
+    /// Faults injected into the training inputs (clipped to the training rows).
+    pub faults: &'a [FaultWindow],
+}
+
+/// The outcome of running a sensor over one sequence.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// Reservoir states, T × N.
+    pub states: Vec<f64>,
+    /// Readout features, T × F.
+    pub features: Vec<f64>,
+    /// Normalised inputs after faults, T × inputs.
+    pub inputs: Vec<f64>,
+    /// Predictions in normalised units, T × targets.
+    pub prediction: Vec<f64>,
+    /// Truth in normalised units, T × targets.
+    pub truth: Vec<f64>,
+}
+
+/// Scores of one evaluated sequence (the CLI's `--json` entry).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalEntry {
+    /// Which data.
+    pub name: String,
+    /// Scored samples.
+    pub samples: usize,
+    /// Mean MSE over targets (normalised units).
+    pub mse: f64,
+    /// Mean NMSE over targets.
+    pub nmse: f64,
+    /// Mean Pearson R over targets.
+    pub pearson_r: f64,
+    /// Per-target scores (RMSE in original units).
+    pub targets: Vec<Scores>,
+}
+
+/// Number of training rows for a split fraction.
+pub fn split_point(len: usize, split: f64) -> Result<usize> {
+    if !(split.is_finite() && split > 0.0 && split <= 1.0) {
+        return Err(Error::param("split", split, "must be in (0, 1]"));
+    }
+    Ok(((len as f64) * split).floor() as usize)
+}
+
+/// Fault windows for `data`, in normalised input units, applied to a copy of `inputs`.
+fn faulted(inputs: &[f64], width: usize, windows: &[FaultWindow]) -> Result<Vec<f64>> {
+    let mut v = inputs.to_vec();
+    faults::apply(&mut v, width, windows)?;
+    Ok(v)
+}
+
+impl SoftSensor {
+    /// Trains on rows `washout .. train_end` of `data` (the scalings are fitted on
+    /// `0 .. train_end`), with `train_faults` applied to the training inputs.
+    /// Returns the sensor and the run over the *whole* of `data` without faults after
+    /// `train_end` (so the held-out tail continues from the training state).
+    pub fn train(
+        data: &Dataset,
+        train_end: usize,
+        config: &TrainConfig,
+        train_faults: &[FaultWindow],
+    ) -> Result<(SoftSensor, Run)> {
+        let (sensor, mut runs) = Self::train_parts(
+            &[TrainPart {
+                data,
+                train_end,
+                faults: train_faults,
+            }],
+            config,
+        )?;
+        Ok((sensor, runs.remove(0)))
+    }
+
+    /// Trains one readout on several sequences: each is run from a zero state, its rows
+    /// `washout .. train_end` are learned (RLS in order, sequence after sequence). The
+    /// scalings are fitted on all training rows together. Returns one [`Run`] per part,
+    /// over the whole sequence (faults only where given, and only before `train_end`).
+    pub fn train_parts(
+        parts: &[TrainPart<'_>],
+        config: &TrainConfig,
+    ) -> Result<(SoftSensor, Vec<Run>)> {
+        config.reservoir.check()?;
+        config.readout.check()?;
+        let washout = config.reservoir.washout;
+        let first = parts
+            .first()
+            .ok_or_else(|| Error::NotEnoughData("no training data".into()))?
+            .data;
+        let ni = first.input_names.len();
+        let nt = first.target_names.len();
+        let mut train_inputs = Vec::new();
+        let mut train_targets = Vec::new();
+        for p in parts {
+            if p.data.input_names != first.input_names || p.data.target_names != first.target_names
+            {
+                return Err(Error::Mapping {
+                    file: p.data.name.clone(),
+                    message: format!("maps other columns than {}", first.name),
+                });
+            }
+            if p.train_end <= washout || p.train_end > p.data.len() {
+                return Err(Error::NotEnoughData(format!(
+                    "{}: training needs more than washout = {washout} samples, has {} of {}",
+                    p.data.name,
+                    p.train_end.min(p.data.len()),
+                    p.data.len()
+                )));
+            }
+            train_inputs.extend_from_slice(&p.data.inputs[..p.train_end * ni]);
+            train_targets.extend_from_slice(&p.data.targets[..p.train_end * nt]);
+        }
+        let input_norm = Normalizer::fit(&train_inputs, ni, config.scaling)?;
+        let target_norm = Normalizer::fit(&train_targets, nt, config.scaling)?;
+        drop((train_inputs, train_targets));
+        let reservoir = Reservoir::new(&config.reservoir, ni)?;
+        let mut sensor = SoftSensor {
+            reservoir,
+            config: config.clone(),
+            input_names: first.input_names.clone(),
+            target_names: first.target_names.clone(),
+            input_norm,
+            target_norm,
+            readout: LinearMap {
+                features: 0,
+                outputs: nt,
+                weights: vec![],
+                bias: vec![0.0; nt],
+            },
+            terrain: None,
+        };
+        let f = sensor.feature_count();
+        let mut readout = Readout::new(&config.readout, f, nt)?;
+        let mut runs = Vec::with_capacity(parts.len());
+        for p in parts {
+            let windows: Vec<FaultWindow> = p
+                .faults
+                .iter()
+                .filter(|w| w.start < p.train_end)
+                .map(|w| FaultWindow {
+                    end: w.end.min(p.train_end),
+                    ..w.clone()
+                })
+                .collect();
+            let run = sensor.harvest(p.data, &windows)?;
+            readout.partial_fit(
+                &run.features[washout * f..p.train_end * f],
+                &run.truth[washout * nt..p.train_end * nt],
+            )?;
+            runs.push(run);
+        }
+        sensor.readout = readout.finish()?;
+        for run in runs.iter_mut() {
+            run.prediction = sensor.readout.predict(&run.features)?;
+        }
+        Ok((sensor, runs))
+    }
+
+    /// Number of readout features F.
+    pub fn feature_count(&self) -> usize {
+        self.reservoir.units()
+            + if self.config.readout.direct_inputs {
+                self.input_names.len()
+            } else {
+                0
+            }
+    }
+
+    /// Resets the reservoir and runs it over `data` with `windows` applied to the
+    /// normalised inputs; fills everything but the prediction.
+    pub fn harvest(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
+        self.check_columns(data)?;
+        let ni = self.input_names.len();
+        let inputs = faulted(&self.input_norm.transform(&data.inputs), ni, windows)?;
+        let truth = self.target_norm.transform(&data.targets);
+        self.reservoir.reset();
+        let states = self.reservoir.harvest(&inputs)?;
+        let features = esn::features(
+            &states,
+            self.reservoir.units(),
+            &inputs,
+            ni,
+            self.config.readout.direct_inputs,
+        );
+        Ok(Run {
+            states,
+            features,
+            inputs,
+            prediction: Vec::new(),
+            truth,
+        })
+    }
+
+    /// Runs over `data` from a zero state and predicts the targets (normalised units).
+    pub fn run(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
+        let mut run = self.harvest(data, windows)?;
+        run.prediction = self.readout.predict(&run.features)?;
+        Ok(run)
+    }
+
+    fn check_columns(&self, data: &Dataset) -> Result<()> {
+        if data.input_names.len() != self.input_names.len()
+            || data.target_names.len() != self.target_names.len()
+        {
+            return Err(Error::Mapping {
+                file: data.name.clone(),
+                message: format!(
+                    "has {} inputs and {} targets mapped; the model takes {} and {}",
+                    data.input_names.len(),
+                    data.target_names.len(),
+                    self.input_names.len(),
+                    self.target_names.len()
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Scores rows `from .. to` of a run.
+    pub fn score(&self, name: &str, run: &Run, from: usize, to: usize) -> EvalEntry {
+        let nt = self.target_names.len();
+        let to = to.min(run.truth.len() / nt.max(1));
+        let from = from.min(to);
+        let targets = metrics::score_columns(
+            &run.prediction[from * nt..to * nt],
+            &run.truth[from * nt..to * nt],
+            &self.target_names,
+            &self.target_norm.scale,
+        );
+        EvalEntry {
+            name: name.to_string(),
+            samples: to - from,
+            mse: metrics::mean_of(&targets, |s| s.mse),
+            nmse: metrics::mean_of(&targets, |s| s.nmse),
+            pearson_r: metrics::mean_of(&targets, |s| s.pearson_r),
+            targets,
+        }
+    }
+
+    /// Trains the terrain readout on rows `rows` of runs' features with their labels.
+    pub fn train_terrain(
+        &mut self,
+        parts: &[(&Run, &[Terrain], std::ops::Range<usize>)],
+    ) -> Result<()> {
+        let f = self.feature_count();
+        let mut readout = Readout::new(&self.config.readout, f, 1)?;
+        let mut seen = 0;
+        for (run, labels, rows) in parts {
+            let rows = rows.start..rows.end.min(labels.len());
+            if rows.is_empty() {
+                continue;
+            }
+            let y: Vec<f64> = labels[rows.clone()].iter().map(|t| t.target()).collect();
+            readout.partial_fit(&run.features[rows.start * f..rows.end * f], &y)?;
+            seen += rows.len();
+        }
+        if seen == 0 {
+            return Err(Error::NotEnoughData(
+                "the terrain readout has no labelled training rows".into(),
+            ));
+        }
+        self.terrain = Some(readout.finish()?);
+        Ok(())
+    }
+
+    /// Raw terrain readout output for a run.
+    pub fn terrain_output(&self, run: &Run) -> Result<Vec<f64>> {
+        let t = self
+            .terrain
+            .as_ref()
+            .ok_or_else(|| Error::NotReady("the terrain readout is not trained".into()))?;
+        t.predict(&run.features)
+    }
+}
+
+/// Terrain classification of a sequence.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TerrainResult {
+    /// Low-passed readout output, one per sample.
+    pub filtered: Vec<f64>,
+    /// Predicted class per window.
+    pub decisions: Vec<usize>,
+    /// Fraction of windows classified right.
+    pub accuracy: f64,
+    /// Number of windows.
+    pub windows: usize,
+    /// 3 × 3 confusion (downhill, flat, uphill).
+    pub confusion: Confusion,
+}
+
+/// How the terrain output is low-passed before windows are classified.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FilterMode {
+    /// Causal, as a robot would run it live (default).
+    #[default]
+    Causal,
+    /// Forward–backward (zero phase), offline only.
+    ZeroPhase,
+}
+
+/// The paper's classifier: 5th-order Butterworth at 0.5 Hz (for 20 Hz data), then each
+/// `window`-sample window gets the class whose target is nearest to its mean output.
+/// Only whole windows whose samples share one true label are scored.
+pub fn classify_terrain(
+    output: &[f64],
+    labels: &[Terrain],
+    window: usize,
+    fs: f64,
+    mode: FilterMode,
+) -> Result<TerrainResult> {
+    if window == 0 {
+        return Err(Error::param("window", 0, "must be at least 1 sample"));
+    }
+    let sos = Sos::butterworth_lowpass(5, 0.5, fs)?;
+    let filtered = match mode {
+        FilterMode::Causal => sos.filter(output),
+        FilterMode::ZeroPhase => sos.filtfilt(output),
+    };
+    let mut pairs = Vec::new();
+    let mut decisions = Vec::new();
+    let n = output.len().min(labels.len());
+    let mut start = 0;
+    while start + window <= n {
+        let w = &filtered[start..start + window];
+        let mean = w.iter().sum::<f64>() / window as f64;
+        let predicted = Terrain::nearest(mean).index();
+        decisions.push(predicted);
+        let truth = labels[start];
+        if labels[start..start + window].iter().all(|&l| l == truth) {
+            pairs.push((truth.index(), predicted));
+        }
+        start += window;
+    }
+    let confusion = Confusion::from_pairs(&Terrain::LABELS, pairs);
+    Ok(TerrainResult {
+        filtered,
+        decisions,
+        accuracy: confusion.accuracy(),
+        windows: confusion.total(),
+        confusion,
+    })
+}
+
+/// `echoleg evaluate`: train on the first `split` of `train` (after washout), score its
+/// remaining tail (state continuing from training), then each test set from a zero state
+/// with its first `washout` samples left out.
+pub fn evaluate(
+    train: &Dataset,
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+) -> Result<Vec<EvalEntry>> {
+    let end = split_point(train.len(), split)?;
+    let (mut sensor, run) = SoftSensor::train(train, end, config, &[])?;
+    let mut out = Vec::new();
+    if end < train.len() {
+        out.push(sensor.score(
+            &format!("{} (held-out tail)", train.name),
+            &run,
+            end,
+            train.len(),
+        ));
+    }
+    for t in tests {
+        let r = sensor.run(t, &[])?;
+        out.push(sensor.score(&t.name, &r, config.reservoir.washout, t.len()));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A toy "gait": targets are a delayed, rectified mix of the inputs, which needs memory.
+    fn toy(t: usize, phase: f64) -> Dataset {
+        let mut inputs = Vec::new();
+        let mut targets = Vec::new();
+        for i in 0..t {
+            let s = (i as f64 * 0.31 + phase).sin();
+            let c = (i as f64 * 0.31 * 2.0 + phase).cos();
+            inputs.extend([s * 2.0 + 1.0, c]);
+            let lag = ((i as f64 - 3.0) * 0.31 + phase).sin();
+            targets.push(10.0 * lag.max(0.0));
+        }
+        Dataset {
+            name: "toy".into(),
+            input_names: vec!["a".into(), "b".into()],
+            target_names: vec!["y".into()],
+            inputs,
+            targets,
+            terrain: None,
+        }
+    }
+
+    #[test]
+    fn evaluate_learns_a_delayed_nonlinear_map() {
+        let cfg = TrainConfig::default();
+        let res = evaluate(&toy(3000, 0.0), 0.8, &[toy(1000, 0.5)], &cfg).unwrap();
+        assert_eq!(res.len(), 2);
+        assert_eq!(res[0].samples, 600);
+        assert_eq!(res[1].samples, 900);
+        for r in &res {
+            assert!(r.pearson_r > 0.95, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn too_little_data_is_an_error_not_a_panic() {
+        let cfg = TrainConfig::default();
+        let e = evaluate(&toy(50, 0.0), 0.8, &[], &cfg)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("washout"), "{e}");
+        assert!(evaluate(&toy(500, 0.0), 1.5, &[], &cfg).is_err());
+    }
+
+    #[test]
+    fn windows_vote_for_the_nearest_target() {
+        let mut out = vec![0.02; 300];
+        out.extend(vec![0.55; 300]);
+        out.extend(vec![0.9; 300]);
+        let mut labels = vec![Terrain::Downhill; 300];
+        labels.extend(vec![Terrain::Flat; 300]);
+        labels.extend(vec![Terrain::Uphill; 300]);
+        let r = classify_terrain(&out, &labels, 100, 20.0, FilterMode::ZeroPhase).unwrap();
+        assert_eq!(r.windows, 9);
+        assert!(r.accuracy > 0.99);
+        assert_eq!(r.confusion.counts[1][1], 3);
+    }
+}

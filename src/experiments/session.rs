@@ -1,0 +1,641 @@
+//! The page's long-lived state, as plain Rust: loaded logs, the mapping, the
+//! configuration, the trained sensor and the harvested runs. The Wasm handle wraps one
+//! [`Session`]; every method either succeeds or leaves the session as it was.
+
+use serde::{Deserialize, Serialize};
+
+use super::model;
+use super::pipeline::{
+    EvalEntry, FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain, split_point,
+};
+use crate::data::faults::{self, FaultMode, FaultWindow};
+use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
+use crate::data::metrics::Confusion;
+use crate::error::{Error, Result};
+use crate::esn::spectral;
+
+/// What a loaded file is used for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// Its first `split` trains the GRF readout; its tail is held out.
+    #[default]
+    Train,
+    /// Only scored (from a zero state, after washout).
+    Test,
+}
+
+/// A loaded log and how it is used.
+#[derive(Debug, Clone)]
+struct LoadedFile {
+    table: Table,
+    role: Role,
+    /// Terrain of the whole file, when the log has no terrain column.
+    terrain: Option<Terrain>,
+}
+
+/// What the page shows of a loaded file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileSummary {
+    /// File name.
+    pub name: String,
+    /// Data rows.
+    pub rows: usize,
+    /// Header.
+    pub columns: Vec<String>,
+    /// Which columns hold numbers.
+    pub numeric: Vec<bool>,
+    /// Role.
+    pub role: Role,
+    /// Whole-file terrain, if set.
+    pub terrain: Option<Terrain>,
+    /// A mapping suggested from this file's header.
+    pub suggested: ColumnMapping,
+}
+
+/// Training options beyond the hyperparameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TrainOptions {
+    /// Fraction of each training file (and of each labelled file, for the terrain
+    /// readout) used for training.
+    pub split: f64,
+    /// Inject the paper's fault schedule into the training inputs.
+    pub train_with_faults: bool,
+    /// Fault period (samples).
+    pub fault_period: usize,
+    /// Fault length (samples).
+    pub fault_length: usize,
+    /// Terrain classification window (samples).
+    pub terrain_window: usize,
+    /// Sampling rate of the logs (Hz), for the terrain filter.
+    pub sample_rate: f64,
+}
+
+impl Default for TrainOptions {
+    fn default() -> Self {
+        Self {
+            split: 0.8,
+            train_with_faults: false,
+            fault_period: 500,
+            fault_length: 100,
+            terrain_window: 100,
+            sample_rate: 20.0,
+        }
+    }
+}
+
+/// Scores and series of one file after prediction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileResult {
+    /// File name.
+    pub name: String,
+    /// First scored sample.
+    pub scored_from: usize,
+    /// Scores over the scored rows.
+    pub scores: EvalEntry,
+    /// Terrain accuracy over the file's terrain test windows, if any.
+    pub terrain_accuracy: Option<f64>,
+}
+
+/// Summary of the last evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// One entry per file.
+    pub files: Vec<FileResult>,
+    /// Mean Pearson R per target over all scored rows of all files.
+    pub target_r: Vec<f64>,
+    /// Mean MSE / NMSE / R over targets and files (weighted by samples).
+    pub mse: f64,
+    /// See `mse`.
+    pub nmse: f64,
+    /// See `mse`.
+    pub pearson_r: f64,
+    /// Terrain confusion over the terrain test windows of all files.
+    pub terrain: Option<Confusion>,
+}
+
+/// Per-file cached state after training.
+#[derive(Debug, Clone)]
+struct Harvested {
+    data: Dataset,
+    run: Run,
+    /// Rows of this file the GRF readout learned (0 for test files).
+    train_end: usize,
+    /// Rows of this file the terrain readout learned.
+    terrain_end: usize,
+}
+
+/// The whole state behind the page.
+#[derive(Debug, Clone, Default)]
+pub struct Session {
+    files: Vec<LoadedFile>,
+    mapping: ColumnMapping,
+    config: TrainConfig,
+    options: TrainOptions,
+    sensor: Option<SoftSensor>,
+    harvested: Vec<Harvested>,
+    faults: Vec<FaultWindow>,
+}
+
+impl Session {
+    /// An empty session with Table 1 defaults.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Parses and adds (or replaces) a log. On error nothing changes. The first file
+    /// loaded sets the mapping to the one suggested by its header.
+    pub fn load(&mut self, name: &str, bytes: &[u8]) -> Result<FileSummary> {
+        let table = Table::parse(name, bytes)?;
+        let role = if self
+            .files
+            .iter()
+            .any(|f| f.role == Role::Train && f.table.name() != name)
+        {
+            Role::Test
+        } else {
+            Role::Train
+        };
+        let file = LoadedFile {
+            table,
+            role,
+            terrain: None,
+        };
+        if self.mapping.inputs.is_empty() {
+            self.mapping = suggest_mapping(file.table.header());
+        }
+        let summary = summarize(&file);
+        match self.files.iter_mut().find(|f| f.table.name() == name) {
+            Some(f) => {
+                *f = LoadedFile {
+                    role: f.role,
+                    terrain: f.terrain,
+                    ..file
+                }
+            }
+            None => self.files.push(file),
+        }
+        Ok(summary)
+    }
+
+    /// Removes a file.
+    pub fn remove(&mut self, name: &str) -> Result<()> {
+        let i = self.index(name)?;
+        self.files.remove(i);
+        Ok(())
+    }
+
+    /// Loaded files.
+    pub fn files(&self) -> Vec<FileSummary> {
+        self.files.iter().map(summarize).collect()
+    }
+
+    fn index(&self, name: &str) -> Result<usize> {
+        self.files
+            .iter()
+            .position(|f| f.table.name() == name)
+            .ok_or_else(|| Error::NotReady(format!("no file named '{name}' is loaded")))
+    }
+
+    /// Sets a file's role and whole-file terrain.
+    pub fn set_file(&mut self, name: &str, role: Role, terrain: Option<Terrain>) -> Result<()> {
+        let i = self.index(name)?;
+        self.files[i].role = role;
+        self.files[i].terrain = terrain;
+        Ok(())
+    }
+
+    /// Sets the mapping after checking it against every loaded file (kept on error).
+    pub fn set_mapping(&mut self, mapping: ColumnMapping) -> Result<()> {
+        for f in &self.files {
+            f.table.dataset(&mapping)?;
+        }
+        self.mapping = mapping;
+        Ok(())
+    }
+
+    /// The current mapping.
+    pub fn mapping(&self) -> &ColumnMapping {
+        &self.mapping
+    }
+
+    /// Sets hyperparameters after checking them (kept on error).
+    pub fn set_config(&mut self, config: TrainConfig, options: TrainOptions) -> Result<()> {
+        config.reservoir.check()?;
+        config.readout.check()?;
+        split_point(1, options.split)?;
+        if options.fault_length == 0 || options.fault_length > options.fault_period {
+            return Err(Error::param(
+                "fault_length",
+                options.fault_length,
+                "must be between 1 and fault_period",
+            ));
+        }
+        if options.terrain_window == 0 {
+            return Err(Error::param("terrain_window", 0, "must be at least 1"));
+        }
+        if !(options.sample_rate.is_finite() && options.sample_rate > 2.0) {
+            return Err(Error::param(
+                "sample_rate",
+                options.sample_rate,
+                "must be above 2 Hz (the terrain filter cuts at 0.5 Hz)",
+            ));
+        }
+        self.config = config;
+        self.options = options;
+        Ok(())
+    }
+
+    /// The current configuration.
+    pub fn config(&self) -> (&TrainConfig, &TrainOptions) {
+        (&self.config, &self.options)
+    }
+
+    fn datasets(&self) -> Result<Vec<(Dataset, Role)>> {
+        self.files
+            .iter()
+            .map(|f| {
+                let mut d = f.table.dataset(&self.mapping)?;
+                if d.terrain.is_none() {
+                    d.terrain = f.terrain.map(|t| vec![t; d.len()]);
+                }
+                Ok((d, f.role))
+            })
+            .collect()
+    }
+
+    /// Faults of the paper's training schedule for a dataset: Hip2 + Knee of each leg in
+    /// turn (legs found from input names), or each input alone when no legs are found.
+    pub fn fault_groups(input_names: &[String]) -> Vec<Vec<usize>> {
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        for (i, n) in input_names.iter().enumerate() {
+            let lower = n.to_ascii_lowercase();
+            if lower.contains("hip1") {
+                continue; // the paper's faults take Hip2 and Knee; Hip1 stays
+            }
+            let leg = n
+                .split(['_', '-', ' ', '.'])
+                .next()
+                .unwrap_or(n)
+                .to_string();
+            match groups.iter_mut().find(|(l, _)| *l == leg) {
+                Some((_, g)) => g.push(i),
+                None => groups.push((leg, vec![i])),
+            }
+        }
+        groups.into_iter().map(|(_, g)| g).collect()
+    }
+
+    /// Trains the GRF readout (and the terrain readout when labels exist) and harvests
+    /// every file once. On error the previous model stays.
+    pub fn train(&mut self, progress: &mut dyn FnMut(f64) -> bool) -> Result<Evaluation> {
+        let data = self.datasets()?;
+        if data.is_empty() {
+            return Err(Error::NotReady("load a log first".into()));
+        }
+        let train_ends: Vec<usize> = data
+            .iter()
+            .map(|(d, r)| match r {
+                Role::Train => split_point(d.len(), self.options.split),
+                Role::Test => Ok(0),
+            })
+            .collect::<Result<_>>()?;
+        let schedules: Vec<Vec<FaultWindow>> = data
+            .iter()
+            .map(|(d, _)| {
+                if self.options.train_with_faults {
+                    faults::schedule(
+                        d.len(),
+                        &Self::fault_groups(&d.input_names),
+                        self.options.fault_period,
+                        self.options.fault_length,
+                        FaultMode::Dead,
+                    )
+                } else {
+                    Ok(Vec::new())
+                }
+            })
+            .collect::<Result<_>>()?;
+        let parts: Vec<TrainPart> = data
+            .iter()
+            .zip(&train_ends)
+            .zip(&schedules)
+            .filter(|((_, end), _)| **end > 0)
+            .map(|(((d, _), &train_end), s)| TrainPart {
+                data: d,
+                train_end,
+                faults: s,
+            })
+            .collect();
+        if parts.is_empty() {
+            return Err(Error::NotReady(
+                "mark at least one file as training data".into(),
+            ));
+        }
+        if !progress(0.1) {
+            return Err(Error::NotReady("training cancelled".into()));
+        }
+        let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &self.config)?;
+        if !progress(0.6) {
+            return Err(Error::NotReady("training cancelled".into()));
+        }
+        let mut harvested = Vec::with_capacity(data.len());
+        let mut train_runs = train_runs.into_iter();
+        for ((d, _), &end) in data.iter().zip(&train_ends) {
+            let run = if end > 0 {
+                train_runs
+                    .next()
+                    .ok_or_else(|| Error::NotReady("internal: missing run".into()))?
+            } else {
+                sensor.run(d, &[])?
+            };
+            let terrain_end = if d.terrain.is_some() {
+                split_point(d.len(), self.options.split)?
+            } else {
+                0
+            };
+            harvested.push(Harvested {
+                data: d.clone(),
+                run,
+                train_end: end,
+                terrain_end,
+            });
+        }
+        let washout = self.config.reservoir.washout;
+        let terrain_parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = harvested
+            .iter()
+            .filter_map(|h| {
+                h.data
+                    .terrain
+                    .as_deref()
+                    .map(|t| (&h.run, t, washout.min(h.terrain_end)..h.terrain_end))
+            })
+            .collect();
+        let labels: std::collections::BTreeSet<usize> = terrain_parts
+            .iter()
+            .flat_map(|(_, t, r)| t[r.clone()].iter().map(|x| x.index()))
+            .collect();
+        if labels.len() >= 2 {
+            sensor.train_terrain(&terrain_parts)?;
+        }
+        self.sensor = Some(sensor);
+        self.harvested = harvested;
+        self.faults.clear();
+        progress(1.0);
+        self.evaluate()
+    }
+
+    /// Whether a model is trained.
+    pub fn is_trained(&self) -> bool {
+        self.sensor.is_some()
+    }
+
+    fn sensor(&self) -> Result<&SoftSensor> {
+        self.sensor
+            .as_ref()
+            .ok_or_else(|| Error::NotReady("train a model first".into()))
+    }
+
+    /// Sets the test faults (input channel indices over sample ranges, applied to every
+    /// file's scored rows) and re-runs the predictions.
+    pub fn set_faults(&mut self, windows: Vec<FaultWindow>) -> Result<Evaluation> {
+        let mut sensor = self.sensor()?.clone();
+        let width = sensor.input_names.len();
+        for w in &windows {
+            faults::apply(&mut [], width, std::slice::from_ref(w))?;
+            if let Some(&c) = w.channels.iter().find(|&&c| c >= width) {
+                return Err(Error::param(
+                    "fault channel",
+                    c,
+                    format!("the model has {width} inputs"),
+                ));
+            }
+        }
+        let mut runs = Vec::with_capacity(self.harvested.len());
+        for h in &self.harvested {
+            // Faults hit only the scored rows: training rows stay as they were learned.
+            let from = if h.train_end > 0 { h.train_end } else { 0 };
+            let shifted: Vec<FaultWindow> = windows
+                .iter()
+                .map(|w| FaultWindow {
+                    start: w.start.max(from),
+                    end: w.end.max(from),
+                    ..w.clone()
+                })
+                .collect();
+            runs.push(sensor.run(&h.data, &shifted)?);
+        }
+        for (h, r) in self.harvested.iter_mut().zip(runs) {
+            h.run = r;
+        }
+        self.faults = windows;
+        self.evaluate()
+    }
+
+    /// Scores every file with the current runs.
+    pub fn evaluate(&self) -> Result<Evaluation> {
+        let sensor = self.sensor()?;
+        let washout = self.config.reservoir.washout;
+        let nt = sensor.target_names.len();
+        let mut files = Vec::new();
+        let mut all_pred: Vec<Vec<f64>> = vec![Vec::new(); nt];
+        let mut all_truth: Vec<Vec<f64>> = vec![Vec::new(); nt];
+        let mut pairs = Vec::new();
+        for h in &self.harvested {
+            let from = if h.train_end > 0 {
+                h.train_end
+            } else {
+                washout
+            };
+            let scores = sensor.score(&h.data.name, &h.run, from, h.data.len());
+            for r in from.min(h.data.len())..h.data.len() {
+                for c in 0..nt {
+                    all_pred[c].push(h.run.prediction[r * nt + c]);
+                    all_truth[c].push(h.run.truth[r * nt + c]);
+                }
+            }
+            let mut terrain_accuracy = None;
+            if let (Some(_), Some(labels)) = (&sensor.terrain, &h.data.terrain) {
+                let tr = self.terrain_result(sensor, h, labels)?;
+                if tr.windows > 0 {
+                    terrain_accuracy = Some(tr.accuracy);
+                }
+                for (t, row) in tr.confusion.counts.iter().enumerate() {
+                    for (p, &n) in row.iter().enumerate() {
+                        pairs.extend(std::iter::repeat_n((t, p), n));
+                    }
+                }
+            }
+            files.push(FileResult {
+                name: h.data.name.clone(),
+                scored_from: from,
+                scores,
+                terrain_accuracy,
+            });
+        }
+        let target_r: Vec<f64> = (0..nt)
+            .map(|c| crate::data::metrics::pearson_r(&all_pred[c], &all_truth[c]))
+            .collect();
+        let per: Vec<(f64, f64)> = (0..nt)
+            .map(|c| {
+                let m = crate::data::metrics::mse(&all_pred[c], &all_truth[c]);
+                (m, m / crate::data::metrics::variance(&all_truth[c]))
+            })
+            .collect();
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        Ok(Evaluation {
+            files,
+            mse: mean(&per.iter().map(|p| p.0).collect::<Vec<_>>()),
+            nmse: mean(&per.iter().map(|p| p.1).collect::<Vec<_>>()),
+            pearson_r: mean(&target_r),
+            target_r,
+            terrain: sensor
+                .terrain
+                .as_ref()
+                .map(|_| Confusion::from_pairs(&Terrain::LABELS, pairs)),
+        })
+    }
+
+    fn terrain_result(
+        &self,
+        sensor: &SoftSensor,
+        h: &Harvested,
+        labels: &[Terrain],
+    ) -> Result<super::pipeline::TerrainResult> {
+        let out = sensor.terrain_output(&h.run)?;
+        let from = h.terrain_end.min(out.len());
+        classify_terrain(
+            &out[from..],
+            &labels[from..],
+            self.options.terrain_window,
+            self.options.sample_rate,
+            FilterMode::Causal,
+        )
+    }
+
+    fn harvested(&self, name: &str) -> Result<&Harvested> {
+        self.harvested
+            .iter()
+            .find(|h| h.data.name == name)
+            .ok_or_else(|| Error::NotReady(format!("'{name}' has no predictions; train first")))
+    }
+
+    /// Predicted (`predicted` = true) or actual values of target `target` for a file, in
+    /// original units.
+    pub fn series(&self, name: &str, target: usize, predicted: bool) -> Result<Vec<f64>> {
+        let sensor = self.sensor()?;
+        let h = self.harvested(name)?;
+        let nt = sensor.target_names.len();
+        if target >= nt {
+            return Err(Error::param(
+                "target",
+                target,
+                format!("the model has {nt} targets"),
+            ));
+        }
+        let src = if predicted {
+            &h.run.prediction
+        } else {
+            &h.run.truth
+        };
+        let (o, s) = (
+            sensor.target_norm.offset[target],
+            sensor.target_norm.scale[target],
+        );
+        Ok(src
+            .iter()
+            .skip(target)
+            .step_by(nt)
+            .map(|v| v * s + o)
+            .collect())
+    }
+
+    /// Terrain series of a file: raw readout output, causally filtered output, true target.
+    pub fn terrain_series(&self, name: &str) -> Result<[Vec<f64>; 3]> {
+        let sensor = self.sensor()?;
+        let h = self.harvested(name)?;
+        let raw = sensor.terrain_output(&h.run)?;
+        let sos = crate::data::filter::Sos::butterworth_lowpass(5, 0.5, self.options.sample_rate)?;
+        let filtered = sos.filter(&raw);
+        let truth = h
+            .data
+            .terrain
+            .as_ref()
+            .map(|t| t.iter().map(|x| x.target()).collect())
+            .unwrap_or_else(|| vec![f64::NAN; raw.len()]);
+        Ok([raw, filtered, truth])
+    }
+
+    /// Reservoir states of a file, rows `from .. from + count`, T × N row-major.
+    pub fn states(&self, name: &str, from: usize, count: usize) -> Result<Vec<f64>> {
+        let n = self.sensor()?.reservoir.units();
+        let h = self.harvested(name)?;
+        let t = h.run.states.len() / n;
+        let (a, b) = (from.min(t), (from + count).min(t));
+        Ok(h.run.states[a * n..b * n].to_vec())
+    }
+
+    /// Eigenvalues of the trained (or, untrained, of a freshly built) reservoir's W.
+    pub fn eigenvalues(&self) -> Result<Vec<(f64, f64)>> {
+        let r = match &self.sensor {
+            Some(s) => s.reservoir.clone(),
+            None => crate::esn::Reservoir::new(&self.config.reservoir, 1)?,
+        };
+        spectral::eigenvalues(&r.w_dense(), r.units())
+    }
+
+    /// The trained model as a JSON model file.
+    pub fn export_model(&self) -> Result<String> {
+        model::save(self.sensor()?, &self.mapping)
+    }
+
+    /// Loads a model file and re-runs every loaded file with it. On error nothing changes.
+    pub fn import_model(&mut self, name: &str, text: &str) -> Result<Evaluation> {
+        let (mut sensor, mapping) = model::load(name, text)?;
+        let mut harvested = Vec::new();
+        for f in &self.files {
+            let mut d = f.table.dataset(&mapping)?;
+            if d.terrain.is_none() {
+                d.terrain = f.terrain.map(|t| vec![t; d.len()]);
+            }
+            let run = sensor.run(&d, &[])?;
+            let train_end = 0;
+            harvested.push(Harvested {
+                data: d,
+                run,
+                train_end,
+                terrain_end: 0,
+            });
+        }
+        self.config = sensor.config.clone();
+        self.mapping = mapping;
+        self.sensor = Some(sensor);
+        self.harvested = harvested;
+        self.faults.clear();
+        self.evaluate()
+    }
+
+    /// Input names of the trained model.
+    pub fn input_names(&self) -> Result<Vec<String>> {
+        Ok(self.sensor()?.input_names.clone())
+    }
+
+    /// Target names of the trained model.
+    pub fn target_names(&self) -> Result<Vec<String>> {
+        Ok(self.sensor()?.target_names.clone())
+    }
+}
+
+fn summarize(f: &LoadedFile) -> FileSummary {
+    let t = &f.table;
+    FileSummary {
+        name: t.name().to_string(),
+        rows: t.rows(),
+        columns: t.header().to_vec(),
+        numeric: (0..t.header().len()).map(|c| t.is_numeric(c)).collect(),
+        role: f.role,
+        terrain: f.terrain,
+        suggested: suggest_mapping(t.header()),
+    }
+}

@@ -1,0 +1,25 @@
+//! # echoleg
+//!
+//! Echo state networks as soft sensors for legged robots: the joint torques of a trotting
+//! quadruped in, each leg's ground reaction force (GRF) and the terrain out, after
+//! Chinnici et al. (paper in `shared/paper/`). The core is plain Rust that takes slices and
+//! returns values (no I/O, no clocks, no JavaScript); [`wasm`] is the only module that
+//! knows about the browser.
+//!
+//! - [`esn`]: [`esn::Reservoir`], spectral radius, [`esn::Readout`] (`Ridge`, `Rls`).
+//! - [`data`]: gait-log import, normalisation, metrics, faults, Butterworth filter.
+//! - [`experiments`]: train/evaluate pipelines used by the CLI, the page and the report.
+//! - [`sim`]: the simulated quadruped on rapier3d that writes gait logs.
+
+#![deny(missing_docs)]
+#![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used))]
+
+pub mod data;
+pub mod error;
+pub mod esn;
+pub mod experiments;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+pub use error::{Error, Result};

@@ -1,0 +1,234 @@
+//! The only module that knows about JavaScript: thin `#[wasm_bindgen]` wrappers over
+//! [`crate::experiments::session::Session`] and the simulator. No logic lives here:
+//! values are converted with serde-wasm-bindgen, errors become `JsError`s carrying the
+//! core's message, series come back as `Float64Array`s.
+
+use js_sys::{Float64Array, Function};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+use crate::data::faults::FaultWindow;
+use crate::data::log::{ColumnMapping, Terrain};
+use crate::experiments::TrainConfig;
+use crate::experiments::session::{Role, Session, TrainOptions};
+
+fn js_err(e: crate::Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&e.to_string()))
+}
+
+fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
+    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what}: {e}")))
+}
+
+/// One ESN session: loaded logs, mapping, parameters, trained readouts, predictions.
+#[wasm_bindgen(js_name = Session)]
+pub struct WasmSession {
+    inner: Session,
+}
+
+impl Default for WasmSession {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[wasm_bindgen(js_class = Session)]
+impl WasmSession {
+    /// An empty session with the paper's Table 1 defaults.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> WasmSession {
+        WasmSession {
+            inner: Session::new(),
+        }
+    }
+
+    /// Parses a CSV log from bytes and adds it; returns its summary. On error nothing changes.
+    #[wasm_bindgen(js_name = loadCsv)]
+    pub fn load_csv(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
+        to_js(&self.inner.load(name, bytes).map_err(js_err)?)
+    }
+
+    /// Removes a loaded file.
+    #[wasm_bindgen(js_name = removeFile)]
+    pub fn remove_file(&mut self, name: &str) -> Result<(), JsError> {
+        self.inner.remove(name).map_err(js_err)
+    }
+
+    /// Summaries of the loaded files.
+    pub fn files(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.files())
+    }
+
+    /// Sets a file's role (`"train"` or `"test"`) and whole-file terrain (or undefined).
+    #[wasm_bindgen(js_name = setFile)]
+    pub fn set_file(&mut self, name: &str, role: JsValue, terrain: JsValue) -> Result<(), JsError> {
+        let role: Role = from_js(role, "role")?;
+        let terrain: Option<Terrain> = from_js(terrain, "terrain")?;
+        self.inner.set_file(name, role, terrain).map_err(js_err)
+    }
+
+    /// The current column mapping `{inputs, targets, terrain}`.
+    pub fn mapping(&self) -> Result<JsValue, JsError> {
+        to_js(self.inner.mapping())
+    }
+
+    /// Sets the column mapping; checked against every loaded file.
+    #[wasm_bindgen(js_name = setMapping)]
+    pub fn set_mapping(&mut self, mapping: JsValue) -> Result<(), JsError> {
+        let m: ColumnMapping = from_js(mapping, "mapping")?;
+        self.inner.set_mapping(m).map_err(js_err)
+    }
+
+    /// The configuration `{config: {reservoir, readout, scaling}, options}`.
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        let (c, o) = self.inner.config();
+        to_js(&serde_json::json!({ "config": c, "options": o }))
+    }
+
+    /// Sets hyperparameters (missing fields take their defaults) and options.
+    #[wasm_bindgen(js_name = setConfig)]
+    pub fn set_config(&mut self, config: JsValue, options: JsValue) -> Result<(), JsError> {
+        let c: TrainConfig = from_js(config, "config")?;
+        let o: TrainOptions = from_js(options, "options")?;
+        self.inner.set_config(c, o).map_err(js_err)
+    }
+
+    /// Trains the readouts. `progress(fraction)` is called along the way; returning
+    /// `false` from it cancels. Returns the evaluation.
+    pub fn train(&mut self, progress: Option<Function>) -> Result<JsValue, JsError> {
+        let mut cb = |f: f64| match &progress {
+            Some(p) => p
+                .call1(&JsValue::NULL, &JsValue::from_f64(f))
+                .map(|v| v.as_bool() != Some(false))
+                .unwrap_or(true),
+            None => true,
+        };
+        to_js(&self.inner.train(&mut cb).map_err(js_err)?)
+    }
+
+    /// Sets test faults `[{channels, start, end, mode?}]` and re-predicts; returns the evaluation.
+    #[wasm_bindgen(js_name = setFaults)]
+    pub fn set_faults(&mut self, faults: JsValue) -> Result<JsValue, JsError> {
+        let f: Vec<FaultWindow> = from_js(faults, "faults")?;
+        to_js(&self.inner.set_faults(f).map_err(js_err)?)
+    }
+
+    /// The current evaluation.
+    pub fn evaluation(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.evaluate().map_err(js_err)?)
+    }
+
+    /// Predicted or actual values of one target for one file, in original units.
+    pub fn series(
+        &self,
+        file: &str,
+        target: usize,
+        predicted: bool,
+    ) -> Result<Float64Array, JsError> {
+        let v = self.inner.series(file, target, predicted).map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// Terrain output of a file: `kind` 0 = raw, 1 = filtered, 2 = true target.
+    #[wasm_bindgen(js_name = terrainSeries)]
+    pub fn terrain_series(&self, file: &str, kind: usize) -> Result<Float64Array, JsError> {
+        let s = self.inner.terrain_series(file).map_err(js_err)?;
+        let v = s
+            .get(kind)
+            .ok_or_else(|| JsError::new("kind must be 0, 1 or 2"))?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// Reservoir states of a file, rows `from .. from + count`, row-major.
+    pub fn states(&self, file: &str, from: usize, count: usize) -> Result<Float64Array, JsError> {
+        let v = self.inner.states(file, from, count).map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// Eigenvalues of W, interleaved `[re0, im0, re1, im1, …]`.
+    pub fn eigenvalues(&self) -> Result<Float64Array, JsError> {
+        let ev = self.inner.eigenvalues().map_err(js_err)?;
+        let flat: Vec<f64> = ev.iter().flat_map(|&(r, i)| [r, i]).collect();
+        Ok(Float64Array::from(flat.as_slice()))
+    }
+
+    /// Input names of the trained model.
+    #[wasm_bindgen(js_name = inputNames)]
+    pub fn input_names(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.input_names().map_err(js_err)?)
+    }
+
+    /// Target names of the trained model.
+    #[wasm_bindgen(js_name = targetNames)]
+    pub fn target_names(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.target_names().map_err(js_err)?)
+    }
+
+    /// The trained model as a versioned JSON text.
+    #[wasm_bindgen(js_name = exportModel)]
+    pub fn export_model(&self) -> Result<String, JsError> {
+        self.inner.export_model().map_err(js_err)
+    }
+
+    /// Loads a model file; on error the current model stays.
+    #[wasm_bindgen(js_name = importModel)]
+    pub fn import_model(&mut self, name: &str, text: &str) -> Result<JsValue, JsError> {
+        to_js(&self.inner.import_model(name, text).map_err(js_err)?)
+    }
+}
+
+/// Readout weights and reservoir weights of a default model trained on given inputs,
+/// for the native-vs-Wasm determinism test: `[W (N×N), W_in, readout weights]`.
+#[wasm_bindgen(js_name = determinismProbe)]
+pub fn determinism_probe(seed: u64, steps: usize) -> Result<Float64Array, JsError> {
+    let v = crate::experiments::bench::determinism_probe(seed, steps).map_err(js_err)?;
+    Ok(Float64Array::from(v.as_slice()))
+}
+
+/// Benchmark kernels, timed by the caller (the core has no clock).
+#[wasm_bindgen]
+pub struct Bench {
+    inner: crate::experiments::bench::BenchCase,
+}
+
+#[wasm_bindgen]
+impl Bench {
+    /// Synthetic data of `steps` samples and a reservoir of `units`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(units: usize, steps: usize) -> Result<Bench, JsError> {
+        Ok(Bench {
+            inner: crate::experiments::bench::BenchCase::new(units, steps).map_err(js_err)?,
+        })
+    }
+    /// Runs the reservoir over all steps (keeps the states).
+    pub fn harvest(&mut self) -> Result<(), JsError> {
+        self.inner.harvest().map_err(js_err)
+    }
+    /// Fits a ridge readout on the kept states.
+    pub fn ridge(&self) -> Result<(), JsError> {
+        self.inner
+            .fit(crate::esn::ReadoutKind::Ridge)
+            .map_err(js_err)
+    }
+    /// Fits an RLS readout on the kept states.
+    pub fn rls(&self) -> Result<(), JsError> {
+        self.inner.fit(crate::esn::ReadoutKind::Rls).map_err(js_err)
+    }
+    /// Reservoir inputs (T × 8) for a JavaScript baseline.
+    pub fn inputs(&self) -> Float64Array {
+        Float64Array::from(self.inner.data.inputs.as_slice())
+    }
+    /// Dense W (N × N) for a JavaScript baseline.
+    pub fn w(&self) -> Float64Array {
+        Float64Array::from(self.inner.reservoir.w_dense().as_slice())
+    }
+    /// W_in (N × 8) for a JavaScript baseline.
+    pub fn w_in(&self) -> Float64Array {
+        Float64Array::from(self.inner.reservoir.w_in())
+    }
+}
