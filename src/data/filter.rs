@@ -44,12 +44,12 @@ impl Sos {
         let n = order as f64;
         // Pre-warped analog cutoff so the digital −3 dB point lands exactly at `cutoff`.
         let k = 2.0 * fs;
-        let wc = k * (std::f64::consts::PI * cutoff / fs).tan();
+        let wc = k * libm::tan(std::f64::consts::PI * cutoff / fs);
         let mut sections = Vec::new();
         // Conjugate pairs: analog poles wc·exp(iθ), θ = π(2j + n + 1) / (2n), upper half.
         for j in 0..order / 2 {
             let theta = std::f64::consts::PI * (2.0 * j as f64 + n + 1.0) / (2.0 * n);
-            let (sr, si) = (wc * theta.cos(), wc * theta.sin());
+            let (sr, si) = (wc * libm::cos(theta), wc * libm::sin(theta));
             // z = (k + s) / (k − s)
             let (nr, ni) = (k + sr, si);
             let (dr, di) = (k - sr, -si);

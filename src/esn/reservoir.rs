@@ -236,7 +236,7 @@ impl Reservoir {
             if noise > 0.0 {
                 a += noise * self.noise.random_range(-1.0..1.0);
             }
-            self.state[i] = lr * a.tanh() + (1.0 - lr) * self.state[i];
+            self.state[i] = lr * libm::tanh(a) + (1.0 - lr) * self.state[i];
         }
     }
 

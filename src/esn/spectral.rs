@@ -46,7 +46,10 @@ pub fn spectral_radius(w: &[f64], n: usize) -> Result<f64> {
     }
     if n <= SCHUR_MAX {
         let ev = eigenvalues(w, n)?;
-        return Ok(ev.iter().map(|&(re, im)| re.hypot(im)).fold(0.0, f64::max));
+        return Ok(ev
+            .iter()
+            .map(|&(re, im)| (re * re + im * im).sqrt())
+            .fold(0.0, f64::max));
     }
     arnoldi_radius(w, n)
 }
@@ -66,7 +69,7 @@ fn arnoldi_radius(w: &[f64], n: usize) -> Result<f64> {
         let ritz = schur_eigenvalues(h)?;
         let r = ritz
             .iter()
-            .map(|&(re, im)| re.hypot(im))
+            .map(|&(re, im)| (re * re + im * im).sqrt())
             .fold(0.0, f64::max);
         // An invariant subspace (k < m) or a full basis gives exact eigenvalues.
         if k < m || m == n {

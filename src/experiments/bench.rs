@@ -22,8 +22,8 @@ pub fn synthetic(steps: usize) -> BenchData {
             } else {
                 std::f64::consts::PI
             };
-            inputs.push(0.5 + 0.4 * (ph + off).sin());
-            inputs.push(0.5 + 0.3 * (2.0 * (ph + off)).cos());
+            inputs.push(0.5 + 0.4 * libm::sin(ph + off));
+            inputs.push(0.5 + 0.3 * libm::cos(2.0 * (ph + off)));
         }
         for leg in 0..4 {
             let off = if leg == 0 || leg == 3 {
@@ -31,7 +31,7 @@ pub fn synthetic(steps: usize) -> BenchData {
             } else {
                 std::f64::consts::PI
             };
-            targets.push((ph + off - 0.3).sin().max(0.0));
+            targets.push(libm::sin(ph + off - 0.3).max(0.0));
         }
     }
     BenchData { inputs, targets }
@@ -80,8 +80,9 @@ impl BenchCase {
     }
 }
 
-/// W, W_in, the bias and RLS readout weights of a default reservoir with `seed`, trained
-/// on `steps` synthetic samples: compared natively and in Wasm.
+/// A compact fingerprint of a default model with `seed` trained (RLS) on `steps`
+/// synthetic samples: W_in, the bias, every 37th entry of W, the readout weights and
+/// the last state. Compared natively and in Wasm.
 pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
     let p = ReservoirParams {
         seed,
@@ -91,10 +92,11 @@ pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
     let mut r = Reservoir::new(&p, 8)?;
     let states = r.harvest(&data.inputs)?;
     let map = Readout::fit(&ReadoutParams::default(), &states, &data.targets, 4)?;
-    let mut out = r.w_dense();
-    out.extend_from_slice(r.w_in());
+    let mut out = r.w_in().to_vec();
     out.extend_from_slice(r.bias());
+    out.extend(r.w_dense().iter().step_by(37));
     out.extend_from_slice(&map.weights);
     out.extend_from_slice(&map.bias);
+    out.extend_from_slice(r.state());
     Ok(out)
 }

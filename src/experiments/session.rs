@@ -162,9 +162,29 @@ impl Session {
             role,
             terrain: None,
         };
-        if self.mapping.inputs.is_empty() {
-            self.mapping = suggest_mapping(file.table.header());
+        let mapping = if self.mapping.inputs.is_empty() {
+            suggest_mapping(file.table.header())
+        } else {
+            self.mapping.clone()
+        };
+        // A file that has the mapped columns must have clean cells in them; one with
+        // other columns is accepted and waits for the user to map it.
+        let t = &file.table;
+        if let (Ok(i), Ok(o)) = (
+            t.resolve(&mapping.inputs, "input"),
+            t.resolve(&mapping.targets, "target"),
+        ) {
+            t.matrix(&i)?;
+            t.matrix(&o)?;
         }
+        if let Some(Ok(c)) = mapping
+            .terrain
+            .as_ref()
+            .map(|c| t.resolve(std::slice::from_ref(c), "terrain"))
+        {
+            t.terrain(c[0])?;
+        }
+        self.mapping = mapping;
         let summary = summarize(&file);
         match self.files.iter_mut().find(|f| f.table.name() == name) {
             Some(f) => {

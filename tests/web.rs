@@ -1,0 +1,108 @@
+//! Browser tests of the Wasm API (`wasm-pack test --headless --chrome`).
+#![cfg(target_arch = "wasm32")]
+
+use echoleg::wasm::{WasmSession, determinism_probe};
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::*;
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    js_sys::Reflect::get(v, &JsValue::from_str(key)).unwrap()
+}
+
+/// A small gait-like log: two legs' torques drive rectified GRFs.
+fn log(rows: usize, phase: f64) -> String {
+    let mut s = String::from("t,FL_knee_tau,FR_knee_tau,FL_grf,FR_grf,terrain\n");
+    for i in 0..rows {
+        let p = i as f64 * 0.5 + phase;
+        let (a, b) = (p.sin(), (p + std::f64::consts::PI).sin());
+        s += &format!(
+            "{},{:.6},{:.6},{:.6},{:.6},flat\n",
+            i as f64 * 0.05,
+            a,
+            b,
+            10.0 * a.max(0.0),
+            10.0 * b.max(0.0)
+        );
+    }
+    s
+}
+
+#[wasm_bindgen_test]
+fn same_seed_same_model_as_native() {
+    let pinned: Vec<f64> = serde_json::from_str(include_str!("fixtures/determinism.json")).unwrap();
+    let v = determinism_probe(7, 2000).unwrap().to_vec();
+    assert_eq!(v.len(), pinned.len());
+    for (i, (a, b)) in v.iter().zip(&pinned).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "value {i}: wasm {a} vs native {b}"
+        );
+    }
+}
+
+#[wasm_bindgen_test]
+fn session_trains_predicts_and_fault_changes_prediction() {
+    let mut s = WasmSession::new();
+    let summary = s.load_csv("walk.csv", log(2000, 0.0).as_bytes()).unwrap();
+    assert_eq!(get(&summary, "rows").as_f64(), Some(2000.0));
+    let eval = s.train(None).unwrap();
+    let r = get(&eval, "pearson_r").as_f64().unwrap();
+    assert!(r > 0.95, "R = {r}");
+    let pred = s.series("walk.csv", 0, true).unwrap();
+    assert_eq!(pred.length(), 2000);
+    let faults = js_sys::JSON::parse(r#"[{"channels": [0], "start": 1600, "end": 1800}]"#).unwrap();
+    let faulted = s.set_faults(faults).unwrap();
+    let r2 = get(&get(&faulted, "target_r"), "0").as_f64().unwrap();
+    let r1 = get(&get(&eval, "target_r"), "0").as_f64().unwrap();
+    assert!(r2 < r1, "fault on FL knee must hurt FL: {r2} vs {r1}");
+}
+
+#[wasm_bindgen_test]
+fn bad_file_is_a_js_error_and_keeps_state() {
+    let mut s = WasmSession::new();
+    s.load_csv("good.csv", log(500, 0.0).as_bytes()).unwrap();
+    let bad = "t,FL_knee_tau,FR_knee_tau,FL_grf,FR_grf\n0,1,1,1,1\n1,NaN,1,1,1\n";
+    assert!(s.load_csv("bad.csv", bad.as_bytes()).is_err());
+    let files = s.files().unwrap();
+    let arr = js_sys::Array::from(&files);
+    assert_eq!(arr.length(), 1);
+    assert_eq!(
+        get(&arr.get(0), "name").as_string().as_deref(),
+        Some("good.csv")
+    );
+    assert!(s.load_csv("empty.csv", b"").is_err());
+    assert_eq!(
+        js_sys::Array::from(&s.files().unwrap()).length(),
+        arr.length()
+    );
+}
+
+#[wasm_bindgen_test]
+fn model_round_trip_gives_same_predictions() {
+    let mut s = WasmSession::new();
+    s.load_csv("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    s.train(None).unwrap();
+    let text = s.export_model().unwrap();
+    let mut t = WasmSession::new();
+    t.load_csv("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    t.import_model("m.json", &text).unwrap();
+    let a = s.series("walk.csv", 1, true).unwrap().to_vec();
+    let b = t.series("walk.csv", 1, true).unwrap().to_vec();
+    assert_eq!(a, b);
+    assert!(
+        t.import_model("broken.json", "{\"format\": \"echoleg-model\"")
+            .is_err()
+    );
+    assert_eq!(t.series("walk.csv", 1, true).unwrap().to_vec(), b);
+}
+
+#[wasm_bindgen_test]
+fn eigenvalues_lie_within_the_spectral_radius() {
+    let s = WasmSession::new();
+    let ev = s.eigenvalues().unwrap().to_vec();
+    assert_eq!(ev.len(), 200);
+    let rmax = ev.chunks(2).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
+    assert!((rmax - 0.95).abs() < 1e-9, "{rmax}");
+}
