@@ -12,12 +12,15 @@
 //! - [`sim`]: the simulated quadruped on rapier3d that writes gait logs.
 
 #![deny(missing_docs)]
-#![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used))]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+// Numeric kernels index several arrays with one loop variable; iterators would hide that.
+#![allow(clippy::needless_range_loop)]
 
 pub mod data;
 pub mod error;
 pub mod esn;
 pub mod experiments;
+pub mod sim;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use echoleg::data::log::{ColumnMapping, Dataset, Table};
 use echoleg::esn::{ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
 use echoleg::experiments::{EvalEntry, TrainConfig, evaluate};
+use echoleg::sim::{SimParams, Simulator};
 use echoleg::{Error, Result};
 
 #[derive(Parser)]
@@ -62,6 +63,24 @@ enum Command {
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// Simulate the quadruped trotting and write a canonical gait log.
+    Simulate {
+        /// flat, uphill (+5°), downhill (−5°) or a slope in degrees.
+        #[arg(long, default_value = "flat", allow_hyphen_values = true)]
+        terrain: String,
+        /// Seconds of logged walking.
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f64,
+        /// Seed of the run.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output CSV file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Sensor noise on logged torques (N·m, sd).
+        #[arg(long, default_value_t = 0.0)]
+        torque_noise: f64,
     },
     /// Time harvest, ridge and RLS on synthetic data (8 inputs, 4 outputs).
     Bench {
@@ -207,6 +226,45 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Bench { units, steps, json } => bench(units, steps, json),
+        Command::Simulate {
+            terrain,
+            seconds,
+            seed,
+            out,
+            torque_noise,
+        } => {
+            let slope = match terrain.as_str() {
+                "flat" => 0.0,
+                "uphill" => 5.0,
+                "downhill" => -5.0,
+                other => other.parse::<f64>().map_err(|_| {
+                    Error::param(
+                        "terrain",
+                        other,
+                        "must be flat, uphill, downhill or a slope in degrees",
+                    )
+                })?,
+            };
+            let params = SimParams {
+                slope_deg: slope,
+                seed,
+                torque_noise,
+                ..Default::default()
+            };
+            let mut sim = Simulator::new(params)?;
+            let samples = sim.run(seconds)?;
+            let text = echoleg::sim::to_csv(&samples, echoleg::sim::terrain_label(slope));
+            std::fs::write(&out, text).map_err(|e| Error::File {
+                file: out.display().to_string(),
+                message: format!("cannot be written: {e}"),
+            })?;
+            eprintln!(
+                "wrote {} samples ({seconds} s, slope {slope}°) to {}",
+                samples.len(),
+                out.display()
+            );
+            Ok(())
+        }
     }
 }
 
