@@ -135,7 +135,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             .iter()
             .chain(&norm.scale)
             .any(|v| !v.is_finite())
-            || norm.scale.iter().any(|s| *s == 0.0)
+            || norm.scale.contains(&0.0)
         {
             return Err(err(format!(
                 "{what} scaling has a non-finite or zero value"

@@ -23,6 +23,8 @@ pub enum Role {
     Train,
     /// Only scored (from a zero state, after washout).
     Test,
+    /// Kept loaded but not used (and not checked against the mapping).
+    Off,
 }
 
 /// A loaded log and how it is used.
@@ -228,7 +230,7 @@ impl Session {
 
     /// Sets the mapping after checking it against every loaded file (kept on error).
     pub fn set_mapping(&mut self, mapping: ColumnMapping) -> Result<()> {
-        for f in &self.files {
+        for f in self.files.iter().filter(|f| f.role != Role::Off) {
             f.table.dataset(&mapping)?;
         }
         self.mapping = mapping;
@@ -275,6 +277,7 @@ impl Session {
     fn datasets(&self) -> Result<Vec<(Dataset, Role)>> {
         self.files
             .iter()
+            .filter(|f| f.role != Role::Off)
             .map(|f| {
                 let mut d = f.table.dataset(&self.mapping)?;
                 if d.terrain.is_none() {
@@ -318,7 +321,7 @@ impl Session {
             .iter()
             .map(|(d, r)| match r {
                 Role::Train => split_point(d.len(), self.options.split),
-                Role::Test => Ok(0),
+                Role::Test | Role::Off => Ok(0),
             })
             .collect::<Result<_>>()?;
         let schedules: Vec<Vec<FaultWindow>> = data
@@ -571,20 +574,36 @@ impl Session {
             .collect())
     }
 
-    /// Terrain series of a file: raw readout output, causally filtered output, true target.
-    pub fn terrain_series(&self, name: &str) -> Result<[Vec<f64>; 3]> {
+    /// Terrain series of a file, one value per sample: the raw readout output, the
+    /// output low-passed exactly as the classifier sees it (NaN before the terrain test
+    /// rows), the true target (NaN when unlabelled) and the class target decided for
+    /// each window (NaN outside windows).
+    pub fn terrain_series(&self, name: &str) -> Result<[Vec<f64>; 4]> {
         let sensor = self.sensor()?;
         let h = self.harvested(name)?;
         let raw = sensor.terrain_output(&h.run)?;
-        let sos = crate::data::filter::Sos::butterworth_lowpass(5, 0.5, self.options.sample_rate)?;
-        let filtered = sos.filter(&raw);
-        let truth = h
-            .data
-            .terrain
-            .as_ref()
-            .map(|t| t.iter().map(|x| x.target()).collect())
-            .unwrap_or_else(|| vec![f64::NAN; raw.len()]);
-        Ok([raw, filtered, truth])
+        let n = raw.len();
+        let mut filtered = vec![f64::NAN; n];
+        let mut decided = vec![f64::NAN; n];
+        let mut truth = vec![f64::NAN; n];
+        if let Some(labels) = &h.data.terrain {
+            for (t, l) in truth.iter_mut().zip(labels) {
+                *t = l.target();
+            }
+            let from = h.terrain_end.min(n);
+            let tr = self.terrain_result(sensor, h, labels)?;
+            filtered[from..from + tr.filtered.len()].copy_from_slice(&tr.filtered);
+            let w = self.options.terrain_window;
+            for (k, &d) in tr.decisions.iter().enumerate() {
+                let a = from + k * w;
+                decided[a..a + w].fill(Terrain::ALL[d].target());
+            }
+        } else {
+            let sos =
+                crate::data::filter::Sos::butterworth_lowpass(5, 0.5, self.options.sample_rate)?;
+            filtered = sos.filter(&raw);
+        }
+        Ok([raw, filtered, truth, decided])
     }
 
     /// Reservoir states of a file, rows `from .. from + count`, T × N row-major.
@@ -614,18 +633,27 @@ impl Session {
     pub fn import_model(&mut self, name: &str, text: &str) -> Result<Evaluation> {
         let (mut sensor, mapping) = model::load(name, text)?;
         let mut harvested = Vec::new();
-        for f in &self.files {
+        for f in self.files.iter().filter(|f| f.role != Role::Off) {
             let mut d = f.table.dataset(&mapping)?;
             if d.terrain.is_none() {
                 d.terrain = f.terrain.map(|t| vec![t; d.len()]);
             }
             let run = sensor.run(&d, &[])?;
-            let train_end = 0;
+            // The same rows are held out as after training, so the scores compare.
+            let train_end = match f.role {
+                Role::Train => split_point(d.len(), self.options.split)?,
+                Role::Test | Role::Off => 0,
+            };
+            let terrain_end = if d.terrain.is_some() {
+                split_point(d.len(), self.options.split)?
+            } else {
+                0
+            };
             harvested.push(Harvested {
                 data: d,
                 run,
                 train_end,
-                terrain_end: 0,
+                terrain_end,
             });
         }
         self.config = sensor.config.clone();

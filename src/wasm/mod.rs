@@ -134,13 +134,14 @@ impl WasmSession {
         Ok(Float64Array::from(v.as_slice()))
     }
 
-    /// Terrain output of a file: `kind` 0 = raw, 1 = filtered, 2 = true target.
+    /// Terrain output of a file: `kind` 0 = raw, 1 = filtered, 2 = true target,
+    /// 3 = window decisions (see the core's `Session::terrain_series`).
     #[wasm_bindgen(js_name = terrainSeries)]
     pub fn terrain_series(&self, file: &str, kind: usize) -> Result<Float64Array, JsError> {
         let s = self.inner.terrain_series(file).map_err(js_err)?;
         let v = s
             .get(kind)
-            .ok_or_else(|| JsError::new("kind must be 0, 1 or 2"))?;
+            .ok_or_else(|| JsError::new("kind must be 0, 1, 2 or 3"))?;
         Ok(Float64Array::from(v.as_slice()))
     }
 

@@ -120,11 +120,7 @@ impl Readout {
         targets: &[f64],
         outputs: usize,
     ) -> Result<LinearMap> {
-        let t = if outputs == 0 {
-            0
-        } else {
-            targets.len() / outputs
-        };
+        let t = targets.len().checked_div(outputs).unwrap_or(0);
         if t == 0 {
             return Err(Error::NotEnoughData("no training rows".into()));
         }
