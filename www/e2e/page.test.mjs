@@ -1,0 +1,226 @@
+// End-to-end tests of the built page (www/dist served on 127.0.0.1, and the single
+// file from file://) in Debian's Chromium. Screenshots go to www/e2e-screenshots/.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { gunzipSync } from 'node:zlib';
+import { pathToFileURL } from 'node:url';
+import { serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
+
+const LEGS = ['FL', 'FR', 'HL', 'HR'];
+let server;
+let browser;
+const tmp = mkdtempSync(join(tmpdir(), 'echoleg-e2e-'));
+
+before(async () => {
+  server = await serve();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+async function allR(page) {
+  const out = {};
+  for (const l of LEGS) out[l] = await legR(page, l);
+  return out;
+}
+
+test('trains on the default data and every leg reaches R > 0.9', async () => {
+  const t0 = Date.now();
+  const { page, errors } = await open(browser, server.url);
+  const readyMs = Date.now() - t0;
+  await train(page);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
+  assert.match(await page.getByTestId('confusion-matrix').textContent(), /Accuracy \d/);
+  for (const l of LEGS) assert.ok(await page.getByTestId(`grf-plot-${l}`).locator('canvas').count() > 0);
+  assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
+  await page.screenshot({ path: join(shots, 'trained.png') });
+  await page.screenshot({ path: join(shots, 'trained-full.png'), fullPage: true });
+  assert.deepEqual(errors, []);
+  console.log(`# page ready in ${readyMs} ms; R ${JSON.stringify(r)}`);
+  await page.close();
+});
+
+test('toggling FR takes its sensors away and changes its R; toggling back restores it', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const before = await legR(page, 'FR');
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  const faulty = await legR(page, 'FR');
+  assert.equal(await page.getByTestId('fault-FR').getAttribute('aria-pressed'), 'true');
+  assert.ok(faulty < before - 0.05, `FR R ${before} → ${faulty}`);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: join(shots, 'fault-FR.png') });
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  assert.equal(await legR(page, 'FR'), before);
+  await page.close();
+});
+
+test('fault training keeps FR usable when its sensors fail', async () => {
+  const { page } = await open(browser, server.url);
+  await page.locator('#train-faults').check();
+  await train(page);
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  const r = await legR(page, 'FR');
+  assert.ok(r > 0.8, `fault-trained FR R under fault = ${r}`);
+  await page.close();
+});
+
+/** The first `rows` rows of the default flat log with a foreign robot's column names. */
+function foreignCsv(rows) {
+  const text = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8');
+  const lines = text.trim().split('\n');
+  const legName = { FL: 'front_left', FR: 'front_right', HL: 'rear_left', HR: 'rear_right' };
+  const jointName = { hip1: 'abad', hip2: 'thigh', knee: 'calf' };
+  const header = lines[0].split(',').map((c) => {
+    let m = c.match(/^(FL|FR|HL|HR)_(hip1|hip2|knee)_(tau|q)$/);
+    if (m) return `${legName[m[1]]}_${jointName[m[2]]}_${m[3] === 'tau' ? 'effort' : 'position'}`;
+    m = c.match(/^(FL|FR|HL|HR)_grf$/);
+    if (m) return `${legName[m[1]]}_foot_fz`;
+    return c === 't' ? 'stamp' : c === 'terrain' ? 'ground' : c;
+  });
+  return [header.join(';'), ...lines.slice(1, rows + 1).map((l) => l.replaceAll(',', ';'))].join('\r\n') + '\r\n';
+}
+
+test('a CSV with foreign column names is mapped from its header and trains', async () => {
+  const { page } = await open(browser, server.url);
+  const file = join(tmp, 'my_robot.csv');
+  writeFileSync(file, foreignCsv(4000));
+  await page.getByTestId('file-input').setInputFiles(file);
+  await page.waitForFunction(() => /own column names/.test(document.getElementById('status')?.textContent ?? ''));
+  const inputs = await page.locator('#map-inputs').inputValue();
+  assert.match(inputs, /front_left_thigh_effort/);
+  assert.doesNotMatch(inputs, /position/);
+  assert.match(await page.locator('#map-targets').inputValue(), /front_right_foot_fz/);
+  await page.getByRole('button', { name: '8 (Hip2 + Knee)' }).click();
+  await page.waitForFunction(() => /Mapping applied/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.doesNotMatch(await page.locator('#map-inputs').inputValue(), /abad/);
+  await train(page);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
+  assert.match(await page.locator('#file-metrics').textContent(), /my_robot\.csv/);
+  await page.screenshot({ path: join(shots, 'foreign.png'), fullPage: true });
+  await page.close();
+});
+
+test('a malformed CSV shows an error naming file, row and column, and the results stay', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const before = await allR(page);
+  const text = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8').split('\n').slice(0, 30);
+  const cols = text[0].split(',');
+  const k = cols.indexOf('FR_knee_tau');
+  const row = text[12].split(',');
+  row[k] = 'abc';
+  text[12] = row.join(',');
+  const file = join(tmp, 'broken.csv');
+  writeFileSync(file, text.join('\n'));
+  await page.getByTestId('file-input').setInputFiles(file);
+  const err = page.getByTestId('error-message');
+  await err.waitFor({ state: 'visible' });
+  const msg = await err.textContent();
+  assert.match(msg, /broken\.csv/);
+  assert.match(msg, /row 13/); // line 13 of the file, as an editor shows it
+  assert.match(msg, /FR_knee_tau/);
+  assert.deepEqual(await allR(page), before);
+  assert.equal(await page.locator('#file-list tr').count(), 3);
+  // An empty file and a file with a NaN get errors too; still nothing is lost.
+  writeFileSync(join(tmp, 'empty.csv'), '');
+  await page.getByTestId('file-input').setInputFiles(join(tmp, 'empty.csv'));
+  await page.waitForFunction(() => /empty\.csv/.test(document.querySelector('[data-testid=error-message]')?.textContent ?? ''));
+  const nan = text.slice(0, 20);
+  const r2 = nan[5].split(',');
+  r2[k] = 'NaN';
+  nan[5] = r2.join(',');
+  writeFileSync(join(tmp, 'nan.csv'), nan.join('\n'));
+  await page.getByTestId('file-input').setInputFiles(join(tmp, 'nan.csv'));
+  await page.waitForFunction(() => /nan\.csv.*row 6/s.test(document.querySelector('[data-testid=error-message]')?.textContent ?? ''));
+  assert.deepEqual(await allR(page), before);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: join(shots, 'bad-file.png') });
+  await page.close();
+});
+
+async function download(page, click) {
+  const [d] = await Promise.all([page.waitForEvent('download'), click()]);
+  const path = join(tmp, d.suggestedFilename());
+  await d.saveAs(path);
+  return readFileSync(path, 'utf8');
+}
+
+test('an exported model imports into a fresh page with the same predictions', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  await page.locator('summary', { hasText: 'Keep' }).click();
+  const predicted = await download(page, () => page.locator('#export-csv').click());
+  const model = await download(page, () => page.getByTestId('export-model').click());
+  const r = await allR(page);
+  await page.close();
+  assert.match(model, /echoleg-model/);
+
+  const fresh = (await open(browser, server.url)).page;
+  await fresh.locator('summary', { hasText: 'Keep' }).click();
+  writeFileSync(join(tmp, 'model.json'), model);
+  await andRedraw(fresh, () => fresh.getByTestId('import-model').setInputFiles(join(tmp, 'model.json')));
+  await fresh.waitForFunction(() => /Model model\.json loaded/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.deepEqual(await allR(fresh), r);
+  const again = await download(fresh, () => fresh.locator('#export-csv').click());
+  assert.equal(again, predicted);
+  // A corrupted model file is refused with its name, and the loaded model stays.
+  writeFileSync(join(tmp, 'bad-model.json'), model.slice(0, model.length / 2));
+  await fresh.getByTestId('import-model').setInputFiles(join(tmp, 'bad-model.json'));
+  await fresh.getByTestId('error-message').waitFor({ state: 'visible' });
+  assert.match(await fresh.getByTestId('error-message').textContent(), /bad-model\.json/);
+  assert.deepEqual(await allR(fresh), r);
+  await fresh.close();
+});
+
+test('Train and a fault toggle work from the keyboard alone', async () => {
+  const { page } = await open(browser, server.url);
+  const focusBy = async (testid) => {
+    for (let i = 0; i < 80; i++) {
+      await page.keyboard.press('Tab');
+      if (await page.evaluate((t) => document.activeElement?.getAttribute('data-testid') === t, testid)) return;
+    }
+    assert.fail(`could not reach ${testid} with Tab`);
+  };
+  await focusBy('train-button');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  const before = await legR(page, 'FR');
+  assert.ok(before > 0.9);
+  await focusBy('fault-FR');
+  await andRedraw(page, () => page.keyboard.press('Space'));
+  assert.equal(await page.getByTestId('fault-FR').getAttribute('aria-pressed'), 'true');
+  assert.notEqual(await legR(page, 'FR'), before);
+  await page.close();
+});
+
+test('Cancel stops a long training and keeps the previous model', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const before = await allR(page);
+  await page.locator('#param-units').fill('900');
+  await page.getByTestId('train-button').click();
+  await page.locator('#cancel-button').waitFor({ state: 'visible' });
+  await page.locator('#cancel-button').click();
+  await page.waitForFunction(() => /cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
+  assert.deepEqual(await allR(page), before);
+  await page.close();
+});
+
+test('the single-file build runs from file://', async () => {
+  const url = pathToFileURL(join(root, 'dist-single/index.html')).href;
+  const { page, errors } = await open(browser, url);
+  await train(page);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
+  await page.screenshot({ path: join(shots, 'single-file.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -1,0 +1,753 @@
+/**
+ * Wiring of the page: the controls send requests to the ESN worker through `EsnClient`,
+ * and every answer (a snapshot of the session) is drawn. File names and column names are
+ * always set as text, never as HTML.
+ */
+import 'uplot/dist/uPlot.min.css';
+import './style.css';
+import { dataUrls, makeWorker, wasmUrl } from 'virtual:echoleg-assets';
+import { EsnClient } from './client';
+import {
+  JOINTS,
+  LEGS,
+  faultWindows,
+  fmt,
+  gunzip,
+  legTargets,
+  predictionsCsv,
+  presetInputs,
+  type FaultToggles,
+  type Joint,
+  type Leg,
+} from './logic';
+import type { ColumnMapping, Evaluation, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import { COLORS } from './plots/palette';
+import { GrfPlots, type Span } from './plots/grf';
+import { TerrainPlot } from './plots/terrain';
+import { drawEigenvalues, drawStates } from './plots/teach';
+
+const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`missing #${id}`);
+  return el as T;
+};
+
+/** Everything the page keeps, so a fresh worker can be rebuilt after Cancel. */
+const kept = {
+  bytes: new Map<string, ArrayBuffer>(),
+  defaults: new Set<string>(),
+  model: null as string | null,
+};
+let snap: Snapshot | null = null;
+let view: ViewData | null = null;
+let toggles: FaultToggles = {};
+let faultStart = 0;
+let busy = false;
+let userFilesSeen = false;
+const client = new EsnClient(makeWorker, wasmUrl);
+const grf = new GrfPlots($('grf-plots'), LEGS);
+const terrainPlot = new TerrainPlot($('terrain-plot'));
+
+// ---------- status and errors ----------
+
+function status(text: string): void {
+  $('status').textContent = text;
+}
+
+function showError(message: string | null): void {
+  const el = $('error-message');
+  el.textContent = message ?? '';
+  el.hidden = message === null;
+}
+
+async function run<T>(what: string, f: () => Promise<T>): Promise<T | undefined> {
+  try {
+    const v = await f();
+    return v;
+  } catch (e) {
+    const msg = e instanceof Error ? e.message : String(e);
+    if (msg !== 'cancelled') showError(`${what}: ${msg}`);
+    return undefined;
+  }
+}
+
+async function send(r: Request, progress?: (f: number) => void): Promise<unknown> {
+  const { snapshot, value } = await client.send(r, progress);
+  snap = snapshot;
+  return value;
+}
+
+// ---------- parameters ----------
+
+type Field = { key: string; label: string; part: 'reservoir' | 'readout' | 'options' | 'top'; kind: 'number' | 'select'; options?: string[]; step?: string; min?: string; max?: string };
+
+const FIELDS: Field[] = [
+  { key: 'units', label: 'Units N', part: 'reservoir', kind: 'number', step: '1', min: '1', max: '2000' },
+  { key: 'leak_rate', label: 'Leak rate', part: 'reservoir', kind: 'number', step: '0.05', min: '0.01', max: '1' },
+  { key: 'spectral_radius', label: 'Spectral radius', part: 'reservoir', kind: 'number', step: '0.05', min: '0.01', max: '10' },
+  { key: 'input_scaling', label: 'Input scaling', part: 'reservoir', kind: 'number', step: '0.1', min: '0.01' },
+  { key: 'input_connectivity', label: 'Input connectivity', part: 'reservoir', kind: 'number', step: '0.05', min: '0', max: '1' },
+  { key: 'recurrent_connectivity', label: 'Recurrent connectivity', part: 'reservoir', kind: 'number', step: '0.05', min: '0', max: '1' },
+  { key: 'sparsity_convention', label: 'Density reads as', part: 'reservoir', kind: 'select', options: ['connectivity', 'sparsity'] },
+  { key: 'bias_range', label: 'Bias range (noise bias)', part: 'reservoir', kind: 'number', step: '0.001', min: '0' },
+  { key: 'state_noise', label: 'State noise', part: 'reservoir', kind: 'number', step: '0.001', min: '0' },
+  { key: 'washout', label: 'Washout', part: 'reservoir', kind: 'number', step: '1', min: '0' },
+  { key: 'seed', label: 'Seed', part: 'reservoir', kind: 'number', step: '1', min: '0' },
+  { key: 'kind', label: 'Readout', part: 'readout', kind: 'select', options: ['rls', 'ridge'] },
+  { key: 'ridge', label: 'Ridge β', part: 'readout', kind: 'number', step: 'any', min: '0' },
+  { key: 'forgetting', label: 'RLS forgetting λ', part: 'readout', kind: 'number', step: '0.001', min: '0.9', max: '1' },
+  { key: 'delta', label: 'RLS δ (P₀ = δI)', part: 'readout', kind: 'number', step: 'any', min: '0' },
+  { key: 'scaling', label: 'Normalisation', part: 'top', kind: 'select', options: ['min_max', 'z_score'] },
+  { key: 'split', label: 'Train split', part: 'options', kind: 'number', step: '0.05', min: '0.05', max: '0.95' },
+];
+
+function buildParams(): void {
+  const root = $('params');
+  for (const f of FIELDS) {
+    const label = document.createElement('label');
+    label.textContent = f.label + ' ';
+    let input: HTMLInputElement | HTMLSelectElement;
+    if (f.kind === 'select') {
+      input = document.createElement('select');
+      for (const o of f.options ?? []) input.append(new Option(o, o));
+    } else {
+      input = document.createElement('input');
+      input.type = 'number';
+      if (f.step) input.step = f.step;
+      if (f.min) input.min = f.min;
+      if (f.max) input.max = f.max;
+    }
+    input.id = `param-${f.key}`;
+    label.append(input);
+    root.append(label);
+  }
+}
+
+function fieldValue(f: Field): string | number {
+  const el = document.getElementById(`param-${f.key}`) as HTMLInputElement | HTMLSelectElement;
+  return f.kind === 'select' ? el.value : Number(el.value);
+}
+
+function fillParams(s: Snapshot): void {
+  const src: Record<string, Record<string, unknown>> = {
+    reservoir: s.config.reservoir as unknown as Record<string, unknown>,
+    readout: s.config.readout as unknown as Record<string, unknown>,
+    options: s.options as unknown as Record<string, unknown>,
+    top: s.config as unknown as Record<string, unknown>,
+  };
+  for (const f of FIELDS) {
+    const el = document.getElementById(`param-${f.key}`) as HTMLInputElement | HTMLSelectElement;
+    el.value = String(src[f.part]?.[f.key] ?? '');
+  }
+  ($('train-faults') as HTMLInputElement).checked = s.options.train_with_faults;
+  syncSliders(s.config);
+}
+
+function readParams(): { config: TrainConfig; options: TrainOptions } {
+  if (!snap) throw new Error('not ready');
+  const config: TrainConfig = structuredClone(snap.config);
+  const options: TrainOptions = { ...snap.options };
+  for (const f of FIELDS) {
+    const v = fieldValue(f);
+    if (typeof v === 'number' && !Number.isFinite(v)) throw new Error(`${f.label}: not a number`);
+    if (f.part === 'reservoir') (config.reservoir as unknown as Record<string, unknown>)[f.key] = v;
+    else if (f.part === 'readout') (config.readout as unknown as Record<string, unknown>)[f.key] = v;
+    else if (f.part === 'options') (options as unknown as Record<string, unknown>)[f.key] = v;
+    else (config as unknown as Record<string, unknown>)[f.key] = v;
+  }
+  options.train_with_faults = ($('train-faults') as HTMLInputElement).checked;
+  return { config, options };
+}
+
+// ---------- files and mapping ----------
+
+function renderFiles(s: Snapshot): void {
+  const body = $('file-list');
+  body.replaceChildren();
+  for (const f of s.files) {
+    const tr = document.createElement('tr');
+    const name = document.createElement('td');
+    name.textContent = f.name;
+    const rows = document.createElement('td');
+    rows.textContent = String(f.rows);
+    const role = document.createElement('select');
+    role.setAttribute('aria-label', `Role of ${f.name}`);
+    for (const [v, t] of [
+      ['train', 'train (+ held-out tail)'],
+      ['test', 'test'],
+      ['off', 'not used'],
+    ])
+      role.append(new Option(t, v));
+    role.value = f.role;
+    const terr = document.createElement('select');
+    terr.setAttribute('aria-label', `Terrain of ${f.name}`);
+    for (const [v, t] of [
+      ['', s.mapping.terrain && f.columns.includes(s.mapping.terrain) ? 'from column' : 'unknown'],
+      ['flat', 'flat'],
+      ['uphill', 'uphill'],
+      ['downhill', 'downhill'],
+    ])
+      terr.append(new Option(t, v));
+    terr.value = f.terrain ?? '';
+    const change = () =>
+      run('File settings', async () => {
+        await send({ kind: 'setFile', name: f.name, role: role.value as Role, terrain: (terr.value || null) as Terrain | null });
+        showError(null);
+        render();
+      });
+    role.onchange = change;
+    terr.onchange = change;
+    const rm = document.createElement('button');
+    rm.type = 'button';
+    rm.textContent = '✕';
+    rm.className = 'small';
+    rm.setAttribute('aria-label', `Remove ${f.name}`);
+    rm.onclick = () =>
+      run('Remove', async () => {
+        await send({ kind: 'remove', name: f.name });
+        kept.bytes.delete(f.name);
+        render();
+      });
+    const cells = [name, rows, td(role), td(terr), td(rm)];
+    tr.append(...cells);
+    body.append(tr);
+  }
+}
+
+function td(el: HTMLElement): HTMLTableCellElement {
+  const c = document.createElement('td');
+  c.append(el);
+  return c;
+}
+
+/** A mapping suggested for a newly loaded file, shown until the user applies one. */
+let pendingMapping: ColumnMapping | null = null;
+
+function renderMapping(s: Snapshot): void {
+  const m = pendingMapping ?? s.mapping;
+  ($('map-inputs') as HTMLInputElement).value = m.inputs.join(', ');
+  ($('map-targets') as HTMLInputElement).value = m.targets.join(', ');
+  ($('map-terrain') as HTMLInputElement).value = m.terrain ?? '';
+}
+
+function readMapping(): { inputs: string[]; targets: string[]; terrain: string | null } {
+  const list = (id: string) =>
+    ($(id) as HTMLInputElement).value
+      .split(',')
+      .map((x) => x.trim())
+      .filter((x) => x.length > 0);
+  const terrain = ($('map-terrain') as HTMLInputElement).value.trim();
+  return { inputs: list('map-inputs'), targets: list('map-targets'), terrain: terrain || null };
+}
+
+async function loadFiles(files: File[]): Promise<void> {
+  for (const file of files) {
+    if (file.size > 256 * 1024 * 1024) {
+      showError(`${file.name}: the file is ${(file.size / 1e6).toFixed(0)} MB; at most 256 MB can be loaded`);
+      continue;
+    }
+    const bytes = await file.arrayBuffer();
+    const ok = await run('Could not load the file', async () => {
+      await send({ kind: 'load', name: file.name, bytes: bytes.slice(0) });
+      return true;
+    });
+    if (!ok || !snap) continue;
+    kept.bytes.set(file.name, bytes);
+    showError(null);
+    const summary = snap.files.find((f) => f.name === file.name);
+    // Own logs replace the demo data for training; the demo files stay loaded, unused.
+    if (!userFilesSeen) {
+      userFilesSeen = true;
+      for (const d of kept.defaults) await run('File settings', () => send({ kind: 'setFile', name: d, role: 'off', terrain: null }));
+      await run('File settings', () => send({ kind: 'setFile', name: file.name, role: 'train', terrain: null }));
+    }
+    if (summary && !fits(summary.columns)) {
+      // Pre-fill the mapping from this file's header; the user checks it and applies.
+      pendingMapping = summary.suggested;
+      status(`${file.name} has its own column names: check the mapping (pre-filled from its header) and press Apply mapping.`);
+      ($('mapping') as HTMLFieldSetElement).scrollIntoView({ block: 'nearest' });
+    } else {
+      status(`${file.name} loaded (${summary?.rows ?? 0} rows).`);
+    }
+  }
+  render();
+}
+
+/** Whether a header has every mapped column (globs are matched by the core; a plain check here). */
+function fits(columns: string[]): boolean {
+  if (!snap) return false;
+  const re = (g: string) => new RegExp('^' + g.replace(/[.+^${}()|[\]\\]/g, '\\$&').replace(/\*/g, '.*').replace(/\?/g, '.') + '$', 'i');
+  const all = [...snap.mapping.inputs, ...snap.mapping.targets];
+  return all.every((g) => columns.some((c) => re(g).test(c)));
+}
+
+// ---------- training ----------
+
+async function train(): Promise<void> {
+  if (busy || !snap) return;
+  const params = await run('Parameters', async () => readParams());
+  if (!params) return;
+  busy = true;
+  const progress = $('progress') as HTMLProgressElement;
+  const cancel = $('cancel-button');
+  const button = $('train-button') as HTMLButtonElement;
+  button.disabled = true;
+  progress.value = 0;
+  const showCancel = setTimeout(() => (cancel.hidden = false), 300);
+  status('Training…');
+  const t0 = performance.now();
+  const ok = await run('Training', async () => {
+    await send({ kind: 'setConfig', config: params.config, options: params.options });
+    const v = (await send({ kind: 'train' }, (f) => (progress.value = f))) as { ms: number };
+    kept.model = (await send({ kind: 'exportModel' })) as string;
+    return v;
+  });
+  clearTimeout(showCancel);
+  cancel.hidden = true;
+  button.disabled = false;
+  busy = false;
+  if (ok) {
+    progress.value = 1;
+    $('train-time').textContent = `trained in ${((performance.now() - t0) / 1000).toFixed(2)} s (ESN ${(ok.ms / 1000).toFixed(2)} s)`;
+    showError(null);
+    if (Object.keys(toggles).length > 0) await applyFaults();
+    await refreshView();
+    render();
+    status('Trained. Toggle a leg under Faults to take its sensors away.');
+  } else {
+    render();
+    status('Training failed or was cancelled; the previous model (if any) is kept.');
+  }
+}
+
+function replay(): Request[] {
+  const out: Request[] = [];
+  if (!snap) return out;
+  for (const f of snap.files) {
+    const b = kept.bytes.get(f.name);
+    if (!b) continue;
+    out.push({ kind: 'load', name: f.name, bytes: b.slice(0) });
+    out.push({ kind: 'setFile', name: f.name, role: f.role, terrain: f.terrain });
+  }
+  out.push({ kind: 'setMapping', mapping: snap.mapping });
+  out.push({ kind: 'setConfig', config: snap.config, options: snap.options });
+  if (kept.model) out.push({ kind: 'importModel', name: 'previous model', text: kept.model });
+  return out;
+}
+
+async function cancelTraining(): Promise<void> {
+  const s = await run('Cancel', () => client.cancel(replay));
+  if (s) snap = s;
+  busy = false;
+  ($('train-button') as HTMLButtonElement).disabled = false;
+  $('cancel-button').hidden = true;
+  ($('progress') as HTMLProgressElement).value = 0;
+  status('Training cancelled; the previous model (if any) is kept.');
+  toggles = {};
+  await refreshView();
+  render();
+}
+
+// ---------- faults and playback ----------
+
+function buildFaults(): void {
+  const root = $('faults');
+  for (const leg of LEGS) {
+    const box = document.createElement('div');
+    box.className = 'leg';
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.dataset.testid = `fault-${leg}`;
+    b.id = `fault-${leg}`;
+    b.setAttribute('aria-pressed', 'false');
+    b.textContent = `${leg} sensors`;
+    b.onclick = () => void toggleLeg(leg);
+    box.append(b);
+    for (const j of JOINTS) {
+      const l = document.createElement('label');
+      const c = document.createElement('input');
+      c.type = 'checkbox';
+      c.id = `fault-${leg}-${j}`;
+      c.checked = j !== 'hip1'; // the paper's faults take Hip2 and Knee
+      c.onchange = () => {
+        if (toggles[leg]) void toggleLeg(leg, true);
+      };
+      l.append(c, ` ${j}`);
+      box.append(l);
+    }
+    root.append(box);
+  }
+}
+
+function chosenJoints(leg: Leg): Joint[] {
+  return JOINTS.filter((j) => (document.getElementById(`fault-${leg}-${j}`) as HTMLInputElement).checked);
+}
+
+async function toggleLeg(leg: Leg, refresh = false): Promise<void> {
+  if (!snap?.inputNames) {
+    showError('Faults: train a model first');
+    return;
+  }
+  const on = refresh ? true : !toggles[leg];
+  const next: FaultToggles = { ...toggles };
+  if (on) next[leg] = chosenJoints(leg);
+  else delete next[leg];
+  if (Object.keys(toggles).length === 0 && on) faultStart = playback.timer !== null ? playback.sample : 0;
+  toggles = next;
+  await applyFaults();
+  await refreshView();
+  render();
+}
+
+async function applyFaults(): Promise<void> {
+  if (!snap?.inputNames) return;
+  const windows = faultWindows(snap.inputNames, toggles, faultStart, FAULT_END);
+  await run('Faults', () => send({ kind: 'setFaults', faults: windows }));
+}
+
+/** "To the end of every file": the largest index a 32-bit Wasm usize holds. */
+const FAULT_END = 0x7fffffff;
+
+const playback = { timer: null as number | null, sample: 0 };
+
+function togglePlay(): void {
+  const b = $('play-button');
+  if (playback.timer !== null) {
+    clearInterval(playback.timer);
+    playback.timer = null;
+    b.textContent = '▶ Play';
+    grf.cursor(null);
+    return;
+  }
+  if (!view) return;
+  playback.sample = view.scoredFrom;
+  b.textContent = '■ Stop';
+  const fs = snap?.options.sample_rate ?? 20;
+  playback.timer = window.setInterval(() => {
+    if (!view) return;
+    const speed = Number(($('play-speed') as HTMLSelectElement).value);
+    playback.sample += Math.max(1, Math.round((speed * fs) / 20));
+    if (playback.sample >= view.time.length) playback.sample = view.scoredFrom;
+    const now = view.time[playback.sample] ?? 0;
+    grf.range(windowRange(now));
+    grf.cursor(now, spans());
+  }, 50);
+}
+
+// ---------- drawing ----------
+
+/** The GRF plots' time window: its length from the select, its start from the slider. */
+function windowRange(at?: number): [number, number] {
+  if (!view) return [0, 1];
+  const t = view.time;
+  const t0 = t[view.scoredFrom] ?? 0;
+  const t1 = t[t.length - 1] ?? 1;
+  const len = Number(($('grf-window') as HTMLSelectElement).value);
+  if (!(len > 0) || len >= t1 - t0) return [t0, t1];
+  const pos = $('grf-pos') as HTMLInputElement;
+  if (at !== undefined) pos.value = String(Math.min(1, Math.max(0, (at - t0 - len / 2) / (t1 - t0 - len))));
+  const start = t0 + Number(pos.value) * (t1 - t0 - len);
+  return [start, start + len];
+}
+
+function spans(): Span[][] {
+  if (!view) return [];
+  const t = view.time;
+  const end = t[t.length - 1] ?? 0;
+  const trained: Span[] = view.scoredFrom > 0 ? [{ from: 0, to: t[view.scoredFrom] ?? 0, color: COLORS.train }] : [];
+  return LEGS.map((leg) => {
+    const out = [...trained];
+    if (toggles[leg]) out.push({ from: t[Math.max(faultStart, view?.scoredFrom ?? 0)] ?? 0, to: end, color: COLORS.fault });
+    return out;
+  });
+}
+
+async function refreshView(): Promise<void> {
+  if (!snap?.evaluation) return;
+  const sel = $('view-file') as HTMLSelectElement;
+  const names = snap.evaluation.files.map((f) => f.name);
+  const file = names.includes(sel.value) ? sel.value : (names[0] ?? '');
+  const v = (await run('Plot', () => send({ kind: 'view', file }))) as ViewData | undefined;
+  if (!v) return;
+  view = v;
+  const idx = legTargets(v.targetNames);
+  const order = LEGS.map((l) => idx[l]);
+  grf.set(
+    v.time,
+    order.map((i) => v.actual[i] ?? new Float64Array(v.time.length)),
+    order.map((i) => v.predicted[i] ?? new Float64Array(v.time.length)),
+    LEGS.map((l, k) => `${l} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${toggles[l] ? ' (sensors off)' : ''}`),
+    spans(),
+    windowRange(),
+  );
+  if (v.terrain) {
+    const [raw, filt, truth, dec] = v.terrain;
+    terrainPlot.set(v.time, raw!, filt!, truth!, dec!);
+  } else {
+    terrainPlot.clear('No terrain readout: the training data need terrain labels (a terrain column, or a terrain per file) of at least two classes.');
+  }
+  await refreshTeach(file);
+}
+
+async function refreshTeach(file: string): Promise<void> {
+  const t = (await run('Teaching panel', () => send({ kind: 'teach', file, count: 300 }))) as TeachData | undefined;
+  if (!t) return;
+  drawEigenvalues($('eigen-canvas') as HTMLCanvasElement, t.eigRe, t.eigIm, t.spectralRadius);
+  drawStates($('states-canvas') as HTMLCanvasElement, t.states, t.units);
+}
+
+function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): void {
+  const table = $('leg-metrics');
+  table.replaceChildren();
+  const head = document.createElement('tr');
+  const cols = ['Leg', 'R (all test data)', ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? [])];
+  for (const c of cols) {
+    const th = document.createElement('th');
+    th.textContent = c;
+    head.append(th);
+  }
+  table.append(head);
+  const idx = legTargets(targetNames ?? []);
+  for (const leg of LEGS) {
+    const tr = document.createElement('tr');
+    const i = idx[leg];
+    const cells = [
+      leg + (toggles[leg] ? ' ⚠' : ''),
+      fmt(ev ? ev.target_r[i] : null),
+      ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.pearson_r)) ?? []),
+      ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.nmse, 4)) ?? []),
+    ];
+    cells.forEach((c, k) => {
+      const cell = document.createElement('td');
+      cell.textContent = c;
+      if (k === 1) cell.dataset.testid = `metric-r-${leg}`;
+      tr.append(cell);
+    });
+    table.append(tr);
+  }
+  $('overall').textContent = ev ? `All legs: R ${fmt(ev.pearson_r)} · MSE ${fmt(ev.mse, 4)} · NMSE ${fmt(ev.nmse, 4)} (normalised units)` : 'Not trained yet: press Train.';
+
+  const ft = $('file-metrics');
+  ft.replaceChildren();
+  const h = document.createElement('tr');
+  for (const c of ['File', 'Scored samples', 'MSE', 'NMSE', 'R', 'Terrain accuracy']) {
+    const th = document.createElement('th');
+    th.textContent = c;
+    h.append(th);
+  }
+  ft.append(h);
+  for (const f of ev?.files ?? []) {
+    const tr = document.createElement('tr');
+    for (const c of [f.name + (f.scored_from > 0 && snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), String(f.scores.samples), fmt(f.scores.mse, 4), fmt(f.scores.nmse, 4), fmt(f.scores.pearson_r), f.terrain_accuracy === null ? '—' : `${(f.terrain_accuracy * 100).toFixed(1)} %`]) {
+      const cell = document.createElement('td');
+      cell.textContent = c;
+      tr.append(cell);
+    }
+    ft.append(tr);
+  }
+
+  const cm = $('confusion-matrix');
+  cm.replaceChildren();
+  const conf = ev?.terrain;
+  if (!conf) {
+    const tr = document.createElement('tr');
+    const cell = document.createElement('td');
+    cell.textContent = 'No terrain readout yet.';
+    tr.append(cell);
+    cm.append(tr);
+    return;
+  }
+  const total = conf.counts.flat().reduce((a, b) => a + b, 0);
+  const right = conf.counts.reduce((a, row, i) => a + (row[i] ?? 0), 0);
+  const cap = document.createElement('caption');
+  cap.textContent = `Accuracy ${total ? ((100 * right) / total).toFixed(1) : '—'} % over ${total} windows (rows: true, columns: decided)`;
+  cm.append(cap);
+  const hr = document.createElement('tr');
+  for (const c of ['', ...conf.labels]) {
+    const th = document.createElement('th');
+    th.textContent = c;
+    hr.append(th);
+  }
+  cm.append(hr);
+  conf.counts.forEach((row, i) => {
+    const tr = document.createElement('tr');
+    const th = document.createElement('th');
+    th.textContent = conf.labels[i] ?? '';
+    tr.append(th);
+    row.forEach((n, j) => {
+      const cell = document.createElement('td');
+      cell.textContent = String(n);
+      if (i === j) cell.className = 'diag';
+      tr.append(cell);
+    });
+    cm.append(tr);
+  });
+}
+
+let revision = 0;
+
+function render(): void {
+  if (!snap) return;
+  // Tests (and screen readers via #status) can tell when a new state is drawn.
+  document.body.dataset.revision = String(++revision);
+  renderFiles(snap);
+  renderMapping(snap);
+  renderMetrics(snap.evaluation, snap.targetNames);
+  const sel = $('view-file') as HTMLSelectElement;
+  const cur = sel.value;
+  sel.replaceChildren();
+  for (const f of snap.evaluation?.files ?? []) sel.append(new Option(f.name, f.name));
+  if (cur && [...sel.options].some((o) => o.value === cur)) sel.value = cur;
+  for (const leg of LEGS) {
+    const b = $(`fault-${leg}`);
+    b.setAttribute('aria-pressed', toggles[leg] ? 'true' : 'false');
+  }
+}
+
+// ---------- teaching sliders ----------
+
+function syncSliders(c: TrainConfig): void {
+  ($('leak-slider') as HTMLInputElement).value = String(c.reservoir.leak_rate);
+  ($('sr-slider') as HTMLInputElement).value = String(c.reservoir.spectral_radius);
+  $('leak-out').textContent = c.reservoir.leak_rate.toFixed(2);
+  $('sr-out').textContent = c.reservoir.spectral_radius.toFixed(2);
+}
+
+function sliderRetrain(slider: string, param: string, out: string): void {
+  const el = $(slider) as HTMLInputElement;
+  el.oninput = () => ($(out).textContent = Number(el.value).toFixed(2));
+  el.onchange = () => {
+    (document.getElementById(`param-${param}`) as HTMLInputElement).value = el.value;
+    void train();
+  };
+}
+
+// ---------- keep: export / import ----------
+
+function download(name: string, blob: Blob): void {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+function exportPng(): void {
+  const canvases = [...grf.canvases(), ...(terrainPlot.canvas() ? [terrainPlot.canvas() as HTMLCanvasElement] : [])];
+  if (canvases.length === 0) return;
+  const w = Math.max(...canvases.map((c) => c.width));
+  const h = canvases.reduce((a, c) => a + c.height, 0);
+  const out = document.createElement('canvas');
+  out.width = w;
+  out.height = h;
+  const ctx = out.getContext('2d');
+  if (!ctx) return;
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, w, h);
+  let y = 0;
+  for (const c of canvases) {
+    ctx.drawImage(c, 0, y);
+    y += c.height;
+  }
+  out.toBlob((b) => b && download('echoleg-plots.png', b));
+}
+
+// ---------- start ----------
+
+async function start(): Promise<void> {
+  buildParams();
+  buildFaults();
+  const init = await run('Starting', () => client.init());
+  if (!init) return;
+  snap = init.snapshot;
+  fillParams(snap);
+  status('Loading the default simulated dataset…');
+  for (const [terrain, url] of Object.entries(dataUrls) as [Terrain, string][]) {
+    const name = `${terrain}.csv`;
+    const ok = await run(`Default data ${name}`, async () => {
+      const bytes = await gunzip(await (await fetch(url)).arrayBuffer());
+      await send({ kind: 'load', name, bytes: bytes.slice(0) });
+      await send({ kind: 'setFile', name, role: terrain === 'flat' ? 'train' : 'test', terrain: null });
+      kept.bytes.set(name, bytes);
+      kept.defaults.add(name);
+      return true;
+    });
+    if (!ok) break;
+  }
+  if (snap && snap.files.length > 0) {
+    const cols = snap.files[0]?.suggested.inputs ?? [];
+    const mapping = { ...snap.mapping, inputs: presetInputs(cols.length ? cols : snap.mapping.inputs, 8) };
+    await run('Mapping', () => send({ kind: 'setMapping', mapping }));
+  }
+  render();
+  await refreshTeach('');
+  status('Ready: the default data are loaded. Press Train (Table 1 defaults, 8 torques → 4 GRFs).');
+  document.body.dataset.ready = 'true';
+}
+
+$('train-button').onclick = () => void train();
+$('cancel-button').onclick = () => void cancelTraining();
+$('play-button').onclick = togglePlay;
+$('file-input').onchange = (e) => {
+  const input = e.target as HTMLInputElement;
+  void loadFiles([...(input.files ?? [])]).then(() => (input.value = ''));
+};
+const drop = $('drop');
+drop.ondragover = (e) => {
+  e.preventDefault();
+  drop.classList.add('over');
+};
+drop.ondragleave = () => drop.classList.remove('over');
+drop.ondrop = (e) => {
+  e.preventDefault();
+  drop.classList.remove('over');
+  void loadFiles([...(e.dataTransfer?.files ?? [])]);
+};
+$('apply-mapping').onclick = () =>
+  void run('Mapping', async () => {
+    await send({ kind: 'setMapping', mapping: readMapping() });
+    pendingMapping = null;
+    showError(null);
+    status('Mapping applied. Press Train.');
+    render();
+  });
+for (const b of document.querySelectorAll<HTMLButtonElement>('[data-preset]')) {
+  b.onclick = () => {
+    const all = pendingMapping?.inputs ?? snap?.files.find((f) => f.role !== 'off')?.suggested.inputs ?? [];
+    ($('map-inputs') as HTMLInputElement).value = presetInputs(all, Number(b.dataset.preset) as 12 | 8 | 4).join(', ');
+    $('apply-mapping').click();
+  };
+}
+($('view-file') as HTMLSelectElement).onchange = () => void refreshView();
+$('grf-window').onchange = () => grf.range(windowRange());
+$('grf-pos').oninput = () => grf.range(windowRange());
+$('export-model').onclick = () =>
+  void run('Export', async () => {
+    const text = (await send({ kind: 'exportModel' })) as string;
+    download('echoleg-model.json', new Blob([text], { type: 'application/json' }));
+  });
+$('import-model').onchange = (e) => {
+  const input = e.target as HTMLInputElement;
+  const file = input.files?.[0];
+  if (!file) return;
+  void run(`Importing ${file.name}`, async () => {
+    const text = await file.text();
+    await send({ kind: 'importModel', name: file.name, text });
+    kept.model = text;
+    toggles = {};
+    showError(null);
+    fillParams(snap as Snapshot);
+    status(`Model ${file.name} loaded.`);
+    await refreshView();
+    render();
+  }).then(() => (input.value = ''));
+};
+$('export-csv').onclick = () => {
+  if (view) download(`echoleg-predictions-${view.file}`, new Blob([predictionsCsv(view)], { type: 'text/csv' }));
+};
+$('export-png').onclick = exportPng;
+sliderRetrain('leak-slider', 'leak_rate', 'leak-out');
+sliderRetrain('sr-slider', 'spectral_radius', 'sr-out');
+void start();

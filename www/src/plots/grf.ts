@@ -1,0 +1,137 @@
+/**
+ * Four uPlot charts, one a leg, predicted against actual GRF on a shared, zoomable time
+ * axis. They draw the columns they are given: no maths here.
+ */
+import uPlot from 'uplot';
+import { COLORS } from './palette';
+
+/** A shaded span in seconds. */
+export interface Span {
+  from: number;
+  to: number;
+  color: string;
+}
+
+function shade(spans: () => Span[], cursor: () => number | null): uPlot.Plugin {
+  return {
+    hooks: {
+      drawClear: (u: uPlot) => {
+        const { ctx } = u;
+        const { left, top, width, height } = u.bbox;
+        for (const s of spans()) {
+          // Clipped to the plotting area so a span never covers the axes.
+          const a = Math.max(left, Math.min(left + width, u.valToPos(s.from, 'x', true)));
+          const b = Math.max(left, Math.min(left + width, u.valToPos(s.to, 'x', true)));
+          if (b <= a) continue;
+          ctx.fillStyle = s.color;
+          ctx.fillRect(a, top, b - a, height);
+        }
+      },
+      draw: (u: uPlot) => {
+        const c = cursor();
+        if (c === null) return;
+        const x = u.valToPos(c, 'x', true);
+        u.ctx.strokeStyle = COLORS.cursor;
+        u.ctx.lineWidth = 2;
+        u.ctx.beginPath();
+        u.ctx.moveTo(x, u.bbox.top);
+        u.ctx.lineTo(x, u.bbox.top + u.bbox.height);
+        u.ctx.stroke();
+      },
+    },
+  };
+}
+
+/** The group of four GRF plots. */
+export class GrfPlots {
+  private plots: uPlot[] = [];
+  private spans: Span[][] = [];
+  private cursorAt: number | null = null;
+
+  /** @param root where the plots go; each gets `data-testid="grf-plot-<leg>"` */
+  constructor(
+    private readonly root: HTMLElement,
+    private readonly legs: readonly string[],
+  ) {}
+
+  private width(): number {
+    return Math.max(320, this.root.clientWidth - 8);
+  }
+
+  /** Draws (or redraws) the plots over the time range `range` (s). `spans[i]` shades plot i. */
+  set(time: Float64Array, actual: Float64Array[], predicted: Float64Array[], titles: string[], spans: Span[][], range: [number, number]): void {
+    this.spans = spans;
+    if (this.plots.length !== this.legs.length) this.build(titles);
+    this.plots.forEach((p, i) => {
+      p.setData([time, actual[i] ?? new Float64Array(time.length), predicted[i] ?? new Float64Array(time.length)], false);
+      const title = p.root.querySelector('.u-title');
+      if (title) title.textContent = titles[i] ?? '';
+    });
+    this.range(range);
+  }
+
+  /** Shows the time range `[from, to]` (s) on all four plots. */
+  range([min, max]: [number, number]): void {
+    for (const p of this.plots) p.setScale('x', { min, max });
+  }
+
+  /** Moves the playback cursor (seconds), or hides it. */
+  cursor(t: number | null, spans?: Span[][]): void {
+    this.cursorAt = t;
+    if (spans) this.spans = spans;
+    for (const p of this.plots) p.redraw(false, false);
+  }
+
+  /** The plots' canvases, for PNG export. */
+  canvases(): HTMLCanvasElement[] {
+    return this.plots.map((p) => p.ctx.canvas);
+  }
+
+  private build(titles: string[]): void {
+    this.root.replaceChildren();
+    const sync = uPlot.sync('grf');
+    this.plots = this.legs.map((leg, i) => {
+      const div = document.createElement('div');
+      div.className = 'plot';
+      div.dataset.testid = `grf-plot-${leg}`;
+      this.root.append(div);
+      const opts: uPlot.Options = {
+        title: titles[i] ?? leg,
+        width: this.width(),
+        height: 170,
+        scales: { x: { time: false } },
+        cursor: { sync: { key: sync.key, setSeries: true }, drag: { x: true, y: false } },
+        legend: { show: true },
+        axes: [
+          { label: 'time (s)', labelSize: 18, size: 36 },
+          { label: 'GRF (N)', labelSize: 18, size: 48 },
+        ],
+        series: [
+          { label: 't (s)', value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
+          { label: 'actual', stroke: COLORS.actual, width: 1.5, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
+          { label: 'ESN', stroke: COLORS.predicted, width: 1.5, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
+        ],
+        plugins: [shade(() => this.spans[i] ?? [], () => this.cursorAt)],
+        hooks: {
+          setScale: [
+            (u: uPlot, key: string) => {
+              if (key !== 'x') return;
+              // Zoom one, zoom all: the four legs share the time axis.
+              const { min, max } = u.scales.x ?? {};
+              for (const o of this.plots) {
+                if (o !== u && (o.scales.x?.min !== min || o.scales.x?.max !== max) && min != null && max != null) o.setScale('x', { min, max });
+              }
+            },
+          ],
+        },
+      };
+      const p = new uPlot(opts, [new Float64Array(0), new Float64Array(0), new Float64Array(0)], div);
+      sync.sub(p);
+      return p;
+    });
+    new ResizeObserver(() => {
+      const w = this.width();
+      for (const p of this.plots) if (Math.abs(p.width - w) > 4) p.setSize({ width: w, height: 170 });
+    }).observe(this.root);
+  }
+}

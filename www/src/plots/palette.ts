@@ -1,0 +1,11 @@
+/** Okabe–Ito colours: distinguishable with the common colour-vision deficiencies. */
+export const COLORS = {
+  actual: '#000000',
+  predicted: '#0072B2',
+  filtered: '#E69F00',
+  raw: '#56B4E9',
+  decision: '#009E73',
+  fault: 'rgba(213, 94, 0, 0.18)',
+  train: 'rgba(120, 120, 120, 0.12)',
+  cursor: '#D55E00',
+} as const;

@@ -1,0 +1,62 @@
+/** The terrain readout over time: raw and filtered output, the truth and the window decisions. */
+import uPlot from 'uplot';
+import { COLORS } from './palette';
+
+/** One uPlot chart of the four terrain series. */
+export class TerrainPlot {
+  private plot: uPlot | null = null;
+
+  constructor(private readonly root: HTMLElement) {}
+
+  /** Draws the series (each a column as long as `time`). */
+  set(time: Float64Array, raw: Float64Array, filtered: Float64Array, truth: Float64Array, decision: Float64Array): void {
+    const data: uPlot.AlignedData = [time, raw, filtered, truth, decision];
+    if (!this.plot) {
+      const fmt = (_u: uPlot, v: number | null) => (v === null || !Number.isFinite(v) ? '—' : v.toFixed(2));
+      this.plot = new uPlot(
+        {
+          width: Math.max(320, this.root.clientWidth - 8),
+          height: 220,
+          scales: { x: { time: false }, y: { range: [-0.3, 1.3] } },
+          axes: [
+            { label: 'time (s)', labelSize: 18, size: 36 },
+            {
+              label: 'terrain output',
+              labelSize: 18,
+              size: 70,
+              splits: () => [0, 0.5, 1],
+              values: (_u, vals) => vals.map((v) => (v === 0 ? 'down 0' : v === 0.5 ? 'flat .5' : v === 1 ? 'up 1' : '')),
+            },
+          ],
+          series: [
+            { label: 't (s)', value: fmt },
+            { label: 'raw', stroke: COLORS.raw, width: 1, value: fmt },
+            { label: 'filtered', stroke: COLORS.filtered, width: 2, value: fmt },
+            { label: 'true', stroke: COLORS.actual, width: 2, value: fmt },
+            { label: 'window decision', stroke: COLORS.decision, width: 2, dash: [6, 4], value: fmt },
+          ],
+        },
+        data,
+        this.root,
+      );
+      new ResizeObserver(() => this.plot?.setSize({ width: Math.max(320, this.root.clientWidth - 8), height: 220 })).observe(this.root);
+    } else {
+      this.plot.setData(data);
+    }
+  }
+
+  /** Removes the chart (no terrain readout). */
+  clear(message: string): void {
+    this.plot?.destroy();
+    this.plot = null;
+    const p = document.createElement('p');
+    p.className = 'help';
+    p.textContent = message;
+    this.root.replaceChildren(p);
+  }
+
+  /** The canvas, for PNG export. */
+  canvas(): HTMLCanvasElement | null {
+    return this.plot?.ctx.canvas ?? null;
+  }
+}

@@ -1,0 +1,171 @@
+/**
+ * Types shared by the page and its worker: the core's JSON shapes (as serialised by
+ * serde-wasm-bindgen) and the messages between the two threads.
+ */
+
+/** A terrain class; readout targets 0 / 0.5 / 1. */
+export type Terrain = 'downhill' | 'flat' | 'uphill';
+
+/** Which columns feed the reservoir, which are targets, which holds the terrain label. */
+export interface ColumnMapping {
+  inputs: string[];
+  targets: string[];
+  terrain: string | null;
+}
+
+/** What a file is used for: `train` (first `split` trains, tail held out), `test`, or `off` (kept, unused). */
+export type Role = 'train' | 'test' | 'off';
+
+/** The core's summary of a loaded log. */
+export interface FileSummary {
+  name: string;
+  rows: number;
+  columns: string[];
+  numeric: boolean[];
+  role: Role;
+  terrain: Terrain | null;
+  suggested: ColumnMapping;
+}
+
+/** Reservoir hyperparameters (the core's `ReservoirParams`). */
+export interface ReservoirParams {
+  units: number;
+  leak_rate: number;
+  spectral_radius: number;
+  input_scaling: number;
+  input_connectivity: number;
+  recurrent_connectivity: number;
+  sparsity_convention: 'connectivity' | 'sparsity';
+  bias_range: number;
+  state_noise: number;
+  washout: number;
+  seed: number;
+}
+
+/** Readout hyperparameters (the core's `ReadoutParams`). */
+export interface ReadoutParams {
+  kind: 'rls' | 'ridge';
+  ridge: number;
+  forgetting: number;
+  delta: number;
+  bias: boolean;
+  direct_inputs: boolean;
+}
+
+/** Everything the core trains with. */
+export interface TrainConfig {
+  reservoir: ReservoirParams;
+  readout: ReadoutParams;
+  scaling: 'min_max' | 'z_score';
+}
+
+/** Options beyond the hyperparameters. */
+export interface TrainOptions {
+  split: number;
+  train_with_faults: boolean;
+  fault_period: number;
+  fault_length: number;
+  terrain_window: number;
+  sample_rate: number;
+}
+
+/** Scores of one channel. */
+export interface Scores {
+  name: string;
+  mse: number;
+  nmse: number;
+  pearson_r: number;
+  rmse: number;
+}
+
+/** Scores of one file. */
+export interface FileResult {
+  name: string;
+  scored_from: number;
+  scores: { name: string; samples: number; mse: number; nmse: number; pearson_r: number; targets: Scores[] };
+  terrain_accuracy: number | null;
+}
+
+/** A 3 × 3 confusion matrix, `counts[true][predicted]`. */
+export interface Confusion {
+  labels: string[];
+  counts: number[][];
+}
+
+/** The core's evaluation after training or a fault change. */
+export interface Evaluation {
+  files: FileResult[];
+  target_r: number[];
+  mse: number;
+  nmse: number;
+  pearson_r: number;
+  terrain: Confusion | null;
+}
+
+/** Input channels `channels` read nothing over samples `start .. end`. */
+export interface FaultWindow {
+  channels: number[];
+  start: number;
+  end: number;
+  /** What the channels read (the core's internally tagged `FaultMode`); dead by default. */
+  mode?: { mode: 'dead' } | { mode: 'stuck' } | { mode: 'noisy'; seed: number };
+}
+
+/** The series the plots draw for one file, in original units. */
+export interface ViewData {
+  file: string;
+  /** Seconds from the file's start. */
+  time: Float64Array;
+  targetNames: string[];
+  predicted: Float64Array[];
+  actual: Float64Array[];
+  /** Raw, filtered, true target, window decision. */
+  terrain: Float64Array[] | null;
+  scoredFrom: number;
+}
+
+/** Teaching data: eigenvalues of W and a slice of reservoir states. */
+export interface TeachData {
+  eigRe: Float64Array;
+  eigIm: Float64Array;
+  spectralRadius: number;
+  /** T × N states, row-major. */
+  states: Float64Array;
+  units: number;
+  statesFrom: number;
+}
+
+/** Page → worker. Every request carries an id; the worker answers with the same id. */
+export type Request =
+  | { kind: 'init'; wasmUrl: string }
+  | { kind: 'load'; name: string; bytes: ArrayBuffer }
+  | { kind: 'remove'; name: string }
+  | { kind: 'setFile'; name: string; role: Role; terrain: Terrain | null }
+  | { kind: 'setMapping'; mapping: ColumnMapping }
+  | { kind: 'setConfig'; config: TrainConfig; options: TrainOptions }
+  | { kind: 'train' }
+  | { kind: 'setFaults'; faults: FaultWindow[] }
+  | { kind: 'view'; file: string }
+  | { kind: 'teach'; file: string; count: number }
+  | { kind: 'exportModel' }
+  | { kind: 'importModel'; name: string; text: string };
+
+/** The state the page mirrors after every request. */
+export interface Snapshot {
+  files: FileSummary[];
+  mapping: ColumnMapping;
+  config: TrainConfig;
+  options: TrainOptions;
+  inputNames: string[] | null;
+  targetNames: string[] | null;
+  evaluation: Evaluation | null;
+}
+
+/** Worker → page. */
+export type Response =
+  | { kind: 'ok'; id: number; snapshot: Snapshot; value?: unknown }
+  | { kind: 'error'; id: number; message: string }
+  | { kind: 'progress'; id: number; fraction: number };
+
+/** A request with its id. */
+export type Envelope = { id: number; request: Request };

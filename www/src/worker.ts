@@ -1,0 +1,158 @@
+/**
+ * The worker owns the ESN session: the page sends typed requests (`protocol.ts`) and
+ * receives a snapshot of the session's state after each one, so the page never blocks.
+ */
+import { initEsn, Session } from './wasm';
+import type {
+  ColumnMapping,
+  Envelope,
+  Evaluation,
+  FileSummary,
+  Response,
+  Snapshot,
+  TeachData,
+  TrainConfig,
+  TrainOptions,
+  ViewData,
+} from './protocol';
+
+let session: Session | null = null;
+
+function post(msg: Response, transfer: Transferable[] = []): void {
+  (self as unknown as Worker).postMessage(msg, transfer);
+}
+
+function snapshot(s: Session): Snapshot {
+  const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
+  let inputNames: string[] | null = null;
+  let targetNames: string[] | null = null;
+  let evaluation: Evaluation | null = null;
+  try {
+    inputNames = s.inputNames() as string[];
+    targetNames = s.targetNames() as string[];
+    evaluation = s.evaluation() as Evaluation;
+  } catch {
+    // Not trained yet: the snapshot says so with nulls.
+  }
+  return {
+    files: s.files() as FileSummary[],
+    mapping: s.mapping() as ColumnMapping,
+    config,
+    options,
+    inputNames,
+    targetNames,
+    evaluation,
+  };
+}
+
+function view(s: Session, file: string): ViewData {
+  const names = s.targetNames() as string[];
+  const predicted = names.map((_, i) => s.series(file, i, true));
+  const actual = names.map((_, i) => s.series(file, i, false));
+  const n = actual[0]?.length ?? 0;
+  const { options } = s.config() as { options: TrainOptions };
+  const time = new Float64Array(n);
+  for (let i = 0; i < n; i++) time[i] = i / options.sample_rate;
+  let terrain: Float64Array[] | null = null;
+  try {
+    terrain = [0, 1, 2, 3].map((k) => s.terrainSeries(file, k));
+  } catch {
+    terrain = null; // no terrain readout
+  }
+  const ev = s.evaluation() as Evaluation;
+  const scoredFrom = ev.files.find((f) => f.name === file)?.scored_from ?? 0;
+  return { file, time, targetNames: names, predicted, actual, terrain, scoredFrom };
+}
+
+function teach(s: Session, file: string, count: number): TeachData {
+  const ev = s.eigenvalues();
+  const m = ev.length / 2;
+  const eigRe = new Float64Array(m);
+  const eigIm = new Float64Array(m);
+  let radius = 0;
+  for (let i = 0; i < m; i++) {
+    eigRe[i] = ev[2 * i] ?? 0;
+    eigIm[i] = ev[2 * i + 1] ?? 0;
+    radius = Math.max(radius, Math.hypot(eigRe[i] ?? 0, eigIm[i] ?? 0));
+  }
+  const { config } = s.config() as { config: TrainConfig };
+  const units = config.reservoir.units;
+  let states: Float64Array = new Float64Array(0);
+  const from = config.reservoir.washout;
+  try {
+    states = s.states(file, from, count);
+  } catch {
+    // Untrained: eigenvalues only.
+  }
+  return { eigRe, eigIm, spectralRadius: radius, states, units, statesFrom: from };
+}
+
+function buffers(v: unknown): Transferable[] {
+  const out: Transferable[] = [];
+  const walk = (x: unknown): void => {
+    if (x instanceof Float64Array) out.push(x.buffer);
+    else if (Array.isArray(x)) x.forEach(walk);
+    else if (x && typeof x === 'object') Object.values(x).forEach(walk);
+  };
+  walk(v);
+  return out;
+}
+
+self.onmessage = async (e: MessageEvent<Envelope>) => {
+  const { id, request: r } = e.data;
+  try {
+    if (r.kind === 'init') {
+      await initEsn(r.wasmUrl);
+      session = new Session();
+      post({ kind: 'ok', id, snapshot: snapshot(session) });
+      return;
+    }
+    const s = session;
+    if (!s) throw new Error('the ESN module is not loaded yet');
+    let value: unknown;
+    switch (r.kind) {
+      case 'load':
+        value = s.loadCsv(r.name, new Uint8Array(r.bytes));
+        break;
+      case 'remove':
+        s.removeFile(r.name);
+        break;
+      case 'setFile':
+        s.setFile(r.name, r.role, r.terrain ?? undefined);
+        break;
+      case 'setMapping':
+        s.setMapping(r.mapping);
+        break;
+      case 'setConfig':
+        s.setConfig(r.config, r.options);
+        break;
+      case 'train': {
+        const t0 = performance.now();
+        s.train((fraction: number) => {
+          post({ kind: 'progress', id, fraction });
+          return true;
+        });
+        value = { ms: performance.now() - t0 };
+        break;
+      }
+      case 'setFaults':
+        s.setFaults(r.faults);
+        break;
+      case 'view':
+        value = view(s, r.file);
+        break;
+      case 'teach':
+        value = teach(s, r.file, r.count);
+        break;
+      case 'exportModel':
+        value = s.exportModel();
+        break;
+      case 'importModel':
+        s.importModel(r.name, r.text);
+        break;
+    }
+    post({ kind: 'ok', id, snapshot: snapshot(s), value }, buffers(value));
+  } catch (err) {
+    post({ kind: 'error', id, message: err instanceof Error ? err.message : String(err) });
+  }
+};
