@@ -9,7 +9,9 @@ setup:
 
 ## Builds the page (Wasm included) and serves www/dist on $(HOST):$(PORT).
 demo: setup build-www
-	@echo "echoleg demo: http://$(HOST):$(PORT)/"
+	@echo ""
+	@echo "echoleg demo: http://$(HOST):$(PORT)/   (Ctrl-C stops it; the single file is www/dist-single/index.html)"
+	@echo ""
 	cd www && npx vite preview --host $(HOST) --port $(PORT) --strictPort
 
 build-www:
@@ -35,6 +37,14 @@ test: setup lint test-rust test-wasm test-www
 
 bench:
 	cargo bench --bench esn
+
+## Regenerates the default dataset shipped with the page (www/data/*.csv.gz), seed 2.
+dataset:
+	cargo build --release --bin echoleg
+	./target/release/echoleg simulate --terrain flat --seconds 750 --seed 2 --out target/flat.csv
+	./target/release/echoleg simulate --terrain uphill --seconds 250 --seed 2 --out target/uphill.csv
+	./target/release/echoleg simulate --terrain downhill --seconds 250 --seed 2 --out target/downhill.csv
+	for t in flat uphill downhill; do gzip -9 -n -c target/$$t.csv > www/data/$$t.csv.gz; done
 
 bench-wasm: setup
 	npm --prefix www run bench-wasm

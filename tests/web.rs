@@ -1,7 +1,7 @@
 //! Browser tests of the Wasm API (`wasm-pack test --headless --chrome`).
 #![cfg(target_arch = "wasm32")]
 
-use echoleg::wasm::{WasmSession, determinism_probe};
+use echoleg::wasm::{Simulation, WasmSession, determinism_probe};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
@@ -105,4 +105,30 @@ fn eigenvalues_lie_within_the_spectral_radius() {
     assert_eq!(ev.len(), 200);
     let rmax = ev.chunks(2).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
     assert!((rmax - 0.95).abs() < 1e-9, "{rmax}");
+}
+
+/// The simulator in Wasm gives the same first 200 samples, byte for byte, as natively
+/// (the fixture is written by `tests/sim_physics.rs`).
+#[wasm_bindgen_test]
+fn simulator_matches_native_first_200_samples() {
+    let mut sim = Simulation::new(0.0, 1).unwrap();
+    let csv = sim.csv(200).unwrap();
+    assert_eq!(csv, include_str!("fixtures/sim_flat_seed1_200.csv"));
+}
+
+/// The live API: one tick gives the 31 logged numbers; the pose 27, the feet on the ground.
+#[wasm_bindgen_test]
+fn simulator_ticks_and_poses_for_the_page() {
+    let mut sim = Simulation::new(5.0, 3).unwrap();
+    assert_eq!(Simulation::header().len(), 32);
+    let row = sim.tick().unwrap().to_vec();
+    assert_eq!(row.len(), 31);
+    let grf: f64 = row[25..29].iter().sum();
+    assert!(grf > 5.0 && grf < 60.0, "ΣGRF {grf}");
+    let pose = sim.pose().to_vec();
+    assert_eq!(pose.len(), 27);
+    let lowest_foot = (0..4)
+        .map(|l| pose[3 + l * 6 + 5])
+        .fold(f64::INFINITY, f64::min);
+    assert!(lowest_foot.abs() < 0.03, "lowest foot at y = {lowest_foot}");
 }

@@ -36,6 +36,48 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
+/// y = W·x for a row-major W (y.len() rows, x.len() columns). Four rows at a time share
+/// the loads of x; each row is summed exactly as [`dot`] sums it, so the result has the
+/// same bits as row-by-row dots, natively and in Wasm.
+#[inline]
+pub fn matvec(w: &[f64], x: &[f64], y: &mut [f64]) {
+    let n = x.len();
+    let rows = y.len();
+    let chunks = n / 4;
+    let mut i = 0;
+    while i + 4 <= rows {
+        let r = [
+            &w[i * n..(i + 1) * n],
+            &w[(i + 1) * n..(i + 2) * n],
+            &w[(i + 2) * n..(i + 3) * n],
+            &w[(i + 3) * n..(i + 4) * n],
+        ];
+        let mut s = [[0.0f64; 4]; 4];
+        for k in 0..chunks {
+            let j = 4 * k;
+            let xs = [x[j], x[j + 1], x[j + 2], x[j + 3]];
+            for (q, row) in r.iter().enumerate() {
+                let a = &row[j..j + 4];
+                s[q][0] += a[0] * xs[0];
+                s[q][1] += a[1] * xs[1];
+                s[q][2] += a[2] * xs[2];
+                s[q][3] += a[3] * xs[3];
+            }
+        }
+        for (q, row) in r.iter().enumerate() {
+            let mut tail = 0.0;
+            for j in 4 * chunks..n {
+                tail += row[j] * x[j];
+            }
+            y[i + q] = (s[q][0] + s[q][1]) + (s[q][2] + s[q][3]) + tail;
+        }
+        i += 4;
+    }
+    for r in i..rows {
+        y[r] = dot(&w[r * n..(r + 1) * n], x);
+    }
+}
+
 /// Storage of the recurrent matrix W (N × N).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Weights {
@@ -207,11 +249,7 @@ impl Reservoir {
         let m = self.inputs;
         let lr = self.params.leak_rate;
         match &self.w {
-            Weights::Dense(w) => {
-                for i in 0..n {
-                    self.pre[i] = dot(&w[i * n..(i + 1) * n], &self.state);
-                }
-            }
+            Weights::Dense(w) => matvec(w, &self.state, &mut self.pre),
             Weights::Csr {
                 indptr,
                 indices,

@@ -139,6 +139,21 @@ pub struct Sample {
     pub attitude: [f64; 2],
 }
 
+impl Sample {
+    /// The logged channels in canonical column order after `t, terrain`: 12 torques,
+    /// 12 angles, 4 GRFs, `base_x`, `base_z` (see [`csv_header`]), preceded by `t`.
+    pub fn to_row(&self) -> Vec<f64> {
+        let mut r = Vec::with_capacity(31);
+        r.push(self.t);
+        r.extend(self.tau.iter().flatten());
+        r.extend(self.q.iter().flatten());
+        r.extend(self.grf);
+        r.push(self.base_x);
+        r.push(self.base_z);
+        r
+    }
+}
+
 /// Poses for drawing a side view: trunk centre and, per leg, hip, knee and foot (x, y).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Pose2d {
@@ -146,6 +161,15 @@ pub struct Pose2d {
     pub trunk: [f64; 3],
     /// Per leg: hip, knee, foot points (x, y).
     pub legs: [[[f64; 2]; 3]; 4],
+}
+
+impl Pose2d {
+    /// Flat: trunk x, y, pitch, then per leg hip, knee and foot (x, y) — 27 numbers.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut v = self.trunk.to_vec();
+        v.extend(self.legs.iter().flatten().flatten());
+        v
+    }
 }
 
 /// The running simulation.

@@ -233,3 +233,54 @@ impl Bench {
         Float64Array::from(self.inner.reservoir.w_in())
     }
 }
+
+/// The simulated quadruped, stepped live by the page: one 50 ms tick at a time.
+#[wasm_bindgen]
+pub struct Simulation {
+    inner: crate::sim::Simulator,
+}
+
+#[wasm_bindgen]
+impl Simulation {
+    /// Stands the robot up on a slope of `slope_deg` (+ uphill) with a seed.
+    #[wasm_bindgen(constructor)]
+    pub fn new(slope_deg: f64, seed: u64) -> Result<Simulation, JsError> {
+        let params = crate::sim::SimParams {
+            slope_deg,
+            seed,
+            ..Default::default()
+        };
+        Ok(Simulation {
+            inner: crate::sim::Simulator::new(params).map_err(js_err)?,
+        })
+    }
+
+    /// The canonical column names of a log (`t, terrain, …`).
+    pub fn header() -> Vec<String> {
+        crate::sim::csv_header()
+            .split(',')
+            .map(str::to_string)
+            .collect()
+    }
+
+    /// Simulates one sample; returns `t`, 12 torques, 12 angles, 4 GRFs, base_x, base_z.
+    pub fn tick(&mut self) -> Result<Float64Array, JsError> {
+        let s = self.inner.sample().map_err(js_err)?;
+        Ok(Float64Array::from(s.to_row().as_slice()))
+    }
+
+    /// Side-view poses: trunk x, y, pitch, then per leg hip, knee, foot (x, y).
+    pub fn pose(&self) -> Float64Array {
+        Float64Array::from(self.inner.pose().to_flat().as_slice())
+    }
+
+    /// Simulates `samples` samples and returns them as canonical CSV text.
+    pub fn csv(&mut self, samples: usize) -> Result<String, JsError> {
+        let slope = self.inner.params().slope_deg;
+        let s = (0..samples)
+            .map(|_| self.inner.sample())
+            .collect::<crate::Result<Vec<_>>>()
+            .map_err(js_err)?;
+        Ok(crate::sim::to_csv(&s, crate::sim::terrain_label(slope)))
+    }
+}

@@ -75,15 +75,15 @@ impl Rls {
         if self.bias {
             self.x[d - 1] = 1.0;
         }
-        // k = P·x from the upper triangle only.
+        // k = P·x from the upper triangle only: row i gives k[i] its part right of the
+        // diagonal (a dot) and, by symmetry, adds P[i][j]·x[i] to every k[j] below.
         self.k.iter_mut().for_each(|v| *v = 0.0);
         for i in 0..d {
-            let row = &self.p[i * d..(i + 1) * d];
+            let row = &self.p[i * d + i + 1..(i + 1) * d];
             let xi = self.x[i];
-            let mut s = row[i] * xi;
-            for j in i + 1..d {
-                s += row[j] * self.x[j];
-                self.k[j] += row[j] * xi;
+            let s = self.p[i * d + i] * xi + crate::esn::reservoir::dot(row, &self.x[i + 1..]);
+            for (kj, &pij) in self.k[i + 1..].iter_mut().zip(row) {
+                *kj += pij * xi;
             }
             self.k[i] += s;
         }
@@ -110,9 +110,17 @@ impl Rls {
         let inv_lambda = 1.0 / self.lambda;
         for i in 0..d {
             let gi = self.k[i] * inv;
-            let row = &mut self.p[i * d..(i + 1) * d];
-            for j in i..d {
-                row[j] = (row[j] - gi * self.k[j]) * inv_lambda;
+            let row = &mut self.p[i * d + i..(i + 1) * d];
+            let k = &self.k[i..];
+            if self.lambda == 1.0 {
+                // No forgetting (the paper's case): skip the multiply by 1.
+                for (p, &kj) in row.iter_mut().zip(k) {
+                    *p -= gi * kj;
+                }
+            } else {
+                for (p, &kj) in row.iter_mut().zip(k) {
+                    *p = (*p - gi * kj) * inv_lambda;
+                }
             }
         }
         self.seen += 1;
