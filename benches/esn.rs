@@ -108,10 +108,37 @@ mod native {
     }
 }
 
+/// Runs the groups, then prints each echoleg kernel's ratio to the baseline measured in
+/// this same run (criterion's mean estimates).
 #[cfg(not(target_arch = "wasm32"))]
-criterion::criterion_group!(group, native::benches);
-#[cfg(not(target_arch = "wasm32"))]
-criterion::criterion_main!(group);
+fn main() {
+    let mut c = criterion::Criterion::default().configure_from_args();
+    native::benches(&mut c);
+    c.final_summary();
+    let mean = |group: &str, id: &str, n: usize| -> Option<f64> {
+        let path = format!("target/criterion/{group}/{id}/{n}/new/estimates.json");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+        v["mean"]["point_estimate"].as_f64()
+    };
+    println!("\nratios (baseline time / echoleg time, same run; > 1 = echoleg faster):");
+    for n in [100, 500, 1000] {
+        let pairs = [
+            ("harvest_5000_steps", "echoleg", "naive_nalgebra_gemv"),
+            ("readout_5000_steps", "Ridge", "naive_rank1_gram"),
+        ];
+        for (g, ours, base) in pairs {
+            if let (Some(a), Some(b)) = (mean(g, ours, n), mean(g, base, n)) {
+                println!(
+                    "  {g} N = {n}: {ours} {:.2} ms, {base} {:.2} ms, ratio {:.2}",
+                    a / 1e6,
+                    b / 1e6,
+                    b / a
+                );
+            }
+        }
+    }
+}
 
 #[cfg(target_arch = "wasm32")]
 fn main() {}

@@ -1,0 +1,56 @@
+// Times the Wasm kernels (harvest, ridge, RLS) in the browser, and a plain-JavaScript
+// harvest with the same weights as the baseline of the same page. Results go to
+// window.benchResult for bench/run.mjs.
+import init, { Bench } from '../../pkg/echoleg.js';
+
+const params = new URLSearchParams(location.search);
+const units = Number(params.get('units') ?? 100);
+const steps = Number(params.get('steps') ?? 25000);
+const runs = Number(params.get('runs') ?? 5);
+
+function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.floor(s.length / 2)];
+}
+function time(f) {
+  const out = [];
+  for (let i = 0; i < runs; i++) {
+    const t0 = performance.now();
+    f();
+    out.push(performance.now() - t0);
+  }
+  return median(out);
+}
+
+/** The same leaky-tanh update in plain JavaScript (dense W, Float64Array). */
+function jsHarvest(w, win, u, n, m, t, leak) {
+  const x = new Float64Array(n);
+  const pre = new Float64Array(n);
+  const states = new Float64Array(n * t);
+  for (let k = 0; k < t; k++) {
+    for (let i = 0; i < n; i++) {
+      let s = 0;
+      const o = i * n;
+      for (let j = 0; j < n; j++) s += w[o + j] * x[j];
+      const oi = i * m;
+      for (let j = 0; j < m; j++) s += win[oi + j] * u[k * m + j];
+      pre[i] = s;
+    }
+    for (let i = 0; i < n; i++) x[i] = leak * Math.tanh(pre[i]) + (1 - leak) * x[i];
+    states.set(x, k * n);
+  }
+  return states;
+}
+
+await init();
+const b = new Bench(units, steps);
+const harvest_ms = time(() => b.harvest());
+const ridge_ms = time(() => b.ridge());
+const rls_ms = time(() => b.rls());
+const w = b.w();
+const win = b.w_in();
+const u = b.inputs();
+const m = win.length / units;
+const js_harvest_ms = time(() => jsHarvest(w, win, u, units, m, steps, 0.3));
+window.benchResult = { units, steps, harvest_ms, ridge_ms, rls_ms, js_harvest_ms };
+document.getElementById('out').textContent = JSON.stringify(window.benchResult);

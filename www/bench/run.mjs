@@ -1,0 +1,46 @@
+// `make bench-wasm`: the benchmark of `echoleg bench` compiled to Wasm and run in headless
+// Chromium, beside two baselines run by this same script: a plain-JavaScript harvest in
+// the same page, and the native binary. The last line is the JSON of the Wasm run.
+import { createServer } from 'node:http';
+import { readFile } from 'node:fs/promises';
+import { execFileSync } from 'node:child_process';
+import { extname, join, normalize } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { launch } from '../e2e/harness.mjs';
+
+const repo = fileURLToPath(new URL('../..', import.meta.url));
+const units = Number(process.env.UNITS ?? 100);
+const steps = Number(process.env.STEPS ?? 25000);
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
+const server = createServer(async (req, res) => {
+  const path = normalize(join(repo, decodeURIComponent(new URL(req.url, 'http://x').pathname)));
+  if (!path.startsWith(repo)) return res.writeHead(403).end();
+  try {
+    const body = await readFile(path);
+    res.writeHead(200, { 'content-type': types[extname(path)] ?? 'application/octet-stream' }).end(body);
+  } catch {
+    res.writeHead(404).end();
+  }
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const port = server.address().port;
+const browser = await launch();
+const page = await browser.newPage();
+await page.goto(`http://127.0.0.1:${port}/www/bench/bench.html?units=${units}&steps=${steps}`);
+await page.waitForFunction(() => window.benchResult, null, { timeout: 600000 });
+const wasm = await page.evaluate(() => window.benchResult);
+await browser.close();
+server.close();
+
+execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'echoleg'], { cwd: repo, stdio: 'inherit' });
+const native = JSON.parse(execFileSync(join(repo, 'target/release/echoleg'), ['bench', '--units', String(units), '--steps', String(steps), '--json'], { encoding: 'utf8' }).trim());
+const peer = { harvest_ms: 320, ridge_ms: 15, rls_ms: 1100 }; // ReservoirPy 0.4.2, FACTS.md (N = 100, 25 000 steps)
+const r = (a, b) => (a / b).toFixed(2);
+console.log(`units ${units}, steps ${steps}`);
+console.log(`harvest: wasm ${wasm.harvest_ms.toFixed(1)} ms, plain JS ${wasm.js_harvest_ms.toFixed(1)} ms (JS/wasm ${r(wasm.js_harvest_ms, wasm.harvest_ms)}×), native ${native.harvest_ms.toFixed(1)} ms (wasm/native ${r(wasm.harvest_ms, native.harvest_ms)}×)`);
+console.log(`ridge:   wasm ${wasm.ridge_ms.toFixed(1)} ms, native ${native.ridge_ms.toFixed(1)} ms (wasm/native ${r(wasm.ridge_ms, native.ridge_ms)}×)`);
+console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.toFixed(1)} ms (wasm/native ${r(wasm.rls_ms, native.rls_ms)}×)`);
+if (units === 100 && steps === 25000) {
+  console.log(`vs ReservoirPy (FACTS.md): harvest ${r(peer.harvest_ms, wasm.harvest_ms)}× faster, ridge ${r(peer.ridge_ms, wasm.ridge_ms)}×, rls ${r(peer.rls_ms, wasm.rls_ms)}×`);
+}
+console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms }));
