@@ -38,6 +38,11 @@ test: setup lint test-rust test-wasm test-www
 bench:
 	cargo bench --bench esn
 
+## The paper's experiments on the default dataset → docs/RESULTS.md (10 seeds, ~35 s).
+reproduce:
+	cargo build --release --bin echoleg
+	./target/release/echoleg reproduce --seeds 10 --out docs/RESULTS.md
+
 ## Regenerates the default dataset shipped with the page (www/data/*.csv.gz), seed 2.
 dataset:
 	cargo build --release --bin echoleg

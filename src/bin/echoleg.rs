@@ -1,4 +1,4 @@
-//! The `echoleg` command line: evaluate, bench (simulate and reproduce come with their issues).
+//! The `echoleg` command line: evaluate, simulate, reproduce, bench.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -82,6 +82,24 @@ enum Command {
         #[arg(long, default_value_t = 0.0)]
         torque_noise: f64,
     },
+    /// Reproduce the paper's experiments on the default simulated dataset.
+    Reproduce {
+        /// Reservoir seeds (each number is mean ± sd over them).
+        #[arg(long, default_value_t = 10)]
+        seeds: usize,
+        /// First seed.
+        #[arg(long, default_value_t = 1)]
+        first_seed: u64,
+        /// Folder with flat, uphill and downhill logs (`.csv` or `.csv.gz`).
+        #[arg(long, default_value = "www/data")]
+        data: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write the Markdown report (and its SVG figures beside it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Time harvest, ridge and RLS on synthetic data (8 inputs, 4 outputs).
     Bench {
         /// Reservoir units.
@@ -103,6 +121,117 @@ fn read_dataset(path: &PathBuf, mapping: &ColumnMapping) -> Result<Dataset> {
         message: format!("cannot be read: {e}"),
     })?;
     Table::parse(&name, &bytes)?.dataset(mapping)
+}
+
+/// Reads `dir/{name}.csv`, or `dir/{name}.csv.gz` decompressed.
+fn read_log(dir: &std::path::Path, name: &str) -> Result<Table> {
+    let plain = dir.join(format!("{name}.csv"));
+    let gz = dir.join(format!("{name}.csv.gz"));
+    let io = |p: &std::path::Path, e: std::io::Error| Error::File {
+        file: p.display().to_string(),
+        message: format!("cannot be read: {e}"),
+    };
+    let (path, bytes) = if plain.exists() {
+        (
+            plain.clone(),
+            std::fs::read(&plain).map_err(|e| io(&plain, e))?,
+        )
+    } else {
+        let raw = std::fs::read(&gz).map_err(|e| io(&gz, e))?;
+        let mut out = Vec::new();
+        std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(raw.as_slice()), &mut out)
+            .map_err(|e| io(&gz, e))?;
+        (gz.clone(), out)
+    };
+    Table::parse(&path.display().to_string(), &bytes)
+}
+
+fn reproduce(
+    seeds: usize,
+    first_seed: u64,
+    data: PathBuf,
+    json: bool,
+    out: Option<PathBuf>,
+) -> Result<()> {
+    use echoleg::experiments::{report, reproduce};
+    let t0 = Instant::now();
+    let [flat, up, down] = ["flat", "uphill", "downhill"].map(|n| read_log(&data, n));
+    let (flat, up, down) = (flat?, up?, down?);
+    let report = reproduce::reproduce(&flat, &up, &down, seeds, first_seed, &mut |k, n| {
+        eprintln!("seed {k}/{n} done ({:.1} s)", t0.elapsed().as_secs_f64())
+    })?;
+    // (f) training time: one RLS and one ridge training on the flat training rows.
+    let m = ColumnMapping::from_lists("*_hip2_tau,*_knee_tau", "*_grf", None);
+    let flat_ds = flat.dataset(&m)?;
+    let end = echoleg::experiments::pipeline::split_point(flat_ds.len(), 0.8)?;
+    let time_kind = |kind| -> Result<f64> {
+        let mut c = TrainConfig::default();
+        c.reservoir.seed = first_seed;
+        c.readout.kind = kind;
+        let t = Instant::now();
+        echoleg::experiments::SoftSensor::train(&flat_ds, end, &c, &[])?;
+        Ok(t.elapsed().as_secs_f64() * 1e3)
+    };
+    let rls_ms = time_kind(ReadoutKind::Rls)?;
+    let ridge_ms = time_kind(ReadoutKind::Ridge)?;
+    let timings = report::Timings {
+        rls_ms,
+        ridge_ms,
+        total_s: t0.elapsed().as_secs_f64(),
+    };
+    if let Some(path) = &out {
+        let write = |p: &std::path::Path, text: &str| {
+            std::fs::write(p, text).map_err(|e| Error::File {
+                file: p.display().to_string(),
+                message: format!("cannot be written: {e}"),
+            })
+        };
+        let command = format!(
+            "echoleg reproduce --seeds {seeds} --first-seed {first_seed} --out {}",
+            path.display()
+        );
+        write(path, &report::markdown(&report, &timings, &command))?;
+        let dir = path.parent().unwrap_or(std::path::Path::new("."));
+        for (name, svg) in report::figures(&report) {
+            write(&dir.join(name), &svg)?;
+        }
+        eprintln!("wrote {} and its figures", path.display());
+    }
+    if json {
+        let mut v = serde_json::to_value(&report).map_err(|e| Error::Numerical(e.to_string()))?;
+        v["timings"] = serde_json::json!({ "rls_ms": rls_ms, "ridge_ms": ridge_ms, "total_s": timings.total_s });
+        println!("{v}");
+    } else {
+        for e in &report.table2 {
+            println!(
+                "table2 train_faults={} test_faults={}: mse {:.4} ± {:.4}, R {:.3}",
+                e.train_faults, e.test_faults, e.mse_mean, e.mse_std, e.pearson_r
+            );
+        }
+        for e in &report.terrain {
+            println!(
+                "terrain {}: accuracy {:.3} ({} windows)",
+                e.case, e.accuracy, e.windows
+            );
+        }
+        for e in &report.inputs {
+            println!(
+                "inputs {} joints: nmse flat {:.4}, uphill {:.4}, downhill {:.4}",
+                e.joints, e.nmse.flat, e.nmse.uphill, e.nmse.downhill
+            );
+        }
+        for e in &report.baselines {
+            println!(
+                "baseline {}: mse {:.4}, R {:.3}",
+                e.name, e.mse, e.pearson_r
+            );
+        }
+        println!(
+            "rls {rls_ms:.0} ms, ridge {ridge_ms:.0} ms; total {:.1} s",
+            timings.total_s
+        );
+    }
+    Ok(())
 }
 
 fn print_table(results: &[EvalEntry]) {
@@ -226,6 +355,13 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Bench { units, steps, json } => bench(units, steps, json),
+        Command::Reproduce {
+            seeds,
+            first_seed,
+            data,
+            json,
+            out,
+        } => reproduce(seeds, first_seed, data, json, out),
         Command::Simulate {
             terrain,
             seconds,

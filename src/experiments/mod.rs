@@ -3,6 +3,8 @@
 pub mod bench;
 pub mod model;
 pub mod pipeline;
+pub mod report;
+pub mod reproduce;
 pub mod session;
 
 pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate};

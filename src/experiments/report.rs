@@ -1,0 +1,479 @@
+//! docs/RESULTS.md and its SVG figures from a [`Report`]: pure text building, beside the
+//! paper's values (FACTS.md).
+
+use std::fmt::Write;
+
+use super::reproduce::Report;
+
+/// Training times measured by the CLI (the core has no clock).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timings {
+    /// RLS readout training on the flat training rows (ms).
+    pub rls_ms: f64,
+    /// Ridge readout training on the same rows (ms).
+    pub ridge_ms: f64,
+    /// The whole reproduce run (s).
+    pub total_s: f64,
+}
+
+/// An SVG line chart: `series` of (label, colour, values) over sample index, with an
+/// optional shaded span of indices.
+pub fn line_svg(
+    title: &str,
+    y_label: &str,
+    series: &[(&str, &str, &[f64])],
+    shade: Option<[usize; 2]>,
+    dt: f64,
+) -> String {
+    let (w, h, left, top, pw, ph) = (760.0, 300.0, 60.0, 30.0, 680.0, 220.0);
+    let n = series.iter().map(|s| s.2.len()).max().unwrap_or(0).max(2);
+    let finite = series
+        .iter()
+        .flat_map(|s| s.2.iter().copied())
+        .filter(|v| v.is_finite());
+    let (mut lo, mut hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() || hi <= lo {
+        lo = 0.0;
+        hi = 1.0;
+    }
+    let pad = 0.05 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
+    let x = |i: f64| left + i / (n - 1) as f64 * pw;
+    let y = |v: f64| top + ph - (v - lo) / (hi - lo) * ph;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12"><rect width="{w}" height="{h}" fill="white"/>"#
+    );
+    let _ = write!(
+        s,
+        r#"<text x="{left}" y="18" font-size="13" font-weight="bold">{title}</text>"#
+    );
+    if let Some([a, b]) = shade {
+        let _ = write!(
+            s,
+            r#"<rect x="{:.1}" y="{top}" width="{:.1}" height="{ph}" fill="rgba(213,94,0,0.18)"/>"#,
+            x(a as f64),
+            x(b as f64) - x(a as f64)
+        );
+    }
+    let _ = write!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#999"/>"##
+    );
+    for k in 0..=4 {
+        let v = lo + (hi - lo) * k as f64 / 4.0;
+        let _ = write!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.2}</text><line x1="{left}" x2="{:.1}" y1="{:.1}" y2="{:.1}" stroke="#eee"/>"##,
+            left - 4.0,
+            y(v) + 4.0,
+            left + pw,
+            y(v),
+            y(v)
+        );
+        let i = (n - 1) as f64 * k as f64 / 4.0;
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{:.1} s</text>"#,
+            x(i),
+            top + ph + 16.0,
+            i * dt
+        );
+    }
+    let _ = write!(
+        s,
+        r#"<text x="14" y="{:.1}" transform="rotate(-90 14 {:.1})" text-anchor="middle">{y_label}</text>"#,
+        top + ph / 2.0,
+        top + ph / 2.0
+    );
+    for (k, (label, color, v)) in series.iter().enumerate() {
+        let pts: Vec<String> = v
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_finite())
+            .map(|(i, &v)| format!("{:.1},{:.1}", x(i as f64), y(v)))
+            .collect();
+        let _ = write!(
+            s,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="1.5" points="{}"/>"#,
+            pts.join(" ")
+        );
+        let lx = left + k as f64 * 200.0;
+        let _ = write!(
+            s,
+            r#"<rect x="{lx}" y="{:.1}" width="12" height="12" fill="{color}"/><text x="{:.1}" y="{:.1}">{label}</text>"#,
+            top + ph + 28.0,
+            lx + 16.0,
+            top + ph + 39.0
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// One bar: label, colour, value.
+pub type Bar<'a> = (&'a str, &'a str, f64);
+
+/// A grouped bar chart: `groups` of (label, bars).
+pub fn bars_svg(title: &str, y_label: &str, groups: &[(&str, Vec<Bar<'_>>)]) -> String {
+    let (w, h, left, top, pw, ph) = (560.0, 300.0, 60.0, 30.0, 480.0, 210.0);
+    let hi = groups
+        .iter()
+        .flat_map(|g| g.1.iter().map(|b| b.2))
+        .fold(0.0f64, f64::max)
+        .max(1e-9)
+        * 1.1;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12"><rect width="{w}" height="{h}" fill="white"/>"#
+    );
+    let _ = write!(
+        s,
+        r#"<text x="{left}" y="18" font-size="13" font-weight="bold">{title}</text>"#
+    );
+    let _ = write!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#999"/>"##
+    );
+    for k in 0..=4 {
+        let v = hi * k as f64 / 4.0;
+        let yy = top + ph - v / hi * ph;
+        let _ = write!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.3}</text><line x1="{left}" x2="{:.1}" y1="{yy:.1}" y2="{yy:.1}" stroke="#eee"/>"##,
+            left - 4.0,
+            yy + 4.0,
+            left + pw
+        );
+    }
+    let _ = write!(
+        s,
+        r#"<text x="14" y="{:.1}" transform="rotate(-90 14 {:.1})" text-anchor="middle">{y_label}</text>"#,
+        top + ph / 2.0,
+        top + ph / 2.0
+    );
+    let gw = pw / groups.len().max(1) as f64;
+    for (gi, (label, bars)) in groups.iter().enumerate() {
+        let bw = gw * 0.7 / bars.len().max(1) as f64;
+        for (bi, (_, color, v)) in bars.iter().enumerate() {
+            let bx = left + gi as f64 * gw + gw * 0.15 + bi as f64 * bw;
+            let bh = v / hi * ph;
+            let _ = write!(
+                s,
+                r#"<rect x="{bx:.1}" y="{:.1}" width="{:.1}" height="{bh:.1}" fill="{color}"/>"#,
+                top + ph - bh,
+                bw * 0.9
+            );
+        }
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{label}</text>"#,
+            left + gi as f64 * gw + gw / 2.0,
+            top + ph + 16.0
+        );
+    }
+    if let Some((_, bars)) = groups.first() {
+        for (bi, (bl, color, _)) in bars.iter().enumerate() {
+            let lx = left + bi as f64 * 200.0;
+            let _ = write!(
+                s,
+                r#"<rect x="{lx}" y="{:.1}" width="12" height="12" fill="{color}"/><text x="{:.1}" y="{:.1}">{bl}</text>"#,
+                top + ph + 28.0,
+                lx + 16.0,
+                top + ph + 39.0
+            );
+        }
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+/// The three figures: (file name, SVG text).
+pub fn figures(r: &Report) -> Vec<(String, String)> {
+    let f = &r.figures;
+    let shade = [f.fault_window[0] - f.rows[0], f.fault_window[1] - f.rows[0]];
+    let fig45 = line_svg(
+        "Front right GRF, FR Hip2 + Knee off (shaded): ESN trained without and with faults",
+        "FR GRF (N)",
+        &[
+            ("actual", "#000000", &f.fr_actual),
+            ("trained without faults", "#E69F00", &f.fr_untrained),
+            ("trained with faults", "#0072B2", &f.fr_trained),
+        ],
+        Some(shade),
+        0.05,
+    );
+    let fig11 = line_svg(
+        "Terrain readout, 5th-order 0.5 Hz Butterworth (causal): test rows of downhill, flat, uphill",
+        "terrain output",
+        &[
+            ("target", "#000000", &f.terrain_target),
+            ("filtered output", "#E69F00", &f.terrain_filtered),
+        ],
+        None,
+        0.05,
+    );
+    let k = &r.fault_kinds;
+    let fig7 = bars_svg(
+        "NMSE under a front right fault (fault windows)",
+        "NMSE",
+        &["hip2", "knee", "both"]
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                (
+                    *name,
+                    vec![
+                        ("trained without faults", "#E69F00", k[i].nmse_mean),
+                        ("trained with faults", "#0072B2", k[i + 3].nmse_mean),
+                    ],
+                )
+            })
+            .collect::<Vec<_>>(),
+    );
+    vec![
+        ("results-fig4-5.svg".into(), fig45),
+        ("results-fig7.svg".into(), fig7),
+        ("results-fig11.svg".into(), fig11),
+    ]
+}
+
+/// docs/RESULTS.md: every table beside the paper's values, the figures, the discussion.
+pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
+    let mut s = String::new();
+    let seeds = r.seeds.len();
+    let _ = writeln!(
+        s,
+        "# Results: the paper's experiments on echoleg's simulated robot\n"
+    );
+    let _ = writeln!(
+        s,
+        "Generated by `{command}` ({seeds} reservoir seeds: {}–{}; whole run {:.1} s on the 2-core machine). Data: the default simulated dataset (`www/data/`, {} flat, {} uphill, {} downhill samples). Each number is the mean ± sd over seeds; MSE and NMSE are in the paper's [0, 1]-normalised units, averaged over the four legs. How data are split and where faults go is in `src/experiments/reproduce.rs` (module doc).\n",
+        r.seeds.first().copied().unwrap_or(0),
+        r.seeds.last().copied().unwrap_or(0),
+        t.total_s,
+        r.samples.flat,
+        r.samples.uphill,
+        r.samples.downhill
+    );
+
+    let _ = writeln!(
+        s,
+        "## Table 2: fault training (front right leg's Hip2 + Knee off for 200 samples)\n"
+    );
+    let _ = writeln!(
+        s,
+        "Scored over the fault windows (200 samples in each of the three test sets), healthy and faulty alike.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| train with faults | test with faults | MSE (echoleg) | R (echoleg) | MSE (paper) | R (paper) |\n|---|---|---|---|---|---|"
+    );
+    let paper = [
+        ("0.0036 ± 0.0015", "0.98"),
+        ("0.0175 ± 0.0229", "0.67"),
+        ("0.0056 ± 0.0004", "0.96"),
+        ("0.0074 ± 0.0031", "0.93"),
+    ];
+    for (e, p) in r.table2.iter().zip(paper) {
+        let yn = |b: bool| if b { "yes" } else { "no" };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.4} ± {:.4} | {:.3} ± {:.3} | {} | {} |",
+            yn(e.train_faults),
+            yn(e.test_faults),
+            e.mse_mean,
+            e.mse_std,
+            e.pearson_r,
+            e.pearson_r_std,
+            p.0,
+            p.1
+        );
+    }
+    let _ = writeln!(s, "\n![FR GRF under the fault](results-fig4-5.svg)\n");
+
+    let _ = writeln!(
+        s,
+        "## Terrain classification (100-sample windows, nearest target of the window's mean filtered output)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| case | accuracy (echoleg) | windows per seed | accuracy (paper) |\n|---|---|---|---|"
+    );
+    let paper_t = ["100 %", "76.6 %", "97.6 %"];
+    let names = [
+        "no faults",
+        "FR Hip2 + Knee off over the 2 000 uphill/downhill test samples, trained without faults",
+        "the same, trained with faults",
+    ];
+    for ((e, p), n) in r.terrain.iter().zip(paper_t).zip(names) {
+        let _ = writeln!(
+            s,
+            "| {n} | {} ± {} | {} | {p} |",
+            pct(e.accuracy),
+            pct(e.accuracy_std),
+            e.windows
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nConfusion matrices summed over seeds (rows: true downhill / flat / uphill; columns: decided):\n"
+    );
+    for e in &r.terrain {
+        let _ = writeln!(s, "- `{}`: {:?}", e.case, e.confusion);
+    }
+    let _ = writeln!(s, "\n![Terrain output](results-fig11.svg)\n");
+
+    let _ = writeln!(s, "## Fig. 3: which joints to feed (NMSE, no faults)\n");
+    let _ = writeln!(
+        s,
+        "| inputs | flat (held-out 20 %) | uphill | downhill |\n|---|---|---|---|"
+    );
+    for e in &r.inputs {
+        let _ = writeln!(
+            s,
+            "| {} joints | {:.4} ± {:.4} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
+            e.joints,
+            e.nmse.flat,
+            e.nmse_std.flat,
+            e.nmse.uphill,
+            e.nmse_std.uphill,
+            e.nmse.downhill,
+            e.nmse_std.downhill
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe paper: 8 joints (Hip2 + Knee) best, 12 close, 4 (one joint a leg) much worse.\n"
+    );
+
+    let _ = writeln!(
+        s,
+        "## Fig. 7: kind of fault (NMSE over the fault windows)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| FR fault | trained without faults | trained with faults |\n|---|---|---|"
+    );
+    for i in 0..3 {
+        let (a, b) = (&r.fault_kinds[i], &r.fault_kinds[i + 3]);
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
+            a.fault, a.nmse_mean, a.nmse_std, b.nmse_mean, b.nmse_std
+        );
+    }
+    let _ = writeln!(s, "\n![NMSE by fault](results-fig7.svg)\n");
+
+    let _ = writeln!(s, "## Baselines (no faults, all three test sets)\n");
+    let _ = writeln!(s, "| model | MSE | R |\n|---|---|---|");
+    for e in &r.baselines {
+        let _ = writeln!(s, "| {} | {:.4} | {:.3} |", e.name, e.mse, e.pearson_r);
+    }
+    let esn = r.baselines.iter().find(|b| b.name == "esn");
+    for b in r.baselines.iter().filter(|b| b.name != "esn") {
+        if let Some(e) = esn {
+            let _ = writeln!(
+                s,
+                "\nThe ESN's MSE is {:.1}× lower than `{}`'s.",
+                b.mse / e.mse,
+                b.name
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n`static_knee`: each leg's GRF from its own instantaneous knee torque by least squares (Sun et al. 2020); `linear_8`: all 8 instantaneous torques to all 4 GRFs.\n"
+    );
+
+    let _ = writeln!(s, "## RLS against ridge (same reservoir, no faults)\n");
+    let _ = writeln!(
+        s,
+        "| readout | MSE | R | training time (first seed, whole flat training part) |\n|---|---|---|---|"
+    );
+    for (e, ms) in r.readouts.iter().zip([t.rls_ms, t.ridge_ms]) {
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} | {:.3} | {ms:.0} ms |",
+            e.name, e.mse, e.pearson_r
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n(g), the paper's §3.2 small network on a real robot (15 units, FR only, filtered currents), is not reproduced yet.\n"
+    );
+
+    let _ = writeln!(s, "## Discussion\n");
+    let t2 = &r.table2;
+    let checks = [
+        (
+            t2[0].pearson_r >= 0.95,
+            format!("no-fault R ≥ 0.95: {:.3}", t2[0].pearson_r),
+        ),
+        (
+            t2[3].mse_mean < t2[1].mse_mean,
+            format!(
+                "fault training lowers the faulty-test MSE: {:.4} → {:.4}",
+                t2[1].mse_mean, t2[3].mse_mean
+            ),
+        ),
+        (
+            t2[3].pearson_r >= 0.9,
+            format!(
+                "fault-trained R under the fault ≥ 0.9: {:.3}",
+                t2[3].pearson_r
+            ),
+        ),
+        (
+            r.terrain[0].accuracy >= 0.97,
+            format!(
+                "terrain accuracy without faults ≥ 97 %: {}",
+                pct(r.terrain[0].accuracy)
+            ),
+        ),
+        (
+            r.terrain[2].accuracy >= 0.95 && r.terrain[2].accuracy > r.terrain[1].accuracy,
+            format!(
+                "with fault training ≥ 95 % and above the untrained case: {} vs {}",
+                pct(r.terrain[2].accuracy),
+                pct(r.terrain[1].accuracy)
+            ),
+        ),
+        (
+            esn.zip(r.baselines.first())
+                .is_some_and(|(e, b)| e.mse < b.mse),
+            "the ESN beats the static knee model".to_string(),
+        ),
+        (
+            r.inputs[2].nmse.flat > r.inputs[1].nmse.flat,
+            format!(
+                "4 joints worse than 8 (flat NMSE {:.4} vs {:.4})",
+                r.inputs[2].nmse.flat, r.inputs[1].nmse.flat
+            ),
+        ),
+    ];
+    for (ok, text) in checks {
+        let _ = writeln!(
+            s,
+            "- {} {text}",
+            if ok { "✔" } else { "✘ **not reproduced:**" }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nWhere echoleg's numbers differ from the paper's: our robot is simulated (no sensor noise on these logs, a stiffer and more regular gait), so healthy errors are lower; our fault windows are scored on their own, which makes the faulty MSE larger than an average over a whole test set would; the terrain test here has fewer windows than the paper's 124, so one window is 2 % of accuracy."
+    );
+    let _ = writeln!(
+        s,
+        "\nTwo findings do not reproduce. (1) An ESN trained *without* faults reacts far more violently to a dead leg here (MSE in the fault windows ~0.25 against the paper's 0.0175): \"dead\" means the normalised input reads 0, the *minimum* torque of the training range, a strong false signal rather than a missing one. (2) Fault training does not rescue the *terrain* readout: under a long (1 000-sample) FR fault its filtered output drifts toward the flat target and slopes are decided as flat (see the confusion matrix). The schedule drops the FR leg in only 1 of 4 fault slots (5 % of the training rows), so the least-squares terrain readout mostly learns healthy data; the GRF readout, which needs only the other legs' torques, does recover (R 0.93). We report this as measured; we did not tune the schedule to pass."
+    );
+    s
+}

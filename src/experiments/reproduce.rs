@@ -1,0 +1,722 @@
+//! `echoleg reproduce`: the paper's experiments on echoleg's own simulated robot, each
+//! figure as mean ± sd over reservoir seeds. Pure: takes the three terrain logs as
+//! [`Table`]s and returns a [`Report`]; the CLI reads files, times and writes.
+//!
+//! How the data are split (the paper's protocol, made explicit):
+//! - The **GRF readout** learns rows `washout .. 80 %` of the flat log. Test sets: the
+//!   other 20 % of flat (reservoir state continuing from training), all of uphill and all
+//!   of downhill (each from a zero state, its first `washout` rows not scored).
+//! - The **terrain readout** needs all three classes, so it learns rows `washout .. 80 %` of
+//!   *each* log, from the same harvested states; its test windows are the last 20 % of each.
+//! - **Test faults** (Table 2, Fig. 7): the front right leg's channels read 0 (normalised)
+//!   for 200 samples in each GRF test set, starting 500 scored samples in. Both the faulty
+//!   and the healthy case are scored over those same windows (600 samples, all legs), so the
+//!   two numbers compare like with like.
+//! - **Terrain under a fault**: the front right leg's Hip2 + Knee read 0 over the terrain
+//!   test rows of uphill and downhill (1 000 + 1 000 = 2 000 samples).
+//! - **Training faults**: the paper's schedule (Hip2 + Knee of one leg, 100 of every 500
+//!   samples, legs in turn) on every training row, for both readouts.
+
+use serde::Serialize;
+
+use super::pipeline::{Run, SoftSensor, TrainConfig, TrainPart, split_point};
+use crate::data::faults::{self, FaultMode, FaultWindow};
+use crate::data::filter::Sos;
+use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
+use crate::data::metrics::{self, Confusion};
+use crate::error::{Error, Result};
+use crate::esn::{ReadoutKind, ReadoutParams};
+
+/// Mean and standard deviation over seeds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stat {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (0 for one seed).
+    pub std: f64,
+}
+
+impl Stat {
+    fn of(v: &[f64]) -> Stat {
+        let n = v.len().max(1) as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let var = if v.len() > 1 {
+            v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
+        } else {
+            0.0
+        };
+        Stat {
+            mean,
+            std: var.sqrt(),
+        }
+    }
+}
+
+/// Table 2: one train × test fault case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table2Entry {
+    /// Trained with the fault schedule.
+    pub train_faults: bool,
+    /// Tested with the front right fault.
+    pub test_faults: bool,
+    /// MSE mean over seeds (normalised units, all legs).
+    pub mse_mean: f64,
+    /// MSE sd over seeds.
+    pub mse_std: f64,
+    /// Pearson R, mean over seeds.
+    pub pearson_r: f64,
+    /// Pearson R, sd over seeds.
+    pub pearson_r_std: f64,
+}
+
+/// Terrain accuracy of one case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TerrainEntry {
+    /// `no_faults`, `test_faults` or `trained_with_faults`.
+    pub case: String,
+    /// Accuracy, mean over seeds.
+    pub accuracy: f64,
+    /// Accuracy, sd over seeds.
+    pub accuracy_std: f64,
+    /// Windows per seed.
+    pub windows: usize,
+    /// Confusion summed over seeds (rows true, columns decided: downhill, flat, uphill).
+    pub confusion: Vec<Vec<usize>>,
+}
+
+/// NMSE per terrain.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PerTerrain {
+    /// Held-out flat.
+    pub flat: f64,
+    /// Uphill.
+    pub uphill: f64,
+    /// Downhill.
+    pub downhill: f64,
+}
+
+/// Fig. 3: one input set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InputsEntry {
+    /// 12 (Hip1 + Hip2 + Knee), 8 (Hip2 + Knee) or 4 (Knee).
+    pub joints: usize,
+    /// NMSE mean over seeds, per terrain.
+    pub nmse: PerTerrain,
+    /// NMSE sd over seeds, per terrain.
+    pub nmse_std: PerTerrain,
+}
+
+/// Fig. 7: NMSE under one kind of front right fault.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultKindEntry {
+    /// `hip2`, `knee` or `both`.
+    pub fault: String,
+    /// Trained with the fault schedule.
+    pub train_faults: bool,
+    /// NMSE over the fault windows, mean over seeds.
+    pub nmse_mean: f64,
+    /// sd over seeds.
+    pub nmse_std: f64,
+}
+
+/// A model scored on the no-fault GRF test sets.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelEntry {
+    /// `static_knee`, `linear_8`, `esn` (baselines) or `rls`, `ridge` (readouts).
+    pub name: String,
+    /// MSE (normalised units, all legs), mean over seeds.
+    pub mse: f64,
+    /// Pearson R, mean over seeds.
+    pub pearson_r: f64,
+}
+
+/// Everything `echoleg reproduce` reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// Reservoir seeds used.
+    pub seeds: Vec<u64>,
+    /// Samples per terrain log.
+    pub samples: PerTerrainCount,
+    /// Table 2.
+    pub table2: Vec<Table2Entry>,
+    /// Terrain classification.
+    pub terrain: Vec<TerrainEntry>,
+    /// Fig. 3.
+    pub inputs: Vec<InputsEntry>,
+    /// Fig. 7.
+    pub fault_kinds: Vec<FaultKindEntry>,
+    /// Baselines against the ESN.
+    pub baselines: Vec<ModelEntry>,
+    /// RLS against ridge (accuracy; the CLI adds training times).
+    pub readouts: Vec<ModelEntry>,
+    /// Series for the figures, from the first seed.
+    pub figures: Figures,
+}
+
+/// Rows per log.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PerTerrainCount {
+    /// Flat.
+    pub flat: usize,
+    /// Uphill.
+    pub uphill: usize,
+    /// Downhill.
+    pub downhill: usize,
+}
+
+/// Series behind the report's figures (first seed), in original units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Figures {
+    /// First and one-past-last sample of the FR fault window in the flat tail.
+    pub fault_window: [usize; 2],
+    /// Flat log rows shown (around the fault window).
+    pub rows: [usize; 2],
+    /// Actual FR GRF (N) over `rows`.
+    pub fr_actual: Vec<f64>,
+    /// FR GRF predicted by the ESN trained without faults, FR fault on.
+    pub fr_untrained: Vec<f64>,
+    /// FR GRF predicted by the ESN trained with faults, FR fault on.
+    pub fr_trained: Vec<f64>,
+    /// Terrain test rows of downhill, flat, uphill one after the other: filtered output.
+    pub terrain_filtered: Vec<f64>,
+    /// Their targets.
+    pub terrain_target: Vec<f64>,
+}
+
+const FAULT_LEN: usize = 200;
+const FAULT_OFFSET: usize = 500;
+const WINDOW: usize = 100;
+const FS: f64 = 20.0;
+
+struct Logs {
+    flat: Dataset,
+    uphill: Dataset,
+    downhill: Dataset,
+}
+
+fn mapping(joints: usize) -> ColumnMapping {
+    let inputs = match joints {
+        12 => "*_hip1_tau,*_hip2_tau,*_knee_tau",
+        4 => "*_knee_tau",
+        _ => "*_hip2_tau,*_knee_tau",
+    };
+    ColumnMapping::from_lists(inputs, "*_grf", Some("terrain"))
+}
+
+fn logs(tables: [&Table; 3], joints: usize) -> Result<Logs> {
+    // Inputs in the canonical leg-major order (FL hip2, FL knee, FR hip2, …), whatever the
+    // glob order, so channel groups are per leg.
+    let m = mapping(joints);
+    let mut d = tables.map(|t| t.dataset(&m));
+    let mut take = |i: usize| std::mem::replace(&mut d[i], Err(Error::NotReady(String::new())));
+    let mut out = Logs {
+        flat: take(0)?,
+        uphill: take(1)?,
+        downhill: take(2)?,
+    };
+    for ds in [&mut out.flat, &mut out.uphill, &mut out.downhill] {
+        if ds.terrain.is_none() {
+            return Err(Error::Mapping {
+                file: ds.name.clone(),
+                message: "needs a terrain column".into(),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Input channels of one leg's joints.
+fn channels(names: &[String], leg: &str, joints: &[&str]) -> Vec<usize> {
+    names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.starts_with(leg) && joints.iter().any(|j| n.contains(&format!("_{j}_"))))
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// Channel groups of the paper's training schedule: Hip2 + Knee of each leg.
+fn groups(names: &[String]) -> Vec<Vec<usize>> {
+    ["FL", "FR", "HL", "HR"]
+        .iter()
+        .map(|l| channels(names, l, &["hip2", "knee"]))
+        .filter(|g| !g.is_empty())
+        .collect()
+}
+
+fn schedule(d: &Dataset, end: usize, on: bool) -> Result<Vec<FaultWindow>> {
+    if !on {
+        return Ok(Vec::new());
+    }
+    faults::schedule(end, &groups(&d.input_names), 500, 100, FaultMode::Dead)
+}
+
+/// A trained sensor with its runs over the three logs (no test faults).
+struct Trained {
+    sensor: SoftSensor,
+    flat_end: usize,
+}
+
+fn train(logs: &Logs, config: &TrainConfig, with_faults: bool, terrain: bool) -> Result<Trained> {
+    let flat_end = split_point(logs.flat.len(), 0.8)?;
+    let fs = schedule(&logs.flat, flat_end, with_faults)?;
+    let (mut sensor, mut runs) = SoftSensor::train_parts(
+        &[TrainPart {
+            data: &logs.flat,
+            train_end: flat_end,
+            faults: &fs,
+        }],
+        config,
+    )?;
+    if terrain {
+        let washout = config.reservoir.washout;
+        let flat_run = runs.remove(0);
+        let mut parts_runs: Vec<(Run, &Dataset, usize)> = vec![(flat_run, &logs.flat, flat_end)];
+        for d in [&logs.uphill, &logs.downhill] {
+            let end = split_point(d.len(), 0.8)?;
+            let r = sensor.run(d, &schedule(d, end, with_faults)?)?;
+            parts_runs.push((r, d, end));
+        }
+        let parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = parts_runs
+            .iter()
+            .map(|(r, d, end)| {
+                (
+                    r,
+                    d.terrain.as_deref().unwrap_or(&[]),
+                    washout.min(*end)..*end,
+                )
+            })
+            .collect();
+        sensor.train_terrain(&parts)?;
+    }
+    Ok(Trained { sensor, flat_end })
+}
+
+/// Scored rows of the three GRF test sets: (dataset, first row, end row).
+fn test_sets<'a>(logs: &'a Logs, t: &Trained, washout: usize) -> [(&'a Dataset, usize, usize); 3] {
+    [
+        (&logs.flat, t.flat_end, logs.flat.len()),
+        (&logs.uphill, washout, logs.uphill.len()),
+        (&logs.downhill, washout, logs.downhill.len()),
+    ]
+}
+
+/// Pooled scores over row ranges of runs: (MSE, NMSE, R), each the mean over targets.
+fn pooled(parts: &[(&Run, usize, usize)], nt: usize) -> (f64, f64, f64) {
+    let (mut mse, mut nmse, mut r) = (0.0, 0.0, 0.0);
+    for c in 0..nt {
+        let mut p = Vec::new();
+        let mut y = Vec::new();
+        for (run, a, b) in parts {
+            for i in *a..*b {
+                p.push(run.prediction[i * nt + c]);
+                y.push(run.truth[i * nt + c]);
+            }
+        }
+        mse += metrics::mse(&p, &y);
+        nmse += metrics::nmse(&p, &y);
+        r += metrics::pearson_r(&p, &y);
+    }
+    let k = nt.max(1) as f64;
+    (mse / k, nmse / k, r / k)
+}
+
+/// Runs the sensor over the three test sets with `fault` channels off for 200 samples,
+/// 500 scored samples in; returns the runs and the windows' rows.
+fn fault_runs(
+    t: &mut Trained,
+    logs: &Logs,
+    washout: usize,
+    fault: &[usize],
+) -> Result<Vec<(Run, usize, usize)>> {
+    let sets = test_sets(logs, t, washout);
+    let mut out = Vec::new();
+    for (d, from, _) in sets {
+        let start = from + FAULT_OFFSET;
+        let w = FaultWindow {
+            channels: fault.to_vec(),
+            start,
+            end: start + FAULT_LEN,
+            mode: FaultMode::Dead,
+        };
+        let windows = if fault.is_empty() { vec![] } else { vec![w] };
+        out.push((
+            t.sensor.run(d, &windows)?,
+            start,
+            (start + FAULT_LEN).min(d.len()),
+        ));
+    }
+    Ok(out)
+}
+
+fn terrain_accuracy(
+    t: &mut Trained,
+    logs: &Logs,
+    fault: &[usize],
+) -> Result<(f64, Confusion, Vec<f64>, Vec<f64>)> {
+    let mut pairs = Vec::new();
+    let (mut filtered_all, mut target_all) = (Vec::new(), Vec::new());
+    let sos = Sos::butterworth_lowpass(5, 0.5, FS)?;
+    for d in [&logs.downhill, &logs.flat, &logs.uphill] {
+        let end = split_point(d.len(), 0.8)?;
+        // The fault hits the uphill and downhill test rows (2 × 1 000 samples).
+        let healthy = fault.is_empty() || d.name == logs.flat.name;
+        let windows = if healthy {
+            vec![]
+        } else {
+            vec![FaultWindow {
+                channels: fault.to_vec(),
+                start: end,
+                end: d.len(),
+                mode: FaultMode::Dead,
+            }]
+        };
+        let run = t.sensor.run(d, &windows)?;
+        let out = t.sensor.terrain_output(&run)?;
+        // Causal filter over the whole run (as live), windows over the test rows only.
+        let filtered = sos.filter(&out);
+        let labels = d.terrain.as_deref().unwrap_or(&[]);
+        let mut s = end;
+        while s + WINDOW <= d.len() {
+            let mean = filtered[s..s + WINDOW].iter().sum::<f64>() / WINDOW as f64;
+            pairs.push((labels[s].index(), Terrain::nearest(mean).index()));
+            s += WINDOW;
+        }
+        filtered_all.extend_from_slice(&filtered[end..]);
+        target_all.extend(labels[end..].iter().map(|l| l.target()));
+    }
+    let c = Confusion::from_pairs(&Terrain::LABELS, pairs);
+    Ok((c.accuracy(), c, filtered_all, target_all))
+}
+
+/// A linear map from instantaneous inputs (no reservoir) fitted on the flat training
+/// rows; `per_leg` fits each leg's GRF from that leg's knee torque alone (Sun et al. 2020).
+fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(f64, f64)> {
+    let t = train(logs, config, false, false)?;
+    let s = &t.sensor;
+    let washout = config.reservoir.washout;
+    let ni = s.input_names.len();
+    let nt = s.target_names.len();
+    let params = ReadoutParams {
+        kind: ReadoutKind::Ridge,
+        ridge: 1e-9,
+        ..ReadoutParams::default()
+    };
+    let xin = |d: &Dataset| s.input_norm.transform(&d.inputs);
+    let yin = |d: &Dataset| s.target_norm.transform(&d.targets);
+    let (x, y) = (xin(&logs.flat), yin(&logs.flat));
+    let rows = washout..t.flat_end;
+    let pick = |x: &[f64], cols: &[usize], r: std::ops::Range<usize>| -> Vec<f64> {
+        r.flat_map(|i| cols.iter().map(move |&c| x[i * ni + c]))
+            .collect()
+    };
+    let legs = ["FL", "FR", "HL", "HR"];
+    // Per target: which input columns feed it.
+    let cols: Vec<Vec<usize>> = (0..nt)
+        .map(|k| {
+            if per_leg {
+                let leg = legs
+                    .iter()
+                    .find(|l| s.target_names[k].starts_with(**l))
+                    .copied()
+                    .unwrap_or("");
+                channels(&s.input_names, leg, &["knee"])
+            } else {
+                (0..ni).collect()
+            }
+        })
+        .collect();
+    let maps = cols
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let yk: Vec<f64> = rows.clone().map(|i| y[i * nt + k]).collect();
+            crate::esn::Readout::fit(&params, &pick(&x, c, rows.clone()), &yk, 1)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut runs = Vec::new();
+    for (d, from, to) in test_sets(logs, &t, washout) {
+        let (xd, yd) = (xin(d), yin(d));
+        let mut pred = vec![0.0; d.len() * nt];
+        for (k, m) in maps.iter().enumerate() {
+            let p = m.predict(&pick(&xd, &cols[k], 0..d.len()))?;
+            for i in 0..d.len() {
+                pred[i * nt + k] = p[i];
+            }
+        }
+        runs.push((
+            Run {
+                states: vec![],
+                features: vec![],
+                inputs: vec![],
+                prediction: pred,
+                truth: yd,
+            },
+            from,
+            to,
+        ));
+    }
+    let parts: Vec<(&Run, usize, usize)> = runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+    let (mse, _, r) = pooled(&parts, nt);
+    Ok((mse, r))
+}
+
+/// Runs every experiment for `seeds` reservoir seeds (`first_seed`, `first_seed + 1`, …).
+/// `progress(done, total)` is called after each seed.
+pub fn reproduce(
+    flat: &Table,
+    uphill: &Table,
+    downhill: &Table,
+    seeds: usize,
+    first_seed: u64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Report> {
+    if seeds == 0 {
+        return Err(Error::param("seeds", 0, "must be at least 1"));
+    }
+    let tables = [flat, uphill, downhill];
+    let by_joints = [12, 8, 4].map(|j| logs(tables, j));
+    let [l12, l8, l4] = by_joints;
+    let (l12, l8, l4) = (l12?, l8?, l4?);
+    let seed_list: Vec<u64> = (0..seeds as u64).map(|k| first_seed + k).collect();
+    let fr_both = channels(&l8.flat.input_names, "FR", &["hip2", "knee"]);
+    let fr_hip2 = channels(&l8.flat.input_names, "FR", &["hip2"]);
+    let fr_knee = channels(&l8.flat.input_names, "FR", &["knee"]);
+    let fr_target = l8
+        .flat
+        .target_names
+        .iter()
+        .position(|n| n.starts_with("FR"));
+
+    let mut t2 = vec![(Vec::new(), Vec::new()); 4];
+    let mut terr: Vec<(Vec<f64>, Vec<Vec<usize>>, usize)> =
+        vec![(Vec::new(), vec![vec![0; 3]; 3], 0); 3];
+    let mut inputs: Vec<[Vec<f64>; 3]> = vec![
+        [vec![], vec![], vec![]],
+        [vec![], vec![], vec![]],
+        [vec![], vec![], vec![]],
+    ];
+    let mut kinds: Vec<Vec<f64>> = vec![Vec::new(); 6];
+    let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 5];
+    let mut figures = None;
+
+    for (k, &seed) in seed_list.iter().enumerate() {
+        let mut config = TrainConfig::default();
+        config.reservoir.seed = seed;
+        let washout = config.reservoir.washout;
+        // (a) inputs 12 / 8 / 4, no faults.
+        for (i, logs) in [&l12, &l8, &l4].into_iter().enumerate() {
+            let mut t = train(logs, &config, false, false)?;
+            for (j, (d, from, to)) in test_sets(logs, &t, washout).into_iter().enumerate() {
+                let run = t.sensor.run(d, &[])?;
+                inputs[i][j].push(pooled(&[(&run, from, to)], run.truth.len() / d.len()).1);
+            }
+        }
+        // Table 2, Fig. 7, terrain: 8 joints, trained without and with the fault schedule.
+        for (ti, with_faults) in [false, true].into_iter().enumerate() {
+            let mut t = train(&l8, &config, with_faults, true)?;
+            let nt = t.sensor.target_names.len();
+            for (fi, fault) in [Vec::new(), fr_both.clone()].into_iter().enumerate() {
+                let runs = fault_runs(&mut t, &l8, washout, &fault)?;
+                let parts: Vec<(&Run, usize, usize)> =
+                    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+                let (mse, _, r) = pooled(&parts, nt);
+                t2[ti * 2 + fi].0.push(mse);
+                t2[ti * 2 + fi].1.push(r);
+                if k == 0 && fi == 1 {
+                    let fig: &mut Figures = figures.get_or_insert_with(|| Figures {
+                        fault_window: [runs[0].1, runs[0].2],
+                        rows: [
+                            runs[0].1.saturating_sub(100),
+                            (runs[0].2 + 100).min(l8.flat.len()),
+                        ],
+                        fr_actual: vec![],
+                        fr_untrained: vec![],
+                        fr_trained: vec![],
+                        terrain_filtered: vec![],
+                        terrain_target: vec![],
+                    });
+                    if let Some(c) = fr_target {
+                        let (a, b) = (fig.rows[0], fig.rows[1]);
+                        let s = &t.sensor.target_norm;
+                        let orig = |v: &[f64]| -> Vec<f64> {
+                            (a..b)
+                                .map(|i| v[i * nt + c] * s.scale[c] + s.offset[c])
+                                .collect()
+                        };
+                        fig.fr_actual = orig(&runs[0].0.truth);
+                        if with_faults {
+                            fig.fr_trained = orig(&runs[0].0.prediction);
+                        } else {
+                            fig.fr_untrained = orig(&runs[0].0.prediction);
+                        }
+                    }
+                }
+            }
+            for (ki, fault) in [&fr_hip2, &fr_knee, &fr_both].into_iter().enumerate() {
+                let runs = fault_runs(&mut t, &l8, washout, fault)?;
+                let parts: Vec<(&Run, usize, usize)> =
+                    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+                kinds[ti * 3 + ki].push(pooled(&parts, nt).1);
+            }
+            let cases: Vec<(usize, Vec<usize>)> = if with_faults {
+                vec![(2, fr_both.clone())]
+            } else {
+                vec![(0, vec![]), (1, fr_both.clone())]
+            };
+            for (ci, fault) in cases {
+                let (acc, conf, filtered, target) = terrain_accuracy(&mut t, &l8, &fault)?;
+                terr[ci].0.push(acc);
+                terr[ci].2 = conf.total();
+                for (i, row) in conf.counts.iter().enumerate() {
+                    for (j, n) in row.iter().enumerate() {
+                        terr[ci].1[i][j] += n;
+                    }
+                }
+                if k == 0 && ci == 0 {
+                    if let Some(f) = figures.as_mut() {
+                        f.terrain_filtered = filtered;
+                        f.terrain_target = target;
+                    }
+                }
+            }
+            if !with_faults {
+                // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
+                let mut parts_runs = Vec::new();
+                for (d, from, to) in test_sets(&l8, &t, washout) {
+                    parts_runs.push((t.sensor.run(d, &[])?, from, to));
+                }
+                let parts: Vec<(&Run, usize, usize)> =
+                    parts_runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+                let (mse, _, r) = pooled(&parts, nt);
+                models[2].0.push(mse);
+                models[2].1.push(r);
+                models[3].0.push(mse);
+                models[3].1.push(r);
+            }
+        }
+        // (f) ridge on the same reservoir and data.
+        let mut ridge_cfg = config.clone();
+        ridge_cfg.readout.kind = ReadoutKind::Ridge;
+        let mut t = train(&l8, &ridge_cfg, false, false)?;
+        let nt = t.sensor.target_names.len();
+        let mut parts_runs = Vec::new();
+        for (d, from, to) in test_sets(&l8, &t, washout) {
+            parts_runs.push((t.sensor.run(d, &[])?, from, to));
+        }
+        let parts: Vec<(&Run, usize, usize)> =
+            parts_runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+        let (mse, _, r) = pooled(&parts, nt);
+        models[4].0.push(mse);
+        models[4].1.push(r);
+        progress(k + 1, seeds);
+    }
+    // (e) baselines do not depend on the seed.
+    let config = TrainConfig::default();
+    let (m0, r0) = linear_baseline(&l8, &config, true)?;
+    let (m1, r1) = linear_baseline(&l8, &config, false)?;
+    models[0] = (vec![m0], vec![r0]);
+    models[1] = (vec![m1], vec![r1]);
+
+    let entry = |name: &str, i: usize| ModelEntry {
+        name: name.into(),
+        mse: Stat::of(&models[i].0).mean,
+        pearson_r: Stat::of(&models[i].1).mean,
+    };
+    let per = |v: &[Vec<f64>; 3], sd: bool| {
+        let f = |x: &Vec<f64>| {
+            if sd {
+                Stat::of(x).std
+            } else {
+                Stat::of(x).mean
+            }
+        };
+        PerTerrain {
+            flat: f(&v[0]),
+            uphill: f(&v[1]),
+            downhill: f(&v[2]),
+        }
+    };
+    Ok(Report {
+        seeds: seed_list,
+        samples: PerTerrainCount {
+            flat: l8.flat.len(),
+            uphill: l8.uphill.len(),
+            downhill: l8.downhill.len(),
+        },
+        table2: (0..4)
+            .map(|i| Table2Entry {
+                train_faults: i >= 2,
+                test_faults: i % 2 == 1,
+                mse_mean: Stat::of(&t2[i].0).mean,
+                mse_std: Stat::of(&t2[i].0).std,
+                pearson_r: Stat::of(&t2[i].1).mean,
+                pearson_r_std: Stat::of(&t2[i].1).std,
+            })
+            .collect(),
+        terrain: ["no_faults", "test_faults", "trained_with_faults"]
+            .iter()
+            .enumerate()
+            .map(|(i, c)| TerrainEntry {
+                case: c.to_string(),
+                accuracy: Stat::of(&terr[i].0).mean,
+                accuracy_std: Stat::of(&terr[i].0).std,
+                windows: terr[i].2,
+                confusion: terr[i].1.clone(),
+            })
+            .collect(),
+        inputs: [12, 8, 4]
+            .iter()
+            .enumerate()
+            .map(|(i, &j)| InputsEntry {
+                joints: j,
+                nmse: per(&inputs[i], false),
+                nmse_std: per(&inputs[i], true),
+            })
+            .collect(),
+        fault_kinds: (0..6)
+            .map(|i| FaultKindEntry {
+                fault: ["hip2", "knee", "both"][i % 3].into(),
+                train_faults: i >= 3,
+                nmse_mean: Stat::of(&kinds[i]).mean,
+                nmse_std: Stat::of(&kinds[i]).std,
+            })
+            .collect(),
+        baselines: vec![
+            entry("static_knee", 0),
+            entry("linear_8", 1),
+            entry("esn", 2),
+        ],
+        readouts: vec![entry("rls", 3), entry("ridge", 4)],
+        figures: figures.ok_or_else(|| Error::NotReady("no figures".into()))?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stat_is_mean_and_sample_sd() {
+        let s = Stat::of(&[1.0, 2.0, 3.0]);
+        assert!((s.mean - 2.0).abs() < 1e-15 && (s.std - 1.0).abs() < 1e-15);
+        assert_eq!(Stat::of(&[4.0]).std, 0.0);
+    }
+
+    #[test]
+    fn channel_groups_are_hip2_and_knee_per_leg() {
+        let names: Vec<String> = [
+            "FL_hip2_tau",
+            "FL_knee_tau",
+            "FR_hip2_tau",
+            "FR_knee_tau",
+            "HL_knee_tau",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        assert_eq!(channels(&names, "FR", &["hip2", "knee"]), vec![2, 3]);
+        assert_eq!(channels(&names, "FR", &["knee"]), vec![3]);
+        assert_eq!(groups(&names), vec![vec![0, 1], vec![2, 3], vec![4]]);
+    }
+}
