@@ -321,6 +321,18 @@ fn pooled(parts: &[(&Run, usize, usize)], nt: usize) -> (f64, f64, f64) {
     (mse / k, nmse / k, r / k)
 }
 
+/// (MSE, R) over the three GRF test sets without faults.
+fn healthy(t: &mut Trained, logs: &Logs, washout: usize) -> Result<(f64, f64)> {
+    let nt = t.sensor.target_names.len();
+    let mut runs = Vec::new();
+    for (d, from, to) in test_sets(logs, t, washout) {
+        runs.push((t.sensor.run(d, &[])?, from, to));
+    }
+    let parts: Vec<(&Run, usize, usize)> = runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+    let (mse, _, r) = pooled(&parts, nt);
+    Ok((mse, r))
+}
+
 /// Runs the sensor over the three test sets with `fault` channels off for 200 samples,
 /// 500 scored samples in; returns the runs and the windows' rows.
 fn fault_runs(
@@ -582,13 +594,7 @@ pub fn reproduce(
             }
             if !with_faults {
                 // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
-                let mut parts_runs = Vec::new();
-                for (d, from, to) in test_sets(&l8, &t, washout) {
-                    parts_runs.push((t.sensor.run(d, &[])?, from, to));
-                }
-                let parts: Vec<(&Run, usize, usize)> =
-                    parts_runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-                let (mse, _, r) = pooled(&parts, nt);
+                let (mse, r) = healthy(&mut t, &l8, washout)?;
                 models[2].0.push(mse);
                 models[2].1.push(r);
                 models[3].0.push(mse);
@@ -599,14 +605,7 @@ pub fn reproduce(
         let mut ridge_cfg = config.clone();
         ridge_cfg.readout.kind = ReadoutKind::Ridge;
         let mut t = train(&l8, &ridge_cfg, false, false)?;
-        let nt = t.sensor.target_names.len();
-        let mut parts_runs = Vec::new();
-        for (d, from, to) in test_sets(&l8, &t, washout) {
-            parts_runs.push((t.sensor.run(d, &[])?, from, to));
-        }
-        let parts: Vec<(&Run, usize, usize)> =
-            parts_runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-        let (mse, _, r) = pooled(&parts, nt);
+        let (mse, r) = healthy(&mut t, &l8, washout)?;
         models[4].0.push(mse);
         models[4].1.push(r);
         progress(k + 1, seeds);
