@@ -86,7 +86,7 @@ fn stats(slope: f64) -> &'static Stats {
     cell.get_or_init(|| run(slope))
 }
 
-fn check(name: &str, slope: f64, check_speed: bool) {
+fn check(name: &str, slope: f64) {
     let s = stats(slope);
     eprintln!(
         "{name}: speed {:.3} m/s, ΣGRF/(mg cos θ) {:.3}, front {:.3}, diag {:.2?}, lateral {:.2?}, duty {:.2?}, max |τ| {:.2}, height {:.3?}, tilt {:.2}",
@@ -100,13 +100,11 @@ fn check(name: &str, slope: f64, check_speed: bool) {
         s.height,
         s.max_tilt
     );
-    if check_speed {
-        assert!(
-            s.speed >= 0.05,
-            "{name}: walks forward at {:.3} m/s < 0.05",
-            s.speed
-        );
-    }
+    assert!(
+        s.speed >= 0.05,
+        "{name}: walks forward at {:.3} m/s < 0.05",
+        s.speed
+    );
     assert!(
         (s.weight_ratio - 1.0).abs() <= 0.05,
         "{name}: mean ΣGRF is {:.3} × m g cos θ",
@@ -146,25 +144,17 @@ fn check(name: &str, slope: f64, check_speed: bool) {
 
 #[test]
 fn flat_ground() {
-    check("flat", 0.0, true);
+    check("flat", 0.0);
 }
 
 #[test]
 fn downhill_5_degrees() {
-    check("downhill", -5.0, true);
+    check("downhill", -5.0);
 }
 
 #[test]
-fn uphill_5_degrees_except_speed() {
-    check("uphill", 5.0, false);
-}
-
-/// Known failure (docs/simulator.md): uphill the feet slip and the robot makes 0.045 m/s.
-#[test]
-#[ignore = "known: uphill +5° walks 0.045 m/s < 0.05 (stance feet slip); see docs/simulator.md"]
-fn uphill_walks_at_least_5_cm_per_second() {
-    let s = stats(5.0);
-    assert!(s.speed >= 0.05, "uphill speed {:.3} m/s", s.speed);
+fn uphill_5_degrees() {
+    check("uphill", 5.0);
 }
 
 #[test]

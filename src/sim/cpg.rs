@@ -15,7 +15,7 @@ pub const TROT: [f64; 4] = [0.0, PI, PI, 0.0];
 /// | `frequency` | 1.0 Hz | stepping frequency (gait cycles per second) |
 /// | `stride` | 0.06 m | foot travel during stance |
 /// | `lift` | 0.025 m | foot lift at mid-swing |
-/// | `duty` | 0.6 | commanded fraction of a cycle in stance |
+/// | `duty` | 0.65 | commanded fraction of a cycle in stance |
 /// | `height` | 0.13 m | hip height above the ground in stance |
 /// | `coupling` | 4.0 1/s | oscillator coupling strength |
 /// | `variation` | 0.03 | seeded per-run relative spread of frequency and stride |
@@ -56,7 +56,7 @@ impl Default for GaitParams {
             frequency: 1.0,
             stride: 0.06,
             lift: 0.025,
-            duty: 0.6,
+            duty: 0.65,
             height: 0.13,
             coupling: 4.0,
             variation: 0.03,
