@@ -408,7 +408,11 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     }
     let _ = writeln!(
         s,
-        "\n(g), the paper's §3.2 small network on a real robot (15 units, FR only, filtered currents), is not reproduced yet.\n"
+        "\n## §3.2's small network (15 units, FR leg only)\n\nFR Hip2 + Knee torques with sensor noise (sd {} N·m), 5th-order 1.5 Hz Butterworth (causal), z-score, {} patterns split 80 / 20, to the FR GRF: MSE {:.3} (z-score units), R {:.3}. The paper, on the real robot with motor currents: MSE 0.5, R 0.72.\n",
+        r.small_network.noise_sd,
+        r.small_network.samples,
+        r.small_network.mse,
+        r.small_network.pearson_r
     );
 
     let _ = writeln!(s, "## Discussion\n");

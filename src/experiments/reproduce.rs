@@ -130,6 +130,21 @@ pub struct ModelEntry {
     pub pearson_r: f64,
 }
 
+/// §3.2's small network: 15 units, front right leg only, noisy and filtered inputs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SmallEntry {
+    /// Reservoir units.
+    pub units: usize,
+    /// Patterns (the first ones of the flat log), split 80 / 20.
+    pub samples: usize,
+    /// Sensor noise added to the two torques (N·m, sd).
+    pub noise_sd: f64,
+    /// MSE on the held-out 20 % (z-score units), mean over seeds.
+    pub mse: f64,
+    /// Pearson R there, mean over seeds.
+    pub pearson_r: f64,
+}
+
 /// Everything `echoleg reproduce` reports.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
@@ -149,6 +164,8 @@ pub struct Report {
     pub baselines: Vec<ModelEntry>,
     /// RLS against ridge (accuracy; the CLI adds training times).
     pub readouts: Vec<ModelEntry>,
+    /// (g) §3.2's small network.
+    pub small_network: SmallEntry,
     /// Series for the figures, from the first seed.
     pub figures: Figures,
 }
@@ -473,6 +490,43 @@ fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(
     Ok((mse, r))
 }
 
+const SMALL_UNITS: usize = 15;
+const SMALL_SAMPLES: usize = 3000;
+const SMALL_NOISE: f64 = 0.1;
+
+/// (g) §3.2: 15 units, the front right leg's Hip2 + Knee torques with seeded Gaussian-like
+/// sensor noise (sd 0.1 N·m), low-passed by a 5th-order 1.5 Hz Butterworth (causal),
+/// z-scored, to its GRF; the first 3 000 flat samples split 80 / 20. Returns (MSE, R).
+fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
+    use rand::{RngExt, SeedableRng};
+    let m = ColumnMapping::from_lists("FR_hip2_tau,FR_knee_tau", "FR_grf", None);
+    let mut d = flat.dataset(&m)?;
+    let n = d.len().min(SMALL_SAMPLES);
+    d = d.slice(0, n);
+    let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed ^ 0x5EED);
+    let sos = Sos::butterworth_lowpass(5, 1.5, FS)?;
+    for c in 0..2 {
+        let noisy: Vec<f64> = (0..n)
+            .map(|i| {
+                let e: f64 =
+                    (0..4).map(|_| rng.random_range(-1.0..1.0)).sum::<f64>() * (0.75f64).sqrt();
+                d.inputs[i * 2 + c] + SMALL_NOISE * e
+            })
+            .collect();
+        for (i, v) in sos.filter(&noisy).into_iter().enumerate() {
+            d.inputs[i * 2 + c] = v;
+        }
+    }
+    let mut config = TrainConfig::default();
+    config.reservoir.units = SMALL_UNITS;
+    config.reservoir.seed = seed;
+    config.scaling = crate::data::normalize::Scaling::ZScore;
+    let end = split_point(n, 0.8)?;
+    let (sensor, run) = SoftSensor::train(&d, end, &config, &[])?;
+    let e = sensor.score("small", &run, end, n);
+    Ok((e.mse, e.pearson_r))
+}
+
 /// Runs every experiment for `seeds` reservoir seeds (`first_seed`, `first_seed + 1`, …).
 /// `progress(done, total)` is called after each seed.
 pub fn reproduce(
@@ -511,6 +565,7 @@ pub fn reproduce(
     let mut kinds: Vec<Vec<f64>> = vec![Vec::new(); 6];
     let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 5];
     let mut figures = None;
+    let mut small: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
 
     for (k, &seed) in seed_list.iter().enumerate() {
         let mut config = TrainConfig::default();
@@ -608,6 +663,9 @@ pub fn reproduce(
         let (mse, r) = healthy(&mut t, &l8, washout)?;
         models[4].0.push(mse);
         models[4].1.push(r);
+        let (mse, r) = small_network(flat, seed)?;
+        small.0.push(mse);
+        small.1.push(r);
         progress(k + 1, seeds);
     }
     // (e) baselines do not depend on the seed.
@@ -687,6 +745,13 @@ pub fn reproduce(
             entry("esn", 2),
         ],
         readouts: vec![entry("rls", 3), entry("ridge", 4)],
+        small_network: SmallEntry {
+            units: SMALL_UNITS,
+            samples: SMALL_SAMPLES.min(l8.flat.len()),
+            noise_sd: SMALL_NOISE,
+            mse: Stat::of(&small.0).mean,
+            pearson_r: Stat::of(&small.1).mean,
+        },
         figures: figures.ok_or_else(|| Error::NotReady("no figures".into()))?,
     })
 }
