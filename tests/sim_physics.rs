@@ -2,6 +2,7 @@
 //! (seed 2, the seed of the shipped dataset): it walks without falling, never exceeds the
 //! servo torque, carries its weight (mean ΣGRF = m g cos θ), trots (diagonals together,
 //! lateral pairs alternating), and shifts its load with the slope.
+use echoleg::data::metrics::pearson_r;
 use echoleg::sim::{G, SimParams, Simulator, to_csv};
 use std::sync::OnceLock;
 
@@ -18,15 +19,6 @@ struct Stats {
     max_tau: f64,
     height: [f64; 2],
     max_tilt: f64,
-}
-
-fn corr(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len() as f64;
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let c: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
-    c / (va * vb).sqrt()
 }
 
 fn run(slope: f64) -> Stats {
@@ -60,8 +52,8 @@ fn run(slope: f64) -> Stats {
         speed: (s[s.len() - 1].base_x - s[0].base_x) / (s[s.len() - 1].t - s[0].t),
         weight_ratio: total / n / weight,
         front_share: front / total,
-        diag: [corr(&leg(0), &leg(3)), corr(&leg(1), &leg(2))],
-        lateral: [corr(&leg(0), &leg(1)), corr(&leg(2), &leg(3))],
+        diag: [pearson_r(&leg(0), &leg(3)), pearson_r(&leg(1), &leg(2))],
+        lateral: [pearson_r(&leg(0), &leg(1)), pearson_r(&leg(2), &leg(3))],
         duty,
         max_tau,
         height: [

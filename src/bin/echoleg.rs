@@ -1,6 +1,6 @@
 //! The `echoleg` command line: evaluate, simulate, reproduce, bench.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -114,34 +114,39 @@ enum Command {
     },
 }
 
-fn read_dataset(path: &PathBuf, mapping: &ColumnMapping) -> Result<Dataset> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error::File {
-        file: name.clone(),
-        message: format!("cannot be read: {e}"),
-    })?;
-    Table::parse(&name, &bytes)?.dataset(mapping)
+/// The error for a file that cannot be read or written.
+fn io_error(path: &Path, verb: &str, e: std::io::Error) -> Error {
+    Error::File {
+        file: path.display().to_string(),
+        message: format!("cannot be {verb}: {e}"),
+    }
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| io_error(path, "read", e))
+}
+
+fn write_file(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| io_error(path, "written", e))
+}
+
+fn read_dataset(path: &Path, mapping: &ColumnMapping) -> Result<Dataset> {
+    Table::parse(&path.display().to_string(), &read_file(path)?)?.dataset(mapping)
 }
 
 /// Reads `dir/{name}.csv`, or `dir/{name}.csv.gz` decompressed.
-fn read_log(dir: &std::path::Path, name: &str) -> Result<Table> {
+fn read_log(dir: &Path, name: &str) -> Result<Table> {
     let plain = dir.join(format!("{name}.csv"));
     let gz = dir.join(format!("{name}.csv.gz"));
-    let io = |p: &std::path::Path, e: std::io::Error| Error::File {
-        file: p.display().to_string(),
-        message: format!("cannot be read: {e}"),
-    };
     let (path, bytes) = if plain.exists() {
-        (
-            plain.clone(),
-            std::fs::read(&plain).map_err(|e| io(&plain, e))?,
-        )
+        let bytes = read_file(&plain)?;
+        (plain, bytes)
     } else {
-        let raw = std::fs::read(&gz).map_err(|e| io(&gz, e))?;
+        let raw = read_file(&gz)?;
         let mut out = Vec::new();
         std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(raw.as_slice()), &mut out)
-            .map_err(|e| io(&gz, e))?;
-        (gz.clone(), out)
+            .map_err(|e| io_error(&gz, "read", e))?;
+        (gz, out)
     };
     Table::parse(&path.display().to_string(), &bytes)
 }
@@ -180,20 +185,14 @@ fn reproduce(
         total_s: t0.elapsed().as_secs_f64(),
     };
     if let Some(path) = &out {
-        let write = |p: &std::path::Path, text: &str| {
-            std::fs::write(p, text).map_err(|e| Error::File {
-                file: p.display().to_string(),
-                message: format!("cannot be written: {e}"),
-            })
-        };
         let command = format!(
             "echoleg reproduce --seeds {seeds} --first-seed {first_seed} --out {}",
             path.display()
         );
-        write(path, &report::markdown(&report, &timings, &command))?;
+        write_file(path, &report::markdown(&report, &timings, &command))?;
         let dir = path.parent().unwrap_or(std::path::Path::new("."));
         for (name, svg) in report::figures(&report) {
-            write(&dir.join(name), &svg)?;
+            write_file(&dir.join(name), &svg)?;
         }
         eprintln!("wrote {} and its figures", path.display());
     }
@@ -390,10 +389,7 @@ fn run(cli: Cli) -> Result<()> {
             let mut sim = Simulator::new(params)?;
             let samples = sim.run(seconds)?;
             let text = echoleg::sim::to_csv(&samples, echoleg::sim::terrain_label(slope));
-            std::fs::write(&out, text).map_err(|e| Error::File {
-                file: out.display().to_string(),
-                message: format!("cannot be written: {e}"),
-            })?;
+            write_file(&out, &text)?;
             eprintln!(
                 "wrote {} samples ({seconds} s, slope {slope}°) to {}",
                 samples.len(),

@@ -326,6 +326,27 @@ impl SoftSensor {
     }
 }
 
+/// Per-target (MSE, NMSE, R) over row ranges `from .. to` of several runs pooled together.
+pub fn pooled_scores(parts: &[(&Run, usize, usize)], nt: usize) -> Vec<(f64, f64, f64)> {
+    (0..nt)
+        .map(|c| {
+            let mut p = Vec::new();
+            let mut y = Vec::new();
+            for (run, a, b) in parts {
+                for i in *a..*b {
+                    p.push(run.prediction[i * nt + c]);
+                    y.push(run.truth[i * nt + c]);
+                }
+            }
+            (
+                metrics::mse(&p, &y),
+                metrics::nmse(&p, &y),
+                metrics::pearson_r(&p, &y),
+            )
+        })
+        .collect()
+}
+
 /// Terrain classification of a sequence.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TerrainResult {
@@ -362,6 +383,19 @@ pub fn classify_terrain(
     fs: f64,
     mode: FilterMode,
 ) -> Result<TerrainResult> {
+    classify_terrain_from(output, labels, 0, window, fs, mode)
+}
+
+/// As [`classify_terrain`], but the filter runs over the whole `output` (so it has settled)
+/// and only the windows from sample `from` on are classified.
+pub fn classify_terrain_from(
+    output: &[f64],
+    labels: &[Terrain],
+    from: usize,
+    window: usize,
+    fs: f64,
+    mode: FilterMode,
+) -> Result<TerrainResult> {
     if window == 0 {
         return Err(Error::param("window", 0, "must be at least 1 sample"));
     }
@@ -373,7 +407,7 @@ pub fn classify_terrain(
     let mut pairs = Vec::new();
     let mut decisions = Vec::new();
     let n = output.len().min(labels.len());
-    let mut start = 0;
+    let mut start = from;
     while start + window <= n {
         let w = &filtered[start..start + window];
         let mean = w.iter().sum::<f64>() / window as f64;

@@ -19,11 +19,14 @@
 
 use serde::Serialize;
 
-use super::pipeline::{Run, SoftSensor, TrainConfig, TrainPart, split_point};
+use super::pipeline::{
+    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, pooled_scores,
+    split_point,
+};
 use crate::data::faults::{self, FaultMode, FaultWindow};
 use crate::data::filter::Sos;
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
-use crate::data::metrics::{self, Confusion};
+use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
 use crate::esn::{ReadoutKind, ReadoutParams};
 
@@ -224,14 +227,13 @@ fn logs(tables: [&Table; 3], joints: usize) -> Result<Logs> {
     // Inputs in the canonical leg-major order (FL hip2, FL knee, FR hip2, …), whatever the
     // glob order, so channel groups are per leg.
     let m = mapping(joints);
-    let mut d = tables.map(|t| t.dataset(&m));
-    let mut take = |i: usize| std::mem::replace(&mut d[i], Err(Error::NotReady(String::new())));
-    let mut out = Logs {
-        flat: take(0)?,
-        uphill: take(1)?,
-        downhill: take(2)?,
+    let [flat, uphill, downhill] = tables.map(|t| t.dataset(&m));
+    let out = Logs {
+        flat: flat?,
+        uphill: uphill?,
+        downhill: downhill?,
     };
-    for ds in [&mut out.flat, &mut out.uphill, &mut out.downhill] {
+    for ds in [&out.flat, &out.uphill, &out.downhill] {
         if ds.terrain.is_none() {
             return Err(Error::Mapping {
                 file: ds.name.clone(),
@@ -320,22 +322,10 @@ fn test_sets<'a>(logs: &'a Logs, t: &Trained, washout: usize) -> [(&'a Dataset, 
 
 /// Pooled scores over row ranges of runs: (MSE, NMSE, R), each the mean over targets.
 fn pooled(parts: &[(&Run, usize, usize)], nt: usize) -> (f64, f64, f64) {
-    let (mut mse, mut nmse, mut r) = (0.0, 0.0, 0.0);
-    for c in 0..nt {
-        let mut p = Vec::new();
-        let mut y = Vec::new();
-        for (run, a, b) in parts {
-            for i in *a..*b {
-                p.push(run.prediction[i * nt + c]);
-                y.push(run.truth[i * nt + c]);
-            }
-        }
-        mse += metrics::mse(&p, &y);
-        nmse += metrics::nmse(&p, &y);
-        r += metrics::pearson_r(&p, &y);
-    }
+    let per = pooled_scores(parts, nt);
     let k = nt.max(1) as f64;
-    (mse / k, nmse / k, r / k)
+    let sum = |f: fn(&(f64, f64, f64)) -> f64| per.iter().map(f).sum::<f64>() / k;
+    (sum(|p| p.0), sum(|p| p.1), sum(|p| p.2))
 }
 
 /// (MSE, R) over the three GRF test sets without faults.
@@ -385,7 +375,6 @@ fn terrain_accuracy(
 ) -> Result<(f64, Confusion, Vec<f64>, Vec<f64>)> {
     let mut pairs = Vec::new();
     let (mut filtered_all, mut target_all) = (Vec::new(), Vec::new());
-    let sos = Sos::butterworth_lowpass(5, 0.5, FS)?;
     for d in [&logs.downhill, &logs.flat, &logs.uphill] {
         let end = split_point(d.len(), 0.8)?;
         // The fault hits the uphill and downhill test rows (2 × 1 000 samples).
@@ -403,15 +392,14 @@ fn terrain_accuracy(
         let run = t.sensor.run(d, &windows)?;
         let out = t.sensor.terrain_output(&run)?;
         // Causal filter over the whole run (as live), windows over the test rows only.
-        let filtered = sos.filter(&out);
         let labels = d.terrain.as_deref().unwrap_or(&[]);
-        let mut s = end;
-        while s + WINDOW <= d.len() {
-            let mean = filtered[s..s + WINDOW].iter().sum::<f64>() / WINDOW as f64;
-            pairs.push((labels[s].index(), Terrain::nearest(mean).index()));
-            s += WINDOW;
+        let tr = classify_terrain_from(&out, labels, end, WINDOW, FS, FilterMode::Causal)?;
+        for (i, row) in tr.confusion.counts.iter().enumerate() {
+            for (j, &n) in row.iter().enumerate() {
+                pairs.extend(std::iter::repeat_n((i, j), n));
+            }
         }
-        filtered_all.extend_from_slice(&filtered[end..]);
+        filtered_all.extend_from_slice(&tr.filtered[end..]);
         target_all.extend(labels[end..].iter().map(|l| l.target()));
     }
     let c = Confusion::from_pairs(&Terrain::LABELS, pairs);
@@ -498,7 +486,7 @@ const SMALL_NOISE: f64 = 0.1;
 /// sensor noise (sd 0.1 N·m), low-passed by a 5th-order 1.5 Hz Butterworth (causal),
 /// z-scored, to its GRF; the first 3 000 flat samples split 80 / 20. Returns (MSE, R).
 fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
-    use rand::{RngExt, SeedableRng};
+    use rand::SeedableRng;
     let m = ColumnMapping::from_lists("FR_hip2_tau,FR_knee_tau", "FR_grf", None);
     let mut d = flat.dataset(&m)?;
     let n = d.len().min(SMALL_SAMPLES);
@@ -507,11 +495,7 @@ fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
     let sos = Sos::butterworth_lowpass(5, 1.5, FS)?;
     for c in 0..2 {
         let noisy: Vec<f64> = (0..n)
-            .map(|i| {
-                let e: f64 =
-                    (0..4).map(|_| rng.random_range(-1.0..1.0)).sum::<f64>() * (0.75f64).sqrt();
-                d.inputs[i * 2 + c] + SMALL_NOISE * e
-            })
+            .map(|i| d.inputs[i * 2 + c] + crate::sim::sensor_noise(&mut rng, SMALL_NOISE))
             .collect();
         for (i, v) in sos.filter(&noisy).into_iter().enumerate() {
             d.inputs[i * 2 + c] = v;
@@ -563,7 +547,8 @@ pub fn reproduce(
         [vec![], vec![], vec![]],
     ];
     let mut kinds: Vec<Vec<f64>> = vec![Vec::new(); 6];
-    let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 5];
+    // static_knee, linear_8, esn (the RLS readout), ridge.
+    let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 4];
     let mut figures = None;
     let mut small: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
 
@@ -652,8 +637,6 @@ pub fn reproduce(
                 let (mse, r) = healthy(&mut t, &l8, washout)?;
                 models[2].0.push(mse);
                 models[2].1.push(r);
-                models[3].0.push(mse);
-                models[3].1.push(r);
             }
         }
         // (f) ridge on the same reservoir and data.
@@ -661,8 +644,8 @@ pub fn reproduce(
         ridge_cfg.readout.kind = ReadoutKind::Ridge;
         let mut t = train(&l8, &ridge_cfg, false, false)?;
         let (mse, r) = healthy(&mut t, &l8, washout)?;
-        models[4].0.push(mse);
-        models[4].1.push(r);
+        models[3].0.push(mse);
+        models[3].1.push(r);
         let (mse, r) = small_network(flat, seed)?;
         small.0.push(mse);
         small.1.push(r);
@@ -744,7 +727,7 @@ pub fn reproduce(
             entry("linear_8", 1),
             entry("esn", 2),
         ],
-        readouts: vec![entry("rls", 3), entry("ridge", 4)],
+        readouts: vec![entry("rls", 2), entry("ridge", 3)],
         small_network: SmallEntry {
             units: SMALL_UNITS,
             samples: SMALL_SAMPLES.min(l8.flat.len()),

@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use super::model;
 use super::pipeline::{
-    EvalEntry, FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain, split_point,
+    EvalEntry, FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain,
+    pooled_scores, split_point,
 };
 use crate::data::faults::{self, FaultMode, FaultWindow};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
@@ -288,6 +289,21 @@ impl Session {
             .collect()
     }
 
+    /// Rows `0 .. train_end` of a file train the GRF readout (none unless its role is
+    /// train), rows `0 .. terrain_end` the terrain readout (none without labels).
+    fn held_out(&self, d: &Dataset, role: Role) -> Result<(usize, usize)> {
+        let train_end = match role {
+            Role::Train => split_point(d.len(), self.options.split)?,
+            Role::Test | Role::Off => 0,
+        };
+        let terrain_end = if d.terrain.is_some() {
+            split_point(d.len(), self.options.split)?
+        } else {
+            0
+        };
+        Ok((train_end, terrain_end))
+    }
+
     /// Faults of the paper's training schedule for a dataset: Hip2 + Knee of each leg in
     /// turn (legs found from input names), or each input alone when no legs are found.
     pub fn fault_groups(input_names: &[String]) -> Vec<Vec<usize>> {
@@ -317,13 +333,11 @@ impl Session {
         if data.is_empty() {
             return Err(Error::NotReady("load a log first".into()));
         }
-        let train_ends: Vec<usize> = data
+        let ends: Vec<(usize, usize)> = data
             .iter()
-            .map(|(d, r)| match r {
-                Role::Train => split_point(d.len(), self.options.split),
-                Role::Test | Role::Off => Ok(0),
-            })
+            .map(|(d, r)| self.held_out(d, *r))
             .collect::<Result<_>>()?;
+        let train_ends: Vec<usize> = ends.iter().map(|e| e.0).collect();
         let schedules: Vec<Vec<FaultWindow>> = data
             .iter()
             .map(|(d, _)| {
@@ -365,18 +379,13 @@ impl Session {
         }
         let mut harvested = Vec::with_capacity(data.len());
         let mut train_runs = train_runs.into_iter();
-        for ((d, _), &end) in data.iter().zip(&train_ends) {
+        for ((d, _), &(end, terrain_end)) in data.iter().zip(&ends) {
             let run = if end > 0 {
                 train_runs
                     .next()
                     .ok_or_else(|| Error::NotReady("internal: missing run".into()))?
             } else {
                 sensor.run(d, &[])?
-            };
-            let terrain_end = if d.terrain.is_some() {
-                split_point(d.len(), self.options.split)?
-            } else {
-                0
             };
             harvested.push(Harvested {
                 data: d.clone(),
@@ -462,8 +471,7 @@ impl Session {
         let washout = self.config.reservoir.washout;
         let nt = sensor.target_names.len();
         let mut files = Vec::new();
-        let mut all_pred: Vec<Vec<f64>> = vec![Vec::new(); nt];
-        let mut all_truth: Vec<Vec<f64>> = vec![Vec::new(); nt];
+        let mut scored = Vec::with_capacity(self.harvested.len());
         let mut pairs = Vec::new();
         for h in &self.harvested {
             let from = if h.train_end > 0 {
@@ -472,12 +480,7 @@ impl Session {
                 washout
             };
             let scores = sensor.score(&h.data.name, &h.run, from, h.data.len());
-            for r in from.min(h.data.len())..h.data.len() {
-                for c in 0..nt {
-                    all_pred[c].push(h.run.prediction[r * nt + c]);
-                    all_truth[c].push(h.run.truth[r * nt + c]);
-                }
-            }
+            scored.push((&h.run, from.min(h.data.len()), h.data.len()));
             let mut terrain_accuracy = None;
             if let (Some(_), Some(labels)) = (&sensor.terrain, &h.data.terrain) {
                 let tr = self.terrain_result(sensor, h, labels)?;
@@ -497,15 +500,8 @@ impl Session {
                 terrain_accuracy,
             });
         }
-        let target_r: Vec<f64> = (0..nt)
-            .map(|c| crate::data::metrics::pearson_r(&all_pred[c], &all_truth[c]))
-            .collect();
-        let per: Vec<(f64, f64)> = (0..nt)
-            .map(|c| {
-                let m = crate::data::metrics::mse(&all_pred[c], &all_truth[c]);
-                (m, m / crate::data::metrics::variance(&all_truth[c]))
-            })
-            .collect();
+        let per = pooled_scores(&scored, nt);
+        let target_r: Vec<f64> = per.iter().map(|p| p.2).collect();
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         Ok(Evaluation {
             files,
@@ -640,15 +636,7 @@ impl Session {
             }
             let run = sensor.run(&d, &[])?;
             // The same rows are held out as after training, so the scores compare.
-            let train_end = match f.role {
-                Role::Train => split_point(d.len(), self.options.split)?,
-                Role::Test | Role::Off => 0,
-            };
-            let terrain_end = if d.terrain.is_some() {
-                split_point(d.len(), self.options.split)?
-            } else {
-                0
-            };
+            let (train_end, terrain_end) = self.held_out(&d, f.role)?;
             harvested.push(Harvested {
                 data: d,
                 run,

@@ -187,7 +187,8 @@ pub struct Simulator {
     ground: ColliderHandle,
 }
 
-fn noise(rng: &mut ChaCha12Rng, sd: f64) -> f64 {
+/// Seeded sensor noise of standard deviation `sd` (0 for `sd` = 0).
+pub fn sensor_noise(rng: &mut ChaCha12Rng, sd: f64) -> f64 {
     if sd == 0.0 {
         return 0.0;
     }
@@ -406,8 +407,8 @@ impl Simulator {
         let (tn, an) = (self.params.torque_noise, self.params.angle_noise);
         for l in 0..4 {
             for j in 0..3 {
-                s.tau[l][j] = s.tau[l][j] * inv + noise(&mut self.rng, tn);
-                s.q[l][j] = s.q[l][j] * inv + noise(&mut self.rng, an);
+                s.tau[l][j] = s.tau[l][j] * inv + sensor_noise(&mut self.rng, tn);
+                s.q[l][j] = s.q[l][j] * inv + sensor_noise(&mut self.rng, an);
             }
             s.grf[l] *= inv;
         }
