@@ -45,7 +45,7 @@ function snapshot(s: Session): Snapshot {
   };
 }
 
-function view(s: Session, file: string): ViewData {
+function view(s: Session, file: string, ev: Evaluation | null): ViewData {
   const names = s.targetNames() as string[];
   const predicted = names.map((_, i) => s.series(file, i, true));
   const actual = names.map((_, i) => s.series(file, i, false));
@@ -59,8 +59,7 @@ function view(s: Session, file: string): ViewData {
   } catch {
     terrain = null; // no terrain readout
   }
-  const ev = s.evaluation() as Evaluation;
-  const scoredFrom = ev.files.find((f) => f.name === file)?.scored_from ?? 0;
+  const scoredFrom = ev?.files.find((f) => f.name === file)?.scored_from ?? 0;
   return { file, time, targetNames: names, predicted, actual, terrain, scoredFrom };
 }
 
@@ -110,6 +109,8 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
     const s = session;
     if (!s) throw new Error('the ESN module is not loaded yet');
     let value: unknown;
+    // Taken once per request: scoring every file is the costly part of a snapshot.
+    let snap: Snapshot | null = null;
     switch (r.kind) {
       case 'load':
         value = s.loadCsv(r.name, new Uint8Array(r.bytes));
@@ -139,7 +140,8 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         s.setFaults(r.faults);
         break;
       case 'view':
-        value = view(s, r.file);
+        snap = snapshot(s);
+        value = view(s, r.file, snap.evaluation);
         break;
       case 'teach':
         value = teach(s, r.file, r.count);
@@ -151,7 +153,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         s.importModel(r.name, r.text);
         break;
     }
-    post({ kind: 'ok', id, snapshot: snapshot(s), value }, buffers(value));
+    post({ kind: 'ok', id, snapshot: snap ?? snapshot(s), value }, buffers(value));
   } catch (err) {
     post({ kind: 'error', id, message: err instanceof Error ? err.message : String(err) });
   }
