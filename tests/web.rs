@@ -34,9 +34,12 @@ fn same_seed_same_model_as_native() {
     let pinned: Vec<f64> = serde_json::from_str(include_str!("fixtures/determinism.json")).unwrap();
     let v = determinism_probe(7, 2000).unwrap().to_vec();
     assert_eq!(v.len(), pinned.len());
+    // Not just close: the kernels round the same operations the same way on both
+    // targets, so every value has the same bits.
     for (i, (a, b)) in v.iter().zip(&pinned).enumerate() {
-        assert!(
-            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
             "value {i}: wasm {a} vs native {b}"
         );
     }

@@ -29,7 +29,7 @@ pub struct Normalizer {
 impl Normalizer {
     /// Fits on T × width row-major data.
     pub fn fit(data: &[f64], width: usize, scaling: Scaling) -> Result<Self> {
-        if width == 0 || data.len() % width != 0 || data.is_empty() {
+        if width == 0 || !data.len().is_multiple_of(width) || data.is_empty() {
             return Err(Error::NotEnoughData(format!(
                 "cannot fit a normaliser on {} values in rows of {width}",
                 data.len()

@@ -1,8 +1,10 @@
 //! The method: reservoir, spectral radius and readouts. Knows nothing of files or robots.
 
+pub mod kernel;
 pub mod params;
 pub mod readout;
 pub mod reservoir;
+pub(crate) mod simd;
 pub mod spectral;
 
 pub use params::{ReadoutKind, ReadoutParams, ReservoirParams, SparsityConvention};

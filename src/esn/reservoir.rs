@@ -1,10 +1,15 @@
 //! The reservoir: random input and recurrent weights and the leaky-tanh state update of
 //! the paper's eq. (1), x(n) = λ·tanh(W_in·u(n) + W·x(n−1) + b) + (1 − λ)·x(n−1).
+//!
+//! The weights are drawn and W is scaled to its spectral radius in f64; the update runs in
+//! f32 ([`super::kernel`]: SIMD-friendly, the same bits natively and in Wasm) and the
+//! states are handed out as f64.
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha12Rng as StdRng;
 use serde::{Deserialize, Serialize};
 
+use super::kernel::{self, padded};
 use super::params::ReservoirParams;
 use super::spectral;
 use crate::error::{Error, Result};
@@ -94,6 +99,19 @@ pub enum Weights {
     },
 }
 
+/// The f32 working copy of the rows [W | W_in] over z = [x; pad; u; pad].
+#[derive(Debug, Clone)]
+enum Rows {
+    /// N rows of `stride` values.
+    Dense(Vec<f32>),
+    /// The same rows compressed, column indices into z.
+    Csr {
+        indptr: Vec<u32>,
+        indices: Vec<u32>,
+        values: Vec<f32>,
+    },
+}
+
 /// An echo state network reservoir with its current state.
 ///
 /// The weights are drawn once from [`ReservoirParams::seed`]: W_in and W uniform in
@@ -107,8 +125,13 @@ pub struct Reservoir {
     w_in: Vec<f64>,
     w: Weights,
     bias: Vec<f64>,
+    /// x(n) as f64, for callers; the same values as `z[..N]`.
     state: Vec<f64>,
-    pre: Vec<f64>,
+    rows: Rows,
+    bias32: Vec<f32>,
+    /// [x; 0…; u; 0…], padded to multiples of [`kernel::LANES`].
+    z: Vec<f32>,
+    pre: Vec<f32>,
     noise: StdRng,
 }
 
@@ -158,7 +181,9 @@ impl Reservoir {
         }
         let scale = params.spectral_radius / rho;
         dense.iter_mut().for_each(|v| *v *= scale);
-        let w = if n >= CSR_MIN_UNITS && p <= CSR_MAX_DENSITY {
+        let sparse = n >= CSR_MIN_UNITS && p <= CSR_MAX_DENSITY;
+        let rows = working_rows(&dense, &w_in, n, inputs, sparse);
+        let w = if sparse {
             to_csr(&dense, n)
         } else {
             Weights::Dense(dense)
@@ -166,10 +191,13 @@ impl Reservoir {
         Ok(Self {
             params: params.clone(),
             inputs,
+            bias32: bias.iter().map(|&b| b as f32).collect(),
             w_in,
             w,
             bias,
             state: vec![0.0; n],
+            rows,
+            z: vec![0.0; padded(n) + padded(inputs)],
             pre: vec![0.0; n],
             noise: StdRng::seed_from_u64(noise_seed(params.seed)),
         })
@@ -228,6 +256,7 @@ impl Reservoir {
     /// a new sequence, identically every time.
     pub fn reset(&mut self) {
         self.state.iter_mut().for_each(|v| *v = 0.0);
+        self.z.iter_mut().for_each(|v| *v = 0.0);
         self.noise = StdRng::seed_from_u64(noise_seed(self.params.seed));
     }
 
@@ -246,42 +275,44 @@ impl Reservoir {
 
     fn advance(&mut self, u: &[f64]) {
         let n = self.params.units;
-        let m = self.inputs;
-        let lr = self.params.leak_rate;
-        match &self.w {
-            Weights::Dense(w) => matvec(w, &self.state, &mut self.pre),
-            Weights::Csr {
+        let off = padded(n);
+        for (zj, uj) in self.z[off..].iter_mut().zip(u) {
+            *zj = *uj as f32;
+        }
+        match &self.rows {
+            Rows::Dense(w) => kernel::matvec(w, &self.z, &mut self.pre),
+            Rows::Csr {
                 indptr,
                 indices,
                 values,
             } => {
-                for i in 0..n {
-                    let mut s = 0.0;
-                    for k in indptr[i] as usize..indptr[i + 1] as usize {
-                        s += values[k] * self.state[indices[k] as usize];
+                for (i, pi) in self.pre.iter_mut().enumerate() {
+                    let (a, b) = (indptr[i] as usize, indptr[i + 1] as usize);
+                    let mut s = 0.0f32;
+                    for (v, c) in values[a..b].iter().zip(&indices[a..b]) {
+                        s += v * self.z[*c as usize];
                     }
-                    self.pre[i] = s;
+                    *pi = s;
                 }
             }
         }
         let noise = self.params.state_noise;
-        for i in 0..n {
-            let mut a = self.pre[i] + self.bias[i];
-            let row = &self.w_in[i * m..(i + 1) * m];
-            for j in 0..m {
-                a += row[j] * u[j];
+        if noise > 0.0 {
+            for pi in self.pre.iter_mut() {
+                *pi += (noise * self.noise.random_range(-1.0..1.0)) as f32;
             }
-            if noise > 0.0 {
-                a += noise * self.noise.random_range(-1.0..1.0);
-            }
-            self.state[i] = lr * libm::tanh(a) + (1.0 - lr) * self.state[i];
+        }
+        let lr = self.params.leak_rate as f32;
+        kernel::leaky_tanh(&self.pre, &self.bias32, lr, &mut self.z[..n]);
+        for (s, x) in self.state.iter_mut().zip(&self.z[..n]) {
+            *s = f64::from(*x);
         }
     }
 
     /// Runs the reservoir over `inputs` (T × inputs, row-major) from its current state,
     /// calling `visit(t, x(t))` after each step. Allocation-free.
     pub fn run(&mut self, inputs: &[f64], mut visit: impl FnMut(usize, &[f64])) -> Result<()> {
-        if inputs.len() % self.inputs != 0 {
+        if !inputs.len().is_multiple_of(self.inputs) {
             return Err(Error::Shape(format!(
                 "{} input values do not make rows of {}",
                 inputs.len(),
@@ -307,6 +338,43 @@ impl Reservoir {
 
 fn noise_seed(seed: u64) -> u64 {
     seed ^ 0x9E37_79B9_7F4A_7C15
+}
+
+/// The f32 rows [W | W_in] laid out over z (see [`Rows`]).
+fn working_rows(dense: &[f64], w_in: &[f64], n: usize, m: usize, sparse: bool) -> Rows {
+    let off = padded(n);
+    let stride = off + padded(m);
+    let mut rows = vec![0.0f32; n * stride];
+    for i in 0..n {
+        let row = &mut rows[i * stride..(i + 1) * stride];
+        for j in 0..n {
+            row[j] = dense[i * n + j] as f32;
+        }
+        for j in 0..m {
+            row[off + j] = w_in[i * m + j] as f32;
+        }
+    }
+    if !sparse {
+        return Rows::Dense(rows);
+    }
+    let mut indptr = Vec::with_capacity(n + 1);
+    let mut indices = Vec::new();
+    let mut values = Vec::new();
+    indptr.push(0u32);
+    for row in rows.chunks_exact(stride) {
+        for (c, v) in row.iter().enumerate() {
+            if *v != 0.0 {
+                indices.push(c as u32);
+                values.push(*v);
+            }
+        }
+        indptr.push(indices.len() as u32);
+    }
+    Rows::Csr {
+        indptr,
+        indices,
+        values,
+    }
 }
 
 fn to_csr(dense: &[f64], n: usize) -> Weights {
@@ -389,9 +457,41 @@ mod tests {
             })
             .collect();
         r.step(&u).unwrap();
+        // The update runs in f32: one step agrees with f64 arithmetic to f32 rounding.
         for (a, b) in r.state().iter().zip(&expected) {
-            assert!((a - b).abs() < 1e-14);
+            assert!((a - b).abs() < 1e-6, "{a} vs {b}");
         }
+    }
+
+    #[test]
+    fn f32_trajectory_stays_on_the_f64_equation_1() {
+        // 5 000 steps of Table 1's reservoir against eq. (1) in f64 with std's tanh: the
+        // echo state property keeps f32 rounding from growing.
+        let p = ReservoirParams::default();
+        let mut r = Reservoir::new(&p, 8).unwrap();
+        let (n, m) = (100, 8);
+        let w = r.w_dense();
+        let (w_in, bias) = (r.w_in().to_vec(), r.bias().to_vec());
+        let inputs: Vec<f64> = (0..5000 * m)
+            .map(|i| 0.5 + 0.5 * ((i as f64) * 0.013).sin() * ((i % 7) as f64 / 7.0))
+            .collect();
+        let states = r.harvest(&inputs).unwrap();
+        let mut x = vec![0.0f64; n];
+        let mut worst = 0.0f64;
+        for (t, u) in inputs.chunks_exact(m).enumerate() {
+            let next: Vec<f64> = (0..n)
+                .map(|i| {
+                    let mut a = bias[i] + dot(&w[i * n..(i + 1) * n], &x);
+                    a += dot(&w_in[i * m..(i + 1) * m], u);
+                    0.3 * a.tanh() + 0.7 * x[i]
+                })
+                .collect();
+            x = next;
+            for (a, b) in states[t * n..(t + 1) * n].iter().zip(&x) {
+                worst = worst.max((a - b).abs());
+            }
+        }
+        assert!(worst < 1e-5, "max |x_f32 − x_f64| = {worst}");
     }
 
     #[test]
@@ -405,11 +505,13 @@ mod tests {
         assert!(matches!(sparse.weights(), Weights::Csr { .. }));
         let mut dense = sparse.clone();
         dense.w = Weights::Dense(sparse.w_dense());
+        dense.rows = working_rows(&sparse.w_dense(), sparse.w_in(), 250, 4, false);
         let inputs: Vec<f64> = (0..400).map(|i| (i as f64 * 0.37).sin()).collect();
         let a = sparse.harvest(&inputs).unwrap();
         let b = dense.harvest(&inputs).unwrap();
+        // Same f32 products, summed in another order.
         for (x, y) in a.iter().zip(&b) {
-            assert!((x - y).abs() < 1e-12);
+            assert!((x - y).abs() < 1e-5, "{x} vs {y}");
         }
     }
 

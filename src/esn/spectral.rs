@@ -75,10 +75,10 @@ fn arnoldi_radius(w: &[f64], n: usize) -> Result<f64> {
         if k < m || m == n {
             return Ok(r);
         }
-        if let Some(p) = previous {
-            if (r - p).abs() <= 1e-11 * r.max(f64::MIN_POSITIVE) {
-                return Ok(r);
-            }
+        if let Some(p) = previous
+            && (r - p).abs() <= 1e-11 * r.max(f64::MIN_POSITIVE)
+        {
+            return Ok(r);
         }
         previous = Some(r);
         if m >= n {

@@ -81,8 +81,8 @@ impl BenchCase {
 }
 
 /// A compact fingerprint of a default model with `seed` trained (RLS) on `steps`
-/// synthetic samples: W_in, the bias, every 37th entry of W, the readout weights and
-/// the last state. Compared natively and in Wasm.
+/// synthetic samples: W_in, the bias, every 37th entry of W, the RLS and the ridge
+/// readouts' weights and biases, and the last state. Compared natively and in Wasm.
 pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
     let p = ReservoirParams {
         seed,
@@ -91,12 +91,19 @@ pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
     let data = synthetic(steps);
     let mut r = Reservoir::new(&p, 8)?;
     let states = r.harvest(&data.inputs)?;
-    let map = Readout::fit(&ReadoutParams::default(), &states, &data.targets, 4)?;
+    let rls = Readout::fit(&ReadoutParams::default(), &states, &data.targets, 4)?;
+    let ridge_params = ReadoutParams {
+        kind: ReadoutKind::Ridge,
+        ..Default::default()
+    };
+    let ridge = Readout::fit(&ridge_params, &states, &data.targets, 4)?;
     let mut out = r.w_in().to_vec();
     out.extend_from_slice(r.bias());
     out.extend(r.w_dense().iter().step_by(37));
-    out.extend_from_slice(&map.weights);
-    out.extend_from_slice(&map.bias);
+    for map in [&rls, &ridge] {
+        out.extend_from_slice(&map.weights);
+        out.extend_from_slice(&map.bias);
+    }
     out.extend_from_slice(r.state());
     Ok(out)
 }

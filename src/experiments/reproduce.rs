@@ -625,11 +625,12 @@ pub fn reproduce(
                         terr[ci].1[i][j] += n;
                     }
                 }
-                if k == 0 && ci == 0 {
-                    if let Some(f) = figures.as_mut() {
-                        f.terrain_filtered = filtered;
-                        f.terrain_target = target;
-                    }
+                if k == 0
+                    && ci == 0
+                    && let Some(f) = figures.as_mut()
+                {
+                    f.terrain_filtered = filtered;
+                    f.terrain_target = target;
                 }
             }
             if !with_faults {

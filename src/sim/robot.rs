@@ -95,7 +95,7 @@ impl RobotParams {
     /// Hip position of leg `l` in the trunk frame.
     pub fn hip(&self, l: usize) -> [f64; 3] {
         let sx = if l < 2 { 1.0 } else { -1.0 };
-        let sz = if l % 2 == 0 { -1.0 } else { 1.0 };
+        let sz = if l.is_multiple_of(2) { -1.0 } else { 1.0 };
         [sx * self.hip_x, 0.0, sz * self.hip_z]
     }
 }

@@ -59,7 +59,7 @@ impl LinearMap {
 
     /// Predictions for T feature rows (T × F) as T × M.
     pub fn predict(&self, features: &[f64]) -> Result<Vec<f64>> {
-        if self.features == 0 || features.len() % self.features != 0 {
+        if self.features == 0 || !features.len().is_multiple_of(self.features) {
             return Err(Error::Shape(format!(
                 "{} feature values do not make rows of {}",
                 features.len(),
@@ -124,7 +124,7 @@ impl Readout {
         if t == 0 {
             return Err(Error::NotEnoughData("no training rows".into()));
         }
-        if features.len() % t != 0 {
+        if !features.len().is_multiple_of(t) {
             return Err(Error::Shape(format!(
                 "{} feature values for {t} target rows",
                 features.len()
@@ -137,7 +137,7 @@ impl Readout {
 }
 
 pub(crate) fn check_rows(features: &[f64], targets: &[f64], f: usize, m: usize) -> Result<usize> {
-    if f == 0 || m == 0 || features.len() % f != 0 || targets.len() % m != 0 {
+    if f == 0 || m == 0 || !features.len().is_multiple_of(f) || !targets.len().is_multiple_of(m) {
         return Err(Error::Shape(format!(
             "{} features / {} targets do not make rows of {f} / {m}",
             features.len(),
@@ -151,7 +151,14 @@ pub(crate) fn check_rows(features: &[f64], targets: &[f64], f: usize, m: usize) 
             targets.len() / m
         )));
     }
-    if let Some(i) = features.iter().chain(targets).position(|v| !v.is_finite()) {
+    // A branch-free scan first (it vectorises); the position only when something is bad.
+    let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
+    if !(all_finite(features) && all_finite(targets)) {
+        let i = features
+            .iter()
+            .chain(targets)
+            .position(|v| !v.is_finite())
+            .unwrap_or(0);
         return Err(Error::Numerical(format!(
             "training value {i} is not finite"
         )));

@@ -5,20 +5,87 @@
 //! sums are centred, so the bias is never regularised:
 //! (Cxx + βI)·W = Cxy, b = ȳ − Wᵀ·x̄, solved by Cholesky, falling back to an SVD
 //! least-squares solve when the system is numerically singular.
+//!
+//! Every sum is accumulated row by row in file order (each entry of XᵀX is one running
+//! f64 sum), with 128-bit lanes doing several entries at once ([`crate::esn::simd`]): the
+//! sums have the same bits natively and in Wasm, and equal the naive loop's exactly.
 
 use nalgebra::DMatrix;
 
 use super::{LinearMap, check_rows};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
+use crate::esn::simd::{d2_at, d2_mul_add, d2_put, d2_splat};
 
-/// Rows accumulated per block: blocks go through one matrix product, not T rank-1 updates.
-const BLOCK: usize = 256;
+/// Rows per block: a block of 100-feature rows (51 KB) stays in cache while every 4 × 4
+/// tile of XᵀX streams through it.
+const BLOCK: usize = 128;
+
+/// Adds Σ_r x_r·x_rᵀ over the rows of `block` (B × f, row-major) to the upper triangle
+/// of `xtx` (f × f, row-major), a 4 × 4 tile at a time; the lower triangle of diagonal
+/// tiles is written too and ignored. Each entry is a running sum in row order.
+pub(crate) fn syrk_upper(block: &[f64], f: usize, xtx: &mut [f64]) {
+    let f4 = f - f % 4;
+    for i0 in (0..f4).step_by(4) {
+        for j0 in (i0..f4).step_by(4) {
+            let mut acc = [[d2_splat(0.0); 2]; 4];
+            for (a, row) in acc.iter_mut().enumerate() {
+                row[0] = d2_at(xtx, (i0 + a) * f + j0);
+                row[1] = d2_at(xtx, (i0 + a) * f + j0 + 2);
+            }
+            for x in block.chunks_exact(f) {
+                let (lo, hi) = (d2_at(x, j0), d2_at(x, j0 + 2));
+                for (a, row) in acc.iter_mut().enumerate() {
+                    let s = d2_splat(x[i0 + a]);
+                    row[0] = d2_mul_add(row[0], s, lo);
+                    row[1] = d2_mul_add(row[1], s, hi);
+                }
+            }
+            for (a, row) in acc.iter().enumerate() {
+                d2_put(row[0], xtx, (i0 + a) * f + j0);
+                d2_put(row[1], xtx, (i0 + a) * f + j0 + 2);
+            }
+        }
+    }
+    // Columns beyond the last whole tile, for every row i ≤ j.
+    for j in f4..f {
+        for i in 0..=j {
+            let mut acc = xtx[i * f + j];
+            for x in block.chunks_exact(f) {
+                acc += x[i] * x[j];
+            }
+            xtx[i * f + j] = acc;
+        }
+    }
+}
+
+/// Adds Σ_r x_r·y_rᵀ (f × m, row-major) over the rows of `xb` (B × f) and `yb` (B × m),
+/// two outputs at a time; each entry is a running sum in row order.
+fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
+    let m2 = m - m % 2;
+    for i in 0..f {
+        for o in (0..m2).step_by(2) {
+            let mut acc = d2_at(xty, i * m + o);
+            for (x, y) in xb.chunks_exact(f).zip(yb.chunks_exact(m)) {
+                acc = d2_mul_add(acc, d2_splat(x[i]), d2_at(y, o));
+            }
+            d2_put(acc, xty, i * m + o);
+        }
+        for o in m2..m {
+            let mut acc = xty[i * m + o];
+            for (x, y) in xb.chunks_exact(f).zip(yb.chunks_exact(m)) {
+                acc += x[i] * y[o];
+            }
+            xty[i * m + o] = acc;
+        }
+    }
+}
 
 /// Σ xxᵀ, Σ x and the count of F-dimensional feature rows.
 #[derive(Debug, Clone)]
 pub struct Gram {
-    xtx: DMatrix<f64>,
+    /// Upper triangle of XᵀX, row-major F × F (the lower part is not kept).
+    xtx: Vec<f64>,
     sx: Vec<f64>,
     count: usize,
 }
@@ -27,7 +94,7 @@ impl Gram {
     /// An empty accumulator for F features.
     pub fn new(features: usize) -> Self {
         Self {
-            xtx: DMatrix::zeros(features, features),
+            xtx: vec![0.0; features * features],
             sx: vec![0.0; features],
             count: 0,
         }
@@ -43,11 +110,12 @@ impl Gram {
     /// Adds T rows (T × F row-major).
     pub fn add(&mut self, rows: &[f64]) {
         let f = self.features();
+        if f == 0 {
+            return;
+        }
         for block in rows.chunks(BLOCK * f) {
             let b = block.len() / f;
-            // A row-major B × F block is a column-major F × B matrix: Xᵀ without a copy loop.
-            let xt = DMatrix::from_column_slice(f, b, &block[..b * f]);
-            self.xtx.gemm(1.0, &xt, &xt.transpose(), 1.0);
+            syrk_upper(&block[..b * f], f, &mut self.xtx);
             for r in block.chunks_exact(f) {
                 self.sx.iter_mut().zip(r).for_each(|(s, v)| *s += v);
             }
@@ -59,7 +127,9 @@ impl Gram {
 /// Σ xyᵀ and Σ y for F features and M outputs.
 #[derive(Debug, Clone)]
 pub struct Cross {
-    xty: DMatrix<f64>,
+    /// XᵀY, row-major F × M.
+    xty: Vec<f64>,
+    features: usize,
     sy: Vec<f64>,
     count: usize,
 }
@@ -68,21 +138,23 @@ impl Cross {
     /// An empty accumulator.
     pub fn new(features: usize, outputs: usize) -> Self {
         Self {
-            xty: DMatrix::zeros(features, outputs),
+            xty: vec![0.0; features * outputs],
+            features,
             sy: vec![0.0; outputs],
             count: 0,
         }
     }
     /// Adds T rows of features (T × F) and targets (T × M).
     pub fn add(&mut self, rows: &[f64], targets: &[f64]) {
-        let f = self.xty.nrows();
-        let m = self.xty.ncols();
+        let f = self.features;
+        let m = self.sy.len();
+        if f == 0 || m == 0 {
+            return;
+        }
         for (xb, yb) in rows.chunks(BLOCK * f).zip(targets.chunks(BLOCK * m)) {
-            let b = xb.len() / f;
-            let xt = DMatrix::from_column_slice(f, b, &xb[..b * f]);
-            let yt = DMatrix::from_column_slice(m, b, &yb[..b * m]);
-            self.xty.gemm(1.0, &xt, &yt.transpose(), 1.0);
-            for r in yb.chunks_exact(m) {
+            let b = (xb.len() / f).min(yb.len() / m);
+            gemm_tn(&xb[..b * f], &yb[..b * m], f, m, &mut self.xty);
+            for r in yb[..b * m].chunks_exact(m) {
                 self.sy.iter_mut().zip(r).for_each(|(s, v)| *s += v);
             }
             self.count += b;
@@ -94,12 +166,10 @@ impl Cross {
 pub fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<LinearMap> {
     let f = gram.features();
     let m = cross.sy.len();
-    if cross.xty.nrows() != f || gram.count != cross.count {
+    if cross.features != f || gram.count != cross.count {
         return Err(Error::Shape(format!(
             "Gram of {} rows × {f} features and cross sums of {} rows × {} features",
-            gram.count,
-            cross.count,
-            cross.xty.nrows()
+            gram.count, cross.count, cross.features
         )));
     }
     if gram.count == 0 {
@@ -108,8 +178,12 @@ pub fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<Linear
         ));
     }
     let n = gram.count as f64;
-    let mut a = gram.xtx.clone();
-    let mut b = cross.xty.clone();
+    // The full symmetric matrix from its upper triangle.
+    let mut a = DMatrix::from_fn(f, f, |i, j| {
+        let (r, c) = if i <= j { (i, j) } else { (j, i) };
+        gram.xtx[r * f + c]
+    });
+    let mut b = DMatrix::from_row_slice(f, m, &cross.xty);
     if bias {
         for i in 0..f {
             for j in 0..f {
@@ -217,6 +291,38 @@ mod tests {
         let pred = map.predict(&x).unwrap();
         for (a, b) in pred.iter().zip(&y) {
             assert!((a - b).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn tiled_sums_equal_the_naive_loop_bit_for_bit() {
+        // 7 features: one whole 4 × 4 tile plus tail columns; 3 outputs: a pair plus one.
+        let (f, m, t) = (7, 3, 150);
+        let x: Vec<f64> = (0..t * f)
+            .map(|i| ((i * 31 % 97) as f64 / 13.0).sin())
+            .collect();
+        let y: Vec<f64> = (0..t * m)
+            .map(|i| ((i * 17 % 89) as f64 / 7.0).cos())
+            .collect();
+        let mut gram = Gram::new(f);
+        gram.add(&x);
+        let mut cross = Cross::new(f, m);
+        cross.add(&x, &y);
+        for i in 0..f {
+            for j in i..f {
+                let mut s = 0.0;
+                for r in 0..t {
+                    s += x[r * f + i] * x[r * f + j];
+                }
+                assert_eq!(gram.xtx[i * f + j].to_bits(), s.to_bits(), "xtx[{i}][{j}]");
+            }
+            for o in 0..m {
+                let mut s = 0.0;
+                for r in 0..t {
+                    s += x[r * f + i] * y[r * m + o];
+                }
+                assert_eq!(cross.xty[i * m + o].to_bits(), s.to_bits(), "xty[{i}][{o}]");
+            }
         }
     }
 

@@ -4,10 +4,126 @@
 //! k = P·x, d = λ + xᵀk, W ← W + (k/d)·eᵀ, P ← (P − k·kᵀ/d)/λ. P is kept symmetric by
 //! computing only its upper triangle; a non-positive or non-finite d, a non-positive
 //! diagonal of P, or a non-finite weight stops training with [`Error::RlsDiverged`].
+//!
+//! Speed: P (81 KB at d = 101) is the only large operand, so [`Rls::partial_fit`] makes
+//! one pass over it per sample, not two: while row i is being updated for sample t it is
+//! also multiplied into k for sample t + 1. Row by row this does exactly what
+//! [`Rls::update`] does in two passes, so the results have the same bits.
 
 use super::{LinearMap, check_rows};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
+use crate::esn::simd::{D2, d2_array, d2_load, d2_mul, d2_mul_add, d2_splat, d2_store, d2_sub};
+
+/// The rank-1 update of one pass: P ← (P − g·kᵀ)·s with g = k/denominator, s = 1/λ.
+#[derive(Clone, Copy)]
+struct Downdate<'a> {
+    k: &'a [f64],
+    inv_denom: f64,
+    inv_lambda: f64,
+}
+
+/// One pass over the upper triangle of P (row-major d × d), row by row: first, if given,
+/// the rank-1 update of row i; then, if given x, row i's share of k = P·x (its dot right
+/// of the diagonal into `kx[i]`, and by symmetry P[i][j]·x[i] into every `kx[j]`, j > i).
+fn pass(p: &mut [f64], d: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>, kx: &mut [f64]) {
+    if x.is_some() {
+        kx.iter_mut().for_each(|v| *v = 0.0);
+    }
+    let forget = down.is_some_and(|u| u.inv_lambda != 1.0);
+    for i in 0..d {
+        let row = &mut p[i * d + i..(i + 1) * d];
+        match (down, x) {
+            (Some(u), Some(x)) if !forget => row_pass::<true, true, false>(row, i, u, x, kx),
+            (Some(u), Some(x)) => row_pass::<true, true, true>(row, i, u, x, kx),
+            (Some(u), None) if !forget => row_pass::<true, false, false>(row, i, u, &[], kx),
+            (Some(u), None) => row_pass::<true, false, true>(row, i, u, &[], kx),
+            (None, Some(x)) => row_pass::<false, true, false>(row, i, NO_DOWN, x, kx),
+            (None, None) => {}
+        }
+    }
+}
+
+const NO_DOWN: Downdate<'static> = Downdate {
+    k: &[],
+    inv_denom: 0.0,
+    inv_lambda: 1.0,
+};
+
+/// Row i of [`pass`]: `row` = P[i][i..d]. DOWN: apply the update (FORGET: with 1/λ);
+/// MUL: multiply into `kx`. One loop over the row's pairs does both.
+#[inline(always)]
+fn row_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
+    row: &mut [f64],
+    i: usize,
+    u: Downdate<'_>,
+    x: &[f64],
+    kx: &mut [f64],
+) {
+    let (diag, rest) = row.split_at_mut(1);
+    let (g, k0, k_rest) = if DOWN {
+        let k = &u.k[i..];
+        (k[0] * u.inv_denom, k[0], &k[1..])
+    } else {
+        (0.0, 0.0, &[][..])
+    };
+    if DOWN {
+        diag[0] -= g * k0;
+        if FORGET {
+            diag[0] *= u.inv_lambda;
+        }
+    }
+    let (xi, x_rest) = if MUL {
+        (x[i], &x[i + 1..])
+    } else {
+        (0.0, &[][..])
+    };
+    let (k_out_i, k_out_rest) = if MUL {
+        let (a, b) = kx[i..].split_at_mut(1);
+        (Some(&mut a[0]), b)
+    } else {
+        (None, &mut [][..])
+    };
+    let (gv, sv, xv) = (d2_splat(g), d2_splat(u.inv_lambda), d2_splat(xi));
+    let (rp, rt) = rest.as_chunks_mut::<2>();
+    let (kp, kt) = k_rest.as_chunks::<2>();
+    let (xp, xt) = x_rest.as_chunks::<2>();
+    let (op, ot) = k_out_rest.as_chunks_mut::<2>();
+    let mut acc: D2 = d2_splat(0.0);
+    for h in 0..rp.len() {
+        let mut pv = d2_load(&rp[h]);
+        if DOWN {
+            pv = d2_sub(pv, d2_mul(gv, d2_load(&kp[h])));
+            if FORGET {
+                pv = d2_mul(pv, sv);
+            }
+            d2_store(pv, &mut rp[h]);
+        }
+        if MUL {
+            acc = d2_mul_add(acc, pv, d2_load(&xp[h]));
+            d2_store(d2_mul_add(d2_load(&op[h]), pv, xv), &mut op[h]);
+        }
+    }
+    for j in 0..rt.len() {
+        if DOWN {
+            rt[j] -= g * kt[j];
+            if FORGET {
+                rt[j] *= u.inv_lambda;
+            }
+        }
+        if MUL {
+            ot[j] += rt[j] * xi;
+        }
+    }
+    if let Some(out) = k_out_i {
+        let a = d2_array(acc);
+        let mut s = diag[0] * xi + (a[0] + a[1]);
+        for j in 0..rt.len() {
+            s += rt[j] * xt[j];
+        }
+        *out += s;
+    }
+}
 
 /// An online RLS trainer for F features (plus an optional bias) and M outputs.
 #[derive(Debug, Clone)]
@@ -57,37 +173,81 @@ impl Rls {
 
     /// Learns T rows of features (T × F) and targets (T × M), in order.
     pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
-        check_rows(features, targets, self.features, self.outputs)?;
-        for (f, y) in features
-            .chunks_exact(self.features)
-            .zip(targets.chunks_exact(self.outputs))
-        {
-            self.update(f, y)?;
+        let t = check_rows(features, targets, self.features, self.outputs)?;
+        if t == 0 {
+            return Ok(());
         }
+        let f = self.features;
+        self.load_x(&features[..f]);
+        let mut k = std::mem::take(&mut self.k);
+        pass(&mut self.p, self.dim, None, Some(&self.x), &mut k);
+        let mut next_k = vec![0.0; self.dim];
+        let mut result = Ok(());
+        for r in 0..t {
+            let y = &targets[r * self.outputs..(r + 1) * self.outputs];
+            let inv_denom = match self.learn(&k, y) {
+                Ok(v) => v,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            };
+            let down = Some(Downdate {
+                k: &k,
+                inv_denom,
+                inv_lambda: 1.0 / self.lambda,
+            });
+            if r + 1 < t {
+                // Row by row: update P for this sample, multiply it into k for the next.
+                self.load_x(&features[(r + 1) * f..(r + 2) * f]);
+                pass(&mut self.p, self.dim, down, Some(&self.x), &mut next_k);
+                std::mem::swap(&mut k, &mut next_k);
+            } else {
+                pass(&mut self.p, self.dim, down, None, &mut next_k);
+            }
+            if let Err(e) = self.finish_step() {
+                result = Err(e);
+                break;
+            }
+        }
+        self.k = k;
+        result?;
         self.check_p()
     }
 
     /// One RLS step.
     pub fn update(&mut self, f: &[f64], y: &[f64]) -> Result<()> {
-        let d = self.dim;
-        let m = self.outputs;
+        check_rows(f, y, self.features, self.outputs)?;
+        self.load_x(f);
+        let mut k = std::mem::take(&mut self.k);
+        pass(&mut self.p, self.dim, None, Some(&self.x), &mut k);
+        let learned = self.learn(&k, y);
+        if let Ok(inv_denom) = learned {
+            let down = Downdate {
+                k: &k,
+                inv_denom,
+                inv_lambda: 1.0 / self.lambda,
+            };
+            pass(&mut self.p, self.dim, Some(down), None, &mut []);
+        }
+        self.k = k;
+        learned?;
+        self.finish_step()
+    }
+
+    /// x ← [features; 1 if bias].
+    fn load_x(&mut self, f: &[f64]) {
         self.x[..self.features].copy_from_slice(f);
         if self.bias {
-            self.x[d - 1] = 1.0;
+            self.x[self.dim - 1] = 1.0;
         }
-        // k = P·x from the upper triangle only: row i gives k[i] its part right of the
-        // diagonal (a dot) and, by symmetry, adds P[i][j]·x[i] to every k[j] below.
-        self.k.iter_mut().for_each(|v| *v = 0.0);
-        for i in 0..d {
-            let row = &self.p[i * d + i + 1..(i + 1) * d];
-            let xi = self.x[i];
-            let s = self.p[i * d + i] * xi + crate::esn::reservoir::dot(row, &self.x[i + 1..]);
-            for (kj, &pij) in self.k[i + 1..].iter_mut().zip(row) {
-                *kj += pij * xi;
-            }
-            self.k[i] += s;
-        }
-        let denom = self.lambda + crate::esn::reservoir::dot(&self.x, &self.k);
+    }
+
+    /// With k = P·x for the current x: checks the denominator, updates W from the error
+    /// before the update, and returns 1 / (λ + xᵀk).
+    fn learn(&mut self, k: &[f64], y: &[f64]) -> Result<f64> {
+        let (d, m) = (self.dim, self.outputs);
+        let denom = self.lambda + crate::esn::reservoir::dot(&self.x, k);
         if !(denom.is_finite() && denom > 0.0) {
             return Err(Error::RlsDiverged {
                 step: self.seen,
@@ -101,30 +261,17 @@ impl Rls {
             for i in 0..d {
                 s += self.w[i * m + o] * self.x[i];
             }
-            let e = y[o] - s;
-            let ge = e * inv;
+            let ge = (y[o] - s) * inv;
             for i in 0..d {
-                self.w[i * m + o] += self.k[i] * ge;
+                self.w[i * m + o] += k[i] * ge;
             }
         }
-        let inv_lambda = 1.0 / self.lambda;
-        for i in 0..d {
-            let gi = self.k[i] * inv;
-            let row = &mut self.p[i * d + i..(i + 1) * d];
-            let k = &self.k[i..];
-            if self.lambda == 1.0 {
-                // No forgetting (the paper's case): skip the multiply by 1.
-                for (p, &kj) in row.iter_mut().zip(k) {
-                    *p -= gi * kj;
-                }
-            } else {
-                for (p, &kj) in row.iter_mut().zip(k) {
-                    *p = (*p - gi * kj) * inv_lambda;
-                }
-            }
-        }
+        Ok(inv)
+    }
+
+    fn finish_step(&mut self) -> Result<()> {
         self.seen += 1;
-        if self.seen % 1024 == 0 {
+        if self.seen.is_multiple_of(1024) {
             self.check_p()?;
         }
         Ok(())
@@ -192,6 +339,33 @@ mod tests {
         let y = vec![1.0; 30_000];
         let err = r.partial_fit(&x, &y).unwrap_err();
         assert!(matches!(err, Error::RlsDiverged { .. }), "{err}");
+    }
+
+    #[test]
+    fn one_pass_partial_fit_equals_step_by_step_updates() {
+        for (forgetting, bias) in [(1.0, true), (0.995, false)] {
+            let p = ReadoutParams {
+                forgetting,
+                bias,
+                ..Default::default()
+            };
+            let (f, m, t) = (6, 2, 300);
+            let x: Vec<f64> = (0..t * f)
+                .map(|i| ((i * 29 % 83) as f64 / 9.0).sin())
+                .collect();
+            let y: Vec<f64> = (0..t * m)
+                .map(|i| ((i * 13 % 71) as f64 / 5.0).cos())
+                .collect();
+            let mut a = Rls::new(&p, f, m).unwrap();
+            a.partial_fit(&x, &y).unwrap();
+            let mut b = Rls::new(&p, f, m).unwrap();
+            for (xr, yr) in x.chunks(f).zip(y.chunks(m)) {
+                b.update(xr, yr).unwrap();
+            }
+            assert_eq!(a.p, b.p);
+            assert_eq!(a.w, b.w);
+            assert_eq!(a.seen(), t);
+        }
     }
 
     #[test]
