@@ -37,6 +37,7 @@ test: setup lint test-rust test-wasm test-www
 
 bench:
 	cargo bench --bench esn
+	cargo bench --bench sim
 
 ## The paper's experiments on the default dataset → docs/RESULTS.md (10 seeds, ~35 s).
 reproduce:

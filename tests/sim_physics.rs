@@ -193,5 +193,17 @@ fn first_200_samples_match_the_fixture() {
         std::fs::write(path, &csv).expect("bless");
     }
     let want = std::fs::read_to_string(path).expect("fixture");
-    assert_eq!(csv, want, "simulator output changed; re-bless if intended");
+    // The first differing line, not two 40 KB strings.
+    if let Some((i, (a, b))) = csv
+        .lines()
+        .zip(want.lines())
+        .enumerate()
+        .find(|(_, (a, b))| a != b)
+    {
+        panic!(
+            "simulator output changed at line {}: {a:?} vs pinned {b:?}; re-bless if intended",
+            i + 1
+        );
+    }
+    assert_eq!(csv.len(), want.len(), "simulator output changed in length");
 }

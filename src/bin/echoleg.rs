@@ -81,6 +81,10 @@ enum Command {
         /// Sensor noise on logged torques (N·m, sd).
         #[arg(long, default_value_t = 0.0)]
         torque_noise: f64,
+        /// Solver substeps per 2 ms physics step (2: ~22× real time; 4: rapier's default,
+        /// ~12×, a little more accurate).
+        #[arg(long, default_value_t = 2)]
+        substeps: usize,
     },
     /// Reproduce the paper's experiments on the default simulated dataset.
     Reproduce {
@@ -367,6 +371,7 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             out,
             torque_noise,
+            substeps,
         } => {
             let slope = match terrain.as_str() {
                 "flat" => 0.0,
@@ -384,6 +389,7 @@ fn run(cli: Cli) -> Result<()> {
                 slope_deg: slope,
                 seed,
                 torque_noise,
+                substeps,
                 ..Default::default()
             };
             let mut sim = Simulator::new(params)?;

@@ -29,6 +29,7 @@ pub const G: f64 = 9.81;
 /// | `physics_dt` | 0.002 s | physics step |
 /// | `sample_period` | 0.05 s | log period (20 Hz); each sample is the mean of its physics steps |
 /// | `settle` | 2.0 s | time to stand up and start walking before logging |
+/// | `substeps` | 2 | rapier solver substeps per physics step (1–8); 4 is rapier's default, ~1.8× slower, ΣGRF closer to m·g |
 /// | `torque_noise` | 0.0 N·m | sd of Gaussian-like noise on logged torques |
 /// | `angle_noise` | 0.0 rad | sd of noise on logged angles |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -48,6 +49,11 @@ pub struct SimParams {
     pub sample_period: f64,
     /// Settling time before logging (s).
     pub settle: f64,
+    /// Solver substeps per physics step (rapier's `num_solver_iterations`). The multibody
+    /// mass matrix is rebuilt every substep and dominates the cost, so this sets the speed:
+    /// 2 runs ~22× faster than real time with the mean ΣGRF 3 % above m·g·cos θ; 4 runs
+    /// ~12× with it 0.7 % above (docs/simulator.md).
+    pub substeps: usize,
     /// Torque sensor noise sd (N·m).
     pub torque_noise: f64,
     /// Angle sensor noise sd (rad).
@@ -64,6 +70,7 @@ impl Default for SimParams {
             physics_dt: 0.002,
             sample_period: 0.05,
             settle: 2.0,
+            substeps: 2,
             torque_noise: 0.0,
             angle_noise: 0.0,
         }
@@ -94,6 +101,9 @@ impl SimParams {
                 self.sample_period,
                 "must be a whole number of physics steps",
             ));
+        }
+        if !(1..=8).contains(&self.substeps) {
+            return Err(Error::param("substeps", self.substeps, "must be 1 to 8"));
         }
         if !(self.gait.frequency > 0.1 && self.gait.frequency < 5.0) {
             return Err(Error::param(
@@ -211,7 +221,7 @@ impl Simulator {
         );
         world.integration_parameters.dt = params.physics_dt as f32;
         world.integration_parameters.length_unit = 0.1;
-        world.integration_parameters.num_solver_iterations = 4;
+        world.integration_parameters.num_solver_iterations = params.substeps;
         world.integration_parameters.num_internal_pgs_iterations = 1;
         let ground_groups =
             InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
