@@ -1,6 +1,7 @@
 //! Criterion benchmarks: harvest, ridge and RLS at N = 100, 500, 1000. Each group also
 //! times a naive baseline in the same process (nalgebra dense gemv for the harvest,
-//! per-row rank-1 updates for ridge) so the printed ratio is measured, not quoted.
+//! per-row rank-1 updates for ridge, the textbook full-matrix update for RLS) so the
+//! printed ratio is measured, not quoted.
 #![cfg_attr(target_arch = "wasm32", allow(unused))]
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -85,6 +86,31 @@ mod native {
                     },
                 );
             }
+            // Baseline for RLS: the textbook update on the full P with nalgebra,
+            // k = P·x, P ← P − k·kᵀ/(1 + xᵀk) (λ = 1, no bias), W ← W + k·eᵀ/(1 + xᵀk).
+            if units <= 500 {
+                g.bench_with_input(
+                    BenchmarkId::new("naive_nalgebra_rls", units),
+                    &units,
+                    |b, _| {
+                        b.iter(|| {
+                            let mut p = DMatrix::<f64>::identity(units, units) * 1e3;
+                            let mut w = DMatrix::<f64>::zeros(units, 4);
+                            for (x, y) in
+                                states.chunks_exact(units).zip(data.targets.chunks_exact(4))
+                            {
+                                let x = DVector::from_column_slice(x);
+                                let k = &p * &x;
+                                let d = 1.0 + x.dot(&k);
+                                let e = DVector::from_column_slice(y) - w.transpose() * &x;
+                                w += &k * e.transpose() / d;
+                                p -= &k * k.transpose() / d;
+                            }
+                            black_box(w)
+                        })
+                    },
+                );
+            }
             // Baseline for ridge: XᵀX by one rank-1 update per row.
             g.bench_with_input(
                 BenchmarkId::new("naive_rank1_gram", units),
@@ -126,6 +152,7 @@ fn main() {
         let pairs = [
             ("harvest_5000_steps", "echoleg", "naive_nalgebra_gemv"),
             ("readout_5000_steps", "Ridge", "naive_rank1_gram"),
+            ("readout_5000_steps", "Rls", "naive_nalgebra_rls"),
         ];
         for (g, ours, base) in pairs {
             if let (Some(a), Some(b)) = (mean(g, ours, n), mean(g, base, n)) {

@@ -477,8 +477,13 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     );
     let _ = writeln!(
         s,
-        "\nWhat does not match the paper, and why we think so. (1) An ESN trained *without* faults reacts far more violently to a dead leg here (MSE in the fault windows {:.3} against the paper's 0.0175): \"dead\" means the normalised input reads 0, the *minimum* torque of the training range, a strong false signal rather than a missing one. (2) Fault training helps the *terrain* readout only a little ({} → {}; the paper 76.6 % → 97.6 %): under a long (1 000-sample) FR fault the filtered output drifts toward the flat target and slopes are decided as flat (see the confusion matrices). The schedule drops the FR leg in only 1 of 4 fault slots (5 % of the training rows), so the least-squares terrain readout mostly learns healthy data; the GRF readout, which can lean on the other legs' torques, recovers (R {:.3} under the fault). We report this as measured and did not tune the schedule to pass.",
+        "\nWhat does not match the paper, and why we think so. (1) An ESN trained *without* faults reacts far more violently to a dead leg here (MSE in the fault windows {:.3} against the paper's 0.0175): \"dead\" means the normalised input reads 0, the *minimum* torque of the training range, a strong false signal rather than a missing one. (2) Fault training helps the *terrain* readout {} ({} → {}; the paper 76.6 % → 97.6 %): under a long (1 000-sample) FR fault the filtered output drifts away from the slope's target and some slope windows are decided wrongly (see the confusion matrices). The schedule drops the FR leg in only 1 of 4 fault slots (5 % of the training rows), so the least-squares terrain readout mostly learns healthy data; the GRF readout, which can lean on the other legs' torques, recovers (R {:.3} under the fault). We report this as measured and did not tune the schedule to pass.",
         r.table2[1].mse_mean,
+        if r.terrain[2].accuracy - r.terrain[1].accuracy < 0.05 {
+            "only a little"
+        } else {
+            "but less than in the paper"
+        },
         pct(r.terrain[1].accuracy),
         pct(r.terrain[2].accuracy),
         r.table2[3].pearson_r
