@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::model;
 use super::pipeline::{
-    EvalEntry, FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain,
+    EvalEntry, FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from,
     pooled_scores, split_point,
 };
 use crate::data::faults::{self, FaultMode, FaultWindow};
@@ -139,6 +139,9 @@ pub struct Session {
     sensor: Option<SoftSensor>,
     harvested: Vec<Harvested>,
     faults: Vec<FaultWindow>,
+    /// The scores of the current runs, kept so that every plot request does not re-score
+    /// every file; cleared whenever the runs or the scoring settings change.
+    scores: Option<Evaluation>,
 }
 
 impl Session {
@@ -267,6 +270,8 @@ impl Session {
         }
         self.config = config;
         self.options = options;
+        // Washout and terrain window decide the scores of the runs already made.
+        self.scores = None;
         Ok(())
     }
 
@@ -415,7 +420,7 @@ impl Session {
         self.harvested = harvested;
         self.faults.clear();
         progress(1.0);
-        self.evaluate()
+        self.rescore()
     }
 
     /// Whether a model is trained.
@@ -462,11 +467,27 @@ impl Session {
             h.run = r;
         }
         self.faults = windows;
-        self.evaluate()
+        self.rescore()
     }
 
-    /// Scores every file with the current runs.
+    /// Scores every file with the current runs (kept from the last training, fault change
+    /// or model import unless the settings changed since).
     pub fn evaluate(&self) -> Result<Evaluation> {
+        match &self.scores {
+            Some(e) => Ok(e.clone()),
+            None => self.score(),
+        }
+    }
+
+    /// Scores the current runs and keeps the result.
+    fn rescore(&mut self) -> Result<Evaluation> {
+        self.scores = None;
+        let e = self.score()?;
+        self.scores = Some(e.clone());
+        Ok(e)
+    }
+
+    fn score(&self) -> Result<Evaluation> {
         let sensor = self.sensor()?;
         let washout = self.config.reservoir.washout;
         let nt = sensor.target_names.len();
@@ -523,10 +544,12 @@ impl Session {
         labels: &[Terrain],
     ) -> Result<super::pipeline::TerrainResult> {
         let out = sensor.terrain_output(&h.run)?;
-        let from = h.terrain_end.min(out.len());
-        classify_terrain(
-            &out[from..],
-            &labels[from..],
+        // The filter runs over the whole file, as on the robot (and in `echoleg
+        // reproduce`); only the windows after the rows the readout learned are scored.
+        classify_terrain_from(
+            &out,
+            labels,
+            h.terrain_end.min(out.len()),
             self.options.terrain_window,
             self.options.sample_rate,
             FilterMode::Causal,
@@ -571,8 +594,8 @@ impl Session {
     }
 
     /// Terrain series of a file, one value per sample: the raw readout output, the
-    /// output low-passed exactly as the classifier sees it (NaN before the terrain test
-    /// rows), the true target (NaN when unlabelled) and the class target decided for
+    /// output low-passed exactly as the classifier sees it (over the whole file), the true
+    /// target (NaN when unlabelled) and the class target decided for
     /// each window (NaN outside windows).
     pub fn terrain_series(&self, name: &str) -> Result<[Vec<f64>; 4]> {
         let sensor = self.sensor()?;
@@ -588,7 +611,7 @@ impl Session {
             }
             let from = h.terrain_end.min(n);
             let tr = self.terrain_result(sensor, h, labels)?;
-            filtered[from..from + tr.filtered.len()].copy_from_slice(&tr.filtered);
+            filtered = tr.filtered;
             let w = self.options.terrain_window;
             for (k, &d) in tr.decisions.iter().enumerate() {
                 let a = from + k * w;
@@ -649,7 +672,7 @@ impl Session {
         self.sensor = Some(sensor);
         self.harvested = harvested;
         self.faults.clear();
-        self.evaluate()
+        self.rescore()
     }
 
     /// Input names of the trained model.

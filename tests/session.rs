@@ -1,0 +1,90 @@
+//! The page's session natively: scores are kept between requests and follow the settings.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use common::log;
+use echoleg::data::faults::{FaultMode, FaultWindow};
+use echoleg::experiments::session::{Role, Session};
+
+fn trained() -> Session {
+    let mut s = Session::new();
+    s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
+    s.set_file("other.csv", Role::Test, None).unwrap();
+    s.train(&mut |_| true).unwrap();
+    s
+}
+
+#[test]
+fn evaluation_is_kept_and_equals_a_fresh_scoring() {
+    let mut s = trained();
+    let first = s.evaluate().unwrap();
+    assert_eq!(s.evaluate().unwrap(), first);
+    assert!(first.pearson_r > 0.9, "R = {}", first.pearson_r);
+    // A fault changes the runs: the kept scores follow.
+    let faulted = s
+        .set_faults(vec![FaultWindow {
+            channels: vec![0],
+            start: 1300,
+            end: 1450,
+            mode: FaultMode::Dead,
+        }])
+        .unwrap();
+    assert_ne!(faulted, first);
+    assert_eq!(s.evaluate().unwrap(), faulted);
+    // Clearing the faults gives back the first scores exactly.
+    assert_eq!(s.set_faults(vec![]).unwrap(), first);
+}
+
+#[test]
+fn a_new_washout_rescores_without_retraining() {
+    let mut s = trained();
+    let before = s.evaluate().unwrap();
+    let other = |e: &echoleg::experiments::session::Evaluation| {
+        e.files
+            .iter()
+            .find(|f| f.name == "other.csv")
+            .unwrap()
+            .scored_from
+    };
+    assert_eq!(other(&before), 100);
+    let (config, options) = s.config();
+    let (mut config, options) = (config.clone(), options.clone());
+    config.reservoir.washout = 300;
+    s.set_config(config, options).unwrap();
+    let after = s.evaluate().unwrap();
+    assert_eq!(other(&after), 300);
+}
+
+#[test]
+fn the_terrain_filter_runs_over_the_whole_file() {
+    // The second half of the walk is labelled uphill, so there is a terrain readout.
+    let text: String = log(1500, 0.0)
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            let l = if i > 750 {
+                l.replace(",flat", ",uphill")
+            } else {
+                l.to_string()
+            };
+            l + "\n"
+        })
+        .collect();
+    let mut s = Session::new();
+    s.load("walk.csv", text.as_bytes()).unwrap();
+    s.train(&mut |_| true).unwrap();
+    let [raw, filtered, truth, decided] = s.terrain_series("walk.csv").unwrap();
+    assert_eq!(filtered.len(), raw.len());
+    assert!(
+        filtered.iter().all(|v| v.is_finite()),
+        "no gap before the scored rows"
+    );
+    assert_eq!(truth[0], 0.5);
+    assert_eq!(truth[1499], 1.0);
+    assert!(
+        decided.iter().any(|v| v.is_finite()),
+        "some windows are decided"
+    );
+}
