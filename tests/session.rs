@@ -88,3 +88,26 @@ fn the_terrain_filter_runs_over_the_whole_file() {
         "some windows are decided"
     );
 }
+
+#[test]
+fn live_steps_follow_the_trained_model_and_need_a_start() {
+    let mut s = trained();
+    assert!(s.live_step(&[0.0; 3], &[]).is_err());
+    let columns = ["t", "FL_knee_tau", "FR_knee_tau"].map(String::from);
+    s.live_start(&columns).unwrap();
+    let text = log(300, 2.0);
+    let mut last = Vec::new();
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .take(3)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        last = s.live_step(&v, &[]).unwrap();
+    }
+    assert_eq!(last.len(), 2);
+    assert!(last.iter().all(|v| v.is_finite()));
+    // A new training ends the live run.
+    s.train(&mut |_| true).unwrap();
+    assert!(s.live_step(&[0.0; 3], &[]).is_err());
+}

@@ -120,3 +120,32 @@ fn simulator_ticks_and_poses_for_the_page() {
         .fold(f64::INFINITY, f64::min);
     assert!(lowest_foot.abs() < 0.03, "lowest foot at y = {lowest_foot}");
 }
+
+#[wasm_bindgen_test]
+fn live_estimates_follow_the_simulated_robot() {
+    let mut sim = Simulation::new(0.0, 4).unwrap();
+    let csv = sim.csv(600).unwrap();
+    let mut s = WasmSession::new();
+    s.load_csv("sim.csv", csv.as_bytes()).unwrap();
+    s.train(None).unwrap();
+    assert!(s.live_step(&[0.0; 31], vec![]).is_err(), "not started yet");
+    s.live_start(Simulation::tick_columns()).unwrap();
+    let (mut err, mut n) = (0.0, 0.0);
+    for k in 0..200 {
+        let row = sim.tick().unwrap().to_vec();
+        let est = s.live_step(&row, vec![]).unwrap().to_vec();
+        assert_eq!(
+            est.len(),
+            4,
+            "four GRFs (the log is all flat: no terrain readout)"
+        );
+        if k >= 100 {
+            for l in 0..4 {
+                err += (est[l] - row[25 + l]).abs();
+                n += 1.0;
+            }
+        }
+    }
+    let mae = err / n;
+    assert!(mae < 2.5, "mean |ESN − physics| = {mae} N");
+}

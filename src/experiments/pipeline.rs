@@ -326,6 +326,89 @@ impl SoftSensor {
     }
 }
 
+/// A trained sensor stepped one sample at a time, as on the robot: the page's live
+/// simulation feeds it each new 20 Hz sample.
+#[derive(Debug, Clone)]
+pub struct LiveSensor {
+    sensor: SoftSensor,
+    /// For each model input, its column in the live rows.
+    input_cols: Vec<usize>,
+    u: Vec<f64>,
+    features: Vec<f64>,
+    out: Vec<f64>,
+}
+
+impl LiveSensor {
+    /// Starts from a zero state; `columns` names the values of every live row. Each model
+    /// input must be one of them (the error names the first that is not).
+    pub fn new(sensor: &SoftSensor, columns: &[String]) -> Result<Self> {
+        let input_cols = sensor
+            .input_names
+            .iter()
+            .map(|name| {
+                columns
+                    .iter()
+                    .position(|c| c == name)
+                    .ok_or_else(|| Error::Mapping {
+                        file: "live simulation".into(),
+                        message: format!("has no column '{name}', an input of the model"),
+                    })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let mut sensor = sensor.clone();
+        sensor.reservoir.reset();
+        let ni = input_cols.len();
+        Ok(Self {
+            features: vec![0.0; sensor.feature_count()],
+            out: vec![0.0; sensor.target_names.len()],
+            u: vec![0.0; ni],
+            input_cols,
+            sensor,
+        })
+    }
+
+    /// One sample: `row` holds the live columns, `dead` lists model inputs whose sensors
+    /// read nothing (normalised 0, as [`FaultMode::Dead`](crate::data::faults::FaultMode)).
+    /// Returns the targets in original units, then the raw terrain output if the model has
+    /// a terrain readout.
+    pub fn step(&mut self, row: &[f64], dead: &[usize]) -> Result<Vec<f64>> {
+        for (ui, &c) in self.u.iter_mut().zip(&self.input_cols) {
+            *ui = *row.get(c).ok_or_else(|| {
+                Error::Shape(format!(
+                    "live row of {} values, column {c} is missing",
+                    row.len()
+                ))
+            })?;
+        }
+        if let Some(v) = self.u.iter().find(|v| !v.is_finite()) {
+            return Err(Error::Numerical(format!("live input {v} is not finite")));
+        }
+        self.sensor.input_norm.apply(&mut self.u);
+        for &d in dead {
+            if let Some(v) = self.u.get_mut(d) {
+                *v = 0.0;
+            }
+        }
+        let units = self.sensor.reservoir.units();
+        let x = self.sensor.reservoir.step(&self.u)?;
+        self.features[..units].copy_from_slice(x);
+        if self.sensor.config.readout.direct_inputs {
+            self.features[units..].copy_from_slice(&self.u);
+        }
+        self.sensor
+            .readout
+            .predict_into(&self.features, &mut self.out);
+        self.sensor.target_norm.invert(&mut self.out);
+        let mut result = self.out.clone();
+        if let Some(t) = &self.sensor.terrain {
+            let mut y = [0.0];
+            t.predict_into(&self.features, &mut y);
+            result.push(y[0]);
+        }
+        Ok(result)
+    }
+}
+
 /// Per-target (MSE, NMSE, R) over row ranges `from .. to` of several runs pooled together.
 pub fn pooled_scores(parts: &[(&Run, usize, usize)], nt: usize) -> Vec<(f64, f64, f64)> {
     (0..nt)
@@ -491,6 +574,31 @@ mod tests {
         for r in &res {
             assert!(r.pearson_r > 0.95, "{r:?}");
         }
+    }
+
+    #[test]
+    fn live_steps_give_the_batch_predictions_and_dead_inputs_matter() {
+        let cfg = TrainConfig::default();
+        let (mut sensor, _) = SoftSensor::train(&toy(2000, 0.0), 1600, &cfg, &[]).unwrap();
+        let test = toy(300, 0.7);
+        let mut run = sensor.run(&test, &[]).unwrap();
+        sensor.target_norm.invert(&mut run.prediction);
+        // Live rows carry an extra column first and the inputs in the other order.
+        let columns: Vec<String> = ["t", "b", "a"].map(String::from).to_vec();
+        let mut live = LiveSensor::new(&sensor, &columns).unwrap();
+        for (i, u) in test.inputs.chunks(2).enumerate() {
+            let out = live.step(&[i as f64, u[1], u[0]], &[]).unwrap();
+            assert_eq!(out, vec![run.prediction[i]], "sample {i}");
+        }
+        let mut dead = LiveSensor::new(&sensor, &columns).unwrap();
+        let mut moved = 0.0f64;
+        for (i, u) in test.inputs.chunks(2).enumerate() {
+            let out = dead.step(&[0.0, u[1], u[0]], &[0]).unwrap();
+            moved = moved.max((out[0] - run.prediction[i]).abs());
+        }
+        assert!(moved > 1.0, "a dead input changes the estimate ({moved})");
+        let e = LiveSensor::new(&sensor, &["t".to_string(), "a".to_string()]).unwrap_err();
+        assert!(e.to_string().contains("'b'"), "{e}");
     }
 
     #[test]

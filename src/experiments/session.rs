@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use super::model;
 use super::pipeline::{
-    EvalEntry, FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from,
-    pooled_scores, split_point,
+    EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TrainConfig, TrainPart,
+    classify_terrain_from, pooled_scores, split_point,
 };
 use crate::data::faults::{self, FaultMode, FaultWindow};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
@@ -142,6 +142,8 @@ pub struct Session {
     /// The scores of the current runs, kept so that every plot request does not re-score
     /// every file; cleared whenever the runs or the scoring settings change.
     scores: Option<Evaluation>,
+    /// The model stepped live on the page's simulated robot, if started.
+    live: Option<LiveSensor>,
 }
 
 impl Session {
@@ -418,6 +420,7 @@ impl Session {
         }
         self.sensor = Some(sensor);
         self.harvested = harvested;
+        self.live = None;
         self.faults.clear();
         progress(1.0);
         self.rescore()
@@ -468,6 +471,22 @@ impl Session {
         }
         self.faults = windows;
         self.rescore()
+    }
+
+    /// Starts estimating live from rows whose values are named by `columns` (the
+    /// simulator's canonical header), from a zero reservoir state.
+    pub fn live_start(&mut self, columns: &[String]) -> Result<()> {
+        self.live = Some(LiveSensor::new(self.sensor()?, columns)?);
+        Ok(())
+    }
+
+    /// One live sample; `dead` lists model inputs whose sensors read nothing. Returns the
+    /// targets in original units, then the raw terrain output if there is a terrain readout.
+    pub fn live_step(&mut self, row: &[f64], dead: &[usize]) -> Result<Vec<f64>> {
+        self.live
+            .as_mut()
+            .ok_or_else(|| Error::NotReady("start the live robot after training".into()))?
+            .step(row, dead)
     }
 
     /// Scores every file with the current runs (kept from the last training, fault change
@@ -671,6 +690,7 @@ impl Session {
         self.mapping = mapping;
         self.sensor = Some(sensor);
         self.harvested = harvested;
+        self.live = None;
         self.faults.clear();
         self.rescore()
     }

@@ -118,6 +118,21 @@ impl WasmSession {
         to_js(&self.inner.set_faults(f).map_err(js_err)?)
     }
 
+    /// Starts live estimation for rows named by `columns` (e.g. `Simulation.header()`).
+    #[wasm_bindgen(js_name = liveStart)]
+    pub fn live_start(&mut self, columns: Vec<String>) -> Result<(), JsError> {
+        self.inner.live_start(&columns).map_err(js_err)
+    }
+
+    /// One live row; `dead` = model inputs whose sensors read nothing. Returns the targets
+    /// (original units), then the raw terrain output if trained.
+    #[wasm_bindgen(js_name = liveStep)]
+    pub fn live_step(&mut self, row: &[f64], dead: Vec<u32>) -> Result<Float64Array, JsError> {
+        let dead: Vec<usize> = dead.into_iter().map(|d| d as usize).collect();
+        let out = self.inner.live_step(row, &dead).map_err(js_err)?;
+        Ok(Float64Array::from(out.as_slice()))
+    }
+
     /// The current evaluation.
     pub fn evaluation(&self) -> Result<JsValue, JsError> {
         to_js(&self.inner.evaluate().map_err(js_err)?)
@@ -259,6 +274,16 @@ impl Simulation {
     pub fn header() -> Vec<String> {
         crate::sim::csv_header()
             .split(',')
+            .map(str::to_string)
+            .collect()
+    }
+
+    /// The names of the values `tick` returns: the header without `terrain`.
+    #[wasm_bindgen(js_name = tickColumns)]
+    pub fn tick_columns() -> Vec<String> {
+        crate::sim::csv_header()
+            .split(',')
+            .filter(|c| *c != "terrain")
             .map(str::to_string)
             .collect()
     }

@@ -71,6 +71,42 @@ test('fault training keeps FR usable when its sensors fail', async () => {
   await page.close();
 });
 
+test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sensors off', async () => {
+  const { page, errors } = await open(browser, server.url);
+  await train(page);
+  await page.locator('#live-terrain').selectOption('5');
+  await page.getByTestId('live-button').click();
+  const liveT = () => page.evaluate(() => Number(document.body.dataset.liveT ?? 0));
+  // 100 samples: the reservoir's washout is over.
+  await page.waitForFunction(() => Number(document.body.dataset.liveT ?? 0) >= 5, null, { timeout: 60000 });
+  const readings = async () => {
+    const rows = await page.getByTestId('live-table').locator('tr').allTextContents();
+    return rows.slice(1, 5).map((r) => r.match(/-?\d+\.\d/g).map(Number));
+  };
+  let err = 0;
+  let n = 0;
+  for (let k = 0; k < 10; k++) {
+    for (const [a, e] of await readings()) {
+      err += Math.abs(a - e);
+      n += 1;
+    }
+    await page.waitForTimeout(150);
+  }
+  const mae = err / n;
+  assert.ok(mae < 3, `mean |ESN − physics| over the live frames = ${mae.toFixed(2)} N`);
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  await page.waitForFunction(() => /FR ⚠ sensors off/.test(document.querySelector('[data-testid=live-table]')?.textContent ?? ''));
+  const t1 = await liveT();
+  await page.waitForFunction((t) => Number(document.body.dataset.liveT ?? 0) > t + 1, t1);
+  await page.locator('#live-canvas').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(shots, 'live.png') });
+  await page.getByTestId('live-button').click();
+  assert.equal(await page.locator('#live-status').textContent(), 'Stopped.');
+  assert.deepEqual(errors, []);
+  console.log(`# live: mean |ESN − physics| ${mae.toFixed(2)} N at t = ${t1} s`);
+  await page.close();
+});
+
 /** The first `rows` rows of the default flat log with a foreign robot's column names. */
 function foreignCsv(rows) {
   const text = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8');

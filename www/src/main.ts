@@ -20,11 +20,12 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { ColumnMapping, Evaluation, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { ColumnMapping, Evaluation, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
 import { drawEigenvalues, drawStates } from './plots/teach';
+import { drawRobot } from './plots/robot';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   const el = document.getElementById(id);
@@ -285,6 +286,7 @@ function fits(columns: string[]): boolean {
 
 async function train(): Promise<void> {
   if (busy || !snap) return;
+  stopLive(); // a new model ends the live run
   const params = await run('Parameters', async () => readParams());
   if (!params) return;
   busy = true;
@@ -336,6 +338,7 @@ function replay(): Request[] {
 }
 
 async function cancelTraining(): Promise<void> {
+  stopLive();
   const s = await run('Cancel', () => client.cancel(replay));
   if (s) snap = s;
   busy = false;
@@ -432,6 +435,97 @@ function togglePlay(): void {
     grf.range(windowRange(now));
     grf.cursor(now, spans());
   }, 50);
+}
+
+// ---------- live robot ----------
+
+const liveState = { running: false, seed: 1 };
+
+/** Model inputs whose sensors are off under the current toggles. */
+function deadInputs(): number[] {
+  if (!snap?.inputNames) return [];
+  return faultWindows(snap.inputNames, toggles, 0, 1).flatMap((w) => w.channels);
+}
+
+function renderLiveTable(f: LiveFrame): void {
+  const table = $('live-table');
+  const head = document.createElement('tr');
+  for (const t of ['Leg', 'physics (N)', 'ESN (N)']) {
+    const th = document.createElement('th');
+    th.textContent = t;
+    head.append(th);
+  }
+  const rows = [head];
+  const idx = legTargets(f.targetNames);
+  for (const leg of LEGS) {
+    const k = idx[leg];
+    if (k < 0) continue;
+    const tr = document.createElement('tr');
+    const name = document.createElement('td');
+    name.textContent = toggles[leg] ? `${leg} ⚠ sensors off` : leg;
+    const a = document.createElement('td');
+    a.textContent = fmt(f.actual[k], 1);
+    const e = document.createElement('td');
+    e.textContent = fmt(f.estimate[k], 1);
+    tr.append(name, a, e);
+    rows.push(tr);
+  }
+  if (f.estimate.length > f.targetNames.length) {
+    const tr = document.createElement('tr');
+    const name = document.createElement('td');
+    name.textContent = 'terrain (raw)';
+    const v = document.createElement('td');
+    v.colSpan = 2;
+    v.textContent = `${fmt(f.estimate[f.targetNames.length], 2)} (0 down, 0.5 flat, 1 up)`;
+    tr.append(name, v);
+    rows.push(tr);
+  }
+  table.replaceChildren(...rows);
+}
+
+/** Ticks the live robot every 50 ms of wall time (× speed); one request in flight at most. */
+async function liveLoop(): Promise<void> {
+  while (liveState.running) {
+    const t0 = performance.now();
+    const samples = Number(($('live-speed') as HTMLSelectElement).value);
+    const frame = (await run('Live robot', () => send({ kind: 'liveTick', samples, dead: deadInputs() }))) as LiveFrame | undefined;
+    if (!frame || !liveState.running) break;
+    const dead = new Set<string>(LEGS.filter((l) => toggles[l]));
+    drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames), dead);
+    renderLiveTable(frame);
+    document.body.dataset.liveT = frame.t.toFixed(2);
+    await new Promise((r) => setTimeout(r, Math.max(0, 50 - (performance.now() - t0))));
+  }
+  stopLive();
+}
+
+function stopLive(): void {
+  if (!liveState.running) return;
+  liveState.running = false;
+  $('live-button').textContent = '▶ Walk';
+  $('live-status').textContent = 'Stopped.';
+  void client.send({ kind: 'liveStop' }).catch(() => undefined);
+}
+
+async function toggleLive(): Promise<void> {
+  if (liveState.running) {
+    stopLive();
+    return;
+  }
+  const slope = Number(($('live-terrain') as HTMLSelectElement).value);
+  $('live-status').textContent = 'Standing up…';
+  const ok = await run('Live robot', async () => {
+    await send({ kind: 'liveStart', slope, seed: liveState.seed++ });
+    return true;
+  });
+  if (!ok) {
+    $('live-status').textContent = 'Could not start.';
+    return;
+  }
+  liveState.running = true;
+  $('live-button').textContent = '■ Stop';
+  $('live-status').textContent = 'Walking: the ESN sees only the torques it was trained on.';
+  void liveLoop();
 }
 
 // ---------- drawing ----------
@@ -602,6 +696,9 @@ function render(): void {
     const b = $(`fault-${leg}`);
     b.setAttribute('aria-pressed', toggles[leg] ? 'true' : 'false');
   }
+  const trained = snap.inputNames !== null;
+  ($('live-button') as HTMLButtonElement).disabled = !trained;
+  if (trained && !liveState.running) $('live-status').textContent = 'Press Walk to run the trained ESN on the live robot.';
 }
 
 // ---------- teaching sliders ----------
@@ -690,6 +787,7 @@ async function start(): Promise<void> {
 $('train-button').onclick = () => void train();
 $('cancel-button').onclick = () => void cancelTraining();
 $('play-button').onclick = togglePlay;
+$('live-button').onclick = () => void toggleLive();
 $('file-input').onchange = (e) => {
   const input = e.target as HTMLInputElement;
   void loadFiles([...(input.files ?? [])]).then(() => (input.value = ''));
@@ -734,6 +832,7 @@ $('import-model').onchange = (e) => {
   if (!file) return;
   void run(`Importing ${file.name}`, async () => {
     const text = await file.text();
+    stopLive();
     await send({ kind: 'importModel', name: file.name, text });
     kept.model = text;
     toggles = {};

@@ -148,7 +148,26 @@ export type Request =
   | { kind: 'view'; file: string }
   | { kind: 'teach'; file: string; count: number }
   | { kind: 'exportModel' }
-  | { kind: 'importModel'; name: string; text: string };
+  | { kind: 'importModel'; name: string; text: string }
+  | { kind: 'liveStart'; slope: number; seed: number }
+  | { kind: 'liveTick'; samples: number; dead: number[] }
+  | { kind: 'liveStop' };
+
+/** The live robot after a tick: the last simulated sample and the model's estimate. */
+export interface LiveFrame {
+  /** Simulated time (s). */
+  t: number;
+  /** Slope (degrees, + uphill). */
+  slope: number;
+  /** Trunk x, y, pitch, then per leg (FL, FR, HL, HR) hip, knee, foot (x, y), in metres. */
+  pose: Float64Array;
+  /** The model's target names. */
+  targetNames: string[];
+  /** Each target's simulated value (NaN if the simulator has no such column). */
+  actual: Float64Array;
+  /** The ESN's estimate of each target, then the raw terrain output if trained. */
+  estimate: Float64Array;
+}
 
 /** The state the page mirrors after every request. */
 export interface Snapshot {

@@ -1,10 +1,10 @@
 /**
  * The only module that imports the wasm-pack output (`../pkg`). It loads the module once
- * and hands out the core's `Session`; everything else talks to the worker.
+ * and hands out the core's `Session` and `Simulation`; everything else talks to the worker.
  */
-import init, { Session } from '../../pkg/echoleg.js';
+import init, { Session, Simulation } from '../../pkg/echoleg.js';
 
-export { Session };
+export { Session, Simulation };
 
 let ready: Promise<unknown> | null = null;
 

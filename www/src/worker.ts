@@ -2,12 +2,13 @@
  * The worker owns the ESN session: the page sends typed requests (`protocol.ts`) and
  * receives a snapshot of the session's state after each one, so the page never blocks.
  */
-import { initEsn, Session } from './wasm';
+import { initEsn, Session, Simulation } from './wasm';
 import type {
   ColumnMapping,
   Envelope,
   Evaluation,
   FileSummary,
+  LiveFrame,
   Response,
   Snapshot,
   TeachData,
@@ -17,6 +18,41 @@ import type {
 } from './protocol';
 
 let session: Session | null = null;
+
+/** The live robot: the simulator and where the model's targets are in its rows. */
+let live: { sim: Simulation; slope: number; targetCols: number[]; targetNames: string[] } | null = null;
+
+function liveStart(s: Session, slope: number, seed: number): void {
+  liveStop();
+  const columns = Simulation.tickColumns() as string[];
+  const sim = new Simulation(slope, BigInt(seed));
+  try {
+    s.liveStart(columns);
+  } catch (e) {
+    sim.free();
+    throw e;
+  }
+  const targetNames = s.targetNames() as string[];
+  live = { sim, slope, targetNames, targetCols: targetNames.map((n) => columns.indexOf(n)) };
+}
+
+function liveStop(): void {
+  live?.sim.free();
+  live = null;
+}
+
+function liveTick(s: Session, samples: number, dead: number[]): LiveFrame {
+  if (!live) throw new Error('the live robot is not running');
+  const deadIdx = Uint32Array.from(dead);
+  let row: Float64Array = new Float64Array(0);
+  let estimate: Float64Array = new Float64Array(0);
+  for (let k = 0; k < samples; k++) {
+    row = live.sim.tick();
+    estimate = s.liveStep(row, deadIdx);
+  }
+  const actual = Float64Array.from(live.targetCols, (c) => (c >= 0 ? (row[c] ?? NaN) : NaN));
+  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), targetNames: live.targetNames, actual, estimate };
+}
 
 function post(msg: Response, transfer: Transferable[] = []): void {
   (self as unknown as Worker).postMessage(msg, transfer);
@@ -151,6 +187,15 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'importModel':
         s.importModel(r.name, r.text);
+        break;
+      case 'liveStart':
+        liveStart(s, r.slope, r.seed);
+        break;
+      case 'liveTick':
+        value = liveTick(s, r.samples, r.dead);
+        break;
+      case 'liveStop':
+        liveStop();
         break;
     }
     post({ kind: 'ok', id, snapshot: snap ?? snapshot(s), value }, buffers(value));
