@@ -31,7 +31,25 @@ fn pass(p: &mut [f64], d: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>, 
         kx.iter_mut().for_each(|v| *v = 0.0);
     }
     let forget = down.is_some_and(|u| u.inv_lambda != 1.0);
-    for i in 0..d {
+    // Two rows at a time share the loads of k, x and the loads and stores of kx.
+    for i in (0..d).step_by(2) {
+        if i + 1 < d {
+            let (top, bottom) = p.split_at_mut((i + 1) * d);
+            let (r0, r1) = (&mut top[i * d + i..], &mut bottom[i + 1..d]);
+            match (down, x) {
+                (Some(u), Some(x)) if !forget => {
+                    pair_pass::<true, true, false>(r0, r1, i, u, x, kx)
+                }
+                (Some(u), Some(x)) => pair_pass::<true, true, true>(r0, r1, i, u, x, kx),
+                (Some(u), None) if !forget => {
+                    pair_pass::<true, false, false>(r0, r1, i, u, &[], kx)
+                }
+                (Some(u), None) => pair_pass::<true, false, true>(r0, r1, i, u, &[], kx),
+                (None, Some(x)) => pair_pass::<false, true, false>(r0, r1, i, NO_DOWN, x, kx),
+                (None, None) => {}
+            }
+            continue;
+        }
         let row = &mut p[i * d + i..(i + 1) * d];
         match (down, x) {
             (Some(u), Some(x)) if !forget => row_pass::<true, true, false>(row, i, u, x, kx),
@@ -41,6 +59,97 @@ fn pass(p: &mut [f64], d: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>, 
             (None, Some(x)) => row_pass::<false, true, false>(row, i, NO_DOWN, x, kx),
             (None, None) => {}
         }
+    }
+}
+
+/// Rows i and i + 1 of [`pass`] together: `r0` = P[i][i..d], `r1` = P[i+1][i+1..d]. Row i
+/// adds into kx before row i + 1 does, as one row after the other would.
+#[inline(always)]
+fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
+    r0: &mut [f64],
+    r1: &mut [f64],
+    i: usize,
+    u: Downdate<'_>,
+    x: &[f64],
+    kx: &mut [f64],
+) {
+    let upd = |v: f64, g: f64, kj: f64| -> f64 {
+        let w = v - g * kj;
+        if FORGET { w * u.inv_lambda } else { w }
+    };
+    let (g0, g1, ks) = if DOWN {
+        let (g0, g1) = (u.k[i] * u.inv_denom, u.k[i + 1] * u.inv_denom);
+        r0[0] = upd(r0[0], g0, u.k[i]);
+        r0[1] = upd(r0[1], g0, u.k[i + 1]);
+        r1[0] = upd(r1[0], g1, u.k[i + 1]);
+        (g0, g1, &u.k[i + 2..])
+    } else {
+        (0.0, 0.0, &[][..])
+    };
+    let (x0, x1, xs) = if MUL {
+        (x[i], x[i + 1], &x[i + 2..])
+    } else {
+        (0.0, 0.0, &[][..])
+    };
+    let (head, ko) = if MUL {
+        kx[i..].split_at_mut(2)
+    } else {
+        (&mut [][..], &mut [][..])
+    };
+    // The leading elements, read again at the end, before the rows are split.
+    let (r00, r01, r10) = (r0[0], r0[1], r1[0]);
+    let (p0s, p1s) = (&mut r0[2..], &mut r1[1..]);
+    let (p0p, p0t) = p0s.as_chunks_mut::<2>();
+    let (p1p, p1t) = p1s.as_chunks_mut::<2>();
+    let (kp, kt) = ks.as_chunks::<2>();
+    let (xp, xt) = xs.as_chunks::<2>();
+    let (op, ot) = ko.as_chunks_mut::<2>();
+    let (g0v, g1v, sv) = (d2_splat(g0), d2_splat(g1), d2_splat(u.inv_lambda));
+    let (x0v, x1v) = (d2_splat(x0), d2_splat(x1));
+    let (mut acc0, mut acc1): (D2, D2) = (d2_splat(0.0), d2_splat(0.0));
+    for h in 0..p0p.len().min(p1p.len()) {
+        let mut a = d2_load(&p0p[h]);
+        let mut b = d2_load(&p1p[h]);
+        if DOWN {
+            let kv = d2_load(&kp[h]);
+            a = d2_sub(a, d2_mul(g0v, kv));
+            b = d2_sub(b, d2_mul(g1v, kv));
+            if FORGET {
+                a = d2_mul(a, sv);
+                b = d2_mul(b, sv);
+            }
+            d2_store(a, &mut p0p[h]);
+            d2_store(b, &mut p1p[h]);
+        }
+        if MUL {
+            let xv = d2_load(&xp[h]);
+            acc0 = d2_mul_add(acc0, a, xv);
+            acc1 = d2_mul_add(acc1, b, xv);
+            let o = d2_mul_add(d2_load(&op[h]), a, x0v);
+            d2_store(d2_mul_add(o, b, x1v), &mut op[h]);
+        }
+    }
+    for j in 0..p0t.len().min(p1t.len()) {
+        if DOWN {
+            p0t[j] = upd(p0t[j], g0, kt[j]);
+            p1t[j] = upd(p1t[j], g1, kt[j]);
+        }
+        if MUL {
+            ot[j] = (ot[j] + p0t[j] * x0) + p1t[j] * x1;
+        }
+    }
+    if MUL {
+        let a = d2_array(acc0);
+        let mut s0 = (r00 * x0 + r01 * x1) + (a[0] + a[1]);
+        let b = d2_array(acc1);
+        let mut s1 = r10 * x1 + (b[0] + b[1]);
+        for j in 0..p0t.len().min(p1t.len()) {
+            s0 += p0t[j] * xt[j];
+            s1 += p1t[j] * xt[j];
+        }
+        head[1] += r01 * x0;
+        head[0] += s0;
+        head[1] += s1;
     }
 }
 
