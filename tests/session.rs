@@ -111,3 +111,18 @@ fn live_steps_follow_the_trained_model_and_need_a_start() {
     s.train(&mut |_| true).unwrap();
     assert!(s.live_step(&[0.0; 3], &[]).is_err());
 }
+
+#[test]
+fn a_file_summary_says_whether_the_mapping_fits_it() {
+    let mut s = Session::new();
+    let walk = s.load("walk.csv", log(300, 0.0).as_bytes()).unwrap();
+    assert!(walk.fits_mapping, "the first file sets the mapping");
+    let foreign = "time;fl_calf_effort;fr_calf_effort;fl_fz;fr_fz\n0;1;2;3;4\n0.05;1;2;3;4\n";
+    let other = s.load("robot.csv", foreign.as_bytes()).unwrap();
+    assert!(!other.fits_mapping);
+    let files = s.files();
+    assert_eq!(
+        files.iter().map(|f| f.fits_mapping).collect::<Vec<_>>(),
+        [true, false]
+    );
+}

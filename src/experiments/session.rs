@@ -54,6 +54,8 @@ pub struct FileSummary {
     pub terrain: Option<Terrain>,
     /// A mapping suggested from this file's header.
     pub suggested: ColumnMapping,
+    /// Whether the session's mapping finds all its input and target columns here.
+    pub fits_mapping: bool,
 }
 
 /// Training options beyond the hyperparameters.
@@ -192,8 +194,8 @@ impl Session {
         {
             t.terrain(c[0])?;
         }
+        let summary = summarize(&file, &mapping);
         self.mapping = mapping;
-        let summary = summarize(&file);
         match self.files.iter_mut().find(|f| f.table.name() == name) {
             Some(f) => {
                 *f = LoadedFile {
@@ -216,7 +218,10 @@ impl Session {
 
     /// Loaded files.
     pub fn files(&self) -> Vec<FileSummary> {
-        self.files.iter().map(summarize).collect()
+        self.files
+            .iter()
+            .map(|f| summarize(f, &self.mapping))
+            .collect()
     }
 
     fn index(&self, name: &str) -> Result<usize> {
@@ -706,9 +711,11 @@ impl Session {
     }
 }
 
-fn summarize(f: &LoadedFile) -> FileSummary {
+fn summarize(f: &LoadedFile, mapping: &ColumnMapping) -> FileSummary {
     let t = &f.table;
     FileSummary {
+        fits_mapping: t.resolve(&mapping.inputs, "input").is_ok()
+            && t.resolve(&mapping.targets, "target").is_ok(),
         name: t.name().to_string(),
         rows: t.rows(),
         columns: t.header().to_vec(),

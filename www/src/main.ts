@@ -262,7 +262,7 @@ async function loadFiles(files: File[]): Promise<void> {
       for (const d of kept.defaults) await run('File settings', () => send({ kind: 'setFile', name: d, role: 'off', terrain: null }));
       await run('File settings', () => send({ kind: 'setFile', name: file.name, role: 'train', terrain: null }));
     }
-    if (summary && !fits(summary.columns)) {
+    if (summary && !summary.fits_mapping) {
       // Pre-fill the mapping from this file's header; the user checks it and applies.
       pendingMapping = summary.suggested;
       status(`${file.name} has its own column names: check the mapping (pre-filled from its header) and press Apply mapping.`);
@@ -272,14 +272,6 @@ async function loadFiles(files: File[]): Promise<void> {
     }
   }
   render();
-}
-
-/** Whether a header has every mapped column (globs are matched by the core; a plain check here). */
-function fits(columns: string[]): boolean {
-  if (!snap) return false;
-  const re = (g: string) => new RegExp('^' + g.replace(/[.+^${}()|[\]\\]/g, '\\$&').replace(/\*/g, '.*').replace(/\?/g, '.') + '$', 'i');
-  const all = [...snap.mapping.inputs, ...snap.mapping.targets];
-  return all.every((g) => columns.some((c) => re(g).test(c)));
 }
 
 // ---------- training ----------

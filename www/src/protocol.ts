@@ -25,6 +25,7 @@ export interface FileSummary {
   role: Role;
   terrain: Terrain | null;
   suggested: ColumnMapping;
+  fits_mapping: boolean;
 }
 
 /** Reservoir hyperparameters (the core's `ReservoirParams`). */
