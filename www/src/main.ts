@@ -25,7 +25,7 @@ import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
 import { drawEigenvalues, drawStates } from './plots/teach';
-import { drawRobot } from './plots/robot';
+import { drawRobot, drawRobotPlaceholder } from './plots/robot';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   const el = document.getElementById(id);
@@ -748,6 +748,7 @@ function exportPng(): void {
 async function start(): Promise<void> {
   buildParams();
   buildFaults();
+  drawRobotPlaceholder($('live-canvas') as HTMLCanvasElement, 'Train a model, then press Walk: the robot walks here and the ESN estimates its GRFs.');
   const init = await run('Starting', () => client.init());
   if (!init) return;
   snap = init.snapshot;

@@ -91,3 +91,22 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
   ctx.fillStyle = '#557';
   ctx.fillText('solid: left legs · dashed: right legs', 210, h - 12);
 }
+
+/** What the canvas shows before the robot walks: a ground line and a hint. */
+export function drawRobotPlaceholder(canvas: HTMLCanvasElement, text: string): void {
+  const ctx = canvas.getContext('2d');
+  if (!ctx) return;
+  const { width: w, height: h } = canvas;
+  ctx.clearRect(0, 0, w, h);
+  ctx.strokeStyle = '#444';
+  ctx.lineWidth = 2;
+  ctx.beginPath();
+  ctx.moveTo(0, h - 70);
+  ctx.lineTo(w, h - 70);
+  ctx.stroke();
+  ctx.fillStyle = '#555';
+  ctx.font = '15px sans-serif';
+  ctx.textAlign = 'center';
+  ctx.fillText(text, w / 2, h / 2 - 20);
+  ctx.textAlign = 'start';
+}
