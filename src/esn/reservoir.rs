@@ -357,19 +357,7 @@ fn working_rows(dense: &[f64], w_in: &[f64], n: usize, m: usize, sparse: bool) -
     if !sparse {
         return Rows::Dense(rows);
     }
-    let mut indptr = Vec::with_capacity(n + 1);
-    let mut indices = Vec::new();
-    let mut values = Vec::new();
-    indptr.push(0u32);
-    for row in rows.chunks_exact(stride) {
-        for (c, v) in row.iter().enumerate() {
-            if *v != 0.0 {
-                indices.push(c as u32);
-                values.push(*v);
-            }
-        }
-        indptr.push(indices.len() as u32);
-    }
+    let (indptr, indices, values) = compress(&rows, stride);
     Rows::Csr {
         indptr,
         indices,
@@ -378,25 +366,35 @@ fn working_rows(dense: &[f64], w_in: &[f64], n: usize, m: usize, sparse: bool) -
 }
 
 fn to_csr(dense: &[f64], n: usize) -> Weights {
-    let mut indptr = Vec::with_capacity(n + 1);
-    let mut indices = Vec::new();
-    let mut values = Vec::new();
-    indptr.push(0u32);
-    for r in 0..n {
-        for c in 0..n {
-            let v = dense[r * n + c];
-            if v != 0.0 {
-                indices.push(c as u32);
-                values.push(v);
-            }
-        }
-        indptr.push(indices.len() as u32);
-    }
+    let (indptr, indices, values) = compress(dense, n);
     Weights::Csr {
         indptr,
         indices,
         values,
     }
+}
+
+/// Row offsets, column indices and values of the nonzeros of row-major `rows`
+/// (`width` values a row): the CSR of both the f64 W and the f32 working rows.
+fn compress<T: Copy + Default + PartialEq>(
+    rows: &[T],
+    width: usize,
+) -> (Vec<u32>, Vec<u32>, Vec<T>) {
+    let zero = T::default();
+    let mut indptr = Vec::with_capacity(rows.len() / width.max(1) + 1);
+    let mut indices = Vec::new();
+    let mut values = Vec::new();
+    indptr.push(0u32);
+    for row in rows.chunks_exact(width) {
+        for (c, v) in row.iter().enumerate() {
+            if *v != zero {
+                indices.push(c as u32);
+                values.push(*v);
+            }
+        }
+        indptr.push(indices.len() as u32);
+    }
+    (indptr, indices, values)
 }
 
 #[cfg(test)]
