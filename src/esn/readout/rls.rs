@@ -31,33 +31,39 @@ fn pass(p: &mut [f64], d: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>, 
         kx.iter_mut().for_each(|v| *v = 0.0);
     }
     let forget = down.is_some_and(|u| u.inv_lambda != 1.0);
-    // Two rows at a time share the loads of k, x and the loads and stores of kx.
+    // The kind of pass is chosen once; each kind is its own loop.
+    match (down, x) {
+        (Some(u), Some(x)) if !forget => rows::<true, true, false>(p, d, u, x, kx),
+        (Some(u), Some(x)) => rows::<true, true, true>(p, d, u, x, kx),
+        (Some(u), None) if !forget => rows::<true, false, false>(p, d, u, &[], kx),
+        (Some(u), None) => rows::<true, false, true>(p, d, u, &[], kx),
+        (None, Some(x)) => rows::<false, true, false>(p, d, NO_DOWN, x, kx),
+        (None, None) => {}
+    }
+}
+
+/// The rows of [`pass`], two at a time (they share the loads of k and x and the loads and
+/// stores of kx), the last alone when d is odd.
+fn rows<const DOWN: bool, const MUL: bool, const FORGET: bool>(
+    p: &mut [f64],
+    d: usize,
+    u: Downdate<'_>,
+    x: &[f64],
+    kx: &mut [f64],
+) {
     for i in (0..d).step_by(2) {
         if i + 1 < d {
             let (top, bottom) = p.split_at_mut((i + 1) * d);
-            let (r0, r1) = (&mut top[i * d + i..], &mut bottom[i + 1..d]);
-            match (down, x) {
-                (Some(u), Some(x)) if !forget => {
-                    pair_pass::<true, true, false>(r0, r1, i, u, x, kx)
-                }
-                (Some(u), Some(x)) => pair_pass::<true, true, true>(r0, r1, i, u, x, kx),
-                (Some(u), None) if !forget => {
-                    pair_pass::<true, false, false>(r0, r1, i, u, &[], kx)
-                }
-                (Some(u), None) => pair_pass::<true, false, true>(r0, r1, i, u, &[], kx),
-                (None, Some(x)) => pair_pass::<false, true, false>(r0, r1, i, NO_DOWN, x, kx),
-                (None, None) => {}
-            }
-            continue;
-        }
-        let row = &mut p[i * d + i..(i + 1) * d];
-        match (down, x) {
-            (Some(u), Some(x)) if !forget => row_pass::<true, true, false>(row, i, u, x, kx),
-            (Some(u), Some(x)) => row_pass::<true, true, true>(row, i, u, x, kx),
-            (Some(u), None) if !forget => row_pass::<true, false, false>(row, i, u, &[], kx),
-            (Some(u), None) => row_pass::<true, false, true>(row, i, u, &[], kx),
-            (None, Some(x)) => row_pass::<false, true, false>(row, i, NO_DOWN, x, kx),
-            (None, None) => {}
+            pair_pass::<DOWN, MUL, FORGET>(
+                &mut top[i * d + i..],
+                &mut bottom[i + 1..d],
+                i,
+                u,
+                x,
+                kx,
+            );
+        } else {
+            row_pass::<DOWN, MUL, FORGET>(&mut p[i * d + i..(i + 1) * d], i, u, x, kx);
         }
     }
 }
