@@ -335,7 +335,6 @@ pub struct LiveSensor {
     input_cols: Vec<usize>,
     u: Vec<f64>,
     features: Vec<f64>,
-    out: Vec<f64>,
 }
 
 impl LiveSensor {
@@ -360,7 +359,6 @@ impl LiveSensor {
         let ni = input_cols.len();
         Ok(Self {
             features: vec![0.0; sensor.feature_count()],
-            out: vec![0.0; sensor.target_names.len()],
             u: vec![0.0; ni],
             input_cols,
             sensor,
@@ -395,11 +393,11 @@ impl LiveSensor {
         if self.sensor.config.readout.direct_inputs {
             self.features[units..].copy_from_slice(&self.u);
         }
+        let mut result = vec![0.0; self.sensor.target_names.len()];
         self.sensor
             .readout
-            .predict_into(&self.features, &mut self.out);
-        self.sensor.target_norm.invert(&mut self.out);
-        let mut result = self.out.clone();
+            .predict_into(&self.features, &mut result);
+        self.sensor.target_norm.invert(&mut result);
         if let Some(t) = &self.sensor.terrain {
             let mut y = [0.0];
             t.predict_into(&self.features, &mut y);
