@@ -5,6 +5,9 @@
 #![cfg_attr(target_arch = "wasm32", allow(unused))]
 
 #[cfg(not(target_arch = "wasm32"))]
+mod common;
+
+#[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{BenchmarkId, Criterion};
     use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
@@ -141,12 +144,7 @@ fn main() {
     let mut c = criterion::Criterion::default().configure_from_args();
     native::benches(&mut c);
     c.final_summary();
-    let mean = |group: &str, id: &str, n: usize| -> Option<f64> {
-        let path = format!("target/criterion/{group}/{id}/{n}/new/estimates.json");
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
-        v["mean"]["point_estimate"].as_f64()
-    };
+    let mean = common::mean_ns;
     println!("\nratios (baseline time / echoleg time, same run; > 1 = echoleg faster):");
     for n in [100, 500, 1000] {
         let pairs = [

@@ -4,6 +4,9 @@
 #![cfg_attr(target_arch = "wasm32", allow(unused))]
 
 #[cfg(not(target_arch = "wasm32"))]
+mod common;
+
+#[cfg(not(target_arch = "wasm32"))]
 fn main() {
     use criterion::{BenchmarkId, Criterion};
     use echoleg::sim::{SimParams, Simulator};
@@ -31,12 +34,7 @@ fn main() {
     }
     g.finish();
     c.final_summary();
-    let mean = |n: usize| -> Option<f64> {
-        let path = format!("target/criterion/simulate_5s/substeps/{n}/new/estimates.json");
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
-        v["mean"]["point_estimate"].as_f64()
-    };
+    let mean = |n: usize| common::mean_ns("simulate_5s", "substeps", n);
     if let (Some(a), Some(b)) = (mean(2), mean(4)) {
         let simulated = SECONDS + SimParams::default().settle;
         println!(
