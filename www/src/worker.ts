@@ -18,6 +18,8 @@ import type {
 } from './protocol';
 
 let session: Session | null = null;
+/** The snapshot last sent: a live tick changes nothing in it, so it is sent again as is. */
+let lastSnapshot: Snapshot | null = null;
 
 /** The live robot: the simulator and where the model's targets are in its rows. */
 let live: { sim: Simulation; slope: number; targetCols: number[]; targetNames: string[] } | null = null;
@@ -139,7 +141,8 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
     if (r.kind === 'init') {
       await initEsn(r.wasmUrl);
       session = new Session();
-      post({ kind: 'ok', id, snapshot: snapshot(session) });
+      lastSnapshot = snapshot(session);
+      post({ kind: 'ok', id, snapshot: lastSnapshot });
       return;
     }
     const s = session;
@@ -193,12 +196,14 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'liveTick':
         value = liveTick(s, r.samples, r.dead);
+        snap = lastSnapshot; // 20 ticks a second: no re-summarising of files and scores
         break;
       case 'liveStop':
         liveStop();
         break;
     }
-    post({ kind: 'ok', id, snapshot: snap ?? snapshot(s), value }, buffers(value));
+    lastSnapshot = snap ?? snapshot(s);
+    post({ kind: 'ok', id, snapshot: lastSnapshot, value }, buffers(value));
   } catch (err) {
     post({ kind: 'error', id, message: err instanceof Error ? err.message : String(err) });
   }
