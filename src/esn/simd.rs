@@ -192,6 +192,12 @@ pub fn d2_mul_add(acc: D2, a: D2, b: D2) -> D2 {
     d2_add(acc, d2_mul(a, b))
 }
 
+/// acc − a·b, lane-wise (a multiply, then a subtract: never fused).
+#[inline(always)]
+pub fn d2_nmul_add(acc: D2, a: D2, b: D2) -> D2 {
+    d2_sub(acc, d2_mul(a, b))
+}
+
 /// Lanes `at..at + 2` of `v` (unaligned).
 #[inline(always)]
 pub fn d2_at(v: &[f64], at: usize) -> D2 {

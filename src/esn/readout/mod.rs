@@ -136,7 +136,15 @@ impl Readout {
     }
 }
 
+/// The number of rows of `features` (rows of f) and `targets` (rows of m), all finite.
 pub(crate) fn check_rows(features: &[f64], targets: &[f64], f: usize, m: usize) -> Result<usize> {
+    let t = check_shape(features, targets, f, m)?;
+    check_finite(features, targets, f, m, 0)?;
+    Ok(t)
+}
+
+/// The number of rows of `features` (rows of f) and `targets` (rows of m).
+pub(crate) fn check_shape(features: &[f64], targets: &[f64], f: usize, m: usize) -> Result<usize> {
     if f == 0 || m == 0 || !features.len().is_multiple_of(f) || !targets.len().is_multiple_of(m) {
         return Err(Error::Shape(format!(
             "{} features / {} targets do not make rows of {f} / {m}",
@@ -151,19 +159,36 @@ pub(crate) fn check_rows(features: &[f64], targets: &[f64], f: usize, m: usize) 
             targets.len() / m
         )));
     }
+    Ok(t)
+}
+
+/// Rejects a non-finite value among `features` (rows of f) and `targets` (rows of m),
+/// naming its row (counted from `first_row`) and column.
+pub(crate) fn check_finite(
+    features: &[f64],
+    targets: &[f64],
+    f: usize,
+    m: usize,
+    first_row: usize,
+) -> Result<()> {
     // A branch-free scan first (it vectorises); the position only when something is bad.
     let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
-    if !(all_finite(features) && all_finite(targets)) {
-        let i = features
-            .iter()
-            .chain(targets)
-            .position(|v| !v.is_finite())
-            .unwrap_or(0);
-        return Err(Error::Numerical(format!(
-            "training value {i} is not finite"
-        )));
+    if all_finite(features) && all_finite(targets) {
+        return Ok(());
     }
-    Ok(t)
+    let bad = |v: &[f64], w: usize| {
+        v.iter()
+            .position(|x| !x.is_finite())
+            .map(|i| (i / w, i % w))
+    };
+    let (what, (r, c)) = match bad(features, f) {
+        Some(at) => ("feature", at),
+        None => ("target", bad(targets, m).unwrap_or((0, 0))),
+    };
+    Err(Error::Numerical(format!(
+        "training row {}, {what} {c} is not finite",
+        first_row + r
+    )))
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{LinearMap, check_rows};
+use super::{LinearMap, check_finite, check_shape};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{d2_at, d2_mul_add, d2_put, d2_splat};
@@ -59,21 +59,60 @@ pub(crate) fn syrk_upper(block: &[f64], f: usize, xtx: &mut [f64]) {
     }
 }
 
-/// Adds Σ_r x_r·y_rᵀ (f × m, row-major) over the rows of `xb` (B × f) and `yb` (B × m),
-/// two outputs at a time; each entry is a running sum in row order.
+/// Adds Σ_r x_r·y_rᵀ (f × m, row-major) over the rows of `xb` (B × f) and `yb` (B × m).
+/// Pairs of outputs take eight features at a time (eight running sums of f64×2, so the
+/// multiply-adds do not wait on each other), a last odd output eight features as four
+/// f64×2; each entry is a running sum in row order.
 fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
-    let m2 = m - m % 2;
-    for i in 0..f {
+    const R: usize = 8;
+    let (f8, m2) = (f - f % R, m - m % 2);
+    let rows = || xb.chunks_exact(f).zip(yb.chunks_exact(m));
+    for i0 in (0..f8).step_by(R) {
         for o in (0..m2).step_by(2) {
-            let mut acc = d2_at(xty, i * m + o);
-            for (x, y) in xb.chunks_exact(f).zip(yb.chunks_exact(m)) {
-                acc = d2_mul_add(acc, d2_splat(x[i]), d2_at(y, o));
+            let mut acc = [d2_splat(0.0); R];
+            for (a, v) in acc.iter_mut().enumerate() {
+                *v = d2_at(xty, (i0 + a) * m + o);
             }
-            d2_put(acc, xty, i * m + o);
+            for (x, y) in rows() {
+                let yv = d2_at(y, o);
+                for (a, v) in acc.iter_mut().enumerate() {
+                    *v = d2_mul_add(*v, d2_splat(x[i0 + a]), yv);
+                }
+            }
+            for (a, v) in acc.iter().enumerate() {
+                d2_put(*v, xty, (i0 + a) * m + o);
+            }
         }
-        for o in m2..m {
+        if m2 < m {
+            // The odd output: features i0..i0 + 8 in four lanes pairs.
+            let o = m2;
+            let mut col = [0.0; R];
+            for (a, c) in col.iter_mut().enumerate() {
+                *c = xty[(i0 + a) * m + o];
+            }
+            let mut acc = [d2_splat(0.0); R / 2];
+            for (h, v) in acc.iter_mut().enumerate() {
+                *v = d2_at(&col, 2 * h);
+            }
+            for (x, y) in rows() {
+                let yv = d2_splat(y[o]);
+                for (h, v) in acc.iter_mut().enumerate() {
+                    *v = d2_mul_add(*v, d2_at(x, i0 + 2 * h), yv);
+                }
+            }
+            for (h, v) in acc.iter().enumerate() {
+                d2_put(*v, &mut col, 2 * h);
+            }
+            for (a, c) in col.iter().enumerate() {
+                xty[(i0 + a) * m + o] = *c;
+            }
+        }
+    }
+    // Features beyond the last group of eight.
+    for i in f8..f {
+        for o in 0..m {
             let mut acc = xty[i * m + o];
-            for (x, y) in xb.chunks_exact(f).zip(yb.chunks_exact(m)) {
+            for (x, y) in rows() {
                 acc += x[i] * y[o];
             }
             xty[i * m + o] = acc;
@@ -252,11 +291,33 @@ impl Ridge {
             cross: Cross::new(features, outputs),
         })
     }
-    /// Adds rows.
+    /// Adds rows. A non-finite value is an error naming its row and column, and leaves
+    /// the sums as they were.
     pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
-        check_rows(features, targets, self.gram.features(), self.cross.sy.len())?;
-        self.gram.add(features);
-        self.cross.add(features, targets);
+        let (f, m) = (self.gram.features(), self.cross.sy.len());
+        let t = check_shape(features, targets, f, m)?;
+        if t <= f {
+            check_finite(features, targets, f, m, 0)?;
+            self.gram.add(features);
+            self.cross.add(features, targets);
+            return Ok(());
+        }
+        // Many rows: each block is checked while it is in cache for the sums, and a copy
+        // of the O(F²) sums (cheaper than a separate pass over T > F rows) is put back if
+        // a later block is bad.
+        let saved = (self.gram.clone(), self.cross.clone());
+        for (b, (xb, yb)) in features
+            .chunks(BLOCK * f)
+            .zip(targets.chunks(BLOCK * m))
+            .enumerate()
+        {
+            if let Err(e) = check_finite(xb, yb, f, m, b * BLOCK) {
+                (self.gram, self.cross) = saved;
+                return Err(e);
+            }
+            self.gram.add(xb);
+            self.cross.add(xb, yb);
+        }
         Ok(())
     }
     /// Solves for the weights.
@@ -296,8 +357,9 @@ mod tests {
 
     #[test]
     fn tiled_sums_equal_the_naive_loop_bit_for_bit() {
-        // 7 features: one whole 4 × 4 tile plus tail columns; 3 outputs: a pair plus one.
-        let (f, m, t) = (7, 3, 150);
+        // 11 features: two whole 4 × 4 tiles of XᵀX, one group of eight for XᵀY, and tails;
+        // 3 outputs: a pair plus one.
+        let (f, m, t) = (11, 3, 150);
         let x: Vec<f64> = (0..t * f)
             .map(|i| ((i * 31 % 97) as f64 / 13.0).sin())
             .collect();
@@ -324,6 +386,33 @@ mod tests {
                 assert_eq!(cross.xty[i * m + o].to_bits(), s.to_bits(), "xty[{i}][{o}]");
             }
         }
+    }
+
+    #[test]
+    fn a_bad_value_in_a_late_block_names_its_row_and_keeps_the_sums() {
+        let (f, t) = (3, 5 * BLOCK);
+        let x: Vec<f64> = (0..t * f).map(|i| (i as f64 * 0.01).sin()).collect();
+        let y: Vec<f64> = (0..t).map(|i| (i as f64 * 0.02).cos()).collect();
+        let mut r = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
+        r.partial_fit(&x[..BLOCK * f], &y[..BLOCK]).unwrap();
+        let before = (r.gram.xtx.clone(), r.cross.xty.clone(), r.gram.count);
+        let bad_row = 3 * BLOCK + 7;
+        let mut xb = x.clone();
+        xb[bad_row * f + 2] = f64::NAN;
+        let e = r.partial_fit(&xb, &y).unwrap_err().to_string();
+        assert!(e.contains(&format!("row {bad_row}, feature 2")), "{e}");
+        let mut yb = y.clone();
+        yb[4 * BLOCK + 1] = f64::INFINITY;
+        let e = r.partial_fit(&x, &yb).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("row {}, target 0", 4 * BLOCK + 1)),
+            "{e}"
+        );
+        assert_eq!(
+            (r.gram.xtx.clone(), r.cross.xty.clone(), r.gram.count),
+            before
+        );
+        assert_eq!(r.cross.count, BLOCK);
     }
 
     #[test]

@@ -13,7 +13,9 @@
 use super::{LinearMap, check_rows};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
-use crate::esn::simd::{D2, d2_array, d2_load, d2_mul, d2_mul_add, d2_splat, d2_store, d2_sub};
+use crate::esn::simd::{
+    D2, d2_array, d2_load, d2_mul, d2_mul_add, d2_nmul_add, d2_splat, d2_store,
+};
 
 /// The rank-1 update of one pass: P ← (P − g·kᵀ)·s with g = k/denominator, s = 1/λ.
 #[derive(Clone, Copy)]
@@ -118,8 +120,8 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
         let mut b = d2_load(&p1p[h]);
         if DOWN {
             let kv = d2_load(&kp[h]);
-            a = d2_sub(a, d2_mul(g0v, kv));
-            b = d2_sub(b, d2_mul(g1v, kv));
+            a = d2_nmul_add(a, g0v, kv);
+            b = d2_nmul_add(b, g1v, kv);
             if FORGET {
                 a = d2_mul(a, sv);
                 b = d2_mul(b, sv);
@@ -208,7 +210,7 @@ fn row_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     for h in 0..rp.len() {
         let mut pv = d2_load(&rp[h]);
         if DOWN {
-            pv = d2_sub(pv, d2_mul(gv, d2_load(&kp[h])));
+            pv = d2_nmul_add(pv, gv, d2_load(&kp[h]));
             if FORGET {
                 pv = d2_mul(pv, sv);
             }
