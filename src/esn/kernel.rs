@@ -54,13 +54,23 @@ pub fn tanh(x: f32) -> f32 {
     p / q
 }
 
-use super::simd::{F4, f4_array, f4_load, f4_mul_add, f4_zero};
+use super::simd::{F4, f4_add, f4_array, f4_load, f4_mul_add, f4_transpose, f4_zero};
 
 /// Lanes `4h..4h + 4` of an eight-lane chunk.
 #[inline(always)]
 fn load(c: &[f32; LANES], h: usize) -> F4 {
     let (q, _) = c[4 * h..].as_chunks::<4>();
     f4_load(&q[0])
+}
+
+/// The sums of four rows' eight lanes (lo, hi), each in the order of [`reduce`]: the
+/// lanes added pairwise, then a 4 × 4 transpose so that the last two levels of the sum
+/// are vector adds (a scalar reduction of each row spends most of its time in shuffles).
+#[inline(always)]
+fn reduce4(lo: [F4; 4], hi: [F4; 4]) -> [f32; 4] {
+    let s: [F4; 4] = core::array::from_fn(|r| f4_add(lo[r], hi[r]));
+    let [c0, c1, c2, c3] = f4_transpose(s);
+    f4_array(f4_add(f4_add(c0, c1), f4_add(c2, c3)))
 }
 
 /// Sum of the eight lanes of (lo, hi) in a fixed pairwise order.
@@ -101,10 +111,7 @@ pub fn matvec(w: &[f32], z: &[f32], y: &mut [f32]) {
             a3 = f4_mul_add(a3, load(w3, 0), xl);
             b3 = f4_mul_add(b3, load(w3, 1), xh);
         }
-        yb[0] = reduce(a0, b0);
-        yb[1] = reduce(a1, b1);
-        yb[2] = reduce(a2, b2);
-        yb[3] = reduce(a3, b3);
+        yb.copy_from_slice(&reduce4([a0, a1, a2, a3], [b0, b1, b2, b3]));
     }
     for (yo, row) in blocks
         .into_remainder()
@@ -151,6 +158,27 @@ mod tests {
         assert_eq!(tanh(-0.5), -tanh(0.5));
         assert!(tanh(f32::NAN).is_nan());
         assert!((tanh(f32::INFINITY) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reduce4_sums_each_row_in_the_order_of_reduce() {
+        // Magnitudes far apart, so that any other order of the additions rounds otherwise.
+        let v = |r: usize, h: usize| -> [f32; 4] {
+            core::array::from_fn(|c| {
+                let k = (r * 8 + h * 4 + c) as i32;
+                (if k % 3 == 0 {
+                    1.0e7
+                } else {
+                    1.0 + k as f32 * 1.0e-3
+                }) * (-1f32).powi(k)
+            })
+        };
+        let lo: [F4; 4] = core::array::from_fn(|r| f4_load(&v(r, 0)));
+        let hi: [F4; 4] = core::array::from_fn(|r| f4_load(&v(r, 1)));
+        let got = reduce4(lo, hi);
+        for r in 0..4 {
+            assert_eq!(got[r].to_bits(), reduce(lo[r], hi[r]).to_bits(), "row {r}");
+        }
     }
 
     #[test]

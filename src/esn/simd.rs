@@ -31,6 +31,27 @@ mod imp {
         unsafe { core::mem::transmute::<F4, [f32; 4]>(v) }
     }
     #[inline(always)]
+    pub fn f4_add(a: F4, b: F4) -> F4 {
+        // SAFETY: SSE is part of the x86-64 baseline.
+        unsafe { _mm_add_ps(a, b) }
+    }
+    /// The columns of the 4 × 4 matrix with rows s: [s0[c], s1[c], s2[c], s3[c]] for c < 4.
+    #[inline(always)]
+    pub fn f4_transpose(s: [F4; 4]) -> [F4; 4] {
+        use core::arch::x86_64::{_mm_movehl_ps, _mm_movelh_ps, _mm_unpackhi_ps, _mm_unpacklo_ps};
+        // SAFETY: SSE is part of the x86-64 baseline.
+        unsafe {
+            let (lo01, hi01) = (_mm_unpacklo_ps(s[0], s[1]), _mm_unpackhi_ps(s[0], s[1]));
+            let (lo23, hi23) = (_mm_unpacklo_ps(s[2], s[3]), _mm_unpackhi_ps(s[2], s[3]));
+            [
+                _mm_movelh_ps(lo01, lo23),
+                _mm_movehl_ps(lo23, lo01),
+                _mm_movelh_ps(hi01, hi23),
+                _mm_movehl_ps(hi23, hi01),
+            ]
+        }
+    }
+    #[inline(always)]
     pub fn d2_load(q: &[f64; 2]) -> D2 {
         // SAFETY: `q` holds two f64s; unaligned loads are allowed; SSE2 is baseline.
         unsafe { _mm_loadu_pd(q.as_ptr()) }
@@ -84,6 +105,25 @@ mod imp {
     #[inline(always)]
     pub fn f4_mul_add(acc: F4, a: F4, x: F4) -> F4 {
         f32x4_add(acc, f32x4_mul(a, x))
+    }
+    #[inline(always)]
+    pub fn f4_add(a: F4, b: F4) -> F4 {
+        f32x4_add(a, b)
+    }
+    /// The columns of the 4 × 4 matrix with rows s: [s0[c], s1[c], s2[c], s3[c]] for c < 4.
+    #[inline(always)]
+    pub fn f4_transpose(s: [F4; 4]) -> [F4; 4] {
+        use core::arch::wasm32::i32x4_shuffle;
+        let lo01 = i32x4_shuffle::<0, 4, 1, 5>(s[0], s[1]);
+        let hi01 = i32x4_shuffle::<2, 6, 3, 7>(s[0], s[1]);
+        let lo23 = i32x4_shuffle::<0, 4, 1, 5>(s[2], s[3]);
+        let hi23 = i32x4_shuffle::<2, 6, 3, 7>(s[2], s[3]);
+        [
+            i32x4_shuffle::<0, 1, 4, 5>(lo01, lo23),
+            i32x4_shuffle::<2, 3, 6, 7>(lo01, lo23),
+            i32x4_shuffle::<0, 1, 4, 5>(hi01, hi23),
+            i32x4_shuffle::<2, 3, 6, 7>(hi01, hi23),
+        ]
     }
     #[inline(always)]
     pub fn f4_array(v: F4) -> [f32; 4] {
@@ -147,6 +187,15 @@ mod imp {
     #[inline(always)]
     pub fn f4_array(v: F4) -> [f32; 4] {
         v
+    }
+    #[inline(always)]
+    pub fn f4_add(a: F4, b: F4) -> F4 {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    /// The columns of the 4 × 4 matrix with rows s: [s0[c], s1[c], s2[c], s3[c]] for c < 4.
+    #[inline(always)]
+    pub fn f4_transpose(s: [F4; 4]) -> [F4; 4] {
+        core::array::from_fn(|c| [s[0][c], s[1][c], s[2][c], s[3][c]])
     }
     #[inline(always)]
     pub fn d2_load(q: &[f64; 2]) -> D2 {
