@@ -458,6 +458,63 @@ mod tests {
         assert!(matches!(err, Error::RlsDiverged { .. }), "{err}");
     }
 
+    /// The one-sample recursion of the module's doc, written out plainly over full P.
+    fn textbook(p: &ReadoutParams, x: &[f64], y: &[f64], f: usize, m: usize) -> Vec<f64> {
+        let d = f + usize::from(p.bias);
+        let mut pm = vec![0.0; d * d];
+        for i in 0..d {
+            pm[i * d + i] = p.delta;
+        }
+        let mut w = vec![0.0; d * m];
+        for (xr, yr) in x.chunks(f).zip(y.chunks(m)) {
+            let mut xa = xr.to_vec();
+            if p.bias {
+                xa.push(1.0);
+            }
+            let k: Vec<f64> = (0..d)
+                .map(|i| (0..d).map(|j| pm[i * d + j] * xa[j]).sum())
+                .collect();
+            let den = p.forgetting + (0..d).map(|i| xa[i] * k[i]).sum::<f64>();
+            for o in 0..m {
+                let e = yr[o] - (0..d).map(|i| w[i * m + o] * xa[i]).sum::<f64>();
+                for i in 0..d {
+                    w[i * m + o] += k[i] * e / den;
+                }
+            }
+            for i in 0..d {
+                for j in 0..d {
+                    pm[i * d + j] = (pm[i * d + j] - k[i] * k[j] / den) / p.forgetting;
+                }
+            }
+        }
+        w
+    }
+
+    #[test]
+    fn rls_equals_the_textbook_recursion() {
+        for (forgetting, bias) in [(1.0, true), (0.995, false), (0.98, true)] {
+            let p = ReadoutParams {
+                forgetting,
+                bias,
+                ..Default::default()
+            };
+            let (f, m, t) = (13, 2, 301);
+            let x: Vec<f64> = (0..t * f)
+                .map(|i| ((i * 29 % 83) as f64 / 9.0).sin())
+                .collect();
+            let y: Vec<f64> = (0..t * m)
+                .map(|i| ((i * 13 % 71) as f64 / 5.0).cos())
+                .collect();
+            let want = textbook(&p, &x, &y, f, m);
+            let mut r = Rls::new(&p, f, m).unwrap();
+            r.partial_fit(&x, &y).unwrap();
+            let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (g, w) in r.w.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-9 * scale, "λ={forgetting}: {g} vs {w}");
+            }
+        }
+    }
+
     #[test]
     fn one_pass_partial_fit_equals_step_by_step_updates() {
         for (forgetting, bias) in [(1.0, true), (0.995, false)] {
