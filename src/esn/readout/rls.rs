@@ -10,7 +10,7 @@
 //! also multiplied into k for sample t + 1. Row by row this does exactly what
 //! [`Rls::update`] does in two passes, so the results have the same bits.
 
-use super::{LinearMap, check_rows};
+use super::{LinearMap, check_finite, check_rows, check_shape};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{
@@ -288,20 +288,48 @@ impl Rls {
         self.seen
     }
 
-    /// Learns T rows of features (T × F) and targets (T × M), in order.
+    /// Learns T rows of features (T × F) and targets (T × M), in order. On an error (a
+    /// non-finite value, named by row and column, or divergence) the trainer is left as it
+    /// was before the call.
     pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
-        let t = check_rows(features, targets, self.features, self.outputs)?;
+        let t = check_shape(features, targets, self.features, self.outputs)?;
         if t == 0 {
             return Ok(());
         }
-        let f = self.features;
+        // P and W are O(d²): a copy costs less than one more pass over the O(T·d) rows, so
+        // the rows are checked a block at a time while they are in cache, and the copy is
+        // put back on any error.
+        let saved = (self.p.clone(), self.w.clone(), self.seen);
+        let result = self.fit_rows(features, targets, t);
+        if result.is_err() {
+            (self.p, self.w, self.seen) = saved;
+        }
+        result
+    }
+
+    /// Rows are checked for finiteness this many at a time, just before they are used.
+    const CHECK_ROWS: usize = 256;
+
+    fn fit_rows(&mut self, features: &[f64], targets: &[f64], t: usize) -> Result<()> {
+        let (f, m) = (self.features, self.outputs);
+        let check = |from: usize| {
+            let to = (from + Self::CHECK_ROWS).min(t);
+            check_finite(
+                &features[from * f..to * f],
+                &targets[from * m..to * m],
+                f,
+                m,
+                from,
+            )
+        };
+        check(0)?;
         self.load_x(&features[..f]);
         let mut k = std::mem::take(&mut self.k);
         pass(&mut self.p, self.dim, None, Some(&self.x), &mut k);
         let mut next_k = vec![0.0; self.dim];
         let mut result = Ok(());
         for r in 0..t {
-            let y = &targets[r * self.outputs..(r + 1) * self.outputs];
+            let y = &targets[r * m..(r + 1) * m];
             let inv_denom = match self.learn(&k, y) {
                 Ok(v) => v,
                 Err(e) => {
@@ -315,6 +343,12 @@ impl Rls {
                 inv_lambda: 1.0 / self.lambda,
             });
             if r + 1 < t {
+                if (r + 1).is_multiple_of(Self::CHECK_ROWS)
+                    && let Err(e) = check(r + 1)
+                {
+                    result = Err(e);
+                    break;
+                }
                 // Row by row: update P for this sample, multiply it into k for the next.
                 self.load_x(&features[(r + 1) * f..(r + 2) * f]);
                 pass(&mut self.p, self.dim, down, Some(&self.x), &mut next_k);
@@ -540,6 +574,36 @@ mod tests {
             assert_eq!(a.w, b.w);
             assert_eq!(a.seen(), t);
         }
+    }
+
+    #[test]
+    fn an_error_leaves_the_trainer_as_it_was() {
+        let p = ReadoutParams::default();
+        let (f, t) = (4, 1000);
+        let x: Vec<f64> = (0..t * f).map(|i| (i as f64 * 0.37).sin()).collect();
+        let y: Vec<f64> = (0..t).map(|i| (i as f64 * 0.11).cos()).collect();
+        let mut r = Rls::new(&p, f, 1).unwrap();
+        r.partial_fit(&x[..100 * f], &y[..100]).unwrap();
+        let before = (r.p.clone(), r.w.clone(), r.seen());
+        // A NaN late in the call, after hundreds of rows were learned.
+        let mut bad = x.clone();
+        bad[700 * f + 3] = f64::NAN;
+        let e = r.partial_fit(&bad, &y).unwrap_err().to_string();
+        assert!(e.contains("row 700, feature 3"), "{e}");
+        assert_eq!((r.p.clone(), r.w.clone(), r.seen()), before);
+        // Divergence: λ < 1 and one direction only, until P overflows.
+        let p = ReadoutParams {
+            forgetting: 0.9,
+            delta: 1e12,
+            ..Default::default()
+        };
+        let mut r = Rls::new(&p, 3, 1).unwrap();
+        let one: Vec<f64> = (0..30_000).flat_map(|_| [1.0, 0.0, 0.0]).collect();
+        r.partial_fit(&one[..300], &[1.0; 100]).unwrap();
+        let before = (r.p.clone(), r.w.clone(), r.seen());
+        let e = r.partial_fit(&one[..30_000], &[1.0; 10_000]).unwrap_err();
+        assert!(matches!(e, Error::RlsDiverged { .. }), "{e}");
+        assert_eq!((r.p.clone(), r.w.clone(), r.seen()), before);
     }
 
     #[test]
