@@ -16,6 +16,18 @@ pub struct Timings {
     pub total_s: f64,
 }
 
+/// A round tick step (1, 2 or 5 × 10ᵏ) of at least `raw`, and the decimals it needs.
+fn nice_step(raw: f64) -> (f64, usize) {
+    let raw = if raw.is_finite() && raw > 0.0 { raw } else { 1.0 };
+    let k = raw.log10().floor();
+    let base = 10f64.powf(k);
+    let m = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .find(|m| m * base >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0);
+    (m * base, (-(m * base).log10().floor()).max(0.0) as usize)
+}
+
 /// An SVG line chart: `series` of (label, colour, values) over sample index, with an
 /// optional shaded span of indices.
 pub fn line_svg(
@@ -63,17 +75,23 @@ pub fn line_svg(
         s,
         r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#999"/>"##
     );
-    for k in 0..=4 {
-        let v = lo + (hi - lo) * k as f64 / 4.0;
+    let (step, decimals) = nice_step((hi - lo) / 5.0);
+    // Integer multiples of the step, so that the labels do not drift (or print −0).
+    let mut k = (lo / step).ceil() as i64;
+    while k as f64 * step <= hi {
+        let v = k as f64 * step;
         let _ = write!(
             s,
-            r##"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.2}</text><line x1="{left}" x2="{:.1}" y1="{:.1}" y2="{:.1}" stroke="#eee"/>"##,
+            r##"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.decimals$}</text><line x1="{left}" x2="{:.1}" y1="{:.1}" y2="{:.1}" stroke="#eee"/>"##,
             left - 4.0,
             y(v) + 4.0,
             left + pw,
             y(v),
             y(v)
         );
+        k += 1;
+    }
+    for k in 0..=4 {
         let i = (n - 1) as f64 * k as f64 / 4.0;
         let _ = write!(
             s,
@@ -489,4 +507,26 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         r.table2[3].pearson_r
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_steps_are_round() {
+        assert_eq!(nice_step(4.4), (5.0, 0));
+        assert_eq!(nice_step(1.0), (1.0, 0));
+        assert_eq!(nice_step(0.27), (0.5, 1));
+        assert_eq!(nice_step(0.011), (0.02, 2));
+        assert_eq!(nice_step(130.0), (200.0, 0));
+        assert_eq!(nice_step(f64::NAN), (1.0, 0));
+    }
+
+    #[test]
+    fn a_chart_labels_round_ticks() {
+        let v: Vec<f64> = (0..50).map(|i| (i as f64 * 0.2).sin() * 17.0).collect();
+        let svg = line_svg("t", "y", &[("a", "#000", &v)], None, 0.05);
+        assert!(svg.contains(">10<") && svg.contains(">0<") && svg.contains(">-10<"), "{svg}");
+    }
 }
