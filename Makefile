@@ -1,5 +1,5 @@
 # The README's two commands: `make demo` and `make test`.
-.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm dataset reproduce
+.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce
 
 HOST ?= 127.0.0.1
 PORT ?= 8080
@@ -54,3 +54,8 @@ dataset:
 
 bench-wasm: setup
 	npm --prefix www run bench-wasm
+
+## The Wasm kernels of the working tree against REF (default HEAD~1), interleaved runs.
+REF ?= HEAD~1
+bench-ab: setup
+	bash scripts/bench-ab.sh $(REF) 5

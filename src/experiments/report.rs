@@ -18,7 +18,11 @@ pub struct Timings {
 
 /// A round tick step (1, 2 or 5 × 10ᵏ) of at least `raw`, and the decimals it needs.
 fn nice_step(raw: f64) -> (f64, usize) {
-    let raw = if raw.is_finite() && raw > 0.0 { raw } else { 1.0 };
+    let raw = if raw.is_finite() && raw > 0.0 {
+        raw
+    } else {
+        1.0
+    };
     let k = raw.log10().floor();
     let base = 10f64.powf(k);
     let m = [1.0, 2.0, 5.0, 10.0]
@@ -527,6 +531,9 @@ mod tests {
     fn a_chart_labels_round_ticks() {
         let v: Vec<f64> = (0..50).map(|i| (i as f64 * 0.2).sin() * 17.0).collect();
         let svg = line_svg("t", "y", &[("a", "#000", &v)], None, 0.05);
-        assert!(svg.contains(">10<") && svg.contains(">0<") && svg.contains(">-10<"), "{svg}");
+        assert!(
+            svg.contains(">10<") && svg.contains(">0<") && svg.contains(">-10<"),
+            "{svg}"
+        );
     }
 }

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# A/B timing of the Wasm kernels (harvest, ridge, RLS) in headless Chromium: the working
+# tree against a git ref, runs interleaved so that both see the same load on a shared
+# host, then the minimum and median of each kernel and the ratio ref / working tree.
+#   bash scripts/bench-ab.sh [REF] [RUNS]      (default: HEAD~1, 5 runs each)
+set -euo pipefail
+ref=${1:-HEAD~1}
+runs=${2:-5}
+repo=$(git rev-parse --show-toplevel)
+cd "$repo"
+work=$repo/target/bench-ab
+rm -rf "$work" && mkdir -p "$work"
+git worktree add --force --detach "$work/src" "$ref" >/dev/null 2>&1
+trap 'git worktree remove --force "$work/src" >/dev/null 2>&1 || true; rm -rf pkg && mv "$work/pkg-work" pkg 2>/dev/null || true' EXIT
+build() { # $1 = source dir, $2 = out dir
+  (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2" --no-pack >/dev/null 2>&1)
+}
+echo "building $ref and the working tree…" >&2
+build "$work/src" "$work/pkg-ref"
+build "$repo" "$work/pkg-work"
+for _ in $(seq "$runs"); do
+  for v in ref work; do
+    rm -rf pkg && cp -r "$work/pkg-$v" pkg
+    echo "$v $(node www/bench/run.mjs 2>/dev/null | tail -1)"
+  done
+done | python3 -c '
+import sys, json, collections, statistics
+runs = collections.defaultdict(list)
+for line in sys.stdin:
+    name, js = line.split(" ", 1)
+    runs[name].append(json.loads(js))
+keys = ("harvest_ms", "ridge_ms", "rls_ms")
+best = {n: {k: min(r[k] for r in rs) for k in keys} for n, rs in runs.items()}
+med = {n: {k: statistics.median(r[k] for r in rs) for k in keys} for n, rs in runs.items()}
+for k in keys:
+    a, b = best["ref"][k], best["work"][k]
+    ma, mb = med["ref"][k], med["work"][k]
+    print(f"{k[:-3]:8} ref min {a:6.1f} median {ma:6.1f} | work min {b:6.1f} median {mb:6.1f} | ref/work (min) {a / b:.2f}")
+'
