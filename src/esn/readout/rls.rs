@@ -492,6 +492,17 @@ mod tests {
         assert!(matches!(err, Error::RlsDiverged { .. }), "{err}");
     }
 
+    /// T rows of f deterministic features and m targets.
+    fn rows(f: usize, m: usize, t: usize) -> (Vec<f64>, Vec<f64>) {
+        let x = (0..t * f)
+            .map(|i| ((i * 29 % 83) as f64 / 9.0).sin())
+            .collect();
+        let y = (0..t * m)
+            .map(|i| ((i * 13 % 71) as f64 / 5.0).cos())
+            .collect();
+        (x, y)
+    }
+
     /// The one-sample recursion of the module's doc, written out plainly over full P.
     fn textbook(p: &ReadoutParams, x: &[f64], y: &[f64], f: usize, m: usize) -> Vec<f64> {
         let d = f + usize::from(p.bias);
@@ -533,12 +544,7 @@ mod tests {
                 ..Default::default()
             };
             let (f, m, t) = (13, 2, 301);
-            let x: Vec<f64> = (0..t * f)
-                .map(|i| ((i * 29 % 83) as f64 / 9.0).sin())
-                .collect();
-            let y: Vec<f64> = (0..t * m)
-                .map(|i| ((i * 13 % 71) as f64 / 5.0).cos())
-                .collect();
+            let (x, y) = rows(f, m, t);
             let want = textbook(&p, &x, &y, f, m);
             let mut r = Rls::new(&p, f, m).unwrap();
             r.partial_fit(&x, &y).unwrap();
@@ -558,12 +564,7 @@ mod tests {
                 ..Default::default()
             };
             let (f, m, t) = (6, 2, 300);
-            let x: Vec<f64> = (0..t * f)
-                .map(|i| ((i * 29 % 83) as f64 / 9.0).sin())
-                .collect();
-            let y: Vec<f64> = (0..t * m)
-                .map(|i| ((i * 13 % 71) as f64 / 5.0).cos())
-                .collect();
+            let (x, y) = rows(f, m, t);
             let mut a = Rls::new(&p, f, m).unwrap();
             a.partial_fit(&x, &y).unwrap();
             let mut b = Rls::new(&p, f, m).unwrap();
