@@ -295,24 +295,20 @@ impl Ridge {
     /// the sums as they were.
     pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
         let (f, m) = (self.gram.features(), self.cross.sy.len());
-        let t = check_shape(features, targets, f, m)?;
-        if t <= f {
-            check_finite(features, targets, f, m, 0)?;
-            self.gram.add(features);
-            self.cross.add(features, targets);
-            return Ok(());
-        }
-        // Many rows: each block is checked while it is in cache for the sums, and a copy
-        // of the O(F²) sums (cheaper than a separate pass over T > F rows) is put back if
-        // a later block is bad.
-        let saved = (self.gram.clone(), self.cross.clone());
+        check_shape(features, targets, f, m)?;
+        // Each block is checked while it is in cache for the sums. When a bad block may
+        // follow a good one, a copy of the O(F²) sums (cheaper than a separate pass over
+        // the rows) is put back.
+        let saved = (features.len() > BLOCK * f).then(|| (self.gram.clone(), self.cross.clone()));
         for (b, (xb, yb)) in features
             .chunks(BLOCK * f)
             .zip(targets.chunks(BLOCK * m))
             .enumerate()
         {
             if let Err(e) = check_finite(xb, yb, f, m, b * BLOCK) {
-                (self.gram, self.cross) = saved;
+                if let Some(sums) = saved {
+                    (self.gram, self.cross) = sums;
+                }
                 return Err(e);
             }
             self.gram.add(xb);

@@ -296,9 +296,9 @@ impl Rls {
         if t == 0 {
             return Ok(());
         }
-        // P and W are O(d²): a copy costs less than one more pass over the O(T·d) rows, so
-        // the rows are checked a block at a time while they are in cache, and the copy is
-        // put back on any error.
+        // Divergence can come at any row, so P and W are copied (O(d²), against O(T·d²) of
+        // learning) and put back on any error; the rows are checked a block at a time
+        // while they are in cache rather than in a separate pass.
         let saved = (self.p.clone(), self.w.clone(), self.seen);
         let result = self.fit_rows(features, targets, t);
         if result.is_err() {
