@@ -61,6 +61,6 @@ export default defineConfig(({ mode }) => {
       chunkSizeWarningLimit: 8000,
       assetsInlineLimit: single ? Number.MAX_SAFE_INTEGER : 4096,
     },
-    test: { include: ['test/**/*.test.ts'] },
+    test: { include: ['test/**/*.test.ts', 'test/**/*.test.mjs'] },
   };
 });
