@@ -2,12 +2,16 @@
 # A/B timing of the Wasm kernels (harvest, ridge, RLS) in headless Chromium: the working
 # tree against a git ref, runs interleaved so that both see the same load on a shared
 # host, then the minimum and median of each kernel and the ratio ref / working tree.
-#   bash scripts/bench-ab.sh [REF] [RUNS]      (default: HEAD~1, 5 runs each)
+# Each page load times every kernel 15 times and keeps the fastest (BENCH_QUERY to change).
+#   bash scripts/bench-ab.sh [REF] [RUNS]      (default: HEAD~1, 5 page loads each)
 set -euo pipefail
 ref=${1:-HEAD~1}
 runs=${2:-5}
 repo=$(git rev-parse --show-toplevel)
 cd "$repo"
+# wasm-opt (npm package binaryen) for the release profile's post-processing.
+export PATH="$repo/www/node_modules/.bin:$PATH"
+export BENCH_QUERY=${BENCH_QUERY:-runs=15&stat=min&js=0}
 work=$repo/target/bench-ab
 rm -rf "$work" && mkdir -p "$work"
 git worktree add --force --detach "$work/src" "$ref" >/dev/null 2>&1

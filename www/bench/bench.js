@@ -7,6 +7,9 @@ const params = new URLSearchParams(location.search);
 const units = Number(params.get('units') ?? 100);
 const steps = Number(params.get('steps') ?? 25000);
 const runs = Number(params.get('runs') ?? 5);
+// `stat=min` for A/B comparisons on a noisy host (the fastest run is the least disturbed).
+const stat = params.get('stat') === 'min' ? (xs) => Math.min(...xs) : median;
+const withJs = params.get('js') !== '0';
 
 function median(xs) {
   const s = [...xs].sort((a, b) => a - b);
@@ -19,7 +22,7 @@ function time(f) {
     f();
     out.push(performance.now() - t0);
   }
-  return median(out);
+  return stat(out);
 }
 
 /** The same leaky-tanh update in plain JavaScript (dense W, Float64Array). */
@@ -51,6 +54,6 @@ const w = b.w();
 const win = b.w_in();
 const u = b.inputs();
 const m = win.length / units;
-const js_harvest_ms = time(() => jsHarvest(w, win, u, units, m, steps, 0.3));
+const js_harvest_ms = withJs ? time(() => jsHarvest(w, win, u, units, m, steps, 0.3)) : NaN;
 window.benchResult = { units, steps, harvest_ms, ridge_ms, rls_ms, js_harvest_ms };
 document.getElementById('out').textContent = JSON.stringify(window.benchResult);

@@ -11,6 +11,8 @@ import { launch } from '../e2e/harness.mjs';
 const repo = fileURLToPath(new URL('../..', import.meta.url));
 const units = Number(process.env.UNITS ?? 100);
 const steps = Number(process.env.STEPS ?? 25000);
+// Extra query of the bench page, e.g. BENCH_QUERY='runs=15&stat=min&js=0' (scripts/bench-ab.sh).
+const query = process.env.BENCH_QUERY ? `&${process.env.BENCH_QUERY}` : '';
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
 const server = createServer(async (req, res) => {
   const path = normalize(join(repo, decodeURIComponent(new URL(req.url, 'http://x').pathname)));
@@ -26,7 +28,7 @@ await new Promise((r) => server.listen(0, '127.0.0.1', r));
 const port = server.address().port;
 const browser = await launch();
 const page = await browser.newPage();
-await page.goto(`http://127.0.0.1:${port}/www/bench/bench.html?units=${units}&steps=${steps}`);
+await page.goto(`http://127.0.0.1:${port}/www/bench/bench.html?units=${units}&steps=${steps}${query}`);
 await page.waitForFunction(() => window.benchResult, null, { timeout: 600000 });
 const wasm = await page.evaluate(() => window.benchResult);
 await browser.close();
