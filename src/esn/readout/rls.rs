@@ -14,7 +14,7 @@ use super::{LinearMap, check_finite, check_rows, check_shape};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{
-    D2, d2_array, d2_load, d2_mul, d2_mul_add, d2_nmul_add, d2_splat, d2_store,
+    D2, d2_array, d2_at, d2_load, d2_mul, d2_mul_add, d2_nmul_add, d2_put, d2_splat, d2_store,
 };
 
 /// The rank-1 update of one pass: P ← (P − g·kᵀ)·s with g = k/denominator, s = 1/λ.
@@ -115,7 +115,17 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     let (g0v, g1v, sv) = (d2_splat(g0), d2_splat(g1), d2_splat(u.inv_lambda));
     let (x0v, x1v) = (d2_splat(x0), d2_splat(x1));
     let (mut acc0, mut acc1): (D2, D2) = (d2_splat(0.0), d2_splat(0.0));
-    for h in 0..p0p.len().min(p1p.len()) {
+    // Every operand cut to the same length, so that the compiler drops the bounds checks
+    // (in Wasm, V8 kept one counter and one branch per checked slice in this loop).
+    let n = p0p.len().min(p1p.len());
+    let (p0p, p1p) = (&mut p0p[..n], &mut p1p[..n]);
+    let kp = if DOWN { &kp[..n] } else { kp };
+    let (xp, op) = if MUL {
+        (&xp[..n], &mut op[..n])
+    } else {
+        (xp, op)
+    };
+    let mut lanes = |h: usize| {
         let mut a = d2_load(&p0p[h]);
         let mut b = d2_load(&p1p[h]);
         if DOWN {
@@ -136,6 +146,15 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
             let o = d2_mul_add(d2_load(&op[h]), a, x0v);
             d2_store(d2_mul_add(o, b, x1v), &mut op[h]);
         }
+    };
+    // Two lane pairs an iteration: half the loop overhead (in Wasm a stack check and a
+    // counter each), in the same order as one at a time.
+    for h in (0..n - n % 2).step_by(2) {
+        lanes(h);
+        lanes(h + 1);
+    }
+    if n % 2 == 1 {
+        lanes(n - 1);
     }
     for j in 0..p0t.len().min(p1t.len()) {
         if DOWN {
@@ -242,6 +261,30 @@ fn row_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     }
 }
 
+/// out[o] = Σᵢ w[i·m + o]·x[i] for a row-major W (x.len() × m): four outputs at a time in
+/// two f64×2 running sums (independent chains, where one output after another waited on
+/// each add), each output summed over i in order as a scalar loop would. `m` > 0.
+fn wt_x(w: &[f64], x: &[f64], m: usize, out: &mut [f64]) {
+    let m4 = m - m % 4;
+    for o in (0..m4).step_by(4) {
+        let (mut a, mut b) = (d2_splat(0.0), d2_splat(0.0));
+        for (row, xi) in w.chunks_exact(m).zip(x) {
+            let xv = d2_splat(*xi);
+            a = d2_mul_add(a, d2_at(row, o), xv);
+            b = d2_mul_add(b, d2_at(row, o + 2), xv);
+        }
+        d2_put(a, out, o);
+        d2_put(b, out, o + 2);
+    }
+    for (o, v) in out.iter_mut().enumerate().take(m).skip(m4) {
+        let mut s = 0.0;
+        for (row, xi) in w.chunks_exact(m).zip(x) {
+            s += row[o] * xi;
+        }
+        *v = s;
+    }
+}
+
 /// An online RLS trainer for F features (plus an optional bias) and M outputs.
 #[derive(Debug, Clone)]
 pub struct Rls {
@@ -257,6 +300,8 @@ pub struct Rls {
     w: Vec<f64>,
     k: Vec<f64>,
     x: Vec<f64>,
+    /// The scaled error of the current sample, M values.
+    e: Vec<f64>,
     seen: usize,
 }
 
@@ -279,6 +324,7 @@ impl Rls {
             w: vec![0.0; dim * outputs],
             k: vec![0.0; dim],
             x: vec![0.0; dim],
+            e: vec![0.0; outputs],
             seen: 0,
         })
     }
@@ -406,15 +452,18 @@ impl Rls {
             });
         }
         let inv = 1.0 / denom;
-        // Error before the update: e = y − Wᵀx.
-        for o in 0..m {
-            let mut s = 0.0;
-            for i in 0..d {
-                s += self.w[i * m + o] * self.x[i];
-            }
-            let ge = (y[o] - s) * inv;
-            for i in 0..d {
-                self.w[i * m + o] += k[i] * ge;
+        // Error before the update, e = y − Wᵀx, scaled by 1/d; then W ← W + k·eᵀ.
+        if m == 0 {
+            return Ok(inv);
+        }
+        let e = &mut self.e;
+        wt_x(&self.w, &self.x, m, e);
+        for (ev, yv) in e.iter_mut().zip(y) {
+            *ev = (yv - *ev) * inv;
+        }
+        for (row, ki) in self.w.chunks_exact_mut(m).zip(&k[..d]) {
+            for (wv, ev) in row.iter_mut().zip(e.iter()) {
+                *wv += ki * ev;
             }
         }
         Ok(inv)
@@ -537,13 +586,19 @@ mod tests {
 
     #[test]
     fn rls_equals_the_textbook_recursion() {
-        for (forgetting, bias) in [(1.0, true), (0.995, false), (0.98, true)] {
+        // Output counts that exercise the four-lane sums of `wt_x` and its scalar tail.
+        for (forgetting, bias, m) in [
+            (1.0, true, 2),
+            (0.995, false, 5),
+            (0.98, true, 4),
+            (1.0, false, 1),
+        ] {
             let p = ReadoutParams {
                 forgetting,
                 bias,
                 ..Default::default()
             };
-            let (f, m, t) = (13, 2, 301);
+            let (f, t) = (13, 301);
             let (x, y) = rows(f, m, t);
             let want = textbook(&p, &x, &y, f, m);
             let mut r = Rls::new(&p, f, m).unwrap();
