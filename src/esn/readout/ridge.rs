@@ -17,7 +17,7 @@ use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{d2_at, d2_mul_add, d2_put, d2_splat};
 
-/// Rows per block: a block of 100-feature rows (51 KB) stays in cache while every 4 × 4
+/// Rows per block: a block of 100-feature rows (100 KB) stays in L2 while every 4 × 4
 /// tile of XᵀX streams through it.
 const BLOCK: usize = 128;
 
@@ -154,10 +154,11 @@ impl Gram {
         }
         for block in rows.chunks(BLOCK * f) {
             let b = block.len() / f;
-            syrk_upper(&block[..b * f], f, &mut self.xtx);
+            // Σx first: a sequential pass that brings the block into cache for the tiles.
             for r in block.chunks_exact(f) {
                 self.sx.iter_mut().zip(r).for_each(|(s, v)| *s += v);
             }
+            syrk_upper(&block[..b * f], f, &mut self.xtx);
             self.count += b;
         }
     }
@@ -296,23 +297,30 @@ impl Ridge {
     pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
         let (f, m) = (self.gram.features(), self.cross.sy.len());
         check_shape(features, targets, f, m)?;
-        // Each block is checked while it is in cache for the sums. When a bad block may
-        // follow a good one, a copy of the O(F²) sums (cheaper than a separate pass over
-        // the rows) is put back.
-        let saved = (features.len() > BLOCK * f).then(|| (self.gram.clone(), self.cross.clone()));
+        // No separate scan of the rows for NaN and infinities (in Wasm it cost a fifth of
+        // the fit, being the first pass to bring the rows from memory): a non-finite value
+        // makes its column of Σx or Σy non-finite, so after each block those O(F + M) sums
+        // are checked, and only a bad block is scanned, to name the row and column. The
+        // sums are then put back as they were.
+        let saved = (self.gram.clone(), self.cross.clone());
         for (b, (xb, yb)) in features
             .chunks(BLOCK * f)
             .zip(targets.chunks(BLOCK * m))
             .enumerate()
         {
-            if let Err(e) = check_finite(xb, yb, f, m, b * BLOCK) {
-                if let Some(sums) = saved {
-                    (self.gram, self.cross) = sums;
-                }
-                return Err(e);
-            }
             self.gram.add(xb);
             self.cross.add(xb, yb);
+            let finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
+            if !(finite(&self.gram.sx) && finite(&self.cross.sy)) {
+                (self.gram, self.cross) = saved;
+                let first = b * BLOCK;
+                return Err(check_finite(xb, yb, f, m, first).err().unwrap_or_else(|| {
+                    Error::Numerical(format!(
+                        "training rows {first}..{}: the sums overflow (values too large)",
+                        first + xb.len() / f
+                    ))
+                }));
+            }
         }
         Ok(())
     }
@@ -409,6 +417,26 @@ mod tests {
             before
         );
         assert_eq!(r.cross.count, BLOCK);
+    }
+
+    #[test]
+    fn sums_that_overflow_are_an_error_and_keep_the_sums() {
+        let (f, t) = (2, 10);
+        let mut x: Vec<f64> = (0..t * f).map(|i| i as f64).collect();
+        let y: Vec<f64> = (0..t).map(|i| i as f64).collect();
+        let mut r = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
+        r.partial_fit(&x, &y).unwrap();
+        let before = (r.gram.xtx.clone(), r.gram.sx.clone(), r.cross.xty.clone());
+        // Finite values whose column sum is not.
+        x[2 * f + 1] = f64::MAX;
+        x[5 * f + 1] = f64::MAX;
+        let e = r.partial_fit(&x, &y).unwrap_err().to_string();
+        assert!(e.contains("training rows 0..10: the sums overflow"), "{e}");
+        assert_eq!(
+            (r.gram.xtx.clone(), r.gram.sx.clone(), r.cross.xty.clone()),
+            before
+        );
+        assert_eq!(r.gram.count, t);
     }
 
     #[test]
