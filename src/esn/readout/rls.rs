@@ -5,10 +5,12 @@
 //! computing only its upper triangle; a non-positive or non-finite d, a non-positive
 //! diagonal of P, or a non-finite weight stops training with [`Error::RlsDiverged`].
 //!
-//! Speed: P (81 KB at d = 101) is the only large operand, so [`Rls::partial_fit`] makes
+//! Speed: P (83 KB at d = 101) is the only large operand, so [`Rls::partial_fit`] makes
 //! one pass over it per sample, not two: while row i is being updated for sample t it is
 //! also multiplied into k for sample t + 1. Row by row this does exactly what
-//! [`Rls::update`] does in two passes, so the results have the same bits.
+//! [`Rls::update`] does in two passes, so the results have the same bits. Rows are
+//! stored and processed in pairs, interleaved (see `at`), so that a pass reads one stream
+//! of P rather than two.
 
 use super::{LinearMap, check_finite, check_rows, check_shape};
 use crate::error::{Error, Result};
@@ -25,57 +27,62 @@ struct Downdate<'a> {
     inv_lambda: f64,
 }
 
-/// One pass over the upper triangle of P (row-major d × d), row by row: first, if given,
-/// the rank-1 update of row i; then, if given x, row i's share of k = P·x (its dot right
-/// of the diagonal into `kx[i]`, and by symmetry P[i][j]·x[i] into every `kx[j]`, j > i).
-fn pass(p: &mut [f64], d: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>, kx: &mut [f64]) {
+/// The storage of P: rows in pairs, each pair's entries interleaved by column pairs.
+///
+/// P is dp × dp with dp = d rounded up to even; the padding row and column stay zero
+/// (so do k and x beyond d), which lets every row belong to a pair. Rows 2q and 2q + 1
+/// occupy `p[2q·dp .. 2(q+1)·dp]`, and within it columns 2c and 2c + 1 of both rows are
+/// the four values at `4c`: [P[2q][2c], P[2q][2c+1], P[2q+1][2c], P[2q+1][2c+1]]. The
+/// pass then reads one stream for the two rows instead of two (in Wasm every stream costs
+/// an address computation per access and a register).
+#[inline]
+fn at(dp: usize, i: usize, j: usize) -> usize {
+    (i & !1) * dp + 4 * (j / 2) + 2 * (i % 2) + j % 2
+}
+
+/// d rounded up to even: the side of the stored P and the length of k and x.
+fn padded_dim(d: usize) -> usize {
+    d + d % 2
+}
+
+/// One pass over the upper triangle of P (see [`at`]), a pair of rows at a time: first,
+/// if given, the rank-1 update of the rows; then, if given x, their share of k = P·x (the
+/// dot right of the diagonal into `kx[i]`, and by symmetry P[i][j]·x[i] into every
+/// `kx[j]`, j > i). x, kx and the k of the update have dp entries.
+fn pass(p: &mut [f64], dp: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>, kx: &mut [f64]) {
     if x.is_some() {
         kx.iter_mut().for_each(|v| *v = 0.0);
     }
     let forget = down.is_some_and(|u| u.inv_lambda != 1.0);
     // The kind of pass is chosen once; each kind is its own loop.
     match (down, x) {
-        (Some(u), Some(x)) if !forget => rows::<true, true, false>(p, d, u, x, kx),
-        (Some(u), Some(x)) => rows::<true, true, true>(p, d, u, x, kx),
-        (Some(u), None) if !forget => rows::<true, false, false>(p, d, u, &[], kx),
-        (Some(u), None) => rows::<true, false, true>(p, d, u, &[], kx),
-        (None, Some(x)) => rows::<false, true, false>(p, d, NO_DOWN, x, kx),
+        (Some(u), Some(x)) if !forget => pairs::<true, true, false>(p, dp, u, x, kx),
+        (Some(u), Some(x)) => pairs::<true, true, true>(p, dp, u, x, kx),
+        (Some(u), None) if !forget => pairs::<true, false, false>(p, dp, u, &[], kx),
+        (Some(u), None) => pairs::<true, false, true>(p, dp, u, &[], kx),
+        (None, Some(x)) => pairs::<false, true, false>(p, dp, NO_DOWN, x, kx),
         (None, None) => {}
     }
 }
 
-/// The rows of [`pass`], two at a time (they share the loads of k and x and the loads and
-/// stores of kx), the last alone when d is odd.
-fn rows<const DOWN: bool, const MUL: bool, const FORGET: bool>(
+fn pairs<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     p: &mut [f64],
-    d: usize,
+    dp: usize,
     u: Downdate<'_>,
     x: &[f64],
     kx: &mut [f64],
 ) {
-    for i in (0..d).step_by(2) {
-        if i + 1 < d {
-            let (top, bottom) = p.split_at_mut((i + 1) * d);
-            pair_pass::<DOWN, MUL, FORGET>(
-                &mut top[i * d + i..],
-                &mut bottom[i + 1..d],
-                i,
-                u,
-                x,
-                kx,
-            );
-        } else {
-            row_pass::<DOWN, MUL, FORGET>(&mut p[i * d + i..(i + 1) * d], i, u, x, kx);
-        }
+    for (q, block) in p.chunks_exact_mut(2 * dp).enumerate() {
+        pair_pass::<DOWN, MUL, FORGET>(&mut block[4 * q..], 2 * q, u, x, kx);
     }
 }
 
-/// Rows i and i + 1 of [`pass`] together: `r0` = P[i][i..d], `r1` = P[i+1][i+1..d]. Row i
-/// adds into kx before row i + 1 does, as one row after the other would.
+/// Rows i and i + 1 (i even) of [`pass`]: `block` holds their entries from column i on,
+/// interleaved as [`at`] says. Row i adds into kx before row i + 1 does, as one row after
+/// the other would.
 #[inline(always)]
 fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
-    r0: &mut [f64],
-    r1: &mut [f64],
+    block: &mut [f64],
     i: usize,
     u: Downdate<'_>,
     x: &[f64],
@@ -85,11 +92,13 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
         let w = v - g * kj;
         if FORGET { w * u.inv_lambda } else { w }
     };
+    let (head, body) = block.split_at_mut(4);
+    // head = [P[i][i], P[i][i+1], P[i+1][i] (not kept), P[i+1][i+1]].
     let (g0, g1, ks) = if DOWN {
         let (g0, g1) = (u.k[i] * u.inv_denom, u.k[i + 1] * u.inv_denom);
-        r0[0] = upd(r0[0], g0, u.k[i]);
-        r0[1] = upd(r0[1], g0, u.k[i + 1]);
-        r1[0] = upd(r1[0], g1, u.k[i + 1]);
+        head[0] = upd(head[0], g0, u.k[i]);
+        head[1] = upd(head[1], g0, u.k[i + 1]);
+        head[3] = upd(head[3], g1, u.k[i + 1]);
         (g0, g1, &u.k[i + 2..])
     } else {
         (0.0, 0.0, &[][..])
@@ -99,35 +108,31 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     } else {
         (0.0, 0.0, &[][..])
     };
-    let (head, ko) = if MUL {
+    let (kh, ko) = if MUL {
         kx[i..].split_at_mut(2)
     } else {
         (&mut [][..], &mut [][..])
     };
-    // The leading elements, read again at the end, before the rows are split.
-    let (r00, r01, r10) = (r0[0], r0[1], r1[0]);
-    let (p0s, p1s) = (&mut r0[2..], &mut r1[1..]);
-    let (p0p, p0t) = p0s.as_chunks_mut::<2>();
-    let (p1p, p1t) = p1s.as_chunks_mut::<2>();
-    let (kp, kt) = ks.as_chunks::<2>();
-    let (xp, xt) = xs.as_chunks::<2>();
-    let (op, ot) = ko.as_chunks_mut::<2>();
-    let (g0v, g1v, sv) = (d2_splat(g0), d2_splat(g1), d2_splat(u.inv_lambda));
-    let (x0v, x1v) = (d2_splat(x0), d2_splat(x1));
-    let (mut acc0, mut acc1): (D2, D2) = (d2_splat(0.0), d2_splat(0.0));
-    // Every operand cut to the same length, so that the compiler drops the bounds checks
-    // (in Wasm, V8 kept one counter and one branch per checked slice in this loop).
-    let n = p0p.len().min(p1p.len());
-    let (p0p, p1p) = (&mut p0p[..n], &mut p1p[..n]);
+    let (r00, r01, r11) = (head[0], head[1], head[3]);
+    let (rows, _) = body.as_chunks_mut::<4>();
+    let n = rows.len();
+    let (kp, _) = ks.as_chunks::<2>();
+    let (xp, _) = xs.as_chunks::<2>();
+    let (op, _) = ko.as_chunks_mut::<2>();
+    // Every operand cut to the same length, so that the compiler drops the bounds checks.
     let kp = if DOWN { &kp[..n] } else { kp };
     let (xp, op) = if MUL {
         (&xp[..n], &mut op[..n])
     } else {
         (xp, op)
     };
+    let (g0v, g1v, sv) = (d2_splat(g0), d2_splat(g1), d2_splat(u.inv_lambda));
+    let (x0v, x1v) = (d2_splat(x0), d2_splat(x1));
+    let (mut acc0, mut acc1): (D2, D2) = (d2_splat(0.0), d2_splat(0.0));
     let mut lanes = |h: usize| {
-        let mut a = d2_load(&p0p[h]);
-        let mut b = d2_load(&p1p[h]);
+        let r = &mut rows[h];
+        let mut a = d2_at(r, 0);
+        let mut b = d2_at(r, 2);
         if DOWN {
             let kv = d2_load(&kp[h]);
             a = d2_nmul_add(a, g0v, kv);
@@ -136,8 +141,8 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
                 a = d2_mul(a, sv);
                 b = d2_mul(b, sv);
             }
-            d2_store(a, &mut p0p[h]);
-            d2_store(b, &mut p1p[h]);
+            d2_put(a, r, 0);
+            d2_put(b, r, 2);
         }
         if MUL {
             let xv = d2_load(&xp[h]);
@@ -147,7 +152,7 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
             d2_store(d2_mul_add(o, b, x1v), &mut op[h]);
         }
     };
-    // Two lane pairs an iteration: half the loop overhead (in Wasm a stack check and a
+    // Two column pairs an iteration: half the loop overhead (in Wasm a stack check and a
     // counter each), in the same order as one at a time.
     for h in (0..n - n % 2).step_by(2) {
         lanes(h);
@@ -156,27 +161,14 @@ fn pair_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     if n % 2 == 1 {
         lanes(n - 1);
     }
-    for j in 0..p0t.len().min(p1t.len()) {
-        if DOWN {
-            p0t[j] = upd(p0t[j], g0, kt[j]);
-            p1t[j] = upd(p1t[j], g1, kt[j]);
-        }
-        if MUL {
-            ot[j] = (ot[j] + p0t[j] * x0) + p1t[j] * x1;
-        }
-    }
     if MUL {
         let a = d2_array(acc0);
-        let mut s0 = (r00 * x0 + r01 * x1) + (a[0] + a[1]);
+        let s0 = (r00 * x0 + r01 * x1) + (a[0] + a[1]);
         let b = d2_array(acc1);
-        let mut s1 = r10 * x1 + (b[0] + b[1]);
-        for j in 0..p0t.len().min(p1t.len()) {
-            s0 += p0t[j] * xt[j];
-            s1 += p1t[j] * xt[j];
-        }
-        head[1] += r01 * x0;
-        head[0] += s0;
-        head[1] += s1;
+        let s1 = r11 * x1 + (b[0] + b[1]);
+        kh[1] += r01 * x0;
+        kh[0] += s0;
+        kh[1] += s1;
     }
 }
 
@@ -185,81 +177,6 @@ const NO_DOWN: Downdate<'static> = Downdate {
     inv_denom: 0.0,
     inv_lambda: 1.0,
 };
-
-/// Row i of [`pass`]: `row` = P[i][i..d]. DOWN: apply the update (FORGET: with 1/λ);
-/// MUL: multiply into `kx`. One loop over the row's pairs does both.
-#[inline(always)]
-fn row_pass<const DOWN: bool, const MUL: bool, const FORGET: bool>(
-    row: &mut [f64],
-    i: usize,
-    u: Downdate<'_>,
-    x: &[f64],
-    kx: &mut [f64],
-) {
-    let (diag, rest) = row.split_at_mut(1);
-    let (g, k0, k_rest) = if DOWN {
-        let k = &u.k[i..];
-        (k[0] * u.inv_denom, k[0], &k[1..])
-    } else {
-        (0.0, 0.0, &[][..])
-    };
-    if DOWN {
-        diag[0] -= g * k0;
-        if FORGET {
-            diag[0] *= u.inv_lambda;
-        }
-    }
-    let (xi, x_rest) = if MUL {
-        (x[i], &x[i + 1..])
-    } else {
-        (0.0, &[][..])
-    };
-    let (k_out_i, k_out_rest) = if MUL {
-        let (a, b) = kx[i..].split_at_mut(1);
-        (Some(&mut a[0]), b)
-    } else {
-        (None, &mut [][..])
-    };
-    let (gv, sv, xv) = (d2_splat(g), d2_splat(u.inv_lambda), d2_splat(xi));
-    let (rp, rt) = rest.as_chunks_mut::<2>();
-    let (kp, kt) = k_rest.as_chunks::<2>();
-    let (xp, xt) = x_rest.as_chunks::<2>();
-    let (op, ot) = k_out_rest.as_chunks_mut::<2>();
-    let mut acc: D2 = d2_splat(0.0);
-    for h in 0..rp.len() {
-        let mut pv = d2_load(&rp[h]);
-        if DOWN {
-            pv = d2_nmul_add(pv, gv, d2_load(&kp[h]));
-            if FORGET {
-                pv = d2_mul(pv, sv);
-            }
-            d2_store(pv, &mut rp[h]);
-        }
-        if MUL {
-            acc = d2_mul_add(acc, pv, d2_load(&xp[h]));
-            d2_store(d2_mul_add(d2_load(&op[h]), pv, xv), &mut op[h]);
-        }
-    }
-    for j in 0..rt.len() {
-        if DOWN {
-            rt[j] -= g * kt[j];
-            if FORGET {
-                rt[j] *= u.inv_lambda;
-            }
-        }
-        if MUL {
-            ot[j] += rt[j] * xi;
-        }
-    }
-    if let Some(out) = k_out_i {
-        let a = d2_array(acc);
-        let mut s = diag[0] * xi + (a[0] + a[1]);
-        for j in 0..rt.len() {
-            s += rt[j] * xt[j];
-        }
-        *out += s;
-    }
-}
 
 /// out[o] = Σᵢ w[i·m + o]·x[i] for a row-major W (x.len() × m): four outputs at a time in
 /// two f64×2 running sums (independent chains, where one output after another waited on
@@ -294,7 +211,8 @@ pub struct Rls {
     lambda: f64,
     /// Augmented dimension: F, plus 1 for the bias.
     dim: usize,
-    /// Upper triangle of P (row-major dim × dim; the lower part is not kept up to date).
+    /// Upper triangle of P in the pair layout of [`at`] (dp × dp, dp = dim rounded up to
+    /// even; the lower part is not kept up to date).
     p: Vec<f64>,
     /// W, dim × M row-major.
     w: Vec<f64>,
@@ -310,9 +228,10 @@ impl Rls {
     pub fn new(params: &ReadoutParams, features: usize, outputs: usize) -> Result<Self> {
         params.check()?;
         let dim = features + usize::from(params.bias);
-        let mut p = vec![0.0; dim * dim];
+        let dp = padded_dim(dim);
+        let mut p = vec![0.0; dp * dp];
         for i in 0..dim {
-            p[i * dim + i] = params.delta;
+            p[at(dp, i, i)] = params.delta;
         }
         Ok(Self {
             features,
@@ -322,8 +241,8 @@ impl Rls {
             dim,
             p,
             w: vec![0.0; dim * outputs],
-            k: vec![0.0; dim],
-            x: vec![0.0; dim],
+            k: vec![0.0; dp],
+            x: vec![0.0; dp],
             e: vec![0.0; outputs],
             seen: 0,
         })
@@ -371,8 +290,14 @@ impl Rls {
         check(0)?;
         self.load_x(&features[..f]);
         let mut k = std::mem::take(&mut self.k);
-        pass(&mut self.p, self.dim, None, Some(&self.x), &mut k);
-        let mut next_k = vec![0.0; self.dim];
+        pass(
+            &mut self.p,
+            padded_dim(self.dim),
+            None,
+            Some(&self.x),
+            &mut k,
+        );
+        let mut next_k = vec![0.0; padded_dim(self.dim)];
         let mut result = Ok(());
         for r in 0..t {
             let y = &targets[r * m..(r + 1) * m];
@@ -397,10 +322,16 @@ impl Rls {
                 }
                 // Row by row: update P for this sample, multiply it into k for the next.
                 self.load_x(&features[(r + 1) * f..(r + 2) * f]);
-                pass(&mut self.p, self.dim, down, Some(&self.x), &mut next_k);
+                pass(
+                    &mut self.p,
+                    padded_dim(self.dim),
+                    down,
+                    Some(&self.x),
+                    &mut next_k,
+                );
                 std::mem::swap(&mut k, &mut next_k);
             } else {
-                pass(&mut self.p, self.dim, down, None, &mut next_k);
+                pass(&mut self.p, padded_dim(self.dim), down, None, &mut next_k);
             }
             if let Err(e) = self.finish_step() {
                 result = Err(e);
@@ -417,7 +348,13 @@ impl Rls {
         check_rows(f, y, self.features, self.outputs)?;
         self.load_x(f);
         let mut k = std::mem::take(&mut self.k);
-        pass(&mut self.p, self.dim, None, Some(&self.x), &mut k);
+        pass(
+            &mut self.p,
+            padded_dim(self.dim),
+            None,
+            Some(&self.x),
+            &mut k,
+        );
         let learned = self.learn(&k, y);
         if let Ok(inv_denom) = learned {
             let down = Downdate {
@@ -425,7 +362,7 @@ impl Rls {
                 inv_denom,
                 inv_lambda: 1.0 / self.lambda,
             };
-            pass(&mut self.p, self.dim, Some(down), None, &mut []);
+            pass(&mut self.p, padded_dim(self.dim), Some(down), None, &mut []);
         }
         self.k = k;
         learned?;
@@ -444,7 +381,7 @@ impl Rls {
     /// before the update, and returns 1 / (λ + xᵀk).
     fn learn(&mut self, k: &[f64], y: &[f64]) -> Result<f64> {
         let (d, m) = (self.dim, self.outputs);
-        let denom = self.lambda + crate::esn::reservoir::dot(&self.x, k);
+        let denom = self.lambda + crate::esn::reservoir::dot(&self.x[..d], &k[..d]);
         if !(denom.is_finite() && denom > 0.0) {
             return Err(Error::RlsDiverged {
                 step: self.seen,
@@ -478,9 +415,9 @@ impl Rls {
     }
 
     fn check_p(&self) -> Result<()> {
-        let d = self.dim;
+        let (d, dp) = (self.dim, padded_dim(self.dim));
         for i in 0..d {
-            let v = self.p[i * d + i];
+            let v = self.p[at(dp, i, i)];
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::RlsDiverged {
                     step: self.seen,
