@@ -288,15 +288,7 @@ impl Rls {
             )
         };
         check(0)?;
-        self.load_x(&features[..f]);
-        let mut k = std::mem::take(&mut self.k);
-        pass(
-            &mut self.p,
-            padded_dim(self.dim),
-            None,
-            Some(&self.x),
-            &mut k,
-        );
+        let mut k = self.first_k(&features[..f]);
         let mut next_k = vec![0.0; padded_dim(self.dim)];
         let mut result = Ok(());
         for r in 0..t {
@@ -346,15 +338,7 @@ impl Rls {
     /// One RLS step.
     pub fn update(&mut self, f: &[f64], y: &[f64]) -> Result<()> {
         check_rows(f, y, self.features, self.outputs)?;
-        self.load_x(f);
-        let mut k = std::mem::take(&mut self.k);
-        pass(
-            &mut self.p,
-            padded_dim(self.dim),
-            None,
-            Some(&self.x),
-            &mut k,
-        );
+        let k = self.first_k(f);
         let learned = self.learn(&k, y);
         if let Ok(inv_denom) = learned {
             let down = Downdate {
@@ -367,6 +351,20 @@ impl Rls {
         self.k = k;
         learned?;
         self.finish_step()
+    }
+
+    /// x ← [features; 1 if bias], and k = P·x in the buffer taken from `self.k`.
+    fn first_k(&mut self, features: &[f64]) -> Vec<f64> {
+        self.load_x(features);
+        let mut k = std::mem::take(&mut self.k);
+        pass(
+            &mut self.p,
+            padded_dim(self.dim),
+            None,
+            Some(&self.x),
+            &mut k,
+        );
+        k
     }
 
     /// x ← [features; 1 if bias].
