@@ -39,7 +39,8 @@ const native = JSON.parse(execFileSync(join(repo, 'target/release/echoleg'), ['b
 const peer = { harvest_ms: 320, ridge_ms: 15, rls_ms: 1100 }; // ReservoirPy 0.4.2, FACTS.md (N = 100, 25 000 steps)
 const r = (a, b) => (a / b).toFixed(2);
 console.log(`units ${units}, steps ${steps}`);
-console.log(`harvest: wasm ${wasm.harvest_ms.toFixed(1)} ms, plain JS ${wasm.js_harvest_ms.toFixed(1)} ms (JS/wasm ${r(wasm.js_harvest_ms, wasm.harvest_ms)}×), native ${native.harvest_ms.toFixed(1)} ms (wasm/native ${r(wasm.harvest_ms, native.harvest_ms)}×)`);
+const js = Number.isFinite(wasm.js_harvest_ms) ? `plain JS ${wasm.js_harvest_ms.toFixed(1)} ms (JS/wasm ${r(wasm.js_harvest_ms, wasm.harvest_ms)}×)` : 'plain JS skipped (js=0)';
+console.log(`harvest: wasm ${wasm.harvest_ms.toFixed(1)} ms, ${js}, native ${native.harvest_ms.toFixed(1)} ms (wasm/native ${r(wasm.harvest_ms, native.harvest_ms)}×)`);
 console.log(`ridge:   wasm ${wasm.ridge_ms.toFixed(1)} ms, native ${native.ridge_ms.toFixed(1)} ms (wasm/native ${r(wasm.ridge_ms, native.ridge_ms)}×)`);
 console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.toFixed(1)} ms (wasm/native ${r(wasm.rls_ms, native.rls_ms)}×)`);
 if (units === 100 && steps === 25000) {

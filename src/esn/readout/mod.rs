@@ -162,6 +162,11 @@ pub(crate) fn check_shape(features: &[f64], targets: &[f64], f: usize, m: usize)
     Ok(t)
 }
 
+/// Whether every value is finite: a branch-free scan (it vectorises).
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
 /// Rejects a non-finite value among `features` (rows of f) and `targets` (rows of m),
 /// naming its row (counted from `first_row`) and column.
 pub(crate) fn check_finite(
@@ -171,8 +176,7 @@ pub(crate) fn check_finite(
     m: usize,
     first_row: usize,
 ) -> Result<()> {
-    // A branch-free scan first (it vectorises); the position only when something is bad.
-    let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
+    // A branch-free scan first; the position only when something is bad.
     if all_finite(features) && all_finite(targets) {
         return Ok(());
     }

@@ -12,7 +12,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{LinearMap, check_finite, check_shape};
+use super::{LinearMap, all_finite, check_finite, check_shape};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{d2_at, d2_mul_add, d2_put, d2_splat};
@@ -310,8 +310,7 @@ impl Ridge {
         {
             self.gram.add(xb);
             self.cross.add(xb, yb);
-            let finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
-            if !(finite(&self.gram.sx) && finite(&self.cross.sy)) {
+            if !(all_finite(&self.gram.sx) && all_finite(&self.cross.sy)) {
                 (self.gram, self.cross) = saved;
                 let first = b * BLOCK;
                 return Err(check_finite(xb, yb, f, m, first).err().unwrap_or_else(|| {

@@ -65,6 +65,7 @@ fn pass(p: &mut [f64], dp: usize, down: Option<Downdate<'_>>, x: Option<&[f64]>,
     }
 }
 
+/// Every row pair of [`pass`], in order.
 fn pairs<const DOWN: bool, const MUL: bool, const FORGET: bool>(
     p: &mut [f64],
     dp: usize,
@@ -387,7 +388,7 @@ impl Rls {
             });
         }
         let inv = 1.0 / denom;
-        // Error before the update, e = y − Wᵀx, scaled by 1/d; then W ← W + k·eᵀ.
+        // Error before the update, e = y − Wᵀx, scaled by 1/(λ + xᵀk); then W ← W + k·eᵀ.
         if m == 0 {
             return Ok(inv);
         }
@@ -460,17 +461,22 @@ impl Rls {
 mod tests {
     use super::*;
 
-    #[test]
-    fn divergence_is_reported_not_hidden() {
-        // λ < 1 with inputs that excite one direction only lets P blow up along the others
-        // until it overflows; RLS must stop with an error, not return garbage.
+    /// A trainer with λ < 1 and 30 000 inputs that excite one direction only: P blows up
+    /// along the others until it overflows.
+    fn diverging() -> (Rls, Vec<f64>) {
         let p = ReadoutParams {
             forgetting: 0.9,
             delta: 1e12,
             ..Default::default()
         };
-        let mut r = Rls::new(&p, 3, 1).unwrap();
-        let x: Vec<f64> = (0..30_000).flat_map(|_| [1.0, 0.0, 0.0]).collect();
+        let r = Rls::new(&p, 3, 1).unwrap();
+        (r, (0..30_000).flat_map(|_| [1.0, 0.0, 0.0]).collect())
+    }
+
+    #[test]
+    fn divergence_is_reported_not_hidden() {
+        // RLS must stop with an error, not return garbage.
+        let (mut r, x) = diverging();
         let y = vec![1.0; 30_000];
         let err = r.partial_fit(&x, &y).unwrap_err();
         assert!(matches!(err, Error::RlsDiverged { .. }), "{err}");
@@ -583,13 +589,7 @@ mod tests {
         assert!(e.contains("row 700, feature 3"), "{e}");
         assert_eq!((r.p.clone(), r.w.clone(), r.seen()), before);
         // Divergence: λ < 1 and one direction only, until P overflows.
-        let p = ReadoutParams {
-            forgetting: 0.9,
-            delta: 1e12,
-            ..Default::default()
-        };
-        let mut r = Rls::new(&p, 3, 1).unwrap();
-        let one: Vec<f64> = (0..30_000).flat_map(|_| [1.0, 0.0, 0.0]).collect();
+        let (mut r, one) = diverging();
         r.partial_fit(&one[..300], &[1.0; 100]).unwrap();
         let before = (r.p.clone(), r.w.clone(), r.seen());
         let e = r.partial_fit(&one[..30_000], &[1.0; 10_000]).unwrap_err();
