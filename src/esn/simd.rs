@@ -86,6 +86,13 @@ mod imp {
         // SAFETY: same size, every bit pattern valid.
         unsafe { core::mem::transmute::<D2, [f64; 2]>(v) }
     }
+    /// [v₀, v₀] and [v₁, v₁].
+    #[inline(always)]
+    pub fn d2_dup(v: D2) -> (D2, D2) {
+        use core::arch::x86_64::{_mm_unpackhi_pd, _mm_unpacklo_pd};
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { (_mm_unpacklo_pd(v, v), _mm_unpackhi_pd(v, v)) }
+    }
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -164,6 +171,12 @@ mod imp {
     pub fn d2_array(v: D2) -> [f64; 2] {
         [f64x2_extract_lane::<0>(v), f64x2_extract_lane::<1>(v)]
     }
+    /// [v₀, v₀] and [v₁, v₁].
+    #[inline(always)]
+    pub fn d2_dup(v: D2) -> (D2, D2) {
+        use core::arch::wasm32::i64x2_shuffle;
+        (i64x2_shuffle::<0, 0>(v, v), i64x2_shuffle::<1, 1>(v, v))
+    }
 }
 
 #[cfg(not(any(target_arch = "x86_64", target_arch = "wasm32")))]
@@ -224,6 +237,11 @@ mod imp {
     #[inline(always)]
     pub fn d2_array(v: D2) -> [f64; 2] {
         v
+    }
+    /// [v₀, v₀] and [v₁, v₁].
+    #[inline(always)]
+    pub fn d2_dup(v: D2) -> (D2, D2) {
+        ([v[0], v[0]], [v[1], v[1]])
     }
 }
 

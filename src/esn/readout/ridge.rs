@@ -15,36 +15,89 @@ use nalgebra::DMatrix;
 use super::{LinearMap, all_finite, check_finite, check_shape};
 use crate::error::{Error, Result};
 use crate::esn::params::ReadoutParams;
-use crate::esn::simd::{d2_at, d2_mul_add, d2_put, d2_splat};
+use crate::esn::simd::{D2, d2_at, d2_dup, d2_mul_add, d2_put, d2_splat};
 
-/// Rows per block: a block of 100-feature rows (100 KB) stays in L2 while every 4 × 4
-/// tile of XᵀX streams through it.
+/// Rows per block: a block of 100-feature rows (100 KB) stays in L2 while every tile of
+/// XᵀX and XᵀY streams through it.
 const BLOCK: usize = 128;
+
+/// Whether the Gram's tiles fuse their multiply-adds: in Wasm built with the cargo feature
+/// `relaxed-simd` (`f64x2.relaxed_madd`, which V8 fuses on CPUs with FMA; only
+/// [`syrk_upper`] is compiled with relaxed SIMD, so no other kernel changes). The products of XᵀX are exact
+/// when the features are f32 values, as reservoir states are (a product of two 24-bit
+/// significands fits in f64's 53), and then a fused and an unfused multiply-add round
+/// identically: the same bits either way, so the relaxed module still equals the strict
+/// one and native code. XᵀY's products (targets are any f64) are not exact: never fused.
+const FUSED_GRAM: bool = cfg!(all(target_arch = "wasm32", feature = "relaxed-simd"));
+
+/// acc + a·b, fused when `FUSE` and the build has relaxed SIMD (see [`FUSED_GRAM`]).
+#[inline(always)]
+fn madd<const FUSE: bool>(acc: D2, a: D2, b: D2) -> D2 {
+    #[cfg(all(target_arch = "wasm32", feature = "relaxed-simd"))]
+    if FUSE {
+        return core::arch::wasm32::f64x2_relaxed_madd(a, b, acc);
+    }
+    d2_mul_add(acc, a, b)
+}
+
+/// One R × 4 tile: adds Σ_r a_r[i0 + s]·b_r[j0..j0 + 4] to out[(i0 + s)·os + j0..][..4] for
+/// s < R, over the rows a_r of `a` (stride fa) and b_r of `b` (stride fb). Each entry is a
+/// running sum in row order. Fused tiles splat a_r's values by shuffling a pair loaded at
+/// once (V8 computes the address of every splat load in an instruction of its own, which
+/// competes with the fused multiply-adds for their two ports); unfused ones, whose
+/// multiplies and adds already fill three ports, splat straight from memory.
+#[inline(always)]
+fn tile<const R: usize, const FUSE: bool>(
+    a: &[f64],
+    fa: usize,
+    b: &[f64],
+    fb: usize,
+    (i0, j0): (usize, usize),
+    out: &mut [f64],
+    os: usize,
+) {
+    let mut acc = [[d2_splat(0.0); 2]; R];
+    for (s, row) in acc.iter_mut().enumerate() {
+        row[0] = d2_at(out, (i0 + s) * os + j0);
+        row[1] = d2_at(out, (i0 + s) * os + j0 + 2);
+    }
+    for (x, y) in a.chunks_exact(fa).zip(b.chunks_exact(fb)) {
+        let (lo, hi) = (d2_at(y, j0), d2_at(y, j0 + 2));
+        if FUSE && FUSED_GRAM && R.is_multiple_of(2) {
+            for (h, pair) in acc.chunks_exact_mut(2).enumerate() {
+                let (s0, s1) = d2_dup(d2_at(x, i0 + 2 * h));
+                pair[0][0] = madd::<FUSE>(pair[0][0], s0, lo);
+                pair[0][1] = madd::<FUSE>(pair[0][1], s0, hi);
+                pair[1][0] = madd::<FUSE>(pair[1][0], s1, lo);
+                pair[1][1] = madd::<FUSE>(pair[1][1], s1, hi);
+            }
+        } else {
+            let xs = &x[i0..i0 + R];
+            for (row, v) in acc.iter_mut().zip(xs) {
+                let sv = d2_splat(*v);
+                row[0] = madd::<FUSE>(row[0], sv, lo);
+                row[1] = madd::<FUSE>(row[1], sv, hi);
+            }
+        }
+    }
+    for (s, row) in acc.iter().enumerate() {
+        d2_put(row[0], out, (i0 + s) * os + j0);
+        d2_put(row[1], out, (i0 + s) * os + j0 + 2);
+    }
+}
 
 /// Adds Σ_r x_r·x_rᵀ over the rows of `block` (B × f, row-major) to the upper triangle
 /// of `xtx` (f × f, row-major), a 4 × 4 tile at a time; the lower triangle of diagonal
 /// tiles is written too and ignored. Each entry is a running sum in row order.
+#[cfg_attr(
+    all(target_arch = "wasm32", feature = "relaxed-simd"),
+    target_feature(enable = "relaxed-simd")
+)]
 pub(crate) fn syrk_upper(block: &[f64], f: usize, xtx: &mut [f64]) {
     let f4 = f - f % 4;
     for i0 in (0..f4).step_by(4) {
         for j0 in (i0..f4).step_by(4) {
-            let mut acc = [[d2_splat(0.0); 2]; 4];
-            for (a, row) in acc.iter_mut().enumerate() {
-                row[0] = d2_at(xtx, (i0 + a) * f + j0);
-                row[1] = d2_at(xtx, (i0 + a) * f + j0 + 2);
-            }
-            for x in block.chunks_exact(f) {
-                let (lo, hi) = (d2_at(x, j0), d2_at(x, j0 + 2));
-                for (a, row) in acc.iter_mut().enumerate() {
-                    let s = d2_splat(x[i0 + a]);
-                    row[0] = d2_mul_add(row[0], s, lo);
-                    row[1] = d2_mul_add(row[1], s, hi);
-                }
-            }
-            for (a, row) in acc.iter().enumerate() {
-                d2_put(row[0], xtx, (i0 + a) * f + j0);
-                d2_put(row[1], xtx, (i0 + a) * f + j0 + 2);
-            }
+            tile::<4, true>(block, f, block, f, (i0, j0), xtx, f);
         }
     }
     // Columns beyond the last whole tile, for every row i ≤ j.
@@ -59,33 +112,25 @@ pub(crate) fn syrk_upper(block: &[f64], f: usize, xtx: &mut [f64]) {
     }
 }
 
-/// Adds Σ_r x_r·y_rᵀ (f × m, row-major) over the rows of `xb` (B × f) and `yb` (B × m).
-/// Pairs of outputs take eight features at a time (eight running sums of f64×2, so the
-/// multiply-adds do not wait on each other), a last odd output eight features as four
-/// f64×2; each entry is a running sum in row order.
+/// Adds Σ_r x_r·y_rᵀ (f × m, row-major) over the rows of `xb` (B × f) and `yb` (B × m):
+/// 4 × 4 tiles for each group of four outputs (as XᵀX's, never fused), then the outputs
+/// beyond the last group of four one at a time, eight features as four f64×2 running
+/// sums; each entry is a running sum in row order.
 fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
-    const R: usize = 8;
-    let (f8, m2) = (f - f % R, m - m % 2);
-    let rows = || xb.chunks_exact(f).zip(yb.chunks_exact(m));
-    for i0 in (0..f8).step_by(R) {
-        for o in (0..m2).step_by(2) {
-            let mut acc = [d2_splat(0.0); R];
-            for (a, v) in acc.iter_mut().enumerate() {
-                *v = d2_at(xty, (i0 + a) * m + o);
-            }
-            for (x, y) in rows() {
-                let yv = d2_at(y, o);
-                for (a, v) in acc.iter_mut().enumerate() {
-                    *v = d2_mul_add(*v, d2_splat(x[i0 + a]), yv);
-                }
-            }
-            for (a, v) in acc.iter().enumerate() {
-                d2_put(*v, xty, (i0 + a) * m + o);
-            }
+    let (f4, m4) = (f - f % 4, m - m % 4);
+    for o in (0..m4).step_by(4) {
+        for i0 in (0..f4).step_by(4) {
+            tile::<4, false>(xb, f, yb, m, (i0, o), xty, m);
         }
-        if m2 < m {
-            // The odd output: features i0..i0 + 8 in four lanes pairs.
-            let o = m2;
+        for i in f4..f {
+            tile::<1, false>(xb, f, yb, m, (i, o), xty, m);
+        }
+    }
+    const R: usize = 8;
+    let f8 = f - f % R;
+    let rows = || xb.chunks_exact(f).zip(yb.chunks_exact(m));
+    for o in m4..m {
+        for i0 in (0..f8).step_by(R) {
             let mut col = [0.0; R];
             for (a, c) in col.iter_mut().enumerate() {
                 *c = xty[(i0 + a) * m + o];
@@ -107,10 +152,8 @@ fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
                 xty[(i0 + a) * m + o] = *c;
             }
         }
-    }
-    // Features beyond the last group of eight.
-    for i in f8..f {
-        for o in 0..m {
+        // Features beyond the last group of eight.
+        for i in f8..f {
             let mut acc = xty[i * m + o];
             for (x, y) in rows() {
                 acc += x[i] * y[o];
@@ -360,33 +403,44 @@ mod tests {
 
     #[test]
     fn tiled_sums_equal_the_naive_loop_bit_for_bit() {
-        // 11 features: two whole 4 × 4 tiles of XᵀX, one group of eight for XᵀY, and tails;
-        // 3 outputs: a pair plus one.
-        let (f, m, t) = (11, 3, 150);
-        let x: Vec<f64> = (0..t * f)
-            .map(|i| ((i * 31 % 97) as f64 / 13.0).sin())
-            .collect();
-        let y: Vec<f64> = (0..t * m)
-            .map(|i| ((i * 17 % 89) as f64 / 7.0).cos())
-            .collect();
-        let mut gram = Gram::new(f);
-        gram.add(&x);
-        let mut cross = Cross::new(f, m);
-        cross.add(&x, &y);
-        for i in 0..f {
-            for j in i..f {
-                let mut s = 0.0;
-                for r in 0..t {
-                    s += x[r * f + i] * x[r * f + j];
+        // Whole 4 × 4 tiles and tails of both XᵀX and XᵀY (f % 4 ≠ 0; groups of four
+        // outputs plus single ones), over several blocks (Σx is summed a block ahead).
+        for (f, m, t) in [
+            (11, 3, 150),
+            (11, 6, 2 * BLOCK + 5),
+            (8, 4, 3 * BLOCK),
+            (13, 9, 40),
+        ] {
+            let x: Vec<f64> = (0..t * f)
+                .map(|i| ((i * 31 % 97) as f64 / 13.0).sin())
+                .collect();
+            let y: Vec<f64> = (0..t * m)
+                .map(|i| ((i * 17 % 89) as f64 / 7.0).cos())
+                .collect();
+            let mut gram = Gram::new(f);
+            gram.add(&x);
+            let mut cross = Cross::new(f, m);
+            cross.add(&x, &y);
+            assert_eq!((gram.count, cross.count), (t, t));
+            for i in 0..f {
+                let sx = (0..t).fold(0.0, |s, r| s + x[r * f + i]);
+                assert_eq!(gram.sx[i].to_bits(), sx.to_bits(), "f {f}: sx[{i}]");
+                for j in i..f {
+                    let s = (0..t).fold(0.0, |s, r| s + x[r * f + i] * x[r * f + j]);
+                    assert_eq!(
+                        gram.xtx[i * f + j].to_bits(),
+                        s.to_bits(),
+                        "f {f}: xtx[{i}][{j}]"
+                    );
                 }
-                assert_eq!(gram.xtx[i * f + j].to_bits(), s.to_bits(), "xtx[{i}][{j}]");
-            }
-            for o in 0..m {
-                let mut s = 0.0;
-                for r in 0..t {
-                    s += x[r * f + i] * y[r * m + o];
+                for o in 0..m {
+                    let s = (0..t).fold(0.0, |s, r| s + x[r * f + i] * y[r * m + o]);
+                    assert_eq!(
+                        cross.xty[i * m + o].to_bits(),
+                        s.to_bits(),
+                        "m {m}: xty[{i}][{o}]"
+                    );
                 }
-                assert_eq!(cross.xty[i * m + o].to_bits(), s.to_bits(), "xty[{i}][{o}]");
             }
         }
     }
