@@ -16,8 +16,11 @@ work=$repo/target/bench-ab
 rm -rf "$work" && mkdir -p "$work"
 git worktree add --force --detach "$work/src" "$ref" >/dev/null 2>&1
 trap 'git worktree remove --force "$work/src" >/dev/null 2>&1 || true; rm -rf pkg && mv "$work/pkg-work" pkg 2>/dev/null || true' EXIT
-build() { # $1 = source dir, $2 = out dir
+build() { # $1 = source dir, $2 = out dir (both builds, as npm run wasm makes them)
   (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2" --no-pack >/dev/null 2>&1)
+  if grep -q '^relaxed-simd' "$1/Cargo.toml"; then
+    (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2/relaxed" --no-pack -- --features relaxed-simd >/dev/null 2>&1)
+  fi
 }
 echo "building $ref and the working tree…" >&2
 build "$work/src" "$work/pkg-ref"

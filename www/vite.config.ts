@@ -21,9 +21,12 @@ function assets(single: boolean): Plugin {
       const data = ['flat', 'uphill', 'downhill'];
       return [
         `import wasm from ${JSON.stringify(here('../pkg/echoleg_bg.wasm') + q)};`,
+        // The relaxed-SIMD build only in the served page: inlining it too would add 3 MB
+        // of base64 to the single file for a ridge fit 3 ms faster.
+        single ? 'const relaxed = null;' : `import relaxed from ${JSON.stringify(here('../pkg/relaxed/echoleg_bg.wasm') + q)};`,
         ...data.map((d) => `import ${d} from ${JSON.stringify(here(`./data/${d}.csv.gz`) + q)};`),
         `import EsnWorker from ${JSON.stringify(here('./src/worker.ts') + w)};`,
-        `export const wasmUrl = wasm;`,
+        `export const wasmUrls = { strict: wasm, relaxed };`,
         `export const dataUrls = { ${data.join(', ')} };`,
         `export const makeWorker = () => new EsnWorker();`,
       ].join('\n');

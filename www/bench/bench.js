@@ -45,7 +45,21 @@ function jsHarvest(w, win, u, n, m, t, leak) {
   return states;
 }
 
-await init();
+// The relaxed-SIMD build (pkg/relaxed, fused multiply-adds in ridge's XᵀX) where the
+// engine has relaxed SIMD and the build exists, unless `module=strict`.
+const RELAXED_PROBE = new Uint8Array([
+  0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x01, 0x60, 0x03, 0x7b, 0x7b, 0x7b,
+  0x01, 0x7b, 0x03, 0x02, 0x01, 0x00, 0x0a, 0x0d, 0x01, 0x0b, 0x00, 0x20, 0x00, 0x20, 0x01, 0x20,
+  0x02, 0xfd, 0x87, 0x02, 0x0b,
+]);
+const relaxedUrl = new URL('../../pkg/relaxed/echoleg_bg.wasm', import.meta.url);
+let module = 'strict';
+if (params.get('module') !== 'strict' && WebAssembly.validate(RELAXED_PROBE) && (await fetch(relaxedUrl, { method: 'HEAD' })).ok) {
+  module = 'relaxed';
+  await init({ module_or_path: relaxedUrl });
+} else {
+  await init();
+}
 const b = new Bench(units, steps);
 const harvest_ms = time(() => b.harvest());
 const ridge_ms = time(() => b.ridge());
@@ -55,5 +69,5 @@ const win = b.w_in();
 const u = b.inputs();
 const m = win.length / units;
 const js_harvest_ms = withJs ? time(() => jsHarvest(w, win, u, units, m, steps, 0.3)) : NaN;
-window.benchResult = { units, steps, harvest_ms, ridge_ms, rls_ms, js_harvest_ms };
+window.benchResult = { units, steps, module, harvest_ms, ridge_ms, rls_ms, js_harvest_ms };
 document.getElementById('out').textContent = JSON.stringify(window.benchResult);

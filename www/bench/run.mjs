@@ -27,10 +27,19 @@ const server = createServer(async (req, res) => {
 await new Promise((r) => server.listen(0, '127.0.0.1', r));
 const port = server.address().port;
 const browser = await launch();
-const page = await browser.newPage();
-await page.goto(`http://127.0.0.1:${port}/www/bench/bench.html?units=${units}&steps=${steps}${query}`);
-await page.waitForFunction(() => window.benchResult, null, { timeout: 600000 });
-const wasm = await page.evaluate(() => window.benchResult);
+/** One page load of the bench with `extra` query. */
+async function load(extra) {
+  const page = await browser.newPage();
+  await page.goto(`http://127.0.0.1:${port}/www/bench/bench.html?units=${units}&steps=${steps}${query}${extra}`);
+  await page.waitForFunction(() => window.benchResult, null, { timeout: 600000 });
+  const res = await page.evaluate(() => window.benchResult);
+  await page.close();
+  return res;
+}
+// The build the page would load (relaxed SIMD where the browser has it), then the strict
+// one as its baseline (skipped when the first already was strict).
+const wasm = await load('');
+const strict = wasm.module === 'strict' ? null : await load('&module=strict&js=0');
 await browser.close();
 server.close();
 
@@ -38,11 +47,14 @@ execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'echoleg'], { c
 const native = JSON.parse(execFileSync(join(repo, 'target/release/echoleg'), ['bench', '--units', String(units), '--steps', String(steps), '--json'], { encoding: 'utf8' }).trim());
 const peer = { harvest_ms: 320, ridge_ms: 15, rls_ms: 1100 }; // ReservoirPy 0.4.2, FACTS.md (N = 100, 25 000 steps)
 const r = (a, b) => (a / b).toFixed(2);
-console.log(`units ${units}, steps ${steps}`);
+console.log(`units ${units}, steps ${steps}, wasm build: ${wasm.module}`);
 const js = Number.isFinite(wasm.js_harvest_ms) ? `plain JS ${wasm.js_harvest_ms.toFixed(1)} ms (JS/wasm ${r(wasm.js_harvest_ms, wasm.harvest_ms)}×)` : 'plain JS skipped (js=0)';
 console.log(`harvest: wasm ${wasm.harvest_ms.toFixed(1)} ms, ${js}, native ${native.harvest_ms.toFixed(1)} ms (wasm/native ${r(wasm.harvest_ms, native.harvest_ms)}×)`);
 console.log(`ridge:   wasm ${wasm.ridge_ms.toFixed(1)} ms, native ${native.ridge_ms.toFixed(1)} ms (wasm/native ${r(wasm.ridge_ms, native.ridge_ms)}×)`);
 console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.toFixed(1)} ms (wasm/native ${r(wasm.rls_ms, native.rls_ms)}×)`);
+if (strict) {
+  console.log(`strict build (no relaxed SIMD), same browser: harvest ${strict.harvest_ms.toFixed(1)} ms, ridge ${strict.ridge_ms.toFixed(1)} ms (strict/relaxed ${r(strict.ridge_ms, wasm.ridge_ms)}×), rls ${strict.rls_ms.toFixed(1)} ms`);
+}
 if (units === 100 && steps === 25000) {
   console.log(`vs ReservoirPy (FACTS.md): harvest ${r(peer.harvest_ms, wasm.harvest_ms)}× faster, ridge ${r(peer.ridge_ms, wasm.ridge_ms)}×, rls ${r(peer.rls_ms, wasm.rls_ms)}×`);
 }

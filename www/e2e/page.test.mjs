@@ -33,6 +33,8 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   const t0 = Date.now();
   const { page, errors } = await open(browser, server.url);
   const readyMs = Date.now() - t0;
+  // Chromium has relaxed SIMD: the served page runs the relaxed build.
+  assert.equal(await page.evaluate(() => document.body.dataset.wasm), 'relaxed');
   await train(page);
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
@@ -253,6 +255,8 @@ test('Cancel stops a long training and keeps the previous model', async () => {
 test('the single-file build runs from file://', async () => {
   const url = pathToFileURL(join(root, 'dist-single/index.html')).href;
   const { page, errors } = await open(browser, url);
+  // The single file carries the strict build only.
+  assert.equal(await page.evaluate(() => document.body.dataset.wasm), 'strict');
   await train(page);
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);

@@ -2,7 +2,7 @@
  * The page's handle on the worker: promise-based requests, progress callbacks, and a
  * Cancel that stops the worker and rebuilds its state from what the page keeps.
  */
-import type { Envelope, Request, Response, Snapshot } from './protocol';
+import type { Envelope, Request, Response, Snapshot, WasmUrls } from './protocol';
 
 type Pending = {
   resolve: (r: { snapshot: Snapshot; value: unknown }) => void;
@@ -21,11 +21,11 @@ export class EsnClient {
 
   /**
    * @param make starts a worker (the single-file build inlines it)
-   * @param wasmUrl where the worker loads the Wasm module from
+   * @param wasmUrls where the worker loads the Wasm module from (it picks the build)
    */
   constructor(
     private readonly make: () => Worker,
-    private readonly wasmUrl: string,
+    private readonly wasmUrls: WasmUrls,
   ) {
     this.worker = this.start();
   }
@@ -61,9 +61,9 @@ export class EsnClient {
     });
   }
 
-  /** Loads the Wasm module in the worker. */
+  /** Loads the Wasm module in the worker; the value is the {@link WasmBuild} it chose. */
   init(): Promise<{ snapshot: Snapshot; value: unknown }> {
-    return this.send({ kind: 'init', wasmUrl: this.wasmUrl });
+    return this.send({ kind: 'init', wasmUrls: this.wasmUrls });
   }
 
   /**

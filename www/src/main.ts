@@ -5,7 +5,7 @@
  */
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
-import { dataUrls, makeWorker, wasmUrl } from 'virtual:echoleg-assets';
+import { dataUrls, makeWorker, wasmUrls } from 'virtual:echoleg-assets';
 import { EsnClient } from './client';
 import {
   JOINTS,
@@ -45,7 +45,7 @@ let toggles: FaultToggles = {};
 let faultStart = 0;
 let busy = false;
 let userFilesSeen = false;
-const client = new EsnClient(makeWorker, wasmUrl);
+const client = new EsnClient(makeWorker, wasmUrls);
 const grf = new GrfPlots($('grf-plots'), LEGS);
 const terrainPlot = new TerrainPlot($('terrain-plot'));
 
@@ -752,6 +752,8 @@ async function start(): Promise<void> {
   const init = await run('Starting', () => client.init());
   if (!init) return;
   snap = init.snapshot;
+  // Which Wasm build runs (strict or relaxed SIMD): for the tests and the curious.
+  document.body.dataset.wasm = String(init.value);
   fillParams(snap);
   status('Loading the default simulated dataset…');
   for (const [terrain, url] of Object.entries(dataUrls) as [Terrain, string][]) {

@@ -136,9 +136,20 @@ export interface TeachData {
   statesFrom: number;
 }
 
+/**
+ * Where the two builds of the module are: `strict` runs in every browser with SIMD128;
+ * `relaxed` (cargo feature `relaxed-simd`, ridge's XᵀX with fused multiply-adds) only
+ * where relaxed SIMD is supported, and is absent (`null`) from the single-file build.
+ * Both share one JavaScript glue (`pkg/echoleg.js`): they export the same functions.
+ */
+export interface WasmUrls {
+  strict: string;
+  relaxed: string | null;
+}
+
 /** Page → worker. Every request carries an id; the worker answers with the same id. */
 export type Request =
-  | { kind: 'init'; wasmUrl: string }
+  | { kind: 'init'; wasmUrls: WasmUrls }
   | { kind: 'load'; name: string; bytes: ArrayBuffer }
   | { kind: 'remove'; name: string }
   | { kind: 'setFile'; name: string; role: Role; terrain: Terrain | null }

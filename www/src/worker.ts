@@ -139,10 +139,10 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
   const { id, request: r } = e.data;
   try {
     if (r.kind === 'init') {
-      await initEsn(r.wasmUrl);
+      const build = await initEsn(r.wasmUrls);
       session = new Session();
       lastSnapshot = snapshot(session);
-      post({ kind: 'ok', id, snapshot: lastSnapshot });
+      post({ kind: 'ok', id, snapshot: lastSnapshot, value: build });
       return;
     }
     const s = session;

@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { pickBuild } from '../src/wasm';
 import { faultWindows, fmt, gunzip, jointOf, legOf, legTargets, predictionsCsv, presetInputs } from '../src/logic';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -77,5 +78,14 @@ describe('gunzip', () => {
   it('passes through bytes that a server already decompressed', async () => {
     const plain = new TextEncoder().encode('t,a\n').buffer as ArrayBuffer;
     expect(new TextDecoder().decode(await gunzip(plain))).toBe('t,a\n');
+  });
+});
+
+describe('pickBuild', () => {
+  const urls = { strict: 's.wasm', relaxed: 'r.wasm' };
+  it('loads the relaxed-SIMD build only where the engine has relaxed SIMD and it ships', () => {
+    expect(pickBuild(urls, true)).toEqual({ build: 'relaxed', url: 'r.wasm' });
+    expect(pickBuild(urls, false)).toEqual({ build: 'strict', url: 's.wasm' });
+    expect(pickBuild({ strict: 's.wasm', relaxed: null }, true)).toEqual({ build: 'strict', url: 's.wasm' });
   });
 });
