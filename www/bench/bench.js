@@ -46,7 +46,8 @@ function jsHarvest(w, win, u, n, m, t, leak) {
 }
 
 // The relaxed-SIMD build (pkg/relaxed, fused multiply-adds in ridge's XᵀX) where the
-// engine has relaxed SIMD and the build exists, unless `module=strict`.
+// engine has relaxed SIMD and the build exists, unless `module=strict`. The probe is
+// RELAXED_PROBE of src/wasm.ts (this page is plain JS, served without a bundler).
 const RELAXED_PROBE = new Uint8Array([
   0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x01, 0x60, 0x03, 0x7b, 0x7b, 0x7b,
   0x01, 0x7b, 0x03, 0x02, 0x01, 0x00, 0x0a, 0x0d, 0x01, 0x0b, 0x00, 0x20, 0x00, 0x20, 0x01, 0x20,
