@@ -61,7 +61,7 @@ export class EsnClient {
     });
   }
 
-  /** Loads the Wasm module in the worker; the value is the {@link WasmBuild} it chose. */
+  /** Loads the Wasm module in the worker; the value is the build it chose (`'strict'` or `'relaxed'`, see `WasmBuild` in wasm.ts). */
   init(): Promise<{ snapshot: Snapshot; value: unknown }> {
     return this.send({ kind: 'init', wasmUrls: this.wasmUrls });
   }

@@ -6,7 +6,6 @@ import init, { Session, Simulation } from '../../pkg/echoleg.js';
 import type { WasmUrls } from './protocol';
 
 export { Session, Simulation };
-export type { WasmUrls };
 
 /** Which build was instantiated. */
 export type WasmBuild = 'strict' | 'relaxed';

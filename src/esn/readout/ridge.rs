@@ -22,8 +22,11 @@ use crate::esn::simd::{D2, d2_at, d2_dup, d2_mul_add, d2_put, d2_splat};
 const BLOCK: usize = 128;
 
 /// Whether the Gram's tiles fuse their multiply-adds: in Wasm built with the cargo feature
-/// `relaxed-simd` (`f64x2.relaxed_madd`, which V8 fuses on CPUs with FMA; only
-/// [`syrk_upper`] is compiled with relaxed SIMD, so no other kernel changes). The products of XᵀX are exact
+/// `relaxed-simd` (`f64x2.relaxed_madd`, which V8 fuses on CPUs with FMA). [`syrk_upper`]
+/// enables relaxed SIMD so that the intrinsic inlines into it; LLVM's Wasm backend then
+/// applies the feature to the whole module, and elsewhere uses it only for
+/// `f32x4.relaxed_min/max`, which differ from the strict ones for NaN alone (never in the
+/// reservoir: inputs are checked). The products of XᵀX are exact
 /// when the features are f32 values, as reservoir states are (a product of two 24-bit
 /// significands fits in f64's 53), and then a fused and an unfused multiply-add round
 /// identically: the same bits either way, so the relaxed module still equals the strict
@@ -404,7 +407,7 @@ mod tests {
     #[test]
     fn tiled_sums_equal_the_naive_loop_bit_for_bit() {
         // Whole 4 × 4 tiles and tails of both XᵀX and XᵀY (f % 4 ≠ 0; groups of four
-        // outputs plus single ones), over several blocks (Σx is summed a block ahead).
+        // outputs plus single ones), over several blocks.
         for (f, m, t) in [
             (11, 3, 150),
             (11, 6, 2 * BLOCK + 5),
