@@ -71,6 +71,8 @@ mod native {
             };
             let mut r = Reservoir::new(&p, 8).expect("reservoir");
             let states = r.harvest(&data.inputs).expect("harvest");
+            // The baselines work in f64 throughout, as a textbook implementation would.
+            let states64: Vec<f64> = states.iter().map(|&v| f64::from(v)).collect();
             for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
                 if kind == ReadoutKind::Rls && units > 500 {
                     continue; // O(N²) per step: 1000 units × 5000 steps is minutes under criterion.
@@ -99,8 +101,9 @@ mod native {
                         b.iter(|| {
                             let mut p = DMatrix::<f64>::identity(units, units) * 1e3;
                             let mut w = DMatrix::<f64>::zeros(units, 4);
-                            for (x, y) in
-                                states.chunks_exact(units).zip(data.targets.chunks_exact(4))
+                            for (x, y) in states64
+                                .chunks_exact(units)
+                                .zip(data.targets.chunks_exact(4))
                             {
                                 let x = DVector::from_column_slice(x);
                                 let k = &p * &x;
@@ -121,7 +124,7 @@ mod native {
                 |b, _| {
                     b.iter(|| {
                         let mut g = vec![0.0; units * units];
-                        for x in states.chunks_exact(units) {
+                        for x in states64.chunks_exact(units) {
                             for i in 0..units {
                                 for j in 0..units {
                                     g[i * units + j] += x[i] * x[j];

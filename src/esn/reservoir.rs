@@ -125,8 +125,6 @@ pub struct Reservoir {
     w_in: Vec<f64>,
     w: Weights,
     bias: Vec<f64>,
-    /// x(n) as f64, for callers; the same values as `z[..N]`.
-    state: Vec<f64>,
     rows: Rows,
     bias32: Vec<f32>,
     /// [x; 0…; u; 0…], padded to multiples of [`kernel::LANES`].
@@ -195,7 +193,6 @@ impl Reservoir {
             w_in,
             w,
             bias,
-            state: vec![0.0; n],
             rows,
             z: vec![0.0; padded(n) + padded(inputs)],
             pre: vec![0.0; n],
@@ -223,9 +220,9 @@ impl Reservoir {
     pub fn bias(&self) -> &[f64] {
         &self.bias
     }
-    /// The current state x(n).
-    pub fn state(&self) -> &[f64] {
-        &self.state
+    /// The current state x(n), in f32, the type the reservoir computes in.
+    pub fn state(&self) -> &[f32] {
+        &self.z[..self.params.units]
     }
     /// Storage of W.
     pub fn weights(&self) -> &Weights {
@@ -255,13 +252,12 @@ impl Reservoir {
     /// Sets x to zero and restarts the noise stream: what follows behaves as the start of
     /// a new sequence, identically every time.
     pub fn reset(&mut self) {
-        self.state.iter_mut().for_each(|v| *v = 0.0);
         self.z.iter_mut().for_each(|v| *v = 0.0);
         self.noise = StdRng::seed_from_u64(noise_seed(self.params.seed));
     }
 
     /// Advances one sample with input `u` and returns the new state.
-    pub fn step(&mut self, u: &[f64]) -> Result<&[f64]> {
+    pub fn step(&mut self, u: &[f64]) -> Result<&[f32]> {
         if u.len() != self.inputs {
             return Err(Error::Shape(format!(
                 "input of {} values, the reservoir takes {}",
@@ -270,7 +266,7 @@ impl Reservoir {
             )));
         }
         self.advance(u);
-        Ok(&self.state)
+        Ok(self.state())
     }
 
     fn advance(&mut self, u: &[f64]) {
@@ -304,14 +300,12 @@ impl Reservoir {
         }
         let lr = self.params.leak_rate as f32;
         kernel::leaky_tanh(&self.pre, &self.bias32, lr, &mut self.z[..n]);
-        for (s, x) in self.state.iter_mut().zip(&self.z[..n]) {
-            *s = f64::from(*x);
-        }
     }
 
     /// Runs the reservoir over `inputs` (T × inputs, row-major) from its current state,
-    /// calling `visit(t, x(t))` after each step. Allocation-free.
-    pub fn run(&mut self, inputs: &[f64], mut visit: impl FnMut(usize, &[f64])) -> Result<()> {
+    /// calling `visit(t, x(t))` after each step with the state in f32, the type the
+    /// reservoir computes in. Allocation-free.
+    pub fn run(&mut self, inputs: &[f64], mut visit: impl FnMut(usize, &[f32])) -> Result<()> {
         if !inputs.len().is_multiple_of(self.inputs) {
             return Err(Error::Shape(format!(
                 "{} input values do not make rows of {}",
@@ -321,13 +315,14 @@ impl Reservoir {
         }
         for (t, u) in inputs.chunks_exact(self.inputs).enumerate() {
             self.advance(u);
-            visit(t, &self.state);
+            visit(t, self.state());
         }
         Ok(())
     }
 
-    /// Runs over `inputs` from the current state and returns every state (T × N, row-major).
-    pub fn harvest(&mut self, inputs: &[f64]) -> Result<Vec<f64>> {
+    /// Runs over `inputs` from the current state and returns every state (T × N, row-major)
+    /// in f32, the type the reservoir computes in (see [`crate::esn::Feature`]).
+    pub fn harvest(&mut self, inputs: &[f64]) -> Result<Vec<f32>> {
         let n = self.units();
         let t = inputs.len() / self.inputs.max(1);
         let mut out = Vec::with_capacity(t * n);
@@ -438,7 +433,7 @@ mod tests {
         let mut r = Reservoir::new(&p, 3).unwrap();
         let x0 = {
             r.step(&[0.3, -0.2, 0.9]).unwrap();
-            r.state().to_vec()
+            r.state().iter().map(|&v| f64::from(v)).collect::<Vec<_>>()
         };
         let u = [0.1, 0.5, -0.4];
         let w = r.w_dense();
@@ -457,7 +452,7 @@ mod tests {
         r.step(&u).unwrap();
         // The update runs in f32: one step agrees with f64 arithmetic to f32 rounding.
         for (a, b) in r.state().iter().zip(&expected) {
-            assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+            assert!((f64::from(*a) - b).abs() < 1e-6, "{a} vs {b}");
         }
     }
 
@@ -486,7 +481,7 @@ mod tests {
                 .collect();
             x = next;
             for (a, b) in states[t * n..(t + 1) * n].iter().zip(&x) {
-                worst = worst.max((a - b).abs());
+                worst = worst.max((f64::from(*a) - b).abs());
             }
         }
         assert!(worst < 1e-5, "max |x_f32 − x_f64| = {worst}");

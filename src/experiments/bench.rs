@@ -48,7 +48,7 @@ pub struct BenchCase {
     /// The reservoir.
     pub reservoir: Reservoir,
     /// States of the last harvest.
-    pub states: Vec<f64>,
+    pub states: Vec<f32>,
 }
 
 impl BenchCase {
@@ -104,6 +104,6 @@ pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
         out.extend_from_slice(&map.weights);
         out.extend_from_slice(&map.bias);
     }
-    out.extend_from_slice(r.state());
+    out.extend(r.state().iter().map(|&v| f64::from(v)));
     Ok(out)
 }

@@ -60,9 +60,9 @@ pub struct TrainPart<'a> {
 #[derive(Debug, Clone)]
 pub struct Run {
     /// Reservoir states, T × N.
-    pub states: Vec<f64>,
-    /// Readout features, T × F.
-    pub features: Vec<f64>,
+    pub states: Vec<f32>,
+    /// Readout features, T × F (f32 values, see [`esn::Feature`]).
+    pub features: Vec<f32>,
     /// Normalised inputs after faults, T × inputs.
     pub inputs: Vec<f64>,
     /// Predictions in normalised units, T × targets.
@@ -389,9 +389,15 @@ impl LiveSensor {
         }
         let units = self.sensor.reservoir.units();
         let x = self.sensor.reservoir.step(&self.u)?;
-        self.features[..units].copy_from_slice(x);
+        // The features as `esn::features` makes them for a whole run: the inputs rounded
+        // to f32, so that live and batch predictions agree.
+        for (f, v) in self.features.iter_mut().zip(x) {
+            *f = f64::from(*v);
+        }
         if self.sensor.config.readout.direct_inputs {
-            self.features[units..].copy_from_slice(&self.u);
+            for (f, v) in self.features[units..].iter_mut().zip(&self.u) {
+                *f = f64::from(*v as f32);
+            }
         }
         let mut result = vec![0.0; self.sensor.target_names.len()];
         self.sensor

@@ -655,7 +655,10 @@ impl Session {
         let h = self.harvested(name)?;
         let t = h.run.states.len() / n;
         let (a, b) = (from.min(t), (from + count).min(t));
-        Ok(h.run.states[a * n..b * n].to_vec())
+        Ok(h.run.states[a * n..b * n]
+            .iter()
+            .map(|&v| f64::from(v))
+            .collect())
     }
 
     /// Eigenvalues of the trained (or, untrained, of a freshly built) reservoir's W.

@@ -10,6 +10,7 @@ pub use rls::Rls;
 
 use serde::{Deserialize, Serialize};
 
+use super::Feature;
 use super::params::{ReadoutKind, ReadoutParams};
 use crate::error::{Error, Result};
 
@@ -57,8 +58,8 @@ impl LinearMap {
         }
     }
 
-    /// Predictions for T feature rows (T × F) as T × M.
-    pub fn predict(&self, features: &[f64]) -> Result<Vec<f64>> {
+    /// Predictions for T feature rows (T × F, f32 or f64) as T × M.
+    pub fn predict<X: Feature>(&self, features: &[X]) -> Result<Vec<f64>> {
         if self.features == 0 || !features.len().is_multiple_of(self.features) {
             return Err(Error::Shape(format!(
                 "{} feature values do not make rows of {}",
@@ -68,11 +69,12 @@ impl LinearMap {
         }
         let t = features.len() / self.features;
         let mut out = vec![0.0; t * self.outputs];
+        let mut buf = Vec::with_capacity(self.features);
         for (f, y) in features
             .chunks_exact(self.features)
             .zip(out.chunks_exact_mut(self.outputs))
         {
-            self.predict_into(f, y);
+            self.predict_into(X::widen(f, &mut buf), y);
         }
         Ok(out)
     }
@@ -97,8 +99,8 @@ impl Readout {
         })
     }
 
-    /// Feeds T rows of features (T × F) and targets (T × M).
-    pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
+    /// Feeds T rows of features (T × F, f32 or f64) and targets (T × M).
+    pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
         match self {
             Readout::Ridge(r) => r.partial_fit(features, targets),
             Readout::Rls(r) => r.partial_fit(features, targets),
@@ -114,9 +116,9 @@ impl Readout {
     }
 
     /// One-shot training on all rows.
-    pub fn fit(
+    pub fn fit<X: Feature>(
         params: &ReadoutParams,
-        features: &[f64],
+        features: &[X],
         targets: &[f64],
         outputs: usize,
     ) -> Result<LinearMap> {
@@ -137,14 +139,19 @@ impl Readout {
 }
 
 /// The number of rows of `features` (rows of f) and `targets` (rows of m), all finite.
-pub(crate) fn check_rows(features: &[f64], targets: &[f64], f: usize, m: usize) -> Result<usize> {
+pub(crate) fn check_rows<X: Feature>(
+    features: &[X],
+    targets: &[f64],
+    f: usize,
+    m: usize,
+) -> Result<usize> {
     let t = check_shape(features, targets, f, m)?;
     check_finite(features, targets, f, m, 0)?;
     Ok(t)
 }
 
 /// The number of rows of `features` (rows of f) and `targets` (rows of m).
-pub(crate) fn check_shape(features: &[f64], targets: &[f64], f: usize, m: usize) -> Result<usize> {
+pub(crate) fn check_shape<X>(features: &[X], targets: &[f64], f: usize, m: usize) -> Result<usize> {
     if f == 0 || m == 0 || !features.len().is_multiple_of(f) || !targets.len().is_multiple_of(m) {
         return Err(Error::Shape(format!(
             "{} features / {} targets do not make rows of {f} / {m}",
@@ -163,14 +170,14 @@ pub(crate) fn check_shape(features: &[f64], targets: &[f64], f: usize, m: usize)
 }
 
 /// Whether every value is finite: a branch-free scan (it vectorises).
-pub(crate) fn all_finite(v: &[f64]) -> bool {
-    v.iter().fold(true, |ok, x| ok & x.is_finite())
+pub(crate) fn all_finite<X: Feature>(v: &[X]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.finite())
 }
 
 /// Rejects a non-finite value among `features` (rows of f) and `targets` (rows of m),
 /// naming its row (counted from `first_row`) and column.
-pub(crate) fn check_finite(
-    features: &[f64],
+pub(crate) fn check_finite<X: Feature>(
+    features: &[X],
     targets: &[f64],
     f: usize,
     m: usize,
@@ -180,11 +187,9 @@ pub(crate) fn check_finite(
     if all_finite(features) && all_finite(targets) {
         return Ok(());
     }
-    let bad = |v: &[f64], w: usize| {
-        v.iter()
-            .position(|x| !x.is_finite())
-            .map(|i| (i / w, i % w))
-    };
+    fn bad<X: Feature>(v: &[X], w: usize) -> Option<(usize, usize)> {
+        v.iter().position(|x| !x.finite()).map(|i| (i / w, i % w))
+    }
     let (what, (r, c)) = match bad(features, f) {
         Some(at) => ("feature", at),
         None => ("target", bad(targets, m).unwrap_or((0, 0))),
@@ -297,6 +302,40 @@ mod tests {
             for (a, b) in whole.weights.iter().zip(&parts.weights) {
                 assert!((a - b).abs() < 1e-9);
             }
+        }
+    }
+
+    #[test]
+    fn f32_and_f64_features_of_the_same_values_give_the_same_bits() {
+        // Reservoir states come as f32; readouts widen them exactly, so training and
+        // predicting on them equals doing it on the same values in f64, bit for bit
+        // (ridge over several blocks of its Gram, RLS over several finiteness checks).
+        let (x, y, _, _) = linear_data(700, 11, 3, 0.2, 6);
+        let x32: Vec<f32> = x.iter().map(|&v| v as f32).collect();
+        let x64: Vec<f64> = x32.iter().map(|&v| f64::from(v)).collect();
+        for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
+            let p = ReadoutParams {
+                kind,
+                ..Default::default()
+            };
+            let a = Readout::fit(&p, &x32, &y, 3).unwrap();
+            let b = Readout::fit(&p, &x64, &y, 3).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a.weights), bits(&b.weights), "{kind:?}");
+            assert_eq!(bits(&a.bias), bits(&b.bias), "{kind:?}");
+            let (pa, pb) = (a.predict(&x32).unwrap(), a.predict(&x64).unwrap());
+            assert_eq!(bits(&pa), bits(&pb), "{kind:?}");
+        }
+        // A non-finite f32 is named like an f64 one.
+        let mut bad = x32.clone();
+        bad[5 * 11 + 2] = f32::NAN;
+        for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
+            let p = ReadoutParams {
+                kind,
+                ..Default::default()
+            };
+            let e = Readout::fit(&p, &bad, &y, 3).unwrap_err().to_string();
+            assert!(e.contains("row 5, feature 2"), "{kind:?}: {e}");
         }
     }
 

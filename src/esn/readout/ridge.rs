@@ -14,6 +14,7 @@ use nalgebra::DMatrix;
 
 use super::{LinearMap, all_finite, check_finite, check_shape};
 use crate::error::{Error, Result};
+use crate::esn::Feature;
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{D2, d2_at, d2_dup, d2_mul_add, d2_put, d2_splat};
 
@@ -199,14 +200,20 @@ impl Gram {
             return;
         }
         for block in rows.chunks(BLOCK * f) {
-            let b = block.len() / f;
-            // Σx first: a sequential pass that brings the block into cache for the tiles.
-            for r in block.chunks_exact(f) {
-                self.sx.iter_mut().zip(r).for_each(|(s, v)| *s += v);
-            }
-            syrk_upper(&block[..b * f], f, &mut self.xtx);
-            self.count += b;
+            self.add_block(block, &mut Vec::new());
         }
+    }
+
+    /// Adds one block of whole rows, f32 or f64, and returns them as f64 (in `buf` when
+    /// widened) for the cross sums. Σx first: a sequential pass that brings the block
+    /// into cache for the tiles, and widens f32 rows on the way.
+    fn add_block<'a, X: Feature>(&mut self, block: &'a [X], buf: &'a mut Vec<f64>) -> &'a [f64] {
+        let f = self.features();
+        let b = block.len() / f;
+        let wide = X::widen_and_sum(&block[..b * f], &mut self.sx, buf);
+        syrk_upper(wide, f, &mut self.xtx);
+        self.count += b;
+        wide
     }
 }
 
@@ -340,7 +347,11 @@ impl Ridge {
     }
     /// Adds rows. A non-finite value is an error naming its row and column, and leaves
     /// the sums as they were.
-    pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
+    ///
+    /// f32 rows (reservoir states) are widened to f64 a block at a time, into a buffer that
+    /// stays in cache for the block's passes: the rows are read from memory once, at half
+    /// the bytes of f64 rows.
+    pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
         let (f, m) = (self.gram.features(), self.cross.sy.len());
         check_shape(features, targets, f, m)?;
         // No separate scan of the rows for NaN and infinities (in Wasm it cost a fifth of
@@ -349,13 +360,14 @@ impl Ridge {
         // are checked, and only a bad block is scanned, to name the row and column. The
         // sums are then put back as they were.
         let saved = (self.gram.clone(), self.cross.clone());
+        let mut buf = Vec::new();
         for (b, (xb, yb)) in features
             .chunks(BLOCK * f)
             .zip(targets.chunks(BLOCK * m))
             .enumerate()
         {
-            self.gram.add(xb);
-            self.cross.add(xb, yb);
+            let wide = self.gram.add_block(xb, &mut buf);
+            self.cross.add(wide, yb);
             if !(all_finite(&self.gram.sx) && all_finite(&self.cross.sy)) {
                 (self.gram, self.cross) = saved;
                 let first = b * BLOCK;

@@ -14,6 +14,7 @@
 
 use super::{LinearMap, check_finite, check_rows, check_shape};
 use crate::error::{Error, Result};
+use crate::esn::Feature;
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{
     D2, d2_array, d2_at, d2_load, d2_mul, d2_mul_add, d2_nmul_add, d2_put, d2_splat, d2_store,
@@ -257,7 +258,7 @@ impl Rls {
     /// Learns T rows of features (T × F) and targets (T × M), in order. On an error (a
     /// non-finite value, named by row and column, or divergence) the trainer is left as it
     /// was before the call.
-    pub fn partial_fit(&mut self, features: &[f64], targets: &[f64]) -> Result<()> {
+    pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
         let t = check_shape(features, targets, self.features, self.outputs)?;
         if t == 0 {
             return Ok(());
@@ -276,7 +277,7 @@ impl Rls {
     /// Rows are checked for finiteness this many at a time, just before they are used.
     const CHECK_ROWS: usize = 256;
 
-    fn fit_rows(&mut self, features: &[f64], targets: &[f64], t: usize) -> Result<()> {
+    fn fit_rows<X: Feature>(&mut self, features: &[X], targets: &[f64], t: usize) -> Result<()> {
         let (f, m) = (self.features, self.outputs);
         let check = |from: usize| {
             let to = (from + Self::CHECK_ROWS).min(t);
@@ -337,7 +338,7 @@ impl Rls {
     }
 
     /// One RLS step.
-    pub fn update(&mut self, f: &[f64], y: &[f64]) -> Result<()> {
+    pub fn update<X: Feature>(&mut self, f: &[X], y: &[f64]) -> Result<()> {
         check_rows(f, y, self.features, self.outputs)?;
         let k = self.first_k(f);
         let learned = self.learn(&k, y);
@@ -355,7 +356,7 @@ impl Rls {
     }
 
     /// x ← [features; 1 if bias], and k = P·x in the buffer taken from `self.k`.
-    fn first_k(&mut self, features: &[f64]) -> Vec<f64> {
+    fn first_k<X: Feature>(&mut self, features: &[X]) -> Vec<f64> {
         self.load_x(features);
         let mut k = std::mem::take(&mut self.k);
         pass(
@@ -369,8 +370,10 @@ impl Rls {
     }
 
     /// x ← [features; 1 if bias].
-    fn load_x(&mut self, f: &[f64]) {
-        self.x[..self.features].copy_from_slice(f);
+    fn load_x<X: Feature>(&mut self, f: &[X]) {
+        for (x, v) in self.x[..self.features].iter_mut().zip(f) {
+            *x = (*v).into();
+        }
         if self.bias {
             self.x[self.dim - 1] = 1.0;
         }
