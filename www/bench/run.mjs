@@ -1,6 +1,7 @@
 // `make bench-wasm`: the benchmark of `echoleg bench` compiled to Wasm and run in headless
-// Chromium, beside two baselines run by this same script: a plain-JavaScript harvest in
-// the same page, and the native binary. The last line is the JSON of the Wasm run.
+// Chromium, beside baselines run by this same script: a plain-JavaScript harvest in the
+// same page, the strict build, the native binary and, where it is installed, ReservoirPy
+// (scripts/bench-reservoirpy.py). The last line is the JSON of the Wasm run.
 import { createServer } from 'node:http';
 import { readFile } from 'node:fs/promises';
 import { execFileSync } from 'node:child_process';
@@ -36,18 +37,41 @@ async function load(extra) {
   await page.close();
   return res;
 }
-// The build the page would load (relaxed SIMD where the browser has it), then the strict
-// one as its baseline (skipped when the first already was strict).
-const wasm = await load('');
-const strict = wasm.module === 'strict' ? null : await load('&module=strict&js=0');
+execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'echoleg'], { cwd: repo, stdio: 'inherit' });
+const nativeRun = () => JSON.parse(execFileSync(join(repo, 'target/release/echoleg'), ['bench', '--units', String(units), '--steps', String(steps), '--json'], { encoding: 'utf8' }).trim());
+// The peer, ReservoirPy, timed by this script on this machine when it is installed
+// (`pip install reservoirpy==0.4.2`); otherwise FACTS.md's figures from another machine.
+let peerFrom = 'ReservoirPy 0.4.2 per FACTS.md, another machine (not installed here)';
+const peerRun = () => {
+  try {
+    const out = execFileSync('python3', [join(repo, 'scripts/bench-reservoirpy.py'), '--units', String(units), '--steps', String(steps)], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] });
+    const p = JSON.parse(out.trim().split('\n').pop());
+    peerFrom = `ReservoirPy ${p.reservoirpy}, measured now`;
+    return p;
+  } catch {
+    return units === 100 && steps === 25000 ? { harvest_ms: 320, ridge_ms: 15, rls_ms: 1100 } : null;
+  }
+};
+// ROUNDS > 1 interleaves every contender round by round (the host's speed drifts by up
+// to 2× from minute to minute) and keeps each kernel's fastest round.
+const rounds = Math.max(1, Number(process.env.ROUNDS ?? 1));
+/** Each timing's minimum over two results (a NaN, an untimed kernel, counts as absent). */
+const min = (x, y) => (Number.isFinite(x) ? (Number.isFinite(y) ? Math.min(x, y) : x) : y);
+const best = (a, b) => (a && b ? Object.fromEntries(Object.entries(a).map(([k, v]) => [k, typeof v === 'number' ? min(v, b[k]) : v])) : a ?? b);
+let wasm = null, strict = null, native = null, peer = null;
+for (let i = 0; i < rounds; i++) {
+  // The build the page would load (relaxed SIMD where the browser has it), then the
+  // strict one as its baseline (skipped when the first already was strict).
+  const w = await load(i === 0 ? '' : '&js=0');
+  wasm = best(wasm, w);
+  if (w.module !== 'strict') strict = best(strict, await load('&module=strict&js=0'));
+  native = best(native, nativeRun());
+  peer = best(peer, peerRun());
+}
 await browser.close();
 server.close();
-
-execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'echoleg'], { cwd: repo, stdio: 'inherit' });
-const native = JSON.parse(execFileSync(join(repo, 'target/release/echoleg'), ['bench', '--units', String(units), '--steps', String(steps), '--json'], { encoding: 'utf8' }).trim());
-const peer = { harvest_ms: 320, ridge_ms: 15, rls_ms: 1100 }; // ReservoirPy 0.4.2, FACTS.md (N = 100, 25 000 steps)
 const r = (a, b) => (a / b).toFixed(2);
-console.log(`units ${units}, steps ${steps}, wasm build: ${wasm.module}`);
+console.log(`units ${units}, steps ${steps}, wasm build: ${wasm.module}${rounds > 1 ? `, best of ${rounds} interleaved rounds` : ''}`);
 const js = Number.isFinite(wasm.js_harvest_ms) ? `plain JS ${wasm.js_harvest_ms.toFixed(1)} ms (JS/wasm ${r(wasm.js_harvest_ms, wasm.harvest_ms)}×)` : 'plain JS skipped (js=0)';
 console.log(`harvest: wasm ${wasm.harvest_ms.toFixed(1)} ms, ${js}, native ${native.harvest_ms.toFixed(1)} ms (wasm/native ${r(wasm.harvest_ms, native.harvest_ms)}×)`);
 console.log(`ridge:   wasm ${wasm.ridge_ms.toFixed(1)} ms, native ${native.ridge_ms.toFixed(1)} ms (wasm/native ${r(wasm.ridge_ms, native.ridge_ms)}×)`);
@@ -55,7 +79,7 @@ console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.
 if (strict) {
   console.log(`strict build (no relaxed SIMD), same browser: harvest ${strict.harvest_ms.toFixed(1)} ms, ridge ${strict.ridge_ms.toFixed(1)} ms (strict/relaxed ${r(strict.ridge_ms, wasm.ridge_ms)}×), rls ${strict.rls_ms.toFixed(1)} ms`);
 }
-if (units === 100 && steps === 25000) {
-  console.log(`vs ReservoirPy (FACTS.md): harvest ${r(peer.harvest_ms, wasm.harvest_ms)}× faster, ridge ${r(peer.ridge_ms, wasm.ridge_ms)}×, rls ${r(peer.rls_ms, wasm.rls_ms)}×`);
+if (peer) {
+  console.log(`vs ${peerFrom}: harvest ${peer.harvest_ms.toFixed(1)} ms, ridge ${peer.ridge_ms.toFixed(1)} ms, rls ${peer.rls_ms.toFixed(1)} ms; peer/wasm: harvest ${r(peer.harvest_ms, wasm.harvest_ms)}×, ridge ${r(peer.ridge_ms, wasm.ridge_ms)}×, rls ${r(peer.rls_ms, wasm.rls_ms)}×`);
 }
 console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms }));
