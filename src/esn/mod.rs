@@ -34,6 +34,9 @@ pub trait Feature: Copy + Into<f64> + sealed::Sealed + core::fmt::Debug + 'stati
 
 /// Adds the rows of `rows` (each `sums.len()` values) to `sums`, in row order.
 fn add_rows(rows: &[f64], sums: &mut [f64]) {
+    if sums.is_empty() {
+        return;
+    }
     for r in rows.chunks_exact(sums.len()) {
         sums.iter_mut().zip(r).for_each(|(s, v)| *s += v);
     }
@@ -105,4 +108,26 @@ pub fn features(
         out.extend(u.iter().map(|&v| v as f32));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn widening_with_sums_equals_widening_then_summing() {
+        let x32: Vec<f32> = (0..21).map(|i| (i as f32 * 0.37).sin()).collect();
+        let x64: Vec<f64> = x32.iter().map(|&v| f64::from(v)).collect();
+        let (mut s32, mut s64, mut buf) = (vec![0.5; 3], vec![0.5; 3], Vec::new());
+        let wide = f32::widen_and_sum(&x32, &mut s32, &mut buf).to_vec();
+        assert_eq!(wide, x64);
+        assert_eq!(f64::widen_and_sum(&x64, &mut s64, &mut buf), &x64[..]);
+        let mut naive = vec![0.5; 3];
+        add_rows(&x64, &mut naive);
+        assert_eq!(s32, naive);
+        assert_eq!(s64, naive);
+        // No columns: nothing to sum, and no panic.
+        assert_eq!(f32::widen_and_sum(&x32, &mut [], &mut buf), &x64[..]);
+        assert_eq!(f64::widen_and_sum(&x64, &mut [], &mut buf), &x64[..]);
+    }
 }
