@@ -26,8 +26,10 @@ lint:
 test-rust:
 	cargo test
 
+# The runner's default limit is 20 s for the whole browser run, which a slow (2 GHz, shared)
+# machine exceeds: the simulator and training tests alone take longer there.
 test-wasm:
-	wasm-pack test --headless --chrome
+	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome
 
 test-www: build-www
 	npm --prefix www test
