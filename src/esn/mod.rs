@@ -33,7 +33,7 @@ pub trait Feature: Copy + Into<f64> + sealed::Sealed + core::fmt::Debug + 'stati
 }
 
 /// Adds the rows of `rows` (each `sums.len()` values) to `sums`, in row order.
-fn add_rows(rows: &[f64], sums: &mut [f64]) {
+pub(crate) fn add_rows(rows: &[f64], sums: &mut [f64]) {
     if sums.is_empty() {
         return;
     }

@@ -9,7 +9,7 @@ use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
 use crate::data::normalize::{Normalizer, Scaling};
 use crate::error::{Error, Result};
-use crate::esn::{self, LinearMap, Readout, ReadoutParams, Reservoir, ReservoirParams};
+use crate::esn::{self, Feature, LinearMap, Readout, ReadoutParams, Reservoir, ReservoirParams};
 
 /// Everything that decides a trained model apart from the data.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -334,6 +334,7 @@ pub struct LiveSensor {
     /// For each model input, its column in the live rows.
     input_cols: Vec<usize>,
     u: Vec<f64>,
+    /// The current feature row in f64 (a buffer kept between steps).
     features: Vec<f64>,
 }
 
@@ -388,25 +389,18 @@ impl LiveSensor {
             }
         }
         let units = self.sensor.reservoir.units();
+        let direct = self.sensor.config.readout.direct_inputs;
         let x = self.sensor.reservoir.step(&self.u)?;
-        // The features as `esn::features` makes them for a whole run: the inputs rounded
-        // to f32, so that live and batch predictions agree.
-        for (f, v) in self.features.iter_mut().zip(x) {
-            *f = f64::from(*v);
-        }
-        if self.sensor.config.readout.direct_inputs {
-            for (f, v) in self.features[units..].iter_mut().zip(&self.u) {
-                *f = f64::from(*v as f32);
-            }
-        }
+        // The one row as `esn::features` makes a whole run's, so that live and batch
+        // predictions agree.
+        let row = esn::features(x, units, &self.u, self.u.len(), direct);
+        let features = f32::widen(&row, &mut self.features);
         let mut result = vec![0.0; self.sensor.target_names.len()];
-        self.sensor
-            .readout
-            .predict_into(&self.features, &mut result);
+        self.sensor.readout.predict_into(features, &mut result);
         self.sensor.target_norm.invert(&mut result);
         if let Some(t) = &self.sensor.terrain {
             let mut y = [0.0];
-            t.predict_into(&self.features, &mut y);
+            t.predict_into(features, &mut y);
             result.push(y[0]);
         }
         Ok(result)

@@ -14,9 +14,9 @@ use nalgebra::DMatrix;
 
 use super::{LinearMap, all_finite, check_finite, check_shape};
 use crate::error::{Error, Result};
-use crate::esn::Feature;
 use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{D2, d2_at, d2_dup, d2_mul_add, d2_put, d2_splat};
+use crate::esn::{Feature, add_rows};
 
 /// Rows per block: a block of 100-feature rows (100 KB) stays in L2 while every tile of
 /// XᵀX and XᵀY streams through it.
@@ -247,9 +247,7 @@ impl Cross {
         for (xb, yb) in rows.chunks(BLOCK * f).zip(targets.chunks(BLOCK * m)) {
             let b = (xb.len() / f).min(yb.len() / m);
             gemm_tn(&xb[..b * f], &yb[..b * m], f, m, &mut self.xty);
-            for r in yb[..b * m].chunks_exact(m) {
-                self.sy.iter_mut().zip(r).for_each(|(s, v)| *s += v);
-            }
+            add_rows(&yb[..b * m], &mut self.sy);
             self.count += b;
         }
     }
