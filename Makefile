@@ -17,19 +17,26 @@ demo: setup build-www
 build-www:
 	npm --prefix www run build
 
+# Native builds name the host target explicitly, as the wasm32 ones must: then build scripts
+# and proc macros are compiled once and shared by every step, instead of once for native and
+# again for each cross build (cargo keys host artifacts by whether --target was given).
+HOST_TARGET := $(shell rustc -vV | sed -n 's/^host: //p')
+
 lint:
 	cargo fmt --check
-	cargo clippy --all-targets -- -D warnings
+	cargo clippy --all-targets --target $(HOST_TARGET) -- -D warnings
 	cargo clippy --all-targets --target wasm32-unknown-unknown -- -D warnings
 	cargo clippy --all-targets --target wasm32-unknown-unknown --features relaxed-simd -- -D warnings
 
 test-rust:
-	cargo test
+	cargo test --target $(HOST_TARGET)
 
 # The runner's default limit is 20 s for the whole browser run, which a slow (2 GHz, shared)
-# machine exceeds: the simulator and training tests alone take longer there.
+# machine exceeds: the simulator and training tests alone take longer there. --release: the
+# browser tests then run the optimised code the page ships, and the page's build right after
+# reuses the dependencies compiled here instead of compiling them a second time (docs/CI.md).
 test-wasm:
-	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome
+	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome
 
 test-www: build-www
 	npm --prefix www test

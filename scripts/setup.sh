@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs only what is missing: the wasm32 target, wasm-pack, wasm-bindgen-cli at the
 # Cargo.lock version, Debian chromium + chromium-driver, and the page's npm packages.
-# Quick (a few seconds) when everything is there.
+# Quick (a few seconds) when everything is there. What is missing installs in parallel:
+# the two `cargo install`s compete for the CPU, apt and npm wait on the network.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,33 +13,68 @@ if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
 fi
 
+logs=$(mktemp -d)
+pids=()
+names=()
+start() { # start NAME CMD...: runs CMD in the background, its output in $logs/NAME
+  local name=$1
+  shift
+  log "$name: started"
+  "$@" >"$logs/$name" 2>&1 &
+  pids+=("$!")
+  names+=("$name")
+}
+
+# The two tools are built from source (no prebuilt binaries are reachable). They only
+# orchestrate and post-process small modules, so they need no LTO or full optimisation:
+# these settings roughly halve their build time (docs/CI.md has the figures).
+cheap_install() {
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
+    CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false \
+    CARGO_PROFILE_RELEASE_STRIP=true cargo install "$@"
+}
+
 if ! command -v wasm-pack >/dev/null 2>&1; then
-  log "installing wasm-pack (about 2 minutes)"
-  cargo install wasm-pack
+  start wasm-pack cheap_install wasm-pack --version 0.15.1
 fi
 
 # wasm-bindgen-cli must match the wasm-bindgen in Cargo.lock exactly.
 want=$(awk '/^name = "wasm-bindgen"$/{getline; gsub(/version = |"/,""); print; exit}' Cargo.lock)
 have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
 if [ "$want" != "$have" ]; then
-  log "installing wasm-bindgen-cli $want (have '${have:-none}'; about 4 minutes)"
-  # Not --locked: the registry lacks one of its pinned dependencies.
-  cargo install wasm-bindgen-cli --version "$want" --force
+  log "wasm-bindgen-cli $want wanted, '${have:-none}' found"
+  # Not --locked: the registry lacks one of its pinned dependencies. No default
+  # features: they only add TLS (rustls, ring), and the test runner talks plain HTTP to
+  # the local chromedriver.
+  start wasm-bindgen-cli cheap_install wasm-bindgen-cli --version "$want" --force --no-default-features
 fi
 
 if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
-  log "installing Debian chromium and chromium-driver"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq chromium chromium-driver >/dev/null
+  apt_install() {
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq && apt-get install -y -qq chromium chromium-driver
+  }
+  start chromium apt_install
 fi
 
 if [ -f www/package-lock.json ]; then
   stamp=www/node_modules/.echoleg-lock
   if [ ! -f "$stamp" ] || ! cmp -s www/package-lock.json "$stamp"; then
-    log "npm ci in www/"
-    npm --prefix www ci --no-audit --no-fund
-    cp www/package-lock.json "$stamp"
+    npm_install() { npm --prefix www ci --no-audit --no-fund && cp www/package-lock.json "$stamp"; }
+    start npm-ci npm_install
   fi
 fi
+
+failed=0
+for i in "${!pids[@]}"; do
+  if wait "${pids[$i]}"; then
+    log "${names[$i]}: done"
+  else
+    failed=1
+    log "${names[$i]}: FAILED; its output:"
+    cat "$logs/${names[$i]}"
+  fi
+done
+rm -rf "$logs"
+[ "$failed" = 0 ] || exit 1
 log "ready"

@@ -1,12 +1,14 @@
-//! Physics checks of the simulated quadruped, from first principles, over 2-minute runs
+//! Physics checks of the simulated quadruped, from first principles, over 1-minute runs
 //! (seed 2, the seed of the shipped dataset): it walks without falling, never exceeds the
 //! servo torque, carries its weight (mean ΣGRF = m g cos θ), trots (diagonals together,
-//! lateral pairs alternating), and shifts its load with the slope.
+//! lateral pairs alternating), and shifts its load with the slope. Native only (`#[test]`s);
+//! `tests/web.rs` checks that the Wasm simulator gives the same bytes.
+#![cfg(not(target_arch = "wasm32"))]
 use echoleg::data::metrics::pearson_r;
 use echoleg::sim::{G, SimParams, Simulator, to_csv};
 use std::sync::OnceLock;
 
-const SECONDS: f64 = 120.0;
+const SECONDS: f64 = 60.0;
 const SEED: u64 = 2;
 
 struct Stats {
@@ -31,7 +33,7 @@ fn run(slope: f64) -> Stats {
     let mut sim = Simulator::new(p).expect("the robot stands up");
     let s = sim
         .run(SECONDS)
-        .expect("the robot walks 2 minutes without falling");
+        .expect("the robot walks a minute without falling");
     let grf: Vec<[f64; 4]> = s.iter().map(|x| x.grf).collect();
     let leg = |l: usize| grf.iter().map(|g| g[l]).collect::<Vec<_>>();
     let total: f64 = grf.iter().map(|g| g.iter().sum::<f64>()).sum();

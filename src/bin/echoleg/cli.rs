@@ -1,0 +1,418 @@
+//! The command line's subcommands: evaluate, simulate, reproduce, bench.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use echoleg::data::log::{ColumnMapping, Dataset, Table};
+use echoleg::esn::{ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
+use echoleg::experiments::{EvalEntry, TrainConfig, evaluate};
+use echoleg::sim::{SimParams, Simulator};
+use echoleg::{Error, Result};
+
+#[derive(Parser)]
+#[command(
+    name = "echoleg",
+    version,
+    about = "Echo state network soft sensors for legged robots"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ReadoutArg {
+    Ridge,
+    Rls,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Train on the first part of a log, score its tail and any test logs.
+    Evaluate {
+        /// Training log (CSV).
+        #[arg(long)]
+        train: PathBuf,
+        /// Fraction of the training log used for training.
+        #[arg(long, default_value_t = 0.8)]
+        split: f64,
+        /// Test logs, each run from a zero state.
+        #[arg(long)]
+        test: Vec<PathBuf>,
+        /// Input columns: names or globs, comma-separated.
+        #[arg(long)]
+        inputs: String,
+        /// Target columns: names or globs, comma-separated.
+        #[arg(long)]
+        targets: String,
+        /// Readout learning rule.
+        #[arg(long, value_enum, default_value_t = ReadoutArg::Rls)]
+        readout: ReadoutArg,
+        /// Reservoir units.
+        #[arg(long, default_value_t = 100)]
+        units: usize,
+        /// Reservoir seed.
+        #[arg(long, default_value_t = 42)]
+        seed: u64,
+        /// Ridge β (ridge readout only).
+        #[arg(long, default_value_t = 1e-6)]
+        ridge: f64,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Simulate the quadruped trotting and write a canonical gait log.
+    Simulate {
+        /// flat, uphill (+5°), downhill (−5°) or a slope in degrees.
+        #[arg(long, default_value = "flat", allow_hyphen_values = true)]
+        terrain: String,
+        /// Seconds of logged walking.
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f64,
+        /// Seed of the run.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output CSV file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Sensor noise on logged torques (N·m, sd).
+        #[arg(long, default_value_t = 0.0)]
+        torque_noise: f64,
+        /// Solver substeps per 2 ms physics step (2: ~22× real time; 4: rapier's default,
+        /// ~12×, a little more accurate).
+        #[arg(long, default_value_t = 2)]
+        substeps: usize,
+    },
+    /// Reproduce the paper's experiments on the default simulated dataset.
+    Reproduce {
+        /// Reservoir seeds (each number is mean ± sd over them).
+        #[arg(long, default_value_t = 10)]
+        seeds: usize,
+        /// First seed.
+        #[arg(long, default_value_t = 1)]
+        first_seed: u64,
+        /// Folder with flat, uphill and downhill logs (`.csv` or `.csv.gz`).
+        #[arg(long, default_value = "www/data")]
+        data: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write the Markdown report (and its SVG figures beside it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Time harvest, ridge and RLS on synthetic data (8 inputs, 4 outputs).
+    Bench {
+        /// Reservoir units.
+        #[arg(long, default_value_t = 100)]
+        units: usize,
+        /// Time steps.
+        #[arg(long, default_value_t = 25_000)]
+        steps: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// The error for a file that cannot be read or written.
+fn io_error(path: &Path, verb: &str, e: std::io::Error) -> Error {
+    Error::File {
+        file: path.display().to_string(),
+        message: format!("cannot be {verb}: {e}"),
+    }
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| io_error(path, "read", e))
+}
+
+fn write_file(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| io_error(path, "written", e))
+}
+
+fn read_dataset(path: &Path, mapping: &ColumnMapping) -> Result<Dataset> {
+    Table::parse(&path.display().to_string(), &read_file(path)?)?.dataset(mapping)
+}
+
+/// Reads `dir/{name}.csv`, or `dir/{name}.csv.gz` decompressed.
+fn read_log(dir: &Path, name: &str) -> Result<Table> {
+    let plain = dir.join(format!("{name}.csv"));
+    let gz = dir.join(format!("{name}.csv.gz"));
+    let (path, bytes) = if plain.exists() {
+        let bytes = read_file(&plain)?;
+        (plain, bytes)
+    } else {
+        let raw = read_file(&gz)?;
+        let mut out = Vec::new();
+        std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(raw.as_slice()), &mut out)
+            .map_err(|e| io_error(&gz, "read", e))?;
+        (gz, out)
+    };
+    Table::parse(&path.display().to_string(), &bytes)
+}
+
+fn reproduce(
+    seeds: usize,
+    first_seed: u64,
+    data: PathBuf,
+    json: bool,
+    out: Option<PathBuf>,
+) -> Result<()> {
+    use echoleg::experiments::{report, reproduce};
+    let t0 = Instant::now();
+    let [flat, up, down] = ["flat", "uphill", "downhill"].map(|n| read_log(&data, n));
+    let (flat, up, down) = (flat?, up?, down?);
+    let report = reproduce::reproduce(&flat, &up, &down, seeds, first_seed, &mut |k, n| {
+        eprintln!("seed {k}/{n} done ({:.1} s)", t0.elapsed().as_secs_f64())
+    })?;
+    // (f) training time: one RLS and one ridge training on the flat training rows.
+    let m = ColumnMapping::from_lists("*_hip2_tau,*_knee_tau", "*_grf", None);
+    let flat_ds = flat.dataset(&m)?;
+    let end = echoleg::experiments::pipeline::split_point(flat_ds.len(), 0.8)?;
+    let time_kind = |kind| -> Result<f64> {
+        let mut c = TrainConfig::default();
+        c.reservoir.seed = first_seed;
+        c.readout.kind = kind;
+        let t = Instant::now();
+        echoleg::experiments::SoftSensor::train(&flat_ds, end, &c, &[])?;
+        Ok(t.elapsed().as_secs_f64() * 1e3)
+    };
+    let rls_ms = time_kind(ReadoutKind::Rls)?;
+    let ridge_ms = time_kind(ReadoutKind::Ridge)?;
+    let timings = report::Timings {
+        rls_ms,
+        ridge_ms,
+        total_s: t0.elapsed().as_secs_f64(),
+    };
+    if let Some(path) = &out {
+        let command = format!(
+            "echoleg reproduce --seeds {seeds} --first-seed {first_seed} --out {}",
+            path.display()
+        );
+        write_file(path, &report::markdown(&report, &timings, &command))?;
+        let dir = path.parent().unwrap_or(std::path::Path::new("."));
+        for (name, svg) in report::figures(&report) {
+            write_file(&dir.join(name), &svg)?;
+        }
+        eprintln!("wrote {} and its figures", path.display());
+    }
+    if json {
+        let mut v = serde_json::to_value(&report).map_err(|e| Error::Numerical(e.to_string()))?;
+        v["timings"] = serde_json::json!({ "rls_ms": rls_ms, "ridge_ms": ridge_ms, "total_s": timings.total_s });
+        println!("{v}");
+    } else {
+        for e in &report.table2 {
+            println!(
+                "table2 train_faults={} test_faults={}: mse {:.4} ± {:.4}, R {:.3}",
+                e.train_faults, e.test_faults, e.mse_mean, e.mse_std, e.pearson_r
+            );
+        }
+        for e in &report.terrain {
+            println!(
+                "terrain {}: accuracy {:.3} ({} windows)",
+                e.case, e.accuracy, e.windows
+            );
+        }
+        for e in &report.inputs {
+            println!(
+                "inputs {} joints: nmse flat {:.4}, uphill {:.4}, downhill {:.4}",
+                e.joints, e.nmse.flat, e.nmse.uphill, e.nmse.downhill
+            );
+        }
+        for e in &report.baselines {
+            println!(
+                "baseline {}: mse {:.4}, R {:.3}",
+                e.name, e.mse, e.pearson_r
+            );
+        }
+        println!(
+            "rls {rls_ms:.0} ms, ridge {ridge_ms:.0} ms; total {:.1} s",
+            timings.total_s
+        );
+    }
+    Ok(())
+}
+
+fn print_table(results: &[EvalEntry]) {
+    println!(
+        "{:<48} {:>8} {:>10} {:>10} {:>8}",
+        "data", "samples", "mse", "nmse", "R"
+    );
+    for r in results {
+        println!(
+            "{:<48} {:>8} {:>10.5} {:>10.5} {:>8.4}",
+            r.name, r.samples, r.mse, r.nmse, r.pearson_r
+        );
+        for t in &r.targets {
+            println!(
+                "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}   rmse {:.4}",
+                t.name, "", t.mse, t.nmse, t.pearson_r, t.rmse
+            );
+        }
+    }
+}
+
+fn median_ms(runs: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
+    let mut v = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let t0 = Instant::now();
+        f()?;
+        v.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    v.sort_by(f64::total_cmp);
+    Ok(v[v.len() / 2])
+}
+
+fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
+    let data = echoleg::experiments::bench::synthetic(steps);
+    let p = ReservoirParams {
+        units,
+        ..Default::default()
+    };
+    let mut r = Reservoir::new(&p, 8)?;
+    let runs = if units * units * steps > 4_000_000_000 {
+        3
+    } else {
+        5
+    };
+    let mut states = Vec::new();
+    let harvest_ms = median_ms(runs, || {
+        r.reset();
+        states = r.harvest(&data.inputs)?;
+        Ok(())
+    })?;
+    let fit = |kind| {
+        let rp = ReadoutParams {
+            kind,
+            ..Default::default()
+        };
+        let states = &states;
+        let targets = &data.targets;
+        move || echoleg::esn::Readout::fit(&rp, states, targets, 4).map(|_| ())
+    };
+    let ridge_ms = median_ms(runs, fit(ReadoutKind::Ridge))?;
+    let rls_ms = median_ms(runs, fit(ReadoutKind::Rls))?;
+    let out = serde_json::json!({
+        "units": units, "steps": steps,
+        "harvest_ms": harvest_ms, "ridge_ms": ridge_ms, "rls_ms": rls_ms,
+    });
+    if json {
+        println!("{out}");
+    } else {
+        // ReservoirPy 0.4.2 on this machine (FACTS.md), N = 100, 25 000 steps.
+        println!("N = {units}, T = {steps} (median of {runs})");
+        println!("harvest {harvest_ms:9.2} ms   (ReservoirPy, N=100/25k: 320 ms)");
+        println!("ridge   {ridge_ms:9.2} ms   (ReservoirPy, N=100/25k: 15 ms)");
+        println!("rls     {rls_ms:9.2} ms   (ReservoirPy, N=100/25k: 1100 ms)");
+        println!("{out}");
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Evaluate {
+            train,
+            split,
+            test,
+            inputs,
+            targets,
+            readout,
+            units,
+            seed,
+            ridge,
+            json,
+        } => {
+            let mapping = ColumnMapping::from_lists(&inputs, &targets, None);
+            let train_set = read_dataset(&train, &mapping)?;
+            let tests = test
+                .iter()
+                .map(|p| read_dataset(p, &mapping))
+                .collect::<Result<Vec<_>>>()?;
+            let config = TrainConfig {
+                reservoir: ReservoirParams {
+                    units,
+                    seed,
+                    ..Default::default()
+                },
+                readout: ReadoutParams {
+                    kind: match readout {
+                        ReadoutArg::Ridge => ReadoutKind::Ridge,
+                        ReadoutArg::Rls => ReadoutKind::Rls,
+                    },
+                    ridge,
+                    ..Default::default()
+                },
+                ..Default::default()
+            };
+            let results = evaluate(&train_set, split, &tests, &config)?;
+            if json {
+                println!("{}", serde_json::json!({ "results": results }));
+            } else {
+                print_table(&results);
+            }
+            Ok(())
+        }
+        Command::Bench { units, steps, json } => bench(units, steps, json),
+        Command::Reproduce {
+            seeds,
+            first_seed,
+            data,
+            json,
+            out,
+        } => reproduce(seeds, first_seed, data, json, out),
+        Command::Simulate {
+            terrain,
+            seconds,
+            seed,
+            out,
+            torque_noise,
+            substeps,
+        } => {
+            let slope = match terrain.as_str() {
+                "flat" => 0.0,
+                "uphill" => 5.0,
+                "downhill" => -5.0,
+                other => other.parse::<f64>().map_err(|_| {
+                    Error::param(
+                        "terrain",
+                        other,
+                        "must be flat, uphill, downhill or a slope in degrees",
+                    )
+                })?,
+            };
+            let params = SimParams {
+                slope_deg: slope,
+                seed,
+                torque_noise,
+                substeps,
+                ..Default::default()
+            };
+            let mut sim = Simulator::new(params)?;
+            let samples = sim.run(seconds)?;
+            let text = echoleg::sim::to_csv(&samples, echoleg::sim::terrain_label(slope));
+            write_file(&out, &text)?;
+            eprintln!(
+                "wrote {} samples ({seconds} s, slope {slope}°) to {}",
+                samples.len(),
+                out.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+/// Parses the arguments, runs the subcommand, and reports an error on stderr.
+pub fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("echoleg: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
