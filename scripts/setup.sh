@@ -25,13 +25,13 @@ start() { # start NAME CMD...: runs CMD in the background, its output in $logs/N
   names+=("$name")
 }
 
-# The two tools are built from source (no prebuilt binaries are reachable). They only
-# orchestrate and post-process small modules, so they need no LTO or full optimisation:
-# these settings roughly halve their build time (docs/CI.md has the figures).
+# The two tools are built from source (no prebuilt binaries are reachable), and unoptimised:
+# that builds both in 4.6 instead of 10 minutes on a 2-core 2 GHz machine, while
+# wasm-bindgen then takes 3.9 instead of 0.6 s for the page's module (docs/CI.md).
 cheap_install() {
-  CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
-    CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false \
-    CARGO_PROFILE_RELEASE_STRIP=true cargo install "$@"
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=0 CARGO_PROFILE_RELEASE_LTO=false \
+    CARGO_PROFILE_RELEASE_CODEGEN_UNITS=256 CARGO_PROFILE_RELEASE_DEBUG=false \
+    CARGO_PROFILE_RELEASE_INCREMENTAL=false CARGO_PROFILE_RELEASE_STRIP=true cargo install "$@"
 }
 
 if ! command -v wasm-pack >/dev/null 2>&1; then
