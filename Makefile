@@ -35,8 +35,10 @@ test-rust:
 # machine exceeds: the simulator and training tests alone take longer there. --release: the
 # browser tests then run the optimised code the page ships, and the page's build right after
 # reuses the dependencies compiled here instead of compiling them a second time (docs/CI.md).
+# --lib --bins --test '*': the test targets only; cargo test would also build the examples, each a
+# full LTO link for wasm32.
 test-wasm:
-	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome
+	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome -- --lib --bins --test '*'
 
 test-www: build-www
 	npm --prefix www test
