@@ -1,7 +1,8 @@
 //! Criterion benchmarks: harvest, ridge and RLS at N = 100, 500, 1000. Each group also
 //! times a naive baseline in the same process (nalgebra dense gemv for the harvest,
 //! per-row rank-1 updates for ridge, the textbook full-matrix update for RLS) so the
-//! printed ratio is measured, not quoted.
+//! printed ratio is measured, not quoted. Ridge on two threads has the one-thread fit as its
+//! baseline.
 #![cfg_attr(target_arch = "wasm32", allow(unused))]
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -10,7 +11,7 @@ mod common;
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{BenchmarkId, Criterion};
-    use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
+    use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge};
     use echoleg::experiments::bench::synthetic;
     use nalgebra::{DMatrix, DVector};
     use std::hint::black_box;
@@ -91,6 +92,24 @@ mod native {
                     },
                 );
             }
+            // Ridge with its second half on a second thread (same bits); its baseline is
+            // the one-thread fit above.
+            let ridge = ReadoutParams {
+                kind: ReadoutKind::Ridge,
+                ..Default::default()
+            };
+            g.bench_with_input(
+                BenchmarkId::new("RidgeTwoThreads", units),
+                &units,
+                |b, _| {
+                    b.iter(|| {
+                        let mut r = Ridge::new(&ridge, units, 4).expect("ridge");
+                        r.partial_fit_two_threads(&states, &data.targets)
+                            .expect("fit");
+                        black_box(r.solve().expect("solve"))
+                    })
+                },
+            );
             // Baseline for RLS: the textbook update on the full P with nalgebra,
             // k = P·x, P ← P − k·kᵀ/(1 + xᵀk) (λ = 1, no bias), W ← W + k·eᵀ/(1 + xᵀk).
             if units <= 500 {
@@ -153,6 +172,7 @@ fn main() {
         let pairs = [
             ("harvest_5000_steps", "echoleg", "naive_nalgebra_gemv"),
             ("readout_5000_steps", "Ridge", "naive_rank1_gram"),
+            ("readout_5000_steps", "RidgeTwoThreads", "Ridge"),
             ("readout_5000_steps", "Rls", "naive_nalgebra_rls"),
         ];
         for (g, ours, base) in pairs {

@@ -1,7 +1,7 @@
 //! Browser tests of the Wasm API (`wasm-pack test --headless --chrome`).
 #![cfg(target_arch = "wasm32")]
 
-use echoleg::wasm::{Simulation, WasmSession, determinism_probe};
+use echoleg::wasm::{Bench, Simulation, WasmSession, determinism_probe, ridge_sums};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
@@ -28,6 +28,33 @@ fn same_seed_same_model_as_native() {
             "value {i}: wasm {a} vs native {b}"
         );
     }
+}
+
+#[wasm_bindgen_test]
+fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_fit() {
+    // What www/bench does with a second worker, here in one: half 1 copied out, summed by
+    // `ridgeSums`, added to half 0 by `ridgeFinish`.
+    let mut b = Bench::new(30, 900).unwrap();
+    b.harvest().unwrap();
+    let one = b.ridge_values().unwrap().to_vec();
+    let (x, y) = (b.half_states(1).to_vec(), b.half_targets(1).to_vec());
+    assert_eq!(
+        (x.len(), y.len(), b.half_first_row(1)),
+        (450 * 30, 450 * 4, 450)
+    );
+    let sums = ridge_sums(&x, &y, 30, b.half_first_row(1))
+        .unwrap()
+        .to_vec();
+    assert!(
+        b.ridge_finish(&sums).is_err(),
+        "finish before the own half is an error"
+    );
+    b.ridge_half(0).unwrap();
+    let two = b.ridge_finish(&sums).unwrap().to_vec();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&one), bits(&two));
+    b.ridge_half(0).unwrap();
+    assert!(b.ridge_finish(&sums[..sums.len() - 1]).is_err());
 }
 
 #[wasm_bindgen_test]

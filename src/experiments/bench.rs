@@ -38,7 +38,13 @@ pub fn synthetic(steps: usize) -> BenchData {
 }
 
 use crate::error::Result;
-use crate::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
+use crate::esn::readout::{RidgeSums, half_point};
+use crate::esn::{
+    LinearMap, Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge,
+};
+
+/// Outputs of the benchmark's targets.
+const OUTPUTS: usize = 4;
 
 /// One benchmark set-up: data, a reservoir and its harvested states.
 #[derive(Debug, Clone)]
@@ -76,8 +82,76 @@ impl BenchCase {
             kind,
             ..Default::default()
         };
-        Readout::fit(&rp, &self.states, &self.data.targets, 4).map(|_| ())
+        Readout::fit(&rp, &self.states, &self.data.targets, OUTPUTS).map(|_| ())
     }
+
+    /// A ridge trainer for the kept states (default parameters).
+    fn ridge_trainer(&self) -> Result<Ridge> {
+        let rp = ReadoutParams {
+            kind: ReadoutKind::Ridge,
+            ..Default::default()
+        };
+        Ridge::new(&rp, self.reservoir.units(), OUTPUTS)
+    }
+
+    /// The rows of half `k` (0 or 1, split at [`half_point`]) of a ridge fit on the kept
+    /// states: features, targets and the first row's index. Half 1 is what the bench posts
+    /// to its second worker.
+    pub fn ridge_half_rows(&self, k: usize) -> (&[f32], &[f64], usize) {
+        let n = self.reservoir.units();
+        let h = half_point(self.data.targets.len() / OUTPUTS);
+        if k == 0 {
+            (&self.states[..h * n], &self.data.targets[..h * OUTPUTS], 0)
+        } else {
+            (&self.states[h * n..], &self.data.targets[h * OUTPUTS..], h)
+        }
+    }
+
+    /// The ridge sums of half `k` of the kept states (one worker's share).
+    pub fn ridge_half(&self, k: usize) -> Result<RidgeSums> {
+        let (x, y, first) = self.ridge_half_rows(k);
+        self.ridge_trainer()?.sums(x, y, first)
+    }
+
+    /// A ridge fit on the kept states in one worker.
+    pub fn ridge_map(&self) -> Result<LinearMap> {
+        let mut r = self.ridge_trainer()?;
+        r.partial_fit(&self.states, &self.data.targets)?;
+        r.solve()
+    }
+
+    /// A ridge fit on the kept states with its second half on a second thread (native
+    /// only): the bits of [`BenchCase::ridge_map`].
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn ridge_map_two_threads(&self) -> Result<LinearMap> {
+        let mut r = self.ridge_trainer()?;
+        r.partial_fit_two_threads(&self.states, &self.data.targets)?;
+        r.solve()
+    }
+
+    /// Solves from both halves' sums, given in either order (they are added in row
+    /// order): the same map, to the bit, as [`BenchCase::ridge_map`].
+    pub fn ridge_finish(&self, mut halves: [&RidgeSums; 2]) -> Result<LinearMap> {
+        halves.sort_by_key(|s| s.first_row());
+        let mut r = self.ridge_trainer()?;
+        r.add_sums(&halves)?;
+        r.solve()
+    }
+}
+
+/// The ridge sums of rows from another worker (a half of [`BenchCase::ridge_half_rows`]):
+/// `features` of `units` values a row, 4 targets a row, `first_row` for error messages.
+pub fn ridge_sums(
+    features: &[f32],
+    targets: &[f64],
+    units: usize,
+    first_row: usize,
+) -> Result<RidgeSums> {
+    let rp = ReadoutParams {
+        kind: ReadoutKind::Ridge,
+        ..Default::default()
+    };
+    Ridge::new(&rp, units, OUTPUTS)?.sums(features, targets, first_row)
 }
 
 /// A compact fingerprint of a default model with `seed` trained (RLS) on `steps`
@@ -106,4 +180,45 @@ pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
     }
     out.extend(r.state().iter().map(|&v| f64::from(v)));
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_halves_solve_to_the_bits_of_one_fit() {
+        let mut b = BenchCase::new(20, 700).unwrap();
+        b.harvest().unwrap();
+        let one = b.ridge_map().unwrap();
+        let h0 = b.ridge_half(0).unwrap();
+        let (x, y, first) = b.ridge_half_rows(1);
+        assert_eq!(first, 350);
+        let posted = ridge_sums(x, y, 20, first).unwrap().to_vec();
+        let h1 = RidgeSums::from_slice(&posted).unwrap();
+        for halves in [[&h0, &h1], [&h1, &h0]] {
+            let two = b.ridge_finish(halves).unwrap();
+            let bits = |m: &LinearMap| {
+                m.weights
+                    .iter()
+                    .chain(&m.bias)
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&one), bits(&two));
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        assert_eq!(b.ridge_map_two_threads().unwrap(), one);
+        let fitted = Readout::fit(
+            &ReadoutParams {
+                kind: ReadoutKind::Ridge,
+                ..Default::default()
+            },
+            &b.states,
+            &b.data.targets,
+            OUTPUTS,
+        )
+        .unwrap();
+        assert_eq!(fitted, one);
+    }
 }

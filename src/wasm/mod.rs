@@ -210,6 +210,27 @@ pub fn determinism_probe(seed: u64, steps: usize) -> Result<Float64Array, JsErro
 #[wasm_bindgen]
 pub struct Bench {
     inner: crate::experiments::bench::BenchCase,
+    /// This worker's half of a two-worker ridge fit, between `ridgeHalf` and `ridgeFinish`.
+    half: Option<crate::esn::readout::RidgeSums>,
+}
+
+fn map_values(m: &crate::esn::LinearMap) -> Float64Array {
+    let v: Vec<f64> = m.weights.iter().chain(&m.bias).copied().collect();
+    Float64Array::from(v.as_slice())
+}
+
+/// The ridge sums (flat, see `RidgeSums::to_vec`) of rows posted by the bench's first
+/// worker: `features` of `units` f32 values a row, 4 targets a row.
+#[wasm_bindgen(js_name = ridgeSums)]
+pub fn ridge_sums(
+    features: &[f32],
+    targets: &[f64],
+    units: usize,
+    first_row: usize,
+) -> Result<Float64Array, JsError> {
+    let s = crate::experiments::bench::ridge_sums(features, targets, units, first_row)
+        .map_err(js_err)?;
+    Ok(Float64Array::from(s.to_vec().as_slice()))
 }
 
 #[wasm_bindgen]
@@ -219,6 +240,7 @@ impl Bench {
     pub fn new(units: usize, steps: usize) -> Result<Bench, JsError> {
         Ok(Bench {
             inner: crate::experiments::bench::BenchCase::new(units, steps).map_err(js_err)?,
+            half: None,
         })
     }
     /// Runs the reservoir over all steps (keeps the states).
@@ -230,6 +252,69 @@ impl Bench {
         self.inner
             .fit(crate::esn::ReadoutKind::Ridge)
             .map_err(js_err)
+    }
+    /// Weights (M × F) then biases of a ridge fit on the kept states, in one worker.
+    #[wasm_bindgen(js_name = ridgeValues)]
+    pub fn ridge_values(&self) -> Result<Float64Array, JsError> {
+        Ok(map_values(&self.inner.ridge_map().map_err(js_err)?))
+    }
+    /// States (T_k × N, f32) of half `k` (0 or 1) of a two-worker ridge fit.
+    #[wasm_bindgen(js_name = halfStates)]
+    pub fn half_states(&self, k: usize) -> js_sys::Float32Array {
+        js_sys::Float32Array::from(self.inner.ridge_half_rows(k).0)
+    }
+    /// Targets (T_k × 4) of half `k`.
+    #[wasm_bindgen(js_name = halfTargets)]
+    pub fn half_targets(&self, k: usize) -> Float64Array {
+        Float64Array::from(self.inner.ridge_half_rows(k).1)
+    }
+    /// Copies half `k`'s states and targets into arrays the caller keeps from one fit to
+    /// the next (a fresh 5 MB array costs its page faults every time); their lengths must be
+    /// those of `halfStates` and `halfTargets`.
+    #[wasm_bindgen(js_name = copyHalf)]
+    pub fn copy_half(
+        &self,
+        k: usize,
+        states: &js_sys::Float32Array,
+        targets: &Float64Array,
+    ) -> Result<(), JsError> {
+        let (x, y, _) = self.inner.ridge_half_rows(k);
+        if states.length() as usize != x.len() || targets.length() as usize != y.len() {
+            return Err(JsError::new(&format!(
+                "copyHalf: arrays of {} and {} values for half {k} of {} and {}",
+                states.length(),
+                targets.length(),
+                x.len(),
+                y.len()
+            )));
+        }
+        states.copy_from(x);
+        targets.copy_from(y);
+        Ok(())
+    }
+    /// Index of the first row of half `k`.
+    #[wasm_bindgen(js_name = halfFirstRow)]
+    pub fn half_first_row(&self, k: usize) -> usize {
+        self.inner.ridge_half_rows(k).2
+    }
+    /// Sums half `k` here and keeps them for `ridgeFinish`.
+    #[wasm_bindgen(js_name = ridgeHalf)]
+    pub fn ridge_half(&mut self, k: usize) -> Result<(), JsError> {
+        self.half = Some(self.inner.ridge_half(k).map_err(js_err)?);
+        Ok(())
+    }
+    /// Adds the other worker's sums (from `ridgeSums`) to the kept half, in row order, and
+    /// solves: weights then biases, the bits of `ridgeValues`.
+    #[wasm_bindgen(js_name = ridgeFinish)]
+    pub fn ridge_finish(&mut self, other: &[f64]) -> Result<Float64Array, JsError> {
+        let other = crate::esn::readout::RidgeSums::from_slice(other).map_err(js_err)?;
+        let mine = self
+            .half
+            .take()
+            .ok_or_else(|| JsError::new("ridgeFinish before ridgeHalf"))?;
+        Ok(map_values(
+            &self.inner.ridge_finish([&mine, &other]).map_err(js_err)?,
+        ))
     }
     /// Fits an RLS readout on the kept states.
     pub fn rls(&self) -> Result<(), JsError> {

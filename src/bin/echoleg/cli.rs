@@ -7,7 +7,8 @@ use std::time::Instant;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use echoleg::data::log::{ColumnMapping, Dataset, Table};
-use echoleg::esn::{ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
+use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
+use echoleg::experiments::bench::BenchCase;
 use echoleg::experiments::{EvalEntry, TrainConfig, evaluate};
 use echoleg::sim::{SimParams, Simulator};
 use echoleg::{Error, Result};
@@ -268,34 +269,19 @@ fn median_ms(runs: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
 }
 
 fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
-    let data = echoleg::experiments::bench::synthetic(steps);
-    let p = ReservoirParams {
-        units,
-        ..Default::default()
-    };
-    let mut r = Reservoir::new(&p, 8)?;
+    let mut case = BenchCase::new(units, steps)?;
     let runs = if units * units * steps > 4_000_000_000 {
         3
     } else {
         5
     };
-    let mut states = Vec::new();
-    let harvest_ms = median_ms(runs, || {
-        r.reset();
-        states = r.harvest(&data.inputs)?;
-        Ok(())
-    })?;
-    let fit = |kind| {
-        let rp = ReadoutParams {
-            kind,
-            ..Default::default()
-        };
-        let states = &states;
-        let targets = &data.targets;
-        move || echoleg::esn::Readout::fit(&rp, states, targets, 4).map(|_| ())
-    };
-    let ridge_ms = median_ms(runs, fit(ReadoutKind::Ridge))?;
-    let rls_ms = median_ms(runs, fit(ReadoutKind::Rls))?;
+    let harvest_ms = median_ms(runs, || case.harvest())?;
+    let case = &case;
+    let ridge_ms = median_ms(runs, || case.fit(ReadoutKind::Ridge))?;
+    // The same fit with its two halves on two threads (the split is fixed, so the bits
+    // are those of the one-thread fit; see `Ridge::partial_fit`).
+    let ridge_two_ms = median_ms(runs, || case.ridge_map_two_threads().map(|_| ()))?;
+    let rls_ms = median_ms(runs, || case.fit(ReadoutKind::Rls))?;
     let out = serde_json::json!({
         "units": units, "steps": steps,
         "harvest_ms": harvest_ms, "ridge_ms": ridge_ms, "rls_ms": rls_ms,
@@ -307,6 +293,7 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
         println!("N = {units}, T = {steps} (median of {runs})");
         println!("harvest {harvest_ms:9.2} ms   (ReservoirPy, N=100/25k: 320 ms)");
         println!("ridge   {ridge_ms:9.2} ms   (ReservoirPy, N=100/25k: 15 ms)");
+        println!("ridge   {ridge_two_ms:9.2} ms   on two threads");
         println!("rls     {rls_ms:9.2} ms   (ReservoirPy, N=100/25k: 1100 ms)");
         println!("{out}");
     }

@@ -168,7 +168,7 @@ fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
 }
 
 /// Σ xxᵀ, Σ x and the count of F-dimensional feature rows.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Gram {
     /// Upper triangle of XᵀX, row-major F × F (the lower part is not kept).
     xtx: Vec<f64>,
@@ -204,6 +204,13 @@ impl Gram {
         }
     }
 
+    /// Adds the sums of `other` (same F) entry by entry.
+    fn merge(&mut self, other: &Gram) {
+        add_into(&mut self.xtx, &other.xtx);
+        add_into(&mut self.sx, &other.sx);
+        self.count += other.count;
+    }
+
     /// Adds one block of whole rows, f32 or f64, and returns them as f64 (in `buf` when
     /// widened) for the cross sums. Σx first: a sequential pass that brings the block
     /// into cache for the tiles, and widens f32 rows on the way.
@@ -218,7 +225,7 @@ impl Gram {
 }
 
 /// Σ xyᵀ and Σ y for F features and M outputs.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Cross {
     /// XᵀY, row-major F × M.
     xty: Vec<f64>,
@@ -251,6 +258,20 @@ impl Cross {
             self.count += b;
         }
     }
+}
+
+impl Cross {
+    /// Adds the sums of `other` (same F and M) entry by entry.
+    fn merge(&mut self, other: &Cross) {
+        add_into(&mut self.xty, &other.xty);
+        add_into(&mut self.sy, &other.sy);
+        self.count += other.count;
+    }
+}
+
+/// a += b, entry by entry.
+fn add_into(a: &mut [f64], b: &[f64]) {
+    a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
 }
 
 /// Solves the ridge system for accumulated sums.
@@ -323,6 +344,107 @@ pub fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<Linear
     })
 }
 
+/// Where [`Ridge::partial_fit`] splits T rows: the first half is rows `0..half_point(T)`.
+pub fn half_point(rows: usize) -> usize {
+    rows.div_ceil(2)
+}
+
+/// The sums of one stretch of training rows, counted from zero: XᵀX and Σx ([`Gram`]),
+/// XᵀY and Σy ([`Cross`]), and where the stretch starts (for error messages).
+///
+/// [`Ridge::partial_fit`] sums each call's rows in two halves ([`half_point`]) and then
+/// adds both to its totals, so that two workers can each compute one half with
+/// [`Ridge::sums`], pass it over as [`RidgeSums::to_vec`], and get the same bits as one
+/// worker doing both: every entry is the same two running sums, added in the same order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RidgeSums {
+    gram: Gram,
+    cross: Cross,
+    first_row: usize,
+}
+
+/// Values before the sums in [`RidgeSums::to_vec`]: F, M, the count and the first row.
+const SUMS_HEADER: usize = 4;
+
+impl RidgeSums {
+    /// Number of rows summed.
+    pub fn count(&self) -> usize {
+        self.gram.count
+    }
+
+    /// Index of the first row summed, in the caller's numbering.
+    pub fn first_row(&self) -> usize {
+        self.first_row
+    }
+
+    /// Flat form for passing between workers: `[F, M, count, first_row, Σx (F),
+    /// XᵀX (F × F), Σy (M), XᵀY (F × M)]`. Sizes and counts are exact in f64 (< 2⁵³).
+    pub fn to_vec(&self) -> Vec<f64> {
+        let (f, m) = (self.gram.features(), self.cross.sy.len());
+        let mut v = Vec::with_capacity(SUMS_HEADER + f + f * f + m + f * m);
+        v.extend([f, m, self.gram.count, self.first_row].map(|n| n as f64));
+        v.extend_from_slice(&self.gram.sx);
+        v.extend_from_slice(&self.gram.xtx);
+        v.extend_from_slice(&self.cross.sy);
+        v.extend_from_slice(&self.cross.xty);
+        v
+    }
+
+    /// Reads [`RidgeSums::to_vec`]'s form back; a wrong length or header, or a value
+    /// that is not finite, is an error.
+    pub fn from_slice(v: &[f64]) -> Result<Self> {
+        let bad = |what: &str| Error::Shape(format!("ridge sums: {what}"));
+        let int = |x: f64| -> Result<usize> {
+            let whole = x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53);
+            whole
+                .then(|| usize::try_from(x as u64).ok())
+                .flatten()
+                .ok_or_else(|| bad(&format!("header value {x} is not a count")))
+        };
+        let head = v
+            .get(..SUMS_HEADER)
+            .ok_or_else(|| bad(&format!("{} values, too short for the header", v.len())))?;
+        let (f, m, count, first_row) = (int(head[0])?, int(head[1])?, int(head[2])?, int(head[3])?);
+        let want = f
+            .checked_add(m)
+            .and_then(|n| n.checked_add(1))
+            .and_then(|n| n.checked_mul(f))
+            .and_then(|n| n.checked_add(SUMS_HEADER + m))
+            .ok_or_else(|| bad("sizes overflow"))?;
+        if v.len() != want {
+            return Err(bad(&format!(
+                "{} values for F = {f}, M = {m} (expected {want})",
+                v.len()
+            )));
+        }
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "ridge sums: value {i} is not finite"
+            )));
+        }
+        let mut rest = &v[SUMS_HEADER..];
+        let mut take = |n: usize| {
+            let (a, b) = rest.split_at(n);
+            rest = b;
+            a.to_vec()
+        };
+        let sx = take(f);
+        let xtx = take(f * f);
+        let sy = take(m);
+        let xty = take(f * m);
+        Ok(Self {
+            gram: Gram { xtx, sx, count },
+            cross: Cross {
+                xty,
+                features: f,
+                sy,
+                count,
+            },
+            first_row,
+        })
+    }
+}
+
 /// A streaming ridge trainer: one [`Gram`] and one [`Cross`].
 #[derive(Debug, Clone)]
 pub struct Ridge {
@@ -343,46 +465,123 @@ impl Ridge {
             cross: Cross::new(features, outputs),
         })
     }
-    /// Adds rows. A non-finite value is an error naming its row and column, and leaves
-    /// the sums as they were.
+
+    /// Adds rows: the sums of each half ([`half_point`]), then both to the totals. A
+    /// non-finite value is an error naming its row and column, and leaves the totals as
+    /// they were.
+    pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
+        let (f, m) = (self.gram.features(), self.cross.sy.len());
+        let h = half_point(check_shape(features, targets, f, m)?);
+        let first = self.sums(&features[..h * f], &targets[..h * m], 0)?;
+        let second = self.sums(&features[h * f..], &targets[h * m..], h)?;
+        self.add_sums(&[&first, &second])
+    }
+
+    /// [`Ridge::partial_fit`] with the second half summed on a second thread (native
+    /// only; in the browser, a second worker does this: `www/bench/half-worker.js`). The
+    /// halves are the same, so are the bits.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn partial_fit_two_threads<X: Feature + Sync>(
+        &mut self,
+        features: &[X],
+        targets: &[f64],
+    ) -> Result<()> {
+        let (f, m) = (self.gram.features(), self.cross.sy.len());
+        let h = half_point(check_shape(features, targets, f, m)?);
+        let this = &*self;
+        let (first, second) = std::thread::scope(|s| {
+            let second = s.spawn(|| this.sums(&features[h * f..], &targets[h * m..], h));
+            let first = this.sums(&features[..h * f], &targets[..h * m], 0);
+            let second = second.join().unwrap_or_else(|_| {
+                Err(Error::Numerical("the second ridge thread panicked".into()))
+            });
+            (first, second)
+        });
+        self.add_sums(&[&first?, &second?])
+    }
+
+    /// The sums of some rows, from zero, for [`Ridge::add_sums`] (this trainer's or one of
+    /// the same shape in another worker). `first_row` is where the rows start in the
+    /// caller's numbering: errors name rows from it. A non-finite value is an error naming
+    /// its row and column.
     ///
     /// f32 rows (reservoir states) are widened to f64 a block at a time, into a buffer that
     /// stays in cache for the block's passes: the rows are read from memory once, at half
     /// the bytes of f64 rows.
-    pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
+    pub fn sums<X: Feature>(
+        &self,
+        features: &[X],
+        targets: &[f64],
+        first_row: usize,
+    ) -> Result<RidgeSums> {
         let (f, m) = (self.gram.features(), self.cross.sy.len());
         check_shape(features, targets, f, m)?;
+        let mut s = RidgeSums {
+            gram: Gram::new(f),
+            cross: Cross::new(f, m),
+            first_row,
+        };
         // No separate scan of the rows for NaN and infinities (in Wasm it cost a fifth of
         // the fit, being the first pass to bring the rows from memory): a non-finite value
         // makes its column of Σx or Σy non-finite, so after each block those O(F + M) sums
-        // are checked, and only a bad block is scanned, to name the row and column. The
-        // sums are then put back as they were.
-        let saved = (self.gram.clone(), self.cross.clone());
+        // are checked, and only a bad block is scanned, to name the row and column.
         let mut buf = Vec::new();
         for (b, (xb, yb)) in features
             .chunks(BLOCK * f)
             .zip(targets.chunks(BLOCK * m))
             .enumerate()
         {
-            let wide = self.gram.add_block(xb, &mut buf);
-            self.cross.add(wide, yb);
-            if !(all_finite(&self.gram.sx) && all_finite(&self.cross.sy)) {
-                (self.gram, self.cross) = saved;
-                let first = b * BLOCK;
-                return Err(check_finite(xb, yb, f, m, first).err().unwrap_or_else(|| {
-                    Error::Numerical(format!(
-                        "training rows {first}..{}: the sums overflow (values too large)",
-                        first + xb.len() / f
-                    ))
-                }));
+            let wide = s.gram.add_block(xb, &mut buf);
+            s.cross.add(wide, yb);
+            if !(all_finite(&s.gram.sx) && all_finite(&s.cross.sy)) {
+                let first = first_row + b * BLOCK;
+                return Err(check_finite(xb, yb, f, m, first)
+                    .err()
+                    .unwrap_or_else(|| overflow(first, first + xb.len() / f)));
             }
         }
+        Ok(s)
+    }
+
+    /// Adds sums from [`Ridge::sums`] to the totals, in the order given, all or none: sums
+    /// of another shape, or totals that overflow, are an error and change nothing.
+    pub fn add_sums(&mut self, parts: &[&RidgeSums]) -> Result<()> {
+        let (f, m) = (self.gram.features(), self.cross.sy.len());
+        let (mut gram, mut cross) = (self.gram.clone(), self.cross.clone());
+        for p in parts {
+            let (pf, pm) = (p.gram.features(), p.cross.sy.len());
+            if (pf, pm) != (f, m) {
+                return Err(Error::Shape(format!(
+                    "ridge sums of {pf} features and {pm} outputs for a readout of {f} and {m}"
+                )));
+            }
+            gram.merge(&p.gram);
+            cross.merge(&p.cross);
+        }
+        if !(all_finite(&gram.sx) && all_finite(&cross.sy)) {
+            let from = parts.iter().map(|p| p.first_row).min().unwrap_or(0);
+            let to = parts
+                .iter()
+                .map(|p| p.first_row + p.count())
+                .max()
+                .unwrap_or(0);
+            return Err(overflow(from, to));
+        }
+        (self.gram, self.cross) = (gram, cross);
         Ok(())
     }
+
     /// Solves for the weights.
     pub fn solve(&self) -> Result<LinearMap> {
         solve(&self.gram, &self.cross, self.beta, self.bias)
     }
+}
+
+/// The error of finite rows whose sums are not.
+fn overflow(from: usize, to: usize) -> Error {
+    Error::Numerical(format!(
+        "training rows {from}..{to}: the sums overflow (values too large)"
+    ))
 }
 
 #[cfg(test)]
@@ -522,5 +721,80 @@ mod tests {
         let m2 = solve(&gram, &c2, 1e-12, true).unwrap();
         assert!((m1.weights[0] - 1.0).abs() < 1e-8 && (m1.weights[1] + 1.0).abs() < 1e-8);
         assert!((m2.weights[1] - 0.5).abs() < 1e-8 && (m2.bias[0] - 2.0).abs() < 1e-8);
+    }
+
+    #[test]
+    fn two_workers_halves_give_the_bits_of_one_fit() {
+        // What the bench's two workers do: each half from zero ([`Ridge::sums`], one of
+        // them through the flat form a worker posts), then both added in order.
+        let (f, m) = (10, 3);
+        for t in [1, 2, 7, 2 * BLOCK + 3] {
+            let x: Vec<f32> = (0..t * f)
+                .map(|i| ((i * 37 % 101) as f32 / 9.0).sin())
+                .collect();
+            let y: Vec<f64> = (0..t * m)
+                .map(|i| ((i * 13 % 83) as f64 / 5.0).cos())
+                .collect();
+            let p = ReadoutParams::default();
+            let mut one = Ridge::new(&p, f, m).unwrap();
+            one.partial_fit(&x, &y).unwrap();
+            let mut two = Ridge::new(&p, f, m).unwrap();
+            let h = half_point(t);
+            let a = two.sums(&x[..h * f], &y[..h * m], 0).unwrap();
+            let posted = two.sums(&x[h * f..], &y[h * m..], h).unwrap().to_vec();
+            let b = RidgeSums::from_slice(&posted).unwrap();
+            assert_eq!(b.to_vec(), posted);
+            two.add_sums(&[&a, &b]).unwrap();
+            assert_eq!((&one.gram, &one.cross), (&two.gram, &two.cross), "t {t}");
+            let bits = |r: &Ridge| {
+                let w = r.solve().unwrap();
+                w.weights
+                    .iter()
+                    .chain(&w.bias)
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&one), bits(&two), "t {t}");
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                let mut threads = Ridge::new(&p, f, m).unwrap();
+                threads.partial_fit_two_threads(&x, &y).unwrap();
+                assert_eq!(bits(&one), bits(&threads), "t {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn bad_sums_are_errors_that_change_nothing() {
+        let (f, m) = (3, 2);
+        let x: Vec<f64> = (0..40 * f).map(|i| (i as f64 * 0.1).sin()).collect();
+        let y: Vec<f64> = (0..40 * m).map(|i| (i as f64 * 0.2).cos()).collect();
+        let mut r = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+        r.partial_fit(&x, &y).unwrap();
+        let before = (r.gram.clone(), r.cross.clone());
+        let good = r.sums(&x, &y, 0).unwrap().to_vec();
+        for (cut, want) in [
+            (&good[..2], "too short for the header"),
+            (&good[..good.len() - 1], "expected"),
+        ] {
+            let e = RidgeSums::from_slice(cut).unwrap_err().to_string();
+            assert!(e.contains(want), "{e}");
+        }
+        for (at, v) in [(0, f64::NAN), (1, -1.0), (2, 0.5)] {
+            let mut bad = good.clone();
+            bad[at] = v;
+            let e = RidgeSums::from_slice(&bad).unwrap_err().to_string();
+            assert!(
+                e.contains("is not a count") || e.contains("expected"),
+                "{e}"
+            );
+        }
+        let other = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
+        let y1: Vec<f64> = y.iter().step_by(2).copied().collect();
+        let s = other.sums(&x, &y1, 0).unwrap();
+        let ok = r.sums(&x, &y, 0).unwrap();
+        let e = r.add_sums(&[&ok, &s]).unwrap_err().to_string();
+        assert!(e.contains("ridge sums of 3 features and 1 outputs"), "{e}");
+        assert_eq!((r.gram.clone(), r.cross.clone()), before);
     }
 }
