@@ -6,7 +6,8 @@ src/experiments/bench.rs), a Table 1 reservoir (leak 0.3, spectral radius 0.95,
 connectivities 0.2 / 0.5, CSR weights), and three kernels timed as `echoleg bench`
 times them: running the reservoir over every step, a ridge fit and an RLS fit on the
 states. Median of --runs. Prints one JSON line:
-{"units", "steps", "harvest_ms", "ridge_ms", "rls_ms", "reservoirpy"}.
+{"units", "steps", "harvest_ms", "ridge_ms", "rls_ms", "reservoirpy"} (with --only, the
+one kernel's key).
 
 `www/bench/run.mjs` (make bench-wasm) runs this when ReservoirPy imports, and then
 divides by the peer measured in the same script instead of FACTS.md's figures.
@@ -50,6 +51,11 @@ def main():
     ap.add_argument("--units", type=int, default=100)
     ap.add_argument("--steps", type=int, default=25000)
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument(
+        "--only",
+        choices=["harvest", "ridge", "rls"],
+        help="time one kernel (run.mjs times ridge again with OPENBLAS_NUM_THREADS=1)",
+    )
     a = ap.parse_args()
     x, y = synthetic(a.steps)
 
@@ -70,17 +76,19 @@ def main():
         res.reset()
         res.run(x)
 
-    out = {
-        "units": a.units,
-        "steps": a.steps,
-        "harvest_ms": timed(harvest, a.runs),
-        "ridge_ms": timed(lambda: Ridge(ridge=1e-6).fit(states, y), a.runs),
+    kernels = {
+        "harvest": lambda: timed(harvest, a.runs),
+        "ridge": lambda: timed(lambda: Ridge(ridge=1e-6).fit(states, y), a.runs),
         # RLS is slow in Python (tens of µs a step): fewer runs keep the script short.
-        "rls_ms": timed(
+        "rls": lambda: timed(
             lambda: RLS(alpha=1e-3, forgetting=1.0).fit(states, y), max(1, a.runs // 2)
         ),
-        "reservoirpy": reservoirpy.__version__,
     }
+    out = {"units": a.units, "steps": a.steps}
+    for name, run in kernels.items():
+        if a.only in (None, name):
+            out[f"{name}_ms"] = run()
+    out["reservoirpy"] = reservoirpy.__version__
     print(json.dumps(out))
 
 

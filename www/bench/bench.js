@@ -64,11 +64,47 @@ if (params.get('module') !== 'strict' && WebAssembly.validate(RELAXED_PROBE) && 
 const b = new Bench(units, steps);
 const harvest_ms = time(() => b.harvest());
 const ridge_ms = time(() => b.ridge());
+
+// Ridge on two workers (this page and half-worker.js, the same build): half 1 of the
+// states is copied out of Wasm memory and posted (timed, as a real caller would pay it),
+// both halves are summed at once, then added and solved here. The arrays travel to the
+// worker and back (transferred, not copied) and are reused by the next fit.
+const helper = new Worker(new URL('./half-worker.js', import.meta.url), { type: 'module' });
+const reply = () =>
+  new Promise((resolve, reject) => {
+    helper.onmessage = ({ data }) => (data.error ? reject(new Error(data.error)) : resolve(data));
+  });
+let answer = reply();
+helper.postMessage({ wasm: (module === 'relaxed' ? relaxedUrl : new URL('../../pkg/echoleg_bg.wasm', import.meta.url)).href });
+await answer;
+let states = b.halfStates(1);
+let targets = b.halfTargets(1);
+async function ridgeTwoWorkers() {
+  b.copyHalf(1, states, targets);
+  answer = reply();
+  helper.postMessage({ states, targets, units, firstRow: b.halfFirstRow(1) }, [states.buffer, targets.buffer]);
+  b.ridgeHalf(0);
+  const back = await answer;
+  ({ states, targets } = back);
+  return b.ridgeFinish(back.sums);
+}
+const ts = [];
+let two;
+for (let i = 0; i < runs; i++) {
+  const t0 = performance.now();
+  two = await ridgeTwoWorkers();
+  ts.push(performance.now() - t0);
+}
+const ridge_two_ms = stat(ts);
+const one = b.ridgeValues();
+const ridge_two_same_bits = one.length === two.length && one.every((v, i) => Object.is(v, two[i]));
+helper.terminate();
+
 const rls_ms = time(() => b.rls());
 const w = b.w();
 const win = b.w_in();
 const u = b.inputs();
 const m = win.length / units;
 const js_harvest_ms = withJs ? time(() => jsHarvest(w, win, u, units, m, steps, 0.3)) : NaN;
-window.benchResult = { units, steps, module, harvest_ms, ridge_ms, rls_ms, js_harvest_ms };
+window.benchResult = { units, steps, module, harvest_ms, ridge_ms, ridge_two_ms, ridge_two_same_bits, rls_ms, js_harvest_ms };
 document.getElementById('out').textContent = JSON.stringify(window.benchResult);

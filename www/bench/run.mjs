@@ -38,7 +38,12 @@ async function load(extra) {
   return res;
 }
 execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'echoleg'], { cwd: repo, stdio: 'inherit' });
-const nativeRun = () => JSON.parse(execFileSync(join(repo, 'target/release/echoleg'), ['bench', '--units', String(units), '--steps', String(steps), '--json'], { encoding: 'utf8' }).trim());
+// The table form: its last line is the JSON, and it also gives the two-thread ridge fit.
+const nativeRun = () => {
+  const out = execFileSync(join(repo, 'target/release/echoleg'), ['bench', '--units', String(units), '--steps', String(steps)], { encoding: 'utf8' }).trim().split('\n');
+  const two = out.map((l) => l.match(/^ridge\s+([\d.]+) ms\s+on two threads/)).find(Boolean);
+  return { ...JSON.parse(out.pop()), ridge_two_ms: two ? Number(two[1]) : NaN };
+};
 // The peer, ReservoirPy, timed by this script on this machine when it is installed
 // (`pip install reservoirpy==0.4.2`); otherwise FACTS.md's figures from another machine.
 let peerFrom = 'ReservoirPy 0.4.2 per FACTS.md, another machine (not installed here)';
@@ -52,13 +57,24 @@ const peerRun = () => {
     return units === 100 && steps === 25000 ? { harvest_ms: 320, ridge_ms: 15, rls_ms: 1100 } : null;
   }
 };
+// ReservoirPy's ridge again on one core (OpenBLAS uses both by default): the like-for-like
+// peer of the one-worker fit, as the default one is of the two-worker fit.
+const peerOneCoreRun = () => {
+  try {
+    const env = { ...process.env, OPENBLAS_NUM_THREADS: '1', OMP_NUM_THREADS: '1' };
+    const out = execFileSync('python3', [join(repo, 'scripts/bench-reservoirpy.py'), '--units', String(units), '--steps', String(steps), '--only', 'ridge'], { encoding: 'utf8', env, stdio: ['ignore', 'pipe', 'ignore'] });
+    return JSON.parse(out.trim().split('\n').pop());
+  } catch {
+    return null;
+  }
+};
 // ROUNDS > 1 interleaves every contender round by round (the host's speed drifts by up
 // to 2× from minute to minute) and keeps each kernel's fastest round.
 const rounds = Math.max(1, Number(process.env.ROUNDS ?? 1));
 /** Each timing's minimum over two results (a NaN, an untimed kernel, counts as absent). */
 const min = (x, y) => (Number.isFinite(x) ? (Number.isFinite(y) ? Math.min(x, y) : x) : y);
 const best = (a, b) => (a && b ? Object.fromEntries(Object.entries(a).map(([k, v]) => [k, typeof v === 'number' ? min(v, b[k]) : v])) : a ?? b);
-let wasm = null, strict = null, native = null, peer = null;
+let wasm = null, strict = null, native = null, peer = null, peerOne = null;
 for (let i = 0; i < rounds; i++) {
   // The build the page would load (relaxed SIMD where the browser has it), then the
   // strict one as its baseline (skipped when the first already was strict).
@@ -67,6 +83,7 @@ for (let i = 0; i < rounds; i++) {
   if (w.module !== 'strict') strict = best(strict, await load('&module=strict&js=0'));
   native = best(native, nativeRun());
   peer = best(peer, peerRun());
+  peerOne = best(peerOne, peerOneCoreRun());
 }
 await browser.close();
 server.close();
@@ -75,11 +92,16 @@ console.log(`units ${units}, steps ${steps}, wasm build: ${wasm.module}${rounds 
 const js = Number.isFinite(wasm.js_harvest_ms) ? `plain JS ${wasm.js_harvest_ms.toFixed(1)} ms (JS/wasm ${r(wasm.js_harvest_ms, wasm.harvest_ms)}×)` : 'plain JS skipped (js=0)';
 console.log(`harvest: wasm ${wasm.harvest_ms.toFixed(1)} ms, ${js}, native ${native.harvest_ms.toFixed(1)} ms (wasm/native ${r(wasm.harvest_ms, native.harvest_ms)}×)`);
 console.log(`ridge:   wasm ${wasm.ridge_ms.toFixed(1)} ms, native ${native.ridge_ms.toFixed(1)} ms (wasm/native ${r(wasm.ridge_ms, native.ridge_ms)}×)`);
+console.log(`ridge on two workers: wasm ${wasm.ridge_two_ms.toFixed(1)} ms (one/two ${r(wasm.ridge_ms, wasm.ridge_two_ms)}×, same bits: ${wasm.ridge_two_same_bits}), native on two threads ${native.ridge_two_ms?.toFixed(1) ?? '–'} ms`);
+if (!wasm.ridge_two_same_bits) throw new Error('the two-worker ridge fit differs from the one-worker fit');
 console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.toFixed(1)} ms (wasm/native ${r(wasm.rls_ms, native.rls_ms)}×)`);
 if (strict) {
   console.log(`strict build (no relaxed SIMD), same browser: harvest ${strict.harvest_ms.toFixed(1)} ms, ridge ${strict.ridge_ms.toFixed(1)} ms (strict/relaxed ${r(strict.ridge_ms, wasm.ridge_ms)}×), rls ${strict.rls_ms.toFixed(1)} ms`);
 }
 if (peer) {
   console.log(`vs ${peerFrom}: harvest ${peer.harvest_ms.toFixed(1)} ms, ridge ${peer.ridge_ms.toFixed(1)} ms, rls ${peer.rls_ms.toFixed(1)} ms; peer/wasm: harvest ${r(peer.harvest_ms, wasm.harvest_ms)}×, ridge ${r(peer.ridge_ms, wasm.ridge_ms)}×, rls ${r(peer.rls_ms, wasm.rls_ms)}×`);
+}
+if (peer && peerOne) {
+  console.log(`ridge, core for core: ReservoirPy on one core ${peerOne.ridge_ms.toFixed(1)} ms / wasm on one worker = ${r(peerOne.ridge_ms, wasm.ridge_ms)}×; ReservoirPy on two ${peer.ridge_ms.toFixed(1)} ms / wasm on two workers = ${r(peer.ridge_ms, wasm.ridge_two_ms)}×`);
 }
 console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms }));
