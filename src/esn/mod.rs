@@ -23,6 +23,9 @@ mod sealed {
 /// every value to f64, which is exact, and do all their arithmetic in f64: the same values
 /// give the same bits whichever type carries them.
 pub trait Feature: Copy + Into<f64> + sealed::Sealed + core::fmt::Debug + 'static {
+    /// Whether the product of two values is exact in f64 (true for f32: 24 + 24
+    /// significant bits fit in 53), so that a fused multiply-add rounds as an unfused one.
+    const EXACT_PRODUCTS: bool;
     /// Whether the value is finite.
     fn finite(self) -> bool;
     /// `src` as f64: itself when it already is, otherwise widened into `buf`.
@@ -43,6 +46,7 @@ pub(crate) fn add_rows(rows: &[f64], sums: &mut [f64]) {
 }
 
 impl Feature for f64 {
+    const EXACT_PRODUCTS: bool = false;
     #[inline]
     fn finite(self) -> bool {
         self.is_finite()
@@ -59,6 +63,7 @@ impl Feature for f64 {
 }
 
 impl Feature for f32 {
+    const EXACT_PRODUCTS: bool = true;
     #[inline]
     fn finite(self) -> bool {
         self.is_finite()

@@ -34,12 +34,19 @@ const BLOCK: usize = 128;
 /// one and native code. XᵀY's products (targets are any f64) are not exact: never fused.
 const FUSED_GRAM: bool = cfg!(all(target_arch = "wasm32", feature = "relaxed-simd"));
 
-/// acc + a·b, fused when `FUSE` and the build has relaxed SIMD (see [`FUSED_GRAM`]).
+/// acc + a·b, fused when `FUSE` and the build has relaxed SIMD (see [`FUSED_GRAM`]), or
+/// when `FMA`: x86-64 code inlined into [`syrk_upper_fma`], which enables FMA.
 #[inline(always)]
-fn madd<const FUSE: bool>(acc: D2, a: D2, b: D2) -> D2 {
+fn madd<const FUSE: bool, const FMA: bool>(acc: D2, a: D2, b: D2) -> D2 {
     #[cfg(all(target_arch = "wasm32", feature = "relaxed-simd"))]
     if FUSE {
         return core::arch::wasm32::f64x2_relaxed_madd(a, b, acc);
+    }
+    #[cfg(target_arch = "x86_64")]
+    if FUSE && FMA {
+        // SAFETY: `FMA` is only set inside `syrk_upper_fma`, called once the CPU was
+        // checked to have FMA (`add_block`).
+        return unsafe { core::arch::x86_64::_mm_fmadd_pd(a, b, acc) };
     }
     d2_mul_add(acc, a, b)
 }
@@ -51,7 +58,7 @@ fn madd<const FUSE: bool>(acc: D2, a: D2, b: D2) -> D2 {
 /// competes with the fused multiply-adds for their two ports); unfused ones, whose
 /// multiplies and adds already fill three ports, splat straight from memory.
 #[inline(always)]
-fn tile<const R: usize, const FUSE: bool>(
+fn tile<const R: usize, const FUSE: bool, const FMA: bool>(
     a: &[f64],
     fa: usize,
     b: &[f64],
@@ -70,17 +77,17 @@ fn tile<const R: usize, const FUSE: bool>(
         if FUSE && FUSED_GRAM && R.is_multiple_of(2) {
             for (h, pair) in acc.chunks_exact_mut(2).enumerate() {
                 let (s0, s1) = d2_dup(d2_at(x, i0 + 2 * h));
-                pair[0][0] = madd::<FUSE>(pair[0][0], s0, lo);
-                pair[0][1] = madd::<FUSE>(pair[0][1], s0, hi);
-                pair[1][0] = madd::<FUSE>(pair[1][0], s1, lo);
-                pair[1][1] = madd::<FUSE>(pair[1][1], s1, hi);
+                pair[0][0] = madd::<FUSE, FMA>(pair[0][0], s0, lo);
+                pair[0][1] = madd::<FUSE, FMA>(pair[0][1], s0, hi);
+                pair[1][0] = madd::<FUSE, FMA>(pair[1][0], s1, lo);
+                pair[1][1] = madd::<FUSE, FMA>(pair[1][1], s1, hi);
             }
         } else {
             let xs = &x[i0..i0 + R];
             for (row, v) in acc.iter_mut().zip(xs) {
                 let sv = d2_splat(*v);
-                row[0] = madd::<FUSE>(row[0], sv, lo);
-                row[1] = madd::<FUSE>(row[1], sv, hi);
+                row[0] = madd::<FUSE, FMA>(row[0], sv, lo);
+                row[1] = madd::<FUSE, FMA>(row[1], sv, hi);
             }
         }
     }
@@ -98,10 +105,28 @@ fn tile<const R: usize, const FUSE: bool>(
     target_feature(enable = "relaxed-simd")
 )]
 pub(crate) fn syrk_upper(block: &[f64], f: usize, xtx: &mut [f64]) {
+    syrk_body::<false>(block, f, xtx);
+}
+
+/// [`syrk_upper`] with AVX and FMA (x86-64 CPUs that have them; checked by the caller):
+/// fused tiles, and splat loads that AVX's `vmovddup` makes free where SSE2 shuffles. Only
+/// for rows whose products are exact ([`Feature::EXACT_PRODUCTS`]): then fused and unfused
+/// round alike, and the bits are those of every other target.
+///
+/// # Safety
+/// The CPU must have AVX and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,fma")]
+unsafe fn syrk_upper_fma(block: &[f64], f: usize, xtx: &mut [f64]) {
+    syrk_body::<true>(block, f, xtx);
+}
+
+#[inline(always)]
+fn syrk_body<const FMA: bool>(block: &[f64], f: usize, xtx: &mut [f64]) {
     let f4 = f - f % 4;
     for i0 in (0..f4).step_by(4) {
         for j0 in (i0..f4).step_by(4) {
-            tile::<4, true>(block, f, block, f, (i0, j0), xtx, f);
+            tile::<4, true, FMA>(block, f, block, f, (i0, j0), xtx, f);
         }
     }
     // Columns beyond the last whole tile, for every row i ≤ j.
@@ -124,10 +149,10 @@ fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
     let (f4, m4) = (f - f % 4, m - m % 4);
     for o in (0..m4).step_by(4) {
         for i0 in (0..f4).step_by(4) {
-            tile::<4, false>(xb, f, yb, m, (i0, o), xty, m);
+            tile::<4, false, false>(xb, f, yb, m, (i0, o), xty, m);
         }
         for i in f4..f {
-            tile::<1, false>(xb, f, yb, m, (i, o), xty, m);
+            tile::<1, false, false>(xb, f, yb, m, (i, o), xty, m);
         }
     }
     const R: usize = 8;
@@ -218,6 +243,13 @@ impl Gram {
         let f = self.features();
         let b = block.len() / f;
         let wide = X::widen_and_sum(&block[..b * f], &mut self.sx, buf);
+        #[cfg(target_arch = "x86_64")]
+        if X::EXACT_PRODUCTS && is_x86_feature_detected!("avx") && is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX and FMA (checked just above).
+            unsafe { syrk_upper_fma(wide, f, &mut self.xtx) };
+            self.count += b;
+            return wide;
+        }
         syrk_upper(wide, f, &mut self.xtx);
         self.count += b;
         wide
