@@ -35,14 +35,21 @@ fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_fit() {
     // What www/bench does with a second worker, here in one: half 1 copied out, summed by
     // `ridgeSums`, added to half 0 by `ridgeFinish`.
     let mut b = Bench::new(30, 900).unwrap();
+    assert!(
+        b.half_states(1).is_err(),
+        "before a harvest: an error, not a panic"
+    );
     b.harvest().unwrap();
     let one = b.ridge_values().unwrap().to_vec();
-    let (x, y) = (b.half_states(1).to_vec(), b.half_targets(1).to_vec());
+    let (x, y) = (
+        b.half_states(1).unwrap().to_vec(),
+        b.half_targets(1).unwrap().to_vec(),
+    );
     assert_eq!(
-        (x.len(), y.len(), b.half_first_row(1)),
+        (x.len(), y.len(), b.half_first_row(1).unwrap()),
         (450 * 30, 450 * 4, 450)
     );
-    let sums = ridge_sums(&x, &y, 30, b.half_first_row(1))
+    let sums = ridge_sums(&x, &y, 30, b.half_first_row(1).unwrap())
         .unwrap()
         .to_vec();
     assert!(

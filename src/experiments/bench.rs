@@ -38,7 +38,7 @@ pub fn synthetic(steps: usize) -> BenchData {
 }
 
 use crate::error::Result;
-use crate::esn::readout::{RidgeSums, half_point};
+use crate::esn::readout::{RidgeSums, halves};
 use crate::esn::{
     LinearMap, Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge,
 };
@@ -87,29 +87,26 @@ impl BenchCase {
 
     /// A ridge trainer for the kept states (default parameters).
     fn ridge_trainer(&self) -> Result<Ridge> {
-        let rp = ReadoutParams {
-            kind: ReadoutKind::Ridge,
-            ..Default::default()
-        };
-        Ridge::new(&rp, self.reservoir.units(), OUTPUTS)
+        ridge_trainer(self.reservoir.units())
     }
 
-    /// The rows of half `k` (0 or 1, split at [`half_point`]) of a ridge fit on the kept
-    /// states: features, targets and the first row's index. Half 1 is what the bench posts
-    /// to its second worker.
-    pub fn ridge_half_rows(&self, k: usize) -> (&[f32], &[f64], usize) {
-        let n = self.reservoir.units();
-        let h = half_point(self.data.targets.len() / OUTPUTS);
-        if k == 0 {
-            (&self.states[..h * n], &self.data.targets[..h * OUTPUTS], 0)
-        } else {
-            (&self.states[h * n..], &self.data.targets[h * OUTPUTS..], h)
-        }
+    /// The rows of half `k` (0 or 1, the halves of [`Ridge::partial_fit`]) of a ridge fit
+    /// on the kept states: features, targets and the first row's index. Half 1 is what the
+    /// bench posts to its second worker.
+    /// Before a harvest (no states) this is an error.
+    pub fn ridge_half_rows(&self, k: usize) -> Result<(&[f32], &[f64], usize)> {
+        let h = halves(
+            &self.states,
+            &self.data.targets,
+            self.reservoir.units(),
+            OUTPUTS,
+        )?;
+        Ok(h[k.min(1)])
     }
 
     /// The ridge sums of half `k` of the kept states (one worker's share).
     pub fn ridge_half(&self, k: usize) -> Result<RidgeSums> {
-        let (x, y, first) = self.ridge_half_rows(k);
+        let (x, y, first) = self.ridge_half_rows(k)?;
         self.ridge_trainer()?.sums(x, y, first)
     }
 
@@ -147,11 +144,16 @@ pub fn ridge_sums(
     units: usize,
     first_row: usize,
 ) -> Result<RidgeSums> {
+    ridge_trainer(units)?.sums(features, targets, first_row)
+}
+
+/// A ridge trainer with default parameters for `units` features and the bench's outputs.
+fn ridge_trainer(units: usize) -> Result<Ridge> {
     let rp = ReadoutParams {
         kind: ReadoutKind::Ridge,
         ..Default::default()
     };
-    Ridge::new(&rp, units, OUTPUTS)?.sums(features, targets, first_row)
+    Ridge::new(&rp, units, OUTPUTS)
 }
 
 /// A compact fingerprint of a default model with `seed` trained (RLS) on `steps`
@@ -192,7 +194,8 @@ mod tests {
         b.harvest().unwrap();
         let one = b.ridge_map().unwrap();
         let h0 = b.ridge_half(0).unwrap();
-        let (x, y, first) = b.ridge_half_rows(1);
+        assert!(BenchCase::new(20, 700).unwrap().ridge_half_rows(1).is_err());
+        let (x, y, first) = b.ridge_half_rows(1).unwrap();
         assert_eq!(first, 350);
         let posted = ridge_sums(x, y, 20, first).unwrap().to_vec();
         let h1 = RidgeSums::from_slice(&posted).unwrap();

@@ -260,13 +260,15 @@ impl Bench {
     }
     /// States (T_k × N, f32) of half `k` (0 or 1) of a two-worker ridge fit.
     #[wasm_bindgen(js_name = halfStates)]
-    pub fn half_states(&self, k: usize) -> js_sys::Float32Array {
-        js_sys::Float32Array::from(self.inner.ridge_half_rows(k).0)
+    pub fn half_states(&self, k: usize) -> Result<js_sys::Float32Array, JsError> {
+        let (x, _, _) = self.inner.ridge_half_rows(k).map_err(js_err)?;
+        Ok(js_sys::Float32Array::from(x))
     }
     /// Targets (T_k × 4) of half `k`.
     #[wasm_bindgen(js_name = halfTargets)]
-    pub fn half_targets(&self, k: usize) -> Float64Array {
-        Float64Array::from(self.inner.ridge_half_rows(k).1)
+    pub fn half_targets(&self, k: usize) -> Result<Float64Array, JsError> {
+        let (_, y, _) = self.inner.ridge_half_rows(k).map_err(js_err)?;
+        Ok(Float64Array::from(y))
     }
     /// Copies half `k`'s states and targets into arrays the caller keeps from one fit to
     /// the next (a fresh 5 MB array costs its page faults every time); their lengths must be
@@ -278,7 +280,7 @@ impl Bench {
         states: &js_sys::Float32Array,
         targets: &Float64Array,
     ) -> Result<(), JsError> {
-        let (x, y, _) = self.inner.ridge_half_rows(k);
+        let (x, y, _) = self.inner.ridge_half_rows(k).map_err(js_err)?;
         if states.length() as usize != x.len() || targets.length() as usize != y.len() {
             return Err(JsError::new(&format!(
                 "copyHalf: arrays of {} and {} values for half {k} of {} and {}",
@@ -294,8 +296,8 @@ impl Bench {
     }
     /// Index of the first row of half `k`.
     #[wasm_bindgen(js_name = halfFirstRow)]
-    pub fn half_first_row(&self, k: usize) -> usize {
-        self.inner.ridge_half_rows(k).2
+    pub fn half_first_row(&self, k: usize) -> Result<usize, JsError> {
+        Ok(self.inner.ridge_half_rows(k).map_err(js_err)?.2)
     }
     /// Sums half `k` here and keeps them for `ridgeFinish`.
     #[wasm_bindgen(js_name = ridgeHalf)]

@@ -45,7 +45,7 @@ fn madd<const FUSE: bool, const FMA: bool>(acc: D2, a: D2, b: D2) -> D2 {
     #[cfg(target_arch = "x86_64")]
     if FUSE && FMA {
         // SAFETY: `FMA` is only set inside `syrk_upper_fma`, called once the CPU was
-        // checked to have FMA (`add_block`).
+        // checked to have FMA (`syrk`).
         return unsafe { core::arch::x86_64::_mm_fmadd_pd(a, b, acc) };
     }
     d2_mul_add(acc, a, b)
@@ -119,6 +119,21 @@ pub(crate) fn syrk_upper(block: &[f64], f: usize, xtx: &mut [f64]) {
 #[target_feature(enable = "avx,fma")]
 unsafe fn syrk_upper_fma(block: &[f64], f: usize, xtx: &mut [f64]) {
     syrk_body::<true>(block, f, xtx);
+}
+
+/// [`syrk_upper_fma`] where the rows' products are exact and the CPU has AVX and FMA,
+/// [`syrk_upper`] elsewhere (where `X` is not looked at).
+#[cfg_attr(
+    not(target_arch = "x86_64"),
+    allow(clippy::extra_unused_type_parameters)
+)]
+fn syrk<X: Feature>(block: &[f64], f: usize, xtx: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if X::EXACT_PRODUCTS && is_x86_feature_detected!("avx") && is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has AVX and FMA (checked just above).
+        return unsafe { syrk_upper_fma(block, f, xtx) };
+    }
+    syrk_upper(block, f, xtx);
 }
 
 #[inline(always)]
@@ -243,14 +258,7 @@ impl Gram {
         let f = self.features();
         let b = block.len() / f;
         let wide = X::widen_and_sum(&block[..b * f], &mut self.sx, buf);
-        #[cfg(target_arch = "x86_64")]
-        if X::EXACT_PRODUCTS && is_x86_feature_detected!("avx") && is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has AVX and FMA (checked just above).
-            unsafe { syrk_upper_fma(wide, f, &mut self.xtx) };
-            self.count += b;
-            return wide;
-        }
-        syrk_upper(wide, f, &mut self.xtx);
+        syrk::<X>(wide, f, &mut self.xtx);
         self.count += b;
         wide
     }
@@ -290,9 +298,7 @@ impl Cross {
             self.count += b;
         }
     }
-}
 
-impl Cross {
     /// Adds the sums of `other` (same F and M) entry by entry.
     fn merge(&mut self, other: &Cross) {
         add_into(&mut self.xty, &other.xty);
@@ -379,6 +385,23 @@ pub fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<Linear
 /// Where [`Ridge::partial_fit`] splits T rows: the first half is rows `0..half_point(T)`.
 pub fn half_point(rows: usize) -> usize {
     rows.div_ceil(2)
+}
+
+/// Each half's features, targets and first row (see [`halves`]).
+pub type Halves<'a, X> = [(&'a [X], &'a [f64], usize); 2];
+
+/// The two halves of T rows ([`half_point`]) as [`Ridge::partial_fit`] sums them: each
+/// half's features (rows of `f`), targets (rows of `m`) and first row. Rows that do not
+/// match are an error.
+pub fn halves<'a, X>(
+    features: &'a [X],
+    targets: &'a [f64],
+    f: usize,
+    m: usize,
+) -> Result<Halves<'a, X>> {
+    let h = half_point(check_shape(features, targets, f, m)?);
+    let ((x0, x1), (y0, y1)) = (features.split_at(h * f), targets.split_at(h * m));
+    Ok([(x0, y0, 0), (x1, y1, h)])
 }
 
 /// The sums of one stretch of training rows, counted from zero: XᵀX and Σx ([`Gram`]),
@@ -503,9 +526,9 @@ impl Ridge {
     /// they were.
     pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
         let (f, m) = (self.gram.features(), self.cross.sy.len());
-        let h = half_point(check_shape(features, targets, f, m)?);
-        let first = self.sums(&features[..h * f], &targets[..h * m], 0)?;
-        let second = self.sums(&features[h * f..], &targets[h * m..], h)?;
+        let [(x0, y0, r0), (x1, y1, r1)] = halves(features, targets, f, m)?;
+        let first = self.sums(x0, y0, r0)?;
+        let second = self.sums(x1, y1, r1)?;
         self.add_sums(&[&first, &second])
     }
 
@@ -519,11 +542,11 @@ impl Ridge {
         targets: &[f64],
     ) -> Result<()> {
         let (f, m) = (self.gram.features(), self.cross.sy.len());
-        let h = half_point(check_shape(features, targets, f, m)?);
+        let [(x0, y0, r0), (x1, y1, r1)] = halves(features, targets, f, m)?;
         let this = &*self;
         let (first, second) = std::thread::scope(|s| {
-            let second = s.spawn(|| this.sums(&features[h * f..], &targets[h * m..], h));
-            let first = this.sums(&features[..h * f], &targets[..h * m], 0);
+            let second = s.spawn(|| this.sums(x1, y1, r1));
+            let first = this.sums(x0, y0, r0);
             let second = second.join().unwrap_or_else(|_| {
                 Err(Error::Numerical("the second ridge thread panicked".into()))
             });
@@ -812,15 +835,19 @@ mod tests {
             let e = RidgeSums::from_slice(cut).unwrap_err().to_string();
             assert!(e.contains(want), "{e}");
         }
-        for (at, v) in [(0, f64::NAN), (1, -1.0), (2, 0.5)] {
+        for (at, v) in [(0, f64::NAN), (1, -1.0), (2, 0.5), (3, 1e300)] {
             let mut bad = good.clone();
             bad[at] = v;
             let e = RidgeSums::from_slice(&bad).unwrap_err().to_string();
             assert!(
-                e.contains("is not a count") || e.contains("expected"),
+                e.contains(&format!("header value {v} is not a count")),
                 "{e}"
             );
         }
+        let mut bad = good.clone();
+        bad[9] = f64::INFINITY;
+        let e = RidgeSums::from_slice(&bad).unwrap_err().to_string();
+        assert!(e.contains("value 9 is not finite"), "{e}");
         let other = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
         let y1: Vec<f64> = y.iter().step_by(2).copied().collect();
         let s = other.sums(&x, &y1, 0).unwrap();
