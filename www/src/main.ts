@@ -173,8 +173,10 @@ function renderFiles(s: Snapshot): void {
     rows.textContent = String(f.rows);
     const role = document.createElement('select');
     role.setAttribute('aria-label', `Role of ${f.name}`);
+    // Short labels, so that the select shows them whole in the narrow column.
+    role.title = 'train: the readouts learn its first part (Train split) and its tail is scored as held-out data; test: scored only; not used: ignored';
     for (const [v, t] of [
-      ['train', 'train (+ held-out tail)'],
+      ['train', 'train'],
       ['test', 'test'],
       ['off', 'not used'],
     ])
