@@ -142,9 +142,9 @@ impl Table {
             return Err(Error::File {
                 file,
                 message: format!(
-                    "is {} MB; logs up to {} MB are accepted",
-                    bytes.len() / (1024 * 1024),
-                    MAX_BYTES / (1024 * 1024)
+                    "is larger than the {} MB a log may have ({} bytes)",
+                    MAX_BYTES / (1024 * 1024),
+                    bytes.len()
                 ),
             });
         }

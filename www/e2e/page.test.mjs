@@ -2,7 +2,7 @@
 // file from file://) in Debian's Chromium. Screenshots go to www/e2e-screenshots/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { gunzipSync } from 'node:zlib';
@@ -143,6 +143,34 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   assert.match(await page.locator('#file-metrics').textContent(), /my_robot\.csv/);
   await page.screenshot({ path: join(shots, 'foreign.png'), fullPage: true });
+  await page.close();
+});
+
+test('a 100 MB log loads and trains', async () => {
+  // The shipped flat walk, repeated to 100 MB: 405 000 rows, 5.6 h at 20 Hz.
+  const lines = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8').trimEnd().split('\n');
+  const body = lines.slice(1).join('\n') + '\n';
+  const file = join(tmp, 'five_hours.csv');
+  const fd = openSync(file, 'w');
+  writeSync(fd, lines[0] + '\n');
+  let bytes = lines[0].length + 1;
+  let rows = 0;
+  while (bytes < 100 * 1024 * 1024) {
+    writeSync(fd, body);
+    bytes += Buffer.byteLength(body);
+    rows += lines.length - 1;
+  }
+  closeSync(fd);
+  const { page, errors } = await open(browser, server.url);
+  await page.getByTestId('file-input').setInputFiles(file);
+  await page.waitForFunction(() => /five_hours\.csv loaded/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  assert.match(await page.locator('#status').textContent(), new RegExp(`\\(${rows} rows\\)`));
+  await train(page);
+  assert.match(await page.locator('#status').textContent(), /Trained/);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
+  assert.match(await page.locator('#file-metrics').textContent(), /five_hours\.csv/);
+  assert.deepEqual(errors, []);
   await page.close();
 });
 
