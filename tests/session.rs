@@ -1,4 +1,5 @@
-//! The page's session natively: scores are kept between requests and follow the settings.
+//! The page's session natively: scores are kept between requests and follow the settings;
+//! a corrupted model file is refused and the model stays.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -125,4 +126,86 @@ fn a_file_summary_says_whether_the_mapping_fits_it() {
         files.iter().map(|f| f.fits_mapping).collect::<Vec<_>>(),
         [true, false]
     );
+}
+
+/// The session's model file, edited by `edit` (a JSON value), imported under `bad.json`:
+/// the error message, after checking that the session still predicts what it did.
+fn import_edited(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut s = trained();
+    let before = s.series("walk.csv", 0, true).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
+    edit(&mut v);
+    let e = s
+        .import_model("bad.json", &v.to_string())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(s.series("walk.csv", 0, true).unwrap(), before, "{e}");
+    e
+}
+
+#[test]
+fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
+    // Truncated text: not JSON, with the place it stops.
+    let mut s = trained();
+    let text = s.export_model().unwrap();
+    let e = s
+        .import_model("cut.json", &text[..text.len() / 2])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("model file cut.json: is not JSON (line "),
+        "{e}"
+    );
+    let cases: Vec<(Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+        (
+            Box::new(|v| v["format"] = "something-else".into()),
+            "is not an echoleg model (no \"format\": \"echoleg-model\")",
+        ),
+        (
+            Box::new(|v| v["version"] = 2.into()),
+            "has version 2; this echoleg reads version 1",
+        ),
+        (
+            Box::new(|v| {
+                v.as_object_mut().unwrap().remove("version");
+            }),
+            "has no version; this echoleg reads version 1",
+        ),
+        (
+            Box::new(|v| v["config"]["reservoir"]["units"] = 0.into()),
+            "invalid units = 0: must be between 1 and 4000",
+        ),
+        (
+            Box::new(|v| v["input_norm"]["scale"][0] = 0.0.into()),
+            "input scaling has a non-finite or zero value",
+        ),
+        (
+            Box::new(|v| {
+                v["target_norm"]["offset"].as_array_mut().unwrap().pop();
+            }),
+            "target scaling has 1 columns, expected 2",
+        ),
+        (
+            Box::new(|v| {
+                v["readout"]["weights"].as_array_mut().unwrap().pop();
+            }),
+            "readout: shape mismatch: readout of 2 outputs × 100 features has 199 weights",
+        ),
+        (
+            Box::new(|v| v["readout"]["bias"][0] = "x".into()),
+            "has a bad field: invalid type: string \"x\", expected f64",
+        ),
+        (
+            Box::new(|v| {
+                let seed = v["config"]["reservoir"]["seed"].as_u64().unwrap();
+                v["config"]["reservoir"]["seed"] = (seed + 1).into();
+            }),
+            "its reservoir weights do not match the ones rebuilt from its seed",
+        ),
+    ];
+    for (edit, want) in cases {
+        let e = import_edited(edit);
+        assert!(e.starts_with("model file bad.json: "), "{e}");
+        assert!(e.contains(want), "{e} (wanted {want})");
+    }
 }

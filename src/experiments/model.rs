@@ -107,11 +107,16 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             )));
         }
     }
-    match value.get("version").and_then(|v| v.as_u64()) {
-        Some(v) if v == u64::from(VERSION) => {}
-        v => {
+    match value.get("version") {
+        Some(v) if v.as_u64() == Some(u64::from(VERSION)) => {}
+        Some(v) => {
             return Err(err(format!(
-                "has version {v:?}; this echoleg reads version {VERSION}"
+                "has version {v}; this echoleg reads version {VERSION}"
+            )));
+        }
+        None => {
+            return Err(err(format!(
+                "has no version; this echoleg reads version {VERSION}"
             )));
         }
     }
