@@ -128,6 +128,9 @@ fn a_file_summary_says_whether_the_mapping_fits_it() {
     );
 }
 
+/// An edit of a model file's JSON.
+type Edit = Box<dyn FnOnce(&mut serde_json::Value)>;
+
 /// The session's model file, edited by `edit` (a JSON value), imported under `bad.json`:
 /// the error message, after checking that the session still predicts what it did.
 fn import_edited(edit: impl FnOnce(&mut serde_json::Value)) -> String {
@@ -156,7 +159,7 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
         e.starts_with("model file cut.json: is not JSON (line "),
         "{e}"
     );
-    let cases: Vec<(Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|v| v["format"] = "something-else".into()),
             "is not an echoleg model (no \"format\": \"echoleg-model\")",
