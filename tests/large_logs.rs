@@ -8,28 +8,17 @@ mod common;
 use echoleg::data::log::{ColumnMapping, MAX_BYTES, Table};
 use echoleg::experiments::session::Session;
 
-const LEGS: [&str; 4] = ["FL", "FR", "HL", "HR"];
-const JOINTS: [&str; 3] = ["hip1", "hip2", "knee"];
-
-/// A log in the canonical format (docs/log-format.md) of at least `bytes` bytes; the
-/// row count is returned with it.
+/// A log in the canonical format (docs/log-format.md, the simulator's header) of at
+/// least `bytes` bytes; the row count is returned with it.
 fn canonical_log(bytes: usize) -> (String, usize) {
-    let mut header = vec!["t".to_string(), "terrain".to_string()];
-    for kind in ["tau", "q"] {
-        for leg in LEGS {
-            for joint in JOINTS {
-                header.push(format!("{leg}_{joint}_{kind}"));
-            }
-        }
-    }
-    header.extend(LEGS.iter().map(|l| format!("{l}_grf")));
-    header.extend(["base_x".to_string(), "base_z".to_string()]);
-    let mut s = header.join(",") + "\n";
+    let header = echoleg::sim::csv_header();
+    let columns = header.split(',').count();
+    let mut s = header + "\n";
     let mut rows = 0;
     while s.len() < bytes {
         let t = rows as f64 * 0.05;
         s += &format!("{t:.2},flat");
-        for c in 0..header.len() - 2 {
+        for c in 0..columns - 2 {
             s += &format!(",{:.6}", (t * 10.0 + c as f64).sin());
         }
         s.push('\n');

@@ -109,10 +109,14 @@ test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sens
   await page.close();
 });
 
+/** The lines of the shipped flat log, its header first. */
+function flatLines() {
+  return gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8').trim().split('\n');
+}
+
 /** The first `rows` rows of the default flat log with a foreign robot's column names. */
 function foreignCsv(rows) {
-  const text = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8');
-  const lines = text.trim().split('\n');
+  const lines = flatLines();
   const legName = { FL: 'front_left', FR: 'front_right', HL: 'rear_left', HR: 'rear_right' };
   const jointName = { hip1: 'abad', hip2: 'thigh', knee: 'calf' };
   const header = lines[0].split(',').map((c) => {
@@ -148,12 +152,12 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
 
 test('a 100 MB log loads and trains', async () => {
   // The shipped flat walk, repeated to 100 MB: 405 000 rows, 5.6 h at 20 Hz.
-  const lines = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8').trimEnd().split('\n');
+  const lines = flatLines();
   const body = lines.slice(1).join('\n') + '\n';
   const file = join(tmp, 'five_hours.csv');
   const fd = openSync(file, 'w');
   writeSync(fd, lines[0] + '\n');
-  let bytes = lines[0].length + 1;
+  let bytes = Buffer.byteLength(lines[0]) + 1;
   let rows = 0;
   while (bytes < 100 * 1024 * 1024) {
     writeSync(fd, body);
@@ -178,7 +182,7 @@ test('a malformed CSV shows an error naming file, row and column, and the result
   const { page } = await open(browser, server.url);
   await train(page);
   const before = await allR(page);
-  const text = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8').split('\n').slice(0, 30);
+  const text = flatLines().slice(0, 30);
   const cols = text[0].split(',');
   const k = cols.indexOf('FR_knee_tau');
   const row = text[12].split(',');
