@@ -5,7 +5,7 @@
 
 mod common;
 
-use echoleg::data::log::{ColumnMapping, MAX_BYTES, Table};
+use echoleg::data::log::{ColumnMapping, MAX_BYTES, Table, check_size};
 use echoleg::experiments::session::Session;
 
 /// A log in the canonical format (docs/log-format.md, the simulator's header) of at
@@ -88,4 +88,12 @@ fn a_log_over_the_limit_is_refused_by_name_and_the_session_keeps_its_files() {
     );
     let names: Vec<String> = s.files().iter().map(|f| f.name.clone()).collect();
     assert_eq!(names, ["walk.csv"]);
+    // The same refusal from the size alone, as the page asks before reading a file.
+    assert_eq!(
+        check_size("huge.csv", (MAX_BYTES + 1) as u64)
+            .unwrap_err()
+            .to_string(),
+        e
+    );
+    assert!(check_size("huge.csv", MAX_BYTES as u64).is_ok());
 }

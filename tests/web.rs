@@ -99,6 +99,13 @@ fn bad_file_is_a_js_error_and_keeps_state() {
         js_sys::Array::from(&s.files().unwrap()).length(),
         arr.length()
     );
+    // The page asks with a file's size before reading it: 5 GB does not fit in a u32.
+    assert!(s.check_size("walk.csv", 100e6).is_ok());
+    let e: JsValue = s.check_size("huge.csv", 5e9).unwrap_err().into();
+    assert_eq!(
+        get(&e, "message").as_string().as_deref(),
+        Some("huge.csv: is larger than the 256 MB a log may have (5000000000 bytes)")
+    );
 }
 
 #[wasm_bindgen_test]

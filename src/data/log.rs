@@ -134,20 +134,26 @@ fn csv_error(file: &str, e: &csv::Error) -> Error {
     }
 }
 
+/// Refuses a log of more than [`MAX_BYTES`] by name, before it is read: the page asks this
+/// of a file's size so that it need not copy a file it would refuse.
+pub fn check_size(name: &str, bytes: u64) -> Result<()> {
+    if bytes > MAX_BYTES as u64 {
+        return Err(Error::File {
+            file: name.to_string(),
+            message: format!(
+                "is larger than the {} MB a log may have ({bytes} bytes)",
+                MAX_BYTES / (1024 * 1024)
+            ),
+        });
+    }
+    Ok(())
+}
+
 impl Table {
     /// Parses CSV bytes. `name` is used in every error message.
     pub fn parse(name: &str, bytes: &[u8]) -> Result<Table> {
+        check_size(name, bytes.len() as u64)?;
         let file = name.to_string();
-        if bytes.len() > MAX_BYTES {
-            return Err(Error::File {
-                file,
-                message: format!(
-                    "is larger than the {} MB a log may have ({} bytes)",
-                    MAX_BYTES / (1024 * 1024),
-                    bytes.len()
-                ),
-            });
-        }
         let bytes = bytes
             .strip_prefix(b"\xEF\xBB\xBF".as_slice())
             .unwrap_or(bytes);

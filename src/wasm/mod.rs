@@ -53,6 +53,13 @@ impl WasmSession {
         to_js(&self.inner.load(name, bytes).map_err(js_err)?)
     }
 
+    /// Refuses, with the message `loadCsv` would give, a log of `bytes` bytes that is over
+    /// the size limit; call it with a file's size before reading the file.
+    #[wasm_bindgen(js_name = checkSize)]
+    pub fn check_size(&self, name: &str, bytes: f64) -> Result<(), JsError> {
+        crate::data::log::check_size(name, bytes as u64).map_err(js_err)
+    }
+
     /// Removes a loaded file.
     #[wasm_bindgen(js_name = removeFile)]
     pub fn remove_file(&mut self, name: &str) -> Result<(), JsError> {

@@ -2,7 +2,7 @@
 // file from file://) in Debian's Chromium. Screenshots go to www/e2e-screenshots/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync } from 'node:fs';
+import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { gunzipSync } from 'node:zlib';
@@ -211,6 +211,15 @@ test('a malformed CSV shows an error naming file, row and column, and the result
   await page.getByTestId('file-input').setInputFiles(join(tmp, 'nan.csv'));
   await page.waitForFunction(() => /nan\.csv.*row 6/s.test(document.querySelector('[data-testid=error-message]')?.textContent ?? ''));
   assert.deepEqual(await allR(page), before);
+  // A file over the core's limit (sparse: no disk used) is refused before it is read.
+  const huge = join(tmp, 'huge.csv');
+  writeFileSync(huge, '');
+  truncateSync(huge, 256 * 1024 * 1024 + 1);
+  await page.getByTestId('file-input').setInputFiles(huge);
+  await page.waitForFunction(() => /huge\.csv/.test(document.querySelector('[data-testid=error-message]')?.textContent ?? ''));
+  assert.match(await err.textContent(), /huge\.csv: is larger than the 256 MB a log may have \(268435457 bytes\)/);
+  assert.deepEqual(await allR(page), before);
+  assert.equal(await page.locator('#file-list tr').count(), 3);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: join(shots, 'bad-file.png') });
   await page.close();

@@ -245,10 +245,12 @@ function readMapping(): { inputs: string[]; targets: string[]; terrain: string |
 
 async function loadFiles(files: File[]): Promise<void> {
   for (const file of files) {
-    if (file.size > 256 * 1024 * 1024) {
-      showError(`${file.name}: the file is ${(file.size / 1e6).toFixed(0)} MB; at most 256 MB can be loaded`);
-      continue;
-    }
+    // The core's size limit, asked before the file is read into memory.
+    const fits = await run('Could not load the file', async () => {
+      await send({ kind: 'checkSize', name: file.name, size: file.size });
+      return true;
+    });
+    if (!fits) continue;
     const bytes = await file.arrayBuffer();
     const ok = await run('Could not load the file', async () => {
       await send({ kind: 'load', name: file.name, bytes: bytes.slice(0) });

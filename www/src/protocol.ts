@@ -150,6 +150,7 @@ export interface WasmUrls {
 /** Page → worker. Every request carries an id; the worker answers with the same id. */
 export type Request =
   | { kind: 'init'; wasmUrls: WasmUrls }
+  | { kind: 'checkSize'; name: string; size: number }
   | { kind: 'load'; name: string; bytes: ArrayBuffer }
   | { kind: 'remove'; name: string }
   | { kind: 'setFile'; name: string; role: Role; terrain: Terrain | null }

@@ -151,6 +151,10 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
     // Taken once per request: scoring every file is the costly part of a snapshot.
     let snap: Snapshot | null = null;
     switch (r.kind) {
+      case 'checkSize':
+        s.checkSize(r.name, r.size);
+        snap = lastSnapshot; // nothing changed
+        break;
       case 'load':
         value = s.loadCsv(r.name, new Uint8Array(r.bytes));
         break;
