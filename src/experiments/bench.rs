@@ -93,6 +93,7 @@ impl BenchCase {
     /// The rows of half `k` (0 or 1, the halves of [`Ridge::partial_fit`]) of a ridge fit
     /// on the kept states: features, targets and the first row's index. Half 1 is what the
     /// bench posts to its second worker.
+    ///
     /// Before a harvest (no states) this is an error.
     pub fn ridge_half_rows(&self, k: usize) -> Result<(&[f32], &[f64], usize)> {
         let h = halves(

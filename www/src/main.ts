@@ -245,18 +245,14 @@ function readMapping(): { inputs: string[]; targets: string[]; terrain: string |
 
 async function loadFiles(files: File[]): Promise<void> {
   for (const file of files) {
-    // The core's size limit, asked before the file is read into memory.
-    const fits = await run('Could not load the file', async () => {
+    const bytes = await run('Could not load the file', async () => {
+      // The core's size limit, asked before the file is read into memory.
       await send({ kind: 'checkSize', name: file.name, size: file.size });
-      return true;
+      const b = await file.arrayBuffer();
+      await send({ kind: 'load', name: file.name, bytes: b.slice(0) });
+      return b;
     });
-    if (!fits) continue;
-    const bytes = await file.arrayBuffer();
-    const ok = await run('Could not load the file', async () => {
-      await send({ kind: 'load', name: file.name, bytes: bytes.slice(0) });
-      return true;
-    });
-    if (!ok || !snap) continue;
+    if (!bytes || !snap) continue;
     kept.bytes.set(file.name, bytes);
     showError(null);
     const summary = snap.files.find((f) => f.name === file.name);
