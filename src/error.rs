@@ -82,6 +82,17 @@ pub enum Error {
 /// `Result` with echoleg's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// A number as messages show it: plainly in the usual range, in exponent form when very
+/// large or small (`1e308`, not three hundred digits).
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e15).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 impl Error {
     /// Shorthand for [`Error::InvalidParam`].
     pub fn param(name: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {

@@ -20,6 +20,7 @@ pub mod data;
 pub mod error;
 pub mod esn;
 pub mod experiments;
+pub mod limits;
 pub mod sim;
 
 #[cfg(target_arch = "wasm32")]

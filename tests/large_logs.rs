@@ -5,8 +5,9 @@
 
 mod common;
 
-use echoleg::data::log::{ColumnMapping, MAX_BYTES, Table, check_size};
+use echoleg::data::log::{ColumnMapping, Table, check_size};
 use echoleg::experiments::session::Session;
+use echoleg::limits::LOG_BYTES as MAX_BYTES;
 
 /// A log in the canonical format (docs/log-format.md, the simulator's header) of at
 /// least `bytes` bytes; the row count is returned with it.

@@ -3,13 +3,14 @@
 //! this module adds delimiter sniffing, BOM removal and errors that name the file, the
 //! row (1-based line, header = 1) and the column.
 
+use std::borrow::Cow;
+use std::collections::{HashMap, HashSet};
+
 use serde::{Deserialize, Serialize};
 use wildmatch::WildMatch;
 
 use crate::error::{Error, Result};
-
-/// Largest log accepted, in bytes.
-pub const MAX_BYTES: usize = 256 * 1024 * 1024;
+use crate::limits::{self, CELLS, COLUMNS, LOG_BYTES, MAGNITUDE, list_names};
 
 /// Terrain classes and their readout targets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -77,8 +78,26 @@ enum Column {
         values: Vec<f64>,
         bad: Option<(usize, String)>,
     },
-    /// A column whose first cell is not a number (labels, notes): kept as text.
-    Text(Vec<String>),
+    /// A column whose first cell is not a number (labels, notes): kept as text, all cells
+    /// in one buffer with their end offsets, so that a cell costs its bytes and four more
+    /// (a `String` per cell cost about 22 times the file's size).
+    Text { text: String, ends: Vec<u32> },
+}
+
+impl Column {
+    /// Cell `r` of a text column.
+    fn text_cell<'a>(text: &'a str, ends: &[u32], r: usize) -> &'a str {
+        let a = if r == 0 { 0 } else { ends[r - 1] as usize };
+        let b = ends.get(r).map_or(a, |&e| e as usize);
+        &text[a..b]
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Column::Numeric { values, .. } => values.len(),
+            Column::Text { ends, .. } => ends.len(),
+        }
+    }
 }
 
 /// A parsed CSV log: header and columns, not yet mapped.
@@ -89,6 +108,8 @@ pub struct Table {
     columns: Vec<Column>,
     /// 1-based file line of each record.
     lines: Vec<u32>,
+    /// Column indices by lower-cased name, for exact-name lookups in linear time.
+    by_name: HashMap<String, Vec<usize>>,
 }
 
 fn sniff_delimiter(text: &str) -> u8 {
@@ -111,13 +132,30 @@ fn sniff_delimiter(text: &str) -> u8 {
     best.0
 }
 
-fn csv_error(file: &str, e: &csv::Error) -> Error {
+/// A cell as messages show it: at most 40 characters.
+fn shown(cell: &str) -> String {
+    let mut it = cell.chars();
+    let head: String = it.by_ref().take(40).collect();
+    if it.next().is_some() {
+        format!("{head}…")
+    } else {
+        head
+    }
+}
+
+fn csv_error(file: &str, text: &str, e: &csv::Error) -> Error {
     let row = e.position().map(|p| p.line() as usize);
     let message = match e.kind() {
         csv::ErrorKind::UnequalLengths {
             expected_len, len, ..
         } => {
-            format!("has {len} fields, the header has {expected_len}")
+            // A quote that is never closed swallows the rest of the file into one field.
+            let line = row.and_then(|r| text.lines().nth(r.saturating_sub(1)));
+            if line.is_some_and(|l| l.bytes().filter(|&b| b == b'"').count() % 2 == 1) {
+                "opens a quote (\") that is never closed".to_string()
+            } else {
+                format!("has {len} fields, the header has {expected_len}")
+            }
         }
         csv::ErrorKind::Utf8 { .. } => "is not valid UTF-8 text".to_string(),
         other => format!("{other:?}"),
@@ -134,23 +172,41 @@ fn csv_error(file: &str, e: &csv::Error) -> Error {
     }
 }
 
-/// Refuses a log of more than [`MAX_BYTES`] by name, before it is read: the page asks this
-/// of a file's size so that it need not copy a file it would refuse.
+/// Refuses a log of more than [`LOG_BYTES`] by name, before it is read: the page and the
+/// CLI ask this of a file's size so that they need not read a file it would refuse.
 pub fn check_size(name: &str, bytes: u64) -> Result<()> {
-    if bytes > MAX_BYTES as u64 {
+    if bytes > LOG_BYTES as u64 {
         return Err(Error::File {
             file: name.to_string(),
             message: format!(
-                "is larger than the {} MB a log may have ({bytes} bytes)",
-                MAX_BYTES / (1024 * 1024)
+                "is larger than the {} a log may have ({bytes} bytes)",
+                limits::mib(LOG_BYTES)
             ),
         });
     }
     Ok(())
 }
 
+/// The value of a numeric cell, or what is wrong with it.
+fn number(
+    cell: &str,
+    parsed: &std::result::Result<f64, std::num::ParseFloatError>,
+) -> std::result::Result<f64, String> {
+    match parsed {
+        Ok(v) if v.is_finite() && v.abs() <= MAGNITUDE => Ok(*v),
+        Ok(v) if v.is_finite() => Err(format!(
+            "{} is beyond ±{MAGNITUDE:e}, the largest magnitude a log value may have",
+            crate::error::number(*v)
+        )),
+        Ok(v) => Err(format!("{v} is not a finite number")),
+        Err(_) if cell.is_empty() => Err("is blank".into()),
+        Err(_) => Err(format!("'{}' is not a number", shown(cell))),
+    }
+}
+
 impl Table {
-    /// Parses CSV bytes. `name` is used in every error message.
+    /// Parses CSV bytes. `name` is used in every error message. Every budget of
+    /// [`crate::limits`] that a log has is checked before what it bounds is allocated.
     pub fn parse(name: &str, bytes: &[u8]) -> Result<Table> {
         check_size(name, bytes.len() as u64)?;
         let file = name.to_string();
@@ -179,12 +235,18 @@ impl Table {
             .has_headers(true)
             .flexible(false)
             .from_reader(text.as_bytes());
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(|e| csv_error(name, &e))?
-            .iter()
-            .map(|h| h.trim().to_string())
-            .collect();
+        let raw = rdr.headers().map_err(|e| csv_error(name, text, &e))?;
+        if raw.len() > COLUMNS {
+            return Err(Error::File {
+                file,
+                message: format!(
+                    "row 1 has {} columns; a log may have at most {COLUMNS}",
+                    raw.len()
+                ),
+            });
+        }
+        let header: Vec<String> = raw.iter().map(|h| h.trim().to_string()).collect();
+        let mut seen = HashSet::with_capacity(header.len());
         for (i, h) in header.iter().enumerate() {
             if h.is_empty() {
                 return Err(Error::File {
@@ -192,27 +254,40 @@ impl Table {
                     message: format!("row 1: column {} has no name in the header", i + 1),
                 });
             }
-            if header[..i].contains(h) {
+            if !seen.insert(h.as_str()) {
                 return Err(Error::File {
                     file,
                     message: format!("row 1: column name '{h}' appears twice in the header"),
                 });
             }
         }
-        let mut columns: Vec<Option<Column>> = vec![None; header.len()];
-        let mut lines = Vec::new();
+        let width = header.len();
+        let max_rows = CELLS / width;
+        // Lines bound the records: reserving for them (within the cell budget) avoids
+        // the doubling of growing vectors, which would briefly need twice the memory.
+        let capacity = bytecount(text.as_bytes(), b'\n').min(max_rows);
+        let mut columns: Vec<Option<Column>> = vec![None; width];
+        let mut lines = Vec::with_capacity(capacity);
         let mut record = csv::StringRecord::new();
         loop {
             match rdr.read_record(&mut record) {
                 Ok(false) => break,
                 Ok(true) => {}
-                Err(e) => return Err(csv_error(name, &e)),
+                Err(e) => return Err(csv_error(name, text, &e)),
             }
             // A trailing blank line in a one-column file reads as a record with one empty field.
-            if record.len() == 1 && record[0].trim().is_empty() && header.len() > 1 {
+            if record.len() == 1 && record[0].trim().is_empty() && width > 1 {
                 continue;
             }
             let r = lines.len();
+            if r >= max_rows {
+                return Err(Error::File {
+                    file,
+                    message: format!(
+                        "has more than {max_rows} data rows of {width} columns; a log may have at most {CELLS} cells"
+                    ),
+                });
+            }
             lines.push(
                 record
                     .position()
@@ -223,32 +298,27 @@ impl Table {
                 let cell = cell.trim();
                 let parsed = cell.parse::<f64>();
                 let col = columns[c].get_or_insert_with(|| match parsed {
-                    Err(_) if !cell.is_empty() => Column::Text(Vec::new()),
+                    Err(_) if !cell.is_empty() => Column::Text {
+                        text: String::new(),
+                        ends: Vec::with_capacity(capacity),
+                    },
                     _ => Column::Numeric {
-                        values: Vec::new(),
+                        values: Vec::with_capacity(capacity),
                         bad: None,
                     },
                 });
                 match col {
-                    Column::Text(v) => v.push(cell.to_string()),
-                    Column::Numeric { values, bad } => {
-                        let v = match &parsed {
-                            Ok(v) if v.is_finite() => *v,
-                            Ok(v) => {
-                                bad.get_or_insert((r, format!("{v} is not a finite number")));
-                                f64::NAN
-                            }
-                            Err(_) if cell.is_empty() => {
-                                bad.get_or_insert((r, "is blank".into()));
-                                f64::NAN
-                            }
-                            Err(_) => {
-                                bad.get_or_insert((r, format!("'{cell}' is not a number")));
-                                f64::NAN
-                            }
-                        };
-                        values.push(v);
+                    Column::Text { text, ends } => {
+                        text.push_str(cell);
+                        ends.push(text.len() as u32);
                     }
+                    Column::Numeric { values, bad } => match number(cell, &parsed) {
+                        Ok(v) => values.push(v),
+                        Err(m) => {
+                            bad.get_or_insert((r, m));
+                            values.push(f64::NAN);
+                        }
+                    },
                 }
             }
         }
@@ -258,7 +328,7 @@ impl Table {
                 message: "has a header but no data rows".into(),
             });
         }
-        let columns = columns
+        let columns: Vec<Column> = columns
             .into_iter()
             .map(|c| {
                 c.unwrap_or(Column::Numeric {
@@ -267,11 +337,16 @@ impl Table {
                 })
             })
             .collect();
+        let mut by_name: HashMap<String, Vec<usize>> = HashMap::with_capacity(width);
+        for (i, h) in header.iter().enumerate() {
+            by_name.entry(h.to_lowercase()).or_default().push(i);
+        }
         Ok(Table {
             name: file,
             header,
             columns,
             lines,
+            by_name,
         })
     }
 
@@ -293,7 +368,8 @@ impl Table {
     }
 
     /// Indices of the columns matched by `patterns` (names or globs, case-insensitive), in
-    /// file order. A pattern that matches nothing is an error.
+    /// file order. A pattern that matches nothing is an error. Plain names are looked up
+    /// by hash, so a mapping of every column of a wide log stays linear.
     pub fn resolve(&self, patterns: &[String], role: &str) -> Result<Vec<usize>> {
         let mut hit = vec![false; self.header.len()];
         for p in patterns {
@@ -301,20 +377,31 @@ impl Table {
             if p.is_empty() {
                 continue;
             }
-            let m = WildMatch::new_case_insensitive(p);
-            let mut any = false;
-            for (i, h) in self.header.iter().enumerate() {
-                if m.matches(h) {
-                    hit[i] = true;
-                    any = true;
+            let any = if p.contains(['*', '?']) {
+                let m = WildMatch::new_case_insensitive(p);
+                let mut any = false;
+                for (i, h) in self.header.iter().enumerate() {
+                    if m.matches(h) {
+                        hit[i] = true;
+                        any = true;
+                    }
                 }
-            }
+                any
+            } else {
+                match self.by_name.get(&p.to_lowercase()) {
+                    Some(idx) => {
+                        idx.iter().for_each(|&i| hit[i] = true);
+                        true
+                    }
+                    None => false,
+                }
+            };
             if !any {
                 return Err(Error::Mapping {
                     file: self.name.clone(),
                     message: format!(
                         "{role} column '{p}' is not in the header (columns: {})",
-                        self.header.join(", ")
+                        list_names(&self.header)
                     ),
                 });
             }
@@ -327,6 +414,23 @@ impl Table {
             });
         }
         Ok(idx)
+    }
+
+    /// The index of the column named exactly `name` (or, if none is, the one column that
+    /// matches it ignoring case); an error names the role and the first few columns.
+    pub fn column(&self, name: &str, role: &str) -> Result<usize> {
+        let exact = self.by_name.get(&name.to_lowercase()).and_then(|idx| {
+            idx.iter()
+                .find(|&&i| self.header[i] == name)
+                .or((idx.len() == 1).then(|| &idx[0]))
+        });
+        exact.copied().ok_or_else(|| Error::Mapping {
+            file: self.name.clone(),
+            message: format!(
+                "has no {role} column '{name}' (columns: {})",
+                list_names(&self.header)
+            ),
+        })
     }
 
     /// The numeric columns `idx` as T × k row-major; the first blank, NaN, Inf or
@@ -349,9 +453,13 @@ impl Table {
                     }
                     cols.push(values.as_slice());
                 }
-                Column::Text(v) => {
-                    let cell = v.first().map(String::as_str).unwrap_or("");
-                    return Err(self.cell_error(0, c, &format!("'{cell}' is not a number")));
+                Column::Text { text, ends } => {
+                    let cell = Column::text_cell(text, ends, 0);
+                    return Err(self.cell_error(
+                        0,
+                        c,
+                        &format!("'{}' is not a number", shown(cell)),
+                    ));
                 }
             }
         }
@@ -372,12 +480,21 @@ impl Table {
                 self.cell_error(
                     r,
                     c,
-                    &format!("'{s}' is not a terrain (flat, uphill, downhill, or 0, 0.5, 1)"),
+                    &format!(
+                        "'{}' is not a terrain (flat, uphill, downhill, or 0, 0.5, 1)",
+                        shown(s)
+                    ),
                 )
             })
         };
-        match &self.columns[c] {
-            Column::Text(v) => v.iter().enumerate().map(|(r, s)| parse(r, s)).collect(),
+        let col = &self.columns[c];
+        if col.len() != self.rows() {
+            return Err(self.cell_error(col.len(), c, "is missing"));
+        }
+        match col {
+            Column::Text { text, ends } => (0..ends.len())
+                .map(|r| parse(r, Column::text_cell(text, ends, r)))
+                .collect(),
             Column::Numeric { values, bad } => {
                 if let Some((r, msg)) = bad {
                     return Err(self.cell_error(*r, c, msg));
@@ -404,6 +521,45 @@ impl Table {
     pub fn dataset(&self, mapping: &ColumnMapping) -> Result<Dataset> {
         let inputs = self.resolve(&mapping.inputs, "input")?;
         let targets = self.resolve(&mapping.targets, "target")?;
+        self.dataset_of(&inputs, &targets, mapping.terrain.as_deref())
+    }
+
+    /// The [`Dataset`] of the columns named exactly `inputs` and `targets`, in that
+    /// order: how a trained model reads a log, whatever order its columns are in.
+    pub fn dataset_named(
+        &self,
+        inputs: &[String],
+        targets: &[String],
+        terrain: Option<&str>,
+    ) -> Result<Dataset> {
+        let find = |names: &[String], role| {
+            names
+                .iter()
+                .map(|n| self.column(n, role))
+                .collect::<Result<Vec<_>>>()
+        };
+        let (i, t) = (find(inputs, "input")?, find(targets, "target")?);
+        self.dataset_of(&i, &t, terrain)
+    }
+
+    fn dataset_of(
+        &self,
+        inputs: &[usize],
+        targets: &[usize],
+        terrain: Option<&str>,
+    ) -> Result<Dataset> {
+        if inputs.len() > limits::INPUTS || targets.len() > limits::TARGETS {
+            return Err(Error::Mapping {
+                file: self.name.clone(),
+                message: format!(
+                    "maps {} inputs and {} targets; a model may have at most {} and {}",
+                    inputs.len(),
+                    targets.len(),
+                    limits::INPUTS,
+                    limits::TARGETS
+                ),
+            });
+        }
         if let Some(&c) = inputs.iter().find(|c| targets.contains(c)) {
             return Err(Error::Mapping {
                 file: self.name.clone(),
@@ -413,7 +569,7 @@ impl Table {
                 ),
             });
         }
-        let terrain = match mapping.terrain.as_deref().map(str::trim) {
+        let terrain = match terrain.map(str::trim) {
             None | Some("") => None,
             Some(t) => {
                 let idx = self.resolve(&[t.to_string()], "terrain")?;
@@ -423,13 +579,18 @@ impl Table {
         let names = |idx: &[usize]| idx.iter().map(|&i| self.header[i].clone()).collect();
         Ok(Dataset {
             name: self.name.clone(),
-            input_names: names(&inputs),
-            target_names: names(&targets),
-            inputs: self.matrix(&inputs)?,
-            targets: self.matrix(&targets)?,
+            input_names: names(inputs),
+            target_names: names(targets),
+            inputs: self.matrix(inputs)?,
+            targets: self.matrix(targets)?,
             terrain,
         })
     }
+}
+
+/// How many times `b` occurs in `bytes`.
+fn bytecount(bytes: &[u8], b: u8) -> usize {
+    bytes.iter().filter(|&&x| x == b).count()
 }
 
 /// Which columns are inputs, which are targets, which (if any) holds the terrain label.
@@ -437,8 +598,10 @@ impl Table {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub struct ColumnMapping {
     /// Input columns.
+    #[serde(deserialize_with = "crate::limits::bounded::<_, _, COLUMNS>")]
     pub inputs: Vec<String>,
     /// Target columns.
+    #[serde(deserialize_with = "crate::limits::bounded::<_, _, COLUMNS>")]
     pub targets: Vec<String>,
     /// Terrain label column.
     #[serde(default)]
@@ -508,6 +671,53 @@ impl Dataset {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+    /// This dataset with its columns in the order of `inputs` and `targets`, matched by
+    /// name, so that a log whose columns come in another order is read as the one the
+    /// model learned from. Borrowed when the order is already right; an error names the
+    /// first name that is missing or extra.
+    pub fn aligned(&self, inputs: &[String], targets: &[String]) -> Result<Cow<'_, Dataset>> {
+        if self.input_names == inputs && self.target_names == targets {
+            return Ok(Cow::Borrowed(self));
+        }
+        let order = |have: &[String], want: &[String], role: &str| -> Result<Vec<usize>> {
+            if let Some(extra) = have.iter().find(|h| !want.contains(h)) {
+                return Err(Error::Mapping {
+                    file: self.name.clone(),
+                    message: format!(
+                        "maps {role} column '{extra}', which the model was not trained on (its {role}s: {})",
+                        list_names(want)
+                    ),
+                });
+            }
+            want.iter()
+                .map(|w| {
+                    have.iter().position(|h| h == w).ok_or_else(|| Error::Mapping {
+                        file: self.name.clone(),
+                        message: format!(
+                            "has no {role} column '{w}', which the model was trained on (mapped: {})",
+                            list_names(have)
+                        ),
+                    })
+                })
+                .collect()
+        };
+        let oi = order(&self.input_names, inputs, "input")?;
+        let ot = order(&self.target_names, targets, "target")?;
+        let pick = |data: &[f64], width: usize, order: &[usize]| -> Vec<f64> {
+            data.chunks_exact(width.max(1))
+                .flat_map(|row| order.iter().map(move |&c| row[c]))
+                .collect()
+        };
+        Ok(Cow::Owned(Dataset {
+            name: self.name.clone(),
+            input_names: inputs.to_vec(),
+            target_names: targets.to_vec(),
+            inputs: pick(&self.inputs, self.input_names.len(), &oi),
+            targets: pick(&self.targets, self.target_names.len(), &ot),
+            terrain: self.terrain.clone(),
+        }))
+    }
+
     /// Rows `start .. end` as a new dataset.
     pub fn slice(&self, start: usize, end: usize) -> Dataset {
         let (ni, nt) = (self.input_names.len(), self.target_names.len());

@@ -27,7 +27,7 @@ pub enum SparsityConvention {
 /// | Name | Default | Meaning | Range |
 /// |---|---|---|---|
 /// | `units` | 100 | reservoir neurons N | 1 ..= 4000 |
-/// | `leak_rate` | 0.3 | λ in x(n) = λ·tanh(·) + (1−λ)·x(n−1) | (0, 1] |
+/// | `leak_rate` | 0.3 | λ in x(n) = λ·tanh(·) + (1−λ)·x(n−1) | [1e-6, 1] |
 /// | `spectral_radius` | 0.95 | largest eigenvalue modulus of W after scaling | (0, 10] |
 /// | `input_scaling` | 1.0 | W_in entries uniform in ±input_scaling | (0, 100] |
 /// | `input_connectivity` | 0.2 | input → reservoir density, read per `sparsity_convention` | [0, 1] |
@@ -83,7 +83,11 @@ impl Default for ReservoirParams {
 }
 
 /// Maximum reservoir size accepted by [`ReservoirParams::check`].
-pub const MAX_UNITS: usize = 4000;
+pub const MAX_UNITS: usize = crate::limits::UNITS;
+
+/// The smallest leak rate: below it 1 − λ rounds to 1 in the reservoir's f32, and the
+/// state would never move.
+pub const MIN_LEAK_RATE: f64 = 1e-6;
 
 fn in_range(name: &'static str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Result<()> {
     let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
@@ -93,7 +97,7 @@ fn in_range(name: &'static str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Resu
         let l = if lo_open { "(" } else { "[" };
         Err(Error::param(
             name,
-            v,
+            crate::error::number(v),
             format!("must be a number in {l}{lo}, {hi}]"),
         ))
     }
@@ -109,7 +113,7 @@ impl ReservoirParams {
                 format!("must be between 1 and {MAX_UNITS}"),
             ));
         }
-        in_range("leak_rate", self.leak_rate, 0.0, 1.0, true)?;
+        in_range("leak_rate", self.leak_rate, MIN_LEAK_RATE, 1.0, false)?;
         in_range("spectral_radius", self.spectral_radius, 0.0, 10.0, true)?;
         in_range("input_scaling", self.input_scaling, 0.0, 100.0, true)?;
         in_range(

@@ -64,6 +64,25 @@ impl BenchCase {
             units,
             ..Default::default()
         };
+        p.check()?;
+        if steps > crate::limits::STEPS {
+            return Err(crate::Error::param(
+                "steps",
+                steps,
+                format!("must be at most {}", crate::limits::STEPS),
+            ));
+        }
+        if steps.saturating_mul(units) > crate::limits::STATES {
+            return Err(crate::Error::param(
+                "steps",
+                steps,
+                format!(
+                    "× units = {} states; at most {} are kept",
+                    steps.saturating_mul(units),
+                    crate::limits::STATES
+                ),
+            ));
+        }
         Ok(Self {
             data: synthetic(steps),
             reservoir: Reservoir::new(&p, 8)?,

@@ -433,8 +433,16 @@ impl Simulator {
 
     /// Simulates `seconds` of walking.
     pub fn run(&mut self, seconds: f64) -> Result<Vec<Sample>> {
-        if !(seconds.is_finite() && seconds > 0.0 && seconds <= 24.0 * 3600.0) {
-            return Err(Error::param("seconds", seconds, "must be in (0, 86400]"));
+        let most = crate::limits::SIM_SAMPLES as f64 * self.params.sample_period;
+        if !(seconds.is_finite() && seconds > 0.0 && seconds <= most) {
+            return Err(Error::param(
+                "seconds",
+                seconds,
+                format!(
+                    "must be in (0, {most}]: at most {} samples, whose log a parser can read back",
+                    crate::limits::SIM_SAMPLES
+                ),
+            ));
         }
         let n = (seconds / self.params.sample_period).round() as usize;
         (0..n).map(|_| self.sample()).collect()
