@@ -180,7 +180,7 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
         ),
         (
             Box::new(|v| v["input_norm"]["scale"][0] = 0.0.into()),
-            "input scaling has a non-finite or zero value",
+            "input scaling: invalid scale = 0: of column 0 must be between 1e-12",
         ),
         (
             Box::new(|v| {

@@ -106,6 +106,20 @@ fn bad_file_is_a_js_error_and_keeps_state() {
         get(&e, "message").as_string().as_deref(),
         Some("huge.csv: is larger than the 256 MB a log may have (5000000000 bytes)")
     );
+    // Model files have their own limit, read by the page from the core as every limit is.
+    let e: JsValue = s.check_model_size("m.json", 5e9).unwrap_err().into();
+    assert_eq!(
+        get(&e, "message").as_string().as_deref(),
+        Some(
+            "model file m.json: is larger than the 32 MB a model file may have (5000000000 bytes)"
+        )
+    );
+    let limits = WasmSession::limits().unwrap();
+    assert_eq!(
+        get(&limits, "model_bytes").as_f64(),
+        Some(32.0 * 1024.0 * 1024.0)
+    );
+    assert_eq!(get(&limits, "inputs").as_f64(), Some(500.0));
 }
 
 #[wasm_bindgen_test]

@@ -25,9 +25,20 @@ pub fn variance(v: &[f64]) -> f64 {
     v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / n
 }
 
-/// MSE divided by the variance of the truth.
+/// MSE divided by the variance of the truth; NaN (undefined) when the truth is constant.
 pub fn nmse(pred: &[f64], truth: &[f64]) -> f64 {
-    mse(pred, truth) / variance(truth)
+    ratio(mse(pred, truth), variance(truth))
+}
+
+/// a / b, NaN unless b is positive and the quotient finite: a score is a number or undefined,
+/// never ±inf.
+fn ratio(a: f64, b: f64) -> f64 {
+    let q = a / b;
+    if b > 0.0 && q.is_finite() {
+        q
+    } else {
+        f64::NAN
+    }
 }
 
 /// Pearson correlation coefficient; NaN when either side is constant.
@@ -45,7 +56,8 @@ pub fn pearson_r(a: &[f64], b: &[f64]) -> f64 {
         saa += (x - ma) * (x - ma);
         sbb += (y - mb) * (y - mb);
     }
-    sab / (saa * sbb).sqrt()
+    // Rounding can carry |r| a hair past 1.
+    ratio(sab, (saa * sbb).sqrt()).clamp(-1.0, 1.0)
 }
 
 /// Scores of one output channel.
@@ -75,7 +87,7 @@ pub fn score_columns(pred: &[f64], truth: &[f64], names: &[String], scale: &[f64
             Scores {
                 name: names[c].clone(),
                 mse: e,
-                nmse: e / variance(&t),
+                nmse: ratio(e, variance(&t)),
                 pearson_r: pearson_r(&p, &t),
                 rmse: e.sqrt() * scale.get(c).copied().unwrap_or(1.0),
             }

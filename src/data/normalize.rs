@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::limits::MAGNITUDE;
 
 /// How columns are scaled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -14,6 +15,11 @@ pub enum Scaling {
     /// (v − mean) / sd.
     ZScore,
 }
+
+/// The smallest scale a column gets, relative to its offset (at least 1): below it the
+/// column is taken as constant and scaled by 1. It keeps normalised values of any log value
+/// (at most [`MAGNITUDE`] in size) finite in f32.
+pub const MIN_SCALE: f64 = 1e-12;
 
 /// A fitted per-column affine map v ↦ (v − offset) / scale.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -59,13 +65,49 @@ impl Normalizer {
                 )));
             }
             offset[c] = o;
-            scale[c] = if s > 1e-12 * o.abs().max(1.0) { s } else { 1.0 };
+            scale[c] = if s > MIN_SCALE * o.abs().max(1.0) {
+                s
+            } else {
+                1.0
+            };
         }
         Ok(Self {
             scaling,
             offset,
             scale,
         })
+    }
+
+    /// Checks a normaliser read from a file: `width` columns, offsets within
+    /// [`MAGNITUDE`], scales positive and between [`MIN_SCALE`] and twice [`MAGNITUDE`].
+    pub fn validate(&self, width: usize) -> Result<()> {
+        if self.offset.len() != width || self.scale.len() != width {
+            return Err(Error::Shape(format!(
+                "scaling has {} offsets and {} scales, expected {width}",
+                self.offset.len(),
+                self.scale.len()
+            )));
+        }
+        for (c, (&o, &s)) in self.offset.iter().zip(&self.scale).enumerate() {
+            if !(o.is_finite() && o.abs() <= MAGNITUDE) {
+                return Err(Error::param(
+                    "offset",
+                    crate::error::number(o),
+                    format!("of column {c} must be finite and within ±{MAGNITUDE:e}"),
+                ));
+            }
+            if !(MIN_SCALE..=2.0 * MAGNITUDE).contains(&s) {
+                return Err(Error::param(
+                    "scale",
+                    crate::error::number(s),
+                    format!(
+                        "of column {c} must be between {MIN_SCALE:e} and {:e}",
+                        2.0 * MAGNITUDE
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Number of columns.

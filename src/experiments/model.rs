@@ -9,6 +9,8 @@ use crate::data::log::ColumnMapping;
 use crate::data::normalize::Normalizer;
 use crate::error::{Error, Result};
 use crate::esn::{LinearMap, Reservoir};
+use crate::limits::{INPUTS, MODEL_BYTES, TARGETS, list_names};
+use wildmatch::WildMatch;
 
 /// The `format` field of every model file.
 pub const FORMAT: &str = "echoleg-model";
@@ -50,8 +52,10 @@ pub struct ModelFile {
     /// How the columns of a log were mapped when the model was trained.
     pub mapping: ColumnMapping,
     /// Input names, in order.
+    #[serde(deserialize_with = "crate::limits::bounded::<_, _, INPUTS>")]
     pub input_names: Vec<String>,
     /// Target names, in order.
+    #[serde(deserialize_with = "crate::limits::bounded::<_, _, TARGETS>")]
     pub target_names: Vec<String>,
     /// Input scaling.
     pub input_norm: Normalizer,
@@ -86,20 +90,36 @@ pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
     })
 }
 
-/// Reads and validates a model file; `name` is used in errors.
+/// The two fields read before the rest, so that a file of another kind or version gets a
+/// message saying so; every other field is skipped unparsed.
+#[derive(Deserialize)]
+struct Head {
+    format: Option<serde_json::Value>,
+    version: Option<serde_json::Value>,
+}
+
+/// Reads and validates a model file; `name` is used in errors. Every size in it is checked
+/// against [`crate::limits`] before the reservoir it describes is built.
 pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
     let err = |message: String| Error::Model {
         file: name.to_string(),
         message,
     };
-    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-        err(format!(
-            "is not JSON (line {}, column {}): {e}",
-            e.line(),
-            e.column()
-        ))
-    })?;
-    match value.get("format").and_then(|v| v.as_str()) {
+    check_size(name, text.len() as u64)?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let json_err = |e: serde_json::Error| {
+        if e.is_syntax() || e.is_eof() {
+            err(format!(
+                "is not JSON (line {}, column {}): {e}",
+                e.line(),
+                e.column()
+            ))
+        } else {
+            err(format!("has a bad field: {e}"))
+        }
+    };
+    let head: Head = serde_json::from_str(text).map_err(json_err)?;
+    match head.format.as_ref().and_then(|v| v.as_str()) {
         Some(FORMAT) => {}
         _ => {
             return Err(err(format!(
@@ -107,7 +127,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             )));
         }
     }
-    match value.get("version") {
+    match head.version {
         Some(v) if v.as_u64() == Some(u64::from(VERSION)) => {}
         Some(v) => {
             return Err(err(format!(
@@ -120,8 +140,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             )));
         }
     }
-    let f: ModelFile =
-        serde_json::from_value(value).map_err(|e| err(format!("has a bad field: {e}")))?;
+    let f: ModelFile = serde_json::from_str(text).map_err(json_err)?;
     f.config.reservoir.check().map_err(|e| err(e.to_string()))?;
     f.config.readout.check().map_err(|e| err(e.to_string()))?;
     let (ni, nt) = (f.input_names.len(), f.target_names.len());
@@ -135,15 +154,23 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
                 norm.offset.len()
             )));
         }
-        if norm
-            .offset
+        norm.validate(n)
+            .map_err(|e| err(format!("{what} scaling: {e}")))?;
+    }
+    // The mapping is what the session maps the next files with: it must pick the columns
+    // the model was trained on.
+    for (role, patterns, names) in [
+        ("input", &f.mapping.inputs, &f.input_names),
+        ("target", &f.mapping.targets, &f.target_names),
+    ] {
+        let globs: Vec<WildMatch> = patterns
             .iter()
-            .chain(&norm.scale)
-            .any(|v| !v.is_finite())
-            || norm.scale.contains(&0.0)
-        {
+            .map(|p| WildMatch::new_case_insensitive(p.trim()))
+            .collect();
+        if let Some(n) = names.iter().find(|n| !globs.iter().any(|g| g.matches(n))) {
             return Err(err(format!(
-                "{what} scaling has a non-finite or zero value"
+                "its mapping's {role}s ({}) do not pick its {role} '{n}'",
+                list_names(patterns)
             )));
         }
     }
@@ -186,4 +213,18 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
         },
         f.mapping,
     ))
+}
+
+/// Refuses a model file of more than [`MODEL_BYTES`] by name, before it is read.
+pub fn check_size(name: &str, bytes: u64) -> Result<()> {
+    if bytes > MODEL_BYTES as u64 {
+        return Err(Error::Model {
+            file: name.to_string(),
+            message: format!(
+                "is larger than the {} a model file may have ({bytes} bytes)",
+                crate::limits::mib(MODEL_BYTES)
+            ),
+        });
+    }
+    Ok(())
 }

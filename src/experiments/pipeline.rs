@@ -86,6 +86,10 @@ pub struct EvalEntry {
     pub pearson_r: f64,
     /// Per-target scores (RMSE in original units).
     pub targets: Vec<Scores>,
+    /// What makes these scores less than they seem (a constant target, scored rows that
+    /// were also trained on), each one sentence; printed by the CLI, carried by `--json`.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// Number of training rows for a split fraction.
@@ -94,6 +98,33 @@ pub fn split_point(len: usize, split: f64) -> Result<usize> {
         return Err(Error::param("split", split, "must be in (0, 1]"));
     }
     Ok(((len as f64) * split).floor() as usize)
+}
+
+/// Refuses a value a log could not have held (non-finite, or beyond
+/// [`limits::MAGNITUDE`](crate::limits::MAGNITUDE)), naming the data, sample and column:
+/// datasets built in code skip the parser's checks.
+fn check_values(data: &Dataset, values: &[f64], names: &[String], role: &str) -> Result<()> {
+    let w = names.len().max(1);
+    match values
+        .iter()
+        .position(|v| !(v.is_finite() && v.abs() <= crate::limits::MAGNITUDE))
+    {
+        Some(i) => Err(Error::Numerical(format!(
+            "{}: sample {}, {role} '{}' is {}, not a finite number within ±{:e}",
+            data.name,
+            i / w,
+            names[i % w],
+            crate::error::number(values[i]),
+            crate::limits::MAGNITUDE
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The first column of T × `width` rows whose values are all equal.
+fn constant_column(values: &[f64], width: usize) -> Option<usize> {
+    let first = values.get(..width)?;
+    (0..width).find(|&c| values.iter().skip(c).step_by(width).all(|v| *v == first[c]))
 }
 
 /// Fault windows for `data`, in normalised input units, applied to a copy of `inputs`.
@@ -142,16 +173,12 @@ impl SoftSensor {
             .data;
         let ni = first.input_names.len();
         let nt = first.target_names.len();
-        let mut train_inputs = Vec::new();
-        let mut train_targets = Vec::new();
-        for p in parts {
-            if p.data.input_names != first.input_names || p.data.target_names != first.target_names
-            {
-                return Err(Error::Mapping {
-                    file: p.data.name.clone(),
-                    message: format!("maps other columns than {}", first.name),
-                });
-            }
+        let parts: Vec<(TrainPart<'_>, std::borrow::Cow<'_, Dataset>)> = parts
+            .iter()
+            .map(|p| Ok((*p, p.data.aligned(&first.input_names, &first.target_names)?)))
+            .collect::<Result<_>>()?;
+        let mut learned = 0;
+        for (p, _) in &parts {
             if p.train_end <= washout || p.train_end > p.data.len() {
                 return Err(Error::NotEnoughData(format!(
                     "{}: training needs more than washout = {washout} samples, has {} of {}",
@@ -160,11 +187,39 @@ impl SoftSensor {
                     p.data.len()
                 )));
             }
-            train_inputs.extend_from_slice(&p.data.inputs[..p.train_end * ni]);
-            train_targets.extend_from_slice(&p.data.targets[..p.train_end * nt]);
+            learned += p.train_end - washout;
         }
+        let features = config.reservoir.units
+            + if config.readout.direct_inputs { ni } else { 0 }
+            + usize::from(config.readout.bias);
+        if learned < features {
+            return Err(Error::NotEnoughData(format!(
+                "{}: {learned} training samples after the washout of {washout}; a readout of \
+                 {features} weights per target needs at least {features}",
+                first.name
+            )));
+        }
+        let rows = |p: &(TrainPart<'_>, std::borrow::Cow<'_, Dataset>),
+                    v: fn(&Dataset) -> &[f64],
+                    w: usize| { v(&p.1)[..p.0.train_end * w].to_vec() };
+        let train_inputs: Vec<f64> = parts
+            .iter()
+            .flat_map(|p| rows(p, |d| &d.inputs, ni))
+            .collect();
+        let train_targets: Vec<f64> = parts
+            .iter()
+            .flat_map(|p| rows(p, |d| &d.targets, nt))
+            .collect();
+        check_values(first, &train_inputs, &first.input_names, "input")?;
+        check_values(first, &train_targets, &first.target_names, "target")?;
         let input_norm = Normalizer::fit(&train_inputs, ni, config.scaling)?;
         let target_norm = Normalizer::fit(&train_targets, nt, config.scaling)?;
+        if let Some(c) = constant_column(&train_targets, nt) {
+            return Err(Error::NotEnoughData(format!(
+                "{}: target '{}' is constant ({}) over the training rows: there is nothing to learn",
+                first.name, first.target_names[c], train_targets[c]
+            )));
+        }
         drop((train_inputs, train_targets));
         let reservoir = Reservoir::new(&config.reservoir, ni)?;
         let mut sensor = SoftSensor {
@@ -185,7 +240,8 @@ impl SoftSensor {
         let f = sensor.feature_count();
         let mut readout = Readout::new(&config.readout, f, nt)?;
         let mut runs = Vec::with_capacity(parts.len());
-        for p in parts {
+        let mut before = 0;
+        for (p, _) in &parts {
             let windows: Vec<FaultWindow> = p
                 .faults
                 .iter()
@@ -196,10 +252,24 @@ impl SoftSensor {
                 })
                 .collect();
             let run = sensor.harvest(p.data, &windows)?;
-            readout.partial_fit(
-                &run.features[washout * f..p.train_end * f],
-                &run.truth[washout * nt..p.train_end * nt],
-            )?;
+            readout
+                .partial_fit(
+                    &run.features[washout * f..p.train_end * f],
+                    &run.truth[washout * nt..p.train_end * nt],
+                )
+                .map_err(|e| match e {
+                    // The readout counts samples over every part; the user counts rows.
+                    Error::RlsDiverged { step, reason } => Error::File {
+                        file: p.data.name.clone(),
+                        message: format!(
+                            "RLS diverged at sample {} (data row {}): {reason}",
+                            washout + step - before,
+                            washout + step - before + 2
+                        ),
+                    },
+                    other => other,
+                })?;
+            before += p.train_end - washout;
             runs.push(run);
         }
         sensor.readout = readout.finish()?;
@@ -222,9 +292,24 @@ impl SoftSensor {
     /// Resets the reservoir and runs it over `data` with `windows` applied to the
     /// normalised inputs; fills everything but the prediction.
     pub fn harvest(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
-        self.check_columns(data)?;
+        let data = &*data.aligned(&self.input_names, &self.target_names)?;
         let ni = self.input_names.len();
         let inputs = faulted(&self.input_norm.transform(&data.inputs), ni, windows)?;
+        // The reservoir runs in f32: a value beyond its range would turn every later state
+        // into NaN. Parsed logs and checked model files cannot get here; data built in
+        // code can.
+        if let Some(i) = inputs
+            .iter()
+            .position(|v| !(v.is_finite() && v.abs() <= f64::from(f32::MAX)))
+        {
+            return Err(Error::Numerical(format!(
+                "{}: sample {}, input '{}' normalises to {}, beyond what the reservoir's f32 can hold",
+                data.name,
+                i / ni.max(1),
+                self.input_names[i % ni.max(1)],
+                crate::error::number(inputs[i])
+            )));
+        }
         let truth = self.target_norm.transform(&data.targets);
         self.reservoir.reset();
         let states = self.reservoir.harvest(&inputs)?;
@@ -251,24 +336,6 @@ impl SoftSensor {
         Ok(run)
     }
 
-    fn check_columns(&self, data: &Dataset) -> Result<()> {
-        if data.input_names.len() != self.input_names.len()
-            || data.target_names.len() != self.target_names.len()
-        {
-            return Err(Error::Mapping {
-                file: data.name.clone(),
-                message: format!(
-                    "has {} inputs and {} targets mapped; the model takes {} and {}",
-                    data.input_names.len(),
-                    data.target_names.len(),
-                    self.input_names.len(),
-                    self.target_names.len()
-                ),
-            });
-        }
-        Ok(())
-    }
-
     /// Scores rows `from .. to` of a run.
     pub fn score(&self, name: &str, run: &Run, from: usize, to: usize) -> EvalEntry {
         let nt = self.target_names.len();
@@ -280,9 +347,21 @@ impl SoftSensor {
             &self.target_names,
             &self.target_norm.scale,
         );
+        let warnings = targets
+            .iter()
+            .filter(|t| !(t.nmse.is_finite() && t.pearson_r.is_finite()))
+            .map(|t| {
+                format!(
+                    "{name}: target '{}' is constant over the {} scored samples: its NMSE and R are undefined (null) and left out of the means",
+                    t.name,
+                    to - from
+                )
+            })
+            .collect();
         EvalEntry {
             name: name.to_string(),
             samples: to - from,
+            warnings,
             mse: metrics::mean_of(&targets, |s| s.mse),
             nmse: metrics::mean_of(&targets, |s| s.nmse),
             pearson_r: metrics::mean_of(&targets, |s| s.pearson_r),
@@ -379,8 +458,19 @@ impl LiveSensor {
                 ))
             })?;
         }
-        if let Some(v) = self.u.iter().find(|v| !v.is_finite()) {
-            return Err(Error::Numerical(format!("live input {v} is not finite")));
+        // Refused before the step, so that one bad row cannot leave the state NaN for good.
+        if let Some((i, v)) = self
+            .u
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && v.abs() <= crate::limits::MAGNITUDE))
+        {
+            return Err(Error::Numerical(format!(
+                "live input '{}' = {} is not a finite number within ±{:e}; the sample is skipped",
+                self.sensor.input_names[i],
+                crate::error::number(*v),
+                crate::limits::MAGNITUDE
+            )));
         }
         self.sensor.input_norm.apply(&mut self.u);
         for &d in dead {
@@ -520,6 +610,12 @@ pub fn evaluate(
     config: &TrainConfig,
 ) -> Result<Vec<EvalEntry>> {
     let end = split_point(train.len(), split)?;
+    if end >= train.len() && tests.is_empty() {
+        return Err(Error::NotEnoughData(format!(
+            "{}: nothing to score: split {split} leaves no held-out tail and no test logs are given",
+            train.name
+        )));
+    }
     let (mut sensor, run) = SoftSensor::train(train, end, config, &[])?;
     let mut out = Vec::new();
     if end < train.len() {
@@ -532,7 +628,14 @@ pub fn evaluate(
     }
     for t in tests {
         let r = sensor.run(t, &[])?;
-        out.push(sensor.score(&t.name, &r, config.reservoir.washout, t.len()));
+        let mut e = sensor.score(&t.name, &r, config.reservoir.washout, t.len());
+        if t.name == train.name || (t.inputs == train.inputs && t.targets == train.targets) {
+            e.warnings.push(format!(
+                "{}: is also the training log: its first {end} samples were learned, so its scores are not held out",
+                t.name
+            ));
+        }
+        out.push(e);
     }
     Ok(out)
 }

@@ -345,6 +345,15 @@ impl Session {
         if data.is_empty() {
             return Err(Error::NotReady("load a log first".into()));
         }
+        let rows: usize = data.iter().map(|(d, _)| d.len()).sum();
+        let units = self.config.reservoir.units;
+        if rows.saturating_mul(units) > crate::limits::STATES {
+            return Err(Error::NotEnoughData(format!(
+                "training would keep {rows} rows × {units} units = {} reservoir states; a session keeps at most {}: use fewer rows (turn files off) or fewer units",
+                rows.saturating_mul(units),
+                crate::limits::STATES
+            )));
+        }
         let ends: Vec<(usize, usize)> = data
             .iter()
             .map(|(d, r)| self.held_out(d, *r))
@@ -654,7 +663,7 @@ impl Session {
         let n = self.sensor()?.reservoir.units();
         let h = self.harvested(name)?;
         let t = h.run.states.len() / n;
-        let (a, b) = (from.min(t), (from + count).min(t));
+        let (a, b) = (from.min(t), from.saturating_add(count).min(t));
         Ok(h.run.states[a * n..b * n]
             .iter()
             .map(|&v| f64::from(v))
@@ -680,7 +689,12 @@ impl Session {
         let (mut sensor, mapping) = model::load(name, text)?;
         let mut harvested = Vec::new();
         for f in self.files.iter().filter(|f| f.role != Role::Off) {
-            let mut d = f.table.dataset(&mapping)?;
+            // The columns the model was trained on, by name, whatever order a file has.
+            let mut d = f.table.dataset_named(
+                &sensor.input_names,
+                &sensor.target_names,
+                mapping.terrain.as_deref(),
+            )?;
             if d.terrain.is_none() {
                 d.terrain = f.terrain.map(|t| vec![t; d.len()]);
             }

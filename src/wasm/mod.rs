@@ -60,6 +60,18 @@ impl WasmSession {
         crate::data::log::check_size(name, bytes as u64).map_err(js_err)
     }
 
+    /// Refuses, with the message `importModel` would give, a model file of `bytes` bytes
+    /// that is over the size limit; call it with a file's size before reading the file.
+    #[wasm_bindgen(js_name = checkModelSize)]
+    pub fn check_model_size(&self, name: &str, bytes: f64) -> Result<(), JsError> {
+        crate::experiments::model::check_size(name, bytes as u64).map_err(js_err)
+    }
+
+    /// Every budget the core enforces (`crate::limits::Limits`), for the page's fields.
+    pub fn limits() -> Result<JsValue, JsError> {
+        to_js(&crate::limits::LIMITS)
+    }
+
     /// Removes a loaded file.
     #[wasm_bindgen(js_name = removeFile)]
     pub fn remove_file(&mut self, name: &str) -> Result<(), JsError> {

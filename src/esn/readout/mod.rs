@@ -30,7 +30,8 @@ pub struct LinearMap {
 impl LinearMap {
     /// Checks sizes and finiteness (used when a model file is read).
     pub fn validate(&self) -> Result<()> {
-        if self.weights.len() != self.features * self.outputs || self.bias.len() != self.outputs {
+        let size = self.features.checked_mul(self.outputs);
+        if size != Some(self.weights.len()) || self.bias.len() != self.outputs {
             return Err(Error::Shape(format!(
                 "readout of {} outputs × {} features has {} weights and {} biases",
                 self.outputs,
@@ -43,9 +44,20 @@ impl LinearMap {
             .weights
             .iter()
             .chain(&self.bias)
-            .position(|v| !v.is_finite())
+            .position(|v| !(v.is_finite() && v.abs() <= crate::limits::MAGNITUDE))
         {
-            return Err(Error::Numerical(format!("readout value {i} is not finite")));
+            let v = self
+                .weights
+                .iter()
+                .chain(&self.bias)
+                .nth(i)
+                .copied()
+                .unwrap_or(f64::NAN);
+            return Err(Error::Numerical(format!(
+                "readout value {i} is {}, not a finite number within ±{:e}",
+                crate::error::number(v),
+                crate::limits::MAGNITUDE
+            )));
         }
         Ok(())
     }
