@@ -1,15 +1,17 @@
 //! The command line's subcommands: evaluate, simulate, reproduce, bench.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use echoleg::data::log::{ColumnMapping, Dataset, Table};
+use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size};
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::experiments::bench::BenchCase;
 use echoleg::experiments::{EvalEntry, TrainConfig, evaluate};
+use echoleg::limits::LOG_BYTES;
 use echoleg::sim::{SimParams, Simulator};
 use echoleg::{Error, Result};
 
@@ -119,6 +121,24 @@ enum Command {
     },
 }
 
+/// `println!` that ends the program quietly when stdout is closed (`echoleg … | head`),
+/// where `println!` would panic.
+macro_rules! outln {
+    ($($t:tt)*) => { out(format_args!($($t)*)) };
+}
+
+fn out(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    if let Err(e) = o.write_fmt(args).and_then(|()| o.write_all(b"\n")) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("echoleg: cannot write the output: {e}");
+        std::process::exit(1);
+    }
+}
+
 /// The error for a file that cannot be read or written.
 fn io_error(path: &Path, verb: &str, e: std::io::Error) -> Error {
     Error::File {
@@ -127,8 +147,47 @@ fn io_error(path: &Path, verb: &str, e: std::io::Error) -> Error {
     }
 }
 
+/// Reads at most `limit` bytes of `reader`; more is refused by `check` (which names the
+/// file and the limit), so a huge file or stream never costs more than the limit.
+fn read_capped(
+    path: &Path,
+    reader: impl Read,
+    limit: usize,
+    check: fn(&str, u64) -> Result<()>,
+) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    reader
+        .take(limit as u64 + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| io_error(path, "read", e))?;
+    check(&path.display().to_string(), out.len() as u64)?;
+    Ok(out)
+}
+
+/// A file's bytes, refused by its size before it is read when it is a plain file (a pipe
+/// or a device is read up to the limit).
+fn read_limited(path: &Path, limit: usize, check: fn(&str, u64) -> Result<()>) -> Result<Vec<u8>> {
+    let f = std::fs::File::open(path).map_err(|e| io_error(path, "read", e))?;
+    let meta = f.metadata().map_err(|e| io_error(path, "read", e))?;
+    if meta.is_file() {
+        check(&path.display().to_string(), meta.len())?;
+    }
+    read_capped(path, f, limit, check)
+}
+
+/// A log's bytes, unpacked when its name ends in `.gz` (what it unpacks to counts).
 fn read_file(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| io_error(path, "read", e))
+    if path.extension().is_some_and(|e| e == "gz") {
+        let packed = read_limited(path, LOG_BYTES, check_size)?;
+        read_capped(
+            path,
+            flate2::read::GzDecoder::new(packed.as_slice()),
+            LOG_BYTES,
+            check_size,
+        )
+    } else {
+        read_limited(path, LOG_BYTES, check_size)
+    }
 }
 
 fn write_file(path: &Path, text: &str) -> Result<()> {
@@ -143,16 +202,8 @@ fn read_dataset(path: &Path, mapping: &ColumnMapping) -> Result<Dataset> {
 fn read_log(dir: &Path, name: &str) -> Result<Table> {
     let plain = dir.join(format!("{name}.csv"));
     let gz = dir.join(format!("{name}.csv.gz"));
-    let (path, bytes) = if plain.exists() {
-        let bytes = read_file(&plain)?;
-        (plain, bytes)
-    } else {
-        let raw = read_file(&gz)?;
-        let mut out = Vec::new();
-        std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(raw.as_slice()), &mut out)
-            .map_err(|e| io_error(&gz, "read", e))?;
-        (gz, out)
-    };
+    let path = if plain.exists() { plain } else { gz };
+    let bytes = read_file(&path)?;
     Table::parse(&path.display().to_string(), &bytes)
 }
 
@@ -204,33 +255,44 @@ fn reproduce(
     if json {
         let mut v = serde_json::to_value(&report).map_err(|e| Error::Numerical(e.to_string()))?;
         v["timings"] = serde_json::json!({ "rls_ms": rls_ms, "ridge_ms": ridge_ms, "total_s": timings.total_s });
-        println!("{v}");
+        outln!("{v}");
     } else {
         for e in &report.table2 {
-            println!(
+            outln!(
                 "table2 train_faults={} test_faults={}: mse {:.4} ± {:.4}, R {:.3}",
-                e.train_faults, e.test_faults, e.mse_mean, e.mse_std, e.pearson_r
+                e.train_faults,
+                e.test_faults,
+                e.mse_mean,
+                e.mse_std,
+                e.pearson_r
             );
         }
         for e in &report.terrain {
-            println!(
+            outln!(
                 "terrain {}: accuracy {:.3} ({} windows)",
-                e.case, e.accuracy, e.windows
+                e.case,
+                e.accuracy,
+                e.windows
             );
         }
         for e in &report.inputs {
-            println!(
+            outln!(
                 "inputs {} joints: nmse flat {:.4}, uphill {:.4}, downhill {:.4}",
-                e.joints, e.nmse.flat, e.nmse.uphill, e.nmse.downhill
+                e.joints,
+                e.nmse.flat,
+                e.nmse.uphill,
+                e.nmse.downhill
             );
         }
         for e in &report.baselines {
-            println!(
+            outln!(
                 "baseline {}: mse {:.4}, R {:.3}",
-                e.name, e.mse, e.pearson_r
+                e.name,
+                e.mse,
+                e.pearson_r
             );
         }
-        println!(
+        outln!(
             "rls {rls_ms:.0} ms, ridge {ridge_ms:.0} ms; total {:.1} s",
             timings.total_s
         );
@@ -239,19 +301,32 @@ fn reproduce(
 }
 
 fn print_table(results: &[EvalEntry]) {
-    println!(
+    outln!(
         "{:<48} {:>8} {:>10} {:>10} {:>8}",
-        "data", "samples", "mse", "nmse", "R"
+        "data",
+        "samples",
+        "mse",
+        "nmse",
+        "R"
     );
     for r in results {
-        println!(
+        outln!(
             "{:<48} {:>8} {:>10.5} {:>10.5} {:>8.4}",
-            r.name, r.samples, r.mse, r.nmse, r.pearson_r
+            r.name,
+            r.samples,
+            r.mse,
+            r.nmse,
+            r.pearson_r
         );
         for t in &r.targets {
-            println!(
+            outln!(
                 "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}   rmse {:.4}",
-                t.name, "", t.mse, t.nmse, t.pearson_r, t.rmse
+                t.name,
+                "",
+                t.mse,
+                t.nmse,
+                t.pearson_r,
+                t.rmse
             );
         }
     }
@@ -287,15 +362,15 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
         "harvest_ms": harvest_ms, "ridge_ms": ridge_ms, "rls_ms": rls_ms,
     });
     if json {
-        println!("{out}");
+        outln!("{out}");
     } else {
         // ReservoirPy 0.4.2 on this machine (FACTS.md), N = 100, 25 000 steps.
-        println!("N = {units}, T = {steps} (median of {runs})");
-        println!("harvest {harvest_ms:9.2} ms   (ReservoirPy, N=100/25k: 320 ms)");
-        println!("ridge   {ridge_ms:9.2} ms   (ReservoirPy, N=100/25k: 15 ms)");
-        println!("ridge   {ridge_two_ms:9.2} ms   on two threads");
-        println!("rls     {rls_ms:9.2} ms   (ReservoirPy, N=100/25k: 1100 ms)");
-        println!("{out}");
+        outln!("N = {units}, T = {steps} (median of {runs})");
+        outln!("harvest {harvest_ms:9.2} ms   (ReservoirPy, N=100/25k: 320 ms)");
+        outln!("ridge   {ridge_ms:9.2} ms   (ReservoirPy, N=100/25k: 15 ms)");
+        outln!("ridge   {ridge_two_ms:9.2} ms   on two threads");
+        outln!("rls     {rls_ms:9.2} ms   (ReservoirPy, N=100/25k: 1100 ms)");
+        outln!("{out}");
     }
     Ok(())
 }
@@ -337,10 +412,17 @@ fn run(cli: Cli) -> Result<()> {
                 ..Default::default()
             };
             let results = evaluate(&train_set, split, &tests, &config)?;
+            let warnings: Vec<&String> = results.iter().flat_map(|r| &r.warnings).collect();
             if json {
-                println!("{}", serde_json::json!({ "results": results }));
+                outln!(
+                    "{}",
+                    serde_json::json!({ "results": results, "warnings": warnings })
+                );
             } else {
                 print_table(&results);
+            }
+            for w in &warnings {
+                eprintln!("echoleg: warning: {w}");
             }
             Ok(())
         }

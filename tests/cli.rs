@@ -1,0 +1,140 @@
+//! The command line against hostile files and arguments: refused by name and limit before
+//! the file is read, warnings printed and carried by `--json`, no panic on a closed pipe.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn echoleg(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_echoleg"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh folder under the target directory for this test's files.
+fn dir(test: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn p(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+const MAP: [&str; 4] = ["--inputs", "*_knee_tau", "--targets", "*_grf"];
+
+#[test]
+fn a_2_gb_file_is_refused_by_its_size_before_it_is_read() {
+    let d = dir("sparse");
+    let big = d.join("big.csv");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(2 << 30).unwrap(); // sparse: no disk, no time
+    let (ok, _, err) = echoleg(&[&["evaluate", "--train", p(&big)][..], &MAP].concat());
+    assert!(!ok);
+    assert_eq!(
+        err.trim(),
+        format!(
+            "echoleg: {}: is larger than the 256 MB a log may have (2147483648 bytes)",
+            big.display()
+        )
+    );
+}
+
+#[test]
+fn a_gzip_bomb_is_refused_by_what_it_unpacks_to() {
+    let d = dir("bomb");
+    let gz = d.join("flat.csv.gz");
+    let mut enc = flate2::write::GzEncoder::new(
+        std::fs::File::create(&gz).unwrap(),
+        flate2::Compression::fast(),
+    );
+    let zeros = vec![b'0'; 1 << 20];
+    for _ in 0..257 {
+        enc.write_all(&zeros).unwrap();
+    }
+    enc.finish().unwrap();
+    assert!(std::fs::metadata(&gz).unwrap().len() < 2 << 20);
+    let (ok, _, err) = echoleg(&["reproduce", "--seeds", "1", "--data", p(&d)]);
+    assert!(!ok);
+    assert_eq!(
+        err.trim(),
+        format!(
+            "echoleg: {}: is larger than the 256 MB a log may have (268435457 bytes)",
+            gz.display()
+        )
+    );
+}
+
+#[test]
+fn warnings_are_printed_and_carried_by_json() {
+    let d = dir("warn");
+    let log = d.join("walk.csv");
+    std::fs::write(&log, common::log(1500, 0.0)).unwrap();
+    let args = [
+        &["evaluate", "--train", p(&log), "--test", p(&log)][..],
+        &MAP,
+    ]
+    .concat();
+    let (ok, _, err) = echoleg(&args);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("echoleg: warning: ") && err.contains("is also the training log"),
+        "{err}"
+    );
+    let (ok, out, _) = echoleg(&[&args[..], &["--json"]].concat());
+    assert!(ok);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
+    assert_eq!(v["results"][1]["warnings"], v["warnings"]);
+    // --split 1 and no test logs: nothing to score is an error, not an empty table.
+    let (ok, out, err) =
+        echoleg(&[&["evaluate", "--train", p(&log), "--split", "1"][..], &MAP].concat());
+    assert!(!ok && out.is_empty(), "{out}");
+    assert!(err.contains("nothing to score"), "{err}");
+}
+
+#[test]
+fn arguments_beyond_the_limits_are_refused_not_aborted() {
+    let (ok, _, err) = echoleg(&["bench", "--steps", "20000000"]);
+    assert!(!ok);
+    assert_eq!(
+        err.trim(),
+        "echoleg: invalid steps = 20000000: must be at most 2000000"
+    );
+    let out = dir("sim").join("day.csv");
+    let (ok, _, err) = echoleg(&["simulate", "--seconds", "86400", "--out", p(&out)]);
+    assert!(!ok);
+    assert!(
+        err.starts_with("echoleg: invalid seconds = 86400: must be in (0, 36000]"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    let d = dir("pipe");
+    let log = d.join("walk.csv");
+    std::fs::write(&log, common::log(1500, 0.0)).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_echoleg"))
+        .args([&["evaluate", "--train", p(&log)][..], &MAP].concat())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // as `| head -0` would
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.status.success(), "{:?}: {err}", out.status);
+}
