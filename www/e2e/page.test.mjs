@@ -225,6 +225,80 @@ test('a malformed CSV shows an error naming file, row and column, and the result
   await page.close();
 });
 
+/** Writes `rows` rows of `line` under `header` to a file in the temp folder, in 1 MB chunks. */
+function writeRows(name, header, line, rows) {
+  const path = join(tmp, name);
+  const fd = openSync(path, 'w');
+  writeSync(fd, header + '\n');
+  const chunk = (line + '\n').repeat(Math.max(1, Math.floor((1 << 20) / (line.length + 1))));
+  const per = chunk.length / (line.length + 1);
+  let left = rows;
+  for (; left >= per; left -= per) writeSync(fd, chunk);
+  if (left > 0) writeSync(fd, (line + '\n').repeat(left));
+  closeSync(fd);
+  return path;
+}
+
+async function errorText(page, re) {
+  await page.waitForFunction((src) => new RegExp(src, 's').test(document.querySelector('[data-testid=error-message]')?.textContent ?? ''), re.source, { timeout: 120000 });
+  return page.getByTestId('error-message').textContent();
+}
+
+test('hostile files are refused fast and small, and the page stays trainable with its data and model', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const before = await allR(page);
+  const files = async () => page.locator('#file-list tr').count();
+  // A model of a million input names and 4 000 units: refused while it is read.
+  await page.locator('summary', { hasText: 'Keep' }).click();
+  const model = JSON.parse(await download(page, () => page.getByTestId('export-model').click()));
+  model.config.reservoir.units = 4000;
+  model.input_names = Array.from({ length: 1_000_000 }, (_, i) => `in${i}`);
+  writeFileSync(join(tmp, 'million.json'), JSON.stringify(model));
+  await page.getByTestId('import-model').setInputFiles(join(tmp, 'million.json'));
+  assert.match(await errorText(page, /million\.json/), /million\.json: has a bad field: a list of more than 500 entries/);
+  assert.deepEqual(await allR(page), before);
+  // A header of 100 000 columns (1.1 MB): refused by the column limit, not parsed for seconds.
+  const cols = Array.from({ length: 100_000 }, (_, i) => `c${i}`);
+  writeFileSync(join(tmp, 'wide.csv'), `${cols.join(',')}\n${cols.map(() => '1').join(',')}\n`);
+  await page.getByTestId('file-input').setInputFiles(join(tmp, 'wide.csv'));
+  assert.match(await errorText(page, /wide\.csv/), /wide\.csv: row 1 has 100000 columns; a log may have at most 10000/);
+  // 34 M text cells (68 MB): over the cell budget, refused by name and limit.
+  const cells = writeRows('cells.csv', 'a,b', 'x,y', 17 * 1024 * 1024);
+  await page.getByTestId('file-input').setInputFiles(cells);
+  assert.match(await errorText(page, /cells\.csv/), /cells\.csv: has more than \d+ data rows of 2 columns; a log may have at most 33554432 cells/);
+  assert.equal(await files(), 3);
+  assert.deepEqual(await allR(page), before);
+  // The same file again, cancelled while it loads: nothing is lost either.
+  await page.getByTestId('file-input').setInputFiles(cells);
+  await page.locator('#cancel-button').waitFor({ state: 'visible' });
+  await page.locator('#cancel-button').click();
+  await page.waitForFunction(() => /cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
+  assert.equal(await files(), 3);
+  assert.deepEqual(await allR(page), before);
+  // Should the Wasm module trap anyway, the worker is replaced and the state replayed.
+  // The worker is made to report a trap on its next request, as it does for a RuntimeError.
+  const worker = page.workers().at(-1);
+  await worker.evaluate(() => {
+    const real = self.onmessage;
+    self.onmessage = (e) => {
+      if (e.data.request.kind === 'train') {
+        self.onmessage = real;
+        self.postMessage({ kind: 'error', id: e.data.id, message: 'RuntimeError: unreachable', fatal: true });
+      } else real(e);
+    };
+  });
+  await page.getByTestId('train-button').click();
+  assert.match(await errorText(page, /restarted/), /Training: the ESN worker failed \(RuntimeError: unreachable\) and was restarted/);
+  assert.deepEqual(await allR(page), before);
+  assert.equal(await files(), 3);
+  await train(page);
+  assert.deepEqual(await allR(page), before);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: join(shots, 'hostile.png') });
+  await page.close();
+});
+
 async function download(page, click) {
   const [d] = await Promise.all([page.waitForEvent('download'), click()]);
   const path = join(tmp, d.suggestedFilename());

@@ -1,6 +1,8 @@
 /**
- * The page's handle on the worker: promise-based requests, progress callbacks, and a
- * Cancel that stops the worker and rebuilds its state from what the page keeps.
+ * The page's handle on the worker: promise-based requests, progress callbacks, a Cancel
+ * that stops the worker and rebuilds its state from what the page keeps, and the same
+ * rebuild after the Wasm module traps (out of memory, a panic), so that one hostile file
+ * never leaves the session unusable.
  */
 import type { Envelope, Request, Response, Snapshot, WasmUrls } from './protocol';
 
@@ -10,22 +12,50 @@ type Pending = {
   progress?: (f: number) => void;
 };
 
-/** What the page replays into a fresh worker after a Cancel. */
+/** What the page replays into a fresh worker after a Cancel or a crash. */
 export type Replay = () => Request[];
+
+/** A request that was stopped by Cancel. */
+export class Cancelled extends Error {
+  constructor() {
+    super('cancelled');
+    this.name = 'Cancelled';
+  }
+}
+
+/**
+ * A request during which the Wasm module trapped. The worker was replaced and the page's
+ * kept state (files, mapping, parameters, model) replayed into the new one before this
+ * error is thrown, so the session is as it was before the request.
+ */
+export class WorkerRestarted extends Error {
+  constructor(readonly cause: string) {
+    super(
+      `the ESN worker failed (${cause}) and was restarted; the files, mapping, parameters and model you had are restored`,
+    );
+    this.name = 'WorkerRestarted';
+  }
+}
 
 /** Requests to the ESN worker. */
 export class EsnClient {
   private worker: Worker;
   private nextId = 1;
   private pending = new Map<number, Pending>();
+  /** Settles once the current worker is started (and, after a rebuild, replayed). */
+  private ready: Promise<void> = Promise.resolve();
+  /** Set while a rebuild replays: a trap then fails the rebuild instead of starting another. */
+  private rebuilding = false;
 
   /**
    * @param make starts a worker (the single-file build inlines it)
    * @param wasmUrls where the worker loads the Wasm module from (it picks the build)
+   * @param replay the requests that rebuild the page's state in a fresh worker
    */
   constructor(
     private readonly make: () => Worker,
     private readonly wasmUrls: WasmUrls,
+    private readonly replay: Replay,
   ) {
     this.worker = this.start();
   }
@@ -42,17 +72,52 @@ export class EsnClient {
       }
       this.pending.delete(m.id);
       if (m.kind === 'ok') p.resolve({ snapshot: m.snapshot, value: m.value });
+      else if (m.fatal && !this.rebuilding) this.crashed(p, m.message);
       else p.reject(new Error(m.message));
     };
     w.onerror = (e) => {
-      for (const p of this.pending.values()) p.reject(new Error(`worker failed: ${e.message}`));
-      this.pending.clear();
+      e.preventDefault();
+      const first = this.pending.values().next().value;
+      if (first) this.crashed(first, e.message || 'the worker stopped');
     };
     return w;
   }
 
-  /** Sends a request; resolves with the session snapshot and the request's value. */
-  send(request: Request, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: unknown }> {
+  /** The module trapped: its instance is unusable, so it is replaced and the state replayed. */
+  private crashed(p: Pending, cause: string): void {
+    const others = [...this.pending.values()].filter((q) => q !== p);
+    this.pending.clear();
+    const rebuilt = this.rebuild();
+    rebuilt.then(
+      () => p.reject(new WorkerRestarted(cause)),
+      (e: unknown) => p.reject(new Error(`the ESN worker failed (${cause}) and could not be restarted: ${String(e)}`)),
+    );
+    const fail = (): void => others.forEach((q) => q.reject(new WorkerRestarted(cause)));
+    rebuilt.then(fail, fail);
+  }
+
+  /** A new worker with the page's state replayed; later requests wait for it. */
+  private rebuild(): Promise<Snapshot> {
+    this.worker.terminate();
+    this.worker = this.start();
+    this.rebuilding = true;
+    const done = (async () => {
+      try {
+        let last = (await this.post({ kind: 'init', wasmUrls: this.wasmUrls })).snapshot;
+        for (const r of this.replay()) last = (await this.post(r)).snapshot;
+        return last;
+      } finally {
+        this.rebuilding = false;
+      }
+    })();
+    this.ready = done.then(
+      () => undefined,
+      () => undefined,
+    );
+    return done;
+  }
+
+  private post(request: Request, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: unknown }> {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, progress });
@@ -61,22 +126,24 @@ export class EsnClient {
     });
   }
 
+  /** Sends a request; resolves with the session snapshot and the request's value. */
+  async send(request: Request, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: unknown }> {
+    await this.ready;
+    return this.post(request, progress, transfer);
+  }
+
   /** Loads the Wasm module in the worker; the value is the build it chose (`'strict'` or `'relaxed'`, see `WasmBuild` in wasm.ts). */
   init(): Promise<{ snapshot: Snapshot; value: unknown }> {
     return this.send({ kind: 'init', wasmUrls: this.wasmUrls });
   }
 
   /**
-   * Stops whatever the worker is doing (the pending requests fail with "cancelled"), starts
-   * a new one and replays `replay()` into it. Resolves with the rebuilt snapshot.
+   * Stops whatever the worker is doing (the pending requests fail with {@link Cancelled}),
+   * starts a new one and replays the page's state into it. Resolves with the rebuilt snapshot.
    */
-  async cancel(replay: Replay): Promise<Snapshot> {
-    this.worker.terminate();
-    for (const p of this.pending.values()) p.reject(new Error('cancelled'));
+  cancel(): Promise<Snapshot> {
+    for (const p of this.pending.values()) p.reject(new Cancelled());
     this.pending.clear();
-    this.worker = this.start();
-    let last = (await this.init()).snapshot;
-    for (const r of replay()) last = (await this.send(r)).snapshot;
-    return last;
+    return this.rebuild();
   }
 }

@@ -95,8 +95,14 @@ export function fmt(x: number | null | undefined, digits = 3): string {
   return x === null || x === undefined || !Number.isFinite(x) ? '—' : x.toFixed(digits);
 }
 
-function csvField(s: string): string {
-  return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+/**
+ * A CSV field: quoted when it holds a separator, a quote or a line break, and, when it
+ * starts like a formula (`=`, `+`, `-`, `@`, tab, CR), prefixed with `'` so that a
+ * spreadsheet shows a column name from a foreign log as text instead of running it.
+ */
+export function csvField(s: string): string {
+  const safe = /^[=+\-@\t\r]/.test(s) ? `'${s}` : s;
+  return /[",\n\r]/.test(safe) ? `"${safe.replace(/"/g, '""')}"` : safe;
 }
 
 /** Predictions of a view as CSV text: time, then actual and predicted per target. */

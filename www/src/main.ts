@@ -6,7 +6,7 @@
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 import { dataUrls, makeWorker, wasmUrls } from 'virtual:echoleg-assets';
-import { EsnClient } from './client';
+import { Cancelled, EsnClient, WorkerRestarted } from './client';
 import {
   JOINTS,
   LEGS,
@@ -45,7 +45,7 @@ let toggles: FaultToggles = {};
 let faultStart = 0;
 let busy = false;
 let userFilesSeen = false;
-const client = new EsnClient(makeWorker, wasmUrls);
+const client = new EsnClient(makeWorker, wasmUrls, replay);
 const grf = new GrfPlots($('grf-plots'), LEGS);
 const terrainPlot = new TerrainPlot($('terrain-plot'));
 
@@ -66,8 +66,13 @@ async function run<T>(what: string, f: () => Promise<T>): Promise<T | undefined>
     const v = await f();
     return v;
   } catch (e) {
-    const msg = e instanceof Error ? e.message : String(e);
-    if (msg !== 'cancelled') showError(`${what}: ${msg}`);
+    if (e instanceof Cancelled) return undefined;
+    if (e instanceof WorkerRestarted) {
+      // The new worker has no live robot; the rest of the state was replayed.
+      stopLive();
+      status('The ESN worker was restarted; your files, parameters and model are restored.');
+    }
+    showError(`${what}: ${e instanceof Error ? e.message : String(e)}`);
     return undefined;
   }
 }
@@ -243,8 +248,32 @@ function readMapping(): { inputs: string[]; targets: string[]; terrain: string |
   return { inputs: list('map-inputs'), targets: list('map-targets'), terrain: terrain || null };
 }
 
+/** Set by Cancel while files load: the files not yet loaded are skipped. */
+let loadCancelled = false;
+
 async function loadFiles(files: File[]): Promise<void> {
+  if (busy) return;
+  busy = true;
+  loadCancelled = false;
+  const cancel = $('cancel-button');
+  const showCancel = setTimeout(() => (cancel.hidden = false), 300);
+  try {
+    await loadEach(files);
+  } finally {
+    clearTimeout(showCancel);
+    cancel.hidden = true;
+    busy = false;
+  }
+  render();
+}
+
+async function loadEach(files: File[]): Promise<void> {
   for (const file of files) {
+    if (loadCancelled) {
+      status(`Loading cancelled; ${file.name} and the files after it were not loaded.`);
+      return;
+    }
+    status(`Loading ${file.name}…`);
     const bytes = await run('Could not load the file', async () => {
       // The core's size limit, asked before the file is read into memory.
       await send({ kind: 'checkSize', name: file.name, size: file.size });
@@ -271,7 +300,6 @@ async function loadFiles(files: File[]): Promise<void> {
       status(`${file.name} loaded (${summary?.rows ?? 0} rows).`);
     }
   }
-  render();
 }
 
 // ---------- training ----------
@@ -331,13 +359,14 @@ function replay(): Request[] {
 
 async function cancelTraining(): Promise<void> {
   stopLive();
-  const s = await run('Cancel', () => client.cancel(replay));
+  loadCancelled = true;
+  const s = await run('Cancel', () => client.cancel());
   if (s) snap = s;
   busy = false;
   ($('train-button') as HTMLButtonElement).disabled = false;
   $('cancel-button').hidden = true;
   ($('progress') as HTMLProgressElement).value = 0;
-  status('Training cancelled; the previous model (if any) is kept.');
+  status('Request cancelled; the files and the model you had (if any) are kept.');
   toggles = {};
   await refreshView();
   render();
@@ -826,6 +855,8 @@ $('import-model').onchange = (e) => {
   const file = input.files?.[0];
   if (!file) return;
   void run(`Importing ${file.name}`, async () => {
+    // The core's size limit, asked before the file is read into memory.
+    await send({ kind: 'checkModelSize', name: file.name, size: file.size });
     const text = await file.text();
     stopLive();
     await send({ kind: 'importModel', name: file.name, text });

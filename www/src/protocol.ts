@@ -151,6 +151,7 @@ export interface WasmUrls {
 export type Request =
   | { kind: 'init'; wasmUrls: WasmUrls }
   | { kind: 'checkSize'; name: string; size: number }
+  | { kind: 'checkModelSize'; name: string; size: number }
   | { kind: 'load'; name: string; bytes: ArrayBuffer }
   | { kind: 'remove'; name: string }
   | { kind: 'setFile'; name: string; role: Role; terrain: Terrain | null }
@@ -196,7 +197,8 @@ export interface Snapshot {
 /** Worker → page. */
 export type Response =
   | { kind: 'ok'; id: number; snapshot: Snapshot; value?: unknown }
-  | { kind: 'error'; id: number; message: string }
+  /** `fatal`: the Wasm module trapped, and its instance can no longer be used. */
+  | { kind: 'error'; id: number; message: string; fatal: boolean }
   | { kind: 'progress'; id: number; fraction: number };
 
 /** A request with its id. */

@@ -155,6 +155,10 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         s.checkSize(r.name, r.size);
         snap = lastSnapshot; // nothing changed
         break;
+      case 'checkModelSize':
+        s.checkModelSize(r.name, r.size);
+        snap = lastSnapshot;
+        break;
       case 'load':
         value = s.loadCsv(r.name, new Uint8Array(r.bytes));
         break;
@@ -209,6 +213,11 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
     lastSnapshot = snap ?? snapshot(s);
     post({ kind: 'ok', id, snapshot: lastSnapshot, value }, buffers(value));
   } catch (err) {
-    post({ kind: 'error', id, message: err instanceof Error ? err.message : String(err) });
+    const message = err instanceof Error ? err.message : String(err);
+    // A trap (out of memory, a panic) leaves the instance unusable: every later call would
+    // fail with "recursive use of an object". The page replaces this worker.
+    const fatal = err instanceof WebAssembly.RuntimeError || message.includes('recursive use of an object');
+    if (fatal) session = null;
+    post({ kind: 'error', id, message, fatal });
   }
 };

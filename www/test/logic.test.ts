@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { faultWindows, fmt, gunzip, jointOf, legOf, legTargets, predictionsCsv, presetInputs } from '../src/logic';
+import { csvField, faultWindows, fmt, gunzip, jointOf, legOf, legTargets, predictionsCsv, presetInputs } from '../src/logic';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
 
@@ -61,6 +61,13 @@ describe('predictionsCsv and fmt', () => {
       scoredFrom: 0,
     });
     expect(csv).toBe('t,"a,b","a,b_predicted"\n0.000,3,1\n0.050,4,2\n');
+  });
+  it('neutralises names that a spreadsheet would run as formulas', () => {
+    expect(csvField('=HYPERLINK("http://x","y")')).toBe(`"'=HYPERLINK(""http://x"",""y"")"`);
+    expect(csvField('+1')).toBe("'+1");
+    expect(csvField('-2+3')).toBe("'-2+3");
+    expect(csvField('@SUM(A1)')).toBe("'@SUM(A1)");
+    expect(csvField('FL_grf')).toBe('FL_grf');
   });
   it('formats metrics', () => {
     expect(fmt(0.98765)).toBe('0.988');
