@@ -505,3 +505,24 @@ fn sizes_that_overflow_are_errors_not_panics() {
         .to_string();
     assert_eq!(e, "invalid steps = 20000000: must be at most 2000000");
 }
+
+#[test]
+fn rls_divergence_names_the_file_and_its_row() {
+    // Constant inputs drive the reservoir to a fixed point: one direction of feature space,
+    // so with forgetting 0.9 RLS's P grows without bound until it is caught.
+    let t = 12_000;
+    let d = Dataset {
+        name: "still.csv".into(),
+        input_names: vec!["tau".into()],
+        target_names: vec!["grf".into()],
+        inputs: vec![1.0; t],
+        targets: (0..t).map(|i| (i as f64 * 0.3).sin()).collect(),
+        terrain: None,
+    };
+    let mut cfg = TrainConfig::default();
+    cfg.readout.forgetting = 0.9;
+    cfg.readout.delta = 1e12;
+    let e = SoftSensor::train(&d, t, &cfg, &[]).unwrap_err().to_string();
+    assert!(e.starts_with("still.csv: RLS diverged at sample "), "{e}");
+    assert!(e.contains("(data row "), "{e}");
+}
