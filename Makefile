@@ -1,5 +1,5 @@
 # The README's two commands: `make demo` and `make test`.
-.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce
+.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce fuzz
 
 HOST ?= 127.0.0.1
 PORT ?= 8080
@@ -71,3 +71,18 @@ bench-wasm: setup
 REF ?= HEAD~1
 bench-ab: setup
 	bash scripts/bench-ab.sh $(REF) 5
+
+## Fuzzes each cargo-fuzz target for FUZZ_SECONDS (default 60) on nightly, from the seeds
+## in fuzz/seeds with the dictionaries in fuzz/dict; new inputs go to fuzz/corpus (not
+## committed: copy the ones worth keeping into fuzz/seeds, which CI replays on stable).
+## Installs the nightly toolchain and cargo-fuzz when they are missing.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= parse_log model_load
+fuzz:
+	rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
+	command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked
+	for t in $(FUZZ_TARGETS); do \
+	  mkdir -p fuzz/corpus/$$t && \
+	  (cd fuzz && cargo +nightly fuzz run $$t corpus/$$t seeds/$$t -- \
+	    -max_total_time=$(FUZZ_SECONDS) -dict=dict/$$t.dict -rss_limit_mb=4096) || exit 1; \
+	done

@@ -20,6 +20,7 @@ pub mod data;
 pub mod error;
 pub mod esn;
 pub mod experiments;
+pub mod fuzz;
 pub mod limits;
 pub mod sim;
 
