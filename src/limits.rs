@@ -97,9 +97,15 @@ pub fn list_names<S: AsRef<str>>(names: &[S]) -> String {
     s
 }
 
-/// A byte count in MiB for messages ("256 MB").
-pub fn mib(bytes: usize) -> String {
-    format!("{} MB", bytes / (1024 * 1024))
+/// What a refusal of `bytes` says when `limit` is exceeded: "is larger than the 256 MB a
+/// log may have (N bytes)", `what` naming the kind of file; `None` within the limit.
+pub fn too_large(what: &str, bytes: u64, limit: usize) -> Option<String> {
+    (bytes > limit as u64).then(|| {
+        format!(
+            "is larger than the {} MB {what} may have ({bytes} bytes)",
+            limit / (1024 * 1024)
+        )
+    })
 }
 
 /// A list of at most `N` entries, refused while it is read (before a longer one is held in

@@ -6,22 +6,13 @@
 
 mod common;
 
-use common::log;
+use common::{log, trained};
 use echoleg::data::log::{ColumnMapping, Dataset, Table};
 use echoleg::data::metrics;
 use echoleg::esn::{LinearMap, ReservoirParams};
-use echoleg::experiments::session::{Role, Session};
+use echoleg::experiments::session::Session;
 use echoleg::experiments::{SoftSensor, TrainConfig, evaluate};
 use echoleg::limits;
-
-fn trained() -> Session {
-    let mut s = Session::new();
-    s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
-    s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
-    s.set_file("other.csv", Role::Test, None).unwrap();
-    s.train(&mut |_| true).unwrap();
-    s
-}
 
 fn model_json(s: &Session) -> serde_json::Value {
     serde_json::from_str(&s.export_model().unwrap()).unwrap()

@@ -4,18 +4,9 @@
 
 mod common;
 
-use common::log;
+use common::{log, trained};
 use echoleg::data::faults::{FaultMode, FaultWindow};
-use echoleg::experiments::session::{Role, Session};
-
-fn trained() -> Session {
-    let mut s = Session::new();
-    s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
-    s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
-    s.set_file("other.csv", Role::Test, None).unwrap();
-    s.train(&mut |_| true).unwrap();
-    s
-}
+use echoleg::experiments::session::Session;
 
 #[test]
 fn evaluation_is_kept_and_equals_a_fresh_scoring() {

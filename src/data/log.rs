@@ -175,16 +175,13 @@ fn csv_error(file: &str, text: &str, e: &csv::Error) -> Error {
 /// Refuses a log of more than [`LOG_BYTES`] by name, before it is read: the page and the
 /// CLI ask this of a file's size so that they need not read a file it would refuse.
 pub fn check_size(name: &str, bytes: u64) -> Result<()> {
-    if bytes > LOG_BYTES as u64 {
-        return Err(Error::File {
+    match limits::too_large("a log", bytes, LOG_BYTES) {
+        Some(message) => Err(Error::File {
             file: name.to_string(),
-            message: format!(
-                "is larger than the {} a log may have ({bytes} bytes)",
-                limits::mib(LOG_BYTES)
-            ),
-        });
+            message,
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The value of a numeric cell, or what is wrong with it.

@@ -217,14 +217,11 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
 
 /// Refuses a model file of more than [`MODEL_BYTES`] by name, before it is read.
 pub fn check_size(name: &str, bytes: u64) -> Result<()> {
-    if bytes > MODEL_BYTES as u64 {
-        return Err(Error::Model {
+    match crate::limits::too_large("a model file", bytes, MODEL_BYTES) {
+        Some(message) => Err(Error::Model {
             file: name.to_string(),
-            message: format!(
-                "is larger than the {} a model file may have ({bytes} bytes)",
-                crate::limits::mib(MODEL_BYTES)
-            ),
-        });
+            message,
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }

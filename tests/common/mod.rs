@@ -17,3 +17,16 @@ pub fn log(rows: usize, phase: f64) -> String {
     }
     s
 }
+
+/// A session trained on `walk.csv` (1 500 rows) with `other.csv` (800 rows) as a test file.
+// Not every test crate that includes this module trains a session.
+#[allow(dead_code)]
+pub fn trained() -> echoleg::experiments::session::Session {
+    use echoleg::experiments::session::{Role, Session};
+    let mut s = Session::new();
+    s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
+    s.set_file("other.csv", Role::Test, None).unwrap();
+    s.train(&mut |_| true).unwrap();
+    s
+}
