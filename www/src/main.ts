@@ -281,7 +281,10 @@ async function loadEach(files: File[]): Promise<void> {
       await send({ kind: 'load', name: file.name, bytes: b.slice(0) });
       return b;
     });
-    if (!bytes || !snap) continue;
+    if (!bytes || !snap) {
+      status(`${file.name} was not loaded; what you had stays loaded.`);
+      continue;
+    }
     kept.bytes.set(file.name, bytes);
     showError(null);
     const summary = snap.files.find((f) => f.name === file.name);
