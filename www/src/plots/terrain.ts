@@ -17,7 +17,9 @@ export class TerrainPlot {
         {
           width: Math.max(320, this.root.clientWidth - 8),
           height: 220,
-          scales: { x: { time: false }, y: { range: [-0.3, 1.3] } },
+          // At least the three class targets with a margin, and all of the output when a fault
+          // drives it further (a fixed range clipped it).
+          scales: { x: { time: false }, y: { range: (_u, lo, hi) => [Math.min(-0.3, lo), Math.max(1.3, hi)] } },
           axes: [
             { label: 'time (s)', labelSize: 18, size: 36 },
             {
