@@ -56,9 +56,8 @@ function status(text: string): void {
 }
 
 function showError(message: string | null): void {
-  const el = $('error-message');
-  el.textContent = message ?? '';
-  el.hidden = message === null;
+  $('error-text').textContent = message ?? '';
+  $('error-message').hidden = message === null;
 }
 
 async function run<T>(what: string, f: () => Promise<T>): Promise<T | undefined> {
@@ -812,6 +811,7 @@ async function start(): Promise<void> {
 }
 
 $('train-button').onclick = () => void train();
+$('error-close').onclick = () => showError(null);
 $('cancel-button').onclick = () => void cancelTraining();
 $('play-button').onclick = togglePlay;
 $('live-button').onclick = () => void toggleLive();
