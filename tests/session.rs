@@ -203,3 +203,18 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
         assert!(e.contains(want), "{e} (wanted {want})");
     }
 }
+
+#[test]
+fn removing_a_file_takes_its_predictions_and_scores_away() {
+    let mut s = trained();
+    assert_eq!(s.evaluate().unwrap().files.len(), 2);
+    s.remove("other.csv").unwrap();
+    let e = s.evaluate().unwrap();
+    assert_eq!(
+        e.files.iter().map(|f| f.name.as_str()).collect::<Vec<_>>(),
+        ["walk.csv"]
+    );
+    assert!(s.series("other.csv", 0, true).is_err());
+    assert!(s.is_trained());
+    assert!(s.remove("other.csv").is_err());
+}

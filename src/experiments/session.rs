@@ -209,10 +209,16 @@ impl Session {
         Ok(summary)
     }
 
-    /// Removes a file.
+    /// Removes a file, with its predictions and scores: what the page shows afterwards
+    /// is only of the files still loaded. The model stays.
     pub fn remove(&mut self, name: &str) -> Result<()> {
         let i = self.index(name)?;
         self.files.remove(i);
+        let before = self.harvested.len();
+        self.harvested.retain(|h| h.data.name != name);
+        if self.harvested.len() != before {
+            self.rescore()?;
+        }
         Ok(())
     }
 

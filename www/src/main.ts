@@ -213,6 +213,9 @@ function renderFiles(s: Snapshot): void {
       run('Remove', async () => {
         await send({ kind: 'remove', name: f.name });
         kept.bytes.delete(f.name);
+        // The removed file's plots and scores go with it.
+        if (view?.file === f.name) view = null;
+        await refreshView();
         render();
       });
     const cells = [name, rows, td(role), td(terr), td(rm)];
