@@ -273,7 +273,7 @@ test('hostile files are refused fast and small, and the page stays trainable wit
   await page.getByTestId('file-input').setInputFiles(cells);
   await page.locator('#cancel-button').waitFor({ state: 'visible' });
   await page.locator('#cancel-button').click();
-  await page.waitForFunction(() => /cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
+  await page.waitForFunction(() => /Request cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
   assert.equal(await files(), 3);
   assert.deepEqual(await allR(page), before);
   // Should the Wasm module trap anyway, the worker is replaced and the state replayed.
@@ -296,6 +296,92 @@ test('hostile files are refused fast and small, and the page stays trainable wit
   assert.deepEqual(await allR(page), before);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: join(shots, 'hostile.png') });
+  await page.close();
+});
+
+/** Waits until nothing is running or queued. */
+async function idle(page) {
+  await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 120000 });
+}
+
+/** The exported model's reservoir parameters. */
+async function modelReservoir(page) {
+  await page.locator('details:has(summary:has-text("Keep"))').evaluate((d) => (d.open = true));
+  return JSON.parse(await download(page, () => page.getByTestId('export-model').click())).config.reservoir;
+}
+
+test('Train before the default data are loaded is queued, not dropped', async () => {
+  const page = await browser.newPage({ viewport: { width: 1366, height: 768 } });
+  await page.goto(server.url);
+  await page.getByTestId('train-button').click(); // at once, before data-ready
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  assert.ok((await legR(page, 'FR')) > 0.9);
+  await page.close();
+});
+
+test('slider retrains while busy are coalesced: the last value wins, and sliders show the model', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const slide = (v) =>
+    page.evaluate((x) => {
+      const el = document.getElementById('sr-slider');
+      el.value = String(x);
+      el.dispatchEvent(new Event('input'));
+      el.dispatchEvent(new Event('change'));
+    }, v);
+  await slide(1.4);
+  await slide(0.5);
+  await idle(page);
+  assert.equal((await modelReservoir(page)).spectral_radius, 0.5);
+  assert.equal(await page.locator('#sr-out').textContent(), '0.50');
+  assert.equal(await page.locator('#param-spectral_radius').inputValue(), '0.5');
+  // A field beyond the slider's range: the slider widens to show the model's value.
+  await page.locator('#param-spectral_radius').fill('3');
+  await train(page);
+  await idle(page);
+  assert.equal((await modelReservoir(page)).spectral_radius, 3);
+  assert.equal(await page.locator('#sr-slider').inputValue(), '3');
+  assert.equal(await page.locator('#sr-out').textContent(), '3.00');
+  await page.close();
+});
+
+test('out-of-range and empty fields are refused naming the field; Cancel restores the fields', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const before = await allR(page);
+  await page.locator('#param-split').fill('1');
+  await page.getByTestId('train-button').click();
+  assert.match(await errorText(page, /Train split/), /Train split = 1 is outside 0\.05 … 0\.95/);
+  await page.getByRole('button', { name: 'Dismiss this message' }).click();
+  assert.equal(await page.getByTestId('error-message').isVisible(), false);
+  await page.locator('#param-split').fill('0.8');
+  await page.locator('#param-leak_rate').fill('');
+  await page.getByTestId('train-button').click();
+  assert.match(await errorText(page, /Leak rate/), /Leak rate is empty/);
+  await page.locator('#param-leak_rate').fill('0.3');
+  assert.deepEqual(await allR(page), before);
+  // The units field's ceiling is the core's limit.
+  assert.equal(await page.locator('#param-units').getAttribute('max'), '4000');
+  await page.locator('#param-units').fill('1500');
+  await page.getByTestId('train-button').click();
+  await page.locator('#cancel-button').waitFor({ state: 'visible' });
+  await page.locator('#cancel-button').click();
+  await page.waitForFunction(() => /Request cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
+  assert.equal(await page.locator('#param-units').inputValue(), '100');
+  assert.deepEqual(await allR(page), before);
+  await page.close();
+});
+
+test('Remove takes the file\'s plots and scores away', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  await page.locator('#view-file').selectOption('downhill.csv');
+  await andRedraw(page, () => page.getByRole('button', { name: 'Remove downhill.csv' }).click());
+  await idle(page);
+  const options = await page.locator('#view-file option').allTextContents();
+  assert.ok(!options.includes('downhill.csv'), options.join(','));
+  assert.notEqual(await page.locator('#view-file').inputValue(), 'downhill.csv');
+  assert.ok(!(await page.locator('#results').textContent()).includes('downhill.csv'));
   await page.close();
 });
 

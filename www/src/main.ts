@@ -20,7 +20,7 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { ColumnMapping, Evaluation, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { ColumnMapping, Evaluation, InitValue, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
@@ -44,6 +44,17 @@ let view: ViewData | null = null;
 let toggles: FaultToggles = {};
 let faultStart = 0;
 let busy = false;
+
+/** Marks the page busy or idle; `data-busy` on the body says whether work is running or queued. */
+function setBusy(b: boolean): void {
+  busy = b;
+  document.body.dataset.busy = String(busy || trainQueued);
+}
+/** Set once the default data are loaded: until then Train is queued, not dropped. */
+let ready = false;
+/** A Train asked for while busy or before ready: run once, with the fields as they are then. */
+let trainQueued = false;
+
 let userFilesSeen = false;
 const client = new EsnClient(makeWorker, wasmUrls, replay);
 const grf = new GrfPlots($('grf-plots'), LEGS);
@@ -87,7 +98,7 @@ async function send(r: Request, progress?: (f: number) => void): Promise<unknown
 type Field = { key: string; label: string; part: 'reservoir' | 'readout' | 'options' | 'top'; kind: 'number' | 'select'; options?: string[]; step?: string; min?: string; max?: string };
 
 const FIELDS: Field[] = [
-  { key: 'units', label: 'Units N', part: 'reservoir', kind: 'number', step: '1', min: '1', max: '2000' },
+  { key: 'units', label: 'Units N', part: 'reservoir', kind: 'number', step: '1', min: '1' },
   { key: 'leak_rate', label: 'Leak rate', part: 'reservoir', kind: 'number', step: '0.05', min: '0.01', max: '1' },
   { key: 'spectral_radius', label: 'Spectral radius', part: 'reservoir', kind: 'number', step: '0.05', min: '0.01', max: '10' },
   { key: 'input_scaling', label: 'Input scaling', part: 'reservoir', kind: 'number', step: '0.1', min: '0.01' },
@@ -128,6 +139,18 @@ function buildParams(): void {
   }
 }
 
+/** Refuses an empty or out-of-range number field, naming it and its range. */
+function checkField(f: Field): void {
+  const el = document.getElementById(`param-${f.key}`) as HTMLInputElement;
+  const raw = el.value.trim();
+  if (raw === '') throw new Error(`${f.label} is empty`);
+  const v = Number(raw);
+  if (!Number.isFinite(v)) throw new Error(`${f.label}: '${raw}' is not a number`);
+  const lo = el.min === '' ? -Infinity : Number(el.min);
+  const hi = el.max === '' ? Infinity : Number(el.max);
+  if (v < lo || v > hi) throw new Error(`${f.label} = ${raw} is outside ${el.min || '−∞'} … ${el.max || '∞'}`);
+}
+
 function fieldValue(f: Field): string | number {
   const el = document.getElementById(`param-${f.key}`) as HTMLInputElement | HTMLSelectElement;
   return f.kind === 'select' ? el.value : Number(el.value);
@@ -154,7 +177,7 @@ function readParams(): { config: TrainConfig; options: TrainOptions } {
   const options: TrainOptions = { ...snap.options };
   for (const f of FIELDS) {
     const v = fieldValue(f);
-    if (typeof v === 'number' && !Number.isFinite(v)) throw new Error(`${f.label}: not a number`);
+    if (f.kind === 'number') checkField(f);
     if (f.part === 'reservoir') (config.reservoir as unknown as Record<string, unknown>)[f.key] = v;
     else if (f.part === 'readout') (config.readout as unknown as Record<string, unknown>)[f.key] = v;
     else if (f.part === 'options') (options as unknown as Record<string, unknown>)[f.key] = v;
@@ -255,7 +278,7 @@ let loadCancelled = false;
 
 async function loadFiles(files: File[]): Promise<void> {
   if (busy) return;
-  busy = true;
+  setBusy(true);
   loadCancelled = false;
   const cancel = $('cancel-button');
   const showCancel = setTimeout(() => (cancel.hidden = false), 300);
@@ -264,9 +287,10 @@ async function loadFiles(files: File[]): Promise<void> {
   } finally {
     clearTimeout(showCancel);
     cancel.hidden = true;
-    busy = false;
+    setBusy(false);
   }
   render();
+  runQueued();
 }
 
 async function loadEach(files: File[]): Promise<void> {
@@ -309,12 +333,29 @@ async function loadEach(files: File[]): Promise<void> {
 
 // ---------- training ----------
 
+/** Whatever ran last has finished: a Train asked for meanwhile runs now. */
+function runQueued(): void {
+  if (trainQueued && ready && !busy) {
+    trainQueued = false;
+    void train();
+  }
+  setBusy(busy);
+}
+
 async function train(): Promise<void> {
-  if (busy || !snap) return;
+  if (busy || !ready || !snap) {
+    trainQueued = true;
+    setBusy(busy);
+    status(ready ? 'Training will start when the current step finishes…' : 'Training will start once the default data are loaded…');
+    return;
+  }
   stopLive(); // a new model ends the live run
+  setBusy(true);
   const params = await run('Parameters', async () => readParams());
-  if (!params) return;
-  busy = true;
+  if (!params) {
+    setBusy(false);
+    return;
+  }
   const progress = $('progress') as HTMLProgressElement;
   const cancel = $('cancel-button');
   const button = $('train-button') as HTMLButtonElement;
@@ -332,7 +373,7 @@ async function train(): Promise<void> {
   clearTimeout(showCancel);
   cancel.hidden = true;
   button.disabled = false;
-  busy = false;
+  setBusy(false);
   if (ok) {
     progress.value = 1;
     $('train-time').textContent = `trained in ${((performance.now() - t0) / 1000).toFixed(2)} s (ESN ${(ok.ms / 1000).toFixed(2)} s)`;
@@ -341,10 +382,12 @@ async function train(): Promise<void> {
     await refreshView();
     render();
     status('Trained. Toggle a leg under Faults to take its sensors away.');
+    if (snap) syncSliders(snap.config);
   } else {
     render();
     status('Training failed or was cancelled; the previous model (if any) is kept.');
   }
+  runQueued();
 }
 
 function replay(): Request[] {
@@ -367,11 +410,14 @@ async function cancelTraining(): Promise<void> {
   loadCancelled = true;
   const s = await run('Cancel', () => client.cancel());
   if (s) snap = s;
-  busy = false;
+  setBusy(false);
   ($('train-button') as HTMLButtonElement).disabled = false;
   $('cancel-button').hidden = true;
   ($('progress') as HTMLProgressElement).value = 0;
   status('Request cancelled; the files and the model you had (if any) are kept.');
+  trainQueued = false;
+  // The fields show what the session holds again, not the values of the cancelled request.
+  if (snap) fillParams(snap);
   toggles = {};
   await refreshView();
   render();
@@ -729,11 +775,18 @@ function render(): void {
 
 // ---------- teaching sliders ----------
 
+/** Sets a slider to `v`, widening its range when the field went past it, so that it never shows another value than the model's. */
+function setSlider(id: string, out: string, v: number): void {
+  const el = $(id) as HTMLInputElement;
+  el.dataset.max ??= el.max;
+  el.max = String(Math.max(Number(el.dataset.max), v));
+  el.value = String(v);
+  $(out).textContent = v.toFixed(2);
+}
+
 function syncSliders(c: TrainConfig): void {
-  ($('leak-slider') as HTMLInputElement).value = String(c.reservoir.leak_rate);
-  ($('sr-slider') as HTMLInputElement).value = String(c.reservoir.spectral_radius);
-  $('leak-out').textContent = c.reservoir.leak_rate.toFixed(2);
-  $('sr-out').textContent = c.reservoir.spectral_radius.toFixed(2);
+  setSlider('leak-slider', 'leak-out', c.reservoir.leak_rate);
+  setSlider('sr-slider', 'sr-out', c.reservoir.spectral_radius);
 }
 
 function sliderRetrain(slider: string, param: string, out: string): void {
@@ -786,8 +839,11 @@ async function start(): Promise<void> {
   const init = await run('Starting', () => client.init());
   if (!init) return;
   snap = init.snapshot;
+  const value = init.value as InitValue;
   // Which Wasm build runs (strict or relaxed SIMD): for the tests and the curious.
-  document.body.dataset.wasm = String(init.value);
+  document.body.dataset.wasm = value.build;
+  // The units field's ceiling is the core's, not a copy of it.
+  ($('param-units') as HTMLInputElement).max = String(value.limits.units);
   fillParams(snap);
   status('Loading the default simulated dataset…');
   for (const [terrain, url] of Object.entries(dataUrls) as [Terrain, string][]) {
@@ -810,7 +866,9 @@ async function start(): Promise<void> {
   render();
   await refreshTeach('');
   status('Ready: the default data are loaded. Press Train (Table 1 defaults, 8 torques → 4 GRFs).');
+  ready = true;
   document.body.dataset.ready = 'true';
+  runQueued();
 }
 
 $('train-button').onclick = () => void train();

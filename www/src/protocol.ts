@@ -147,6 +147,25 @@ export interface WasmUrls {
   relaxed: string | null;
 }
 
+/** The core's budgets (`src/limits.rs`), which the page's fields and checks read. */
+export interface Limits {
+  log_bytes: number;
+  model_bytes: number;
+  columns: number;
+  cells: number;
+  inputs: number;
+  targets: number;
+  units: number;
+  states: number;
+  magnitude: number;
+}
+
+/** The value of the `init` reply: the Wasm build that runs and the core's limits. */
+export interface InitValue {
+  build: 'strict' | 'relaxed';
+  limits: Limits;
+}
+
 /** Page → worker. Every request carries an id; the worker answers with the same id. */
 export type Request =
   | { kind: 'init'; wasmUrls: WasmUrls }

@@ -8,6 +8,8 @@ import type {
   Envelope,
   Evaluation,
   FileSummary,
+  InitValue,
+  Limits,
   LiveFrame,
   Response,
   Snapshot,
@@ -142,7 +144,8 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       const build = await initEsn(r.wasmUrls);
       session = new Session();
       lastSnapshot = snapshot(session);
-      post({ kind: 'ok', id, snapshot: lastSnapshot, value: build });
+      const value: InitValue = { build, limits: Session.limits() as Limits };
+      post({ kind: 'ok', id, snapshot: lastSnapshot, value });
       return;
     }
     const s = session;
