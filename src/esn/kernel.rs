@@ -20,6 +20,28 @@ pub fn padded(n: usize) -> usize {
     n.div_ceil(LANES) * LANES
 }
 
+/// Dot product with four independent accumulators: the same order of operations on every
+/// target, so native and Wasm give the same bits, and enough parallelism to vectorise.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0f64; 4];
+    let chunks = n / 4;
+    for k in 0..chunks {
+        let i = 4 * k;
+        s[0] += a[i] * b[i];
+        s[1] += a[i + 1] * b[i + 1];
+        s[2] += a[i + 2] * b[i + 2];
+        s[3] += a[i + 3] * b[i + 3];
+    }
+    let mut tail = 0.0;
+    for i in 4 * chunks..n {
+        tail += a[i] * b[i];
+    }
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
+}
+
 /// tanh in f32 as the rational approximation of Eigen's `generic_fast_tanh_float`
 /// (odd degree-13 over even degree-6 polynomial, input clamped to ±7.9053), within a few
 /// ulp of the true tanh and never beyond ±1; +, ×, ÷ only, so it vectorises and gives the

@@ -3,7 +3,7 @@
 //!
 //! The weights are drawn and W is scaled to its spectral radius in f64; the update runs in
 //! f32 ([`super::kernel`]: SIMD-friendly, the same bits natively and in Wasm) and the
-//! states are handed out as f64.
+//! states are handed out as the f32 values it computes (readouts widen them exactly).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha12Rng as StdRng;
@@ -18,70 +18,6 @@ use crate::error::{Error, Result};
 pub const CSR_MAX_DENSITY: f64 = 0.3;
 /// Smallest reservoir stored as CSR; below it dense rows are faster whatever the density.
 pub const CSR_MIN_UNITS: usize = 200;
-
-/// Dot product with four independent accumulators: the same order of operations on every
-/// target, so native and Wasm give the same bits, and enough parallelism to vectorise.
-#[inline]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut s = [0.0f64; 4];
-    let chunks = n / 4;
-    for k in 0..chunks {
-        let i = 4 * k;
-        s[0] += a[i] * b[i];
-        s[1] += a[i + 1] * b[i + 1];
-        s[2] += a[i + 2] * b[i + 2];
-        s[3] += a[i + 3] * b[i + 3];
-    }
-    let mut tail = 0.0;
-    for i in 4 * chunks..n {
-        tail += a[i] * b[i];
-    }
-    (s[0] + s[1]) + (s[2] + s[3]) + tail
-}
-
-/// y = W·x for a row-major W (y.len() rows, x.len() columns). Four rows at a time share
-/// the loads of x; each row is summed exactly as [`dot`] sums it, so the result has the
-/// same bits as row-by-row dots, natively and in Wasm.
-#[inline]
-pub fn matvec(w: &[f64], x: &[f64], y: &mut [f64]) {
-    let n = x.len();
-    let rows = y.len();
-    let chunks = n / 4;
-    let mut i = 0;
-    while i + 4 <= rows {
-        let r = [
-            &w[i * n..(i + 1) * n],
-            &w[(i + 1) * n..(i + 2) * n],
-            &w[(i + 2) * n..(i + 3) * n],
-            &w[(i + 3) * n..(i + 4) * n],
-        ];
-        let mut s = [[0.0f64; 4]; 4];
-        for k in 0..chunks {
-            let j = 4 * k;
-            let xs = [x[j], x[j + 1], x[j + 2], x[j + 3]];
-            for (q, row) in r.iter().enumerate() {
-                let a = &row[j..j + 4];
-                s[q][0] += a[0] * xs[0];
-                s[q][1] += a[1] * xs[1];
-                s[q][2] += a[2] * xs[2];
-                s[q][3] += a[3] * xs[3];
-            }
-        }
-        for (q, row) in r.iter().enumerate() {
-            let mut tail = 0.0;
-            for j in 4 * chunks..n {
-                tail += row[j] * x[j];
-            }
-            y[i + q] = (s[q][0] + s[q][1]) + (s[q][2] + s[q][3]) + tail;
-        }
-        i += 4;
-    }
-    for r in i..rows {
-        y[r] = dot(&w[r * n..(r + 1) * n], x);
-    }
-}
 
 /// Storage of the recurrent matrix W (N × N).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -395,6 +331,7 @@ fn compress<T: Copy + Default + PartialEq>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::esn::kernel::dot;
 
     #[test]
     fn spectral_radius_after_scaling_equals_target() {

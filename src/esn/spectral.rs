@@ -57,7 +57,7 @@ pub fn spectral_radius(w: &[f64], n: usize) -> Result<f64> {
 fn matvec(w: &[f64], n: usize, x: &[f64], y: &mut [f64]) {
     for (i, yi) in y.iter_mut().enumerate() {
         let row = &w[i * n..(i + 1) * n];
-        *yi = crate::esn::reservoir::dot(row, x);
+        *yi = crate::esn::kernel::dot(row, x);
     }
 }
 
@@ -106,7 +106,7 @@ fn arnoldi(w: &[f64], n: usize, m: usize) -> (DMatrix<f64>, usize) {
         // Two passes of classical Gram–Schmidt keep the basis orthogonal to rounding.
         for _ in 0..2 {
             for (i, b) in basis.iter().enumerate() {
-                let c = crate::esn::reservoir::dot(b, &wv);
+                let c = crate::esn::kernel::dot(b, &wv);
                 h[(i, j)] += c;
                 wv.iter_mut().zip(b).for_each(|(a, bi)| *a -= c * bi);
             }

@@ -1,6 +1,6 @@
 //! The `echoleg` command line: evaluate, simulate, reproduce, bench.
 //!
-//! Native only: the browser reaches the same core through the Wasm API (`src/wasm.rs`).
+//! Native only: the browser reaches the same core through the Wasm API (`src/wasm/mod.rs`).
 //! On wasm32 the binary is empty, so its dependencies (clap, flate2) are native-only and
 //! the Wasm builds do not compile them.
 

@@ -66,7 +66,7 @@ impl LinearMap {
     pub fn predict_into(&self, f: &[f64], y: &mut [f64]) {
         for (o, yo) in y.iter_mut().enumerate().take(self.outputs) {
             let row = &self.weights[o * self.features..(o + 1) * self.features];
-            *yo = crate::esn::reservoir::dot(row, f) + self.bias[o];
+            *yo = crate::esn::kernel::dot(row, f) + self.bias[o];
         }
     }
 

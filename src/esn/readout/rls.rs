@@ -383,7 +383,7 @@ impl Rls {
     /// before the update, and returns 1 / (λ + xᵀk).
     fn learn(&mut self, k: &[f64], y: &[f64]) -> Result<f64> {
         let (d, m) = (self.dim, self.outputs);
-        let denom = self.lambda + crate::esn::reservoir::dot(&self.x[..d], &k[..d]);
+        let denom = self.lambda + crate::esn::kernel::dot(&self.x[..d], &k[..d]);
         if !(denom.is_finite() && denom > 0.0) {
             return Err(Error::RlsDiverged {
                 step: self.seen,
