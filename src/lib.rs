@@ -23,6 +23,7 @@ pub mod esn;
 pub mod experiments;
 pub mod fuzz;
 pub mod limits;
+pub mod paper;
 pub mod sim;
 
 #[cfg(target_arch = "wasm32")]

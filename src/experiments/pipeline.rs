@@ -4,7 +4,6 @@
 use serde::{Deserialize, Serialize};
 
 use crate::data::faults::{self, FaultWindow};
-use crate::data::filter::Sos;
 use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
 use crate::data::normalize::{Normalizer, Scaling};
@@ -570,7 +569,7 @@ pub fn classify_terrain_from(
     if window == 0 {
         return Err(Error::param("window", 0, "must be at least 1 sample"));
     }
-    let sos = Sos::butterworth_lowpass(5, 0.5, fs)?;
+    let sos = crate::paper::terrain_filter(fs)?;
     let filtered = match mode {
         FilterMode::Causal => sos.filter(output),
         FilterMode::ZeroPhase => sos.filtfilt(output),

@@ -29,6 +29,7 @@ use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
 use crate::esn::{ReadoutKind, ReadoutParams};
+use crate::paper;
 
 /// Mean and standard deviation over seeds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -203,10 +204,10 @@ pub struct Figures {
     pub terrain_target: Vec<f64>,
 }
 
-const FAULT_LEN: usize = 200;
+const FAULT_LEN: usize = paper::TEST_FAULT_LENGTH;
 const FAULT_OFFSET: usize = 500;
-const WINDOW: usize = 100;
-const FS: f64 = 20.0;
+const WINDOW: usize = paper::TERRAIN_WINDOW;
+const FS: f64 = paper::SAMPLE_RATE;
 
 struct Logs {
     flat: Dataset,
@@ -267,7 +268,13 @@ fn schedule(d: &Dataset, end: usize, on: bool) -> Result<Vec<FaultWindow>> {
     if !on {
         return Ok(Vec::new());
     }
-    faults::schedule(end, &groups(&d.input_names), 500, 100, FaultMode::Dead)
+    faults::schedule(
+        end,
+        &groups(&d.input_names),
+        paper::FAULT_PERIOD,
+        paper::FAULT_LENGTH,
+        FaultMode::Dead,
+    )
 }
 
 /// A trained sensor with its runs over the three logs (no test faults).
@@ -277,7 +284,7 @@ struct Trained {
 }
 
 fn train(logs: &Logs, config: &TrainConfig, with_faults: bool, terrain: bool) -> Result<Trained> {
-    let flat_end = split_point(logs.flat.len(), 0.8)?;
+    let flat_end = split_point(logs.flat.len(), paper::TRAIN_SPLIT)?;
     let fs = schedule(&logs.flat, flat_end, with_faults)?;
     let (mut sensor, mut runs) = SoftSensor::train_parts(
         &[TrainPart {
@@ -292,7 +299,7 @@ fn train(logs: &Logs, config: &TrainConfig, with_faults: bool, terrain: bool) ->
         let flat_run = runs.remove(0);
         let mut parts_runs: Vec<(Run, &Dataset, usize)> = vec![(flat_run, &logs.flat, flat_end)];
         for d in [&logs.uphill, &logs.downhill] {
-            let end = split_point(d.len(), 0.8)?;
+            let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
             let r = sensor.run(d, &schedule(d, end, with_faults)?)?;
             parts_runs.push((r, d, end));
         }
@@ -376,7 +383,7 @@ fn terrain_accuracy(
     let mut pairs = Vec::new();
     let (mut filtered_all, mut target_all) = (Vec::new(), Vec::new());
     for d in [&logs.downhill, &logs.flat, &logs.uphill] {
-        let end = split_point(d.len(), 0.8)?;
+        let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
         // The fault hits the uphill and downhill test rows (2 × 1 000 samples).
         let healthy = fault.is_empty() || d.name == logs.flat.name;
         let windows = if healthy {
@@ -478,7 +485,7 @@ fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(
     Ok((mse, r))
 }
 
-const SMALL_UNITS: usize = 15;
+const SMALL_UNITS: usize = paper::REAL_ROBOT_UNITS;
 const SMALL_SAMPLES: usize = 3000;
 const SMALL_NOISE: f64 = 0.1;
 
@@ -492,7 +499,11 @@ fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
     let n = d.len().min(SMALL_SAMPLES);
     d = d.slice(0, n);
     let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed ^ 0x5EED);
-    let sos = Sos::butterworth_lowpass(5, 1.5, FS)?;
+    let sos = Sos::butterworth_lowpass(
+        paper::REAL_ROBOT_FILTER_ORDER,
+        paper::REAL_ROBOT_FILTER_HZ,
+        FS,
+    )?;
     for c in 0..2 {
         let noisy: Vec<f64> = (0..n)
             .map(|i| d.inputs[i * 2 + c] + crate::sim::sensor_noise(&mut rng, SMALL_NOISE))
@@ -505,7 +516,7 @@ fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
     config.reservoir.units = SMALL_UNITS;
     config.reservoir.seed = seed;
     config.scaling = crate::data::normalize::Scaling::ZScore;
-    let end = split_point(n, 0.8)?;
+    let end = split_point(n, paper::TRAIN_SPLIT)?;
     let (sensor, run) = SoftSensor::train(&d, end, &config, &[])?;
     let e = sensor.score("small", &run, end, n);
     Ok((e.mse, e.pearson_r))

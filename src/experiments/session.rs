@@ -14,6 +14,7 @@ use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
 use crate::esn::spectral;
+use crate::paper;
 
 /// What a loaded file is used for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -80,12 +81,12 @@ pub struct TrainOptions {
 impl Default for TrainOptions {
     fn default() -> Self {
         Self {
-            split: 0.8,
+            split: paper::TRAIN_SPLIT,
             train_with_faults: false,
-            fault_period: 500,
-            fault_length: 100,
-            terrain_window: 100,
-            sample_rate: 20.0,
+            fault_period: paper::FAULT_PERIOD,
+            fault_length: paper::FAULT_LENGTH,
+            terrain_window: paper::TERRAIN_WINDOW,
+            sample_rate: paper::SAMPLE_RATE,
         }
     }
 }
@@ -657,8 +658,7 @@ impl Session {
                 decided[a..a + w].fill(Terrain::ALL[d].target());
             }
         } else {
-            let sos =
-                crate::data::filter::Sos::butterworth_lowpass(5, 0.5, self.options.sample_rate)?;
+            let sos = paper::terrain_filter(self.options.sample_rate)?;
             filtered = sos.filter(&raw);
         }
         Ok([raw, filtered, truth, decided])

@@ -40,7 +40,7 @@ enum Command {
         #[arg(long)]
         train: PathBuf,
         /// Fraction of the training log used for training.
-        #[arg(long, default_value_t = 0.8)]
+        #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
         split: f64,
         /// Test logs, each run from a zero state.
         #[arg(long)]
@@ -224,7 +224,8 @@ fn reproduce(
     // (f) training time: one RLS and one ridge training on the flat training rows.
     let m = ColumnMapping::from_lists("*_hip2_tau,*_knee_tau", "*_grf", None);
     let flat_ds = flat.dataset(&m)?;
-    let end = echoleg::experiments::pipeline::split_point(flat_ds.len(), 0.8)?;
+    let end =
+        echoleg::experiments::pipeline::split_point(flat_ds.len(), echoleg::paper::TRAIN_SPLIT)?;
     let time_kind = |kind| -> Result<f64> {
         let mut c = TrainConfig::default();
         c.reservoir.seed = first_seed;
