@@ -259,6 +259,13 @@ impl Table {
             }
         }
         let width = header.len();
+        // The csv crate strips a second BOM itself, which can leave a header of nothing.
+        if width == 0 {
+            return Err(Error::File {
+                file,
+                message: "row 1: the header has no columns".into(),
+            });
+        }
         let max_rows = CELLS / width;
         // Lines bound the records: reserving for them (within the cell budget) avoids
         // the doubling of growing vectors, which would briefly need twice the memory.
@@ -781,6 +788,11 @@ mod tests {
     #[test]
     fn whole_file_problems_are_clear() {
         assert_eq!(err("e.csv", ""), "e.csv: is empty");
+        // Found by `make fuzz` (parse_log): two BOMs leave the csv crate an empty header.
+        assert_eq!(
+            err("b.csv", "\u{feff}\u{feff}"),
+            "b.csv: row 1: the header has no columns"
+        );
         assert_eq!(err("e.csv", " \n\n"), "e.csv: is empty");
         assert_eq!(
             err("h.csv", "a,b\n"),
