@@ -114,6 +114,18 @@ fn bad_file_is_a_js_error_and_keeps_state() {
             "model file m.json: is larger than the 32 MB a model file may have (5000000000 bytes)"
         )
     );
+    // The page classifies columns with the core's one classifier.
+    let names: Vec<String> = ["front_left_knee_tau", "RR_calf_joint", "x"]
+        .map(String::from)
+        .to_vec();
+    let ch = js_sys::Array::from(&WasmSession::classify_columns(names).unwrap());
+    assert_eq!(get(&ch.get(0), "leg").as_string().as_deref(), Some("FL"));
+    assert_eq!(
+        get(&ch.get(0), "joint").as_string().as_deref(),
+        Some("knee")
+    );
+    assert_eq!(get(&ch.get(1), "leg").as_string().as_deref(), Some("HR"));
+    assert!(get(&ch.get(2), "leg").is_null());
     let limits = WasmSession::limits().unwrap();
     assert_eq!(
         get(&limits, "model_bytes").as_f64(),

@@ -2,6 +2,7 @@
 
 pub mod faults;
 pub mod filter;
+pub mod legs;
 pub mod log;
 pub mod metrics;
 pub mod normalize;

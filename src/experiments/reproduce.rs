@@ -25,6 +25,7 @@ use super::pipeline::{
 };
 use crate::data::faults::{self, FaultMode, FaultWindow};
 use crate::data::filter::Sos;
+use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
@@ -245,32 +246,13 @@ fn logs(tables: [&Table; 3], joints: usize) -> Result<Logs> {
     Ok(out)
 }
 
-/// Input channels of one leg's joints.
-fn channels(names: &[String], leg: &str, joints: &[&str]) -> Vec<usize> {
-    names
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| n.starts_with(leg) && joints.iter().any(|j| n.contains(&format!("_{j}_"))))
-        .map(|(i, _)| i)
-        .collect()
-}
-
-/// Channel groups of the paper's training schedule: Hip2 + Knee of each leg.
-fn groups(names: &[String]) -> Vec<Vec<usize>> {
-    ["FL", "FR", "HL", "HR"]
-        .iter()
-        .map(|l| channels(names, l, &["hip2", "knee"]))
-        .filter(|g| !g.is_empty())
-        .collect()
-}
-
 fn schedule(d: &Dataset, end: usize, on: bool) -> Result<Vec<FaultWindow>> {
     if !on {
         return Ok(Vec::new());
     }
     faults::schedule(
         end,
-        &groups(&d.input_names),
+        &legs::fault_groups(&d.input_names),
         paper::FAULT_PERIOD,
         paper::FAULT_LENGTH,
         FaultMode::Dead,
@@ -434,17 +416,14 @@ fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(
         r.flat_map(|i| cols.iter().map(move |&c| x[i * ni + c]))
             .collect()
     };
-    let legs = ["FL", "FR", "HL", "HR"];
     // Per target: which input columns feed it.
     let cols: Vec<Vec<usize>> = (0..nt)
         .map(|k| {
             if per_leg {
-                let leg = legs
-                    .iter()
-                    .find(|l| s.target_names[k].starts_with(**l))
-                    .copied()
-                    .unwrap_or("");
-                channels(&s.input_names, leg, &["knee"])
+                match legs::classify(&s.target_names[k]).leg {
+                    Some(leg) => legs::channels(&s.input_names, leg, &[Joint::Knee]),
+                    None => Vec::new(),
+                }
             } else {
                 (0..ni).collect()
             }
@@ -540,9 +519,12 @@ pub fn reproduce(
     let [l12, l8, l4] = by_joints;
     let (l12, l8, l4) = (l12?, l8?, l4?);
     let seed_list: Vec<u64> = (0..seeds as u64).map(|k| first_seed + k).collect();
-    let fr_both = channels(&l8.flat.input_names, "FR", &["hip2", "knee"]);
-    let fr_hip2 = channels(&l8.flat.input_names, "FR", &["hip2"]);
-    let fr_knee = channels(&l8.flat.input_names, "FR", &["knee"]);
+    let fr = |joints: &[Joint]| legs::channels(&l8.flat.input_names, Leg::FR, joints);
+    let (fr_both, fr_hip2, fr_knee) = (
+        fr(&[Joint::Hip2, Joint::Knee]),
+        fr(&[Joint::Hip2]),
+        fr(&[Joint::Knee]),
+    );
     let fr_target = l8
         .flat
         .target_names
@@ -760,22 +742,5 @@ mod tests {
         let s = Stat::of(&[1.0, 2.0, 3.0]);
         assert!((s.mean - 2.0).abs() < 1e-15 && (s.std - 1.0).abs() < 1e-15);
         assert_eq!(Stat::of(&[4.0]).std, 0.0);
-    }
-
-    #[test]
-    fn channel_groups_are_hip2_and_knee_per_leg() {
-        let names: Vec<String> = [
-            "FL_hip2_tau",
-            "FL_knee_tau",
-            "FR_hip2_tau",
-            "FR_knee_tau",
-            "HL_knee_tau",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        assert_eq!(channels(&names, "FR", &["hip2", "knee"]), vec![2, 3]);
-        assert_eq!(channels(&names, "FR", &["knee"]), vec![3]);
-        assert_eq!(groups(&names), vec![vec![0, 1], vec![2, 3], vec![4]]);
     }
 }

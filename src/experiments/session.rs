@@ -323,28 +323,6 @@ impl Session {
         Ok((train_end, terrain_end))
     }
 
-    /// Faults of the paper's training schedule for a dataset: Hip2 + Knee of each leg in
-    /// turn (legs found from input names), or each input alone when no legs are found.
-    pub fn fault_groups(input_names: &[String]) -> Vec<Vec<usize>> {
-        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-        for (i, n) in input_names.iter().enumerate() {
-            let lower = n.to_ascii_lowercase();
-            if lower.contains("hip1") {
-                continue; // the paper's faults take Hip2 and Knee; Hip1 stays
-            }
-            let leg = n
-                .split(['_', '-', ' ', '.'])
-                .next()
-                .unwrap_or(n)
-                .to_string();
-            match groups.iter_mut().find(|(l, _)| *l == leg) {
-                Some((_, g)) => g.push(i),
-                None => groups.push((leg, vec![i])),
-            }
-        }
-        groups.into_iter().map(|(_, g)| g).collect()
-    }
-
     /// Trains the GRF readout (and the terrain readout when labels exist) and harvests
     /// every file once. On error the previous model stays.
     pub fn train(&mut self, progress: &mut dyn FnMut(f64) -> bool) -> Result<Evaluation> {
@@ -372,7 +350,7 @@ impl Session {
                 if self.options.train_with_faults {
                     faults::schedule(
                         d.len(),
-                        &Self::fault_groups(&d.input_names),
+                        &crate::data::legs::fault_groups(&d.input_names),
                         self.options.fault_period,
                         self.options.fault_length,
                         FaultMode::Dead,

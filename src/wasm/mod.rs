@@ -72,6 +72,17 @@ impl WasmSession {
         to_js(&crate::limits::LIMITS)
     }
 
+    /// The leg and joint of each column name (`crate::data::legs::classify`), so that the
+    /// page groups channels exactly as the fault schedule does.
+    #[wasm_bindgen(js_name = classifyColumns)]
+    pub fn classify_columns(names: Vec<String>) -> Result<JsValue, JsError> {
+        let channels: Vec<_> = names
+            .iter()
+            .map(|n| crate::data::legs::classify(n))
+            .collect();
+        to_js(&channels)
+    }
+
     /// Removes a loaded file.
     #[wasm_bindgen(js_name = removeFile)]
     pub fn remove_file(&mut self, name: &str) -> Result<(), JsError> {

@@ -1,55 +1,28 @@
 /**
- * The page's own logic, kept free of the DOM so vitest can check it: which leg a column
- * belongs to, input presets, fault windows from toggles, CSV of predictions, formatting.
+ * The page's own logic, kept free of the DOM so vitest can check it: input presets, fault
+ * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
+ * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { FaultWindow, ViewData } from './protocol';
+import type { Channel, FaultWindow, Joint, Leg, ViewData } from './protocol';
+
+export type { Joint, Leg };
 
 /** The four legs, in the canonical order. */
-export const LEGS = ['FL', 'FR', 'HL', 'HR'] as const;
-/** A leg. */
-export type Leg = (typeof LEGS)[number];
+export const LEGS: readonly Leg[] = ['FL', 'FR', 'HL', 'HR'];
 /** The three joints of a leg. */
-export const JOINTS = ['hip1', 'hip2', 'knee'] as const;
-/** A joint. */
-export type Joint = (typeof JOINTS)[number];
+export const JOINTS: readonly Joint[] = ['hip1', 'hip2', 'knee'];
 
-const LEG_PATTERNS: [Leg, RegExp][] = [
-  ['FL', /(^|[^a-z])(fl|lf)([^a-z]|$)|front[\s_-]*left|left[\s_-]*front/],
-  ['FR', /(^|[^a-z])(fr|rf)([^a-z]|$)|front[\s_-]*right|right[\s_-]*front/],
-  ['HL', /(^|[^a-z])(hl|rl|lh|bl)([^a-z]|$)|(hind|rear|back)[\s_-]*left|left[\s_-]*(hind|rear|back)/],
-  ['HR', /(^|[^a-z])(hr|rr|rh|br)([^a-z]|$)|(hind|rear|back)[\s_-]*right|right[\s_-]*(hind|rear|back)/],
-];
-
-/**
- * The leg a column name refers to (`FL_knee_tau`, `front_right_calf`, `RL.hip`), or null.
- */
-export function legOf(name: string): Leg | null {
-  const n = name.toLowerCase();
-  for (const [leg, re] of LEG_PATTERNS) if (re.test(n)) return leg;
-  return null;
-}
-
-const JOINT_PATTERNS: [Joint, RegExp][] = [
-  ['hip1', /hip1|hip_?ab|abad|abduct|haa|roll/],
-  ['hip2', /hip2|thigh|hfe|hip_?pitch|hip_?fe/],
-  ['knee', /knee|calf|shank|kfe/],
-];
-
-/** The joint a column name refers to, or null. */
-export function jointOf(name: string): Joint | null {
-  const n = name.toLowerCase();
-  for (const [j, re] of JOINT_PATTERNS) if (re.test(n)) return j;
-  return null;
-}
+/** The leg and joint of a column name, as the core classifies it (`Snapshot.channels`). */
+export type ChannelOf = (name: string) => Channel;
 
 /**
  * Input columns for the paper's presets: 12 (all three joints), 8 (Hip2 + Knee) or
  * 4 (Knee only), chosen among `candidates` (the suggested input columns), file order kept.
  */
-export function presetInputs(candidates: string[], joints: 12 | 8 | 4): string[] {
+export function presetInputs(candidates: string[], channelOf: ChannelOf, joints: 12 | 8 | 4): string[] {
   const keep: Joint[] = joints === 12 ? ['hip1', 'hip2', 'knee'] : joints === 8 ? ['hip2', 'knee'] : ['knee'];
   const picked = candidates.filter((c) => {
-    const j = jointOf(c);
+    const j = channelOf(c).joint;
     return j !== null && keep.includes(j);
   });
   return picked.length > 0 ? picked : candidates;
@@ -62,14 +35,14 @@ export type FaultToggles = Partial<Record<Leg, Joint[]>>;
  * Fault windows for the toggled legs: each toggled leg's chosen joints read nothing from
  * sample `start` to `end`. Channels are found by the input names of the trained model.
  */
-export function faultWindows(inputNames: string[], toggles: FaultToggles, start: number, end: number): FaultWindow[] {
+export function faultWindows(inputNames: string[], channelOf: ChannelOf, toggles: FaultToggles, start: number, end: number): FaultWindow[] {
   const out: FaultWindow[] = [];
   for (const leg of LEGS) {
     const joints = toggles[leg];
     if (!joints || joints.length === 0) continue;
     const channels = inputNames
-      .map((n, i) => ({ n, i }))
-      .filter(({ n }) => legOf(n) === leg && (jointOf(n) === null || joints.includes(jointOf(n) as Joint)))
+      .map((n, i) => ({ c: channelOf(n), i }))
+      .filter(({ c }) => c.leg === leg && (c.joint === null || joints.includes(c.joint)))
       .map(({ i }) => i);
     if (channels.length > 0) out.push({ channels, start, end, mode: { mode: 'dead' } });
   }
@@ -77,10 +50,10 @@ export function faultWindows(inputNames: string[], toggles: FaultToggles, start:
 }
 
 /** Index of each leg's target among `targetNames` (by name), or -1. */
-export function legTargets(targetNames: string[]): Record<Leg, number> {
-  const out = { FL: -1, FR: -1, HL: -1, HR: -1 } as Record<Leg, number>;
+export function legTargets(targetNames: string[], channelOf: ChannelOf): Record<Leg, number> {
+  const out: Record<Leg, number> = { FL: -1, FR: -1, HL: -1, HR: -1 };
   targetNames.forEach((n, i) => {
-    const leg = legOf(n);
+    const leg = channelOf(n).leg;
     if (leg && out[leg] < 0) out[leg] = i;
   });
   // Unrecognised names: fall back to the order of the targets.

@@ -20,7 +20,7 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { ColumnMapping, Evaluation, InitValue, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, Evaluation, InitValue, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
@@ -85,6 +85,11 @@ async function run<T>(what: string, f: () => Promise<T>): Promise<T | undefined>
     showError(`${what}: ${e instanceof Error ? e.message : String(e)}`);
     return undefined;
   }
+}
+
+/** The leg and joint of a name, from the core's classifier (carried by the snapshot). */
+function channelOf(name: string): Channel {
+  return snap?.channels[name] ?? { leg: null, joint: null };
 }
 
 async function send(r: Request, progress?: (f: number) => void): Promise<unknown> {
@@ -476,7 +481,7 @@ async function toggleLeg(leg: Leg, refresh = false): Promise<void> {
 
 async function applyFaults(): Promise<void> {
   if (!snap?.inputNames) return;
-  const windows = faultWindows(snap.inputNames, toggles, faultStart, FAULT_END);
+  const windows = faultWindows(snap.inputNames, channelOf, toggles, faultStart, FAULT_END);
   await run('Faults', () => send({ kind: 'setFaults', faults: windows }));
 }
 
@@ -516,7 +521,7 @@ const liveState = { running: false, seed: 1 };
 /** Model inputs whose sensors are off under the current toggles. */
 function deadInputs(): number[] {
   if (!snap?.inputNames) return [];
-  return faultWindows(snap.inputNames, toggles, 0, 1).flatMap((w) => w.channels);
+  return faultWindows(snap.inputNames, channelOf, toggles, 0, 1).flatMap((w) => w.channels);
 }
 
 function renderLiveTable(f: LiveFrame): void {
@@ -528,7 +533,7 @@ function renderLiveTable(f: LiveFrame): void {
     head.append(th);
   }
   const rows = [head];
-  const idx = legTargets(f.targetNames);
+  const idx = legTargets(f.targetNames, channelOf);
   for (const leg of LEGS) {
     const k = idx[leg];
     if (k < 0) continue;
@@ -563,7 +568,7 @@ async function liveLoop(): Promise<void> {
     const frame = (await run('Live robot', () => send({ kind: 'liveTick', samples, dead: deadInputs() }))) as LiveFrame | undefined;
     if (!frame || !liveState.running) break;
     const dead = new Set<string>(LEGS.filter((l) => toggles[l]));
-    drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames), dead);
+    drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames, channelOf), dead);
     renderLiveTable(frame);
     document.body.dataset.liveT = frame.t.toFixed(2);
     await new Promise((r) => setTimeout(r, Math.max(0, 50 - (performance.now() - t0))));
@@ -636,7 +641,7 @@ async function refreshView(): Promise<void> {
   const v = (await run('Plot', () => send({ kind: 'view', file }))) as ViewData | undefined;
   if (!v) return;
   view = v;
-  const idx = legTargets(v.targetNames);
+  const idx = legTargets(v.targetNames, channelOf);
   const order = LEGS.map((l) => idx[l]);
   grf.set(
     v.time,
@@ -673,7 +678,7 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
     head.append(th);
   }
   table.append(head);
-  const idx = legTargets(targetNames ?? []);
+  const idx = legTargets(targetNames ?? [], channelOf);
   for (const leg of LEGS) {
     const tr = document.createElement('tr');
     const i = idx[leg];
@@ -860,7 +865,7 @@ async function start(): Promise<void> {
   }
   if (snap && snap.files.length > 0) {
     const cols = snap.files[0]?.suggested.inputs ?? [];
-    const mapping = { ...snap.mapping, inputs: presetInputs(cols.length ? cols : snap.mapping.inputs, 8) };
+    const mapping = { ...snap.mapping, inputs: presetInputs(cols.length ? cols : snap.mapping.inputs, channelOf, 8) };
     await run('Mapping', () => send({ kind: 'setMapping', mapping }));
   }
   render();
@@ -902,7 +907,7 @@ $('apply-mapping').onclick = () =>
 for (const b of document.querySelectorAll<HTMLButtonElement>('[data-preset]')) {
   b.onclick = () => {
     const all = pendingMapping?.inputs ?? snap?.files.find((f) => f.role !== 'off')?.suggested.inputs ?? [];
-    ($('map-inputs') as HTMLInputElement).value = presetInputs(all, Number(b.dataset.preset) as 12 | 8 | 4).join(', ');
+    ($('map-inputs') as HTMLInputElement).value = presetInputs(all, channelOf, Number(b.dataset.preset) as 12 | 8 | 4).join(', ');
     $('apply-mapping').click();
   };
 }

@@ -3,6 +3,16 @@
  * serde-wasm-bindgen) and the messages between the two threads.
  */
 
+/** A leg of the quadruped, in the canonical order FL, FR, HL, HR. */
+export type Leg = 'FL' | 'FR' | 'HL' | 'HR';
+/** A joint: Hip1 (ab/adduction), Hip2 (hip pitch), Knee. */
+export type Joint = 'hip1' | 'hip2' | 'knee';
+/** The leg and joint the core's classifier (`data::legs`) reads in a column name. */
+export interface Channel {
+  leg: Leg | null;
+  joint: Joint | null;
+}
+
 /** A terrain class; readout targets 0 / 0.5 / 1. */
 export type Terrain = 'downhill' | 'flat' | 'uphill';
 
@@ -211,6 +221,8 @@ export interface Snapshot {
   inputNames: string[] | null;
   targetNames: string[] | null;
   evaluation: Evaluation | null;
+  /** The leg and joint of every name above (files' columns, the model's inputs and targets). */
+  channels: Record<string, Channel>;
 }
 
 /** Worker → page. */

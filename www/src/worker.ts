@@ -4,6 +4,7 @@
  */
 import { initEsn, Session, Simulation } from './wasm';
 import type {
+  Channel,
   ColumnMapping,
   Envelope,
   Evaluation,
@@ -74,14 +75,20 @@ function snapshot(s: Session): Snapshot {
   } catch {
     // Not trained yet: the snapshot says so with nulls.
   }
+  const files = s.files() as FileSummary[];
+  const names = [...new Set([...files.flatMap((f) => f.columns), ...(inputNames ?? []), ...(targetNames ?? [])])];
+  const classified = Session.classifyColumns(names) as Channel[];
+  const channels: Record<string, Channel> = {};
+  names.forEach((n, i) => (channels[n] = classified[i] ?? { leg: null, joint: null }));
   return {
-    files: s.files() as FileSummary[],
+    files,
     mapping: s.mapping() as ColumnMapping,
     config,
     options,
     inputNames,
     targetNames,
     evaluation,
+    channels,
   };
 }
 

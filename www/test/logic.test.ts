@@ -1,51 +1,48 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { csvField, faultWindows, fmt, gunzip, jointOf, legOf, legTargets, predictionsCsv, presetInputs } from '../src/logic';
+import { csvField, faultWindows, fmt, gunzip, legTargets, predictionsCsv, presetInputs, type ChannelOf } from '../src/logic';
+import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
 
-describe('legOf / jointOf', () => {
-  it('reads canonical and foreign names', () => {
-    expect(legOf('FL_knee_tau')).toBe('FL');
-    expect(legOf('front_right_calf_effort')).toBe('FR');
-    expect(legOf('RL.thigh.torque')).toBe('HL');
-    expect(legOf('rear-right hip')).toBe('HR');
-    expect(legOf('base_x')).toBeNull();
-    expect(jointOf('FR_calf_tau')).toBe('knee');
-    expect(jointOf('FR_thigh_tau')).toBe('hip2');
-    expect(jointOf('FR_hip1_tau')).toBe('hip1');
-  });
-});
+/** What the core's classifier (src/data/legs.rs, tested there) answers for these names. */
+const table: Record<string, Channel> = {};
+for (const n of canonical) {
+  const [leg, joint] = n.split('_');
+  table[n] = { leg: leg as Leg, joint: joint as Joint };
+}
+for (const l of ['FL', 'FR', 'HL', 'HR'] as const) table[`${l}_grf`] = { leg: l, joint: null };
+const channelOf: ChannelOf = (n) => table[n] ?? { leg: null, joint: null };
 
 describe('presetInputs', () => {
   it('keeps the paper presets in file order', () => {
-    expect(presetInputs(canonical, 12)).toHaveLength(12);
-    const eight = presetInputs(canonical, 8);
+    expect(presetInputs(canonical, channelOf, 12)).toHaveLength(12);
+    const eight = presetInputs(canonical, channelOf, 8);
     expect(eight).toHaveLength(8);
     expect(eight[0]).toBe('FL_hip2_tau');
-    expect(presetInputs(canonical, 4)).toEqual(['FL_knee_tau', 'FR_knee_tau', 'HL_knee_tau', 'HR_knee_tau']);
+    expect(presetInputs(canonical, channelOf, 4)).toEqual(['FL_knee_tau', 'FR_knee_tau', 'HL_knee_tau', 'HR_knee_tau']);
   });
   it('falls back to all candidates when no joint is recognised', () => {
-    expect(presetInputs(['a', 'b'], 4)).toEqual(['a', 'b']);
+    expect(presetInputs(['a', 'b'], channelOf, 4)).toEqual(['a', 'b']);
   });
 });
 
 describe('faultWindows', () => {
-  const inputs = presetInputs(canonical, 8);
+  const inputs = presetInputs(canonical, channelOf, 8);
   it('takes the chosen joints of a toggled leg', () => {
-    const w = faultWindows(inputs, { FR: ['hip2', 'knee'] }, 10, 20);
+    const w = faultWindows(inputs, channelOf, { FR: ['hip2', 'knee'] }, 10, 20);
     expect(w).toEqual([{ channels: [2, 3], start: 10, end: 20, mode: { mode: 'dead' } }]);
-    expect(faultWindows(inputs, { FR: ['knee'] }, 0, 5)[0]?.channels).toEqual([3]);
+    expect(faultWindows(inputs, channelOf, { FR: ['knee'] }, 0, 5)[0]?.channels).toEqual([3]);
   });
   it('gives nothing for untoggled legs', () => {
-    expect(faultWindows(inputs, { HL: [] }, 0, 5)).toEqual([]);
+    expect(faultWindows(inputs, channelOf, { HL: [] }, 0, 5)).toEqual([]);
   });
 });
 
 describe('legTargets', () => {
   it('maps legs to targets by name, then by order', () => {
-    expect(legTargets(['FR_grf', 'FL_grf', 'HL_grf', 'HR_grf'])).toEqual({ FL: 1, FR: 0, HL: 2, HR: 3 });
-    expect(legTargets(['f1', 'f2', 'f3', 'f4'])).toEqual({ FL: 0, FR: 1, HL: 2, HR: 3 });
+    expect(legTargets(['FR_grf', 'FL_grf', 'HL_grf', 'HR_grf'], channelOf)).toEqual({ FL: 1, FR: 0, HL: 2, HR: 3 });
+    expect(legTargets(['f1', 'f2', 'f3', 'f4'], channelOf)).toEqual({ FL: 0, FR: 1, HL: 2, HR: 3 });
   });
 });
 
