@@ -55,6 +55,21 @@ pub enum Error {
     /// A readout or reservoir was used before it was trained or built.
     #[error("{0}")]
     NotReady(String),
+    /// A file was asked for by a name that is not loaded.
+    #[error("no file named '{name}' is loaded")]
+    UnknownFile {
+        /// The name asked for.
+        name: String,
+    },
+    /// Training was stopped by its progress callback; the previous model stays.
+    #[error("training cancelled")]
+    Cancelled,
+    /// A value could not be written as JSON.
+    #[error("cannot be written as JSON: {0}")]
+    Serialize(String),
+    /// A broken invariant of echoleg itself (a bug): please report it.
+    #[error("internal error: {0}")]
+    Internal(String),
     /// RLS lost positive definiteness or produced a non-finite value.
     #[error("RLS diverged at training sample {step}: {reason}")]
     RlsDiverged {
@@ -94,6 +109,28 @@ pub fn number(v: f64) -> String {
 }
 
 impl Error {
+    /// The variant's name in snake case (`"cell"`, `"unknown_file"`, …): what the page's
+    /// error classes and a script reading `--json` errors switch on.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::InvalidParam { .. } => "invalid_param",
+            Error::Cell { .. } => "cell",
+            Error::File { .. } => "file",
+            Error::Mapping { .. } => "mapping",
+            Error::Shape(_) => "shape",
+            Error::NotEnoughData(_) => "not_enough_data",
+            Error::NotReady(_) => "not_ready",
+            Error::UnknownFile { .. } => "unknown_file",
+            Error::Cancelled => "cancelled",
+            Error::Serialize(_) => "serialize",
+            Error::Internal(_) => "internal",
+            Error::RlsDiverged { .. } => "rls_diverged",
+            Error::Numerical(_) => "numerical",
+            Error::Model { .. } => "model",
+            Error::Simulation(_) => "simulation",
+        }
+    }
+
     /// Shorthand for [`Error::InvalidParam`].
     pub fn param(name: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {
         Error::InvalidParam {

@@ -218,3 +218,20 @@ fn removing_a_file_takes_its_predictions_and_scores_away() {
     assert!(s.is_trained());
     assert!(s.remove("other.csv").is_err());
 }
+
+#[test]
+fn a_training_stopped_by_its_progress_callback_is_cancelled_and_the_model_stays() {
+    let mut s = trained();
+    let before = s.evaluate().unwrap();
+    let (config, options) = s.config();
+    let (mut config, options) = (config.clone(), options.clone());
+    config.reservoir.units = 300;
+    s.set_config(config, options).unwrap();
+    let e = s.train(&mut |f| f < 0.5).unwrap_err();
+    assert_eq!(e, echoleg::Error::Cancelled);
+    assert_eq!(e.kind(), "cancelled");
+    assert_eq!(s.evaluate().unwrap(), before);
+    let e = s.remove("nope.csv").unwrap_err();
+    assert_eq!(e.to_string(), "no file named 'nope.csv' is loaded");
+    assert_eq!(e.kind(), "unknown_file");
+}

@@ -86,7 +86,9 @@ fn bad_file_is_a_js_error_and_keeps_state() {
     let mut s = WasmSession::new();
     s.load_csv("good.csv", log(500, 0.0).as_bytes()).unwrap();
     let bad = "t,FL_knee_tau,FR_knee_tau,FL_grf,FR_grf\n0,1,1,1,1\n1,NaN,1,1,1\n";
-    assert!(s.load_csv("bad.csv", bad.as_bytes()).is_err());
+    let e: JsValue = s.load_csv("bad.csv", bad.as_bytes()).unwrap_err().into();
+    // The page tells errors apart by their kind, not their text.
+    assert_eq!(get(&e, "kind").as_string().as_deref(), Some("cell"));
     let files = s.files().unwrap();
     let arr = js_sys::Array::from(&files);
     assert_eq!(arr.length(), 1);

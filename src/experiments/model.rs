@@ -84,10 +84,7 @@ pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
         terrain: sensor.terrain.clone(),
         reservoir_fingerprint: Fingerprint::of(&sensor.reservoir),
     };
-    serde_json::to_string_pretty(&file).map_err(|e| Error::Model {
-        file: "(new)".into(),
-        message: e.to_string(),
-    })
+    serde_json::to_string_pretty(&file).map_err(|e| Error::Serialize(e.to_string()))
 }
 
 /// The two fields read before the rest, so that a file of another kind or version gets a

@@ -729,7 +729,7 @@ pub fn reproduce(
             mse: Stat::of(&small.0).mean,
             pearson_r: Stat::of(&small.1).mean,
         },
-        figures: figures.ok_or_else(|| Error::NotReady("no figures".into()))?,
+        figures: figures.ok_or_else(|| Error::Internal("reproduce made no figures".into()))?,
     })
 }
 

@@ -235,7 +235,9 @@ impl Session {
         self.files
             .iter()
             .position(|f| f.table.name() == name)
-            .ok_or_else(|| Error::NotReady(format!("no file named '{name}' is loaded")))
+            .ok_or_else(|| Error::UnknownFile {
+                name: name.to_string(),
+            })
     }
 
     /// Sets a file's role and whole-file terrain.
@@ -377,11 +379,11 @@ impl Session {
             ));
         }
         if !progress(0.1) {
-            return Err(Error::NotReady("training cancelled".into()));
+            return Err(Error::Cancelled);
         }
         let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &self.config)?;
         if !progress(0.6) {
-            return Err(Error::NotReady("training cancelled".into()));
+            return Err(Error::Cancelled);
         }
         let mut harvested = Vec::with_capacity(data.len());
         let mut train_runs = train_runs.into_iter();
@@ -389,7 +391,7 @@ impl Session {
             let run = if end > 0 {
                 train_runs
                     .next()
-                    .ok_or_else(|| Error::NotReady("internal: missing run".into()))?
+                    .ok_or_else(|| Error::Internal("a training file has no run".into()))?
             } else {
                 sensor.run(d, &[])?
             };

@@ -12,8 +12,19 @@ use crate::data::log::{ColumnMapping, Terrain};
 use crate::experiments::TrainConfig;
 use crate::experiments::session::{Role, Session, TrainOptions};
 
+/// The core's error as a JavaScript `Error` with its message, and its variant in `kind`
+/// (`crate::Error::kind`), so that the page can tell a bad cell from a cancelled training
+/// without matching text.
 fn js_err(e: crate::Error) -> JsError {
-    JsError::new(&e.to_string())
+    let err = JsError::new(&e.to_string());
+    let obj: JsValue = err.clone().into();
+    // Setting a property on a fresh Error object cannot fail; if it did, the message stays.
+    let _ = js_sys::Reflect::set(
+        &obj,
+        &JsValue::from_str("kind"),
+        &JsValue::from_str(e.kind()),
+    );
+    err
 }
 
 fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {

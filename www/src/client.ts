@@ -15,6 +15,21 @@ type Pending = {
 /** What the page replays into a fresh worker after a Cancel or a crash. */
 export type Replay = () => Request[];
 
+/**
+ * An error the core returned: `kind` is its variant (`Error::kind` in src/error.rs:
+ * `cell`, `file`, `mapping`, `invalid_param`, `unknown_file`, `model`, …), null for errors
+ * of the page or the worker themselves.
+ */
+export class CoreError extends Error {
+  constructor(
+    message: string,
+    readonly kind: string | null,
+  ) {
+    super(message);
+    this.name = 'CoreError';
+  }
+}
+
 /** A request that was stopped by Cancel. */
 export class Cancelled extends Error {
   constructor() {
@@ -73,7 +88,7 @@ export class EsnClient {
       this.pending.delete(m.id);
       if (m.kind === 'ok') p.resolve({ snapshot: m.snapshot, value: m.value });
       else if (m.fatal && !this.rebuilding) this.crashed(p, m.message);
-      else p.reject(new Error(m.message));
+      else p.reject(new CoreError(m.message, m.errorKind));
     };
     w.onerror = (e) => {
       e.preventDefault();

@@ -229,7 +229,7 @@ export interface Snapshot {
 export type Response =
   | { kind: 'ok'; id: number; snapshot: Snapshot; value?: unknown }
   /** `fatal`: the Wasm module trapped, and its instance can no longer be used. */
-  | { kind: 'error'; id: number; message: string; fatal: boolean }
+  | { kind: 'error'; id: number; message: string; fatal: boolean; errorKind: string | null }
   | { kind: 'progress'; id: number; fraction: number };
 
 /** A request with its id. */

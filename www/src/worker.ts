@@ -228,6 +228,8 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
     // fail with "recursive use of an object". The page replaces this worker.
     const fatal = err instanceof WebAssembly.RuntimeError || message.includes('recursive use of an object');
     if (fatal) session = null;
-    post({ kind: 'error', id, message, fatal });
+    // The core's errors carry their variant (`Error::kind` in src/error.rs).
+    const errorKind = err instanceof Error && 'kind' in err && typeof err.kind === 'string' ? err.kind : null;
+    post({ kind: 'error', id, message, fatal, errorKind });
   }
 };

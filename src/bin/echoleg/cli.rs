@@ -254,7 +254,7 @@ fn reproduce(
         eprintln!("wrote {} and its figures", path.display());
     }
     if json {
-        let mut v = serde_json::to_value(&report).map_err(|e| Error::Numerical(e.to_string()))?;
+        let mut v = serde_json::to_value(&report).map_err(|e| Error::Serialize(e.to_string()))?;
         v["timings"] = serde_json::json!({ "rls_ms": rls_ms, "ridge_ms": ridge_ms, "total_s": timings.total_s });
         outln!("{v}");
     } else {
