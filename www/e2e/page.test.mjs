@@ -56,6 +56,14 @@ test('toggling FR takes its sensors away and changes its R; toggling back restor
   const faulty = await legR(page, 'FR');
   assert.equal(await page.getByTestId('fault-FR').getAttribute('aria-pressed'), 'true');
   assert.ok(faulty < before - 0.05, `FR R ${before} → ${faulty}`);
+  // The terrain plot's range follows the output the fault drives past the class targets.
+  await page.locator('#view-file').selectOption('uphill.csv');
+  await page.waitForTimeout(500);
+  const ymax = Number(await page.locator('#terrain-plot').getAttribute('data-ymax'));
+  assert.ok(ymax > 1.3, `terrain plot y max ${ymax}`);
+  await page.locator('#terrain-plot').screenshot({ path: join(shots, 'terrain-fault.png') });
+  await page.locator('#view-file').selectOption('flat.csv');
+  await page.waitForTimeout(500);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: join(shots, 'fault-FR.png') });
   await andRedraw(page, () => page.getByTestId('fault-FR').click());

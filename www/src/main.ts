@@ -653,7 +653,7 @@ async function refreshView(): Promise<void> {
   );
   if (v.terrain) {
     const [raw, filt, truth, dec] = v.terrain;
-    terrainPlot.set(v.time, raw!, filt!, truth!, dec!);
+    terrainPlot.set(v.time, raw!, filt!, truth!, dec!, v.terrainRange);
   } else {
     terrainPlot.clear('No terrain readout: the training data need terrain labels (a terrain column, or a terrain per file) of at least two classes.');
   }

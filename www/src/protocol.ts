@@ -132,6 +132,8 @@ export interface ViewData {
   actual: Float64Array[];
   /** Raw, filtered, true target, window decision. */
   terrain: Float64Array[] | null;
+  /** The terrain plot's y-range: at least −0.3 … 1.3, and all of the raw and filtered output. */
+  terrainRange: [number, number];
   scoredFrom: number;
 }
 

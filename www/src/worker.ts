@@ -107,7 +107,19 @@ function view(s: Session, file: string, ev: Evaluation | null): ViewData {
     terrain = null; // no terrain readout
   }
   const scoredFrom = ev?.files.find((f) => f.name === file)?.scored_from ?? 0;
-  return { file, time, targetNames: names, predicted, actual, terrain, scoredFrom };
+  // The y-range the terrain plot needs: the class targets with a margin, and all of the
+  // raw and filtered output after the washout (a fault drives it far past the targets; the
+  // start-up from a zero state before the washout is not output worth scaling to).
+  let lo = -0.3;
+  let hi = 1.3;
+  const { config } = s.config() as { config: TrainConfig };
+  for (const series of terrain?.slice(0, 2) ?? [])
+    for (const v of series.subarray(config.reservoir.washout))
+      if (Number.isFinite(v)) {
+        lo = Math.min(lo, v);
+        hi = Math.max(hi, v);
+      }
+  return { file, time, targetNames: names, predicted, actual, terrain, terrainRange: [lo, hi], scoredFrom };
 }
 
 function teach(s: Session, file: string, count: number): TeachData {

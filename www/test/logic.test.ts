@@ -55,6 +55,7 @@ describe('predictionsCsv and fmt', () => {
       predicted: [Float64Array.from([1, 2])],
       actual: [Float64Array.from([3, 4])],
       terrain: null,
+      terrainRange: [-0.3, 1.3],
       scoredFrom: 0,
     });
     expect(csv).toBe('t,"a,b","a,b_predicted"\n0.000,3,1\n0.050,4,2\n');

@@ -8,8 +8,13 @@ export class TerrainPlot {
 
   constructor(private readonly root: HTMLElement) {}
 
-  /** Draws the series (each a column as long as `time`). */
-  set(time: Float64Array, raw: Float64Array, filtered: Float64Array, truth: Float64Array, decision: Float64Array): void {
+  /** The y-range of the data last set (computed by the worker). */
+  private yRange: [number, number] = [-0.3, 1.3];
+
+  /** Draws the series (each a column as long as `time`) over the y-range `range`. */
+  set(time: Float64Array, raw: Float64Array, filtered: Float64Array, truth: Float64Array, decision: Float64Array, range: [number, number]): void {
+    this.yRange = range;
+    this.root.dataset.ymax = String(range[1]);
     const data: uPlot.AlignedData = [time, raw, filtered, truth, decision];
     if (!this.plot) {
       const fmt = (_u: uPlot, v: number | null) => (v === null || !Number.isFinite(v) ? '—' : v.toFixed(2));
@@ -17,17 +22,22 @@ export class TerrainPlot {
         {
           width: Math.max(320, this.root.clientWidth - 8),
           height: 220,
-          // At least the three class targets with a margin, and all of the output when a fault
-          // drives it further (a fixed range clipped it).
-          scales: { x: { time: false }, y: { range: (_u, lo, hi) => [Math.min(-0.3, lo), Math.max(1.3, hi)] } },
+          // The worker's range: a fixed −0.3 … 1.3 clipped the output a fault drives further.
+          scales: { x: { time: false }, y: { range: () => this.yRange } },
           axes: [
             { label: 'time (s)', labelSize: 18, size: 36 },
             {
               label: 'terrain output',
               labelSize: 18,
               size: 70,
-              splits: () => [0, 0.5, 1],
-              values: (_u, vals) => vals.map((v) => (v === 0 ? 'down 0' : v === 0.5 ? 'flat .5' : v === 1 ? 'up 1' : '')),
+              // The three class targets, and whole numbers beyond them when the output goes there.
+              splits: () => {
+                const [lo, hi] = this.yRange;
+                const out = [0, 0.5, 1];
+                for (let k = Math.ceil(lo); k <= Math.floor(hi); k++) if (k < 0 || k > 1) out.push(k);
+                return out.sort((a, b) => a - b);
+              },
+              values: (_u, vals) => vals.map((v) => (v === 0 ? 'down 0' : v === 0.5 ? 'flat .5' : v === 1 ? 'up 1' : String(v))),
             },
           ],
           series: [
