@@ -154,6 +154,9 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   assert.match(await page.locator('#file-metrics').textContent(), /my_robot\.csv/);
+  // The simulated robot has none of these columns: Walk is off and says why.
+  assert.equal(await page.getByTestId('live-button').isDisabled(), true);
+  assert.match(await page.locator('#live-status').textContent(), /Walk is off: this model reads 'front_left_thigh_effort'/);
   await page.screenshot({ path: join(shots, 'foreign.png'), fullPage: true });
   await page.close();
 });
@@ -445,6 +448,11 @@ test('Train and a fault toggle work from the keyboard alone', async () => {
   await andRedraw(page, () => page.keyboard.press('Space'));
   assert.equal(await page.getByTestId('fault-FR').getAttribute('aria-pressed'), 'true');
   assert.notEqual(await legR(page, 'FR'), before);
+  // Import model is reachable by Tab too (its input is hidden but focusable), once Keep is open.
+  await page.locator('details:has(summary:has-text("Keep"))').evaluate((d) => (d.open = true));
+  await focusBy('import-model');
+  const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.keyboard.press('Enter')]);
+  assert.ok(chooser);
   await page.close();
 });
 

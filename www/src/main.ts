@@ -774,8 +774,15 @@ function render(): void {
     b.setAttribute('aria-pressed', toggles[leg] ? 'true' : 'false');
   }
   const trained = snap.inputNames !== null;
-  ($('live-button') as HTMLButtonElement).disabled = !trained;
-  if (trained && !liveState.running) $('live-status').textContent = 'Press Walk to run the trained ESN on the live robot.';
+  const walk = $('live-button') as HTMLButtonElement;
+  // Walk needs every model input among the simulator's columns; say why when it cannot run.
+  walk.disabled = !trained || snap.liveMissing !== null;
+  walk.title = !trained ? 'Train a model first' : snap.liveMissing !== null ? `The model needs '${snap.liveMissing}', which the simulated robot does not have` : '';
+  if (trained && !liveState.running)
+    $('live-status').textContent =
+      snap.liveMissing === null
+        ? 'Press Walk to run the trained ESN on the live robot.'
+        : `Walk is off: this model reads '${snap.liveMissing}', a column the simulated robot does not have. Train on the default data (or on logs with its column names) to walk it.`;
 }
 
 // ---------- teaching sliders ----------

@@ -225,6 +225,8 @@ export interface Snapshot {
   evaluation: Evaluation | null;
   /** The leg and joint of every name above (files' columns, the model's inputs and targets). */
   channels: Record<string, Channel>;
+  /** The first input of the model that the live simulator does not produce (then Walk cannot run), or null. */
+  liveMissing: string | null;
 }
 
 /** Worker → page. */

@@ -80,7 +80,10 @@ function snapshot(s: Session): Snapshot {
   const classified = Session.classifyColumns(names) as Channel[];
   const channels: Record<string, Channel> = {};
   names.forEach((n, i) => (channels[n] = classified[i] ?? { leg: null, joint: null }));
+  const tick = Simulation.tickColumns() as string[];
+  const liveMissing = inputNames?.find((n) => !tick.includes(n)) ?? null;
   return {
+    liveMissing,
     files,
     mapping: s.mapping() as ColumnMapping,
     config,
