@@ -108,7 +108,7 @@ export class GrfPlots {
         ],
         series: [
           { label: 't (s)', value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
-          { label: 'actual', stroke: COLORS.actual, width: 1.5, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
+          { label: 'actual', stroke: COLORS.actual, width: 3, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
           { label: 'ESN', stroke: COLORS.predicted, width: 1.5, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
         ],
         plugins: [shade(() => this.spans[i] ?? [], () => this.cursorAt)],

@@ -1,6 +1,8 @@
 /** Okabe–Ito colours: distinguishable with the common colour-vision deficiencies. */
 export const COLORS = {
-  actual: '#000000',
+  // Measured values in a wide grey line under the estimate's thin blue one: told apart where
+  // they overlap (black under dark blue was not).
+  actual: '#8c8c8c',
   predicted: '#0072B2',
   filtered: '#E69F00',
   raw: '#56B4E9',
