@@ -396,6 +396,19 @@ test('Remove takes the file\'s plots and scores away', async () => {
   await page.close();
 });
 
+test('on a phone (390 × 844) the page does not scroll sideways', async () => {
+  const page = await browser.newPage({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
+  await page.goto(server.url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+  await train(page);
+  const width = await page.evaluate(() => document.documentElement.scrollWidth);
+  assert.ok(width <= 390, `document is ${width} px wide`);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: join(shots, 'phone.png') });
+  await page.screenshot({ path: join(shots, 'phone-full.png'), fullPage: true });
+  await page.close();
+});
+
 async function download(page, click) {
   const [d] = await Promise.all([page.waitForEvent('download'), click()]);
   const path = join(tmp, d.suggestedFilename());
