@@ -198,17 +198,12 @@ impl SoftSensor {
                 first.name
             )));
         }
-        let rows = |p: &(TrainPart<'_>, std::borrow::Cow<'_, Dataset>),
-                    v: fn(&Dataset) -> &[f64],
-                    w: usize| { v(&p.1)[..p.0.train_end * w].to_vec() };
-        let train_inputs: Vec<f64> = parts
-            .iter()
-            .flat_map(|p| rows(p, |d| &d.inputs, ni))
-            .collect();
-        let train_targets: Vec<f64> = parts
-            .iter()
-            .flat_map(|p| rows(p, |d| &d.targets, nt))
-            .collect();
+        let mut train_inputs = Vec::new();
+        let mut train_targets = Vec::new();
+        for (p, d) in &parts {
+            train_inputs.extend_from_slice(&d.inputs[..p.train_end * ni]);
+            train_targets.extend_from_slice(&d.targets[..p.train_end * nt]);
+        }
         check_values(first, &train_inputs, &first.input_names, "input")?;
         check_values(first, &train_targets, &first.target_names, "target")?;
         let input_norm = Normalizer::fit(&train_inputs, ni, config.scaling)?;
@@ -240,7 +235,7 @@ impl SoftSensor {
         let mut readout = Readout::new(&config.readout, f, nt)?;
         let mut runs = Vec::with_capacity(parts.len());
         let mut before = 0;
-        for (p, _) in &parts {
+        for (p, d) in &parts {
             let windows: Vec<FaultWindow> = p
                 .faults
                 .iter()
@@ -250,7 +245,8 @@ impl SoftSensor {
                     ..w.clone()
                 })
                 .collect();
-            let run = sensor.harvest(p.data, &windows)?;
+            // The aligned copy: harvest then borrows it instead of aligning again.
+            let run = sensor.harvest(d, &windows)?;
             readout
                 .partial_fit(
                     &run.features[washout * f..p.train_end * f],
