@@ -445,6 +445,9 @@ test('an exported model imports into a fresh page with the same predictions', as
 
 test('Train and a fault toggle work from the keyboard alone', async () => {
   const { page } = await open(browser, server.url);
+  // Subscribed first: Playwright turns on file-chooser interception asynchronously, so a
+  // listener added beside the key press can miss a chooser that opens fast (seen in CI).
+  const chooser = new Promise((resolve) => page.once('filechooser', resolve));
   const focusBy = async (testid) => {
     for (let i = 0; i < 80; i++) {
       await page.keyboard.press('Tab');
@@ -464,8 +467,9 @@ test('Train and a fault toggle work from the keyboard alone', async () => {
   // Import model is reachable by Tab too (its input is hidden but focusable), once Keep is open.
   await page.locator('details:has(summary:has-text("Keep"))').evaluate((d) => (d.open = true));
   await focusBy('import-model');
-  const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.keyboard.press('Enter')]);
-  assert.ok(chooser);
+  await page.keyboard.press('Enter');
+  const opened = await Promise.race([chooser, new Promise((resolve) => setTimeout(() => resolve(null), 30000))]);
+  assert.ok(opened, 'Enter on Import model opened no file chooser');
   await page.close();
 });
 
