@@ -5,7 +5,7 @@
 mod common;
 
 use common::{log, trained};
-use echoleg::data::faults::{FaultMode, FaultWindow};
+use echoleg::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use echoleg::experiments::session::Session;
 
 #[test]
@@ -20,7 +20,8 @@ fn evaluation_is_kept_and_equals_a_fresh_scoring() {
             channels: vec![0],
             start: 1300,
             end: 1450,
-            mode: FaultMode::Dead,
+            kind: FaultKind::Zero,
+            seed: 0,
         }])
         .unwrap();
     assert_ne!(faulted, first);
@@ -156,14 +157,14 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
             "is not an echoleg model (no \"format\": \"echoleg-model\")",
         ),
         (
-            Box::new(|v| v["version"] = 2.into()),
-            "has version 2; this echoleg reads version 1",
+            Box::new(|v| v["version"] = 3.into()),
+            "has version 3; this echoleg reads versions 1 to 2",
         ),
         (
             Box::new(|v| {
                 v.as_object_mut().unwrap().remove("version");
             }),
-            "has no version; this echoleg reads version 1",
+            "has no version; this echoleg reads versions 1 to 2",
         ),
         (
             Box::new(|v| v["config"]["reservoir"]["units"] = 0.into()),
@@ -234,4 +235,75 @@ fn a_training_stopped_by_its_progress_callback_is_cancelled_and_the_model_stays(
     let e = s.remove("nope.csv").unwrap_err();
     assert_eq!(e.to_string(), "no file named 'nope.csv' is loaded");
     assert_eq!(e.kind(), "unknown_file");
+}
+
+#[test]
+fn a_version_1_model_file_loads_and_predicts_as_before() {
+    let s = trained();
+    let healthy = s.evaluate().unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
+    assert_eq!(v["version"], 2);
+    assert_eq!(v["training_faults"]["schedule"], "none");
+    // What a version-1 file holds: no training statistics, no training-fault record.
+    v["version"] = 1.into();
+    v.as_object_mut().unwrap().remove("training_faults");
+    v["input_norm"].as_object_mut().unwrap().remove("stats");
+    v["target_norm"].as_object_mut().unwrap().remove("stats");
+    let old = v.to_string();
+    let mut fresh = trained();
+    assert_eq!(fresh.import_model("old.json", &old).unwrap(), healthy);
+    // Its faults read what they read then: "minimum" is normalised 0, and "zero" too,
+    // since the file does not say where 0 N·m lies.
+    let window = |kind| FaultWindow {
+        channels: vec![0],
+        start: 1300,
+        end: 1450,
+        kind,
+        seed: 0,
+    };
+    let minimum = fresh.set_faults(vec![window(FaultKind::Minimum)]).unwrap();
+    assert_eq!(
+        fresh.set_faults(vec![window(FaultKind::Zero)]).unwrap(),
+        minimum
+    );
+    assert_ne!(minimum, healthy);
+    let saved: serde_json::Value = serde_json::from_str(&fresh.export_model().unwrap()).unwrap();
+    assert_eq!(saved["training_faults"]["schedule"], "unrecorded");
+}
+
+#[test]
+fn a_model_trained_with_faults_records_them_and_its_import_shows_them() {
+    let mut s = trained();
+    let (config, options) = s.config();
+    let (config, mut options) = (config.clone(), options.clone());
+    options.train_with_faults = true;
+    options.fault_kind = FaultKind::Frozen;
+    options.fault_period = 400;
+    s.set_config(config, options).unwrap();
+    s.train(&mut |_| true).unwrap();
+    let text = s.export_model().unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        v["training_faults"],
+        serde_json::json!({"schedule": "paper", "kind": "frozen", "period": 400, "length": 100})
+    );
+    // A session whose controls say "no training faults" shows the model's after import.
+    let mut fresh = trained();
+    assert!(!fresh.config().1.train_with_faults);
+    fresh.import_model("faulty.json", &text).unwrap();
+    let shown = fresh.config().1;
+    assert!(shown.train_with_faults);
+    assert_eq!(
+        (shown.fault_kind, shown.fault_period),
+        (FaultKind::Frozen, 400)
+    );
+    // Training again without faults records that, too.
+    let (config, options) = fresh.config();
+    let (config, mut options) = (config.clone(), options.clone());
+    options.train_with_faults = false;
+    fresh.set_config(config, options).unwrap();
+    fresh.train(&mut |_| true).unwrap();
+    let (sensor, _) =
+        echoleg::experiments::model::load("again.json", &fresh.export_model().unwrap()).unwrap();
+    assert_eq!(sensor.training_faults, TrainingFaults::None);
 }

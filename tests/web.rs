@@ -197,12 +197,13 @@ fn live_estimates_follow_the_simulated_robot() {
     let mut s = WasmSession::new();
     s.load_csv("sim.csv", csv.as_bytes()).unwrap();
     s.train(None).unwrap();
-    assert!(s.live_step(&[0.0; 31], vec![]).is_err(), "not started yet");
+    let none = || JsValue::from(js_sys::Array::new());
+    assert!(s.live_step(&[0.0; 31], none()).is_err(), "not started yet");
     s.live_start(Simulation::tick_columns()).unwrap();
     let (mut err, mut n) = (0.0, 0.0);
     for k in 0..200 {
         let row = sim.tick().unwrap().to_vec();
-        let est = s.live_step(&row, vec![]).unwrap().to_vec();
+        let est = s.live_step(&row, none()).unwrap().to_vec();
         assert_eq!(
             est.len(),
             4,
@@ -217,4 +218,17 @@ fn live_estimates_follow_the_simulated_robot() {
     }
     let mae = err / n;
     assert!(mae < 2.5, "mean |ESN − physics| = {mae} N");
+    // A broken sensor, named as the page names it, moves the estimate; an unknown kind is
+    // refused by name.
+    let row = sim.tick().unwrap().to_vec();
+    let fault = |kind: &str| -> JsValue {
+        let pair = js_sys::Array::of2(&JsValue::from(3), &JsValue::from_str(kind));
+        js_sys::Array::of1(&pair).into()
+    };
+    assert!(s.live_step(&row, fault("zero")).is_ok());
+    let e: JsValue = s.live_step(&row, fault("broken")).unwrap_err().into();
+    let msg = get(&e, "message").as_string().unwrap();
+    assert!(msg.contains("broken"), "{msg}");
+    let kinds = WasmSession::fault_kinds().unwrap();
+    assert_eq!(js_sys::Array::from(&kinds).length(), 5);
 }

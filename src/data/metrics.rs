@@ -129,6 +129,22 @@ impl Confusion {
             counts,
         }
     }
+    /// Adds another matrix's counts (of the same labels) to this one's.
+    pub fn merge(&mut self, other: &Confusion) -> crate::error::Result<()> {
+        if other.labels != self.labels {
+            return Err(crate::error::Error::Shape(format!(
+                "confusion over [{}] merged with one over [{}]",
+                self.labels.join(", "),
+                other.labels.join(", ")
+            )));
+        }
+        for (row, o) in self.counts.iter_mut().zip(&other.counts) {
+            for (n, m) in row.iter_mut().zip(o) {
+                *n += m;
+            }
+        }
+        Ok(())
+    }
     /// Number of items.
     pub fn total(&self) -> usize {
         self.counts.iter().flatten().sum()
@@ -162,5 +178,9 @@ mod tests {
         assert_eq!(c.counts, vec![vec![1, 1], vec![0, 2]]);
         assert_eq!(c.total(), 4);
         assert!((c.accuracy() - 0.75).abs() < 1e-15);
+        let mut sum = c.clone();
+        sum.merge(&c).unwrap();
+        assert_eq!(sum.counts, vec![vec![2, 2], vec![0, 4]]);
+        assert!(sum.merge(&Confusion::from_pairs(&["a", "c"], [])).is_err());
     }
 }

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::data::faults::FaultLevels;
 use crate::error::{Error, Result};
 use crate::limits::MAGNITUDE;
 
@@ -30,6 +31,21 @@ pub struct Normalizer {
     pub offset: Vec<f64>,
     /// Divides each column (never 0: a constant column gets 1).
     pub scale: Vec<f64>,
+    /// Each column's training minimum, maximum and mean (original units), from which the
+    /// [`FaultLevels`] come. Empty in model files before version 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stats: Option<ColumnStats>,
+}
+
+/// Per-column summary of the training data (original units).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ColumnStats {
+    /// Minimum.
+    pub min: Vec<f64>,
+    /// Maximum.
+    pub max: Vec<f64>,
+    /// Mean.
+    pub mean: Vec<f64>,
 }
 
 impl Normalizer {
@@ -44,17 +60,23 @@ impl Normalizer {
         let t = (data.len() / width) as f64;
         let mut offset = vec![0.0; width];
         let mut scale = vec![1.0; width];
+        let mut stats = ColumnStats {
+            min: vec![0.0; width],
+            max: vec![0.0; width],
+            mean: vec![0.0; width],
+        };
         for c in 0..width {
             let col = data.iter().skip(c).step_by(width);
+            let (lo, hi) = col
+                .clone()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                    (lo.min(v), hi.max(v))
+                });
+            let mean = col.clone().sum::<f64>() / t;
+            (stats.min[c], stats.max[c], stats.mean[c]) = (lo, hi, mean);
             let (o, s) = match scaling {
-                Scaling::MinMax => {
-                    let (lo, hi) = col.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                        (lo.min(v), hi.max(v))
-                    });
-                    (lo, hi - lo)
-                }
+                Scaling::MinMax => (lo, hi - lo),
                 Scaling::ZScore => {
-                    let mean = col.clone().sum::<f64>() / t;
                     let var = col.map(|v| (v - mean) * (v - mean)).sum::<f64>() / t;
                     (mean, var.sqrt())
                 }
@@ -75,7 +97,36 @@ impl Normalizer {
             scaling,
             offset,
             scale,
+            stats: Some(stats),
         })
+    }
+
+    /// What a faulty channel reads, normalised. Without stats (model files before
+    /// version 2) the minimum and the physical 0 are normalised 0, as those files were
+    /// trained, the maximum 1 and the mean ½ (min–max) or 0 (z-score).
+    pub fn fault_levels(&self) -> FaultLevels {
+        let norm = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .zip(self.offset.iter().zip(&self.scale))
+                .map(|(v, (o, s))| (v - o) / s)
+                .collect()
+        };
+        match &self.stats {
+            Some(st) => FaultLevels {
+                zero: norm(&vec![0.0; self.width()]),
+                minimum: norm(&st.min),
+                maximum: norm(&st.max),
+                mean: norm(&st.mean),
+            },
+            None => {
+                let w = self.width();
+                let mut l = FaultLevels::unit(w);
+                if self.scaling == Scaling::ZScore {
+                    l.mean = vec![0.0; w];
+                }
+                l
+            }
+        }
     }
 
     /// Checks a normaliser read from a file: `width` columns, offsets within
@@ -87,6 +138,27 @@ impl Normalizer {
                 self.offset.len(),
                 self.scale.len()
             )));
+        }
+        if let Some(st) = &self.stats {
+            for (name, v) in [("min", &st.min), ("max", &st.max), ("mean", &st.mean)] {
+                if v.len() != width {
+                    return Err(Error::Shape(format!(
+                        "scaling has {} training {name} values, expected {width}",
+                        v.len()
+                    )));
+                }
+                if let Some((c, &x)) = v
+                    .iter()
+                    .enumerate()
+                    .find(|(_, x)| !(x.is_finite() && x.abs() <= MAGNITUDE))
+                {
+                    return Err(Error::param(
+                        name,
+                        crate::error::number(x),
+                        format!("of column {c} must be finite and within ±{MAGNITUDE:e}"),
+                    ));
+                }
+            }
         }
         for (c, (&o, &s)) in self.offset.iter().zip(&self.scale).enumerate() {
             if !(o.is_finite() && o.abs() <= MAGNITUDE) {
@@ -170,5 +242,21 @@ mod tests {
         let var = c0.iter().map(|v| v * v).sum::<f64>() / 4.0;
         assert!(mean.abs() < 1e-12 && (var - 1.0).abs() < 1e-12);
         assert!(t.iter().skip(1).step_by(2).all(|v| *v == 0.0));
+    }
+
+    #[test]
+    fn fault_levels_put_physical_zero_and_the_mean_in_normalised_units() {
+        // Torques of −2 … 6 N·m: 0 N·m is a quarter up the min–max range.
+        let d = vec![-2.0, 6.0, 2.0, 2.0];
+        let n = Normalizer::fit(&d, 1, Scaling::MinMax).unwrap();
+        let l = n.fault_levels();
+        assert_eq!((l.zero[0], l.minimum[0], l.maximum[0]), (0.25, 0.0, 1.0));
+        assert!((l.mean[0] - 0.5).abs() < 1e-12);
+        let z = Normalizer::fit(&d, 1, Scaling::ZScore)
+            .unwrap()
+            .fault_levels();
+        assert!(z.mean[0].abs() < 1e-12 && z.zero[0] < 0.0 && z.minimum[0] < z.zero[0]);
+        let old = Normalizer { stats: None, ..n };
+        assert_eq!(old.fault_levels(), FaultLevels::unit(1));
     }
 }

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::pipeline::{SoftSensor, TrainConfig};
+use crate::data::faults::TrainingFaults;
 use crate::data::log::ColumnMapping;
 use crate::data::normalize::Normalizer;
 use crate::error::{Error, Result};
@@ -14,8 +15,11 @@ use wildmatch::WildMatch;
 
 /// The `format` field of every model file.
 pub const FORMAT: &str = "echoleg-model";
-/// The current file version.
-pub const VERSION: u32 = 1;
+/// The current file version. Version 2 added the input scaling's training statistics
+/// (for the fault levels) and `training_faults`; version 1 files still load.
+pub const VERSION: u32 = 2;
+/// The oldest version read.
+pub const OLDEST_VERSION: u32 = 1;
 
 /// Sum and sum of squares of W and W_in: equal to rounding on every platform.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -67,6 +71,13 @@ pub struct ModelFile {
     pub terrain: Option<LinearMap>,
     /// Checks the rebuilt reservoir.
     pub reservoir_fingerprint: Fingerprint,
+    /// The faults injected in training (absent before version 2: unrecorded).
+    #[serde(default = "unrecorded")]
+    pub training_faults: TrainingFaults,
+}
+
+fn unrecorded() -> TrainingFaults {
+    TrainingFaults::Unrecorded
 }
 
 /// Serialises a sensor.
@@ -83,6 +94,7 @@ pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
         readout: sensor.readout.clone(),
         terrain: sensor.terrain.clone(),
         reservoir_fingerprint: Fingerprint::of(&sensor.reservoir),
+        training_faults: sensor.training_faults,
     };
     serde_json::to_string_pretty(&file).map_err(|e| Error::Serialize(e.to_string()))
 }
@@ -124,18 +136,14 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             )));
         }
     }
+    let readable = format!("this echoleg reads versions {OLDEST_VERSION} to {VERSION}");
     match head.version {
-        Some(v) if v.as_u64() == Some(u64::from(VERSION)) => {}
-        Some(v) => {
-            return Err(err(format!(
-                "has version {v}; this echoleg reads version {VERSION}"
-            )));
+        Some(v)
+            if v.as_u64()
+                .is_some_and(|v| (u64::from(OLDEST_VERSION)..=u64::from(VERSION)).contains(&v)) => {
         }
-        None => {
-            return Err(err(format!(
-                "has no version; this echoleg reads version {VERSION}"
-            )));
-        }
+        Some(v) => return Err(err(format!("has version {v}; {readable}"))),
+        None => return Err(err(format!("has no version; {readable}"))),
     }
     let f: ModelFile = serde_json::from_str(text).map_err(json_err)?;
     f.config.reservoir.check().map_err(|e| err(e.to_string()))?;
@@ -207,6 +215,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             target_norm: f.target_norm,
             readout: f.readout,
             terrain: f.terrain,
+            training_faults: f.training_faults,
         },
         f.mapping,
     ))

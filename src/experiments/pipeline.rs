@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::data::faults::{self, FaultWindow};
+use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
 use crate::data::normalize::{Normalizer, Scaling};
@@ -42,6 +42,9 @@ pub struct SoftSensor {
     pub readout: LinearMap,
     /// Terrain readout (one output: 0 downhill, 0.5 flat, 1 uphill), if trained.
     pub terrain: Option<LinearMap>,
+    /// The faults injected in training, as the caller that chose them records them
+    /// ([`SoftSensor::train_parts`] sets `None`).
+    pub training_faults: TrainingFaults,
 }
 
 /// One training sequence: rows `washout .. train_end` of `data` are learned.
@@ -126,10 +129,15 @@ fn constant_column(values: &[f64], width: usize) -> Option<usize> {
     (0..width).find(|&c| values.iter().skip(c).step_by(width).all(|v| *v == first[c]))
 }
 
-/// Fault windows for `data`, in normalised input units, applied to a copy of `inputs`.
-fn faulted(inputs: &[f64], width: usize, windows: &[FaultWindow]) -> Result<Vec<f64>> {
+/// Fault windows applied to a copy of normalised `inputs`, reading `levels`.
+fn faulted(
+    inputs: &[f64],
+    width: usize,
+    windows: &[FaultWindow],
+    levels: &FaultLevels,
+) -> Result<Vec<f64>> {
     let mut v = inputs.to_vec();
-    faults::apply(&mut v, width, windows)?;
+    faults::apply(&mut v, width, windows, levels)?;
     Ok(v)
 }
 
@@ -230,6 +238,7 @@ impl SoftSensor {
                 bias: vec![0.0; nt],
             },
             terrain: None,
+            training_faults: TrainingFaults::None,
         };
         let f = sensor.feature_count();
         let mut readout = Readout::new(&config.readout, f, nt)?;
@@ -289,7 +298,13 @@ impl SoftSensor {
     pub fn harvest(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
         let data = &*data.aligned(&self.input_names, &self.target_names)?;
         let ni = self.input_names.len();
-        let inputs = faulted(&self.input_norm.transform(&data.inputs), ni, windows)?;
+        let levels = self.input_norm.fault_levels();
+        let inputs = faulted(
+            &self.input_norm.transform(&data.inputs),
+            ni,
+            windows,
+            &levels,
+        )?;
         // The reservoir runs in f32: a value beyond its range would turn every later state
         // into NaN. Parsed logs and checked model files cannot get here; data built in
         // code can.
@@ -410,6 +425,10 @@ pub struct LiveSensor {
     u: Vec<f64>,
     /// The current feature row in f64 (a buffer kept between steps).
     features: Vec<f64>,
+    levels: FaultLevels,
+    /// Each input's last healthy normalised reading, which a frozen sensor holds.
+    held: Vec<f64>,
+    reader: FaultReader,
 }
 
 impl LiveSensor {
@@ -432,19 +451,23 @@ impl LiveSensor {
         let mut sensor = sensor.clone();
         sensor.reservoir.reset();
         let ni = input_cols.len();
+        let levels = sensor.input_norm.fault_levels();
         Ok(Self {
             features: vec![0.0; sensor.feature_count()],
             u: vec![0.0; ni],
+            held: levels.mean.clone(),
+            levels,
+            reader: FaultReader::new(0),
             input_cols,
             sensor,
         })
     }
 
-    /// One sample: `row` holds the live columns, `dead` lists model inputs whose sensors
-    /// read nothing (normalised 0, as [`FaultMode::Dead`](crate::data::faults::FaultMode)).
+    /// One sample: `row` holds the live columns, `faults` lists model inputs whose sensors
+    /// are broken and what they read (as [`faults::apply`] reads them in a batch run).
     /// Returns the targets in original units, then the raw terrain output if the model has
     /// a terrain readout.
-    pub fn step(&mut self, row: &[f64], dead: &[usize]) -> Result<Vec<f64>> {
+    pub fn step(&mut self, row: &[f64], faults: &[(usize, FaultKind)]) -> Result<Vec<f64>> {
         for (ui, &c) in self.u.iter_mut().zip(&self.input_cols) {
             *ui = *row.get(c).ok_or_else(|| {
                 Error::Shape(format!(
@@ -468,10 +491,20 @@ impl LiveSensor {
             )));
         }
         self.sensor.input_norm.apply(&mut self.u);
-        for &d in dead {
-            if let Some(v) = self.u.get_mut(d) {
-                *v = 0.0;
+        if let Some(&(c, _)) = faults.iter().find(|(c, _)| *c >= self.u.len()) {
+            return Err(Error::param(
+                "fault channel",
+                c,
+                format!("the model has {} inputs", self.u.len()),
+            ));
+        }
+        for (c, (u, h)) in self.u.iter().zip(self.held.iter_mut()).enumerate() {
+            if !faults.iter().any(|f| f.0 == c) {
+                *h = *u;
             }
+        }
+        for &(c, kind) in faults {
+            self.u[c] = self.reader.read(kind, &self.levels, c, self.held[c]);
         }
         let units = self.sensor.reservoir.units();
         let direct = self.sensor.config.readout.direct_inputs;
@@ -673,7 +706,7 @@ mod tests {
     }
 
     #[test]
-    fn live_steps_give_the_batch_predictions_and_dead_inputs_matter() {
+    fn live_steps_give_the_batch_predictions_under_every_fault_kind() {
         let cfg = TrainConfig::default();
         let (mut sensor, _) = SoftSensor::train(&toy(2000, 0.0), 1600, &cfg, &[]).unwrap();
         let test = toy(300, 0.7);
@@ -686,13 +719,36 @@ mod tests {
             let out = live.step(&[i as f64, u[1], u[0]], &[]).unwrap();
             assert_eq!(out, vec![run.prediction[i]], "sample {i}");
         }
-        let mut dead = LiveSensor::new(&sensor, &columns).unwrap();
-        let mut moved = 0.0f64;
-        for (i, u) in test.inputs.chunks(2).enumerate() {
-            let out = dead.step(&[0.0, u[1], u[0]], &[0]).unwrap();
-            moved = moved.max((out[0] - run.prediction[i]).abs());
+        // Every fault kind reads live as it does in a batch run (noise seed 0 from sample 0).
+        for kind in FaultKind::ALL {
+            let window = FaultWindow {
+                channels: vec![0],
+                start: 0,
+                end: test.len(),
+                kind,
+                seed: 0,
+            };
+            let mut batch = sensor.run(&test, &[window]).unwrap();
+            sensor.target_norm.invert(&mut batch.prediction);
+            let mut live = LiveSensor::new(&sensor, &columns).unwrap();
+            let mut moved = 0.0f64;
+            for (i, u) in test.inputs.chunks(2).enumerate() {
+                let out = live.step(&[0.0, u[1], u[0]], &[(0, kind)]).unwrap();
+                assert!(
+                    (out[0] - batch.prediction[i]).abs() < 1e-9,
+                    "{kind:?} sample {i}"
+                );
+                moved = moved.max((out[0] - run.prediction[i]).abs());
+            }
+            assert!(
+                moved > 0.01,
+                "a {kind:?} input changes the estimate ({moved})"
+            );
         }
-        assert!(moved > 1.0, "a dead input changes the estimate ({moved})");
+        assert!(
+            live.step(&[0.0, 1.0, 2.0], &[(2, FaultKind::Zero)])
+                .is_err()
+        );
         let e = LiveSensor::new(&sensor, &["t".to_string(), "a".to_string()]).unwrap_err();
         assert!(e.to_string().contains("'b'"), "{e}");
     }

@@ -8,14 +8,16 @@
 //!   of downhill (each from a zero state, its first `washout` rows not scored).
 //! - The **terrain readout** needs all three classes, so it learns rows `washout .. 80 %` of
 //!   *each* log, from the same harvested states; its test windows are the last 20 % of each.
-//! - **Test faults** (Table 2, Fig. 7): the front right leg's channels read 0 (normalised)
-//!   for 200 samples in each GRF test set, starting 500 scored samples in. Both the faulty
-//!   and the healthy case are scored over those same windows (600 samples, all legs), so the
+//! - **Test faults** (Table 2, Fig. 6, Fig. 7): the front right leg's channels fail for
+//!   200 samples in each GRF test set, starting 500 scored samples in. Both the faulty and
+//!   the healthy case are scored over those same windows (600 samples, all legs), so the
 //!   two numbers compare like with like.
-//! - **Terrain under a fault**: the front right leg's Hip2 + Knee read 0 over the terrain
+//! - **Terrain under a fault**: the front right leg's Hip2 + Knee fail over the terrain
 //!   test rows of uphill and downhill (1 000 + 1 000 = 2 000 samples).
 //! - **Training faults**: the paper's schedule (Hip2 + Knee of one leg, 100 of every 500
 //!   samples, legs in turn) on every training row, for both readouts.
+//! - **Fault kinds**: every fault experiment runs once per [`FaultKind`], the same kind in
+//!   training and test; the report's top-level fault tables are the default kind's.
 
 use serde::Serialize;
 
@@ -23,7 +25,7 @@ use super::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, pooled_scores,
     split_point,
 };
-use crate::data::faults::{self, FaultMode, FaultWindow};
+use crate::data::faults::{self, FaultKind, FaultWindow};
 use crate::data::filter::Sos;
 use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
@@ -111,9 +113,9 @@ pub struct InputsEntry {
     pub nmse_std: PerTerrain,
 }
 
-/// Fig. 7: NMSE under one kind of front right fault.
+/// Fig. 7: NMSE under one choice of front right joints failing.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FaultKindEntry {
+pub struct Fig7Entry {
     /// `hip2`, `knee` or `both`.
     pub fault: String,
     /// Trained with the fault schedule.
@@ -122,6 +124,34 @@ pub struct FaultKindEntry {
     pub nmse_mean: f64,
     /// sd over seeds.
     pub nmse_std: f64,
+}
+
+/// Fig. 6: one leg's MSE over the front right fault windows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fig6Entry {
+    /// The leg of the target (`FL`, `FR`, `HL`, `HR`), or the target's name.
+    pub leg: String,
+    /// MSE (normalised units), mean over seeds, of the network trained without faults.
+    pub mse_trained_without: f64,
+    /// The same, trained with the fault schedule.
+    pub mse_trained_with: f64,
+}
+
+/// Table 2, Fig. 6, Fig. 7 and terrain under one fault kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultKindReport {
+    /// The kind, in training and test.
+    pub kind: FaultKind,
+    /// What it means physically.
+    pub meaning: String,
+    /// Table 2.
+    pub table2: Vec<Table2Entry>,
+    /// Terrain classification.
+    pub terrain: Vec<TerrainEntry>,
+    /// Fig. 6.
+    pub fig6: Vec<Fig6Entry>,
+    /// Fig. 7.
+    pub fig7: Vec<Fig7Entry>,
 }
 
 /// A model scored on the no-fault GRF test sets.
@@ -157,14 +187,18 @@ pub struct Report {
     pub seeds: Vec<u64>,
     /// Samples per terrain log.
     pub samples: PerTerrainCount,
-    /// Table 2.
+    /// Table 2 (default fault kind).
     pub table2: Vec<Table2Entry>,
-    /// Terrain classification.
+    /// Terrain classification (default fault kind).
     pub terrain: Vec<TerrainEntry>,
     /// Fig. 3.
     pub inputs: Vec<InputsEntry>,
-    /// Fig. 7.
-    pub fault_kinds: Vec<FaultKindEntry>,
+    /// Fig. 7 (default fault kind).
+    pub fault_kinds: Vec<Fig7Entry>,
+    /// The fault kind of `table2`, `terrain` and `fault_kinds`.
+    pub default_fault_kind: FaultKind,
+    /// Every fault experiment for each fault kind, the default first.
+    pub by_fault_kind: Vec<FaultKindReport>,
     /// Baselines against the ESN.
     pub baselines: Vec<ModelEntry>,
     /// RLS against ridge (accuracy; the CLI adds training times).
@@ -246,17 +280,17 @@ fn logs(tables: [&Table; 3], joints: usize) -> Result<Logs> {
     Ok(out)
 }
 
-fn schedule(d: &Dataset, end: usize, on: bool) -> Result<Vec<FaultWindow>> {
-    if !on {
-        return Ok(Vec::new());
+fn schedule(d: &Dataset, end: usize, faults: Option<FaultKind>) -> Result<Vec<FaultWindow>> {
+    match faults {
+        None => Ok(Vec::new()),
+        Some(kind) => faults::schedule(
+            end,
+            &legs::fault_groups(&d.input_names),
+            paper::FAULT_PERIOD,
+            paper::FAULT_LENGTH,
+            kind,
+        ),
     }
-    faults::schedule(
-        end,
-        &legs::fault_groups(&d.input_names),
-        paper::FAULT_PERIOD,
-        paper::FAULT_LENGTH,
-        FaultMode::Dead,
-    )
 }
 
 /// A trained sensor with its runs over the three logs (no test faults).
@@ -265,9 +299,16 @@ struct Trained {
     flat_end: usize,
 }
 
-fn train(logs: &Logs, config: &TrainConfig, with_faults: bool, terrain: bool) -> Result<Trained> {
+/// Trains on the flat log (and the terrain readout on all three when `terrain`), with the
+/// paper's fault schedule reading `faults` when given.
+fn train(
+    logs: &Logs,
+    config: &TrainConfig,
+    faults: Option<FaultKind>,
+    terrain: bool,
+) -> Result<Trained> {
     let flat_end = split_point(logs.flat.len(), paper::TRAIN_SPLIT)?;
-    let fs = schedule(&logs.flat, flat_end, with_faults)?;
+    let fs = schedule(&logs.flat, flat_end, faults)?;
     let (mut sensor, mut runs) = SoftSensor::train_parts(
         &[TrainPart {
             data: &logs.flat,
@@ -282,7 +323,7 @@ fn train(logs: &Logs, config: &TrainConfig, with_faults: bool, terrain: bool) ->
         let mut parts_runs: Vec<(Run, &Dataset, usize)> = vec![(flat_run, &logs.flat, flat_end)];
         for d in [&logs.uphill, &logs.downhill] {
             let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
-            let r = sensor.run(d, &schedule(d, end, with_faults)?)?;
+            let r = sensor.run(d, &schedule(d, end, faults)?)?;
             parts_runs.push((r, d, end));
         }
         let parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = parts_runs
@@ -329,13 +370,14 @@ fn healthy(t: &mut Trained, logs: &Logs, washout: usize) -> Result<(f64, f64)> {
     Ok((mse, r))
 }
 
-/// Runs the sensor over the three test sets with `fault` channels off for 200 samples,
-/// 500 scored samples in; returns the runs and the windows' rows.
+/// Runs the sensor over the three test sets with `fault` channels reading `kind` for 200
+/// samples, 500 scored samples in; returns the runs and the windows' rows.
 fn fault_runs(
     t: &mut Trained,
     logs: &Logs,
     washout: usize,
     fault: &[usize],
+    kind: FaultKind,
 ) -> Result<Vec<(Run, usize, usize)>> {
     let sets = test_sets(logs, t, washout);
     let mut out = Vec::new();
@@ -345,7 +387,8 @@ fn fault_runs(
             channels: fault.to_vec(),
             start,
             end: start + FAULT_LEN,
-            mode: FaultMode::Dead,
+            kind,
+            seed: start as u64,
         };
         let windows = if fault.is_empty() { vec![] } else { vec![w] };
         out.push((
@@ -357,11 +400,22 @@ fn fault_runs(
     Ok(out)
 }
 
+/// Terrain decisions over the test windows of the three logs, with `fault` channels
+/// reading `kind` over the slope logs' test rows.
+struct TerrainSeed {
+    confusion: Confusion,
+    /// Filtered output over the test rows (downhill, flat, uphill), for the figure.
+    filtered: Vec<f64>,
+    /// Their targets.
+    target: Vec<f64>,
+}
+
 fn terrain_accuracy(
     t: &mut Trained,
     logs: &Logs,
     fault: &[usize],
-) -> Result<(f64, Confusion, Vec<f64>, Vec<f64>)> {
+    kind: FaultKind,
+) -> Result<TerrainSeed> {
     let mut pairs = Vec::new();
     let (mut filtered_all, mut target_all) = (Vec::new(), Vec::new());
     for d in [&logs.downhill, &logs.flat, &logs.uphill] {
@@ -375,7 +429,8 @@ fn terrain_accuracy(
                 channels: fault.to_vec(),
                 start: end,
                 end: d.len(),
-                mode: FaultMode::Dead,
+                kind,
+                seed: end as u64,
             }]
         };
         let run = t.sensor.run(d, &windows)?;
@@ -391,14 +446,185 @@ fn terrain_accuracy(
         filtered_all.extend_from_slice(&tr.filtered[end..]);
         target_all.extend(labels[end..].iter().map(|l| l.target()));
     }
-    let c = Confusion::from_pairs(&Terrain::LABELS, pairs);
-    Ok((c.accuracy(), c, filtered_all, target_all))
+    Ok(TerrainSeed {
+        confusion: Confusion::from_pairs(&Terrain::LABELS, pairs),
+        filtered: filtered_all,
+        target: target_all,
+    })
+}
+
+/// The front right leg's channels and target.
+struct FrontRight {
+    hip2: Vec<usize>,
+    knee: Vec<usize>,
+    both: Vec<usize>,
+    target: Option<usize>,
+}
+
+/// One seed's fault experiments under one kind.
+struct FaultSeed {
+    /// Table 2's (MSE, R): `[trained without, with][tested without, with]`.
+    table2: [[(f64, f64); 2]; 2],
+    /// Fig. 6: per-target MSE over the FR fault windows, `[trained without, with]`.
+    fig6: [Vec<f64>; 2],
+    /// Fig. 7's NMSE: `[trained without, with][hip2, knee, both]`.
+    fig7: [[f64; 3]; 2],
+    /// Terrain: no faults, test faults, trained with faults.
+    terrain: [TerrainSeed; 3],
+    /// The figures' series (kept from the first seed of the default kind).
+    figures: Figures,
+}
+
+/// Table 2, Fig. 6, Fig. 7 and terrain for one seed and kind; `plain` is the network of
+/// this seed trained without faults (shared by every kind).
+fn fault_seed(
+    logs: &Logs,
+    config: &TrainConfig,
+    plain: &mut Trained,
+    kind: FaultKind,
+    fr: &FrontRight,
+) -> Result<FaultSeed> {
+    let washout = config.reservoir.washout;
+    let mut trained = train(logs, config, Some(kind), true)?;
+    let mut table2 = [[(0.0, 0.0); 2]; 2];
+    let mut fig6 = [Vec::new(), Vec::new()];
+    let mut fig7 = [[0.0; 3]; 2];
+    let mut fr_series = [Vec::new(), Vec::new()];
+    let mut figures = None;
+    for (ti, t) in [&mut *plain, &mut trained].into_iter().enumerate() {
+        let nt = t.sensor.target_names.len();
+        for (fi, fault) in [&[][..], &fr.both[..]].into_iter().enumerate() {
+            let runs = fault_runs(t, logs, washout, fault, kind)?;
+            let parts: Vec<(&Run, usize, usize)> =
+                runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+            let (mse, _, r) = pooled(&parts, nt);
+            table2[ti][fi] = (mse, r);
+            if fi == 0 {
+                continue;
+            }
+            fig6[ti] = pooled_scores(&parts, nt).iter().map(|p| p.0).collect();
+            let (flat_run, from, to) = &runs[0];
+            let (a, b) = (from.saturating_sub(100), (to + 100).min(logs.flat.len()));
+            let fig = figures.get_or_insert_with(|| Figures {
+                fault_window: [*from, *to],
+                rows: [a, b],
+                fr_actual: vec![],
+                fr_untrained: vec![],
+                fr_trained: vec![],
+                terrain_filtered: vec![],
+                terrain_target: vec![],
+            });
+            if let Some(c) = fr.target {
+                let s = &t.sensor.target_norm;
+                let orig = |v: &[f64]| -> Vec<f64> {
+                    (a..b)
+                        .map(|i| v[i * nt + c] * s.scale[c] + s.offset[c])
+                        .collect()
+                };
+                fig.fr_actual = orig(&flat_run.truth);
+                fr_series[ti] = orig(&flat_run.prediction);
+            }
+        }
+        for (ki, fault) in [&fr.hip2, &fr.knee, &fr.both].into_iter().enumerate() {
+            let runs = fault_runs(t, logs, washout, fault, kind)?;
+            let parts: Vec<(&Run, usize, usize)> =
+                runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+            fig7[ti][ki] = pooled(&parts, nt).1;
+        }
+    }
+    let terrain = [
+        terrain_accuracy(plain, logs, &[], kind)?,
+        terrain_accuracy(plain, logs, &fr.both, kind)?,
+        terrain_accuracy(&mut trained, logs, &fr.both, kind)?,
+    ];
+    let mut figures =
+        figures.ok_or_else(|| Error::Internal("reproduce made no fault figure".into()))?;
+    let [untrained, with] = fr_series;
+    figures.fr_untrained = untrained;
+    figures.fr_trained = with;
+    figures.terrain_filtered = terrain[0].filtered.clone();
+    figures.terrain_target = terrain[0].target.clone();
+    Ok(FaultSeed {
+        table2,
+        fig6,
+        fig7,
+        terrain,
+        figures,
+    })
+}
+
+/// Means and sds over seeds of one kind's fault experiments.
+fn summarize(kind: FaultKind, seeds: &[FaultSeed], targets: &[String]) -> Result<FaultKindReport> {
+    let stat = |f: &dyn Fn(&FaultSeed) -> f64| Stat::of(&seeds.iter().map(f).collect::<Vec<_>>());
+    let table2 = (0..4)
+        .map(|i| {
+            let (ti, fi) = (i / 2, i % 2);
+            let mse = stat(&|s| s.table2[ti][fi].0);
+            let r = stat(&|s| s.table2[ti][fi].1);
+            Table2Entry {
+                train_faults: ti == 1,
+                test_faults: fi == 1,
+                mse_mean: mse.mean,
+                mse_std: mse.std,
+                pearson_r: r.mean,
+                pearson_r_std: r.std,
+            }
+        })
+        .collect();
+    let mut terrain = Vec::new();
+    for (i, case) in ["no_faults", "test_faults", "trained_with_faults"]
+        .into_iter()
+        .enumerate()
+    {
+        let mut confusion = Confusion::from_pairs(&Terrain::LABELS, []);
+        for s in seeds {
+            confusion.merge(&s.terrain[i].confusion)?;
+        }
+        let acc = stat(&|s| s.terrain[i].confusion.accuracy());
+        terrain.push(TerrainEntry {
+            case: case.into(),
+            accuracy: acc.mean,
+            accuracy_std: acc.std,
+            windows: seeds.first().map_or(0, |s| s.terrain[i].confusion.total()),
+            confusion: confusion.counts,
+        });
+    }
+    let fig6 = targets
+        .iter()
+        .enumerate()
+        .map(|(c, name)| Fig6Entry {
+            leg: legs::classify(name)
+                .leg
+                .map_or_else(|| name.clone(), |l| format!("{l:?}")),
+            mse_trained_without: stat(&|s| s.fig6[0].get(c).copied().unwrap_or(f64::NAN)).mean,
+            mse_trained_with: stat(&|s| s.fig6[1].get(c).copied().unwrap_or(f64::NAN)).mean,
+        })
+        .collect();
+    let fig7 = (0..6)
+        .map(|i| {
+            let n = stat(&|s| s.fig7[i / 3][i % 3]);
+            Fig7Entry {
+                fault: ["hip2", "knee", "both"][i % 3].into(),
+                train_faults: i >= 3,
+                nmse_mean: n.mean,
+                nmse_std: n.std,
+            }
+        })
+        .collect();
+    Ok(FaultKindReport {
+        kind,
+        meaning: kind.meaning().into(),
+        table2,
+        terrain,
+        fig6,
+        fig7,
+    })
 }
 
 /// A linear map from instantaneous inputs (no reservoir) fitted on the flat training
 /// rows; `per_leg` fits each leg's GRF from that leg's knee torque alone (Sun et al. 2020).
 fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(f64, f64)> {
-    let t = train(logs, config, false, false)?;
+    let t = train(logs, config, None, false)?;
     let s = &t.sensor;
     let washout = config.reservoir.washout;
     let ni = s.input_names.len();
@@ -519,30 +745,26 @@ pub fn reproduce(
     let [l12, l8, l4] = by_joints;
     let (l12, l8, l4) = (l12?, l8?, l4?);
     let seed_list: Vec<u64> = (0..seeds as u64).map(|k| first_seed + k).collect();
-    let fr = |joints: &[Joint]| legs::channels(&l8.flat.input_names, Leg::FR, joints);
-    let (fr_both, fr_hip2, fr_knee) = (
-        fr(&[Joint::Hip2, Joint::Knee]),
-        fr(&[Joint::Hip2]),
-        fr(&[Joint::Knee]),
-    );
-    let fr_target = l8
-        .flat
-        .target_names
-        .iter()
-        .position(|n| n.starts_with("FR"));
+    let channels = |joints: &[Joint]| legs::channels(&l8.flat.input_names, Leg::FR, joints);
+    let fr = FrontRight {
+        hip2: channels(&[Joint::Hip2]),
+        knee: channels(&[Joint::Knee]),
+        both: channels(&[Joint::Hip2, Joint::Knee]),
+        target: l8
+            .flat
+            .target_names
+            .iter()
+            .position(|n| legs::classify(n).leg == Some(Leg::FR)),
+    };
 
-    let mut t2 = vec![(Vec::new(), Vec::new()); 4];
-    let mut terr: Vec<(Vec<f64>, Vec<Vec<usize>>, usize)> =
-        vec![(Vec::new(), vec![vec![0; 3]; 3], 0); 3];
     let mut inputs: Vec<[Vec<f64>; 3]> = vec![
         [vec![], vec![], vec![]],
         [vec![], vec![], vec![]],
         [vec![], vec![], vec![]],
     ];
-    let mut kinds: Vec<Vec<f64>> = vec![Vec::new(); 6];
+    let mut by_kind: Vec<Vec<FaultSeed>> = FaultKind::ALL.iter().map(|_| Vec::new()).collect();
     // static_knee, linear_8, esn (the RLS readout), ridge.
     let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 4];
-    let mut figures = None;
     let mut small: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
 
     for (k, &seed) in seed_list.iter().enumerate() {
@@ -551,92 +773,25 @@ pub fn reproduce(
         let washout = config.reservoir.washout;
         // (a) inputs 12 / 8 / 4, no faults.
         for (i, logs) in [&l12, &l8, &l4].into_iter().enumerate() {
-            let mut t = train(logs, &config, false, false)?;
+            let mut t = train(logs, &config, None, false)?;
             for (j, (d, from, to)) in test_sets(logs, &t, washout).into_iter().enumerate() {
                 let run = t.sensor.run(d, &[])?;
                 inputs[i][j].push(pooled(&[(&run, from, to)], run.truth.len() / d.len()).1);
             }
         }
-        // Table 2, Fig. 7, terrain: 8 joints, trained without and with the fault schedule.
-        for (ti, with_faults) in [false, true].into_iter().enumerate() {
-            let mut t = train(&l8, &config, with_faults, true)?;
-            let nt = t.sensor.target_names.len();
-            for (fi, fault) in [Vec::new(), fr_both.clone()].into_iter().enumerate() {
-                let runs = fault_runs(&mut t, &l8, washout, &fault)?;
-                let parts: Vec<(&Run, usize, usize)> =
-                    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-                let (mse, _, r) = pooled(&parts, nt);
-                t2[ti * 2 + fi].0.push(mse);
-                t2[ti * 2 + fi].1.push(r);
-                if k == 0 && fi == 1 {
-                    let fig: &mut Figures = figures.get_or_insert_with(|| Figures {
-                        fault_window: [runs[0].1, runs[0].2],
-                        rows: [
-                            runs[0].1.saturating_sub(100),
-                            (runs[0].2 + 100).min(l8.flat.len()),
-                        ],
-                        fr_actual: vec![],
-                        fr_untrained: vec![],
-                        fr_trained: vec![],
-                        terrain_filtered: vec![],
-                        terrain_target: vec![],
-                    });
-                    if let Some(c) = fr_target {
-                        let (a, b) = (fig.rows[0], fig.rows[1]);
-                        let s = &t.sensor.target_norm;
-                        let orig = |v: &[f64]| -> Vec<f64> {
-                            (a..b)
-                                .map(|i| v[i * nt + c] * s.scale[c] + s.offset[c])
-                                .collect()
-                        };
-                        fig.fr_actual = orig(&runs[0].0.truth);
-                        if with_faults {
-                            fig.fr_trained = orig(&runs[0].0.prediction);
-                        } else {
-                            fig.fr_untrained = orig(&runs[0].0.prediction);
-                        }
-                    }
-                }
-            }
-            for (ki, fault) in [&fr_hip2, &fr_knee, &fr_both].into_iter().enumerate() {
-                let runs = fault_runs(&mut t, &l8, washout, fault)?;
-                let parts: Vec<(&Run, usize, usize)> =
-                    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-                kinds[ti * 3 + ki].push(pooled(&parts, nt).1);
-            }
-            let cases: Vec<(usize, Vec<usize>)> = if with_faults {
-                vec![(2, fr_both.clone())]
-            } else {
-                vec![(0, vec![]), (1, fr_both.clone())]
-            };
-            for (ci, fault) in cases {
-                let (acc, conf, filtered, target) = terrain_accuracy(&mut t, &l8, &fault)?;
-                terr[ci].0.push(acc);
-                terr[ci].2 = conf.total();
-                for (i, row) in conf.counts.iter().enumerate() {
-                    for (j, n) in row.iter().enumerate() {
-                        terr[ci].1[i][j] += n;
-                    }
-                }
-                if k == 0
-                    && ci == 0
-                    && let Some(f) = figures.as_mut()
-                {
-                    f.terrain_filtered = filtered;
-                    f.terrain_target = target;
-                }
-            }
-            if !with_faults {
-                // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
-                let (mse, r) = healthy(&mut t, &l8, washout)?;
-                models[2].0.push(mse);
-                models[2].1.push(r);
-            }
+        // Table 2, Fig. 6, Fig. 7, terrain: 8 joints, for every fault kind.
+        let mut plain = train(&l8, &config, None, true)?;
+        for (kind, seeds) in FaultKind::ALL.into_iter().zip(by_kind.iter_mut()) {
+            seeds.push(fault_seed(&l8, &config, &mut plain, kind, &fr)?);
         }
+        // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
+        let (mse, r) = healthy(&mut plain, &l8, washout)?;
+        models[2].0.push(mse);
+        models[2].1.push(r);
         // (f) ridge on the same reservoir and data.
         let mut ridge_cfg = config.clone();
         ridge_cfg.readout.kind = ReadoutKind::Ridge;
-        let mut t = train(&l8, &ridge_cfg, false, false)?;
+        let mut t = train(&l8, &ridge_cfg, None, false)?;
         let (mse, r) = healthy(&mut t, &l8, washout)?;
         models[3].0.push(mse);
         models[3].1.push(r);
@@ -671,6 +826,23 @@ pub fn reproduce(
             downhill: f(&v[2]),
         }
     };
+    let by_fault_kind = FaultKind::ALL
+        .into_iter()
+        .zip(&by_kind)
+        .map(|(kind, seeds)| summarize(kind, seeds, &l8.flat.target_names))
+        .collect::<Result<Vec<_>>>()?;
+    let default = by_fault_kind
+        .iter()
+        .find(|r| r.kind == FaultKind::default())
+        .ok_or_else(|| Error::Internal("no report of the default fault kind".into()))?
+        .clone();
+    let figures = by_kind
+        .iter()
+        .zip(FaultKind::ALL)
+        .find(|(_, kind)| *kind == FaultKind::default())
+        .and_then(|(seeds, _)| seeds.first())
+        .map(|s| s.figures.clone())
+        .ok_or_else(|| Error::Internal("reproduce made no figures".into()))?;
     Ok(Report {
         seeds: seed_list,
         samples: PerTerrainCount {
@@ -678,27 +850,8 @@ pub fn reproduce(
             uphill: l8.uphill.len(),
             downhill: l8.downhill.len(),
         },
-        table2: (0..4)
-            .map(|i| Table2Entry {
-                train_faults: i >= 2,
-                test_faults: i % 2 == 1,
-                mse_mean: Stat::of(&t2[i].0).mean,
-                mse_std: Stat::of(&t2[i].0).std,
-                pearson_r: Stat::of(&t2[i].1).mean,
-                pearson_r_std: Stat::of(&t2[i].1).std,
-            })
-            .collect(),
-        terrain: ["no_faults", "test_faults", "trained_with_faults"]
-            .iter()
-            .enumerate()
-            .map(|(i, c)| TerrainEntry {
-                case: c.to_string(),
-                accuracy: Stat::of(&terr[i].0).mean,
-                accuracy_std: Stat::of(&terr[i].0).std,
-                windows: terr[i].2,
-                confusion: terr[i].1.clone(),
-            })
-            .collect(),
+        table2: default.table2.clone(),
+        terrain: default.terrain.clone(),
         inputs: [12, 8, 4]
             .iter()
             .enumerate()
@@ -708,14 +861,10 @@ pub fn reproduce(
                 nmse_std: per(&inputs[i], true),
             })
             .collect(),
-        fault_kinds: (0..6)
-            .map(|i| FaultKindEntry {
-                fault: ["hip2", "knee", "both"][i % 3].into(),
-                train_faults: i >= 3,
-                nmse_mean: Stat::of(&kinds[i]).mean,
-                nmse_std: Stat::of(&kinds[i]).std,
-            })
-            .collect(),
+        fault_kinds: default.fig7.clone(),
+        default_fault_kind: FaultKind::default(),
+        figures,
+        by_fault_kind,
         baselines: vec![
             entry("static_knee", 0),
             entry("linear_8", 1),
@@ -729,7 +878,6 @@ pub fn reproduce(
             mse: Stat::of(&small.0).mean,
             pearson_r: Stat::of(&small.1).mean,
         },
-        figures: figures.ok_or_else(|| Error::Internal("reproduce made no figures".into()))?,
     })
 }
 

@@ -9,7 +9,7 @@ use super::pipeline::{
     EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TrainConfig, TrainPart,
     classify_terrain_from, pooled_scores, split_point,
 };
-use crate::data::faults::{self, FaultMode, FaultWindow};
+use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
@@ -72,6 +72,8 @@ pub struct TrainOptions {
     pub fault_period: usize,
     /// Fault length (samples).
     pub fault_length: usize,
+    /// What the training faults read.
+    pub fault_kind: FaultKind,
     /// Terrain classification window (samples).
     pub terrain_window: usize,
     /// Sampling rate of the logs (Hz), for the terrain filter.
@@ -85,6 +87,7 @@ impl Default for TrainOptions {
             train_with_faults: false,
             fault_period: paper::FAULT_PERIOD,
             fault_length: paper::FAULT_LENGTH,
+            fault_kind: FaultKind::default(),
             terrain_window: paper::TERRAIN_WINDOW,
             sample_rate: paper::SAMPLE_RATE,
         }
@@ -355,7 +358,7 @@ impl Session {
                         &crate::data::legs::fault_groups(&d.input_names),
                         self.options.fault_period,
                         self.options.fault_length,
-                        FaultMode::Dead,
+                        self.options.fault_kind,
                     )
                 } else {
                     Ok(Vec::new())
@@ -382,6 +385,13 @@ impl Session {
             return Err(Error::Cancelled);
         }
         let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &self.config)?;
+        if self.options.train_with_faults {
+            sensor.training_faults = TrainingFaults::Paper {
+                kind: self.options.fault_kind,
+                period: self.options.fault_period,
+                length: self.options.fault_length,
+            };
+        }
         if !progress(0.6) {
             return Err(Error::Cancelled);
         }
@@ -444,7 +454,12 @@ impl Session {
         let mut sensor = self.sensor()?.clone();
         let width = sensor.input_names.len();
         for w in &windows {
-            faults::apply(&mut [], width, std::slice::from_ref(w))?;
+            faults::apply(
+                &mut [],
+                width,
+                std::slice::from_ref(w),
+                &sensor.input_norm.fault_levels(),
+            )?;
             if let Some(&c) = w.channels.iter().find(|&&c| c >= width) {
                 return Err(Error::param(
                     "fault channel",
@@ -481,13 +496,14 @@ impl Session {
         Ok(())
     }
 
-    /// One live sample; `dead` lists model inputs whose sensors read nothing. Returns the
-    /// targets in original units, then the raw terrain output if there is a terrain readout.
-    pub fn live_step(&mut self, row: &[f64], dead: &[usize]) -> Result<Vec<f64>> {
+    /// One live sample; `faults` lists model inputs whose sensors are broken and what they
+    /// read. Returns the targets in original units, then the raw terrain output if there is
+    /// a terrain readout.
+    pub fn live_step(&mut self, row: &[f64], faults: &[(usize, FaultKind)]) -> Result<Vec<f64>> {
         self.live
             .as_mut()
             .ok_or_else(|| Error::NotReady("start the live robot after training".into()))?
-            .step(row, dead)
+            .step(row, faults)
     }
 
     /// Scores every file with the current runs (kept from the last training, fault change
@@ -695,6 +711,21 @@ impl Session {
             });
         }
         self.config = sensor.config.clone();
+        // The training-fault controls show what the imported model was trained with.
+        match sensor.training_faults {
+            TrainingFaults::Paper {
+                kind,
+                period,
+                length,
+            } => {
+                self.options.train_with_faults = true;
+                self.options.fault_kind = kind;
+                self.options.fault_period = period;
+                self.options.fault_length = length;
+            }
+            TrainingFaults::None => self.options.train_with_faults = false,
+            TrainingFaults::Unrecorded => {}
+        }
         self.mapping = mapping;
         self.sensor = Some(sensor);
         self.harvested = harvested;

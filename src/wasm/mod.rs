@@ -7,7 +7,7 @@ use js_sys::{Float64Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use crate::data::faults::FaultWindow;
+use crate::data::faults::{FaultKind, FaultWindow};
 use crate::data::log::{ColumnMapping, Terrain};
 use crate::experiments::TrainConfig;
 use crate::experiments::session::{Role, Session, TrainOptions};
@@ -83,6 +83,13 @@ impl WasmSession {
         to_js(&crate::limits::LIMITS)
     }
 
+    /// Every fault kind with its physical meaning, the default first
+    /// (`crate::data::faults::FaultKind::catalogue`).
+    #[wasm_bindgen(js_name = faultKinds)]
+    pub fn fault_kinds() -> Result<JsValue, JsError> {
+        to_js(&crate::data::faults::FaultKind::catalogue())
+    }
+
     /// The leg and joint of each column name (`crate::data::legs::classify`), so that the
     /// page groups channels exactly as the fault schedule does.
     #[wasm_bindgen(js_name = classifyColumns)]
@@ -152,7 +159,8 @@ impl WasmSession {
         to_js(&self.inner.train(&mut cb).map_err(js_err)?)
     }
 
-    /// Sets test faults `[{channels, start, end, mode?}]` and re-predicts; returns the evaluation.
+    /// Sets test faults `[{channels, start, end, kind?, seed?}]` and re-predicts; returns the
+    /// evaluation.
     #[wasm_bindgen(js_name = setFaults)]
     pub fn set_faults(&mut self, faults: JsValue) -> Result<JsValue, JsError> {
         let f: Vec<FaultWindow> = from_js(faults, "faults")?;
@@ -165,12 +173,13 @@ impl WasmSession {
         self.inner.live_start(&columns).map_err(js_err)
     }
 
-    /// One live row; `dead` = model inputs whose sensors read nothing. Returns the targets
-    /// (original units), then the raw terrain output if trained.
+    /// One live row; `faults` = `[[input, kind], …]`, model inputs whose sensors are broken
+    /// and what they read (`"zero"`, `"minimum"`, …). Returns the targets (original units),
+    /// then the raw terrain output if trained.
     #[wasm_bindgen(js_name = liveStep)]
-    pub fn live_step(&mut self, row: &[f64], dead: Vec<u32>) -> Result<Float64Array, JsError> {
-        let dead: Vec<usize> = dead.into_iter().map(|d| d as usize).collect();
-        let out = self.inner.live_step(row, &dead).map_err(js_err)?;
+    pub fn live_step(&mut self, row: &[f64], faults: JsValue) -> Result<Float64Array, JsError> {
+        let faults: Vec<(usize, FaultKind)> = from_js(faults, "faults")?;
+        let out = self.inner.live_step(row, &faults).map_err(js_err)?;
         Ok(Float64Array::from(out.as_slice()))
     }
 

@@ -52,10 +52,14 @@ test('toggling FR takes its sensors away and changes its R; toggling back restor
   const { page } = await open(browser, server.url);
   await train(page);
   const before = await legR(page, 'FR');
+  // A sensor pinned at its minimum: the strongest false signal, which drives the terrain
+  // output far past the class targets.
+  await page.getByTestId('fault-kind-FR').selectOption('minimum');
   await andRedraw(page, () => page.getByTestId('fault-FR').click());
   const faulty = await legR(page, 'FR');
   assert.equal(await page.getByTestId('fault-FR').getAttribute('aria-pressed'), 'true');
   assert.ok(faulty < before - 0.05, `FR R ${before} → ${faulty}`);
+  assert.match(await page.getByTestId('fault-summary').textContent(), /FR hip2 \+ knee read minimum/);
   // The terrain plot's range follows the output the fault drives past the class targets.
   await page.locator('#view-file').selectOption('uphill.csv');
   await page.waitForTimeout(500);
@@ -71,14 +75,57 @@ test('toggling FR takes its sensors away and changes its R; toggling back restor
   await page.close();
 });
 
-test('fault training keeps FR usable when its sensors fail', async () => {
+test('a sensor that reads zero hurts its own leg, not the healthy ones; every kind is offered', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const kinds = await page.getByTestId('fault-kind-FR').locator('option').evaluateAll((os) => os.map((o) => o.value));
+  assert.deepEqual(kinds, ['zero', 'minimum', 'frozen', 'noisy', 'missing']);
+  assert.deepEqual(await page.getByTestId('train-fault-kind').locator('option').evaluateAll((os) => os.map((o) => o.value)), kinds);
+  const healthy = await allR(page);
+  const faulty = {};
+  for (const kind of ['zero', 'minimum']) {
+    await page.getByTestId('fault-kind-FR').selectOption(kind);
+    await andRedraw(page, () => page.getByTestId('fault-FR').click());
+    faulty[kind] = await allR(page);
+    assert.match(await page.getByTestId('metric-r-FR').locator('xpath=..').textContent(), new RegExp(`FR ⚠ ${kind}`));
+    await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  }
+  // Reading 0 N·m, the other legs lose little; reading the training minimum, they lose more.
+  const drop = (r) => Math.max(...['FL', 'HL', 'HR'].map((l) => healthy[l] - r[l]));
+  assert.ok(drop(faulty.zero) < drop(faulty.minimum), `healthy legs' worst R drop: zero ${drop(faulty.zero)}, minimum ${drop(faulty.minimum)}`);
+  assert.ok(faulty.zero.FR < healthy.FR, `FR R ${healthy.FR} → ${faulty.zero.FR}`);
+  console.log(`# R under an FR fault: healthy ${JSON.stringify(healthy)}, zero ${JSON.stringify(faulty.zero)}, minimum ${JSON.stringify(faulty.minimum)}`);
+  await page.close();
+});
+
+test('fault training keeps FR usable when its sensors fail; the model file says which kind', async () => {
   const { page } = await open(browser, server.url);
   await page.locator('#train-faults').check();
+  await page.getByTestId('train-fault-kind').selectOption('frozen');
   await train(page);
+  await page.getByTestId('fault-kind-FR').selectOption('frozen');
   await andRedraw(page, () => page.getByTestId('fault-FR').click());
   const r = await legR(page, 'FR');
-  assert.ok(r > 0.8, `fault-trained FR R under fault = ${r}`);
+  assert.ok(r > 0.8, `fault-trained FR R under a frozen fault = ${r}`);
+  // The predictions export names the broken sensors on the rows they were broken.
+  await page.locator('summary', { hasText: 'Keep' }).click();
+  const csv = await download(page, () => page.locator('#export-csv').click());
+  const lines = csv.trim().split('\n');
+  assert.equal(lines[0].split(',').at(-1), 'faults');
+  assert.equal(lines.at(-1).split(',').at(-1), 'FR hip2 + knee read frozen');
+  const model = await download(page, () => page.getByTestId('export-model').click());
+  assert.deepEqual(JSON.parse(model).training_faults, { schedule: 'paper', kind: 'frozen', period: 500, length: 100 });
   await page.close();
+  // A fresh page's training controls show what the imported model was trained with.
+  const fresh = (await open(browser, server.url)).page;
+  assert.equal(await fresh.locator('#train-faults').isChecked(), false);
+  writeFileSync(join(tmp, 'frozen-model.json'), model);
+  await fresh.locator('summary', { hasText: 'Keep' }).click();
+  await andRedraw(fresh, () => fresh.getByTestId('import-model').setInputFiles(join(tmp, 'frozen-model.json')));
+  await fresh.waitForFunction(() => /Model frozen-model\.json loaded/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.equal(await fresh.locator('#train-faults').isChecked(), true);
+  assert.equal(await fresh.getByTestId('train-fault-kind').inputValue(), 'frozen');
+  await fresh.close();
 });
 
 test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sensors off', async () => {
@@ -105,7 +152,7 @@ test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sens
   const mae = err / n;
   assert.ok(mae < 3, `mean |ESN − physics| over the live frames = ${mae.toFixed(2)} N`);
   await andRedraw(page, () => page.getByTestId('fault-FR').click());
-  await page.waitForFunction(() => /FR ⚠ sensors off/.test(document.querySelector('[data-testid=live-table]')?.textContent ?? ''));
+  await page.waitForFunction(() => /FR ⚠ sensors read zero/.test(document.querySelector('[data-testid=live-table]')?.textContent ?? ''));
   const t1 = await liveT();
   await page.waitForFunction((t) => Number(document.body.dataset.liveT ?? 0) > t + 1, t1);
   await page.locator('#live-canvas').scrollIntoViewIfNeeded();

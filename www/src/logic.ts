@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { Channel, FaultWindow, Joint, Leg, ViewData } from './protocol';
+import type { Channel, FaultKindName, FaultWindow, Joint, Leg, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -28,25 +28,46 @@ export function presetInputs(candidates: string[], channelOf: ChannelOf, joints:
   return picked.length > 0 ? picked : candidates;
 }
 
-/** Which joints of which leg are switched off. */
-export type FaultToggles = Partial<Record<Leg, Joint[]>>;
+/** A leg's broken sensors: which joints, and what they read. */
+export interface LegFault {
+  joints: Joint[];
+  kind: FaultKindName;
+}
+
+/** Which legs have broken sensors. */
+export type FaultToggles = Partial<Record<Leg, LegFault>>;
 
 /**
- * Fault windows for the toggled legs: each toggled leg's chosen joints read nothing from
- * sample `start` to `end`. Channels are found by the input names of the trained model.
+ * Fault windows for the toggled legs: each toggled leg's chosen joints read their fault
+ * kind from sample `start` to `end`. Channels are found by the input names of the trained
+ * model. A noisy leg's seed is its place among the legs, so every leg draws its own noise.
  */
 export function faultWindows(inputNames: string[], channelOf: ChannelOf, toggles: FaultToggles, start: number, end: number): FaultWindow[] {
   const out: FaultWindow[] = [];
-  for (const leg of LEGS) {
-    const joints = toggles[leg];
-    if (!joints || joints.length === 0) continue;
+  LEGS.forEach((leg, seed) => {
+    const fault = toggles[leg];
+    if (!fault || fault.joints.length === 0) return;
     const channels = inputNames
       .map((n, i) => ({ c: channelOf(n), i }))
-      .filter(({ c }) => c.leg === leg && (c.joint === null || joints.includes(c.joint)))
+      .filter(({ c }) => c.leg === leg && (c.joint === null || fault.joints.includes(c.joint)))
       .map(({ i }) => i);
-    if (channels.length > 0) out.push({ channels, start, end, mode: { mode: 'dead' } });
-  }
+    if (channels.length > 0) out.push({ channels, start, end, kind: fault.kind, seed });
+  });
   return out;
+}
+
+/** [model input, what it reads] for the live robot, from the same windows as the plots. */
+export function liveFaults(windows: FaultWindow[], fallback: FaultKindName): [number, FaultKindName][] {
+  return windows.flatMap((w) => w.channels.map((c): [number, FaultKindName] => [c, w.kind ?? fallback]));
+}
+
+/** "FR hip2 + knee read zero; HL knee reads frozen": the active faults in words. */
+export function describeFaults(toggles: FaultToggles): string {
+  return LEGS.flatMap((leg) => {
+    const f = toggles[leg];
+    if (!f || f.joints.length === 0) return [];
+    return [`${leg} ${f.joints.join(' + ')} ${f.joints.length > 1 ? 'read' : 'reads'} ${f.kind}`];
+  }).join('; ');
 }
 
 /** Index of each leg's target among `targetNames` (by name), or -1. */
@@ -79,10 +100,12 @@ export function csvField(s: string): string {
 }
 
 /** Predictions of a view as CSV text: time, then actual and predicted per target. */
-export function predictionsCsv(v: ViewData): string {
+export function predictionsCsv(v: ViewData, faults: { from: number; text: string } | null = null): string {
   const head = ['t'];
   for (const n of v.targetNames) head.push(n, `${n}_predicted`);
   if (v.terrain) head.push('terrain_raw', 'terrain_filtered', 'terrain_target', 'terrain_decision');
+  // Which sensors were broken on each row, so that an export says what it shows.
+  if (faults) head.push('faults');
   const lines = [head.map(csvField).join(',')];
   for (let i = 0; i < v.time.length; i++) {
     const row: string[] = [(v.time[i] ?? 0).toFixed(3)];
@@ -90,6 +113,7 @@ export function predictionsCsv(v: ViewData): string {
       row.push(String(v.actual[k]?.[i] ?? ''), String(v.predicted[k]?.[i] ?? ''));
     });
     if (v.terrain) for (const s of v.terrain) row.push(Number.isFinite(s[i]) ? String(s[i]) : '');
+    if (faults) row.push(i >= faults.from ? csvField(faults.text) : '');
     lines.push(row.join(','));
   }
   return lines.join('\n') + '\n';

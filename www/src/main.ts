@@ -11,6 +11,8 @@ import {
   JOINTS,
   LEGS,
   faultWindows,
+  describeFaults,
+  liveFaults,
   fmt,
   gunzip,
   legTargets,
@@ -20,7 +22,7 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { Channel, ColumnMapping, Evaluation, InitValue, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, InitValue, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
@@ -173,6 +175,7 @@ function fillParams(s: Snapshot): void {
     el.value = String(src[f.part]?.[f.key] ?? '');
   }
   ($('train-faults') as HTMLInputElement).checked = s.options.train_with_faults;
+  ($('train-fault-kind') as HTMLSelectElement).value = s.options.fault_kind;
   syncSliders(s.config);
 }
 
@@ -189,6 +192,7 @@ function readParams(): { config: TrainConfig; options: TrainOptions } {
     else (config as unknown as Record<string, unknown>)[f.key] = v;
   }
   options.train_with_faults = ($('train-faults') as HTMLInputElement).checked;
+  options.fault_kind = kindNamed(($('train-fault-kind') as HTMLSelectElement).value);
   return { config, options };
 }
 
@@ -430,8 +434,32 @@ async function cancelTraining(): Promise<void> {
 
 // ---------- faults and playback ----------
 
+/** The core's fault kinds (`Session.faultKinds`), the default first; filled at start. */
+let faultKinds: FaultKindInfo[] = [];
+
+/** The kind named `name`, or the core's default (a select only holds the core's names). */
+function kindNamed(name: string): FaultKindName {
+  const k = faultKinds.find((f) => f.name === name) ?? faultKinds.find((f) => f.default);
+  return k?.name ?? 'zero';
+}
+
+/** Fills a select with the core's fault kinds, each with its meaning as a tooltip. */
+function fillKinds(sel: HTMLSelectElement, prefix: string): void {
+  sel.replaceChildren(
+    ...faultKinds.map((k) => {
+      const o = new Option(`${prefix}${k.name}`, k.name, k.default, k.default);
+      o.title = k.meaning;
+      return o;
+    }),
+  );
+  const sync = () => (sel.title = faultKinds.find((k) => k.name === sel.value)?.meaning ?? '');
+  sel.addEventListener('change', sync);
+  sync();
+}
+
 function buildFaults(): void {
   const root = $('faults');
+  fillKinds($('train-fault-kind') as HTMLSelectElement, '');
   for (const leg of LEGS) {
     const box = document.createElement('div');
     box.className = 'leg';
@@ -455,6 +483,15 @@ function buildFaults(): void {
       l.append(c, ` ${j}`);
       box.append(l);
     }
+    const kind = document.createElement('select');
+    kind.id = `fault-kind-${leg}`;
+    kind.dataset.testid = `fault-kind-${leg}`;
+    kind.setAttribute('aria-label', `What ${leg}'s broken sensors read`);
+    fillKinds(kind, 'reads ');
+    kind.onchange = () => {
+      if (toggles[leg]) void toggleLeg(leg, true);
+    };
+    box.append(kind);
     root.append(box);
   }
 }
@@ -470,7 +507,7 @@ async function toggleLeg(leg: Leg, refresh = false): Promise<void> {
   }
   const on = refresh ? true : !toggles[leg];
   const next: FaultToggles = { ...toggles };
-  if (on) next[leg] = chosenJoints(leg);
+  if (on) next[leg] = { joints: chosenJoints(leg), kind: kindNamed(($(`fault-kind-${leg}`) as HTMLSelectElement).value) };
   else delete next[leg];
   if (Object.keys(toggles).length === 0 && on) faultStart = playback.timer !== null ? playback.sample : 0;
   toggles = next;
@@ -518,10 +555,10 @@ function togglePlay(): void {
 
 const liveState = { running: false, seed: 1 };
 
-/** Model inputs whose sensors are off under the current toggles. */
-function deadInputs(): number[] {
+/** [model input, what it reads] for every broken sensor under the current toggles. */
+function brokenInputs(): [number, FaultKindName][] {
   if (!snap?.inputNames) return [];
-  return faultWindows(snap.inputNames, channelOf, toggles, 0, 1).flatMap((w) => w.channels);
+  return liveFaults(faultWindows(snap.inputNames, channelOf, toggles, 0, 1), kindNamed(''));
 }
 
 function renderLiveTable(f: LiveFrame): void {
@@ -539,7 +576,7 @@ function renderLiveTable(f: LiveFrame): void {
     if (k < 0) continue;
     const tr = document.createElement('tr');
     const name = document.createElement('td');
-    name.textContent = toggles[leg] ? `${leg} ⚠ sensors off` : leg;
+    name.textContent = toggles[leg] ? `${leg} ⚠ sensors read ${toggles[leg]?.kind}` : leg;
     const a = document.createElement('td');
     a.textContent = fmt(f.actual[k], 1);
     const e = document.createElement('td');
@@ -565,10 +602,10 @@ async function liveLoop(): Promise<void> {
   while (liveState.running) {
     const t0 = performance.now();
     const samples = Number(($('live-speed') as HTMLSelectElement).value);
-    const frame = (await run('Live robot', () => send({ kind: 'liveTick', samples, dead: deadInputs() }))) as LiveFrame | undefined;
+    const frame = (await run('Live robot', () => send({ kind: 'liveTick', samples, faults: brokenInputs() }))) as LiveFrame | undefined;
     if (!frame || !liveState.running) break;
-    const dead = new Set<string>(LEGS.filter((l) => toggles[l]));
-    drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames, channelOf), dead);
+    const broken = new Set<string>(LEGS.filter((l) => toggles[l]));
+    drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames, channelOf), broken);
     renderLiveTable(frame);
     document.body.dataset.liveT = frame.t.toFixed(2);
     await new Promise((r) => setTimeout(r, Math.max(0, 50 - (performance.now() - t0))));
@@ -647,7 +684,7 @@ async function refreshView(): Promise<void> {
     v.time,
     order.map((i) => v.actual[i] ?? new Float64Array(v.time.length)),
     order.map((i) => v.predicted[i] ?? new Float64Array(v.time.length)),
-    LEGS.map((l, k) => `${l} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${toggles[l] ? ' (sensors off)' : ''}`),
+    LEGS.map((l, k) => `${l} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${toggles[l] ? ` (sensors read ${toggles[l]?.kind})` : ''}`),
     spans(),
     windowRange(),
   );
@@ -683,7 +720,7 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
     const tr = document.createElement('tr');
     const i = idx[leg];
     const cells = [
-      leg + (toggles[leg] ? ' ⚠' : ''),
+      leg + (toggles[leg] ? ` ⚠ ${toggles[leg]?.kind}` : ''),
       fmt(ev ? ev.target_r[i] : null),
       ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.pearson_r)) ?? []),
       ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.nmse, 4)) ?? []),
@@ -770,9 +807,11 @@ function render(): void {
   for (const f of snap.evaluation?.files ?? []) sel.append(new Option(f.name, f.name));
   if (cur && [...sel.options].some((o) => o.value === cur)) sel.value = cur;
   for (const leg of LEGS) {
-    const b = $(`fault-${leg}`);
-    b.setAttribute('aria-pressed', toggles[leg] ? 'true' : 'false');
+    const b = document.getElementById(`fault-${leg}`);
+    b?.setAttribute('aria-pressed', toggles[leg] ? 'true' : 'false');
   }
+  const said = describeFaults(toggles);
+  $('fault-summary').textContent = said ? `Broken: ${said}.` : 'No sensor is broken.';
   const trained = snap.inputNames !== null;
   const walk = $('live-button') as HTMLButtonElement;
   // Walk needs every model input among the simulator's columns; say why when it cannot run.
@@ -846,7 +885,6 @@ function exportPng(): void {
 
 async function start(): Promise<void> {
   buildParams();
-  buildFaults();
   drawRobotPlaceholder($('live-canvas') as HTMLCanvasElement, 'Train a model, then press Walk: the robot walks here and the ESN estimates its GRFs.');
   const init = await run('Starting', () => client.init());
   if (!init) return;
@@ -856,6 +894,8 @@ async function start(): Promise<void> {
   document.body.dataset.wasm = value.build;
   // The units field's ceiling is the core's, not a copy of it.
   ($('param-units') as HTMLInputElement).max = String(value.limits.units);
+  faultKinds = value.faultKinds;
+  buildFaults();
   fillParams(snap);
   status('Loading the default simulated dataset…');
   for (const [terrain, url] of Object.entries(dataUrls) as [Terrain, string][]) {
@@ -946,7 +986,11 @@ $('import-model').onchange = (e) => {
   }).then(() => (input.value = ''));
 };
 $('export-csv').onclick = () => {
-  if (view) download(`echoleg-predictions-${view.file}`, new Blob([predictionsCsv(view)], { type: 'text/csv' }));
+  if (view) {
+    const said = describeFaults(toggles);
+    const faults = said ? { from: Math.max(faultStart, view.scoredFrom), text: said } : null;
+    download(`echoleg-predictions-${view.file}`, new Blob([predictionsCsv(view, faults)], { type: 'text/csv' }));
+  }
 };
 $('export-png').onclick = exportPng;
 sliderRetrain('leak-slider', 'leak_rate', 'leak-out');

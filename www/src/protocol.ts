@@ -70,12 +70,25 @@ export interface TrainConfig {
   scaling: 'min_max' | 'z_score';
 }
 
+/** What a broken sensor reads (the core's `FaultKind`). */
+export type FaultKindName = 'zero' | 'minimum' | 'frozen' | 'noisy' | 'missing';
+
+/** A fault kind as the core lists it (`FaultKind::catalogue`). */
+export interface FaultKindInfo {
+  name: FaultKindName;
+  /** One line on what it means physically. */
+  meaning: string;
+  default: boolean;
+}
+
 /** Options beyond the hyperparameters. */
 export interface TrainOptions {
   split: number;
   train_with_faults: boolean;
   fault_period: number;
   fault_length: number;
+  /** What the training faults read. */
+  fault_kind: FaultKindName;
   terrain_window: number;
   sample_rate: number;
 }
@@ -113,13 +126,15 @@ export interface Evaluation {
   terrain: Confusion | null;
 }
 
-/** Input channels `channels` read nothing over samples `start .. end`. */
+/** Input channels `channels` fail over samples `start .. end`. */
 export interface FaultWindow {
   channels: number[];
   start: number;
   end: number;
-  /** What the channels read (the core's internally tagged `FaultMode`); dead by default. */
-  mode?: { mode: 'dead' } | { mode: 'stuck' } | { mode: 'noisy'; seed: number };
+  /** What the channels read; the core's default kind when absent. */
+  kind?: FaultKindName;
+  /** Seed of the noise (`noisy` only). */
+  seed?: number;
 }
 
 /** The series the plots draw for one file, in original units. */
@@ -172,10 +187,11 @@ export interface Limits {
   magnitude: number;
 }
 
-/** The value of the `init` reply: the Wasm build that runs and the core's limits. */
+/** The value of the `init` reply: the Wasm build that runs, the core's limits and fault kinds. */
 export interface InitValue {
   build: 'strict' | 'relaxed';
   limits: Limits;
+  faultKinds: FaultKindInfo[];
 }
 
 /** Page → worker. Every request carries an id; the worker answers with the same id. */
@@ -195,7 +211,8 @@ export type Request =
   | { kind: 'exportModel' }
   | { kind: 'importModel'; name: string; text: string }
   | { kind: 'liveStart'; slope: number; seed: number }
-  | { kind: 'liveTick'; samples: number; dead: number[] }
+  /** `faults`: [model input, what it reads] for every broken sensor. */
+  | { kind: 'liveTick'; samples: number; faults: [number, FaultKindName][] }
   | { kind: 'liveStop' };
 
 /** The live robot after a tick: the last simulated sample and the model's estimate. */

@@ -8,6 +8,8 @@ import type {
   ColumnMapping,
   Envelope,
   Evaluation,
+  FaultKindInfo,
+  FaultKindName,
   FileSummary,
   InitValue,
   Limits,
@@ -46,14 +48,13 @@ function liveStop(): void {
   live = null;
 }
 
-function liveTick(s: Session, samples: number, dead: number[]): LiveFrame {
+function liveTick(s: Session, samples: number, faults: [number, FaultKindName][]): LiveFrame {
   if (!live) throw new Error('the live robot is not running');
-  const deadIdx = Uint32Array.from(dead);
   let row: Float64Array = new Float64Array(0);
   let estimate: Float64Array = new Float64Array(0);
   for (let k = 0; k < samples; k++) {
     row = live.sim.tick();
-    estimate = s.liveStep(row, deadIdx);
+    estimate = s.liveStep(row, faults);
   }
   const actual = Float64Array.from(live.targetCols, (c) => (c >= 0 ? (row[c] ?? NaN) : NaN));
   return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), targetNames: live.targetNames, actual, estimate };
@@ -166,7 +167,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       const build = await initEsn(r.wasmUrls);
       session = new Session();
       lastSnapshot = snapshot(session);
-      const value: InitValue = { build, limits: Session.limits() as Limits };
+      const value: InitValue = { build, limits: Session.limits() as Limits, faultKinds: Session.faultKinds() as FaultKindInfo[] };
       post({ kind: 'ok', id, snapshot: lastSnapshot, value });
       return;
     }
@@ -228,7 +229,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         liveStart(s, r.slope, r.seed);
         break;
       case 'liveTick':
-        value = liveTick(s, r.samples, r.dead);
+        value = liveTick(s, r.samples, r.faults);
         snap = lastSnapshot; // 20 ticks a second: no re-summarising of files and scores
         break;
       case 'liveStop':

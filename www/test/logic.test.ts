@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { csvField, faultWindows, fmt, gunzip, legTargets, predictionsCsv, presetInputs, type ChannelOf } from '../src/logic';
+import { csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
 import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -30,12 +30,18 @@ describe('presetInputs', () => {
 describe('faultWindows', () => {
   const inputs = presetInputs(canonical, channelOf, 8);
   it('takes the chosen joints of a toggled leg', () => {
-    const w = faultWindows(inputs, channelOf, { FR: ['hip2', 'knee'] }, 10, 20);
-    expect(w).toEqual([{ channels: [2, 3], start: 10, end: 20, mode: { mode: 'dead' } }]);
-    expect(faultWindows(inputs, channelOf, { FR: ['knee'] }, 0, 5)[0]?.channels).toEqual([3]);
+    const w = faultWindows(inputs, channelOf, { FR: { joints: ['hip2', 'knee'], kind: 'zero' } }, 10, 20);
+    expect(w).toEqual([{ channels: [2, 3], start: 10, end: 20, kind: 'zero', seed: 1 }]);
+    expect(faultWindows(inputs, channelOf, { FR: { joints: ['knee'], kind: 'zero' } }, 0, 5)[0]?.channels).toEqual([3]);
   });
   it('gives nothing for untoggled legs', () => {
-    expect(faultWindows(inputs, channelOf, { HL: [] }, 0, 5)).toEqual([]);
+    expect(faultWindows(inputs, channelOf, { HL: { joints: [], kind: 'zero' } }, 0, 5)).toEqual([]);
+  });
+  it('gives each leg its own kind, live and in words', () => {
+    const toggles: FaultToggles = { FL: { joints: ['knee'], kind: 'frozen' }, HR: { joints: ['hip2', 'knee'], kind: 'noisy' } };
+    const w = faultWindows(inputs, channelOf, toggles, 0, 5);
+    expect(liveFaults(w, 'zero')).toEqual([[1, 'frozen'], [6, 'noisy'], [7, 'noisy']]);
+    expect(describeFaults(toggles)).toBe('FL knee reads frozen; HR hip2 + knee read noisy');
   });
 });
 
