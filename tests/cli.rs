@@ -138,3 +138,48 @@ fn a_closed_pipe_ends_the_output_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success(), "{:?}: {err}", out.status);
 }
+
+#[test]
+fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data");
+    let (ok, out, err) = echoleg(&["reproduce", "--seeds", "1", "--data", data, "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in ["table2", "terrain", "inputs", "baselines", "fault_kinds"] {
+        assert!(v[key].is_array(), "{key}");
+    }
+    assert_eq!(v["default_fault_kind"], "zero");
+    let kinds: Vec<&str> = v["by_fault_kind"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["zero", "minimum", "frozen", "noisy", "missing"]);
+    // The top-level fault tables are the default kind's.
+    assert_eq!(v["table2"], v["by_fault_kind"][0]["table2"]);
+    assert_eq!(v["terrain"], v["by_fault_kind"][0]["terrain"]);
+    for k in v["by_fault_kind"].as_array().unwrap() {
+        assert_eq!(k["table2"].as_array().unwrap().len(), 4);
+        assert_eq!(k["terrain"].as_array().unwrap().len(), 3);
+        let legs: Vec<&str> = k["fig6"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["leg"].as_str().unwrap())
+            .collect();
+        assert_eq!(legs, ["FL", "FR", "HL", "HR"]);
+        for e in k["fig6"].as_array().unwrap() {
+            let (a, b) = (
+                e["mse_trained_without"].as_f64(),
+                e["mse_trained_with"].as_f64(),
+            );
+            assert!(
+                a.is_some_and(|x| x > 0.0) && b.is_some_and(|x| x > 0.0),
+                "{e}"
+            );
+        }
+        // The healthy case does not depend on the kind.
+        assert_eq!(k["table2"][0], v["table2"][0]);
+    }
+}

@@ -3,7 +3,8 @@
 
 use std::fmt::Write;
 
-use super::reproduce::Report;
+use super::reproduce::{FaultKindReport, Report};
+use crate::data::faults::FaultKind;
 
 /// Training times measured by the CLI (the core has no clock).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -268,6 +269,159 @@ pub fn figures(r: &Report) -> Vec<(String, String)> {
     ]
 }
 
+/// Why the default fault kind is what it is: physics, not the scores above.
+const DEFAULT_KIND_ARGUMENT: &str = "### Choosing the default fault kind
+
+The paper's faults are the \"unavailability of the sensory signals\" of a leg's Hip2 and Knee: the sensors read nothing. On the robot the torques are estimated from the motor currents, so what a broken channel reads is what the current path reports when it is cut: a disconnected shunt or Hall sensor, a broken phase wire or a dead driver gives 0 A, hence 0 N·m. That is `zero`, echoleg's default for the CLI, the page and the live robot.
+
+The other kinds are kept because real robots show them too, each less often for this failure: `minimum` needs a sensor pinned at the bottom of the range this gait produced, which is not where a bipolar torque signal rests when it reads nothing (it was echoleg's only kind before version 2, hence its place here); `frozen` is a stalled bus or driver that keeps sending its last value; `noisy` is a loose connector; `missing` is not a reading but a decision of the estimator (replace the channel by its training mean), which needs a fault detector to know the sensor is broken. The scores are reported beside the physics and did not choose it.
+";
+
+/// The paper's Table 2 MSEs (train × test faults: no/no, no/yes, yes/no, yes/yes).
+const PAPER_TABLE2_MSE: [f64; 4] = [0.0036, 0.0175, 0.0056, 0.0074];
+/// The paper's terrain accuracies: no faults, test faults, trained with faults.
+const PAPER_TERRAIN: [f64; 3] = [1.0, 0.766, 0.976];
+
+/// How far one kind's fault results are from the paper's: the mean |log10| ratio of its
+/// four Table 2 MSEs to the paper's (0.3 is a factor of 2 on average).
+pub fn paper_distance(k: &FaultKindReport) -> f64 {
+    let logs: Vec<f64> = k
+        .table2
+        .iter()
+        .zip(PAPER_TABLE2_MSE)
+        .map(|(e, p)| (e.mse_mean / p).log10().abs())
+        .collect();
+    logs.iter().sum::<f64>() / logs.len().max(1) as f64
+}
+
+/// FR's MSE over the mean of the other legs' under the FR fault: how concentrated the
+/// damage is on the faulty leg (Fig. 6).
+pub fn fr_share(k: &FaultKindReport, trained: bool) -> f64 {
+    let pick = |e: &super::reproduce::Fig6Entry| {
+        if trained {
+            e.mse_trained_with
+        } else {
+            e.mse_trained_without
+        }
+    };
+    let fr: Vec<f64> = k.fig6.iter().filter(|e| e.leg == "FR").map(pick).collect();
+    let others: Vec<f64> = k.fig6.iter().filter(|e| e.leg != "FR").map(pick).collect();
+    match (fr.first(), others.is_empty()) {
+        (Some(f), false) => f / (others.iter().sum::<f64>() / others.len() as f64),
+        _ => f64::NAN,
+    }
+}
+
+/// Table 2, Fig. 6, Fig. 7 and terrain for every fault kind, with the paper beside.
+fn fault_kinds_section(s: &mut String, r: &Report) {
+    let _ = writeln!(s, "## Fault kinds: what a broken sensor reads\n");
+    let _ = writeln!(
+        s,
+        "Each kind is used in training (the paper's schedule) and in the test windows alike. MSE over the FR fault windows; \"FR share\" is the FR leg's MSE over the other legs' mean under the FR fault (Fig. 6: the paper finds the damage \"concentrated on the corresponding leg\"); \"distance\" is the mean |log10| ratio of the four Table 2 MSEs to the paper's (0.30 = a factor of 2).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| kind | the sensor … | Table 2 MSE: no/no, no/yes, yes/no, yes/yes | R no/yes → yes/yes | FR share, trained without → with | terrain: none, test faults, trained with | distance |\n|---|---|---|---|---|---|---|"
+    );
+    for k in &r.by_fault_kind {
+        let t = &k.table2;
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {:.4}, {:.4}, {:.4}, {:.4} | {:.3} → {:.3} | {:.1}× → {:.1}× | {}, {}, {} | {:.2} |",
+            k.kind.name(),
+            k.meaning,
+            t[0].mse_mean,
+            t[1].mse_mean,
+            t[2].mse_mean,
+            t[3].mse_mean,
+            t[1].pearson_r,
+            t[3].pearson_r,
+            fr_share(k, false),
+            fr_share(k, true),
+            pct(k.terrain[0].accuracy),
+            pct(k.terrain[1].accuracy),
+            pct(k.terrain[2].accuracy),
+            paper_distance(k)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "| the paper | (\"unavailability of the sensory signals\") | {}, {}, {}, {} | 0.67 → 0.93 | concentrated → shared | {}, {}, {} | 0 |\n",
+        PAPER_TABLE2_MSE[0],
+        PAPER_TABLE2_MSE[1],
+        PAPER_TABLE2_MSE[2],
+        PAPER_TABLE2_MSE[3],
+        pct(PAPER_TERRAIN[0]),
+        pct(PAPER_TERRAIN[1]),
+        pct(PAPER_TERRAIN[2])
+    );
+    if let Some(best) = r
+        .by_fault_kind
+        .iter()
+        .min_by(|a, b| paper_distance(a).total_cmp(&paper_distance(b)))
+    {
+        let _ = writeln!(
+            s,
+            "Closest to the paper's Table 2: `{}` (distance {:.2}).\n",
+            best.kind.name(),
+            paper_distance(best)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "### Fig. 6: per-leg MSE under the FR fault (fault windows, normalised units)\n"
+    );
+    let legs: Vec<&str> = r
+        .by_fault_kind
+        .first()
+        .map(|k| k.fig6.iter().map(|e| e.leg.as_str()).collect())
+        .unwrap_or_default();
+    let _ = writeln!(
+        s,
+        "| kind | {} |\n|---|{}",
+        legs.iter()
+            .map(|l| format!("{l} without → with"))
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|".repeat(legs.len())
+    );
+    for k in &r.by_fault_kind {
+        let _ = writeln!(
+            s,
+            "| `{}` | {} |",
+            k.kind.name(),
+            k.fig6
+                .iter()
+                .map(|e| format!("{:.4} → {:.4}", e.mse_trained_without, e.mse_trained_with))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n### Fig. 7 by kind (NMSE over the fault windows, trained without → with faults)\n"
+    );
+    let _ = writeln!(s, "| kind | hip2 | knee | both |\n|---|---|---|---|");
+    for k in &r.by_fault_kind {
+        let cell = |i: usize| {
+            format!(
+                "{:.4} → {:.4}",
+                k.fig7[i].nmse_mean,
+                k.fig7[i + 3].nmse_mean
+            )
+        };
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {} |",
+            k.kind.name(),
+            cell(0),
+            cell(1),
+            cell(2)
+        );
+    }
+    let _ = writeln!(s);
+}
+
 /// docs/RESULTS.md: every table beside the paper's values, the figures, the discussion.
 pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     let mut s = String::new();
@@ -287,13 +441,16 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         r.samples.downhill
     );
 
+    let kind = r.default_fault_kind;
     let _ = writeln!(
         s,
-        "## Table 2: fault training (front right leg's Hip2 + Knee off for 200 samples)\n"
+        "## Table 2: fault training (front right leg's Hip2 + Knee fail for 200 samples)\n"
     );
     let _ = writeln!(
         s,
-        "Scored over the fault windows (200 samples in each of the three test sets), healthy and faulty alike.\n"
+        "Faults of the default kind, `{}`: the sensor {} (every kind is in [Fault kinds](#fault-kinds-what-a-broken-sensor-reads)). Scored over the fault windows (200 samples in each of the three test sets), healthy and faulty alike.\n",
+        kind.name(),
+        kind.meaning()
     );
     let _ = writeln!(
         s,
@@ -330,13 +487,13 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         s,
         "| case | accuracy (echoleg) | windows per seed | accuracy (paper) |\n|---|---|---|---|"
     );
-    let paper_t = ["100 %", "76.6 %", "97.6 %"];
+    let paper_t = PAPER_TERRAIN.map(pct);
     let names = [
         "no faults",
         "FR Hip2 + Knee off over the 2 000 uphill/downhill test samples, trained without faults",
         "the same, trained with faults",
     ];
-    for ((e, p), n) in r.terrain.iter().zip(paper_t).zip(names) {
+    for ((e, p), n) in r.terrain.iter().zip(&paper_t).zip(names) {
         let _ = writeln!(
             s,
             "| {n} | {} ± {} | {} | {p} |",
@@ -394,6 +551,8 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         );
     }
     let _ = writeln!(s, "\n![NMSE by fault](results-fig7.svg)\n");
+    fault_kinds_section(&mut s, r);
+    let _ = writeln!(s, "{DEFAULT_KIND_ARGUMENT}");
 
     let _ = writeln!(s, "## Baselines (no faults, all three test sets)\n");
     let _ = writeln!(s, "| model | MSE | R |\n|---|---|---|");
@@ -497,10 +656,21 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         s,
         "\nWhere echoleg's numbers differ from the paper's: our robot is simulated (no sensor noise on these logs, a stiffer and more regular gait), so healthy errors are lower; our fault windows are scored on their own, which makes the faulty MSE larger than an average over a whole test set would; the terrain test here has fewer windows than the paper's 124, so one window is 2 % of accuracy."
     );
+    let of = |kind: FaultKind| r.by_fault_kind.iter().find(|k| k.kind == kind);
+    if let (Some(def), Some(min)) = (of(r.default_fault_kind), of(FaultKind::Minimum)) {
+        let _ = writeln!(
+            s,
+            "\nWhat a broken sensor reads decides how an ESN trained without faults fails. The default kind, `{}`, is the physical reading of a torque or current sensor that reads nothing (0 N·m): the healthy legs keep their accuracy and the damage stays on the faulty leg (FR share {:.1}×; faulty-window MSE {:.4} against the paper's 0.0175). Before version 2 echoleg's only kind was `minimum`, the bottom of the training range: a strong false signal, not a missing one, which throws every leg's estimate off (MSE {:.4}, FR share {:.1}×). The choice of default is argued from physics in the section [Choosing the default fault kind](#choosing-the-default-fault-kind), not from these scores.",
+            def.kind.name(),
+            fr_share(def, false),
+            def.table2[1].mse_mean,
+            min.table2[1].mse_mean,
+            fr_share(min, false)
+        );
+    }
     let _ = writeln!(
         s,
-        "\nWhat does not match the paper, and why we think so. (1) An ESN trained *without* faults reacts far more violently to a dead leg here (MSE in the fault windows {:.3} against the paper's 0.0175): \"dead\" means the normalised input reads 0, the *minimum* torque of the training range, a strong false signal rather than a missing one. (2) Fault training helps the *terrain* readout {} ({} → {}; the paper 76.6 % → 97.6 %): under a long (1 000-sample) FR fault the filtered output drifts away from the slope's target and some slope windows are decided wrongly (see the confusion matrices). The schedule drops the FR leg in only 1 of 4 fault slots (5 % of the training rows), so the least-squares terrain readout mostly learns healthy data; the GRF readout, which can lean on the other legs' torques, recovers (R {:.3} under the fault). We report this as measured and did not tune the schedule to pass.",
-        r.table2[1].mse_mean,
+        "\nWhat does not match the paper: fault training helps the *terrain* readout {} ({} → {}; the paper 76.6 % → 97.6 %). Under a long (1 000-sample) FR fault the filtered output drifts away from the slope's target and some slope windows are decided wrongly (see the confusion matrices). The schedule drops the FR leg in only 1 of 4 fault slots (5 % of the training rows), so the least-squares terrain readout mostly learns healthy data; the GRF readout, which can lean on the other legs' torques, recovers (R {:.3} under the fault). We report this as measured and did not tune the schedule to pass.",
         if r.terrain[2].accuracy - r.terrain[1].accuracy < 0.05 {
             "only a little"
         } else {
@@ -535,5 +705,40 @@ mod tests {
             svg.contains(">10<") && svg.contains(">0<") && svg.contains(">-10<"),
             "{svg}"
         );
+    }
+
+    #[test]
+    fn the_paper_is_at_distance_zero_and_fr_share_is_a_ratio() {
+        use crate::experiments::reproduce::{Fig6Entry, Table2Entry};
+        let entry = |mse| Table2Entry {
+            train_faults: false,
+            test_faults: false,
+            mse_mean: mse,
+            mse_std: 0.0,
+            pearson_r: 1.0,
+            pearson_r_std: 0.0,
+        };
+        let leg = |leg: &str, without, with| Fig6Entry {
+            leg: leg.into(),
+            mse_trained_without: without,
+            mse_trained_with: with,
+        };
+        let mut k = FaultKindReport {
+            kind: FaultKind::Zero,
+            meaning: String::new(),
+            table2: PAPER_TABLE2_MSE.map(entry).to_vec(),
+            terrain: vec![],
+            fig6: vec![
+                leg("FL", 1.0, 1.0),
+                leg("FR", 8.0, 2.0),
+                leg("HL", 3.0, 1.0),
+            ],
+            fig7: vec![],
+        };
+        assert_eq!(paper_distance(&k), 0.0);
+        assert_eq!((fr_share(&k, false), fr_share(&k, true)), (4.0, 2.0));
+        // Every MSE ten times the paper's: one decade.
+        k.table2 = PAPER_TABLE2_MSE.map(|m| entry(10.0 * m)).to_vec();
+        assert!((paper_distance(&k) - 1.0).abs() < 1e-12);
     }
 }
