@@ -156,6 +156,12 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
         .map(|k| k["kind"].as_str().unwrap())
         .collect();
     assert_eq!(kinds, ["zero", "minimum", "frozen", "noisy", "missing"]);
+    // The first terrain variant is the paper's readout: it gives the fault-trained result.
+    let variants = v["terrain_variants"].as_array().unwrap();
+    assert_eq!(variants.len(), 6);
+    assert_eq!(variants[0]["name"], "paper");
+    assert_eq!(variants[0]["accuracy"], v["terrain"][2]["accuracy"]);
+    assert_eq!(variants[0]["confusion"], v["terrain"][2]["confusion"]);
     // The top-level fault tables are the default kind's.
     assert_eq!(v["table2"], v["by_fault_kind"][0]["table2"]);
     assert_eq!(v["terrain"], v["by_fault_kind"][0]["terrain"]);

@@ -5,6 +5,7 @@ use std::fmt::Write;
 
 use super::reproduce::{FaultKindReport, Report};
 use crate::data::faults::FaultKind;
+use crate::data::log::Terrain;
 
 /// Training times measured by the CLI (the core has no clock).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -510,7 +511,72 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         let _ = writeln!(s, "- `{}`: {:?}", e.case, e.confusion);
     }
     let _ = writeln!(s, "\n![Terrain output](results-fig11.svg)\n");
-
+    let _ = writeln!(
+        s,
+        "### The terrain readout under faults: variants tried\n\nEach variant retrains only the terrain readout, on the same fault-trained reservoir states (default kind, the paper's schedule) of every seed, and is tested as above under the FR fault over the slopes' test rows. The first row is the paper's method and equals the last row of the table above.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| variant | what changes | accuracy under the FR fault | confusion (summed over seeds) |\n|---|---|---|---|"
+    );
+    for v in &r.terrain_variants {
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} ± {} | {:?} |",
+            v.name,
+            v.description,
+            pct(v.accuracy),
+            pct(v.accuracy_std),
+            v.confusion
+        );
+    }
+    if let (Some(best), Some(paper)) = (
+        r.terrain_variants
+            .iter()
+            .max_by(|a, b| a.accuracy.total_cmp(&b.accuracy)),
+        r.terrain_variants.first(),
+    ) {
+        let verdict = if best.accuracy >= 0.95 {
+            format!(
+                "`{}` reaches {}, at the paper's level",
+                best.name,
+                pct(best.accuracy)
+            )
+        } else {
+            let gain = best.accuracy - paper.accuracy;
+            format!(
+                "No variant reaches the paper's 97.6 % (the best, `{}`, {}, is {} the paper's method{}), so the paper's method is kept",
+                best.name,
+                pct(best.accuracy),
+                if gain <= paper.accuracy_std {
+                    "within one sd over seeds of"
+                } else {
+                    "more than one sd over seeds above"
+                },
+                if gain <= paper.accuracy_std {
+                    ""
+                } else {
+                    ", but still short of the paper"
+                }
+            )
+        };
+        // The most frequent wrong decision of the paper's method.
+        let labels = Terrain::LABELS;
+        let worst = (0..3)
+            .flat_map(|t| (0..3).map(move |d| (t, d)))
+            .filter(|(t, d)| t != d)
+            .max_by_key(|&(t, d)| paper.confusion[t][d]);
+        let lost = worst.map_or(String::new(), |(t, d)| {
+            format!(
+                " The windows lost are mostly {} ones decided as {} ({} of them).",
+                labels[t], labels[d], paper.confusion[t][d]
+            )
+        });
+        let _ = writeln!(
+            s,
+            "\n{verdict}.{lost} Under the FR fault the slope is read from the other legs alone, and the FR-fault rows are 1 in 20 of the rows the readout learns (one leg in four fault slots, each 100 of 500 samples).\n"
+        );
+    }
     let _ = writeln!(s, "## Fig. 3: which joints to feed (NMSE, no faults)\n");
     let _ = writeln!(
         s,

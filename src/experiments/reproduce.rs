@@ -154,6 +154,21 @@ pub struct FaultKindReport {
     pub fig7: Vec<Fig7Entry>,
 }
 
+/// The terrain accuracy of one way to train or decide the terrain readout.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TerrainVariantEntry {
+    /// Short name.
+    pub name: String,
+    /// What changes against the paper's readout, and why it is a fair thing to try.
+    pub description: String,
+    /// Accuracy under the FR fault, mean over seeds.
+    pub accuracy: f64,
+    /// sd over seeds.
+    pub accuracy_std: f64,
+    /// Confusion summed over seeds.
+    pub confusion: Vec<Vec<usize>>,
+}
+
 /// A model scored on the no-fault GRF test sets.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelEntry {
@@ -199,6 +214,9 @@ pub struct Report {
     pub default_fault_kind: FaultKind,
     /// Every fault experiment for each fault kind, the default first.
     pub by_fault_kind: Vec<FaultKindReport>,
+    /// Ways to train and decide the terrain readout, under the default kind's FR fault
+    /// after fault training; the first is the paper's (`terrain[2]`).
+    pub terrain_variants: Vec<TerrainVariantEntry>,
     /// Baselines against the ESN.
     pub baselines: Vec<ModelEntry>,
     /// RLS against ridge (accuracy; the CLI adds training times).
@@ -451,6 +469,219 @@ fn terrain_accuracy(
         filtered: filtered_all,
         target: target_all,
     })
+}
+
+/// How the terrain readout is trained and decided (the paper's first).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum TerrainVariant {
+    /// One output to the levels 0 / 0.5 / 1, RLS, nearest level of the window mean.
+    Paper,
+    /// The same with ridge.
+    Ridge,
+    /// One output per class (one-hot targets), the largest window mean wins.
+    OneHot,
+    /// As the paper's, with the flat rows thinned to the slopes' count (flat has 3× the
+    /// rows, so least squares mostly fits flat).
+    Balanced,
+    /// As the paper's, with the normalised inputs beside the states (ReservoirPy's
+    /// `input_to_readout`): the other legs' torques reach the readout directly.
+    DirectInputs,
+    /// As the paper's, but each window takes the class most of its filtered samples are
+    /// nearest to, instead of the class nearest to its mean.
+    MajorityVote,
+}
+
+impl TerrainVariant {
+    const ALL: [TerrainVariant; 6] = [
+        TerrainVariant::Paper,
+        TerrainVariant::Ridge,
+        TerrainVariant::OneHot,
+        TerrainVariant::Balanced,
+        TerrainVariant::DirectInputs,
+        TerrainVariant::MajorityVote,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            TerrainVariant::Paper => "paper",
+            TerrainVariant::Ridge => "ridge",
+            TerrainVariant::OneHot => "one_hot",
+            TerrainVariant::Balanced => "class_balanced",
+            TerrainVariant::DirectInputs => "direct_inputs",
+            TerrainVariant::MajorityVote => "majority_vote",
+        }
+    }
+
+    fn description(self) -> &'static str {
+        match self {
+            TerrainVariant::Paper => {
+                "one output to 0 / 0.5 / 1 by RLS, nearest level to each window's mean (the paper)"
+            }
+            TerrainVariant::Ridge => "the same readout by ridge (β = 1e-6) instead of RLS",
+            TerrainVariant::OneHot => {
+                "three outputs, one per class (one-hot targets, RLS); the largest window mean wins: a classifier readout instead of a regression to ordered levels"
+            }
+            TerrainVariant::Balanced => {
+                "flat training rows thinned to every 3rd, so each class has as many rows as each slope (flat has 3× the rows)"
+            }
+            TerrainVariant::DirectInputs => {
+                "the normalised torques beside the reservoir states as readout features (input-to-readout connections)"
+            }
+            TerrainVariant::MajorityVote => {
+                "each window decided by the majority of its samples' nearest levels instead of the level nearest its mean"
+            }
+        }
+    }
+}
+
+/// The terrain readout's training rows and the test runs under the FR fault, harvested
+/// once for every variant.
+struct TerrainHarvest {
+    /// (run with training faults, labels, training rows) per log.
+    train: Vec<(Run, Vec<Terrain>, std::ops::Range<usize>)>,
+    /// (run with the FR fault over the slope test rows, labels, first test row) per log.
+    test: Vec<(Run, Vec<Terrain>, usize)>,
+}
+
+fn terrain_harvest(
+    t: &mut Trained,
+    logs: &Logs,
+    kind: FaultKind,
+    fault: &[usize],
+    washout: usize,
+) -> Result<TerrainHarvest> {
+    let mut h = TerrainHarvest {
+        train: Vec::new(),
+        test: Vec::new(),
+    };
+    // The order the paper's readout learns them in (`train`): RLS depends on it.
+    for d in [&logs.flat, &logs.uphill, &logs.downhill] {
+        let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
+        let labels = d.terrain.clone().unwrap_or_default();
+        let run = t.sensor.run(d, &schedule(d, end, Some(kind))?)?;
+        h.train.push((run, labels.clone(), washout.min(end)..end));
+        let windows = if d.name == logs.flat.name {
+            vec![]
+        } else {
+            vec![FaultWindow {
+                channels: fault.to_vec(),
+                start: end,
+                end: d.len(),
+                kind,
+                seed: end as u64,
+            }]
+        };
+        h.test.push((t.sensor.run(d, &windows)?, labels, end));
+    }
+    Ok(h)
+}
+
+/// Row `i` of a run's features for a variant (states and bias, plus the inputs).
+fn variant_row(run: &Run, i: usize, f: usize, ni: usize, direct: bool, out: &mut Vec<f64>) {
+    out.extend(
+        run.features[i * f..(i + 1) * f]
+            .iter()
+            .map(|&v| f64::from(v)),
+    );
+    if direct {
+        out.extend_from_slice(&run.inputs[i * ni..(i + 1) * ni]);
+    }
+}
+
+/// Trains the terrain readout as `variant` says on `h` and decides the test windows.
+fn terrain_variant(
+    h: &TerrainHarvest,
+    config: &TrainConfig,
+    ni: usize,
+    variant: TerrainVariant,
+) -> Result<Confusion> {
+    let f = h
+        .train
+        .first()
+        .map_or(0, |(r, l, _)| r.features.len() / l.len().max(1));
+    let direct = variant == TerrainVariant::DirectInputs;
+    let one_hot = variant == TerrainVariant::OneHot;
+    let outputs = if one_hot { 3 } else { 1 };
+    let mut params = config.readout.clone();
+    if variant == TerrainVariant::Ridge {
+        params.kind = ReadoutKind::Ridge;
+    }
+    let width = f + if direct { ni } else { 0 };
+    let mut readout = crate::esn::Readout::new(&params, width, outputs)?;
+    let slope_rows = h
+        .train
+        .iter()
+        .filter(|(_, l, r)| l.get(r.start) != Some(&Terrain::Flat))
+        .map(|(_, _, r)| r.len())
+        .max()
+        .unwrap_or(1);
+    for (run, labels, rows) in &h.train {
+        let stride = if variant == TerrainVariant::Balanced
+            && labels.get(rows.start) == Some(&Terrain::Flat)
+        {
+            (rows.len() / slope_rows.max(1)).max(1)
+        } else {
+            1
+        };
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for i in rows.clone().step_by(stride) {
+            variant_row(run, i, f, ni, direct, &mut x);
+            if one_hot {
+                y.extend(Terrain::ALL.map(|c| f64::from(u8::from(c == labels[i]))));
+            } else {
+                y.push(labels[i].target());
+            }
+        }
+        readout.partial_fit(&x, &y)?;
+    }
+    let map = readout.finish()?;
+    let sos = paper::terrain_filter(FS)?;
+    let mut pairs = Vec::new();
+    for (run, labels, from) in &h.test {
+        let n = labels.len();
+        let mut x = Vec::with_capacity(n * width);
+        for i in 0..n {
+            variant_row(run, i, f, ni, direct, &mut x);
+        }
+        let y = map.predict(&x)?;
+        // Each output filtered over the whole run (as live), windows over the test rows.
+        let filtered: Vec<Vec<f64>> = (0..outputs)
+            .map(|k| {
+                sos.filter(
+                    &y.iter()
+                        .skip(k)
+                        .step_by(outputs)
+                        .copied()
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        let mut start = *from;
+        while start + WINDOW <= n {
+            let truth = labels[start];
+            if labels[start..start + WINDOW].iter().all(|&l| l == truth) {
+                let mean = |k: usize| {
+                    filtered[k][start..start + WINDOW].iter().sum::<f64>() / WINDOW as f64
+                };
+                let decided = match variant {
+                    TerrainVariant::OneHot => (0..3)
+                        .max_by(|&a, &b| mean(a).total_cmp(&mean(b)))
+                        .unwrap_or(1),
+                    TerrainVariant::MajorityVote => {
+                        let mut votes = [0usize; 3];
+                        for v in &filtered[0][start..start + WINDOW] {
+                            votes[Terrain::nearest(*v).index()] += 1;
+                        }
+                        (0..3).max_by_key(|&k| votes[k]).unwrap_or(1)
+                    }
+                    _ => Terrain::nearest(mean(0)).index(),
+                };
+                pairs.push((truth.index(), decided));
+            }
+            start += WINDOW;
+        }
+    }
+    Ok(Confusion::from_pairs(&Terrain::LABELS, pairs))
 }
 
 /// The front right leg's channels and target.
@@ -763,6 +994,8 @@ pub fn reproduce(
         [vec![], vec![], vec![]],
     ];
     let mut by_kind: Vec<Vec<FaultSeed>> = FaultKind::ALL.iter().map(|_| Vec::new()).collect();
+    let mut variants: Vec<Vec<Confusion>> =
+        TerrainVariant::ALL.iter().map(|_| Vec::new()).collect();
     // static_knee, linear_8, esn (the RLS readout), ridge.
     let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 4];
     let mut small: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
@@ -783,6 +1016,12 @@ pub fn reproduce(
         let mut plain = train(&l8, &config, None, true)?;
         for (kind, seeds) in FaultKind::ALL.into_iter().zip(by_kind.iter_mut()) {
             seeds.push(fault_seed(&l8, &config, &mut plain, kind, &fr)?);
+        }
+        // Terrain variants: the default kind, fault-trained, under the FR fault.
+        let mut faulty = train(&l8, &config, Some(FaultKind::default()), false)?;
+        let h = terrain_harvest(&mut faulty, &l8, FaultKind::default(), &fr.both, washout)?;
+        for (v, out) in TerrainVariant::ALL.into_iter().zip(variants.iter_mut()) {
+            out.push(terrain_variant(&h, &config, l8.flat.input_names.len(), v)?);
         }
         // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
         let (mse, r) = healthy(&mut plain, &l8, washout)?;
@@ -843,7 +1082,26 @@ pub fn reproduce(
         .and_then(|(seeds, _)| seeds.first())
         .map(|s| s.figures.clone())
         .ok_or_else(|| Error::Internal("reproduce made no figures".into()))?;
+    let terrain_variants = TerrainVariant::ALL
+        .into_iter()
+        .zip(&variants)
+        .map(|(v, seeds)| {
+            let mut confusion = Confusion::from_pairs(&Terrain::LABELS, []);
+            for c in seeds {
+                confusion.merge(c)?;
+            }
+            let acc = Stat::of(&seeds.iter().map(Confusion::accuracy).collect::<Vec<_>>());
+            Ok(TerrainVariantEntry {
+                name: v.name().into(),
+                description: v.description().into(),
+                accuracy: acc.mean,
+                accuracy_std: acc.std,
+                confusion: confusion.counts,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
     Ok(Report {
+        terrain_variants,
         seeds: seed_list,
         samples: PerTerrainCount {
             flat: l8.flat.len(),
