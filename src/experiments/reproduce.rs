@@ -418,6 +418,27 @@ fn fault_runs(
     Ok(out)
 }
 
+/// The terrain test's fault: `fault` channels read `kind` over the test rows (from `end`) of
+/// the uphill and downhill logs (2 × 1 000 samples); flat stays healthy.
+fn slope_test_fault(
+    d: &Dataset,
+    logs: &Logs,
+    fault: &[usize],
+    kind: FaultKind,
+    end: usize,
+) -> Vec<FaultWindow> {
+    if fault.is_empty() || d.name == logs.flat.name {
+        return Vec::new();
+    }
+    vec![FaultWindow {
+        channels: fault.to_vec(),
+        start: end,
+        end: d.len(),
+        kind,
+        seed: end as u64,
+    }]
+}
+
 /// Terrain decisions over the test windows of the three logs, with `fault` channels
 /// reading `kind` over the slope logs' test rows.
 struct TerrainSeed {
@@ -438,19 +459,7 @@ fn terrain_accuracy(
     let (mut filtered_all, mut target_all) = (Vec::new(), Vec::new());
     for d in [&logs.downhill, &logs.flat, &logs.uphill] {
         let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
-        // The fault hits the uphill and downhill test rows (2 × 1 000 samples).
-        let healthy = fault.is_empty() || d.name == logs.flat.name;
-        let windows = if healthy {
-            vec![]
-        } else {
-            vec![FaultWindow {
-                channels: fault.to_vec(),
-                start: end,
-                end: d.len(),
-                kind,
-                seed: end as u64,
-            }]
-        };
+        let windows = slope_test_fault(d, logs, fault, kind, end);
         let run = t.sensor.run(d, &windows)?;
         let out = t.sensor.terrain_output(&run)?;
         // Causal filter over the whole run (as live), windows over the test rows only.
@@ -560,17 +569,7 @@ fn terrain_harvest(
         let labels = d.terrain.clone().unwrap_or_default();
         let run = t.sensor.run(d, &schedule(d, end, Some(kind))?)?;
         h.train.push((run, labels.clone(), washout.min(end)..end));
-        let windows = if d.name == logs.flat.name {
-            vec![]
-        } else {
-            vec![FaultWindow {
-                channels: fault.to_vec(),
-                start: end,
-                end: d.len(),
-                kind,
-                seed: end as u64,
-            }]
-        };
+        let windows = slope_test_fault(d, logs, fault, kind, end);
         h.test.push((t.sensor.run(d, &windows)?, labels, end));
     }
     Ok(h)
