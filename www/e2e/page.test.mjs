@@ -7,6 +7,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { gunzipSync } from 'node:zlib';
 import { pathToFileURL } from 'node:url';
+import { createRequire } from 'node:module';
 import { serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
 
 const LEGS = ['FL', 'FR', 'HL', 'HR'];
@@ -454,6 +455,43 @@ test('on a phone (390 × 844) the page does not scroll sideways', async () => {
   await page.screenshot({ path: join(shots, 'phone.png') });
   await page.screenshot({ path: join(shots, 'phone-full.png'), fullPage: true });
   await page.close();
+});
+
+/** axe-core's source, evaluated in the page (the page's CSP refuses injected script tags). */
+const axeSource = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+
+/** Serious and critical axe violations inside each panel, as "panel: rule (n nodes)". */
+async function axeViolations(page) {
+  await page.evaluate(() => document.querySelectorAll('details').forEach((d) => (d.open = true)));
+  if (!(await page.evaluate(() => 'axe' in window))) await page.evaluate(axeSource);
+  const panels = ['#controls details:nth-of-type(1)', '#controls details:nth-of-type(2)', '#controls details:nth-of-type(3)', '#controls details:nth-of-type(4)', '#results', 'header', 'footer'];
+  const out = [];
+  for (const sel of panels) {
+    if ((await page.locator(sel).count()) === 0) continue;
+    const found = await page.evaluate(async (s) => {
+      const r = await window.axe.run(s, { resultTypes: ['violations'] });
+      return r.violations.map((v) => ({ id: v.id, impact: v.impact, n: v.nodes.length, where: v.nodes[0]?.target.join(' ') }));
+    }, sel);
+    for (const v of found) out.push({ panel: sel, ...v });
+  }
+  return out;
+}
+
+test('axe finds no serious or critical violation in any panel, on a desktop and a phone', async () => {
+  for (const viewport of [{ width: 1440, height: 900 }, { width: 390, height: 844 }]) {
+    const page = await browser.newPage({ viewport });
+    await page.goto(server.url);
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+    const untrained = await axeViolations(page);
+    await train(page);
+    await andRedraw(page, () => page.getByTestId('fault-FR').click());
+    const trained = await axeViolations(page);
+    const all = [...untrained, ...trained];
+    const bad = all.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+    assert.deepEqual(bad, [], `${viewport.width} px: ${JSON.stringify(bad)}`);
+    console.log(`# axe at ${viewport.width} px: ${all.length === 0 ? 'no violations' : JSON.stringify(all)}`);
+    await page.close();
+  }
 });
 
 async function download(page, click) {

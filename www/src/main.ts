@@ -771,9 +771,10 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
   cap.textContent = `Accuracy ${total ? ((100 * right) / total).toFixed(1) : '—'} % over ${total} windows (rows: true, columns: decided)`;
   cm.append(cap);
   const hr = document.createElement('tr');
-  for (const c of ['', ...conf.labels]) {
+  for (const c of ['true \\ decided', ...conf.labels]) {
     const th = document.createElement('th');
     th.textContent = c;
+    th.scope = 'col';
     hr.append(th);
   }
   cm.append(hr);
