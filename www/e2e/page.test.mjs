@@ -451,6 +451,15 @@ test('on a phone (390 × 844) the page does not scroll sideways', async () => {
   await train(page);
   const width = await page.evaluate(() => document.documentElement.scrollWidth);
   assert.ok(width <= 390, `document is ${width} px wide`);
+  // Hand-drawn canvases fit their column and carry one device pixel per screen pixel.
+  for (const id of ['live-canvas', 'eigen-canvas', 'states-canvas']) {
+    const c = await page.evaluate((i) => {
+      const el = document.getElementById(i);
+      return { px: el.width, css: el.clientWidth };
+    }, id);
+    assert.ok(c.css <= 390, `${id} is ${c.css} px wide`);
+    assert.ok(Math.abs(c.px - 2 * c.css) <= 2, `${id}: ${c.px} device px for ${c.css} CSS px at devicePixelRatio 2`);
+  }
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: join(shots, 'phone.png') });
   await page.screenshot({ path: join(shots, 'phone-full.png'), fullPage: true });

@@ -3,6 +3,7 @@
  * normal to the ground: the simulated GRF (black) and the ESN's estimate (blue). Drawing
  * only: the frame comes from the worker.
  */
+import { fitCanvas } from './canvas';
 import type { LiveFrame } from '../protocol';
 import { COLORS } from './palette';
 
@@ -18,9 +19,9 @@ const PX_PER_N = 5;
  * legs in `dead` have their sensors switched off and are drawn in the fault colour.
  */
 export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Record<string, number>, dead: ReadonlySet<string>): void {
-  const ctx = canvas.getContext('2d');
-  if (!ctx) return;
-  const { width: w, height: h } = canvas;
+  const fitted = fitCanvas(canvas);
+  if (!fitted) return;
+  const { ctx, w, h } = fitted;
   ctx.clearRect(0, 0, w, h);
   const s = w / VIEW_WIDTH;
   const cx = f.pose[0] ?? 0;
@@ -94,9 +95,9 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
 
 /** What the canvas shows before the robot walks: a ground line and a hint. */
 export function drawRobotPlaceholder(canvas: HTMLCanvasElement, text: string): void {
-  const ctx = canvas.getContext('2d');
-  if (!ctx) return;
-  const { width: w, height: h } = canvas;
+  const fitted = fitCanvas(canvas);
+  if (!fitted) return;
+  const { ctx, w, h, scale } = fitted;
   ctx.clearRect(0, 0, w, h);
   ctx.strokeStyle = '#444';
   ctx.lineWidth = 2;
@@ -105,8 +106,16 @@ export function drawRobotPlaceholder(canvas: HTMLCanvasElement, text: string): v
   ctx.lineTo(w, h - 70);
   ctx.stroke();
   ctx.fillStyle = '#555';
-  ctx.font = '15px sans-serif';
+  // At least 14 CSS px on a narrow screen, wrapped to the canvas.
+  const size = Math.max(15, 14 / scale);
+  ctx.font = `${size}px sans-serif`;
   ctx.textAlign = 'center';
-  ctx.fillText(text, w / 2, h / 2 - 20);
+  const lines: string[] = [];
+  for (const word of text.split(' ')) {
+    const last = lines[lines.length - 1];
+    if (last !== undefined && ctx.measureText(`${last} ${word}`).width < w - 40) lines[lines.length - 1] = `${last} ${word}`;
+    else lines.push(word);
+  }
+  lines.forEach((l, i) => ctx.fillText(l, w / 2, h / 2 - 20 - ((lines.length - 1) / 2 - i) * size * 1.25));
   ctx.textAlign = 'start';
 }

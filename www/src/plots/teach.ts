@@ -1,10 +1,11 @@
 /** Canvas drawings for the teaching panel: eigenvalues of W and a heatmap of states. */
+import { fitCanvas } from './canvas';
 
 /** Eigenvalues as points in the complex plane with the unit and spectral-radius circles. */
 export function drawEigenvalues(canvas: HTMLCanvasElement, re: Float64Array, im: Float64Array, radius: number): void {
-  const ctx = canvas.getContext('2d');
-  if (!ctx) return;
-  const { width: w, height: h } = canvas;
+  const fitted = fitCanvas(canvas);
+  if (!fitted) return;
+  const { ctx, w, h } = fitted;
   const scale = (Math.min(w, h) / 2 - 24) / Math.max(1.1, radius * 1.1);
   const cx = w / 2;
   const cy = h / 2;
@@ -42,10 +43,10 @@ export function drawEigenvalues(canvas: HTMLCanvasElement, re: Float64Array, im:
 
 /** States (T × N, row-major) as a heatmap: one row a unit, one column a sample. */
 export function drawStates(canvas: HTMLCanvasElement, states: Float64Array, units: number): void {
-  const ctx = canvas.getContext('2d');
-  if (!ctx || units === 0) return;
+  const fitted = fitCanvas(canvas);
+  if (!fitted || units === 0) return;
+  const { ctx, w, h } = fitted;
   const t = Math.floor(states.length / units);
-  const { width: w, height: h } = canvas;
   ctx.clearRect(0, 0, w, h);
   if (t === 0) return;
   const img = ctx.createImageData(t, units);
