@@ -73,23 +73,57 @@ pub struct Scores {
     pub pearson_r: f64,
     /// RMSE in original units (e.g. newtons).
     pub rmse: f64,
+    /// The share of estimates below [`Scores::below_zero_threshold`] when no measured
+    /// value is below 0: a ground reaction force cannot pull. `None` for a target that does
+    /// go below 0.
+    #[serde(default)]
+    pub below_zero: Option<f64>,
+    /// −[`BELOW_ZERO_MARGIN`] × the largest measured value (original units), under which
+    /// an estimate of a never-negative target is flagged; `None` as for `below_zero`.
+    #[serde(default)]
+    pub below_zero_threshold: Option<f64>,
 }
 
-/// Scores of T × M predictions against truth, per column. `scale` converts normalised
-/// units back to original ones (for RMSE).
-pub fn score_columns(pred: &[f64], truth: &[f64], names: &[String], scale: &[f64]) -> Vec<Scores> {
+/// How far below 0, as a share of the measured peak, an estimate of a never-negative
+/// target (a GRF) must be to be flagged: a foot in the air estimated at −0.3 N of a 25 N
+/// peak is noise about 0, at −12 N it is a force that cannot be.
+pub const BELOW_ZERO_MARGIN: f64 = 0.05;
+
+/// Scores of T × M predictions against truth, per column, both normalised by
+/// v ↦ (v − offset) / scale, which converts them back to original units (for RMSE and
+/// `below_zero`).
+pub fn score_columns(
+    pred: &[f64],
+    truth: &[f64],
+    names: &[String],
+    offset: &[f64],
+    scale: &[f64],
+) -> Vec<Scores> {
     let m = names.len();
     (0..m)
         .map(|c| {
             let p: Vec<f64> = pred.iter().skip(c).step_by(m).copied().collect();
             let t: Vec<f64> = truth.iter().skip(c).step_by(m).copied().collect();
             let e = mse(&p, &t);
+            let (o, s) = (
+                offset.get(c).copied().unwrap_or(0.0),
+                scale.get(c).copied().unwrap_or(1.0),
+            );
+            let orig = |v: f64| v * s + o;
+            let nonnegative = !t.is_empty() && t.iter().all(|&v| orig(v) >= 0.0);
+            let peak = t.iter().map(|&v| orig(v)).fold(0.0, f64::max);
+            let below_zero_threshold = nonnegative.then_some(-BELOW_ZERO_MARGIN * peak);
+            let below_zero = below_zero_threshold.map(|th| {
+                p.iter().filter(|&&v| orig(v) < th).count() as f64 / p.len().max(1) as f64
+            });
             Scores {
                 name: names[c].clone(),
                 mse: e,
                 nmse: ratio(e, variance(&t)),
                 pearson_r: pearson_r(&p, &t),
-                rmse: e.sqrt() * scale.get(c).copied().unwrap_or(1.0),
+                rmse: e.sqrt() * s,
+                below_zero,
+                below_zero_threshold,
             }
         })
         .collect()
@@ -170,6 +204,31 @@ mod tests {
         let neg: Vec<f64> = t.iter().map(|v| -2.0 * v + 1.0).collect();
         assert!((pearson_r(&t, &neg) + 1.0).abs() < 1e-15);
         assert!(pearson_r(&t, &[1.0; 4]).is_nan());
+    }
+
+    #[test]
+    fn estimates_below_zero_are_counted_only_for_targets_that_never_are() {
+        let names = ["grf".to_string(), "fx".to_string()];
+        // grf in newtons (offset 0, scale 1): a foot in the air, then on the ground. fx is
+        // normalised by (v − 10) / 5 and reaches 10 + 5 × (−3) = −5 N.
+        let grf_truth = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 10.0];
+        let grf_pred = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.5, -3.0, 10.0];
+        let fx_truth = [-3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let zip = |a: &[f64], b: &[f64]| -> Vec<f64> {
+            a.iter().zip(b).flat_map(|(x, y)| [*x, *y]).collect()
+        };
+        let s = score_columns(
+            &zip(&grf_pred, &fx_truth),
+            &zip(&grf_truth, &fx_truth),
+            &names,
+            &[0.0, 10.0],
+            &[1.0, 5.0],
+        );
+        // The peak is 10 N, so the threshold −0.5 N: −0.5 N is noise about 0, −3 N is not.
+        assert!((s[0].rmse - 0.925f64.sqrt()).abs() < 1e-12);
+        assert_eq!(s[0].below_zero_threshold, Some(-0.5));
+        assert_eq!(s[0].below_zero, Some(0.1));
+        assert_eq!((s[1].below_zero, s[1].below_zero_threshold), (None, None));
     }
 
     #[test]

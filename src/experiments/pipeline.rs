@@ -355,6 +355,7 @@ impl SoftSensor {
             &run.prediction[from * nt..to * nt],
             &run.truth[from * nt..to * nt],
             &self.target_names,
+            &self.target_norm.offset,
             &self.target_norm.scale,
         );
         let warnings = targets

@@ -95,6 +95,13 @@ test('a sensor that reads zero hurts its own leg, not the healthy ones; every ki
   const drop = (r) => Math.max(...['FL', 'HL', 'HR'].map((l) => healthy[l] - r[l]));
   assert.ok(drop(faulty.zero) < drop(faulty.minimum), `healthy legs' worst R drop: zero ${drop(faulty.zero)}, minimum ${drop(faulty.minimum)}`);
   assert.ok(faulty.zero.FR < healthy.FR, `FR R ${healthy.FR} → ${faulty.zero.FR}`);
+  // Estimates below 0 N are counted per leg, not hidden: a pinned sensor drives FR's below 0.
+  await page.getByTestId('fault-kind-FR').selectOption('minimum');
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  const below = await page.getByTestId('metric-below-zero-FR').textContent();
+  assert.match(below, /^\d+\.\d % ⚠$/, below);
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  assert.match(await page.getByTestId('metric-below-zero-FR').textContent(), /^\d+\.\d %/);
   console.log(`# R under an FR fault: healthy ${JSON.stringify(healthy)}, zero ${JSON.stringify(faulty.zero)}, minimum ${JSON.stringify(faulty.minimum)}`);
   await page.close();
 });

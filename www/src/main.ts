@@ -580,7 +580,14 @@ function renderLiveTable(f: LiveFrame): void {
     const a = document.createElement('td');
     a.textContent = fmt(f.actual[k], 1);
     const e = document.createElement('td');
-    e.textContent = fmt(f.estimate[k], 1);
+    const est = f.estimate[k] ?? NaN;
+    // A ground reaction force cannot pull: an estimate under the core's threshold for this
+    // target (−5 % of its measured peak) is flagged, not hidden.
+    const limits = (snap?.evaluation?.files ?? []).map((r) => r.scores.targets[k]?.below_zero_threshold).filter((v): v is number => typeof v === 'number');
+    const threshold = limits.length > 0 ? Math.max(...limits) : null;
+    const pulls = threshold !== null && est < threshold;
+    e.textContent = `${fmt(est, 1)}${pulls ? ' ⚠' : ''}`;
+    e.title = pulls ? `Below ${fmt(threshold, 1)} N: a foot cannot pull on the ground` : '';
     tr.append(name, a, e);
     rows.push(tr);
   }
@@ -704,14 +711,23 @@ async function refreshTeach(file: string): Promise<void> {
   drawStates($('states-canvas') as HTMLCanvasElement, t.states, t.units);
 }
 
+/** The worst file's share of estimates below 0 N for target `i`, flagged from 10 % (a healthy model has a few per cent, feet in the air estimated just below 0); "—" when the target may be negative. */
+function belowZero(ev: Evaluation | null, i: number): string {
+  const shares = (ev?.files ?? []).map((f) => f.scores.targets[i]?.below_zero).filter((v): v is number => typeof v === 'number');
+  if (shares.length === 0) return '—';
+  const worst = Math.max(...shares);
+  return `${(100 * worst).toFixed(1)} %${worst >= 0.1 ? ' ⚠' : ''}`;
+}
+
 function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): void {
   const table = $('leg-metrics');
   table.replaceChildren();
   const head = document.createElement('tr');
-  const cols = ['Leg', 'R (all test data)', ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? [])];
+  const cols = ['Leg', 'R (all test data)', ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), 'below 0 N'];
   for (const c of cols) {
     const th = document.createElement('th');
     th.textContent = c;
+    if (c === 'below 0 N') th.title = "Share of the ESN's estimates below 0 N by more than 5 % of the measured peak, in the worst file (⚠ from 10 %): a foot cannot pull on the ground";
     head.append(th);
   }
   table.append(head);
@@ -724,11 +740,13 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
       fmt(ev ? ev.target_r[i] : null),
       ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.pearson_r)) ?? []),
       ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.nmse, 4)) ?? []),
+      belowZero(ev, i),
     ];
     cells.forEach((c, k) => {
       const cell = document.createElement('td');
       cell.textContent = c;
       if (k === 1) cell.dataset.testid = `metric-r-${leg}`;
+      if (k === cells.length - 1) cell.dataset.testid = `metric-below-zero-${leg}`;
       tr.append(cell);
     });
     table.append(tr);

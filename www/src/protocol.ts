@@ -100,6 +100,10 @@ export interface Scores {
   nmse: number;
   pearson_r: number;
   rmse: number;
+  /** Share of estimates below `below_zero_threshold` when no measured value is below 0 (a GRF cannot pull); null otherwise. */
+  below_zero: number | null;
+  /** −5 % of the measured peak (original units): estimates below it are flagged; null as above. */
+  below_zero_threshold: number | null;
 }
 
 /** Scores of one file. */
