@@ -67,27 +67,15 @@ impl FaultKind {
         }
     }
 
-    /// The kind named `name` (as [`FaultKind::name`]; `dead` and `stuck`, the names before
-    /// version 2, are accepted).
-    pub fn parse(name: &str) -> Result<FaultKind> {
-        match name {
-            "dead" => return Ok(FaultKind::Minimum),
-            "stuck" => return Ok(FaultKind::Frozen),
-            _ => {}
-        }
+    /// Every kind with its meaning, the default first.
+    pub fn catalogue() -> Vec<FaultKindInfo> {
         Self::ALL
-            .into_iter()
-            .find(|k| k.name() == name)
-            .ok_or_else(|| {
-                Error::param(
-                    "fault kind",
-                    name,
-                    format!(
-                        "must be one of {}",
-                        Self::ALL.map(FaultKind::name).join(", ")
-                    ),
-                )
+            .map(|k| FaultKindInfo {
+                name: k.name(),
+                meaning: k.meaning(),
+                default: k == Self::default(),
             })
+            .to_vec()
     }
 }
 
@@ -100,19 +88,6 @@ pub struct FaultKindInfo {
     pub meaning: &'static str,
     /// Whether it is the default.
     pub default: bool,
-}
-
-impl FaultKind {
-    /// Every kind with its meaning, the default first.
-    pub fn catalogue() -> Vec<FaultKindInfo> {
-        Self::ALL
-            .map(|k| FaultKindInfo {
-                name: k.name(),
-                meaning: k.meaning(),
-                default: k == Self::default(),
-            })
-            .to_vec()
-    }
 }
 
 /// What each input channel reads under a fault, in normalised units.
@@ -249,14 +224,17 @@ pub fn apply(
         }
         let (s, e) = (w.start.min(t), w.end.min(t));
         let mut reader = FaultReader::new(w.seed);
+        let held: Vec<f64> = w
+            .channels
+            .iter()
+            .map(|&c| match s {
+                0 => levels.mean[c],
+                _ => inputs[(s - 1) * width + c],
+            })
+            .collect();
         for r in s..e {
-            for &c in &w.channels {
-                let held = if s > 0 {
-                    inputs[(s - 1) * width + c]
-                } else {
-                    levels.mean[c]
-                };
-                inputs[r * width + c] = reader.read(w.kind, levels, c, held);
+            for (&c, &h) in w.channels.iter().zip(&held) {
+                inputs[r * width + c] = reader.read(w.kind, levels, c, h);
             }
         }
     }
@@ -403,16 +381,17 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_old_names_load() {
+        let parse = |name: &str| serde_json::from_str::<FaultKind>(&format!("\"{name}\""));
         for k in FaultKind::ALL {
-            assert_eq!(FaultKind::parse(k.name()).unwrap(), k);
+            assert_eq!(parse(k.name()).unwrap(), k);
             let json = serde_json::to_string(&k).unwrap();
             assert_eq!(json, format!("\"{}\"", k.name()));
         }
-        assert_eq!(FaultKind::parse("dead").unwrap(), FaultKind::Minimum);
+        assert_eq!(parse("dead").unwrap(), FaultKind::Minimum);
         let old: FaultWindow =
             serde_json::from_str(r#"{"channels":[0],"start":1,"end":2,"kind":"stuck"}"#).unwrap();
         assert_eq!(old.kind, FaultKind::Frozen);
-        let e = FaultKind::parse("broken").unwrap_err().to_string();
+        let e = parse("broken").unwrap_err().to_string();
         assert!(e.contains("broken") && e.contains("missing"), "{e}");
     }
 
