@@ -452,22 +452,10 @@ impl Session {
     /// file's scored rows) and re-runs the predictions.
     pub fn set_faults(&mut self, windows: Vec<FaultWindow>) -> Result<Evaluation> {
         let mut sensor = self.sensor()?.clone();
+        // Checked before any run: applied to no rows, `apply` still refuses a bad channel or
+        // range, so a bad window changes nothing.
         let width = sensor.input_names.len();
-        for w in &windows {
-            faults::apply(
-                &mut [],
-                width,
-                std::slice::from_ref(w),
-                &sensor.input_norm.fault_levels(),
-            )?;
-            if let Some(&c) = w.channels.iter().find(|&&c| c >= width) {
-                return Err(Error::param(
-                    "fault channel",
-                    c,
-                    format!("the model has {width} inputs"),
-                ));
-            }
-        }
+        faults::apply(&mut [], width, &windows, &sensor.input_norm.fault_levels())?;
         let mut runs = Vec::with_capacity(self.harvested.len());
         for h in &self.harvested {
             // Faults hit only the scored rows: training rows stay as they were learned.
