@@ -546,6 +546,10 @@ impl TerrainVariant {
 /// The terrain readout's training rows and the test runs under the FR fault, harvested
 /// once for every variant.
 struct TerrainHarvest {
+    /// Reservoir features per row (states and bias).
+    features: usize,
+    /// Model inputs per row.
+    inputs: usize,
     /// (run with training faults, labels, training rows) per log.
     train: Vec<(Run, Vec<Terrain>, std::ops::Range<usize>)>,
     /// (run with the FR fault over the slope test rows, labels, first test row) per log.
@@ -560,6 +564,8 @@ fn terrain_harvest(
     washout: usize,
 ) -> Result<TerrainHarvest> {
     let mut h = TerrainHarvest {
+        features: t.sensor.feature_count(),
+        inputs: t.sensor.input_names.len(),
         train: Vec::new(),
         test: Vec::new(),
     };
@@ -591,13 +597,9 @@ fn variant_row(run: &Run, i: usize, f: usize, ni: usize, direct: bool, out: &mut
 fn terrain_variant(
     h: &TerrainHarvest,
     config: &TrainConfig,
-    ni: usize,
     variant: TerrainVariant,
 ) -> Result<Confusion> {
-    let f = h
-        .train
-        .first()
-        .map_or(0, |(r, l, _)| r.features.len() / l.len().max(1));
+    let (f, ni) = (h.features, h.inputs);
     let direct = variant == TerrainVariant::DirectInputs;
     let one_hot = variant == TerrainVariant::OneHot;
     let outputs = if one_hot { 3 } else { 1 };
@@ -713,7 +715,7 @@ fn fault_seed(
     plain: &mut Trained,
     kind: FaultKind,
     fr: &FrontRight,
-) -> Result<FaultSeed> {
+) -> Result<(FaultSeed, Trained)> {
     let washout = config.reservoir.washout;
     let mut trained = train(logs, config, Some(kind), true)?;
     let mut table2 = [[(0.0, 0.0); 2]; 2];
@@ -774,13 +776,14 @@ fn fault_seed(
     figures.fr_trained = with;
     figures.terrain_filtered = terrain[0].filtered.clone();
     figures.terrain_target = terrain[0].target.clone();
-    Ok(FaultSeed {
+    let seed = FaultSeed {
         table2,
         fig6,
         fig7,
         terrain,
         figures,
-    })
+    };
+    Ok((seed, trained))
 }
 
 /// Means and sds over seeds of one kind's fault experiments.
@@ -1013,14 +1016,20 @@ pub fn reproduce(
         }
         // Table 2, Fig. 6, Fig. 7, terrain: 8 joints, for every fault kind.
         let mut plain = train(&l8, &config, None, true)?;
+        let mut default_trained = None;
         for (kind, seeds) in FaultKind::ALL.into_iter().zip(by_kind.iter_mut()) {
-            seeds.push(fault_seed(&l8, &config, &mut plain, kind, &fr)?);
+            let (seed, trained) = fault_seed(&l8, &config, &mut plain, kind, &fr)?;
+            seeds.push(seed);
+            if kind == FaultKind::default() {
+                default_trained = Some(trained);
+            }
         }
-        // Terrain variants: the default kind, fault-trained, under the FR fault.
-        let mut faulty = train(&l8, &config, Some(FaultKind::default()), false)?;
+        // Terrain variants: the default kind's fault-trained network, under the FR fault.
+        let mut faulty = default_trained
+            .ok_or_else(|| Error::Internal("no network of the default fault kind".into()))?;
         let h = terrain_harvest(&mut faulty, &l8, FaultKind::default(), &fr.both, washout)?;
         for (v, out) in TerrainVariant::ALL.into_iter().zip(variants.iter_mut()) {
-            out.push(terrain_variant(&h, &config, l8.flat.input_names.len(), v)?);
+            out.push(terrain_variant(&h, &config, v)?);
         }
         // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
         let (mse, r) = healthy(&mut plain, &l8, washout)?;
