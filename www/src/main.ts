@@ -22,7 +22,7 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, InitValue, LiveFrame, Request, Role, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, InitValue, LiveFrame, Request, Role, Scores, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
@@ -583,8 +583,7 @@ function renderLiveTable(f: LiveFrame): void {
     const est = f.estimate[k] ?? NaN;
     // A ground reaction force cannot pull: an estimate under the core's threshold for this
     // target (−5 % of its measured peak) is flagged, not hidden.
-    const limits = (snap?.evaluation?.files ?? []).map((r) => r.scores.targets[k]?.below_zero_threshold).filter((v): v is number => typeof v === 'number');
-    const threshold = limits.length > 0 ? Math.max(...limits) : null;
+    const threshold = worstOverFiles(snap?.evaluation ?? null, k, (t) => t.below_zero_threshold);
     const pulls = threshold !== null && est < threshold;
     e.textContent = `${fmt(est, 1)}${pulls ? ' ⚠' : ''}`;
     e.title = pulls ? `Below ${fmt(threshold, 1)} N: a foot cannot pull on the ground` : '';
@@ -711,11 +710,16 @@ async function refreshTeach(file: string): Promise<void> {
   drawStates($('states-canvas') as HTMLCanvasElement, t.states, t.units);
 }
 
+/** The largest of `pick(target i's scores)` over the files that have it, or null. */
+function worstOverFiles(ev: Evaluation | null, i: number, pick: (t: Scores) => number | null): number | null {
+  const values = (ev?.files ?? []).map((f) => f.scores.targets[i]).flatMap((t) => (t ? [pick(t)] : [])).filter((v): v is number => v !== null);
+  return values.length > 0 ? Math.max(...values) : null;
+}
+
 /** The worst file's share of estimates below 0 N for target `i`, flagged from 10 % (a healthy model has a few per cent, feet in the air estimated just below 0); "—" when the target may be negative. */
 function belowZero(ev: Evaluation | null, i: number): string {
-  const shares = (ev?.files ?? []).map((f) => f.scores.targets[i]?.below_zero).filter((v): v is number => typeof v === 'number');
-  if (shares.length === 0) return '—';
-  const worst = Math.max(...shares);
+  const worst = worstOverFiles(ev, i, (t) => t.below_zero);
+  if (worst === null) return '—';
   return `${(100 * worst).toFixed(1)} %${worst >= 0.1 ? ' ⚠' : ''}`;
 }
 
