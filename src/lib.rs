@@ -4,7 +4,7 @@
 //! quadruped in, each leg's ground reaction force (GRF) and the terrain out, after the
 //! paper "Echo State Networks for Estimating Exteroceptive Conditions From Proprioceptive
 //! States in Quadruped Robots" (in `shared/paper/`). The core is plain Rust that takes slices and
-//! returns values (no I/O, no clocks, no JavaScript); [`wasm`] is the only module that
+//! returns values (no I/O, no clocks, no JavaScript); `wasm` is the only module that
 //! knows about the browser.
 //!
 //! - [`esn`]: [`esn::Reservoir`], spectral radius, [`esn::Readout`] (`Ridge`, `Rls`).

@@ -103,7 +103,7 @@ fn reduce(lo: F4, hi: F4) -> f32 {
     (s[0] + s[1]) + (s[2] + s[3])
 }
 
-/// y[i] = Σⱼ w[i·stride + j]·z[j] for every row i < y.len(); `stride` = z.len() is a
+/// `y[i] = Σⱼ w[i·stride + j]·z[j]` for every row i < y.len(); `stride` = z.len() is a
 /// multiple of [`LANES`]. Four rows at a time share the loads of z.
 #[inline]
 pub fn matvec(w: &[f32], z: &[f32], y: &mut [f32]) {
