@@ -11,8 +11,8 @@ mod common;
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{BenchmarkId, Criterion};
-    use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge};
-    use echoleg::experiments::bench::synthetic;
+    use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
+    use echoleg::experiments::bench::{ridge_two_threads, synthetic};
     use nalgebra::{DMatrix, DVector};
     use std::hint::black_box;
 
@@ -92,21 +92,14 @@ mod native {
                     },
                 );
             }
-            // Ridge with its second half on a second thread (same bits); its baseline is
-            // the one-thread fit above.
-            let ridge = ReadoutParams {
-                kind: ReadoutKind::Ridge,
-                ..Default::default()
-            };
+            // Ridge with its second half on a second thread; its baseline is the
+            // one-thread fit above.
             g.bench_with_input(
                 BenchmarkId::new("RidgeTwoThreads", units),
                 &units,
                 |b, _| {
                     b.iter(|| {
-                        let mut r = Ridge::new(&ridge, units, 4).expect("ridge");
-                        r.partial_fit_two_threads(&states, &data.targets)
-                            .expect("fit");
-                        black_box(r.solve().expect("solve"))
+                        black_box(ridge_two_threads(&states, &data.targets, units).expect("fit"))
                     })
                 },
             );

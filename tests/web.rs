@@ -31,7 +31,7 @@ fn same_seed_same_model_as_native() {
 }
 
 #[wasm_bindgen_test]
-fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_fit() {
+fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_worker() {
     // What www/bench does with a second worker, here in one: half 1 copied out, summed by
     // `ridgeSums`, added to half 0 by `ridgeFinish`.
     let mut b = Bench::new(30, 900).unwrap();

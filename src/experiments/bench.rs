@@ -38,13 +38,35 @@ pub fn synthetic(steps: usize) -> BenchData {
 }
 
 use crate::error::Result;
-use crate::esn::readout::{RidgeSums, halves};
+use crate::esn::readout::RidgeSums;
 use crate::esn::{
     LinearMap, Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge,
 };
 
 /// Outputs of the benchmark's targets.
 const OUTPUTS: usize = 4;
+
+/// Where the two-worker ridge fit splits T rows: the first worker sums rows
+/// `0..half_point(T)`, the second the rest.
+fn half_point(rows: usize) -> usize {
+    rows.div_ceil(2)
+}
+
+/// The two halves of `features` (rows of `f`) and `targets` (rows of `m`): each half's
+/// features, targets and first row. Rows that do not match are an error.
+type Halves<'a, X> = [(&'a [X], &'a [f64], usize); 2];
+
+fn halves<'a, X>(
+    features: &'a [X],
+    targets: &'a [f64],
+    f: usize,
+    m: usize,
+) -> Result<Halves<'a, X>> {
+    let rows = crate::esn::readout::check_shape(features, targets, f, m)?;
+    let h = half_point(rows);
+    let ((x0, x1), (y0, y1)) = (features.split_at(h * f), targets.split_at(h * m));
+    Ok([(x0, y0, 0), (x1, y1, h)])
+}
 
 /// One benchmark set-up: data, a reservoir and its harvested states.
 #[derive(Debug, Clone)]
@@ -109,8 +131,7 @@ impl BenchCase {
         ridge_trainer(self.reservoir.units())
     }
 
-    /// The rows of half `k` (0 or 1, the halves of [`Ridge::partial_fit`]) of a ridge fit
-    /// on the kept states: features, targets and the first row's index. Half 1 is what the
+    /// The rows of half `k` (0 or 1) of a two-worker ridge fit on the kept states: features, targets and the first row's index. Half 1 is what the
     /// bench posts to its second worker.
     ///
     /// Before a harvest (no states) this is an error.
@@ -130,20 +151,17 @@ impl BenchCase {
         self.ridge_trainer()?.sums(x, y, first)
     }
 
-    /// A ridge fit on the kept states in one worker.
+    /// The two-worker ridge fit done by one worker: both halves' sums here, added in row
+    /// order. The bits the two workers must reproduce.
     pub fn ridge_map(&self) -> Result<LinearMap> {
-        let mut r = self.ridge_trainer()?;
-        r.partial_fit(&self.states, &self.data.targets)?;
-        r.solve()
+        self.ridge_finish([&self.ridge_half(0)?, &self.ridge_half(1)?])
     }
 
-    /// A ridge fit on the kept states with its second half on a second thread (native
-    /// only): the bits of [`BenchCase::ridge_map`].
+    /// The two-worker ridge fit with its second half on a second thread (native only):
+    /// the bits of [`BenchCase::ridge_map`].
     #[cfg(not(target_arch = "wasm32"))]
     pub fn ridge_map_two_threads(&self) -> Result<LinearMap> {
-        let mut r = self.ridge_trainer()?;
-        r.partial_fit_two_threads(&self.states, &self.data.targets)?;
-        r.solve()
+        ridge_two_threads(&self.states, &self.data.targets, self.reservoir.units())
     }
 
     /// Solves from both halves' sums, given in either order (they are added in row
@@ -165,6 +183,28 @@ pub fn ridge_sums(
     first_row: usize,
 ) -> Result<RidgeSums> {
     ridge_trainer(units)?.sums(features, targets, first_row)
+}
+
+/// A ridge fit (default parameters) of `features` (rows of `units`) to the bench's
+/// targets with the second half summed on a second thread (native only; in the browser a
+/// second worker does this: `www/bench/half-worker.js`).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn ridge_two_threads(features: &[f32], targets: &[f64], units: usize) -> Result<LinearMap> {
+    let mut r = ridge_trainer(units)?;
+    let [(x0, y0, r0), (x1, y1, r1)] = halves(features, targets, units, OUTPUTS)?;
+    let this = &r;
+    let (first, second) = std::thread::scope(|s| {
+        let second = s.spawn(|| this.sums(x1, y1, r1));
+        let first = this.sums(x0, y0, r0);
+        let second = second.join().unwrap_or_else(|_| {
+            Err(crate::Error::Numerical(
+                "the second ridge thread panicked".into(),
+            ))
+        });
+        (first, second)
+    });
+    r.add_sums(&[&first?, &second?])?;
+    r.solve()
 }
 
 /// A ridge trainer with default parameters for `units` features and the bench's outputs.
@@ -209,7 +249,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn two_halves_solve_to_the_bits_of_one_fit() {
+    fn two_workers_solve_to_the_bits_of_one_worker_doing_both_halves() {
         let mut b = BenchCase::new(20, 700).unwrap();
         b.harvest().unwrap();
         let one = b.ridge_map().unwrap();
@@ -232,6 +272,8 @@ mod tests {
         }
         #[cfg(not(target_arch = "wasm32"))]
         assert_eq!(b.ridge_map_two_threads().unwrap(), one);
+        // A plain fit is one running sum: the halves' fitted values to rounding, not to
+        // the bit.
         let fitted = Readout::fit(
             &ReadoutParams {
                 kind: ReadoutKind::Ridge,
@@ -242,6 +284,12 @@ mod tests {
             OUTPUTS,
         )
         .unwrap();
-        assert_eq!(fitted, one);
+        let (p1, p2) = (
+            fitted.predict(&b.states).unwrap(),
+            one.predict(&b.states).unwrap(),
+        );
+        for (u, v) in p1.iter().zip(&p2) {
+            assert!((u - v).abs() <= 1e-9, "{u} vs {v}");
+        }
     }
 }

@@ -303,7 +303,8 @@ impl Bench {
             .fit(crate::esn::ReadoutKind::Ridge)
             .map_err(js_err)
     }
-    /// Weights (M × F) then biases of a ridge fit on the kept states, in one worker.
+    /// Weights (M × F) then biases of the two-worker ridge fit done in this worker alone:
+    /// the bits `ridgeFinish` must give.
     #[wasm_bindgen(js_name = ridgeValues)]
     pub fn ridge_values(&self) -> Result<Float64Array, JsError> {
         Ok(map_values(&self.inner.ridge_map().map_err(js_err)?))

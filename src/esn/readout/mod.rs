@@ -5,7 +5,7 @@
 mod ridge;
 mod rls;
 
-pub use ridge::{Cross, Gram, Halves, Ridge, RidgeSums, half_point, halves};
+pub use ridge::{Ridge, RidgeSums};
 pub use rls::Rls;
 
 use serde::{Deserialize, Serialize};

@@ -209,7 +209,7 @@ fn gemm_tn(xb: &[f64], yb: &[f64], f: usize, m: usize, xty: &mut [f64]) {
 
 /// Σ xxᵀ, Σ x and the count of F-dimensional feature rows.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Gram {
+pub(crate) struct Gram {
     /// Upper triangle of XᵀX, row-major F × F (the lower part is not kept).
     xtx: Vec<f64>,
     sx: Vec<f64>,
@@ -229,12 +229,9 @@ impl Gram {
     pub fn features(&self) -> usize {
         self.sx.len()
     }
-    /// Rows accumulated so far.
-    pub fn count(&self) -> usize {
-        self.count
-    }
     /// Adds T rows (T × F row-major).
-    pub fn add(&mut self, rows: &[f64]) {
+    #[cfg(test)]
+    fn add(&mut self, rows: &[f64]) {
         let f = self.features();
         if f == 0 {
             return;
@@ -266,7 +263,7 @@ impl Gram {
 
 /// Σ xyᵀ and Σ y for F features and M outputs.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Cross {
+pub(crate) struct Cross {
     /// XᵀY, row-major F × M.
     xty: Vec<f64>,
     features: usize,
@@ -313,7 +310,7 @@ fn add_into(a: &mut [f64], b: &[f64]) {
 }
 
 /// Solves the ridge system for accumulated sums.
-pub fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<LinearMap> {
+pub(crate) fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<LinearMap> {
     let f = gram.features();
     let m = cross.sy.len();
     if cross.features != f || gram.count != cross.count {
@@ -382,35 +379,13 @@ pub fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result<Linear
     })
 }
 
-/// Where [`Ridge::partial_fit`] splits T rows: the first half is rows `0..half_point(T)`.
-pub fn half_point(rows: usize) -> usize {
-    rows.div_ceil(2)
-}
-
-/// Each half's features, targets and first row (see [`halves`]).
-pub type Halves<'a, X> = [(&'a [X], &'a [f64], usize); 2];
-
-/// The two halves of T rows ([`half_point`]) as [`Ridge::partial_fit`] sums them: each
-/// half's features (rows of `f`), targets (rows of `m`) and first row. Rows that do not
-/// match are an error.
-pub fn halves<'a, X>(
-    features: &'a [X],
-    targets: &'a [f64],
-    f: usize,
-    m: usize,
-) -> Result<Halves<'a, X>> {
-    let h = half_point(check_shape(features, targets, f, m)?);
-    let ((x0, x1), (y0, y1)) = (features.split_at(h * f), targets.split_at(h * m));
-    Ok([(x0, y0, 0), (x1, y1, h)])
-}
-
-/// The sums of one stretch of training rows, counted from zero: XᵀX and Σx ([`Gram`]),
-/// XᵀY and Σy ([`Cross`]), and where the stretch starts (for error messages).
+/// The sums of one stretch of training rows, counted from zero: XᵀX and Σx, XᵀY and Σy,
+/// and where the stretch starts (for error messages).
 ///
-/// [`Ridge::partial_fit`] sums each call's rows in two halves ([`half_point`]) and then
-/// adds both to its totals, so that two workers can each compute one half with
-/// [`Ridge::sums`], pass it over as [`RidgeSums::to_vec`], and get the same bits as one
-/// worker doing both: every entry is the same two running sums, added in the same order.
+/// A caller that splits its rows between workers (the two-worker bench,
+/// [`crate::experiments::bench`]) has each compute [`Ridge::sums`] of its stretch, passes
+/// them over as [`RidgeSums::to_vec`], and adds them with [`Ridge::add_sums`] in row order:
+/// the same bits wherever each stretch was summed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RidgeSums {
     gram: Gram,
@@ -500,7 +475,7 @@ impl RidgeSums {
     }
 }
 
-/// A streaming ridge trainer: one [`Gram`] and one [`Cross`].
+/// A streaming ridge trainer: XᵀX and Σx, XᵀY and Σy, accumulated row by row.
 #[derive(Debug, Clone)]
 pub struct Ridge {
     beta: f64,
@@ -521,38 +496,18 @@ impl Ridge {
         })
     }
 
-    /// Adds rows: the sums of each half ([`half_point`]), then both to the totals. A
-    /// non-finite value is an error naming its row and column, and leaves the totals as
-    /// they were.
+    /// Adds rows to the totals. A non-finite value is an error naming its row and column,
+    /// and leaves the totals as they were: the rows are summed from zero first, then the
+    /// totals are added to them (addition commutes, so the bits are those of totals + sums).
     pub fn partial_fit<X: Feature>(&mut self, features: &[X], targets: &[f64]) -> Result<()> {
-        let (f, m) = (self.gram.features(), self.cross.sy.len());
-        let [(x0, y0, r0), (x1, y1, r1)] = halves(features, targets, f, m)?;
-        let first = self.sums(x0, y0, r0)?;
-        let second = self.sums(x1, y1, r1)?;
-        self.add_sums(&[&first, &second])
-    }
-
-    /// [`Ridge::partial_fit`] with the second half summed on a second thread (native
-    /// only; in the browser, a second worker does this: `www/bench/half-worker.js`). The
-    /// halves are the same, so are the bits.
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn partial_fit_two_threads<X: Feature + Sync>(
-        &mut self,
-        features: &[X],
-        targets: &[f64],
-    ) -> Result<()> {
-        let (f, m) = (self.gram.features(), self.cross.sy.len());
-        let [(x0, y0, r0), (x1, y1, r1)] = halves(features, targets, f, m)?;
-        let this = &*self;
-        let (first, second) = std::thread::scope(|s| {
-            let second = s.spawn(|| this.sums(x1, y1, r1));
-            let first = this.sums(x0, y0, r0);
-            let second = second.join().unwrap_or_else(|_| {
-                Err(Error::Numerical("the second ridge thread panicked".into()))
-            });
-            (first, second)
-        });
-        self.add_sums(&[&first?, &second?])
+        let mut s = self.sums(features, targets, 0)?;
+        s.gram.merge(&self.gram);
+        s.cross.merge(&self.cross);
+        if !(all_finite(&s.gram.sx) && all_finite(&s.cross.sy)) {
+            return Err(overflow(0, s.count()));
+        }
+        (self.gram, self.cross) = (s.gram, s.cross);
+        Ok(())
     }
 
     /// The sums of some rows, from zero, for [`Ridge::add_sums`] (this trainer's or one of
@@ -779,9 +734,9 @@ mod tests {
     }
 
     #[test]
-    fn two_workers_halves_give_the_bits_of_one_fit() {
-        // What the bench's two workers do: each half from zero ([`Ridge::sums`], one of
-        // them through the flat form a worker posts), then both added in order.
+    fn sums_split_between_workers_agree_with_one_fit() {
+        // What a caller that splits rows does: each stretch from zero ([`Ridge::sums`], one
+        // of them through the flat form a worker posts), then both added in row order.
         let (f, m) = (10, 3);
         for t in [1, 2, 7, 2 * BLOCK + 3] {
             let x: Vec<f32> = (0..t * f)
@@ -790,33 +745,58 @@ mod tests {
             let y: Vec<f64> = (0..t * m)
                 .map(|i| ((i * 13 % 83) as f64 / 5.0).cos())
                 .collect();
-            let p = ReadoutParams::default();
-            let mut one = Ridge::new(&p, f, m).unwrap();
+            let mut one = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
             one.partial_fit(&x, &y).unwrap();
-            let mut two = Ridge::new(&p, f, m).unwrap();
-            let h = half_point(t);
+            // One stretch from zero, added to empty totals: partial_fit's bits exactly.
+            let mut whole = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+            let s = whole.sums(&x, &y, 0).unwrap();
+            whole.add_sums(&[&s]).unwrap();
+            assert_eq!(
+                (&one.gram, &one.cross),
+                (&whole.gram, &whole.cross),
+                "t {t}"
+            );
+            // Two stretches: the flat form round-trips exactly, and the split sums differ
+            // from one running sum by rounding only (compared on the fitted values: at the
+            // default β the weights themselves amplify rounding).
+            let mut two = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+            let h = t.div_ceil(2);
             let a = two.sums(&x[..h * f], &y[..h * m], 0).unwrap();
             let posted = two.sums(&x[h * f..], &y[h * m..], h).unwrap().to_vec();
             let b = RidgeSums::from_slice(&posted).unwrap();
             assert_eq!(b.to_vec(), posted);
             two.add_sums(&[&a, &b]).unwrap();
-            assert_eq!((&one.gram, &one.cross), (&two.gram, &two.cross), "t {t}");
-            let bits = |r: &Ridge| {
-                let w = r.solve().unwrap();
-                w.weights
-                    .iter()
-                    .chain(&w.bias)
-                    .map(|v| v.to_bits())
-                    .collect::<Vec<_>>()
-            };
-            assert_eq!(bits(&one), bits(&two), "t {t}");
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                let mut threads = Ridge::new(&p, f, m).unwrap();
-                threads.partial_fit_two_threads(&x, &y).unwrap();
-                assert_eq!(bits(&one), bits(&threads), "t {t}");
+            assert_eq!(two.gram.count, t);
+            if t <= f {
+                continue; // fewer rows than features: the fit is not determined
+            }
+            let (p1, p2) = (
+                one.solve().unwrap().predict(&x).unwrap(),
+                two.solve().unwrap().predict(&x).unwrap(),
+            );
+            for (u, v) in p1.iter().zip(&p2) {
+                assert!((u - v).abs() <= 1e-9, "t {t}: {u} vs {v}");
             }
         }
+    }
+
+    #[test]
+    fn a_failed_fit_leaves_the_totals_as_they_were() {
+        let (f, m) = (3, 1);
+        let x: Vec<f64> = (0..50 * f).map(|i| (i as f64 * 0.3).sin()).collect();
+        let y: Vec<f64> = (0..50).map(|i| (i as f64 * 0.2).cos()).collect();
+        let mut r = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+        r.partial_fit(&x, &y).unwrap();
+        let before = (r.gram.clone(), r.cross.clone());
+        let mut bad = x.clone();
+        bad[40 * f + 2] = f64::NAN;
+        let e = r.partial_fit(&bad, &y).unwrap_err().to_string();
+        assert!(e.contains("row 40, feature 2"), "{e}");
+        // Finite rows whose Σx overflows.
+        let huge = vec![f64::MAX / 10.0; 50 * f];
+        let e = r.partial_fit(&huge, &y).unwrap_err().to_string();
+        assert!(e.contains("the sums overflow"), "{e}");
+        assert_eq!((r.gram.clone(), r.cross.clone()), before);
     }
 
     #[test]
