@@ -78,10 +78,7 @@ mod native {
                 if kind == ReadoutKind::Rls && units > 500 {
                     continue; // O(N²) per step: 1000 units × 5000 steps is minutes under criterion.
                 }
-                let rp = ReadoutParams {
-                    kind,
-                    ..Default::default()
-                };
+                let rp = ReadoutParams::of(kind);
                 g.bench_with_input(
                     BenchmarkId::new(format!("{kind:?}"), units),
                     &units,

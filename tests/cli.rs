@@ -104,6 +104,23 @@ fn warnings_are_printed_and_carried_by_json() {
 }
 
 #[test]
+fn a_ridge_beta_for_an_rls_readout_is_refused_not_ignored() {
+    let d = dir("beta");
+    let log = d.join("walk.csv");
+    std::fs::write(&log, common::log(1500, 0.0)).unwrap();
+    let base = [&["evaluate", "--train", p(&log)][..], &MAP].concat();
+    let (ok, out, err) = echoleg(&[&base[..], &["--ridge", "0.01"]].concat());
+    assert!(!ok && out.is_empty(), "{out}");
+    assert_eq!(
+        err.trim(),
+        "echoleg: invalid --ridge = 0.01: is the ridge readout's β, and the readout is RLS \
+         (add --readout ridge)"
+    );
+    let (ok, _, err) = echoleg(&[&base[..], &["--ridge", "0.01", "--readout", "ridge"]].concat());
+    assert!(ok, "{err}");
+}
+
+#[test]
 fn arguments_beyond_the_limits_are_refused_not_aborted() {
     let (ok, _, err) = echoleg(&["bench", "--steps", "20000000"]);
     assert!(!ok);

@@ -511,8 +511,10 @@ fn rls_divergence_names_the_file_and_its_row() {
         terrain: None,
     };
     let mut cfg = TrainConfig::default();
-    cfg.readout.forgetting = 0.9;
-    cfg.readout.delta = 1e12;
+    cfg.readout.rule = echoleg::esn::Rule::Rls {
+        forgetting: 0.9,
+        delta: 1e12,
+    };
     let e = SoftSensor::train(&d, t, &cfg, &[]).unwrap_err().to_string();
     assert!(e.starts_with("still.csv: RLS diverged at sample "), "{e}");
     assert!(e.contains("(data row "), "{e}");

@@ -157,14 +157,14 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
             "is not an echoleg model (no \"format\": \"echoleg-model\")",
         ),
         (
-            Box::new(|v| v["version"] = 3.into()),
-            "has version 3; this echoleg reads versions 1 to 2",
+            Box::new(|v| v["version"] = 4.into()),
+            "has version 4; this echoleg reads versions 1 to 3",
         ),
         (
             Box::new(|v| {
                 v.as_object_mut().unwrap().remove("version");
             }),
-            "has no version; this echoleg reads versions 1 to 2",
+            "has no version; this echoleg reads versions 1 to 3",
         ),
         (
             Box::new(|v| v["config"]["reservoir"]["units"] = 0.into()),
@@ -242,10 +242,12 @@ fn a_version_1_model_file_loads_and_predicts_as_before() {
     let s = trained();
     let healthy = s.evaluate().unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
-    assert_eq!(v["version"], 2);
+    assert_eq!(v["version"], 3);
     assert_eq!(v["training_faults"]["schedule"], "none");
-    // What a version-1 file holds: no training statistics, no training-fault record.
+    // What a version-1 file holds: no training statistics, no training-fault record, and
+    // every readout parameter whatever the rule.
     v["version"] = 1.into();
+    v["config"]["readout"]["ridge"] = 1e-6.into();
     v.as_object_mut().unwrap().remove("training_faults");
     v["input_norm"].as_object_mut().unwrap().remove("stats");
     v["target_norm"].as_object_mut().unwrap().remove("stats");
@@ -269,6 +271,36 @@ fn a_version_1_model_file_loads_and_predicts_as_before() {
     assert_ne!(minimum, healthy);
     let saved: serde_json::Value = serde_json::from_str(&fresh.export_model().unwrap()).unwrap();
     assert_eq!(saved["training_faults"]["schedule"], "unrecorded");
+}
+
+#[test]
+fn model_files_hold_only_their_readout_rules_parameters() {
+    let s = trained();
+    let text = s.export_model().unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        v["config"]["readout"],
+        serde_json::json!({"kind": "rls", "forgetting": 1.0, "delta": 1000.0,
+            "bias": true, "direct_inputs": false})
+    );
+    // A version-2 file wrote the ridge β beside an RLS readout's parameters: it loads.
+    v["version"] = 2.into();
+    v["config"]["readout"]["ridge"] = 1e-6.into();
+    let mut fresh = trained();
+    fresh.import_model("v2.json", &v.to_string()).unwrap();
+    assert_eq!(fresh.export_model().unwrap(), text);
+    // In version 3 a parameter of the other rule is refused, by name.
+    v["version"] = 3.into();
+    let e = fresh
+        .import_model("v3.json", &v.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("model file v3.json: has a bad field: ")
+            && e.contains(r#""ridge" is a parameter of the ridge readout, not of a "rls" one"#),
+        "{e}"
+    );
+    assert_eq!(fresh.export_model().unwrap(), text, "what was loaded stays");
 }
 
 #[test]

@@ -232,3 +232,39 @@ fn live_estimates_follow_the_simulated_robot() {
     let kinds = WasmSession::fault_kinds().unwrap();
     assert_eq!(js_sys::Array::from(&kinds).length(), 5);
 }
+
+#[wasm_bindgen_test]
+fn a_readout_config_from_javascript_holds_only_its_rules_parameters() {
+    // What the page sends: each rule's defaults from the core, a rule's own fields only.
+    let defaults = js_sys::Array::from(&WasmSession::readout_defaults().unwrap());
+    let kinds: Vec<_> = defaults
+        .iter()
+        .map(|d| get(&d, "kind").as_string().unwrap())
+        .collect();
+    assert_eq!(kinds, ["rls", "ridge"]);
+    assert_eq!(get(&defaults.get(1), "ridge").as_f64(), Some(1e-6));
+    assert!(get(&defaults.get(1), "forgetting").is_undefined());
+    let options =
+        serde_wasm_bindgen::to_value(&echoleg::experiments::session::TrainOptions::default())
+            .unwrap();
+    let config =
+        |readout: &str| js_sys::JSON::parse(&format!(r#"{{"readout": {readout}}}"#)).unwrap();
+    let mut s = WasmSession::new();
+    s.set_config(
+        config(r#"{"kind": "ridge", "ridge": 0.01}"#),
+        options.clone(),
+    )
+    .unwrap();
+    let e: JsValue = s
+        .set_config(
+            config(r#"{"kind": "ridge", "ridge": 0.01, "forgetting": 1}"#),
+            options,
+        )
+        .unwrap_err()
+        .into();
+    let msg = get(&e, "message").as_string().unwrap();
+    assert!(
+        msg.contains(r#""forgetting" is a parameter of the RLS readout"#),
+        "{msg}"
+    );
+}

@@ -7,7 +7,7 @@ pub mod reservoir;
 pub(crate) mod simd;
 pub mod spectral;
 
-pub use params::{ReadoutKind, ReadoutParams, ReservoirParams, SparsityConvention};
+pub use params::{ReadoutKind, ReadoutParams, ReservoirParams, Rule, SparsityConvention};
 pub use readout::{LinearMap, Readout, Ridge, Rls};
 pub use reservoir::Reservoir;
 

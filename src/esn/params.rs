@@ -174,7 +174,7 @@ impl ReservoirParams {
     }
 }
 
-/// Which learning rule trains a readout.
+/// Which learning rule trains a readout (the name of a [`Rule`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ReadoutKind {
@@ -185,27 +185,83 @@ pub enum ReadoutKind {
     Ridge,
 }
 
+/// RLS's initial P = δ·I when none is given (the authors' `autocorr`).
+pub const DEFAULT_DELTA: f64 = 1e3;
+/// RLS's forgetting factor λ when none is given (1: no forgetting).
+pub const DEFAULT_FORGETTING: f64 = 1.0;
+/// Ridge β when none is given.
+pub const DEFAULT_BETA: f64 = 1e-6;
+
+/// A readout's learning rule with the parameters only it has.
+///
+/// | Rule | Name | Default | Meaning | Range |
+/// |---|---|---|---|---|
+/// | `rls` | `forgetting` | 1.0 | forgetting factor λ (Table 1's "learning rate"; 1 = none) | [0.9, 1] |
+/// | `rls` | `delta` | 1000 | initial P = δ·I (authors' `autocorr`) | (0, 1e12] |
+/// | `ridge` | `ridge` | 1e-6 | β on the weights (never on the bias) | [0, 1e6] |
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rule {
+    /// Recursive least squares (the paper's).
+    Rls {
+        /// Forgetting factor λ.
+        forgetting: f64,
+        /// Initial inverse-correlation scale δ.
+        delta: f64,
+    },
+    /// Ridge regression.
+    Ridge {
+        /// Regularisation β.
+        beta: f64,
+    },
+}
+
+impl Rule {
+    /// The rule of `kind` with its default parameters.
+    pub fn of(kind: ReadoutKind) -> Self {
+        match kind {
+            ReadoutKind::Rls => Rule::Rls {
+                forgetting: DEFAULT_FORGETTING,
+                delta: DEFAULT_DELTA,
+            },
+            ReadoutKind::Ridge => Rule::Ridge { beta: DEFAULT_BETA },
+        }
+    }
+    /// Its name.
+    pub fn kind(&self) -> ReadoutKind {
+        match self {
+            Rule::Rls { .. } => ReadoutKind::Rls,
+            Rule::Ridge { .. } => ReadoutKind::Ridge,
+        }
+    }
+    /// Rejects values out of range, naming the value.
+    pub fn check(&self) -> Result<()> {
+        match *self {
+            Rule::Rls { forgetting, delta } => {
+                in_range("forgetting", forgetting, 0.9, 1.0, false)?;
+                in_range("delta", delta, 0.0, 1e12, true)
+            }
+            Rule::Ridge { beta } => in_range("ridge", beta, 0.0, 1e6, false),
+        }
+    }
+}
+
 /// Hyperparameters of a linear readout.
 ///
 /// | Name | Default | Meaning | Range |
 /// |---|---|---|---|
-/// | `kind` | `rls` | learning rule: `rls` or `ridge` | — |
-/// | `ridge` | 1e-6 | ridge β on the weights (never on the bias) | [0, 1e6] |
-/// | `forgetting` | 1.0 | RLS forgetting factor (Table 1's "learning rate"; 1 = none) | [0.9, 1] |
-/// | `delta` | 1000 | RLS initial P = delta·I (authors' `autocorr`) | (0, 1e12] |
+/// | `rule` | RLS, λ = 1, δ = 1000 | learning rule and its own parameters ([`Rule`]) | — |
 /// | `bias` | true | learn an output bias | — |
 /// | `direct_inputs` | false | feed the inputs straight to the readout beside the states | — |
+///
+/// In JSON (model files, the page) the rule is flattened with its name under `kind`:
+/// `{"kind": "rls", "forgetting": 1, "delta": 1000, "bias": true, "direct_inputs": false}`
+/// or `{"kind": "ridge", "ridge": 1e-6, …}`. A parameter of the other rule is an error (it
+/// would be silently ignored); missing ones take their defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(try_from = "ReadoutWire", into = "ReadoutWire")]
 pub struct ReadoutParams {
-    /// Learning rule.
-    pub kind: ReadoutKind,
-    /// Ridge regularisation β.
-    pub ridge: f64,
-    /// RLS forgetting factor λ.
-    pub forgetting: f64,
-    /// RLS initial inverse-correlation scale δ.
-    pub delta: f64,
+    /// Learning rule and its parameters.
+    pub rule: Rule,
     /// Learn a bias term.
     pub bias: bool,
     /// Also use the raw inputs as readout features.
@@ -214,24 +270,122 @@ pub struct ReadoutParams {
 
 impl Default for ReadoutParams {
     fn default() -> Self {
-        Self {
-            kind: ReadoutKind::Rls,
-            ridge: 1e-6,
-            forgetting: 1.0,
-            delta: 1e3,
-            bias: true,
-            direct_inputs: false,
-        }
+        Self::of(ReadoutKind::Rls)
     }
 }
 
 impl ReadoutParams {
+    /// The defaults with the rule of `kind` at its default parameters.
+    pub fn of(kind: ReadoutKind) -> Self {
+        Self {
+            rule: Rule::of(kind),
+            bias: true,
+            direct_inputs: false,
+        }
+    }
+    /// The defaults with ridge regression of β = `beta`.
+    pub fn ridge(beta: f64) -> Self {
+        Self {
+            rule: Rule::Ridge { beta },
+            ..Self::default()
+        }
+    }
+    /// The learning rule's name.
+    pub fn kind(&self) -> ReadoutKind {
+        self.rule.kind()
+    }
     /// Rejects values out of range, naming the value.
     pub fn check(&self) -> Result<()> {
-        in_range("ridge", self.ridge, 0.0, 1e6, false)?;
-        in_range("forgetting", self.forgetting, 0.9, 1.0, false)?;
-        in_range("delta", self.delta, 0.0, 1e12, true)?;
-        Ok(())
+        self.rule.check()
+    }
+}
+
+/// [`ReadoutParams`] as JSON writes it: the rule's name and its parameters beside the
+/// common fields, each rule's own fields optional.
+#[derive(Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct ReadoutWire {
+    kind: ReadoutKind,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ridge: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    forgetting: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    delta: Option<f64>,
+    bias: bool,
+    direct_inputs: bool,
+}
+
+/// A missing field of the wire form: the rule's own parameters absent (each takes its
+/// rule's default), the common fields at [`ReadoutParams::default`]'s.
+impl Default for ReadoutWire {
+    fn default() -> Self {
+        let d = ReadoutParams::default();
+        Self {
+            kind: d.kind(),
+            ridge: None,
+            forgetting: None,
+            delta: None,
+            bias: d.bias,
+            direct_inputs: d.direct_inputs,
+        }
+    }
+}
+
+impl From<ReadoutParams> for ReadoutWire {
+    fn from(p: ReadoutParams) -> Self {
+        let (ridge, forgetting, delta) = match p.rule {
+            Rule::Rls { forgetting, delta } => (None, Some(forgetting), Some(delta)),
+            Rule::Ridge { beta } => (Some(beta), None, None),
+        };
+        Self {
+            kind: p.rule.kind(),
+            ridge,
+            forgetting,
+            delta,
+            bias: p.bias,
+            direct_inputs: p.direct_inputs,
+        }
+    }
+}
+
+impl TryFrom<ReadoutWire> for ReadoutParams {
+    type Error = String;
+    fn try_from(w: ReadoutWire) -> std::result::Result<Self, String> {
+        let kind = match w.kind {
+            ReadoutKind::Rls => "rls",
+            ReadoutKind::Ridge => "ridge",
+        };
+        let foreign = |name: &str, of: &str| {
+            format!("\"{name}\" is a parameter of the {of} readout, not of a \"{kind}\" one")
+        };
+        let rule = match w.kind {
+            ReadoutKind::Rls => {
+                if w.ridge.is_some() {
+                    return Err(foreign("ridge", "ridge"));
+                }
+                Rule::Rls {
+                    forgetting: w.forgetting.unwrap_or(DEFAULT_FORGETTING),
+                    delta: w.delta.unwrap_or(DEFAULT_DELTA),
+                }
+            }
+            ReadoutKind::Ridge => {
+                if let Some(name) = [("forgetting", w.forgetting), ("delta", w.delta)]
+                    .iter()
+                    .find_map(|(n, v)| v.map(|_| n))
+                {
+                    return Err(foreign(name, "RLS"));
+                }
+                Rule::Ridge {
+                    beta: w.ridge.unwrap_or(DEFAULT_BETA),
+                }
+            }
+        };
+        Ok(Self {
+            rule,
+            bias: w.bias,
+            direct_inputs: w.direct_inputs,
+        })
     }
 }
 
@@ -287,7 +441,10 @@ mod tests {
                 .contains("spectral_radius")
         );
         let r = ReadoutParams {
-            forgetting: 0.5,
+            rule: Rule::Rls {
+                forgetting: 0.5,
+                delta: DEFAULT_DELTA,
+            },
             ..Default::default()
         };
         assert!(
@@ -296,5 +453,44 @@ mod tests {
                 .to_string()
                 .contains("forgetting = 0.5")
         );
+    }
+
+    #[test]
+    fn readout_json_has_the_rule_flattened_and_refuses_foreign_fields() {
+        let rls = serde_json::to_value(ReadoutParams::default()).unwrap();
+        assert_eq!(
+            rls,
+            serde_json::json!({"kind": "rls", "forgetting": 1.0, "delta": 1000.0,
+                "bias": true, "direct_inputs": false})
+        );
+        let ridge = ReadoutParams::ridge(0.5);
+        let v = serde_json::to_value(&ridge).unwrap();
+        assert_eq!(
+            v,
+            serde_json::json!({"kind": "ridge", "ridge": 0.5,
+            "bias": true, "direct_inputs": false})
+        );
+        assert_eq!(serde_json::from_value::<ReadoutParams>(v).unwrap(), ridge);
+        // Missing fields take their defaults.
+        let p: ReadoutParams = serde_json::from_str(r#"{"kind": "ridge"}"#).unwrap();
+        assert_eq!(p, ReadoutParams::of(ReadoutKind::Ridge));
+        let p: ReadoutParams = serde_json::from_str("{}").unwrap();
+        assert_eq!(p, ReadoutParams::default());
+        for (json, want) in [
+            (
+                r#"{"kind": "ridge", "delta": 5}"#,
+                r#""delta" is a parameter of the RLS readout, not of a "ridge" one"#,
+            ),
+            (
+                r#"{"kind": "rls", "ridge": 1}"#,
+                r#""ridge" is a parameter of the ridge"#,
+            ),
+            (r#"{"kind": "rls", "beta": 1}"#, "unknown field `beta`"),
+        ] {
+            let e = serde_json::from_str::<ReadoutParams>(json)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{json}: {e}");
+        }
     }
 }

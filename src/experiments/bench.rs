@@ -119,10 +119,7 @@ impl BenchCase {
     }
     /// Fits a readout on the kept states.
     pub fn fit(&self, kind: ReadoutKind) -> Result<()> {
-        let rp = ReadoutParams {
-            kind,
-            ..Default::default()
-        };
+        let rp = ReadoutParams::of(kind);
         Readout::fit(&rp, &self.states, &self.data.targets, OUTPUTS).map(|_| ())
     }
 
@@ -170,7 +167,7 @@ impl BenchCase {
         halves.sort_by_key(|s| s.first_row());
         let mut r = self.ridge_trainer()?;
         r.add_sums(&halves)?;
-        r.solve()
+        r.finish()
     }
 }
 
@@ -204,16 +201,17 @@ pub fn ridge_two_threads(features: &[f32], targets: &[f64], units: usize) -> Res
         (first, second)
     });
     r.add_sums(&[&first?, &second?])?;
-    r.solve()
+    r.finish()
 }
 
 /// A ridge trainer with default parameters for `units` features and the bench's outputs.
 fn ridge_trainer(units: usize) -> Result<Ridge> {
-    let rp = ReadoutParams {
-        kind: ReadoutKind::Ridge,
-        ..Default::default()
-    };
-    Ridge::new(&rp, units, OUTPUTS)
+    Ok(Ridge::new(
+        crate::esn::params::DEFAULT_BETA,
+        ReadoutParams::default().bias,
+        units,
+        OUTPUTS,
+    ))
 }
 
 /// A compact fingerprint of a default model with `seed` trained (RLS) on `steps`
@@ -228,10 +226,7 @@ pub fn determinism_probe(seed: u64, steps: usize) -> Result<Vec<f64>> {
     let mut r = Reservoir::new(&p, 8)?;
     let states = r.harvest(&data.inputs)?;
     let rls = Readout::fit(&ReadoutParams::default(), &states, &data.targets, 4)?;
-    let ridge_params = ReadoutParams {
-        kind: ReadoutKind::Ridge,
-        ..Default::default()
-    };
+    let ridge_params = ReadoutParams::of(ReadoutKind::Ridge);
     let ridge = Readout::fit(&ridge_params, &states, &data.targets, 4)?;
     let mut out = r.w_in().to_vec();
     out.extend_from_slice(r.bias());
@@ -275,10 +270,7 @@ mod tests {
         // A plain fit is one running sum: the halves' fitted values to rounding, not to
         // the bit.
         let fitted = Readout::fit(
-            &ReadoutParams {
-                kind: ReadoutKind::Ridge,
-                ..Default::default()
-            },
+            &ReadoutParams::of(ReadoutKind::Ridge),
             &b.states,
             &b.data.targets,
             OUTPUTS,

@@ -16,8 +16,10 @@ use wildmatch::WildMatch;
 /// The `format` field of every model file.
 pub const FORMAT: &str = "echoleg-model";
 /// The current file version. Version 2 added the input scaling's training statistics
-/// (for the fault levels) and `training_faults`; version 1 files still load.
-pub const VERSION: u32 = 2;
+/// (for the fault levels) and `training_faults`; version 3 writes only the readout rule's
+/// own parameters (`ridge` for ridge, `forgetting` and `delta` for RLS). Versions 1 and 2
+/// still load.
+pub const VERSION: u32 = 3;
 /// The oldest version read.
 pub const OLDEST_VERSION: u32 = 1;
 
@@ -137,15 +139,20 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
         }
     }
     let readable = format!("this echoleg reads versions {OLDEST_VERSION} to {VERSION}");
-    match head.version {
-        Some(v)
-            if v.as_u64()
-                .is_some_and(|v| (u64::from(OLDEST_VERSION)..=u64::from(VERSION)).contains(&v)) => {
-        }
-        Some(v) => return Err(err(format!("has version {v}; {readable}"))),
+    let version = match head.version {
+        Some(v) => match v.as_u64() {
+            Some(n) if (u64::from(OLDEST_VERSION)..=u64::from(VERSION)).contains(&n) => n,
+            _ => return Err(err(format!("has version {v}; {readable}"))),
+        },
         None => return Err(err(format!("has no version; {readable}"))),
-    }
-    let f: ModelFile = serde_json::from_str(text).map_err(json_err)?;
+    };
+    let f: ModelFile = if version < 3 {
+        let mut v: serde_json::Value = serde_json::from_str(text).map_err(json_err)?;
+        drop_other_rules_fields(&mut v);
+        serde_json::from_value(v).map_err(json_err)?
+    } else {
+        serde_json::from_str(text).map_err(json_err)?
+    };
     f.config.reservoir.check().map_err(|e| err(e.to_string()))?;
     f.config.readout.check().map_err(|e| err(e.to_string()))?;
     let (ni, nt) = (f.input_names.len(), f.target_names.len());
@@ -219,6 +226,27 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
         },
         f.mapping,
     ))
+}
+
+/// Versions 1 and 2 wrote every readout parameter whatever the rule (`ridge` beside an RLS
+/// readout's `forgetting` and `delta`); version 3 refuses a parameter of the other rule, so
+/// the old files' unused ones are dropped before they are read.
+fn drop_other_rules_fields(v: &mut serde_json::Value) {
+    let Some(readout) = v
+        .get_mut("config")
+        .and_then(|c| c.get_mut("readout"))
+        .and_then(|r| r.as_object_mut())
+    else {
+        return;
+    };
+    let unused: &[&str] = match readout.get("kind").and_then(|k| k.as_str()) {
+        Some("ridge") => &["forgetting", "delta"],
+        Some("rls") | None => &["ridge"],
+        Some(_) => &[],
+    };
+    for name in unused {
+        readout.remove(*name);
+    }
 }
 
 /// Refuses a model file of more than [`MODEL_BYTES`] by name, before it is read.

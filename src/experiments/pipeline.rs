@@ -241,7 +241,7 @@ impl SoftSensor {
             training_faults: TrainingFaults::None,
         };
         let f = sensor.feature_count();
-        let mut readout = Readout::new(&config.readout, f, nt)?;
+        let mut readout = Readout::checked(&config.readout, f, nt);
         let mut runs = Vec::with_capacity(parts.len());
         let mut before = 0;
         for (p, d) in &parts {

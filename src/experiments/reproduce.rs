@@ -31,7 +31,7 @@ use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
-use crate::esn::{ReadoutKind, ReadoutParams};
+use crate::esn::{ReadoutKind, ReadoutParams, Rule};
 use crate::paper;
 
 /// Mean and standard deviation over seeds.
@@ -605,7 +605,7 @@ fn terrain_variant(
     let outputs = if one_hot { 3 } else { 1 };
     let mut params = config.readout.clone();
     if variant == TerrainVariant::Ridge {
-        params.kind = ReadoutKind::Ridge;
+        params.rule = Rule::of(ReadoutKind::Ridge);
     }
     let width = f + if direct { ni } else { 0 };
     let mut readout = crate::esn::Readout::new(&params, width, outputs)?;
@@ -862,11 +862,7 @@ fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(
     let washout = config.reservoir.washout;
     let ni = s.input_names.len();
     let nt = s.target_names.len();
-    let params = ReadoutParams {
-        kind: ReadoutKind::Ridge,
-        ridge: 1e-9,
-        ..ReadoutParams::default()
-    };
+    let params = ReadoutParams::ridge(1e-9);
     let xin = |d: &Dataset| s.input_norm.transform(&d.inputs);
     let yin = |d: &Dataset| s.target_norm.transform(&d.targets);
     let (x, y) = (xin(&logs.flat), yin(&logs.flat));
@@ -1037,7 +1033,7 @@ pub fn reproduce(
         models[2].1.push(r);
         // (f) ridge on the same reservoir and data.
         let mut ridge_cfg = config.clone();
-        ridge_cfg.readout.kind = ReadoutKind::Ridge;
+        ridge_cfg.readout.rule = Rule::of(ReadoutKind::Ridge);
         let mut t = train(&l8, &ridge_cfg, None, false)?;
         let (mse, r) = healthy(&mut t, &l8, washout)?;
         models[3].0.push(mse);

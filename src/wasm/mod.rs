@@ -83,6 +83,14 @@ impl WasmSession {
         to_js(&crate::limits::LIMITS)
     }
 
+    /// Each readout rule with its default parameters, RLS (the default) first
+    /// (`crate::esn::ReadoutParams::of`), for the page's fields of the rule not in use.
+    #[wasm_bindgen(js_name = readoutDefaults)]
+    pub fn readout_defaults() -> Result<JsValue, JsError> {
+        use crate::esn::{ReadoutKind, ReadoutParams};
+        to_js(&[ReadoutKind::Rls, ReadoutKind::Ridge].map(ReadoutParams::of))
+    }
+
     /// Every fault kind with its physical meaning, the default first
     /// (`crate::data::faults::FaultKind::catalogue`).
     #[wasm_bindgen(js_name = faultKinds)]

@@ -22,7 +22,7 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, InitValue, LiveFrame, Request, Role, Scores, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, InitValue, LiveFrame, ReadoutParams, Request, RidgeReadout, RlsReadout, Role, Scores, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
@@ -144,6 +144,35 @@ function buildParams(): void {
     label.append(input);
     root.append(label);
   }
+  $('param-kind').addEventListener('change', syncRuleFields);
+}
+
+/** The core's readout of each rule at its defaults (`Session.readoutDefaults`), filled at start. */
+let readoutDefaults: [RlsReadout, RidgeReadout] | null = null;
+
+/** The readout fields each rule has; the other rule's fields are disabled. */
+const RULE_FIELDS: Record<ReadoutParams['kind'], string[]> = { rls: ['forgetting', 'delta'], ridge: ['ridge'] };
+
+/** A readout's parameters with the other rule's fields at the core's defaults, for the form. */
+function readoutView(r: ReadoutParams): Record<string, unknown> {
+  const [rls, ridge] = readoutDefaults ?? [{}, {}];
+  return { ...rls, ...ridge, ...r };
+}
+
+/** Enables the fields of the chosen readout rule only: the model has no value for the others. */
+function syncRuleFields(): void {
+  const kind = readoutKind();
+  for (const [rule, keys] of Object.entries(RULE_FIELDS)) {
+    for (const key of keys) {
+      const el = document.getElementById(`param-${key}`) as HTMLInputElement;
+      el.disabled = rule !== kind;
+      el.title = rule === kind ? '' : `${rule === 'rls' ? 'RLS' : 'Ridge'} readouts only`;
+    }
+  }
+}
+
+function readoutKind(): ReadoutParams['kind'] {
+  return ($('param-kind') as HTMLSelectElement).value === 'ridge' ? 'ridge' : 'rls';
 }
 
 /** Refuses an empty or out-of-range number field, naming it and its range. */
@@ -166,7 +195,7 @@ function fieldValue(f: Field): string | number {
 function fillParams(s: Snapshot): void {
   const src: Record<string, Record<string, unknown>> = {
     reservoir: s.config.reservoir as unknown as Record<string, unknown>,
-    readout: s.config.readout as unknown as Record<string, unknown>,
+    readout: readoutView(s.config.readout),
     options: s.options as unknown as Record<string, unknown>,
     top: s.config as unknown as Record<string, unknown>,
   };
@@ -176,6 +205,7 @@ function fillParams(s: Snapshot): void {
   }
   ($('train-faults') as HTMLInputElement).checked = s.options.train_with_faults;
   ($('train-fault-kind') as HTMLSelectElement).value = s.options.fault_kind;
+  syncRuleFields();
   syncSliders(s.config);
 }
 
@@ -183,14 +213,21 @@ function readParams(): { config: TrainConfig; options: TrainOptions } {
   if (!snap) throw new Error('not ready');
   const config: TrainConfig = structuredClone(snap.config);
   const options: TrainOptions = { ...snap.options };
+  const readout: Record<string, unknown> = {};
   for (const f of FIELDS) {
+    if (f.part === 'readout' && f.key !== 'kind' && !RULE_FIELDS[readoutKind()].includes(f.key)) continue;
     const v = fieldValue(f);
     if (f.kind === 'number') checkField(f);
     if (f.part === 'reservoir') (config.reservoir as unknown as Record<string, unknown>)[f.key] = v;
-    else if (f.part === 'readout') (config.readout as unknown as Record<string, unknown>)[f.key] = v;
+    else if (f.part === 'readout') readout[f.key] = v;
     else if (f.part === 'options') (options as unknown as Record<string, unknown>)[f.key] = v;
     else (config as unknown as Record<string, unknown>)[f.key] = v;
   }
+  const common = { bias: snap.config.readout.bias, direct_inputs: snap.config.readout.direct_inputs };
+  config.readout =
+    readoutKind() === 'ridge'
+      ? { kind: 'ridge', ridge: Number(readout.ridge), ...common }
+      : { kind: 'rls', forgetting: Number(readout.forgetting), delta: Number(readout.delta), ...common };
   options.train_with_faults = ($('train-faults') as HTMLInputElement).checked;
   options.fault_kind = kindNamed(($('train-fault-kind') as HTMLSelectElement).value);
   return { config, options };
@@ -918,6 +955,7 @@ async function start(): Promise<void> {
   // The units field's ceiling is the core's, not a copy of it.
   ($('param-units') as HTMLInputElement).max = String(value.limits.units);
   faultKinds = value.faultKinds;
+  readoutDefaults = value.readoutDefaults;
   buildFaults();
   fillParams(snap);
   status('Loading the default simulated dataset…');

@@ -53,15 +53,27 @@ export interface ReservoirParams {
   seed: number;
 }
 
-/** Readout hyperparameters (the core's `ReadoutParams`). */
-export interface ReadoutParams {
-  kind: 'rls' | 'ridge';
-  ridge: number;
-  forgetting: number;
-  delta: number;
+/** What every readout has, whatever its rule. */
+interface ReadoutCommon {
   bias: boolean;
   direct_inputs: boolean;
 }
+
+/** An RLS readout (the core's `Rule::Rls`): forgetting factor λ, initial P = δI. */
+export interface RlsReadout extends ReadoutCommon {
+  kind: 'rls';
+  forgetting: number;
+  delta: number;
+}
+
+/** A ridge readout (the core's `Rule::Ridge`): β on the weights. */
+export interface RidgeReadout extends ReadoutCommon {
+  kind: 'ridge';
+  ridge: number;
+}
+
+/** Readout hyperparameters (the core's `ReadoutParams`): only the rule's own parameters. */
+export type ReadoutParams = RlsReadout | RidgeReadout;
 
 /** Everything the core trains with. */
 export interface TrainConfig {
@@ -196,6 +208,8 @@ export interface InitValue {
   build: 'strict' | 'relaxed';
   limits: Limits;
   faultKinds: FaultKindInfo[];
+  /** Each rule at its defaults, RLS first (`Session.readoutDefaults`). */
+  readoutDefaults: [RlsReadout, RidgeReadout];
 }
 
 /** Page → worker. Every request carries an id; the worker answers with the same id. */

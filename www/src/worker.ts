@@ -15,6 +15,8 @@ import type {
   Limits,
   LiveFrame,
   Response,
+  RidgeReadout,
+  RlsReadout,
   Snapshot,
   TeachData,
   TrainConfig,
@@ -167,7 +169,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       const build = await initEsn(r.wasmUrls);
       session = new Session();
       lastSnapshot = snapshot(session);
-      const value: InitValue = { build, limits: Session.limits() as Limits, faultKinds: Session.faultKinds() as FaultKindInfo[] };
+      const value: InitValue = { build, limits: Session.limits() as Limits, faultKinds: Session.faultKinds() as FaultKindInfo[], readoutDefaults: Session.readoutDefaults() as [RlsReadout, RidgeReadout] };
       post({ kind: 'ok', id, snapshot: lastSnapshot, value });
       return;
     }

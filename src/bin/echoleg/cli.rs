@@ -60,9 +60,9 @@ enum Command {
         /// Reservoir seed.
         #[arg(long, default_value_t = 42)]
         seed: u64,
-        /// Ridge β (ridge readout only).
-        #[arg(long, default_value_t = 1e-6)]
-        ridge: f64,
+        /// Ridge β (ridge readout only; default 1e-6).
+        #[arg(long)]
+        ridge: Option<f64>,
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
@@ -229,7 +229,7 @@ fn reproduce(
     let time_kind = |kind| -> Result<f64> {
         let mut c = TrainConfig::default();
         c.reservoir.seed = first_seed;
-        c.readout.kind = kind;
+        c.readout.rule = echoleg::esn::Rule::of(kind);
         let t = Instant::now();
         echoleg::experiments::SoftSensor::train(&flat_ds, end, &c, &[])?;
         Ok(t.elapsed().as_secs_f64() * 1e3)
@@ -402,13 +402,18 @@ fn run(cli: Cli) -> Result<()> {
                     seed,
                     ..Default::default()
                 },
-                readout: ReadoutParams {
-                    kind: match readout {
-                        ReadoutArg::Ridge => ReadoutKind::Ridge,
-                        ReadoutArg::Rls => ReadoutKind::Rls,
-                    },
-                    ridge,
-                    ..Default::default()
+                readout: match (readout, ridge) {
+                    (ReadoutArg::Ridge, beta) => {
+                        ReadoutParams::ridge(beta.unwrap_or(echoleg::esn::params::DEFAULT_BETA))
+                    }
+                    (ReadoutArg::Rls, None) => ReadoutParams::of(ReadoutKind::Rls),
+                    (ReadoutArg::Rls, Some(beta)) => {
+                        return Err(echoleg::Error::param(
+                            "--ridge",
+                            beta,
+                            "is the ridge readout's β, and the readout is RLS (add --readout ridge)",
+                        ));
+                    }
                 },
                 ..Default::default()
             };

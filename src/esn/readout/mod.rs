@@ -11,7 +11,7 @@ pub use rls::Rls;
 use serde::{Deserialize, Serialize};
 
 use super::Feature;
-use super::params::{ReadoutKind, ReadoutParams};
+use super::params::{ReadoutParams, Rule};
 use crate::error::{Error, Result};
 
 /// A trained linear map from F features to M outputs.
@@ -92,7 +92,7 @@ impl LinearMap {
     }
 }
 
-/// A readout trainer: ridge or RLS, chosen by [`ReadoutParams::kind`].
+/// A readout trainer: ridge or RLS, chosen by [`ReadoutParams::rule`].
 #[derive(Debug, Clone)]
 pub enum Readout {
     /// Ridge regression.
@@ -102,13 +102,24 @@ pub enum Readout {
 }
 
 impl Readout {
-    /// A trainer for F features and M outputs.
+    /// A trainer for F features and M outputs; out-of-range parameters are an error
+    /// naming the value.
     pub fn new(params: &ReadoutParams, features: usize, outputs: usize) -> Result<Self> {
         params.check()?;
-        Ok(match params.kind {
-            ReadoutKind::Ridge => Readout::Ridge(Ridge::new(params, features, outputs)?),
-            ReadoutKind::Rls => Readout::Rls(Rls::new(params, features, outputs)?),
-        })
+        Ok(Self::checked(params, features, outputs))
+    }
+
+    /// [`Readout::new`] for parameters the caller has checked (once per training, however
+    /// many readouts it trains).
+    pub(crate) fn checked(params: &ReadoutParams, features: usize, outputs: usize) -> Self {
+        match params.rule {
+            Rule::Ridge { beta } => {
+                Readout::Ridge(Ridge::new(beta, params.bias, features, outputs))
+            }
+            Rule::Rls { forgetting, delta } => {
+                Readout::Rls(Rls::new(forgetting, delta, params.bias, features, outputs))
+            }
+        }
     }
 
     /// Feeds T rows of features (T × F, f32 or f64) and targets (T × M).
@@ -122,8 +133,8 @@ impl Readout {
     /// The trained map.
     pub fn finish(&self) -> Result<LinearMap> {
         match self {
-            Readout::Ridge(r) => r.solve(),
-            Readout::Rls(r) => r.map(),
+            Readout::Ridge(r) => r.finish(),
+            Readout::Rls(r) => r.finish(),
         }
     }
 
@@ -215,6 +226,7 @@ pub(crate) fn check_finite<X: Feature>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::esn::ReadoutKind;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha12Rng as StdRng;
 
@@ -247,9 +259,13 @@ mod tests {
         let (x, y, w, b) = linear_data(2000, 12, 3, 0.0, 3);
         for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
             let p = ReadoutParams {
-                kind,
-                ridge: 1e-12,
-                delta: 1e8,
+                rule: match kind {
+                    ReadoutKind::Ridge => Rule::Ridge { beta: 1e-12 },
+                    ReadoutKind::Rls => Rule::Rls {
+                        forgetting: 1.0,
+                        delta: 1e8,
+                    },
+                },
                 ..Default::default()
             };
             let map = Readout::fit(&p, &x, &y, 3).unwrap();
@@ -265,22 +281,13 @@ mod tests {
     #[test]
     fn ridge_and_rls_converge_to_the_same_weights() {
         let (x, y, _, _) = linear_data(5000, 20, 4, 0.3, 4);
-        let ridge = Readout::fit(
-            &ReadoutParams {
-                kind: ReadoutKind::Ridge,
-                ridge: 1e-9,
-                ..Default::default()
-            },
-            &x,
-            &y,
-            4,
-        )
-        .unwrap();
+        let ridge = Readout::fit(&ReadoutParams::ridge(1e-9), &x, &y, 4).unwrap();
         let rls = Readout::fit(
             &ReadoutParams {
-                kind: ReadoutKind::Rls,
-                forgetting: 1.0,
-                delta: 1e6,
+                rule: Rule::Rls {
+                    forgetting: 1.0,
+                    delta: 1e6,
+                },
                 ..Default::default()
             },
             &x,
@@ -302,10 +309,7 @@ mod tests {
     fn streaming_equals_one_shot() {
         let (x, y, _, _) = linear_data(999, 7, 2, 0.1, 5);
         for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
-            let p = ReadoutParams {
-                kind,
-                ..Default::default()
-            };
+            let p = ReadoutParams::of(kind);
             let whole = Readout::fit(&p, &x, &y, 2).unwrap();
             let mut r = Readout::new(&p, 7, 2).unwrap();
             r.partial_fit(&x[..7 * 300], &y[..2 * 300]).unwrap();
@@ -326,10 +330,7 @@ mod tests {
         let x32: Vec<f32> = x.iter().map(|&v| v as f32).collect();
         let x64: Vec<f64> = x32.iter().map(|&v| f64::from(v)).collect();
         for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
-            let p = ReadoutParams {
-                kind,
-                ..Default::default()
-            };
+            let p = ReadoutParams::of(kind);
             let a = Readout::fit(&p, &x32, &y, 3).unwrap();
             let b = Readout::fit(&p, &x64, &y, 3).unwrap();
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -342,10 +343,7 @@ mod tests {
         let mut bad = x32.clone();
         bad[5 * 11 + 2] = f32::NAN;
         for kind in [ReadoutKind::Ridge, ReadoutKind::Rls] {
-            let p = ReadoutParams {
-                kind,
-                ..Default::default()
-            };
+            let p = ReadoutParams::of(kind);
             let e = Readout::fit(&p, &bad, &y, 3).unwrap_err().to_string();
             assert!(e.contains("row 5, feature 2"), "{kind:?}: {e}");
         }

@@ -14,7 +14,6 @@ use nalgebra::DMatrix;
 
 use super::{LinearMap, all_finite, check_finite, check_shape};
 use crate::error::{Error, Result};
-use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{D2, d2_at, d2_dup, d2_mul_add, d2_put, d2_splat};
 use crate::esn::{Feature, add_rows};
 
@@ -485,15 +484,15 @@ pub struct Ridge {
 }
 
 impl Ridge {
-    /// A trainer for F features and M outputs.
-    pub fn new(params: &ReadoutParams, features: usize, outputs: usize) -> Result<Self> {
-        params.check()?;
-        Ok(Self {
-            beta: params.ridge,
-            bias: params.bias,
+    /// A trainer for F features and M outputs with β = `beta`, checked by the caller
+    /// ([`crate::esn::Rule::check`]).
+    pub(crate) fn new(beta: f64, bias: bool, features: usize, outputs: usize) -> Self {
+        Self {
+            beta,
+            bias,
             gram: Gram::new(features),
             cross: Cross::new(features, outputs),
-        })
+        }
     }
 
     /// Adds rows to the totals. A non-finite value is an error naming its row and column,
@@ -582,7 +581,7 @@ impl Ridge {
     }
 
     /// Solves for the weights.
-    pub fn solve(&self) -> Result<LinearMap> {
+    pub fn finish(&self) -> Result<LinearMap> {
         solve(&self.gram, &self.cross, self.beta, self.bias)
     }
 }
@@ -597,6 +596,7 @@ fn overflow(from: usize, to: usize) -> Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::esn::params::DEFAULT_BETA;
 
     #[test]
     fn collinear_features_fall_back_gracefully() {
@@ -610,13 +610,9 @@ mod tests {
         let y: Vec<f64> = (0..200)
             .map(|i| 3.0 * (i as f64 * 0.1).sin() + 1.0)
             .collect();
-        let p = ReadoutParams {
-            ridge: 0.0,
-            ..Default::default()
-        };
-        let mut r = Ridge::new(&p, 2, 1).unwrap();
+        let mut r = Ridge::new(0.0, true, 2, 1);
         r.partial_fit(&x, &y).unwrap();
-        let map = r.solve().unwrap();
+        let map = r.finish().unwrap();
         let pred = map.predict(&x).unwrap();
         for (a, b) in pred.iter().zip(&y) {
             assert!((a - b).abs() < 1e-8);
@@ -672,7 +668,7 @@ mod tests {
         let (f, t) = (3, 5 * BLOCK);
         let x: Vec<f64> = (0..t * f).map(|i| (i as f64 * 0.01).sin()).collect();
         let y: Vec<f64> = (0..t).map(|i| (i as f64 * 0.02).cos()).collect();
-        let mut r = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
+        let mut r = Ridge::new(DEFAULT_BETA, true, f, 1);
         r.partial_fit(&x[..BLOCK * f], &y[..BLOCK]).unwrap();
         let before = (r.gram.xtx.clone(), r.cross.xty.clone(), r.gram.count);
         let bad_row = 3 * BLOCK + 7;
@@ -699,7 +695,7 @@ mod tests {
         let (f, t) = (2, 10);
         let mut x: Vec<f64> = (0..t * f).map(|i| i as f64).collect();
         let y: Vec<f64> = (0..t).map(|i| i as f64).collect();
-        let mut r = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
+        let mut r = Ridge::new(DEFAULT_BETA, true, f, 1);
         r.partial_fit(&x, &y).unwrap();
         let before = (r.gram.xtx.clone(), r.gram.sx.clone(), r.cross.xty.clone());
         // Finite values whose column sum is not.
@@ -745,10 +741,10 @@ mod tests {
             let y: Vec<f64> = (0..t * m)
                 .map(|i| ((i * 13 % 83) as f64 / 5.0).cos())
                 .collect();
-            let mut one = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+            let mut one = Ridge::new(DEFAULT_BETA, true, f, m);
             one.partial_fit(&x, &y).unwrap();
             // One stretch from zero, added to empty totals: partial_fit's bits exactly.
-            let mut whole = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+            let mut whole = Ridge::new(DEFAULT_BETA, true, f, m);
             let s = whole.sums(&x, &y, 0).unwrap();
             whole.add_sums(&[&s]).unwrap();
             assert_eq!(
@@ -759,7 +755,7 @@ mod tests {
             // Two stretches: the flat form round-trips exactly, and the split sums differ
             // from one running sum by rounding only (compared on the fitted values: at the
             // default β the weights themselves amplify rounding).
-            let mut two = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+            let mut two = Ridge::new(DEFAULT_BETA, true, f, m);
             let h = t.div_ceil(2);
             let a = two.sums(&x[..h * f], &y[..h * m], 0).unwrap();
             let posted = two.sums(&x[h * f..], &y[h * m..], h).unwrap().to_vec();
@@ -771,8 +767,8 @@ mod tests {
                 continue; // fewer rows than features: the fit is not determined
             }
             let (p1, p2) = (
-                one.solve().unwrap().predict(&x).unwrap(),
-                two.solve().unwrap().predict(&x).unwrap(),
+                one.finish().unwrap().predict(&x).unwrap(),
+                two.finish().unwrap().predict(&x).unwrap(),
             );
             for (u, v) in p1.iter().zip(&p2) {
                 assert!((u - v).abs() <= 1e-9, "t {t}: {u} vs {v}");
@@ -785,7 +781,7 @@ mod tests {
         let (f, m) = (3, 1);
         let x: Vec<f64> = (0..50 * f).map(|i| (i as f64 * 0.3).sin()).collect();
         let y: Vec<f64> = (0..50).map(|i| (i as f64 * 0.2).cos()).collect();
-        let mut r = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+        let mut r = Ridge::new(DEFAULT_BETA, true, f, m);
         r.partial_fit(&x, &y).unwrap();
         let before = (r.gram.clone(), r.cross.clone());
         let mut bad = x.clone();
@@ -804,7 +800,7 @@ mod tests {
         let (f, m) = (3, 2);
         let x: Vec<f64> = (0..40 * f).map(|i| (i as f64 * 0.1).sin()).collect();
         let y: Vec<f64> = (0..40 * m).map(|i| (i as f64 * 0.2).cos()).collect();
-        let mut r = Ridge::new(&ReadoutParams::default(), f, m).unwrap();
+        let mut r = Ridge::new(DEFAULT_BETA, true, f, m);
         r.partial_fit(&x, &y).unwrap();
         let before = (r.gram.clone(), r.cross.clone());
         let good = r.sums(&x, &y, 0).unwrap().to_vec();
@@ -828,7 +824,7 @@ mod tests {
         bad[9] = f64::INFINITY;
         let e = RidgeSums::from_slice(&bad).unwrap_err().to_string();
         assert!(e.contains("value 9 is not finite"), "{e}");
-        let other = Ridge::new(&ReadoutParams::default(), f, 1).unwrap();
+        let other = Ridge::new(DEFAULT_BETA, true, f, 1);
         let y1: Vec<f64> = y.iter().step_by(2).copied().collect();
         let s = other.sums(&x, &y1, 0).unwrap();
         let ok = r.sums(&x, &y, 0).unwrap();

@@ -15,7 +15,6 @@
 use super::{LinearMap, check_finite, check_rows, check_shape};
 use crate::error::{Error, Result};
 use crate::esn::Feature;
-use crate::esn::params::ReadoutParams;
 use crate::esn::simd::{
     D2, d2_array, d2_at, d2_load, d2_mul, d2_mul_add, d2_nmul_add, d2_put, d2_splat, d2_store,
 };
@@ -226,20 +225,26 @@ pub struct Rls {
 }
 
 impl Rls {
-    /// A trainer with P = δ·I and W = 0.
-    pub fn new(params: &ReadoutParams, features: usize, outputs: usize) -> Result<Self> {
-        params.check()?;
-        let dim = features + usize::from(params.bias);
+    /// A trainer with P = δ·I and W = 0, forgetting factor λ = `forgetting`; the values
+    /// were checked by the caller ([`crate::esn::Rule::check`]).
+    pub(crate) fn new(
+        forgetting: f64,
+        delta: f64,
+        bias: bool,
+        features: usize,
+        outputs: usize,
+    ) -> Self {
+        let dim = features + usize::from(bias);
         let dp = padded_dim(dim);
         let mut p = vec![0.0; dp * dp];
         for i in 0..dim {
-            p[at(dp, i, i)] = params.delta;
+            p[at(dp, i, i)] = delta;
         }
-        Ok(Self {
+        Self {
             features,
             outputs,
-            bias: params.bias,
-            lambda: params.forgetting,
+            bias,
+            lambda: forgetting,
             dim,
             p,
             w: vec![0.0; dim * outputs],
@@ -247,7 +252,7 @@ impl Rls {
             x: vec![0.0; dp],
             e: vec![0.0; outputs],
             seen: 0,
-        })
+        }
     }
 
     /// Samples learned so far.
@@ -437,7 +442,7 @@ impl Rls {
     }
 
     /// The current map.
-    pub fn map(&self) -> Result<LinearMap> {
+    pub fn finish(&self) -> Result<LinearMap> {
         self.check_p()?;
         let f = self.features;
         let m = self.outputs;
@@ -463,16 +468,38 @@ impl Rls {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::esn::params::{DEFAULT_DELTA, DEFAULT_FORGETTING};
+
+    /// An RLS rule's parameters and the bias, for building trainers in these tests.
+    struct P {
+        forgetting: f64,
+        delta: f64,
+        bias: bool,
+    }
+
+    impl Default for P {
+        fn default() -> Self {
+            Self {
+                forgetting: DEFAULT_FORGETTING,
+                delta: DEFAULT_DELTA,
+                bias: true,
+            }
+        }
+    }
+
+    fn new(p: &P, f: usize, m: usize) -> Rls {
+        Rls::new(p.forgetting, p.delta, p.bias, f, m)
+    }
 
     /// A trainer with λ < 1 and 30 000 inputs that excite one direction only: P blows up
     /// along the others until it overflows.
     fn diverging() -> (Rls, Vec<f64>) {
-        let p = ReadoutParams {
+        let p = P {
             forgetting: 0.9,
             delta: 1e12,
             ..Default::default()
         };
-        let r = Rls::new(&p, 3, 1).unwrap();
+        let r = new(&p, 3, 1);
         (r, (0..30_000).flat_map(|_| [1.0, 0.0, 0.0]).collect())
     }
 
@@ -497,7 +524,7 @@ mod tests {
     }
 
     /// The one-sample recursion of the module's doc, written out plainly over full P.
-    fn textbook(p: &ReadoutParams, x: &[f64], y: &[f64], f: usize, m: usize) -> Vec<f64> {
+    fn textbook(p: &P, x: &[f64], y: &[f64], f: usize, m: usize) -> Vec<f64> {
         let d = f + usize::from(p.bias);
         let mut pm = vec![0.0; d * d];
         for i in 0..d {
@@ -537,7 +564,7 @@ mod tests {
             (0.98, true, 4),
             (1.0, false, 1),
         ] {
-            let p = ReadoutParams {
+            let p = P {
                 forgetting,
                 bias,
                 ..Default::default()
@@ -545,7 +572,7 @@ mod tests {
             let (f, t) = (13, 301);
             let (x, y) = rows(f, m, t);
             let want = textbook(&p, &x, &y, f, m);
-            let mut r = Rls::new(&p, f, m).unwrap();
+            let mut r = new(&p, f, m);
             r.partial_fit(&x, &y).unwrap();
             let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
             for (g, w) in r.w.iter().zip(&want) {
@@ -557,16 +584,16 @@ mod tests {
     #[test]
     fn one_pass_partial_fit_equals_step_by_step_updates() {
         for (forgetting, bias) in [(1.0, true), (0.995, false)] {
-            let p = ReadoutParams {
+            let p = P {
                 forgetting,
                 bias,
                 ..Default::default()
             };
             let (f, m, t) = (6, 2, 300);
             let (x, y) = rows(f, m, t);
-            let mut a = Rls::new(&p, f, m).unwrap();
+            let mut a = new(&p, f, m);
             a.partial_fit(&x, &y).unwrap();
-            let mut b = Rls::new(&p, f, m).unwrap();
+            let mut b = new(&p, f, m);
             for (xr, yr) in x.chunks(f).zip(y.chunks(m)) {
                 b.update(xr, yr).unwrap();
             }
@@ -578,11 +605,11 @@ mod tests {
 
     #[test]
     fn an_error_leaves_the_trainer_as_it_was() {
-        let p = ReadoutParams::default();
+        let p = P::default();
         let (f, t) = (4, 1000);
         let x: Vec<f64> = (0..t * f).map(|i| (i as f64 * 0.37).sin()).collect();
         let y: Vec<f64> = (0..t).map(|i| (i as f64 * 0.11).cos()).collect();
-        let mut r = Rls::new(&p, f, 1).unwrap();
+        let mut r = new(&p, f, 1);
         r.partial_fit(&x[..100 * f], &y[..100]).unwrap();
         let before = (r.p.clone(), r.w.clone(), r.seen());
         // A NaN late in the call, after hundreds of rows were learned.
@@ -602,17 +629,17 @@ mod tests {
 
     #[test]
     fn forgetting_tracks_a_change() {
-        let p = ReadoutParams {
+        let p = P {
             forgetting: 0.99,
             ..Default::default()
         };
-        let mut r = Rls::new(&p, 1, 1).unwrap();
+        let mut r = new(&p, 1, 1);
         for i in 0..2000 {
             let x = (i as f64 * 0.7).sin();
             let gain = if i < 1000 { 1.0 } else { -2.0 };
             r.update(&[x], &[gain * x]).unwrap();
         }
-        let m = r.map().unwrap();
+        let m = r.finish().unwrap();
         // Data before the change weigh 0.99^1000 ≈ 4e-5 of the recent ones.
         assert!((m.weights[0] + 2.0).abs() < 1e-3, "{}", m.weights[0]);
     }
