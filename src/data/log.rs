@@ -201,6 +201,208 @@ fn number(
     }
 }
 
+/// Builds a [`Table`] one record at a time: what a reader of a log format pushes, so that
+/// every format gets the same budgets ([`crate::limits`]), column kinds (a column whose
+/// first cell is not a number is text) and errors naming file, row and column as CSV.
+///
+/// ```
+/// use echoleg::data::log::TableBuilder;
+/// let mut b = TableBuilder::new("run.bag", vec!["t".into(), "FR_knee_tau".into()], 2).unwrap();
+/// b.push_values(None, &[0.0, 1.5]).unwrap();
+/// b.push_cells(None, ["0.05", "1.7"]).unwrap();
+/// let table = b.finish().unwrap();
+/// assert_eq!(table.rows(), 2);
+/// ```
+#[derive(Debug)]
+pub struct TableBuilder {
+    name: String,
+    header: Vec<String>,
+    columns: Vec<Option<Column>>,
+    lines: Vec<u32>,
+    /// Records the cell budget allows for this width.
+    max_rows: usize,
+    /// Records reserved for at the first cell of each column.
+    capacity: usize,
+}
+
+impl TableBuilder {
+    /// A table named `name` (errors name it) with these column names, which must be
+    /// non-empty, distinct and at most [`COLUMNS`]; `expected_rows` (a hint, capped by the
+    /// cell budget) is reserved for so that columns need not grow by doubling.
+    pub fn new(name: &str, header: Vec<String>, expected_rows: usize) -> Result<Self> {
+        let file = || name.to_string();
+        if header.len() > COLUMNS {
+            return Err(Self::too_wide(name, header.len()));
+        }
+        let mut seen = HashSet::with_capacity(header.len());
+        for (i, h) in header.iter().enumerate() {
+            if h.is_empty() {
+                return Err(Error::File {
+                    file: file(),
+                    message: format!("row 1: column {} has no name in the header", i + 1),
+                });
+            }
+            if !seen.insert(h.as_str()) {
+                return Err(Error::File {
+                    file: file(),
+                    message: format!("row 1: column name '{h}' appears twice in the header"),
+                });
+            }
+        }
+        let width = header.len();
+        // The csv crate strips a second BOM itself, which can leave a header of nothing.
+        if width == 0 {
+            return Err(Error::File {
+                file: file(),
+                message: "row 1: the header has no columns".into(),
+            });
+        }
+        let max_rows = CELLS / width;
+        Ok(Self {
+            name: file(),
+            columns: vec![None; width],
+            header,
+            lines: Vec::with_capacity(expected_rows.min(max_rows)),
+            max_rows,
+            capacity: expected_rows.min(max_rows),
+        })
+    }
+
+    fn too_wide(name: &str, width: usize) -> Error {
+        Error::File {
+            file: name.to_string(),
+            message: format!("row 1 has {width} columns; a log may have at most {COLUMNS}"),
+        }
+    }
+
+    /// Number of columns.
+    pub fn width(&self) -> usize {
+        self.header.len()
+    }
+
+    /// Starts record r at source line `line` (1-based; the header is line 1; `None`: the
+    /// record's place, r + 2), after checking its width and the row budget.
+    fn start(&mut self, line: Option<u32>, cells: usize) -> Result<()> {
+        let (r, width) = (self.lines.len(), self.width());
+        let line = line.unwrap_or(r as u32 + 2);
+        if cells != width {
+            return Err(Error::File {
+                file: self.name.clone(),
+                message: format!("row {line} has {cells} fields, the header has {width}"),
+            });
+        }
+        if r >= self.max_rows {
+            return Err(Error::File {
+                file: self.name.clone(),
+                message: format!(
+                    "has more than {} data rows of {width} columns; a log may have at most {CELLS} cells",
+                    self.max_rows
+                ),
+            });
+        }
+        self.lines.push(line);
+        Ok(())
+    }
+
+    /// Adds one record of text cells (trimmed; a cell that is not a number is an error
+    /// kept for the column, reported when a mapping uses it, as CSV's are).
+    pub fn push_cells<'a>(
+        &mut self,
+        line: Option<u32>,
+        cells: impl IntoIterator<Item = &'a str, IntoIter: Clone>,
+    ) -> Result<()> {
+        let cells = cells.into_iter();
+        self.start(line, cells.clone().count())?;
+        let (r, capacity) = (self.lines.len() - 1, self.capacity);
+        for (col, cell) in self.columns.iter_mut().zip(cells) {
+            let cell = cell.trim();
+            let parsed = cell.parse::<f64>();
+            let col = col.get_or_insert_with(|| match parsed {
+                Err(_) if !cell.is_empty() => Column::Text {
+                    text: String::new(),
+                    ends: Vec::with_capacity(capacity),
+                },
+                _ => Column::Numeric {
+                    values: Vec::with_capacity(capacity),
+                    bad: None,
+                },
+            });
+            match col {
+                Column::Text { text, ends } => {
+                    text.push_str(cell);
+                    ends.push(text.len() as u32);
+                }
+                Column::Numeric { values, bad } => match number(cell, &parsed) {
+                    Ok(v) => values.push(v),
+                    Err(m) => {
+                        bad.get_or_insert((r, m));
+                        values.push(f64::NAN);
+                    }
+                },
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds one record of numbers (a binary format's decoded values): each is checked as a
+    /// CSV cell is (finite, within [`MAGNITUDE`]); a text column gets the number's text.
+    pub fn push_values(&mut self, line: Option<u32>, values: &[f64]) -> Result<()> {
+        self.start(line, values.len())?;
+        let (r, capacity) = (self.lines.len() - 1, self.capacity);
+        for (col, &v) in self.columns.iter_mut().zip(values) {
+            let col = col.get_or_insert_with(|| Column::Numeric {
+                values: Vec::with_capacity(capacity),
+                bad: None,
+            });
+            match col {
+                Column::Text { text, ends } => {
+                    text.push_str(&v.to_string());
+                    ends.push(text.len() as u32);
+                }
+                Column::Numeric { values, bad } => match number("", &Ok(v)) {
+                    Ok(v) => values.push(v),
+                    Err(m) => {
+                        bad.get_or_insert((r, m));
+                        values.push(f64::NAN);
+                    }
+                },
+            }
+        }
+        Ok(())
+    }
+
+    /// The table; one without records is an error.
+    pub fn finish(self) -> Result<Table> {
+        if self.lines.is_empty() {
+            return Err(Error::File {
+                file: self.name,
+                message: "has a header but no data rows".into(),
+            });
+        }
+        let columns: Vec<Column> = self
+            .columns
+            .into_iter()
+            .map(|c| {
+                c.unwrap_or(Column::Numeric {
+                    values: Vec::new(),
+                    bad: None,
+                })
+            })
+            .collect();
+        let mut by_name: HashMap<String, Vec<usize>> = HashMap::with_capacity(columns.len());
+        for (i, h) in self.header.iter().enumerate() {
+            by_name.entry(h.to_lowercase()).or_default().push(i);
+        }
+        Ok(Table {
+            name: self.name,
+            header: self.header,
+            columns,
+            lines: self.lines,
+            by_name,
+        })
+    }
+}
+
 impl Table {
     /// Parses CSV bytes. `name` is used in every error message. Every budget of
     /// [`crate::limits`] that a log has is checked before what it bounds is allocated.
@@ -234,44 +436,16 @@ impl Table {
             .from_reader(text.as_bytes());
         let raw = rdr.headers().map_err(|e| csv_error(name, text, &e))?;
         if raw.len() > COLUMNS {
-            return Err(Error::File {
-                file,
-                message: format!(
-                    "row 1 has {} columns; a log may have at most {COLUMNS}",
-                    raw.len()
-                ),
-            });
+            return Err(TableBuilder::too_wide(name, raw.len()));
         }
-        let header: Vec<String> = raw.iter().map(|h| h.trim().to_string()).collect();
-        let mut seen = HashSet::with_capacity(header.len());
-        for (i, h) in header.iter().enumerate() {
-            if h.is_empty() {
-                return Err(Error::File {
-                    file,
-                    message: format!("row 1: column {} has no name in the header", i + 1),
-                });
-            }
-            if !seen.insert(h.as_str()) {
-                return Err(Error::File {
-                    file,
-                    message: format!("row 1: column name '{h}' appears twice in the header"),
-                });
-            }
-        }
-        let width = header.len();
-        // The csv crate strips a second BOM itself, which can leave a header of nothing.
-        if width == 0 {
-            return Err(Error::File {
-                file,
-                message: "row 1: the header has no columns".into(),
-            });
-        }
-        let max_rows = CELLS / width;
         // Lines bound the records: reserving for them (within the cell budget) avoids
         // the doubling of growing vectors, which would briefly need twice the memory.
-        let capacity = bytecount(text.as_bytes(), b'\n').min(max_rows);
-        let mut columns: Vec<Option<Column>> = vec![None; width];
-        let mut lines = Vec::with_capacity(capacity);
+        let mut table = TableBuilder::new(
+            name,
+            raw.iter().map(|h| h.trim().to_string()).collect(),
+            bytecount(text.as_bytes(), b'\n'),
+        )?;
+        let width = table.width();
         let mut record = csv::StringRecord::new();
         loop {
             match rdr.read_record(&mut record) {
@@ -283,75 +457,10 @@ impl Table {
             if record.len() == 1 && record[0].trim().is_empty() && width > 1 {
                 continue;
             }
-            let r = lines.len();
-            if r >= max_rows {
-                return Err(Error::File {
-                    file,
-                    message: format!(
-                        "has more than {max_rows} data rows of {width} columns; a log may have at most {CELLS} cells"
-                    ),
-                });
-            }
-            lines.push(
-                record
-                    .position()
-                    .map(|p| p.line() as u32)
-                    .unwrap_or(r as u32 + 2),
-            );
-            for (c, cell) in record.iter().enumerate() {
-                let cell = cell.trim();
-                let parsed = cell.parse::<f64>();
-                let col = columns[c].get_or_insert_with(|| match parsed {
-                    Err(_) if !cell.is_empty() => Column::Text {
-                        text: String::new(),
-                        ends: Vec::with_capacity(capacity),
-                    },
-                    _ => Column::Numeric {
-                        values: Vec::with_capacity(capacity),
-                        bad: None,
-                    },
-                });
-                match col {
-                    Column::Text { text, ends } => {
-                        text.push_str(cell);
-                        ends.push(text.len() as u32);
-                    }
-                    Column::Numeric { values, bad } => match number(cell, &parsed) {
-                        Ok(v) => values.push(v),
-                        Err(m) => {
-                            bad.get_or_insert((r, m));
-                            values.push(f64::NAN);
-                        }
-                    },
-                }
-            }
+            let line = record.position().map(|p| p.line() as u32);
+            table.push_cells(line, record.iter())?;
         }
-        if lines.is_empty() {
-            return Err(Error::File {
-                file,
-                message: "has a header but no data rows".into(),
-            });
-        }
-        let columns: Vec<Column> = columns
-            .into_iter()
-            .map(|c| {
-                c.unwrap_or(Column::Numeric {
-                    values: Vec::new(),
-                    bad: None,
-                })
-            })
-            .collect();
-        let mut by_name: HashMap<String, Vec<usize>> = HashMap::with_capacity(width);
-        for (i, h) in header.iter().enumerate() {
-            by_name.entry(h.to_lowercase()).or_default().push(i);
-        }
-        Ok(Table {
-            name: file,
-            header,
-            columns,
-            lines,
-            by_name,
-        })
+        table.finish()
     }
 
     /// The file name.
@@ -783,6 +892,51 @@ mod tests {
         );
         // An unmapped bad column is no error.
         assert_eq!(t.matrix(&[0]).unwrap(), vec![0.0, 1.0, 2.0]);
+    }
+
+    #[test]
+    fn a_built_table_is_the_parsed_one_and_checks_what_csv_checks() {
+        let header = || vec!["t".to_string(), "tau".to_string(), "terrain".to_string()];
+        let mut b = TableBuilder::new("run.bag", header(), 2).unwrap();
+        b.push_cells(Some(2), ["0", "1.5", "flat"]).unwrap();
+        b.push_values(Some(3), &[0.05, 1.75, 0.5]).unwrap();
+        let built = b.finish().unwrap();
+        let parsed =
+            Table::parse("run.bag", b"t,tau,terrain\n0,1.5,flat\n0.05,1.75,0.5\n").unwrap();
+        assert_eq!(built, parsed);
+        // Values are checked as cells are, and named by the record's line when mapped.
+        let mut b = TableBuilder::new("run.bag", header(), 0).unwrap();
+        b.push_values(Some(7), &[0.0, f64::NAN, 0.5]).unwrap();
+        b.push_values(None, &[0.1, 1e300, 0.5]).unwrap();
+        let t = b.finish().unwrap();
+        assert_eq!(
+            t.matrix(&[1]).unwrap_err().to_string(),
+            "run.bag: row 7, column 'tau': NaN is not a finite number"
+        );
+        // A record of the wrong width, a bad header, an empty table: errors, not panics.
+        let mut b = TableBuilder::new("run.bag", header(), 0).unwrap();
+        let e = b.push_values(Some(4), &[1.0]).unwrap_err().to_string();
+        assert_eq!(e, "run.bag: row 4 has 1 fields, the header has 3");
+        let e = b.push_cells(None, ["1", "2"]).unwrap_err().to_string();
+        assert_eq!(e, "run.bag: row 2 has 2 fields, the header has 3");
+        assert_eq!(
+            b.finish().unwrap_err().to_string(),
+            "run.bag: has a header but no data rows"
+        );
+        let twice = vec!["a".to_string(), "a".to_string()];
+        assert!(
+            TableBuilder::new("x", twice, 0)
+                .unwrap_err()
+                .to_string()
+                .contains("column name 'a' appears twice")
+        );
+        let wide = (0..=COLUMNS).map(|i| format!("c{i}")).collect();
+        assert!(
+            TableBuilder::new("x", wide, 0)
+                .unwrap_err()
+                .to_string()
+                .contains(&format!("a log may have at most {COLUMNS}"))
+        );
     }
 
     #[test]
