@@ -172,6 +172,13 @@ fn csv_error(file: &str, text: &str, e: &csv::Error) -> Error {
     }
 }
 
+/// The table of a log in a format echoleg reads, the reader chosen from the name and the
+/// bytes (CSV is the only format today, so every file is read as CSV): the one entry point
+/// of the session and the CLI, so that a new format is added here once.
+pub fn read_table(name: &str, bytes: &[u8]) -> Result<Table> {
+    Table::parse(name, bytes)
+}
+
 /// Refuses a log of more than [`LOG_BYTES`] by name, before it is read: the page and the
 /// CLI ask this of a file's size so that they need not read a file it would refuse.
 pub fn check_size(name: &str, bytes: u64) -> Result<()> {

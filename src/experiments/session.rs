@@ -161,7 +161,7 @@ impl Session {
     /// Parses and adds (or replaces) a log. On error nothing changes. The first file
     /// loaded sets the mapping to the one suggested by its header.
     pub fn load(&mut self, name: &str, bytes: &[u8]) -> Result<FileSummary> {
-        let table = Table::parse(name, bytes)?;
+        let table = crate::data::log::read_table(name, bytes)?;
         let role = if self
             .files
             .iter()

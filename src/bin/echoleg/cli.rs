@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size};
+use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size, read_table};
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::experiments::bench::BenchCase;
 use echoleg::experiments::{EvalEntry, TrainConfig, evaluate};
@@ -195,7 +195,7 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 }
 
 fn read_dataset(path: &Path, mapping: &ColumnMapping) -> Result<Dataset> {
-    Table::parse(&path.display().to_string(), &read_file(path)?)?.dataset(mapping)
+    read_table(&path.display().to_string(), &read_file(path)?)?.dataset(mapping)
 }
 
 /// Reads `dir/{name}.csv`, or `dir/{name}.csv.gz` decompressed.
@@ -203,8 +203,7 @@ fn read_log(dir: &Path, name: &str) -> Result<Table> {
     let plain = dir.join(format!("{name}.csv"));
     let gz = dir.join(format!("{name}.csv.gz"));
     let path = if plain.exists() { plain } else { gz };
-    let bytes = read_file(&path)?;
-    Table::parse(&path.display().to_string(), &bytes)
+    read_table(&path.display().to_string(), &read_file(&path)?)
 }
 
 fn reproduce(
