@@ -956,6 +956,70 @@ fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
     Ok((e.mse, e.pearson_r))
 }
 
+/// A healthy score: MSE and R, each the mean over targets.
+#[derive(Debug, Clone, Copy)]
+struct Score {
+    mse: f64,
+    pearson_r: f64,
+}
+
+impl From<(f64, f64)> for Score {
+    fn from((mse, pearson_r): (f64, f64)) -> Self {
+        Self { mse, pearson_r }
+    }
+}
+
+/// The mean of seeds' scores, as the report lists a model.
+fn model_entry(name: &str, scores: impl Iterator<Item = Score> + Clone) -> ModelEntry {
+    let of = |f: fn(&Score) -> f64| Stat::of(&scores.clone().map(|s| f(&s)).collect::<Vec<_>>());
+    ModelEntry {
+        name: name.into(),
+        mse: of(|s| s.mse).mean,
+        pearson_r: of(|s| s.pearson_r).mean,
+    }
+}
+
+/// Fig. 3 for one seed and one input set: test NMSE per terrain, no faults.
+fn inputs_seed(logs: &Logs, config: &TrainConfig) -> Result<PerTerrain> {
+    let mut t = train(logs, config, None, false)?;
+    let washout = config.reservoir.washout;
+    let [flat, uphill, downhill] = test_sets(logs, &t, washout).map(|(d, from, to)| {
+        let run = t.sensor.run(d, &[])?;
+        Ok(pooled(&[(&run, from, to)], run.truth.len() / d.len()).1)
+    });
+    Ok(PerTerrain {
+        flat: flat?,
+        uphill: uphill?,
+        downhill: downhill?,
+    })
+}
+
+/// One seed's healthy scores of the networks the report compares: the paper's RLS
+/// readout (`plain`, trained without faults), a ridge readout on the same reservoir and
+/// data, and the small single-leg network.
+struct ModelsSeed {
+    rls: Score,
+    ridge: Score,
+    small: Score,
+}
+
+fn models_seed(
+    l8: &Logs,
+    flat: &Table,
+    config: &TrainConfig,
+    plain: &mut Trained,
+) -> Result<ModelsSeed> {
+    let washout = config.reservoir.washout;
+    let mut ridge_cfg = config.clone();
+    ridge_cfg.readout.rule = Rule::of(ReadoutKind::Ridge);
+    let mut ridge = train(l8, &ridge_cfg, None, false)?;
+    Ok(ModelsSeed {
+        rls: healthy(plain, l8, washout)?.into(),
+        ridge: healthy(&mut ridge, l8, washout)?.into(),
+        small: small_network(flat, config.reservoir.seed)?.into(),
+    })
+}
+
 /// Runs every experiment for `seeds` reservoir seeds (`first_seed`, `first_seed + 1`, …).
 /// `progress(done, total)` is called after each seed.
 pub fn reproduce(
@@ -986,29 +1050,20 @@ pub fn reproduce(
             .position(|n| legs::classify(n).leg == Some(Leg::FR)),
     };
 
-    let mut inputs: Vec<[Vec<f64>; 3]> = vec![
-        [vec![], vec![], vec![]],
-        [vec![], vec![], vec![]],
-        [vec![], vec![], vec![]],
-    ];
+    let joint_sets = [(12, &l12), (8, &l8), (4, &l4)];
+    let mut inputs: Vec<Vec<PerTerrain>> = joint_sets.iter().map(|_| Vec::new()).collect();
     let mut by_kind: Vec<Vec<FaultSeed>> = FaultKind::ALL.iter().map(|_| Vec::new()).collect();
     let mut variants: Vec<Vec<Confusion>> =
         TerrainVariant::ALL.iter().map(|_| Vec::new()).collect();
-    // static_knee, linear_8, esn (the RLS readout), ridge.
-    let mut models: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); 4];
-    let mut small: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    let mut models: Vec<ModelsSeed> = Vec::new();
 
     for (k, &seed) in seed_list.iter().enumerate() {
         let mut config = TrainConfig::default();
         config.reservoir.seed = seed;
         let washout = config.reservoir.washout;
         // (a) inputs 12 / 8 / 4, no faults.
-        for (i, logs) in [&l12, &l8, &l4].into_iter().enumerate() {
-            let mut t = train(logs, &config, None, false)?;
-            for (j, (d, from, to)) in test_sets(logs, &t, washout).into_iter().enumerate() {
-                let run = t.sensor.run(d, &[])?;
-                inputs[i][j].push(pooled(&[(&run, from, to)], run.truth.len() / d.len()).1);
-            }
+        for ((_, logs), out) in joint_sets.iter().zip(inputs.iter_mut()) {
+            out.push(inputs_seed(logs, &config)?);
         }
         // Table 2, Fig. 6, Fig. 7, terrain: 8 joints, for every fault kind.
         let mut plain = train(&l8, &config, None, true)?;
@@ -1027,46 +1082,26 @@ pub fn reproduce(
         for (v, out) in TerrainVariant::ALL.into_iter().zip(variants.iter_mut()) {
             out.push(terrain_variant(&h, &config, v)?);
         }
-        // (e) the ESN entry and (f) the RLS entry: no faults, whole test sets.
-        let (mse, r) = healthy(&mut plain, &l8, washout)?;
-        models[2].0.push(mse);
-        models[2].1.push(r);
-        // (f) ridge on the same reservoir and data.
-        let mut ridge_cfg = config.clone();
-        ridge_cfg.readout.rule = Rule::of(ReadoutKind::Ridge);
-        let mut t = train(&l8, &ridge_cfg, None, false)?;
-        let (mse, r) = healthy(&mut t, &l8, washout)?;
-        models[3].0.push(mse);
-        models[3].1.push(r);
-        let (mse, r) = small_network(flat, seed)?;
-        small.0.push(mse);
-        small.1.push(r);
+        // (e) the ESN entry, (f) RLS vs ridge, the small network: no faults.
+        models.push(models_seed(&l8, flat, &config, &mut plain)?);
         progress(k + 1, seeds);
     }
     // (e) baselines do not depend on the seed.
     let config = TrainConfig::default();
-    let (m0, r0) = linear_baseline(&l8, &config, true)?;
-    let (m1, r1) = linear_baseline(&l8, &config, false)?;
-    models[0] = (vec![m0], vec![r0]);
-    models[1] = (vec![m1], vec![r1]);
-
-    let entry = |name: &str, i: usize| ModelEntry {
-        name: name.into(),
-        mse: Stat::of(&models[i].0).mean,
-        pearson_r: Stat::of(&models[i].1).mean,
-    };
-    let per = |v: &[Vec<f64>; 3], sd: bool| {
-        let f = |x: &Vec<f64>| {
-            if sd {
-                Stat::of(x).std
-            } else {
-                Stat::of(x).mean
-            }
+    let static_knee = Score::from(linear_baseline(&l8, &config, true)?);
+    let linear_8 = Score::from(linear_baseline(&l8, &config, false)?);
+    let esn = || models.iter().map(|m| m.rls);
+    let small = model_entry("small", models.iter().map(|m| m.small));
+    // Mean (or sample SD) over seeds, terrain by terrain.
+    let per = |seeds: &[PerTerrain], sd: bool| {
+        let f = |g: fn(&PerTerrain) -> f64| {
+            let s = Stat::of(&seeds.iter().map(g).collect::<Vec<_>>());
+            if sd { s.std } else { s.mean }
         };
         PerTerrain {
-            flat: f(&v[0]),
-            uphill: f(&v[1]),
-            downhill: f(&v[2]),
+            flat: f(|p| p.flat),
+            uphill: f(|p| p.uphill),
+            downhill: f(|p| p.downhill),
         }
     };
     let by_fault_kind = FaultKind::ALL
@@ -1114,13 +1149,13 @@ pub fn reproduce(
         },
         table2: default.table2.clone(),
         terrain: default.terrain.clone(),
-        inputs: [12, 8, 4]
+        inputs: joint_sets
             .iter()
-            .enumerate()
-            .map(|(i, &j)| InputsEntry {
-                joints: j,
-                nmse: per(&inputs[i], false),
-                nmse_std: per(&inputs[i], true),
+            .zip(&inputs)
+            .map(|(&(joints, _), seeds)| InputsEntry {
+                joints,
+                nmse: per(seeds, false),
+                nmse_std: per(seeds, true),
             })
             .collect(),
         fault_kinds: default.fig7.clone(),
@@ -1128,17 +1163,20 @@ pub fn reproduce(
         figures,
         by_fault_kind,
         baselines: vec![
-            entry("static_knee", 0),
-            entry("linear_8", 1),
-            entry("esn", 2),
+            model_entry("static_knee", std::iter::once(static_knee)),
+            model_entry("linear_8", std::iter::once(linear_8)),
+            model_entry("esn", esn()),
         ],
-        readouts: vec![entry("rls", 2), entry("ridge", 3)],
+        readouts: vec![
+            model_entry("rls", esn()),
+            model_entry("ridge", models.iter().map(|m| m.ridge)),
+        ],
         small_network: SmallEntry {
             units: SMALL_UNITS,
             samples: SMALL_SAMPLES.min(l8.flat.len()),
             noise_sd: SMALL_NOISE,
-            mse: Stat::of(&small.0).mean,
-            pearson_r: Stat::of(&small.1).mean,
+            mse: small.mse,
+            pearson_r: small.pearson_r,
         },
     })
 }
