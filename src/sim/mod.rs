@@ -29,7 +29,7 @@ pub const G: f64 = 9.81;
 /// | `physics_dt` | 0.002 s | physics step |
 /// | `sample_period` | 0.05 s | log period (20 Hz); each sample is the mean of its physics steps |
 /// | `settle` | 2.0 s | time to stand up and start walking before logging |
-/// | `substeps` | 2 | rapier solver substeps per physics step (1–8); 4 is rapier's default, ~1.8× slower, ΣGRF closer to m·g |
+/// | `substeps` | 2 | rapier solver substeps per physics step (1–8); 4 is rapier's default: slower, ΣGRF closer to m·g (docs/simulator.md) |
 /// | `torque_noise` | 0.0 N·m | sd of Gaussian-like noise on logged torques |
 /// | `angle_noise` | 0.0 rad | sd of noise on logged angles |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -50,9 +50,8 @@ pub struct SimParams {
     /// Settling time before logging (s).
     pub settle: f64,
     /// Solver substeps per physics step (rapier's `num_solver_iterations`). The multibody
-    /// mass matrix is rebuilt every substep and dominates the cost, so this sets the speed:
-    /// 2 runs ~22× faster than real time with the mean ΣGRF 3 % above m·g·cos θ; 4 runs
-    /// ~12× with it 0.7 % above (docs/simulator.md).
+    /// mass matrix is rebuilt every substep and dominates the cost, so this trades speed
+    /// for the accuracy of ΣGRF against m·g·cos θ (both measured in docs/simulator.md).
     pub substeps: usize,
     /// Torque sensor noise sd (N·m).
     pub torque_noise: f64,

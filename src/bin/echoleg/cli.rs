@@ -84,8 +84,8 @@ enum Command {
         /// Sensor noise on logged torques (N·m, sd).
         #[arg(long, default_value_t = 0.0)]
         torque_noise: f64,
-        /// Solver substeps per 2 ms physics step (2: ~22× real time; 4: rapier's default,
-        /// ~12×, a little more accurate).
+        /// Solver substeps per 2 ms physics step (4 is rapier's default: slower, a little
+        /// more accurate; docs/simulator.md measures both).
         #[arg(long, default_value_t = 2)]
         substeps: usize,
     },
