@@ -573,7 +573,7 @@ pub enum FilterMode {
     ZeroPhase,
 }
 
-/// The paper's classifier: 5th-order Butterworth at 0.5 Hz (for 20 Hz data), then each
+/// The paper's classifier: its Butterworth low-pass ([`crate::paper::terrain_filter`]), then each
 /// `window`-sample window gets the class whose target is nearest to its mean output.
 /// Only whole windows whose samples share one true label are scored.
 pub fn classify_terrain(

@@ -1,6 +1,7 @@
 //! docs/RESULTS.md and its SVG figures from a [`Report`]: pure text building, beside the
 //! paper's values (FACTS.md).
 
+use crate::paper;
 use std::fmt::Write;
 
 use super::reproduce::{FaultKindReport, Report};
@@ -235,8 +236,13 @@ pub fn figures(r: &Report) -> Vec<(String, String)> {
         Some(shade),
         0.05,
     );
+    let fig11_title = format!(
+        "Terrain readout, {}-order {} Hz Butterworth (causal): test rows of downhill, flat, uphill",
+        ordinal(paper::TERRAIN_FILTER_ORDER),
+        paper::TERRAIN_FILTER_HZ
+    );
     let fig11 = line_svg(
-        "Terrain readout, 5th-order 0.5 Hz Butterworth (causal): test rows of downhill, flat, uphill",
+        &fig11_title,
         "terrain output",
         &[
             ("target", "#000000", &f.terrain_target),
@@ -655,9 +661,14 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     }
     let _ = writeln!(
         s,
-        "\n## §3.2's small network (15 units, FR leg only)\n\nFR Hip2 + Knee torques with sensor noise (sd {} N·m), 5th-order 1.5 Hz Butterworth (causal), z-score, {} patterns split 80 / 20, to the FR GRF: MSE {:.3} (z-score units), R {:.3}. The paper, on the real robot with motor currents: MSE 0.5, R 0.72.\n",
+        "\n## §3.2's small network ({} units, FR leg only)\n\nFR Hip2 + Knee torques with sensor noise (sd {} N·m), {}-order {} Hz Butterworth (causal), z-score, {} patterns split {:.0} / {:.0}, to the FR GRF: MSE {:.3} (z-score units), R {:.3}. The paper, on the real robot with motor currents: MSE 0.5, R 0.72.\n",
+        r.small_network.units,
         r.small_network.noise_sd,
+        ordinal(paper::REAL_ROBOT_FILTER_ORDER),
+        paper::REAL_ROBOT_FILTER_HZ,
         r.small_network.samples,
+        paper::TRAIN_SPLIT * 100.0,
+        (1.0 - paper::TRAIN_SPLIT) * 100.0,
         r.small_network.mse,
         r.small_network.pearson_r
     );
@@ -747,6 +758,17 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         r.table2[3].pearson_r
     );
     s
+}
+
+/// "1st", "2nd", "3rd", "5th", … for a filter's order in the report's text.
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (1, r) if r != 11 => "st",
+        (2, r) if r != 12 => "nd",
+        (3, r) if r != 13 => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
 }
 
 #[cfg(test)]

@@ -923,9 +923,11 @@ const SMALL_UNITS: usize = paper::REAL_ROBOT_UNITS;
 const SMALL_SAMPLES: usize = 3000;
 const SMALL_NOISE: f64 = 0.1;
 
-/// (g) §3.2: 15 units, the front right leg's Hip2 + Knee torques with seeded Gaussian-like
-/// sensor noise (sd 0.1 N·m), low-passed by a 5th-order 1.5 Hz Butterworth (causal),
-/// z-scored, to its GRF; the first 3 000 flat samples split 80 / 20. Returns (MSE, R).
+/// (g) §3.2: [`SMALL_UNITS`] units, the front right leg's Hip2 + Knee torques with seeded
+/// Gaussian-like sensor noise (sd [`SMALL_NOISE`] N·m), low-passed by §3.2's Butterworth
+/// (causal; [`paper::REAL_ROBOT_FILTER_ORDER`], [`paper::REAL_ROBOT_FILTER_HZ`]), z-scored,
+/// to its GRF; the first [`SMALL_SAMPLES`] flat samples split as [`paper::TRAIN_SPLIT`].
+/// Returns (MSE, R).
 fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
     use rand::SeedableRng;
     let m = ColumnMapping::from_lists("FR_hip2_tau,FR_knee_tau", "FR_grf", None);

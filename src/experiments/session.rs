@@ -280,11 +280,15 @@ impl Session {
         if options.terrain_window == 0 {
             return Err(Error::param("terrain_window", 0, "must be at least 1"));
         }
-        if !(options.sample_rate.is_finite() && options.sample_rate > 2.0) {
+        let nyquist_floor = 4.0 * paper::TERRAIN_FILTER_HZ;
+        if !(options.sample_rate.is_finite() && options.sample_rate > nyquist_floor) {
             return Err(Error::param(
                 "sample_rate",
                 options.sample_rate,
-                "must be above 2 Hz (the terrain filter cuts at 0.5 Hz)",
+                format!(
+                    "must be above {nyquist_floor} Hz (the terrain filter cuts at {} Hz)",
+                    paper::TERRAIN_FILTER_HZ
+                ),
             ));
         }
         self.config = config;
