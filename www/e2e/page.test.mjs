@@ -546,7 +546,6 @@ test('an exported model imports into a fresh page with the same predictions', as
 
 test('a ridge readout shows only its own parameter, and its model file holds only that', async () => {
   const { page } = await open(browser, server.url);
-  await train(page);
   const enabled = async () => {
     const out = {};
     for (const k of ['ridge', 'forgetting', 'delta']) out[k] = await page.locator(`#param-${k}`).isEnabled();
@@ -558,22 +557,19 @@ test('a ridge readout shows only its own parameter, and its model file holds onl
   // The β field shows the core's default until the user types another.
   assert.equal(Number(await page.locator('#param-ridge').inputValue()), 1e-6);
   await page.locator('#param-ridge').fill('0.001');
-  await andRedraw(page, () => page.getByTestId('train-button').click());
-  await page.waitForFunction(() => /Trained|failed/.test(document.getElementById('status')?.textContent ?? ''));
+  await train(page);
   for (const l of LEGS) assert.ok((await legR(page, l)) > 0.9, `${l} with ridge`);
   await page.locator('summary', { hasText: 'Keep' }).click();
   const model = JSON.parse(await download(page, () => page.getByTestId('export-model').click()));
   assert.deepEqual(model.config.readout, { kind: 'ridge', ridge: 0.001, bias: true, direct_inputs: false });
-  await page.close();
-
-  const fresh = (await open(browser, server.url)).page;
-  await fresh.locator('summary', { hasText: 'Keep' }).click();
+  // Fields set back to RLS, then the ridge model imported: the fields show the model.
+  await page.locator('#param-kind').selectOption('rls');
   writeFileSync(join(tmp, 'ridge-model.json'), JSON.stringify(model));
-  await andRedraw(fresh, () => fresh.getByTestId('import-model').setInputFiles(join(tmp, 'ridge-model.json')));
-  assert.equal(await fresh.locator('#param-kind').inputValue(), 'ridge');
-  assert.equal(await fresh.locator('#param-ridge').inputValue(), '0.001');
-  assert.equal(await fresh.locator('#param-forgetting').isEnabled(), false);
-  await fresh.close();
+  await andRedraw(page, () => page.getByTestId('import-model').setInputFiles(join(tmp, 'ridge-model.json')));
+  assert.equal(await page.locator('#param-kind').inputValue(), 'ridge');
+  assert.equal(await page.locator('#param-ridge').inputValue(), '0.001');
+  assert.equal(await page.locator('#param-forgetting').isEnabled(), false);
+  await page.close();
 });
 
 test('Train and a fault toggle work from the keyboard alone', async () => {
