@@ -104,6 +104,46 @@ fn warnings_are_printed_and_carried_by_json() {
 }
 
 #[test]
+fn every_score_has_its_baselines_beside_it() {
+    let d = dir("baselines");
+    let (train, test) = (d.join("walk.csv"), d.join("other.csv"));
+    std::fs::write(&train, common::log(1500, 0.0)).unwrap();
+    std::fs::write(&test, common::log(600, 0.4)).unwrap();
+    let args = [
+        &["evaluate", "--train", p(&train), "--test", p(&test)][..],
+        &MAP,
+    ]
+    .concat();
+    let (ok, out, err) = echoleg(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2, "the held-out tail and the test log");
+    for r in results {
+        let b = &r["baselines"];
+        let lags = b["fir"]["lags"].as_u64().unwrap();
+        assert!([2, 5, 10, 20].contains(&lags), "{b}");
+        assert_eq!(b["linear"]["lags"], 1);
+        // The log has each leg's knee torque: the static knee model applies.
+        assert_eq!(b["static_knee"]["lags"], 1);
+        for name in ["fir", "linear", "static_knee"] {
+            let targets = b[name]["targets"].as_array().unwrap();
+            assert_eq!(targets.len(), 2, "{name}");
+            assert!(b[name]["nmse"].as_f64().unwrap().is_finite(), "{name}");
+        }
+    }
+    let (ok, table, _) = echoleg(&args);
+    assert!(ok);
+    for line in [
+        "baseline fir (",
+        "baseline linear ",
+        "baseline static_knee ",
+    ] {
+        assert_eq!(table.matches(line).count(), 2, "{line} in\n{table}");
+    }
+}
+
+#[test]
 fn a_ridge_beta_for_an_rls_readout_is_refused_not_ignored() {
     let d = dir("beta");
     let log = d.join("walk.csv");

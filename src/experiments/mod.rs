@@ -1,5 +1,6 @@
 //! The paper's experiments built from the core: training, evaluation, model files.
 
+pub mod baselines;
 pub mod bench;
 pub mod model;
 pub mod pipeline;

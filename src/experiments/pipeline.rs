@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::baselines::{Baseline, BaselineKind};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
@@ -92,6 +93,40 @@ pub struct EvalEntry {
     /// were also trained on), each one sentence; printed by the CLI, carried by `--json`.
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// The same rows scored by models without a reservoir ([`super::baselines`]), where
+    /// they were fitted (`echoleg evaluate`).
+    #[serde(default)]
+    pub baselines: BaselineScores,
+}
+
+/// One baseline's scores of an [`EvalEntry`]'s rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BaselineScore {
+    /// Samples of each input the model reads (1: instantaneous).
+    pub lags: usize,
+    /// Mean MSE over targets (normalised units).
+    pub mse: f64,
+    /// Mean NMSE over targets.
+    pub nmse: f64,
+    /// Mean Pearson R over targets.
+    pub pearson_r: f64,
+    /// Per-target scores.
+    pub targets: Vec<Scores>,
+}
+
+/// Each baseline's scores; absent where it was not fitted (a static knee model needs a
+/// knee torque of every target's leg).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct BaselineScores {
+    /// Ridge on the inputs and their recent past.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fir: Option<BaselineScore>,
+    /// Ridge on the instantaneous inputs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear: Option<BaselineScore>,
+    /// Each leg's target from its own knee torque.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_knee: Option<BaselineScore>,
 }
 
 /// Number of training rows for a split fraction.
@@ -373,6 +408,7 @@ impl SoftSensor {
             name: name.to_string(),
             samples: to - from,
             warnings,
+            baselines: BaselineScores::default(),
             mse: metrics::mean_of(&targets, |s| s.mse),
             nmse: metrics::mean_of(&targets, |s| s.nmse),
             pearson_r: metrics::mean_of(&targets, |s| s.pearson_r),
@@ -629,6 +665,43 @@ pub fn classify_terrain_from(
     })
 }
 
+/// Every baseline that fits the sensor's columns, fitted on the rows the sensor learned
+/// (a static knee model is left out where a target's leg has no knee torque).
+pub fn fit_baselines(
+    sensor: &SoftSensor,
+    parts: &[(&Run, std::ops::Range<usize>)],
+) -> Result<Vec<Baseline>> {
+    Baseline::fit_all(parts, &sensor.input_names, &sensor.target_names)
+}
+
+/// The baselines' scores of rows `from .. to` of a run, as [`SoftSensor::score`] scores
+/// the ESN's.
+pub fn score_baselines(
+    sensor: &SoftSensor,
+    fitted: &[Baseline],
+    run: &Run,
+    from: usize,
+    to: usize,
+) -> Result<BaselineScores> {
+    let mut out = BaselineScores::default();
+    for b in fitted {
+        let e = sensor.score("", &b.run(run)?, from, to);
+        let score = Some(BaselineScore {
+            lags: b.window,
+            mse: e.mse,
+            nmse: e.nmse,
+            pearson_r: e.pearson_r,
+            targets: e.targets,
+        });
+        match b.kind {
+            BaselineKind::Fir => out.fir = score,
+            BaselineKind::Linear => out.linear = score,
+            BaselineKind::StaticKnee => out.static_knee = score,
+        }
+    }
+    Ok(out)
+}
+
 /// `echoleg evaluate`: train on the first `split` of `train` (after washout), score its
 /// remaining tail (state continuing from training), then each test set from a zero state
 /// with its first `washout` samples left out.
@@ -646,18 +719,23 @@ pub fn evaluate(
         )));
     }
     let (mut sensor, run) = SoftSensor::train(train, end, config, &[])?;
+    let washout = config.reservoir.washout;
+    let fitted = fit_baselines(&sensor, &[(&run, washout.min(end)..end)])?;
     let mut out = Vec::new();
     if end < train.len() {
-        out.push(sensor.score(
+        let mut e = sensor.score(
             &format!("{} (held-out tail)", train.name),
             &run,
             end,
             train.len(),
-        ));
+        );
+        e.baselines = score_baselines(&sensor, &fitted, &run, end, train.len())?;
+        out.push(e);
     }
     for t in tests {
         let r = sensor.run(t, &[])?;
-        let mut e = sensor.score(&t.name, &r, config.reservoir.washout, t.len());
+        let mut e = sensor.score(&t.name, &r, washout, t.len());
+        e.baselines = score_baselines(&sensor, &fitted, &r, washout, t.len())?;
         if t.name == train.name || (t.inputs == train.inputs && t.targets == train.targets) {
             e.warnings.push(format!(
                 "{}: is also the training log: its first {end} samples were learned, so its scores are not held out",
@@ -703,6 +781,26 @@ mod tests {
         assert_eq!(res[1].samples, 900);
         for r in &res {
             assert!(r.pearson_r > 0.95, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn evaluate_scores_the_baselines_on_the_esns_rows() {
+        let cfg = TrainConfig::default();
+        let res = evaluate(&toy(3000, 0.0), 0.8, &[toy(1000, 0.5)], &cfg).unwrap();
+        for r in &res {
+            let b = &r.baselines;
+            let (fir, lin) = (b.fir.as_ref().unwrap(), b.linear.as_ref().unwrap());
+            assert_eq!(fir.targets.len(), 1);
+            assert_eq!(lin.lags, 1);
+            // The toy's target is the input 3 samples back, rectified: memory beats the
+            // instantaneous map (a sinusoid's past is two of its samples, so any window does).
+            assert!(
+                crate::experiments::baselines::FIR_WINDOWS.contains(&fir.lags) && fir.mse < lin.mse,
+                "{fir:?} vs {lin:?}"
+            );
+            // Its columns name no leg's knee: no static knee model.
+            assert!(b.static_knee.is_none());
         }
     }
 

@@ -329,6 +329,28 @@ fn print_table(results: &[EvalEntry]) {
                 t.rmse
             );
         }
+        let b = &r.baselines;
+        for (name, score) in [
+            ("fir", &b.fir),
+            ("linear", &b.linear),
+            ("static_knee", &b.static_knee),
+        ] {
+            if let Some(s) = score {
+                let label = if s.lags > 1 {
+                    format!("baseline {name} ({} samples)", s.lags)
+                } else {
+                    format!("baseline {name}")
+                };
+                outln!(
+                    "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}",
+                    label,
+                    "",
+                    s.mse,
+                    s.nmse,
+                    s.pearson_r
+                );
+            }
+        }
     }
 }
 

@@ -5,6 +5,7 @@
 mod ridge;
 mod rls;
 
+pub(crate) use ridge::{Cross, Gram, solve};
 pub use ridge::{Ridge, RidgeSums};
 pub use rls::Rls;
 

@@ -228,9 +228,12 @@ impl Gram {
     pub fn features(&self) -> usize {
         self.sx.len()
     }
+    /// Rows accumulated so far.
+    pub(crate) fn count(&self) -> usize {
+        self.count
+    }
     /// Adds T rows (T × F row-major).
-    #[cfg(test)]
-    fn add(&mut self, rows: &[f64]) {
+    pub(crate) fn add(&mut self, rows: &[f64]) {
         let f = self.features();
         if f == 0 {
             return;
@@ -240,8 +243,21 @@ impl Gram {
         }
     }
 
+    /// The sums of the first `k` features alone (k ≤ F): the top-left block.
+    pub(crate) fn leading(&self, k: usize) -> Gram {
+        let f = self.features();
+        let k = k.min(f);
+        Gram {
+            xtx: (0..k)
+                .flat_map(|i| self.xtx[i * f..i * f + k].iter().copied())
+                .collect(),
+            sx: self.sx[..k].to_vec(),
+            count: self.count,
+        }
+    }
+
     /// Adds the sums of `other` (same F) entry by entry.
-    fn merge(&mut self, other: &Gram) {
+    pub(crate) fn merge(&mut self, other: &Gram) {
         add_into(&mut self.xtx, &other.xtx);
         add_into(&mut self.sx, &other.sx);
         self.count += other.count;
@@ -295,8 +311,20 @@ impl Cross {
         }
     }
 
+    /// The sums of the first `k` features alone (k ≤ F), every output.
+    pub(crate) fn leading(&self, k: usize) -> Cross {
+        let (f, m) = (self.features, self.sy.len());
+        let k = k.min(f);
+        Cross {
+            xty: self.xty[..k * m].to_vec(),
+            features: k,
+            sy: self.sy.clone(),
+            count: self.count,
+        }
+    }
+
     /// Adds the sums of `other` (same F and M) entry by entry.
-    fn merge(&mut self, other: &Cross) {
+    pub(crate) fn merge(&mut self, other: &Cross) {
         add_into(&mut self.xty, &other.xty);
         add_into(&mut self.sy, &other.sy);
         self.count += other.count;
