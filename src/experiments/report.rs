@@ -601,10 +601,24 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
             e.nmse_std.downhill
         );
     }
+    for b in &r.baselines_by_terrain {
+        let _ = writeln!(
+            s,
+            "| baseline `{}`{}, 8 joints | {:.4} | {:.4} | {:.4} |",
+            b.name,
+            samples_of(b.lags),
+            b.nmse.flat,
+            b.nmse.uphill,
+            b.nmse.downhill
+        );
+    }
     let _ = writeln!(
         s,
-        "\nThe paper: 8 joints (Hip2 + Knee) best, 12 close, 4 (one joint a leg) much worse.\n"
+        "\nThe paper: 8 joints (Hip2 + Knee) best, 12 close, 4 (one joint a leg) much worse. The baselines read the same 8 normalised torques without a reservoir and do not depend on its seed (section [Baselines](#baselines-no-faults-all-three-test-sets)).\n"
     );
+    if let Some(line) = esn_against_fir(r) {
+        let _ = writeln!(s, "{line}\n");
+    }
 
     let _ = writeln!(
         s,
@@ -629,22 +643,39 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     let _ = writeln!(s, "## Baselines (no faults, all three test sets)\n");
     let _ = writeln!(s, "| model | MSE | R |\n|---|---|---|");
     for e in &r.baselines {
-        let _ = writeln!(s, "| {} | {:.4} | {:.3} |", e.name, e.mse, e.pearson_r);
+        let lags = e.lags.map(samples_of).unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "| {}{lags} | {:.4} | {:.3} |",
+            e.name, e.mse, e.pearson_r
+        );
     }
     let esn = r.baselines.iter().find(|b| b.name == "esn");
     for b in r.baselines.iter().filter(|b| b.name != "esn") {
         if let Some(e) = esn {
-            let _ = writeln!(
-                s,
-                "\nThe ESN's MSE is {:.1}× lower than `{}`'s.",
-                b.mse / e.mse,
-                b.name
-            );
+            let _ = if b.mse >= e.mse {
+                writeln!(
+                    s,
+                    "\nThe ESN's MSE is {:.1}× lower than `{}`'s.",
+                    b.mse / e.mse,
+                    b.name
+                )
+            } else {
+                writeln!(
+                    s,
+                    "\n`{}`'s MSE is {:.2}× lower than the ESN's.",
+                    b.name,
+                    e.mse / b.mse
+                )
+            };
         }
     }
     let _ = writeln!(
         s,
-        "\n`static_knee`: each leg's GRF from its own instantaneous knee torque by least squares (Sun et al. 2020); `linear_8`: all 8 instantaneous torques to all 4 GRFs.\n"
+        "\n`static_knee`: each leg's GRF from its own instantaneous knee torque by least squares (Sun et al. 2020); `linear_8`: all 8 instantaneous torques to all 4 GRFs; `fir`: all 8 torques and their last k − 1 samples to all 4 GRFs (ridge, β = {:e}), a linear filter with memory but no reservoir, its window k chosen from {:?} samples on the last {:.0} % of the flat training rows. All are fitted on the ESN's training rows.\n",
+        crate::experiments::baselines::BETA,
+        crate::experiments::baselines::FIR_WINDOWS,
+        (1.0 - paper::TRAIN_SPLIT) * 100.0
     );
 
     let _ = writeln!(s, "## RLS against ridge (same reservoir, no faults)\n");
@@ -733,6 +764,24 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         s,
         "\nWhere echoleg's numbers differ from the paper's: our robot is simulated (no sensor noise on these logs, a stiffer and more regular gait), so healthy errors are lower; our fault windows are scored on their own, which makes the faulty MSE larger than an average over a whole test set would; the terrain test here has fewer windows than the paper's 124, so one window is 2 % of accuracy."
     );
+    let fir = r.baselines_by_terrain.iter().find(|b| b.name == "fir");
+    if let (Some(line), Some(fir)) = (esn_against_fir(r), fir) {
+        let windows = crate::experiments::baselines::FIR_WINDOWS;
+        let longest = fir.lags == windows.iter().copied().max().unwrap_or(0);
+        let chose = if longest {
+            format!(
+                " Its window is the longest it was offered ({} samples, {:.1} s), so a longer one may do better still.",
+                fir.lags,
+                fir.lags as f64 / paper::SAMPLE_RATE
+            )
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "\nWhat the reservoir buys, without faults (the paper compares only with the static knee model): {line}{chose}"
+        );
+    }
     let of = |kind: FaultKind| r.by_fault_kind.iter().find(|k| k.kind == kind);
     if let (Some(def), Some(min)) = (of(r.default_fault_kind), of(FaultKind::Minimum)) {
         let _ = writeln!(
@@ -758,6 +807,49 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         r.table2[3].pearson_r
     );
     s
+}
+
+/// " (k samples)" for a baseline that reads a window, nothing for an instantaneous one.
+fn samples_of(lags: usize) -> String {
+    if lags > 1 {
+        format!(" ({lags} samples)")
+    } else {
+        String::new()
+    }
+}
+
+/// Where the 8-joint ESN beats the FIR baseline on NMSE and where it does not, test set
+/// by test set.
+fn esn_against_fir(r: &Report) -> Option<String> {
+    let esn = r.inputs.iter().find(|e| e.joints == 8)?;
+    let fir = r.baselines_by_terrain.iter().find(|b| b.name == "fir")?;
+    let sets = [
+        ("flat", esn.nmse.flat, fir.nmse.flat),
+        ("uphill", esn.nmse.uphill, fir.nmse.uphill),
+        ("downhill", esn.nmse.downhill, fir.nmse.downhill),
+    ];
+    let list = |win: bool| {
+        sets.iter()
+            .filter(|(_, e, f)| (e < f) == win)
+            .map(|(n, e, f)| format!("{n} ({e:.4} vs {f:.4})"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (wins, losses) = (list(true), list(false));
+    Some(match (wins.is_empty(), losses.is_empty()) {
+        (false, true) => format!(
+            "Against a linear filter of the same inputs with {} samples of memory (`fir`), the ESN's NMSE is lower on every test set: {wins}.",
+            fir.lags
+        ),
+        (true, false) => format!(
+            "A linear filter of the same inputs with {} samples of memory (`fir`) beats the ESN on every test set (ESN vs FIR NMSE): {losses}.",
+            fir.lags
+        ),
+        _ => format!(
+            "Against a linear filter of the same inputs with {} samples of memory (`fir`), the ESN's NMSE is lower on {wins}, and higher on {losses} (ESN vs FIR).",
+            fir.lags
+        ),
+    })
 }
 
 /// "1st", "2nd", "3rd", "5th", … for a filter's order in the report's text.

@@ -21,9 +21,10 @@
 
 use serde::Serialize;
 
+use super::baselines::BaselineKind;
 use super::pipeline::{
-    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, pooled_scores,
-    split_point,
+    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
+    pooled_scores, split_point,
 };
 use crate::data::faults::{self, FaultKind, FaultWindow};
 use crate::data::filter::Sos;
@@ -31,7 +32,7 @@ use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
-use crate::esn::{ReadoutKind, ReadoutParams, Rule};
+use crate::esn::{ReadoutKind, Rule};
 use crate::paper;
 
 /// Mean and standard deviation over seeds.
@@ -172,12 +173,27 @@ pub struct TerrainVariantEntry {
 /// A model scored on the no-fault GRF test sets.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelEntry {
-    /// `static_knee`, `linear_8`, `esn` (baselines) or `rls`, `ridge` (readouts).
+    /// `static_knee`, `linear_8`, `fir`, `esn` (baselines) or `rls`, `ridge` (readouts).
     pub name: String,
+    /// Samples of each input a baseline reads (the FIR's chosen window; 1: instantaneous);
+    /// absent for the ESN's entries.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lags: Option<usize>,
     /// MSE (normalised units, all legs), mean over seeds.
     pub mse: f64,
     /// Pearson R, mean over seeds.
     pub pearson_r: f64,
+}
+
+/// A baseline's NMSE per test set (it does not depend on the reservoir's seed).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineTerrainEntry {
+    /// `static_knee`, `linear_8` or `fir`.
+    pub name: String,
+    /// Samples of each input it reads.
+    pub lags: usize,
+    /// NMSE per test set.
+    pub nmse: PerTerrain,
 }
 
 /// §3.2's small network: 15 units, front right leg only, noisy and filtered inputs.
@@ -219,6 +235,8 @@ pub struct Report {
     pub terrain_variants: Vec<TerrainVariantEntry>,
     /// Baselines against the ESN.
     pub baselines: Vec<ModelEntry>,
+    /// The baselines' NMSE per test set (no faults), beside Fig. 3's 8-joint ESN row.
+    pub baselines_by_terrain: Vec<BaselineTerrainEntry>,
     /// RLS against ridge (accuracy; the CLI adds training times).
     pub readouts: Vec<ModelEntry>,
     /// (g) §3.2's small network.
@@ -315,6 +333,8 @@ fn schedule(d: &Dataset, end: usize, faults: Option<FaultKind>) -> Result<Vec<Fa
 struct Trained {
     sensor: SoftSensor,
     flat_end: usize,
+    /// The flat log's training run (inputs after the training faults), for baselines.
+    flat_run: Run,
 }
 
 /// Trains on the flat log (and the terrain readout on all three when `terrain`), with the
@@ -335,28 +355,33 @@ fn train(
         }],
         config,
     )?;
+    let flat_run = runs.remove(0);
     if terrain {
         let washout = config.reservoir.washout;
-        let flat_run = runs.remove(0);
-        let mut parts_runs: Vec<(Run, &Dataset, usize)> = vec![(flat_run, &logs.flat, flat_end)];
+        let mut slopes: Vec<(Run, &Dataset, usize)> = Vec::new();
         for d in [&logs.uphill, &logs.downhill] {
             let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
             let r = sensor.run(d, &schedule(d, end, faults)?)?;
-            parts_runs.push((r, d, end));
+            slopes.push((r, d, end));
         }
-        let parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = parts_runs
-            .iter()
-            .map(|(r, d, end)| {
-                (
-                    r,
-                    d.terrain.as_deref().unwrap_or(&[]),
-                    washout.min(*end)..*end,
-                )
-            })
-            .collect();
+        let parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> =
+            std::iter::once((&flat_run, &logs.flat, flat_end))
+                .chain(slopes.iter().map(|(r, d, end)| (r, *d, *end)))
+                .map(|(r, d, end)| {
+                    (
+                        r,
+                        d.terrain.as_deref().unwrap_or(&[]),
+                        washout.min(end)..end,
+                    )
+                })
+                .collect();
         sensor.train_terrain(&parts)?;
     }
-    Ok(Trained { sensor, flat_end })
+    Ok(Trained {
+        sensor,
+        flat_end,
+        flat_run,
+    })
 }
 
 /// Scored rows of the three GRF test sets: (dataset, first row, end row).
@@ -854,69 +879,57 @@ fn summarize(kind: FaultKind, seeds: &[FaultSeed], targets: &[String]) -> Result
     })
 }
 
-/// A linear map from instantaneous inputs (no reservoir) fitted on the flat training
-/// rows; `per_leg` fits each leg's GRF from that leg's knee torque alone (Sun et al. 2020).
-fn linear_baseline(logs: &Logs, config: &TrainConfig, per_leg: bool) -> Result<(f64, f64)> {
-    let t = train(logs, config, None, false)?;
-    let s = &t.sensor;
+/// A baseline fitted on the flat training rows (no faults), scored on the three test sets.
+struct BaselineResult {
+    kind: BaselineKind,
+    lags: usize,
+    /// Over all three test sets.
+    score: Score,
+    nmse: PerTerrain,
+}
+
+/// Every baseline ([`super::baselines`]) on the 8-joint logs, without faults. They read
+/// the normalised inputs, which do not depend on the reservoir's seed: fitted once.
+fn baselines_healthy(logs: &Logs, config: &TrainConfig) -> Result<Vec<BaselineResult>> {
+    let mut t = train(logs, config, None, false)?;
     let washout = config.reservoir.washout;
-    let ni = s.input_names.len();
-    let nt = s.target_names.len();
-    let params = ReadoutParams::ridge(1e-9);
-    let xin = |d: &Dataset| s.input_norm.transform(&d.inputs);
-    let yin = |d: &Dataset| s.target_norm.transform(&d.targets);
-    let (x, y) = (xin(&logs.flat), yin(&logs.flat));
-    let rows = washout..t.flat_end;
-    let pick = |x: &[f64], cols: &[usize], r: std::ops::Range<usize>| -> Vec<f64> {
-        r.flat_map(|i| cols.iter().map(move |&c| x[i * ni + c]))
-            .collect()
-    };
-    // Per target: which input columns feed it.
-    let cols: Vec<Vec<usize>> = (0..nt)
-        .map(|k| {
-            if per_leg {
-                match legs::classify(&s.target_names[k]).leg {
-                    Some(leg) => legs::channels(&s.input_names, leg, &[Joint::Knee]),
-                    None => Vec::new(),
-                }
-            } else {
-                (0..ni).collect()
-            }
-        })
-        .collect();
-    let maps = cols
-        .iter()
-        .enumerate()
-        .map(|(k, c)| {
-            let yk: Vec<f64> = rows.clone().map(|i| y[i * nt + k]).collect();
-            crate::esn::Readout::fit(&params, &pick(&x, c, rows.clone()), &yk, 1)
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let mut runs = Vec::new();
+    let nt = t.sensor.target_names.len();
+    let fitted = fit_baselines(&t.sensor, &[(&t.flat_run, washout..t.flat_end)])?;
+    let mut tests = Vec::new();
     for (d, from, to) in test_sets(logs, &t, washout) {
-        let (xd, yd) = (xin(d), yin(d));
-        let mut pred = vec![0.0; d.len() * nt];
-        for (k, m) in maps.iter().enumerate() {
-            let p = m.predict(&pick(&xd, &cols[k], 0..d.len()))?;
-            for i in 0..d.len() {
-                pred[i * nt + k] = p[i];
-            }
-        }
-        runs.push((
-            Run {
-                states: vec![],
-                features: vec![],
-                inputs: vec![],
-                prediction: pred,
-                truth: yd,
-            },
-            from,
-            to,
-        ));
+        tests.push((t.sensor.run(d, &[])?, from, to));
     }
-    let parts: Vec<(&Run, usize, usize)> = runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-    let (mse, _, r) = pooled(&parts, nt);
-    Ok((mse, r))
+    fitted
+        .iter()
+        .map(|b| {
+            let runs = tests
+                .iter()
+                .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
+                .collect::<Result<Vec<_>>>()?;
+            let parts: Vec<(&Run, usize, usize)> =
+                runs.iter().map(|(r, a, c)| (r, *a, *c)).collect();
+            let (mse, _, pearson_r) = pooled(&parts, nt);
+            let nmse = |i: usize| pooled(&parts[i..=i], nt).1;
+            Ok(BaselineResult {
+                kind: b.kind,
+                lags: b.window,
+                score: Score { mse, pearson_r },
+                nmse: PerTerrain {
+                    flat: nmse(0),
+                    uphill: nmse(1),
+                    downhill: nmse(2),
+                },
+            })
+        })
+        .collect()
+}
+
+/// The report's name of a baseline (`linear_8`: the 8 instantaneous torques).
+fn baseline_name(kind: BaselineKind) -> &'static str {
+    match kind {
+        BaselineKind::Linear => "linear_8",
+        k => k.name(),
+    }
 }
 
 const SMALL_UNITS: usize = paper::REAL_ROBOT_UNITS;
@@ -976,6 +989,7 @@ fn model_entry(name: &str, scores: impl Iterator<Item = Score> + Clone) -> Model
     let of = |f: fn(&Score) -> f64| Stat::of(&scores.clone().map(|s| f(&s)).collect::<Vec<_>>());
     ModelEntry {
         name: name.into(),
+        lags: None,
         mse: of(|s| s.mse).mean,
         pearson_r: of(|s| s.pearson_r).mean,
     }
@@ -1090,8 +1104,16 @@ pub fn reproduce(
     }
     // (e) baselines do not depend on the seed.
     let config = TrainConfig::default();
-    let static_knee = Score::from(linear_baseline(&l8, &config, true)?);
-    let linear_8 = Score::from(linear_baseline(&l8, &config, false)?);
+    let baselines = baselines_healthy(&l8, &config)?;
+    let baseline_entry = |kind: BaselineKind| {
+        baselines
+            .iter()
+            .find(|b| b.kind == kind)
+            .map(|b| ModelEntry {
+                lags: Some(b.lags),
+                ..model_entry(baseline_name(kind), std::iter::once(b.score))
+            })
+    };
     let esn = || models.iter().map(|m| m.rls);
     let small = model_entry("small", models.iter().map(|m| m.small));
     // Mean (or sample SD) over seeds, terrain by terrain.
@@ -1164,11 +1186,23 @@ pub fn reproduce(
         default_fault_kind: FaultKind::default(),
         figures,
         by_fault_kind,
-        baselines: vec![
-            model_entry("static_knee", std::iter::once(static_knee)),
-            model_entry("linear_8", std::iter::once(linear_8)),
-            model_entry("esn", esn()),
-        ],
+        baselines: [
+            BaselineKind::StaticKnee,
+            BaselineKind::Linear,
+            BaselineKind::Fir,
+        ]
+        .into_iter()
+        .filter_map(baseline_entry)
+        .chain(std::iter::once(model_entry("esn", esn())))
+        .collect(),
+        baselines_by_terrain: baselines
+            .iter()
+            .map(|b| BaselineTerrainEntry {
+                name: baseline_name(b.kind).into(),
+                lags: b.lags,
+                nmse: b.nmse.clone(),
+            })
+            .collect(),
         readouts: vec![
             model_entry("rls", esn()),
             model_entry("ridge", models.iter().map(|m| m.ridge)),
