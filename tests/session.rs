@@ -339,3 +339,45 @@ fn a_model_trained_with_faults_records_them_and_its_import_shows_them() {
         echoleg::experiments::model::load("again.json", &fresh.export_model().unwrap()).unwrap();
     assert_eq!(sensor.training_faults, TrainingFaults::None);
 }
+
+#[test]
+fn each_file_is_scored_beside_the_baselines_until_a_model_is_imported() {
+    let mut s = trained();
+    let healthy = s.evaluate().unwrap();
+    for f in &healthy.files {
+        let b = &f.scores.baselines;
+        let fir = b.fir.as_ref().unwrap();
+        assert_eq!(fir.targets.len(), 2, "{}", f.name);
+        assert!(b.linear.is_some() && b.static_knee.is_some(), "{}", f.name);
+        assert!(fir.nmse.is_finite());
+    }
+    // A broken sensor reaches the baselines too: they read the same faulty inputs.
+    let e = s
+        .set_faults(vec![FaultWindow {
+            channels: vec![0],
+            start: 0,
+            end: 1500,
+            kind: FaultKind::Zero,
+            seed: 0,
+        }])
+        .unwrap();
+    let nmse = |e: &echoleg::experiments::session::Evaluation| {
+        e.files[1].scores.baselines.linear.as_ref().unwrap().nmse
+    };
+    assert!(
+        nmse(&e) > nmse(&healthy),
+        "{} vs {}",
+        nmse(&e),
+        nmse(&healthy)
+    );
+    // An imported model brings no training rows: no baselines to compare with.
+    let text = s.export_model().unwrap();
+    let mut fresh = trained();
+    let imported = fresh.import_model("m.json", &text).unwrap();
+    assert!(
+        imported
+            .files
+            .iter()
+            .all(|f| f.scores.baselines.fir.is_none())
+    );
+}

@@ -4,10 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::baselines::Baseline;
 use super::model;
 use super::pipeline::{
     EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TrainConfig, TrainPart,
-    classify_terrain_from, pooled_scores, split_point,
+    classify_terrain_from, fit_baselines, pooled_scores, score_baselines, split_point,
 };
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
@@ -150,6 +151,10 @@ pub struct Session {
     scores: Option<Evaluation>,
     /// The model stepped live on the page's simulated robot, if started.
     live: Option<LiveSensor>,
+    /// Models without a reservoir fitted on the rows the GRF readout learned (with the
+    /// same training faults), scored beside it; none after a model import, whose
+    /// training rows and faults the session did not see.
+    baselines: Vec<Baseline>,
 }
 
 impl Session {
@@ -433,6 +438,12 @@ impl Session {
         if labels.len() >= 2 {
             sensor.train_terrain(&terrain_parts)?;
         }
+        let learned: Vec<(&Run, std::ops::Range<usize>)> = harvested
+            .iter()
+            .filter(|h| h.train_end > 0)
+            .map(|h| (&h.run, washout.min(h.train_end)..h.train_end))
+            .collect();
+        self.baselines = fit_baselines(&sensor, &learned)?;
         self.sensor = Some(sensor);
         self.harvested = harvested;
         self.live = None;
@@ -528,7 +539,9 @@ impl Session {
             } else {
                 washout
             };
-            let scores = sensor.score(&h.data.name, &h.run, from, h.data.len());
+            let mut scores = sensor.score(&h.data.name, &h.run, from, h.data.len());
+            scores.baselines =
+                score_baselines(sensor, &self.baselines, &h.run, from, h.data.len())?;
             scored.push((&h.run, from.min(h.data.len()), h.data.len()));
             let mut terrain_accuracy = None;
             if let (Some(_), Some(labels)) = (&sensor.terrain, &h.data.terrain) {
@@ -721,6 +734,7 @@ impl Session {
         self.mapping = mapping;
         self.sensor = Some(sensor);
         self.harvested = harvested;
+        self.baselines.clear();
         self.live = None;
         self.faults.clear();
         self.rescore()

@@ -42,6 +42,10 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   assert.match(await page.getByTestId('confusion-matrix').textContent(), /Accuracy \d/);
   for (const l of LEGS) assert.ok(await page.getByTestId(`grf-plot-${l}`).locator('canvas').count() > 0);
   assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
+  // Every file's scores have the baselines beside them, the FIR with its window.
+  const rows = page.locator('#file-metrics tr');
+  assert.equal(await rows.count(), 4);
+  for (let i = 1; i < 4; i++) assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}/);
   await page.screenshot({ path: join(shots, 'trained.png') });
   await page.screenshot({ path: join(shots, 'trained-full.png'), fullPage: true });
   assert.deepEqual(errors, []);

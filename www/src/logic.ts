@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { Channel, FaultKindName, FaultWindow, Joint, Leg, ViewData } from './protocol';
+import type { BaselineScores, Channel, FaultKindName, FaultWindow, Joint, Leg, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -87,6 +87,17 @@ export function legTargets(targetNames: string[], channelOf: ChannelOf): Record<
 /** A metric as text: 3 decimals, or "—" when undefined. */
 export function fmt(x: number | null | undefined, digits = 3): string {
   return x === null || x === undefined || !Number.isFinite(x) ? '—' : x.toFixed(digits);
+}
+
+/** The baselines' NMSE of one file, one line each as the metrics table shows them ("FIR 0.0312 (10 samples)", "linear 0.1204", "static knee 0.2100"), or "—" when none was fitted. */
+export function baselineSummary(b: BaselineScores | undefined): string {
+  const parts: string[] = [];
+  const named: [string, keyof BaselineScores][] = [['FIR', 'fir'], ['linear', 'linear'], ['static knee', 'static_knee']];
+  for (const [label, key] of named) {
+    const s = b?.[key];
+    if (s) parts.push(`${label} ${fmt(s.nmse, 4)}${s.lags > 1 ? ` (${s.lags} samples)` : ''}`);
+  }
+  return parts.length ? parts.join('\n') : '—';
 }
 
 /**

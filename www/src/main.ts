@@ -11,6 +11,7 @@ import {
   JOINTS,
   LEGS,
   faultWindows,
+  baselineSummary,
   describeFaults,
   liveFaults,
   fmt,
@@ -797,19 +798,23 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
   const ft = $('file-metrics');
   ft.replaceChildren();
   const h = document.createElement('tr');
-  for (const c of ['File', 'Scored samples', 'MSE', 'NMSE', 'R', 'Terrain accuracy']) {
+  for (const c of ['File', 'Scored samples', 'MSE', 'NMSE', 'R', 'vs baselines (NMSE)', 'Terrain accuracy']) {
     const th = document.createElement('th');
     th.textContent = c;
+    if (c.startsWith('vs baselines')) th.title = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque. Lower NMSE is better.";
     h.append(th);
   }
   ft.append(h);
   for (const f of ev?.files ?? []) {
     const tr = document.createElement('tr');
-    for (const c of [f.name + (f.scored_from > 0 && snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), String(f.scores.samples), fmt(f.scores.mse, 4), fmt(f.scores.nmse, 4), fmt(f.scores.pearson_r), f.terrain_accuracy === null ? '—' : `${(f.terrain_accuracy * 100).toFixed(1)} %`]) {
+    const cells = [f.name + (f.scored_from > 0 && snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), String(f.scores.samples), fmt(f.scores.mse, 4), fmt(f.scores.nmse, 4), fmt(f.scores.pearson_r), baselineSummary(f.scores.baselines), f.terrain_accuracy === null ? '—' : `${(f.terrain_accuracy * 100).toFixed(1)} %`];
+    cells.forEach((c, k) => {
       const cell = document.createElement('td');
       cell.textContent = c;
+      // The baselines' cell: one line per baseline, each kept whole.
+      if (k === 5) cell.className = 'lines';
       tr.append(cell);
-    }
+    });
     ft.append(tr);
   }
 

@@ -118,11 +118,28 @@ export interface Scores {
   below_zero_threshold: number | null;
 }
 
+/** A model without a reservoir scored on the same rows (the core's `BaselineScore`). */
+export interface BaselineScore {
+  /** Samples of each input it reads (1: instantaneous). */
+  lags: number;
+  mse: number;
+  nmse: number;
+  pearson_r: number;
+  targets: Scores[];
+}
+
+/** Each baseline's scores, where it was fitted (none after a model import). */
+export interface BaselineScores {
+  fir?: BaselineScore;
+  linear?: BaselineScore;
+  static_knee?: BaselineScore;
+}
+
 /** Scores of one file. */
 export interface FileResult {
   name: string;
   scored_from: number;
-  scores: { name: string; samples: number; mse: number; nmse: number; pearson_r: number; targets: Scores[] };
+  scores: { name: string; samples: number; mse: number; nmse: number; pearson_r: number; targets: Scores[]; baselines: BaselineScores };
   terrain_accuracy: number | null;
 }
 

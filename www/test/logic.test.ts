@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
+import { baselineSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
 import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -98,5 +98,15 @@ describe('pickBuild', () => {
     expect(pickBuild(urls, true)).toEqual({ build: 'relaxed', url: 'r.wasm' });
     expect(pickBuild(urls, false)).toEqual({ build: 'strict', url: 's.wasm' });
     expect(pickBuild({ strict: 's.wasm', relaxed: null }, true)).toEqual({ build: 'strict', url: 's.wasm' });
+  });
+});
+
+describe('baselineSummary', () => {
+  const score = (nmse: number, lags: number) => ({ lags, nmse, mse: 0, pearson_r: 0, targets: [] });
+  it('lists the fitted baselines with the FIR window, or a dash', () => {
+    expect(baselineSummary({ fir: score(0.03125, 10), linear: score(0.12, 1) })).toBe('FIR 0.0313 (10 samples)\nlinear 0.1200');
+    expect(baselineSummary({ static_knee: score(0.2, 1) })).toBe('static knee 0.2000');
+    expect(baselineSummary({})).toBe('—');
+    expect(baselineSummary(undefined)).toBe('—');
   });
 });
