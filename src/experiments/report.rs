@@ -619,6 +619,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     if let Some(line) = esn_against_fir(r) {
         let _ = writeln!(s, "{line}\n");
     }
+    esn_variants_section(&mut s, r);
 
     let _ = writeln!(
         s,
@@ -816,6 +817,41 @@ fn samples_of(lags: usize) -> String {
     } else {
         String::new()
     }
+}
+
+/// The ESN's variants against the FIR baseline, test set by test set.
+fn esn_variants_section(s: &mut String, r: &Report) {
+    let Some(fir) = r.baselines_by_terrain.iter().find(|b| b.name == "fir") else {
+        return;
+    };
+    let _ = writeln!(
+        s,
+        "### Changes to the ESN against the FIR baseline (NMSE, no faults, 8 joints)\n\nEach row changes one thing of Table 1's network, the same for every seed; the test sets never choose anything. ✔ marks a test set where the variant's mean NMSE is below the FIR's (`fir`, {} samples: {:.4} / {:.4} / {:.4}).\n",
+        fir.lags, fir.nmse.flat, fir.nmse.uphill, fir.nmse.downhill
+    );
+    let _ = writeln!(
+        s,
+        "| variant | what changes | flat | uphill | downhill |\n|---|---|---|---|---|"
+    );
+    let mark = |v: f64, f: f64| if v < f { "✔ " } else { "" };
+    for v in &r.esn_variants {
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {}{:.4} ± {:.4} | {}{:.4} ± {:.4} | {}{:.4} ± {:.4} |",
+            v.name,
+            v.description,
+            mark(v.nmse.flat, fir.nmse.flat),
+            v.nmse.flat,
+            v.nmse_std.flat,
+            mark(v.nmse.uphill, fir.nmse.uphill),
+            v.nmse.uphill,
+            v.nmse_std.uphill,
+            mark(v.nmse.downhill, fir.nmse.downhill),
+            v.nmse.downhill,
+            v.nmse_std.downhill
+        );
+    }
+    let _ = writeln!(s);
 }
 
 /// Where the 8-joint ESN beats the FIR baseline on NMSE and where it does not, test set

@@ -170,6 +170,20 @@ pub struct TerrainVariantEntry {
     pub confusion: Vec<Vec<usize>>,
 }
 
+/// One change to the ESN within the paper's frame, scored against the FIR baseline: NMSE
+/// per test set without faults (8 joints), mean and sd over seeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EsnVariantEntry {
+    /// Short name.
+    pub name: String,
+    /// What changes against Table 1, and why it might buy memory a linear filter lacks.
+    pub description: String,
+    /// NMSE per test set, mean over seeds.
+    pub nmse: PerTerrain,
+    /// sd over seeds.
+    pub nmse_std: PerTerrain,
+}
+
 /// A model scored on the no-fault GRF test sets.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelEntry {
@@ -237,6 +251,9 @@ pub struct Report {
     pub baselines: Vec<ModelEntry>,
     /// The baselines' NMSE per test set (no faults), beside Fig. 3's 8-joint ESN row.
     pub baselines_by_terrain: Vec<BaselineTerrainEntry>,
+    /// Changes to the ESN against the FIR baseline (no faults, 8 joints); the first is
+    /// Table 1's network (Fig. 3's 8-joint row).
+    pub esn_variants: Vec<EsnVariantEntry>,
     /// RLS against ridge (accuracy; the CLI adds training times).
     pub readouts: Vec<ModelEntry>,
     /// (g) §3.2's small network.
@@ -503,6 +520,74 @@ fn terrain_accuracy(
         filtered: filtered_all,
         target: target_all,
     })
+}
+
+/// A change to Table 1's network, to find what memory the reservoir lacks against a
+/// linear filter (the paper's first).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum EsnVariant {
+    Paper,
+    DirectInputs,
+    SlowLeak,
+    FastLeak,
+    InputScalingHalf,
+    InputScalingDouble,
+    Ridge,
+}
+
+impl EsnVariant {
+    const ALL: [EsnVariant; 7] = [
+        EsnVariant::Paper,
+        EsnVariant::DirectInputs,
+        EsnVariant::SlowLeak,
+        EsnVariant::FastLeak,
+        EsnVariant::InputScalingHalf,
+        EsnVariant::InputScalingDouble,
+        EsnVariant::Ridge,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            EsnVariant::Paper => "paper",
+            EsnVariant::DirectInputs => "direct_inputs",
+            EsnVariant::SlowLeak => "leak_0.1",
+            EsnVariant::FastLeak => "leak_0.6",
+            EsnVariant::InputScalingHalf => "input_scaling_0.5",
+            EsnVariant::InputScalingDouble => "input_scaling_2",
+            EsnVariant::Ridge => "ridge",
+        }
+    }
+
+    fn description(self) -> &'static str {
+        match self {
+            EsnVariant::Paper => "Table 1's network",
+            EsnVariant::DirectInputs => {
+                "the normalised inputs beside the states at the readout: the FIR's instantaneous term, which the reservoir only passes through tanh"
+            }
+            EsnVariant::SlowLeak => "leak rate 0.1 instead of 0.3: longer memory, slower states",
+            EsnVariant::FastLeak => "leak rate 0.6: shorter memory, states that follow the torques",
+            EsnVariant::InputScalingHalf => {
+                "input weights halved: states nearer tanh's linear range, more linear memory"
+            }
+            EsnVariant::InputScalingDouble => "input weights doubled: more nonlinear states",
+            EsnVariant::Ridge => "the readout by ridge (β = 1e-6) instead of RLS",
+        }
+    }
+
+    fn apply(self, config: &TrainConfig) -> TrainConfig {
+        let mut c = config.clone();
+        let r = &mut c.reservoir;
+        match self {
+            EsnVariant::Paper => {}
+            EsnVariant::DirectInputs => c.readout.direct_inputs = true,
+            EsnVariant::SlowLeak => r.leak_rate = 0.1,
+            EsnVariant::FastLeak => r.leak_rate = 0.6,
+            EsnVariant::InputScalingHalf => r.input_scaling *= 0.5,
+            EsnVariant::InputScalingDouble => r.input_scaling *= 2.0,
+            EsnVariant::Ridge => c.readout.rule = Rule::of(ReadoutKind::Ridge),
+        }
+        c
+    }
 }
 
 /// How the terrain readout is trained and decided (the paper's first).
@@ -1072,6 +1157,12 @@ pub fn reproduce(
     let mut variants: Vec<Vec<Confusion>> =
         TerrainVariant::ALL.iter().map(|_| Vec::new()).collect();
     let mut models: Vec<ModelsSeed> = Vec::new();
+    let mut esn_variants: Vec<Vec<PerTerrain>> =
+        EsnVariant::ALL.iter().map(|_| Vec::new()).collect();
+    let eight = joint_sets
+        .iter()
+        .position(|&(joints, _)| joints == 8)
+        .ok_or_else(|| Error::Internal("no 8-joint input set".into()))?;
 
     for (k, &seed) in seed_list.iter().enumerate() {
         let mut config = TrainConfig::default();
@@ -1080,6 +1171,15 @@ pub fn reproduce(
         // (a) inputs 12 / 8 / 4, no faults.
         for ((_, logs), out) in joint_sets.iter().zip(inputs.iter_mut()) {
             out.push(inputs_seed(logs, &config)?);
+        }
+        // The ESN's variants against the FIR (8 joints; the paper's is Fig. 3's row).
+        for (v, out) in EsnVariant::ALL.into_iter().zip(esn_variants.iter_mut()) {
+            out.push(match v {
+                EsnVariant::Paper => inputs[eight].last().cloned().ok_or_else(|| {
+                    Error::Internal("no 8-joint Fig. 3 result for this seed".into())
+                })?,
+                _ => inputs_seed(&l8, &v.apply(&config))?,
+            });
         }
         // Table 2, Fig. 6, Fig. 7, terrain: 8 joints, for every fault kind.
         let mut plain = train(&l8, &config, None, true)?;
@@ -1195,6 +1295,16 @@ pub fn reproduce(
         .filter_map(baseline_entry)
         .chain(std::iter::once(model_entry("esn", esn())))
         .collect(),
+        esn_variants: EsnVariant::ALL
+            .into_iter()
+            .zip(&esn_variants)
+            .map(|(v, seeds)| EsnVariantEntry {
+                name: v.name().into(),
+                description: v.description().into(),
+                nmse: per(seeds, false),
+                nmse_std: per(seeds, true),
+            })
+            .collect(),
         baselines_by_terrain: baselines
             .iter()
             .map(|b| BaselineTerrainEntry {
