@@ -778,9 +778,28 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         } else {
             String::new()
         };
+        let validated = r
+            .esn_variants
+            .iter()
+            .find(|v| v.name == "validated")
+            .map(|v| {
+                let beats = [
+                    v.nmse.flat < fir.nmse.flat,
+                    v.nmse.uphill < fir.nmse.uphill,
+                    v.nmse.downhill < fir.nmse.downhill,
+                ]
+                .iter()
+                .filter(|b| **b)
+                .count();
+                format!(
+                    " With its leak rate and direct inputs chosen on the flat training part's validation rows (`validated` in Fig. 3's section), the ESN beats the FIR on {beats} of 3 test sets ({:.4} / {:.4} / {:.4}).",
+                    v.nmse.flat, v.nmse.uphill, v.nmse.downhill
+                )
+            })
+            .unwrap_or_default();
         let _ = writeln!(
             s,
-            "\nWhat the reservoir buys, without faults (the paper compares only with the static knee model): {line}{chose}"
+            "\nWhat the reservoir buys, without faults (the paper compares only with the static knee model): {line}{chose}{validated}"
         );
     }
     let of = |kind: FaultKind| r.by_fault_kind.iter().find(|k| k.kind == kind);
@@ -850,6 +869,21 @@ fn esn_variants_section(s: &mut String, r: &Report) {
             v.nmse.downhill,
             v.nmse_std.downhill
         );
+    }
+    for v in r.esn_variants.iter().filter(|v| !v.chosen.is_empty()) {
+        // Each choice once, with how many seeds made it, in the order first made.
+        let mut counts: Vec<(&str, usize)> = Vec::new();
+        for c in &v.chosen {
+            match counts.iter_mut().find(|(n, _)| n == c) {
+                Some((_, k)) => *k += 1,
+                None => counts.push((c, 1)),
+            }
+        }
+        let said: Vec<String> = counts
+            .iter()
+            .map(|(c, k)| format!("{c} ({k} of {} seeds)", v.chosen.len()))
+            .collect();
+        let _ = writeln!(s, "\n`{}` chose {}.", v.name, said.join(", "));
     }
     let _ = writeln!(s);
 }

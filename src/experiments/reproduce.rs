@@ -182,6 +182,9 @@ pub struct EsnVariantEntry {
     pub nmse: PerTerrain,
     /// sd over seeds.
     pub nmse_std: PerTerrain,
+    /// What each seed chose, for a variant chosen on validation rows (empty otherwise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub chosen: Vec<String>,
 }
 
 /// A model scored on the no-fault GRF test sets.
@@ -533,10 +536,38 @@ enum EsnVariant {
     InputScalingHalf,
     InputScalingDouble,
     Ridge,
+    Validated,
+}
+
+/// The leak rates the validated variant chooses from (Table 1's first).
+const VALIDATED_LEAKS: [f64; 3] = [0.3, 0.6, 1.0];
+
+/// The leak rate and direct inputs with the least NMSE on the last 1 − TRAIN_SPLIT of the
+/// flat training rows, trained on the rows before them (the test sets choose nothing), and
+/// a name for the choice.
+fn validated_config(logs: &Logs, config: &TrainConfig) -> Result<(TrainConfig, String)> {
+    let flat_end = split_point(logs.flat.len(), paper::TRAIN_SPLIT)?;
+    let cut = split_point(flat_end, paper::TRAIN_SPLIT)?;
+    let mut best: Option<(f64, TrainConfig, String)> = None;
+    for leak in VALIDATED_LEAKS {
+        for direct in [false, true] {
+            let mut c = config.clone();
+            c.reservoir.leak_rate = leak;
+            c.readout.direct_inputs = direct;
+            let (sensor, run) = SoftSensor::train(&logs.flat, cut, &c, &[])?;
+            let nmse = sensor.score("validation", &run, cut, flat_end).nmse;
+            if best.as_ref().is_none_or(|(b, _, _)| nmse < *b) {
+                let name = format!("leak {leak}{}", if direct { " + inputs" } else { "" });
+                best = Some((nmse, c, name));
+            }
+        }
+    }
+    best.map(|(_, c, name)| (c, name))
+        .ok_or_else(|| Error::Internal("no validated configuration was tried".into()))
 }
 
 impl EsnVariant {
-    const ALL: [EsnVariant; 7] = [
+    const ALL: [EsnVariant; 8] = [
         EsnVariant::Paper,
         EsnVariant::DirectInputs,
         EsnVariant::SlowLeak,
@@ -544,6 +575,7 @@ impl EsnVariant {
         EsnVariant::InputScalingHalf,
         EsnVariant::InputScalingDouble,
         EsnVariant::Ridge,
+        EsnVariant::Validated,
     ];
 
     fn name(self) -> &'static str {
@@ -555,6 +587,7 @@ impl EsnVariant {
             EsnVariant::InputScalingHalf => "input_scaling_0.5",
             EsnVariant::InputScalingDouble => "input_scaling_2",
             EsnVariant::Ridge => "ridge",
+            EsnVariant::Validated => "validated",
         }
     }
 
@@ -571,6 +604,9 @@ impl EsnVariant {
             }
             EsnVariant::InputScalingDouble => "input weights doubled: more nonlinear states",
             EsnVariant::Ridge => "the readout by ridge (β = 1e-6) instead of RLS",
+            EsnVariant::Validated => {
+                "leak rate (0.3, 0.6 or 1) and direct inputs (off or on) chosen per seed on the last 20 % of the flat training rows, as the FIR's window is"
+            }
         }
     }
 
@@ -585,6 +621,8 @@ impl EsnVariant {
             EsnVariant::InputScalingHalf => r.input_scaling *= 0.5,
             EsnVariant::InputScalingDouble => r.input_scaling *= 2.0,
             EsnVariant::Ridge => c.readout.rule = Rule::of(ReadoutKind::Ridge),
+            // Chosen from the data: see `validated_config`.
+            EsnVariant::Validated => {}
         }
         c
     }
@@ -1159,6 +1197,7 @@ pub fn reproduce(
     let mut models: Vec<ModelsSeed> = Vec::new();
     let mut esn_variants: Vec<Vec<PerTerrain>> =
         EsnVariant::ALL.iter().map(|_| Vec::new()).collect();
+    let mut chosen: Vec<String> = Vec::new();
     let eight = joint_sets
         .iter()
         .position(|&(joints, _)| joints == 8)
@@ -1178,6 +1217,11 @@ pub fn reproduce(
                 EsnVariant::Paper => inputs[eight].last().cloned().ok_or_else(|| {
                     Error::Internal("no 8-joint Fig. 3 result for this seed".into())
                 })?,
+                EsnVariant::Validated => {
+                    let (c, name) = validated_config(&l8, &config)?;
+                    chosen.push(name);
+                    inputs_seed(&l8, &c)?
+                }
                 _ => inputs_seed(&l8, &v.apply(&config))?,
             });
         }
@@ -1303,6 +1347,11 @@ pub fn reproduce(
                 description: v.description().into(),
                 nmse: per(seeds, false),
                 nmse_std: per(seeds, true),
+                chosen: if v == EsnVariant::Validated {
+                    chosen.clone()
+                } else {
+                    Vec::new()
+                },
             })
             .collect(),
         baselines_by_terrain: baselines
