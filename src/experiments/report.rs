@@ -484,6 +484,62 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
             p.1
         );
     }
+    if !r.baselines_table2.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nThe baselines on the same rows, trained with the same faults (they do not depend on the seed):\n\n| model | train with faults | test with faults | MSE | R |\n|---|---|---|---|---|"
+        );
+        for b in &r.baselines_table2 {
+            let yn = |v: bool| if v { "yes" } else { "no" };
+            let _ = writeln!(
+                s,
+                "| `{}`{} | {} | {} | {:.4} | {:.3} |",
+                b.name,
+                samples_of(b.lags),
+                yn(b.train_faults),
+                yn(b.test_faults),
+                b.mse,
+                b.pearson_r
+            );
+        }
+        // Case by case, where the ESN's mean MSE is below the FIR's.
+        let yn = |v: bool| if v { "with" } else { "without" };
+        let (mut wins, mut losses) = (Vec::new(), Vec::new());
+        for e in &r.table2 {
+            let fir = r.baselines_table2.iter().find(|b| {
+                b.name == "fir"
+                    && b.train_faults == e.train_faults
+                    && b.test_faults == e.test_faults
+            });
+            if let Some(f) = fir {
+                let case = format!(
+                    "trained {} faults, tested {} ({:.4} vs {:.4})",
+                    yn(e.train_faults),
+                    yn(e.test_faults),
+                    e.mse_mean,
+                    f.mse
+                );
+                if e.mse_mean < f.mse {
+                    wins.push(case)
+                } else {
+                    losses.push(case)
+                }
+            }
+        }
+        let list = |v: &[String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join("; ")
+            }
+        };
+        let _ = writeln!(
+            s,
+            "\nThe ESN's MSE (ESN vs FIR) is lower than the FIR's when {}, and not when {}.",
+            list(&wins),
+            list(&losses)
+        );
+    }
     let _ = writeln!(s, "\n![FR GRF under the fault](results-fig4-5.svg)\n");
 
     let _ = writeln!(

@@ -202,6 +202,24 @@ pub struct ModelEntry {
     pub pearson_r: f64,
 }
 
+/// Table 2 for one baseline: trained on the same rows as the ESN, with or without the
+/// same training faults, scored over the same fault windows (default fault kind).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineTable2Entry {
+    /// `static_knee`, `linear_8` or `fir`.
+    pub name: String,
+    /// Samples of each input it reads.
+    pub lags: usize,
+    /// Trained with the paper's fault schedule.
+    pub train_faults: bool,
+    /// FR fault in the test windows.
+    pub test_faults: bool,
+    /// MSE over the fault windows.
+    pub mse: f64,
+    /// Pearson R over the fault windows.
+    pub pearson_r: f64,
+}
+
 /// A baseline's NMSE per test set (it does not depend on the reservoir's seed).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BaselineTerrainEntry {
@@ -252,6 +270,8 @@ pub struct Report {
     pub terrain_variants: Vec<TerrainVariantEntry>,
     /// Baselines against the ESN.
     pub baselines: Vec<ModelEntry>,
+    /// Table 2's four cases for each baseline (default fault kind).
+    pub baselines_table2: Vec<BaselineTable2Entry>,
     /// The baselines' NMSE per test set (no faults), beside Fig. 3's 8-joint ESN row.
     pub baselines_by_terrain: Vec<BaselineTerrainEntry>,
     /// Changes to the ESN against the FIR baseline (no faults, 8 joints); the first is
@@ -1047,6 +1067,45 @@ fn baselines_healthy(logs: &Logs, config: &TrainConfig) -> Result<Vec<BaselineRe
         .collect()
 }
 
+/// Table 2 for the baselines: fitted on the flat training rows of a network trained
+/// without and with the default kind's training faults (their inputs, so the same faults),
+/// scored over the same FR fault windows as the ESN. Seed-independent: fitted once.
+fn baselines_table2(
+    logs: &Logs,
+    config: &TrainConfig,
+    fr: &FrontRight,
+) -> Result<Vec<BaselineTable2Entry>> {
+    let washout = config.reservoir.washout;
+    let kind = FaultKind::default();
+    let mut out = Vec::new();
+    for train_faults in [false, true] {
+        let mut t = train(logs, config, train_faults.then_some(kind), false)?;
+        let nt = t.sensor.target_names.len();
+        let fitted = fit_baselines(&t.sensor, &[(&t.flat_run, washout..t.flat_end)])?;
+        for (test_faults, fault) in [(false, &[][..]), (true, &fr.both[..])] {
+            let runs = fault_runs(&mut t, logs, washout, fault, kind)?;
+            for b in &fitted {
+                let own = runs
+                    .iter()
+                    .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
+                    .collect::<Result<Vec<_>>>()?;
+                let parts: Vec<(&Run, usize, usize)> =
+                    own.iter().map(|(r, a, c)| (r, *a, *c)).collect();
+                let (mse, _, pearson_r) = pooled(&parts, nt);
+                out.push(BaselineTable2Entry {
+                    name: baseline_name(b.kind).into(),
+                    lags: b.window,
+                    train_faults,
+                    test_faults,
+                    mse,
+                    pearson_r,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// The report's name of a baseline (`linear_8`: the 8 instantaneous torques).
 fn baseline_name(kind: BaselineKind) -> &'static str {
     match kind {
@@ -1249,6 +1308,7 @@ pub fn reproduce(
     // (e) baselines do not depend on the seed.
     let config = TrainConfig::default();
     let baselines = baselines_healthy(&l8, &config)?;
+    let baselines_table2 = baselines_table2(&l8, &config, &fr)?;
     let baseline_entry = |kind: BaselineKind| {
         baselines
             .iter()
@@ -1339,6 +1399,7 @@ pub fn reproduce(
         .filter_map(baseline_entry)
         .chain(std::iter::once(model_entry("esn", esn())))
         .collect(),
+        baselines_table2,
         esn_variants: EsnVariant::ALL
             .into_iter()
             .zip(&esn_variants)
