@@ -21,7 +21,7 @@
 
 use serde::Serialize;
 
-use super::baselines::BaselineKind;
+use super::baselines::{Baseline, BaselineKind};
 use super::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
     pooled_scores, split_point,
@@ -448,8 +448,7 @@ fn healthy(t: &mut Trained, logs: &Logs, washout: usize) -> Result<(f64, f64)> {
     for (d, from, to) in test_sets(logs, t, washout) {
         runs.push((t.sensor.run(d, &[])?, from, to));
     }
-    let parts: Vec<(&Run, usize, usize)> = runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-    let (mse, _, r) = pooled(&parts, nt);
+    let (mse, _, r) = pooled(&as_parts(&runs), nt);
     Ok((mse, r))
 }
 
@@ -895,8 +894,7 @@ fn fault_seed(
         let nt = t.sensor.target_names.len();
         for (fi, fault) in [&[][..], &fr.both[..]].into_iter().enumerate() {
             let runs = fault_runs(t, logs, washout, fault, kind)?;
-            let parts: Vec<(&Run, usize, usize)> =
-                runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+            let parts = as_parts(&runs);
             let (mse, _, r) = pooled(&parts, nt);
             table2[ti][fi] = (mse, r);
             if fi == 0 {
@@ -927,9 +925,7 @@ fn fault_seed(
         }
         for (ki, fault) in [&fr.hip2, &fr.knee, &fr.both].into_iter().enumerate() {
             let runs = fault_runs(t, logs, washout, fault, kind)?;
-            let parts: Vec<(&Run, usize, usize)> =
-                runs.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-            fig7[ti][ki] = pooled(&parts, nt).1;
+            fig7[ti][ki] = pooled(&as_parts(&runs), nt).1;
         }
     }
     let terrain = [
@@ -1045,12 +1041,8 @@ fn baselines_healthy(logs: &Logs, config: &TrainConfig) -> Result<Vec<BaselineRe
     fitted
         .iter()
         .map(|b| {
-            let runs = tests
-                .iter()
-                .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
-                .collect::<Result<Vec<_>>>()?;
-            let parts: Vec<(&Run, usize, usize)> =
-                runs.iter().map(|(r, a, c)| (r, *a, *c)).collect();
+            let runs = baseline_runs(b, &tests)?;
+            let parts = as_parts(&runs);
             let (mse, _, pearson_r) = pooled(&parts, nt);
             let nmse = |i: usize| pooled(&parts[i..=i], nt).1;
             Ok(BaselineResult {
@@ -1065,6 +1057,18 @@ fn baselines_healthy(logs: &Logs, config: &TrainConfig) -> Result<Vec<BaselineRe
             })
         })
         .collect()
+}
+
+/// The baseline's predictions of the ESN's scored runs, over the same rows.
+fn baseline_runs(b: &Baseline, runs: &[(Run, usize, usize)]) -> Result<Vec<(Run, usize, usize)>> {
+    runs.iter()
+        .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
+        .collect()
+}
+
+/// Scored runs as [`pooled`] takes them.
+fn as_parts(runs: &[(Run, usize, usize)]) -> Vec<(&Run, usize, usize)> {
+    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect()
 }
 
 /// Table 2 for the baselines: fitted on the flat training rows of a network trained
@@ -1085,13 +1089,8 @@ fn baselines_table2(
         for (test_faults, fault) in [(false, &[][..]), (true, &fr.both[..])] {
             let runs = fault_runs(&mut t, logs, washout, fault, kind)?;
             for b in &fitted {
-                let own = runs
-                    .iter()
-                    .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
-                    .collect::<Result<Vec<_>>>()?;
-                let parts: Vec<(&Run, usize, usize)> =
-                    own.iter().map(|(r, a, c)| (r, *a, *c)).collect();
-                let (mse, _, pearson_r) = pooled(&parts, nt);
+                let own = baseline_runs(b, &runs)?;
+                let (mse, _, pearson_r) = pooled(&as_parts(&own), nt);
                 out.push(BaselineTable2Entry {
                     name: baseline_name(b.kind).into(),
                     lags: b.window,
