@@ -8,6 +8,17 @@ use common::{log, trained};
 use echoleg::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use echoleg::experiments::session::Session;
 
+/// Input 0's sensor reads zero over samples `start .. end`.
+fn zero_on_input_0(start: usize, end: usize) -> FaultWindow {
+    FaultWindow {
+        channels: vec![0],
+        start,
+        end,
+        kind: FaultKind::Zero,
+        seed: 0,
+    }
+}
+
 #[test]
 fn evaluation_is_kept_and_equals_a_fresh_scoring() {
     let mut s = trained();
@@ -15,15 +26,7 @@ fn evaluation_is_kept_and_equals_a_fresh_scoring() {
     assert_eq!(s.evaluate().unwrap(), first);
     assert!(first.pearson_r > 0.9, "R = {}", first.pearson_r);
     // A fault changes the runs: the kept scores follow.
-    let faulted = s
-        .set_faults(vec![FaultWindow {
-            channels: vec![0],
-            start: 1300,
-            end: 1450,
-            kind: FaultKind::Zero,
-            seed: 0,
-        }])
-        .unwrap();
+    let faulted = s.set_faults(vec![zero_on_input_0(1300, 1450)]).unwrap();
     assert_ne!(faulted, first);
     assert_eq!(s.evaluate().unwrap(), faulted);
     // Clearing the faults gives back the first scores exactly.
@@ -341,7 +344,7 @@ fn a_model_trained_with_faults_records_them_and_its_import_shows_them() {
 }
 
 #[test]
-fn each_file_is_scored_beside_the_baselines_until_a_model_is_imported() {
+fn each_file_is_scored_beside_the_baselines_also_after_an_import() {
     let mut s = trained();
     let healthy = s.evaluate().unwrap();
     for f in &healthy.files {
@@ -352,15 +355,7 @@ fn each_file_is_scored_beside_the_baselines_until_a_model_is_imported() {
         assert!(fir.nmse.is_finite());
     }
     // A broken sensor reaches the baselines too: they read the same faulty inputs.
-    let e = s
-        .set_faults(vec![FaultWindow {
-            channels: vec![0],
-            start: 0,
-            end: 1500,
-            kind: FaultKind::Zero,
-            seed: 0,
-        }])
-        .unwrap();
+    let e = s.set_faults(vec![zero_on_input_0(0, 1500)]).unwrap();
     let nmse = |e: &echoleg::experiments::session::Evaluation| {
         e.files[1].scores.baselines.linear.as_ref().unwrap().nmse
     };
@@ -370,14 +365,9 @@ fn each_file_is_scored_beside_the_baselines_until_a_model_is_imported() {
         nmse(&e),
         nmse(&healthy)
     );
-    // An imported model brings no training rows: no baselines to compare with.
+    // An imported model's baselines are fitted on the session's training rows as
+    // training fits them: the same scores as after training.
     let text = s.export_model().unwrap();
     let mut fresh = trained();
-    let imported = fresh.import_model("m.json", &text).unwrap();
-    assert!(
-        imported
-            .files
-            .iter()
-            .all(|f| f.scores.baselines.fir.is_none())
-    );
+    assert_eq!(fresh.import_model("m.json", &text).unwrap(), healthy);
 }

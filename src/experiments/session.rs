@@ -136,6 +136,42 @@ struct Harvested {
     terrain_end: usize,
 }
 
+/// The baselines of an imported model: fitted on the training files' rows before their
+/// held-out tails, with the training faults the model file records (none when it does not
+/// say), as training would have fitted them.
+fn imported_baselines(sensor: &mut SoftSensor, harvested: &[Harvested]) -> Result<Vec<Baseline>> {
+    let washout = sensor.config.reservoir.washout;
+    let mut faulty = Vec::new();
+    for h in harvested.iter().filter(|h| h.train_end > 0) {
+        let run = match sensor.training_faults {
+            TrainingFaults::Paper {
+                kind,
+                period,
+                length,
+            } => {
+                let groups = crate::data::legs::fault_groups(&h.data.input_names);
+                let schedule = faults::schedule(h.data.len(), &groups, period, length, kind)?;
+                Some(sensor.run(&h.data, &schedule)?)
+            }
+            TrainingFaults::None | TrainingFaults::Unrecorded => None,
+        };
+        faulty.push((h, run));
+    }
+    let parts: Vec<(&Run, std::ops::Range<usize>)> = faulty
+        .iter()
+        .map(|(h, run)| {
+            (
+                run.as_ref().unwrap_or(&h.run),
+                washout.min(h.train_end)..h.train_end,
+            )
+        })
+        .collect();
+    if parts.is_empty() {
+        return Ok(Vec::new());
+    }
+    fit_baselines(sensor, &parts)
+}
+
 /// The whole state behind the page.
 #[derive(Debug, Clone, Default)]
 pub struct Session {
@@ -152,8 +188,8 @@ pub struct Session {
     /// The model stepped live on the page's simulated robot, if started.
     live: Option<LiveSensor>,
     /// Models without a reservoir fitted on the rows the GRF readout learned (with the
-    /// same training faults), scored beside it; none after a model import, whose
-    /// training rows and faults the session did not see.
+    /// same training faults), scored beside it; after a model import, on the session's
+    /// training rows with the faults the model file records.
     baselines: Vec<Baseline>,
 }
 
@@ -731,10 +767,10 @@ impl Session {
             TrainingFaults::None => self.options.train_with_faults = false,
             TrainingFaults::Unrecorded => {}
         }
+        self.baselines = imported_baselines(&mut sensor, &harvested)?;
         self.mapping = mapping;
         self.sensor = Some(sensor);
         self.harvested = harvested;
-        self.baselines.clear();
         self.live = None;
         self.faults.clear();
         self.rescore()
