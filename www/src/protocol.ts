@@ -128,7 +128,7 @@ export interface BaselineScore {
   targets: Scores[];
 }
 
-/** Each baseline's scores, where it was fitted (none after a model import). */
+/** Each baseline's scores, where it was fitted (a static knee model needs each target leg's knee torque). */
 export interface BaselineScores {
   fir?: BaselineScore;
   linear?: BaselineScore;
