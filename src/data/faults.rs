@@ -171,6 +171,28 @@ pub enum TrainingFaults {
     Unrecorded,
 }
 
+impl TrainingFaults {
+    /// The windows this record puts on the first `samples` rows of a log with these input
+    /// columns: the paper's schedule over their legs ([`crate::data::legs::fault_groups`]),
+    /// or none.
+    pub fn windows(&self, samples: usize, input_names: &[String]) -> Result<Vec<FaultWindow>> {
+        match *self {
+            TrainingFaults::Paper {
+                kind,
+                period,
+                length,
+            } => schedule(
+                samples,
+                &crate::data::legs::fault_groups(input_names),
+                period,
+                length,
+                kind,
+            ),
+            TrainingFaults::None | TrainingFaults::Unrecorded => Ok(Vec::new()),
+        }
+    }
+}
+
 /// Channels `channels` fail over samples `start .. end`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FaultWindow {

@@ -26,7 +26,7 @@ use super::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
     pooled_scores, split_point,
 };
-use crate::data::faults::{self, FaultKind, FaultWindow};
+use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use crate::data::filter::Sos;
 use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
@@ -357,16 +357,15 @@ fn logs(tables: [&Table; 3], joints: usize) -> Result<Logs> {
 }
 
 fn schedule(d: &Dataset, end: usize, faults: Option<FaultKind>) -> Result<Vec<FaultWindow>> {
-    match faults {
-        None => Ok(Vec::new()),
-        Some(kind) => faults::schedule(
-            end,
-            &legs::fault_groups(&d.input_names),
-            paper::FAULT_PERIOD,
-            paper::FAULT_LENGTH,
+    let training = match faults {
+        None => TrainingFaults::None,
+        Some(kind) => TrainingFaults::Paper {
             kind,
-        ),
-    }
+            period: paper::FAULT_PERIOD,
+            length: paper::FAULT_LENGTH,
+        },
+    };
+    training.windows(end, &d.input_names)
 }
 
 /// A trained sensor with its runs over the three logs (no test faults).

@@ -143,17 +143,13 @@ fn imported_baselines(sensor: &mut SoftSensor, harvested: &[Harvested]) -> Resul
     let washout = sensor.config.reservoir.washout;
     let mut faulty = Vec::new();
     for h in harvested.iter().filter(|h| h.train_end > 0) {
-        let run = match sensor.training_faults {
-            TrainingFaults::Paper {
-                kind,
-                period,
-                length,
-            } => {
-                let groups = crate::data::legs::fault_groups(&h.data.input_names);
-                let schedule = faults::schedule(h.data.len(), &groups, period, length, kind)?;
-                Some(sensor.run(&h.data, &schedule)?)
-            }
-            TrainingFaults::None | TrainingFaults::Unrecorded => None,
+        let schedule = sensor
+            .training_faults
+            .windows(h.data.len(), &h.data.input_names)?;
+        let run = if schedule.is_empty() {
+            None
+        } else {
+            Some(sensor.run(&h.data, &schedule)?)
         };
         faulty.push((h, run));
     }
@@ -394,21 +390,18 @@ impl Session {
             .map(|(d, r)| self.held_out(d, *r))
             .collect::<Result<_>>()?;
         let train_ends: Vec<usize> = ends.iter().map(|e| e.0).collect();
+        let training_faults = if self.options.train_with_faults {
+            TrainingFaults::Paper {
+                kind: self.options.fault_kind,
+                period: self.options.fault_period,
+                length: self.options.fault_length,
+            }
+        } else {
+            TrainingFaults::None
+        };
         let schedules: Vec<Vec<FaultWindow>> = data
             .iter()
-            .map(|(d, _)| {
-                if self.options.train_with_faults {
-                    faults::schedule(
-                        d.len(),
-                        &crate::data::legs::fault_groups(&d.input_names),
-                        self.options.fault_period,
-                        self.options.fault_length,
-                        self.options.fault_kind,
-                    )
-                } else {
-                    Ok(Vec::new())
-                }
-            })
+            .map(|(d, _)| training_faults.windows(d.len(), &d.input_names))
             .collect::<Result<_>>()?;
         let parts: Vec<TrainPart> = data
             .iter()
@@ -430,13 +423,7 @@ impl Session {
             return Err(Error::Cancelled);
         }
         let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &self.config)?;
-        if self.options.train_with_faults {
-            sensor.training_faults = TrainingFaults::Paper {
-                kind: self.options.fault_kind,
-                period: self.options.fault_period,
-                length: self.options.fault_length,
-            };
-        }
+        sensor.training_faults = training_faults;
         if !progress(0.6) {
             return Err(Error::Cancelled);
         }
