@@ -21,8 +21,9 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::pipeline::Run;
+use super::pipeline::{Run, split_point};
 use crate::data::legs::{self, Joint};
+use crate::data::metrics;
 use crate::error::{Error, Result};
 use crate::esn::LinearMap;
 use crate::esn::readout::{Cross, Gram, solve};
@@ -158,13 +159,13 @@ impl Baseline {
         let outs: Vec<usize> = (0..shape.1).collect();
         let longest = FIR_WINDOWS.iter().copied().max().unwrap_or(1);
         // Each part's last rows validate the FIR's windows.
-        let (fit, check): (Vec<_>, Vec<_>) = parts
-            .iter()
-            .map(|(run, rows)| {
-                let cut = rows.start + (rows.len() as f64 * paper::TRAIN_SPLIT) as usize;
-                ((*run, rows.start..cut), (*run, cut..rows.end))
-            })
-            .unzip();
+        let mut fit = Vec::with_capacity(parts.len());
+        let mut check = Vec::with_capacity(parts.len());
+        for (run, rows) in parts {
+            let cut = rows.start + split_point(rows.len(), paper::TRAIN_SPLIT)?;
+            fit.push((*run, rows.start..cut));
+            check.push((*run, cut..rows.end));
+        }
         let mut sums = Sums::of(&fit, shape, &all, &outs, longest);
         let held = Sums::of(&check, shape, &all, &outs, longest);
         let mut window = longest;
@@ -254,18 +255,12 @@ impl Baseline {
 
     /// Mean squared error over rows of runs, every target.
     fn mse(&self, parts: &[(&Run, Range<usize>)]) -> Result<f64> {
-        let (mut sq, mut n) = (0.0, 0usize);
+        let (mut pred, mut truth) = (Vec::new(), Vec::new());
         for (run, rows) in parts {
-            let p = self.predict_rows(run, rows.clone())?;
-            let truth = &run.truth[rows.start * self.outputs..rows.end * self.outputs];
-            sq += p
-                .iter()
-                .zip(truth)
-                .map(|(a, b)| (a - b) * (a - b))
-                .sum::<f64>();
-            n += p.len();
+            pred.extend(self.predict_rows(run, rows.clone())?);
+            truth.extend_from_slice(&run.truth[rows.start * self.outputs..rows.end * self.outputs]);
         }
-        Ok(sq / n.max(1) as f64)
+        Ok(metrics::mse(&pred, &truth))
     }
 
     /// Predictions for rows of a run (normalised units, rows × targets), a block at a time.
