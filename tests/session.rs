@@ -160,14 +160,14 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
             "is not an echoleg model (no \"format\": \"echoleg-model\")",
         ),
         (
-            Box::new(|v| v["version"] = 4.into()),
-            "has version 4; this echoleg reads versions 1 to 3",
+            Box::new(|v| v["version"] = 5.into()),
+            "has version 5; this echoleg reads versions 1 to 4",
         ),
         (
             Box::new(|v| {
                 v.as_object_mut().unwrap().remove("version");
             }),
-            "has no version; this echoleg reads versions 1 to 3",
+            "has no version; this echoleg reads versions 1 to 4",
         ),
         (
             Box::new(|v| v["config"]["reservoir"]["units"] = 0.into()),
@@ -187,7 +187,7 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
             Box::new(|v| {
                 v["readout"]["weights"].as_array_mut().unwrap().pop();
             }),
-            "readout: shape mismatch: readout of 2 outputs × 100 features has 199 weights",
+            "readout: shape mismatch: readout of 2 outputs × 102 features has 203 weights",
         ),
         (
             Box::new(|v| v["readout"]["bias"][0] = "x".into()),
@@ -245,17 +245,23 @@ fn a_version_1_model_file_loads_and_predicts_as_before() {
     let s = trained();
     let healthy = s.evaluate().unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
-    assert_eq!(v["version"], 3);
+    assert_eq!(v["version"], 4);
     assert_eq!(v["training_faults"]["schedule"], "none");
     // What a version-1 file holds: no training statistics, no training-fault record, and
     // every readout parameter whatever the rule.
     v["version"] = 1.into();
     v["config"]["readout"]["ridge"] = 1e-6.into();
     v.as_object_mut().unwrap().remove("training_faults");
+    v.as_object_mut().unwrap().remove("choice");
     v["input_norm"].as_object_mut().unwrap().remove("stats");
     v["target_norm"].as_object_mut().unwrap().remove("stats");
     let old = v.to_string();
     let mut fresh = trained();
+    // It predicts as before; it cannot say how its leak rate was chosen.
+    let healthy = echoleg::experiments::session::Evaluation {
+        choice: None,
+        ..healthy
+    };
     assert_eq!(fresh.import_model("old.json", &old).unwrap(), healthy);
     // Its faults read what they read then: "minimum" is normalised 0, and "zero" too,
     // since the file does not say where 0 N·m lies.
@@ -284,7 +290,7 @@ fn model_files_hold_only_their_readout_rules_parameters() {
     assert_eq!(
         v["config"]["readout"],
         serde_json::json!({"kind": "rls", "forgetting": 1.0, "delta": 1000.0,
-            "bias": true, "direct_inputs": false})
+            "bias": true, "direct_inputs": true})
     );
     // A version-2 file wrote the ridge β beside an RLS readout's parameters: it loads.
     v["version"] = 2.into();
@@ -292,14 +298,14 @@ fn model_files_hold_only_their_readout_rules_parameters() {
     let mut fresh = trained();
     fresh.import_model("v2.json", &v.to_string()).unwrap();
     assert_eq!(fresh.export_model().unwrap(), text);
-    // In version 3 a parameter of the other rule is refused, by name.
-    v["version"] = 3.into();
+    // Since version 3 a parameter of the other rule is refused, by name.
+    v["version"] = 4.into();
     let e = fresh
-        .import_model("v3.json", &v.to_string())
+        .import_model("v4.json", &v.to_string())
         .unwrap_err()
         .to_string();
     assert!(
-        e.starts_with("model file v3.json: has a bad field: ")
+        e.starts_with("model file v4.json: has a bad field: ")
             && e.contains(r#""ridge" is a parameter of the ridge readout, not of a "rls" one"#),
         "{e}"
     );
@@ -370,4 +376,39 @@ fn each_file_is_scored_beside_the_baselines_also_after_an_import() {
     let text = s.export_model().unwrap();
     let mut fresh = trained();
     assert_eq!(fresh.import_model("m.json", &text).unwrap(), healthy);
+}
+
+#[test]
+fn training_chooses_the_leak_rate_on_validation_and_the_config_shows_it() {
+    use echoleg::experiments::Method;
+    let s = trained();
+    let e = s.evaluate().unwrap();
+    let choice = e.choice.as_ref().expect("the default method chooses");
+    let best = &choice.candidates[choice.chosen];
+    assert!(choice.candidates.iter().all(|c| best.nmse <= c.nmse));
+    // The session's configuration is the trained model's, with the choice in it.
+    let (config, options) = s.config();
+    assert_eq!(options.method, Method::Validated);
+    assert_eq!(config.reservoir.leak_rate, best.leak_rate);
+    assert_eq!(config.readout.direct_inputs, best.direct_inputs);
+    // The model file records the choice, and its import repeats the method.
+    let mut fresh = trained();
+    let (config, mut options) = (config.clone(), options.clone());
+    options.method = Method::AsGiven;
+    fresh.set_config(config.clone(), options).unwrap();
+    fresh
+        .import_model("m.json", &s.export_model().unwrap())
+        .unwrap();
+    assert_eq!(fresh.evaluate().unwrap(), e);
+    assert_eq!(fresh.config().1.method, Method::Validated);
+    // As given: the configuration trains unchanged and nothing is chosen.
+    let mut given = trained();
+    let (mut config, mut options) = (config, given.config().1.clone());
+    config.reservoir.leak_rate = 0.3;
+    config.readout.direct_inputs = false;
+    options.method = Method::AsGiven;
+    given.set_config(config.clone(), options).unwrap();
+    let e = given.train(&mut |_| true).unwrap();
+    assert_eq!(e.choice, None);
+    assert_eq!(given.config().0, &config);
 }

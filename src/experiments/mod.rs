@@ -2,10 +2,12 @@
 
 pub mod baselines;
 pub mod bench;
+pub mod choice;
 pub mod model;
 pub mod pipeline;
 pub mod report;
 pub mod reproduce;
 pub mod session;
 
-pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate};
+pub use choice::{Choice, Method};
+pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate, evaluate_with};

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::choice::Choice;
 use super::pipeline::{SoftSensor, TrainConfig};
 use crate::data::faults::TrainingFaults;
 use crate::data::log::ColumnMapping;
@@ -17,9 +18,10 @@ use wildmatch::WildMatch;
 pub const FORMAT: &str = "echoleg-model";
 /// The current file version. Version 2 added the input scaling's training statistics
 /// (for the fault levels) and `training_faults`; version 3 writes only the readout rule's
-/// own parameters (`ridge` for ridge, `forgetting` and `delta` for RLS). Versions 1 and 2
-/// still load.
-pub const VERSION: u32 = 3;
+/// own parameters (`ridge` for ridge, `forgetting` and `delta` for RLS); version 4 adds
+/// `choice`, how training chose the leak rate and direct inputs. Versions 1 to 3 still
+/// load.
+pub const VERSION: u32 = 4;
 /// The oldest version read.
 pub const OLDEST_VERSION: u32 = 1;
 
@@ -76,6 +78,10 @@ pub struct ModelFile {
     /// The faults injected in training (absent before version 2: unrecorded).
     #[serde(default = "unrecorded")]
     pub training_faults: TrainingFaults,
+    /// The candidates training tried and the one kept, when it chose the leak rate and
+    /// direct inputs on validation (absent: as given, or before version 4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub choice: Option<Choice>,
 }
 
 fn unrecorded() -> TrainingFaults {
@@ -97,6 +103,7 @@ pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
         terrain: sensor.terrain.clone(),
         reservoir_fingerprint: Fingerprint::of(&sensor.reservoir),
         training_faults: sensor.training_faults,
+        choice: sensor.choice.clone(),
     };
     serde_json::to_string_pretty(&file).map_err(|e| Error::Serialize(e.to_string()))
 }
@@ -223,6 +230,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             readout: f.readout,
             terrain: f.terrain,
             training_faults: f.training_faults,
+            choice: f.choice,
         },
         f.mapping,
     ))

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::baselines::{Baseline, BaselineKind};
+use super::choice::{Choice, Method, choose};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
@@ -46,6 +47,9 @@ pub struct SoftSensor {
     /// The faults injected in training, as the caller that chose them records them
     /// ([`SoftSensor::train_parts`] sets `None`).
     pub training_faults: TrainingFaults,
+    /// How its leak rate and direct inputs were chosen, when they were
+    /// ([`SoftSensor::train_parts`] sets `None`).
+    pub choice: Option<Choice>,
 }
 
 /// One training sequence: rows `washout .. train_end` of `data` are learned.
@@ -274,6 +278,7 @@ impl SoftSensor {
             },
             terrain: None,
             training_faults: TrainingFaults::None,
+            choice: None,
         };
         let f = sensor.feature_count();
         let mut readout = Readout::checked(&config.readout, f, nt);
@@ -702,15 +707,28 @@ pub fn score_baselines(
     Ok(out)
 }
 
-/// `echoleg evaluate`: train on the first `split` of `train` (after washout), score its
-/// remaining tail (state continuing from training), then each test set from a zero state
-/// with its first `washout` samples left out.
+/// Train on the first `split` of `train` (after washout) with `config` as given, score
+/// its remaining tail (state continuing from training), then each test set from a zero
+/// state with its first `washout` samples left out.
 pub fn evaluate(
     train: &Dataset,
     split: f64,
     tests: &[Dataset],
     config: &TrainConfig,
 ) -> Result<Vec<EvalEntry>> {
+    Ok(evaluate_with(train, split, tests, config, Method::AsGiven)?.0)
+}
+
+/// `echoleg evaluate`: [`evaluate`], with the leak rate and direct inputs set by `method`
+/// (chosen on the training rows' validation tail, which the test logs never see), and the
+/// choice made, if any.
+pub fn evaluate_with(
+    train: &Dataset,
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+    method: Method,
+) -> Result<(Vec<EvalEntry>, Option<Choice>)> {
     let end = split_point(train.len(), split)?;
     if end >= train.len() && tests.is_empty() {
         return Err(Error::NotEnoughData(format!(
@@ -718,6 +736,20 @@ pub fn evaluate(
             train.name
         )));
     }
+    let (choice, config) = match method {
+        Method::Validated => {
+            let part = TrainPart {
+                data: train,
+                train_end: end,
+                faults: &[],
+            };
+            let c = choose(&[part], config, &mut |_| true)?;
+            let config = c.apply(config);
+            (Some(c), config)
+        }
+        Method::AsGiven => (None, config.clone()),
+    };
+    let config = &config;
     let (mut sensor, run) = SoftSensor::train(train, end, config, &[])?;
     let washout = config.reservoir.washout;
     let fitted = fit_baselines(&sensor, &[(&run, washout.min(end)..end)])?;
@@ -744,7 +776,7 @@ pub fn evaluate(
         }
         out.push(e);
     }
-    Ok(out)
+    Ok((out, choice))
 }
 
 #[cfg(test)]

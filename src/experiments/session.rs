@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::baselines::Baseline;
+use super::choice::{Choice, Method, choose};
 use super::model;
 use super::pipeline::{
     EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TrainConfig, TrainPart,
@@ -79,6 +80,9 @@ pub struct TrainOptions {
     pub terrain_window: usize,
     /// Sampling rate of the logs (Hz), for the terrain filter.
     pub sample_rate: f64,
+    /// Whether training chooses the leak rate and direct inputs on validation rows
+    /// (echoleg's default) or takes them from the configuration (the paper's network).
+    pub method: Method,
 }
 
 impl Default for TrainOptions {
@@ -91,6 +95,7 @@ impl Default for TrainOptions {
             fault_kind: FaultKind::default(),
             terrain_window: paper::TERRAIN_WINDOW,
             sample_rate: paper::SAMPLE_RATE,
+            method: Method::default(),
         }
     }
 }
@@ -123,6 +128,9 @@ pub struct Evaluation {
     pub pearson_r: f64,
     /// Terrain confusion over the terrain test windows of all files.
     pub terrain: Option<Confusion>,
+    /// How the last training chose the leak rate and direct inputs, if it did.
+    #[serde(default)]
+    pub choice: Option<Choice>,
 }
 
 /// Per-file cached state after training.
@@ -166,6 +174,21 @@ fn imported_baselines(sensor: &mut SoftSensor, harvested: &[Harvested]) -> Resul
         return Ok(Vec::new());
     }
     fit_baselines(sensor, &parts)
+}
+
+/// Target `target` of T × targets normalised `values`, in original units.
+fn original_units(sensor: &SoftSensor, values: &[f64], target: usize) -> Vec<f64> {
+    let nt = sensor.target_names.len().max(1);
+    let (o, s) = (
+        sensor.target_norm.offset[target],
+        sensor.target_norm.scale[target],
+    );
+    values
+        .iter()
+        .skip(target)
+        .step_by(nt)
+        .map(|v| v * s + o)
+        .collect()
 }
 
 /// The whole state behind the page.
@@ -419,12 +442,21 @@ impl Session {
                 "mark at least one file as training data".into(),
             ));
         }
-        if !progress(0.1) {
+        if !progress(0.05) {
             return Err(Error::Cancelled);
         }
-        let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &self.config)?;
+        let (choice, config) = match self.options.method {
+            Method::Validated => {
+                let c = choose(&parts, &self.config, &mut |f| progress(0.05 + 0.75 * f))?;
+                let config = c.apply(&self.config);
+                (Some(c), config)
+            }
+            Method::AsGiven => (None, self.config.clone()),
+        };
+        let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &config)?;
         sensor.training_faults = training_faults;
-        if !progress(0.6) {
+        sensor.choice = choice;
+        if !progress(0.9) {
             return Err(Error::Cancelled);
         }
         let mut harvested = Vec::with_capacity(data.len());
@@ -468,6 +500,7 @@ impl Session {
             .collect();
         self.baselines = fit_baselines(&sensor, &learned)?;
         self.sensor = Some(sensor);
+        self.config = config;
         self.harvested = harvested;
         self.live = None;
         self.faults.clear();
@@ -598,6 +631,7 @@ impl Session {
                 .terrain
                 .as_ref()
                 .map(|_| Confusion::from_pairs(&Terrain::LABELS, pairs)),
+            choice: sensor.choice.clone(),
         })
     }
 
@@ -645,16 +679,7 @@ impl Session {
         } else {
             &h.run.truth
         };
-        let (o, s) = (
-            sensor.target_norm.offset[target],
-            sensor.target_norm.scale[target],
-        );
-        Ok(src
-            .iter()
-            .skip(target)
-            .step_by(nt)
-            .map(|v| v * s + o)
-            .collect())
+        Ok(original_units(sensor, src, target))
     }
 
     /// Terrain series of a file, one value per sample: the raw readout output, the
@@ -738,7 +763,16 @@ impl Session {
                 terrain_end,
             });
         }
+        // Fitted before anything changes: on error the session stays as it was.
+        let baselines = imported_baselines(&mut sensor, &harvested)?;
         self.config = sensor.config.clone();
+        // A retrain repeats the model's method: its choice, or its leak rate and direct
+        // inputs as they are.
+        self.options.method = if sensor.choice.is_some() {
+            Method::Validated
+        } else {
+            Method::AsGiven
+        };
         // The training-fault controls show what the imported model was trained with.
         match sensor.training_faults {
             TrainingFaults::Paper {
@@ -754,7 +788,7 @@ impl Session {
             TrainingFaults::None => self.options.train_with_faults = false,
             TrainingFaults::Unrecorded => {}
         }
-        self.baselines = imported_baselines(&mut sensor, &harvested)?;
+        self.baselines = baselines;
         self.mapping = mapping;
         self.sensor = Some(sensor);
         self.harvested = harvested;

@@ -1,0 +1,261 @@
+//! echoleg's default method: Table 1's network with its leak rate and direct
+//! input-to-readout connections chosen on validation rows of the training part, as the FIR
+//! baseline's window is. The paper fixes leak 0.3 and reads the states only (its eq. 2);
+//! against a linear filter of equal memory that network loses on the simulator's slopes
+//! (docs/RESULTS.md), while the chosen one wins. The test data never choose anything.
+
+use serde::{Deserialize, Serialize};
+
+use super::pipeline::{SoftSensor, TrainConfig, TrainPart, pooled_scores, split_point};
+use crate::data::faults::FaultWindow;
+use crate::error::{Error, Result};
+use crate::paper;
+
+/// How a training run sets the leak rate and the direct inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Chosen from [`CHOICE_LEAKS`] × {off, on} on validation rows (echoleg's default).
+    #[default]
+    Validated,
+    /// As the configuration gives them (Table 1's by default: the paper's network).
+    AsGiven,
+}
+
+/// The leak rates the validated method chooses from, Table 1's first (a tie keeps it):
+/// its memory, half of it, and none (the states follow the input at once).
+pub const CHOICE_LEAKS: [f64; 3] = [0.3, 0.6, 1.0];
+
+/// One configuration tried on the validation rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Candidate {
+    /// Its leak rate.
+    pub leak_rate: f64,
+    /// Whether the normalised inputs were readout features beside the states.
+    pub direct_inputs: bool,
+    /// Mean NMSE over targets on the validation rows (normalised units).
+    pub nmse: f64,
+}
+
+/// The outcome of [`choose`]: every candidate in the order tried, and the one kept.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Choice {
+    /// Candidates in the order tried.
+    pub candidates: Vec<Candidate>,
+    /// Index of the kept one (least NMSE; the first on a tie).
+    pub chosen: usize,
+    /// Validation rows scored, over all parts.
+    pub rows: usize,
+}
+
+impl Choice {
+    /// The kept candidate.
+    pub fn best(&self) -> Option<&Candidate> {
+        self.candidates.get(self.chosen)
+    }
+
+    /// `config` with the kept leak rate and direct inputs.
+    pub fn apply(&self, config: &TrainConfig) -> TrainConfig {
+        let mut c = config.clone();
+        if let Some(b) = self.best() {
+            c.reservoir.leak_rate = b.leak_rate;
+            c.readout.direct_inputs = b.direct_inputs;
+        }
+        c
+    }
+}
+
+/// Tries each candidate on `parts`: each part's rows `washout .. train_end` are split
+/// [`paper::TRAIN_SPLIT`] / rest, the first rows train (with the part's faults), the rest
+/// are scored with the same faults as training would put there, as the FIR baseline's
+/// windows are validated. Parts too short to split are trained on whole and not scored.
+/// `progress(f)` gets the fraction done and returns false to cancel.
+pub fn choose(
+    parts: &[TrainPart<'_>],
+    config: &TrainConfig,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Choice> {
+    let washout = config.reservoir.washout;
+    let mut cuts = Vec::with_capacity(parts.len());
+    for p in parts {
+        let learned = p.train_end.saturating_sub(washout);
+        let cut = washout + split_point(learned, paper::TRAIN_SPLIT)?;
+        // A part whose first rows cannot train keeps all its rows for training.
+        cuts.push(if cut > washout && cut < p.train_end {
+            cut
+        } else {
+            p.train_end
+        });
+    }
+    let rows: usize = parts.iter().zip(&cuts).map(|(p, c)| p.train_end - c).sum();
+    if rows == 0 {
+        return Err(Error::NotEnoughData(format!(
+            "choosing the leak rate on validation needs training rows after the washout of {washout} to hold out; none of the {} training file(s) has them: train with the leak rate as given",
+            parts.len()
+        )));
+    }
+    let short: Vec<TrainPart<'_>> = parts
+        .iter()
+        .zip(&cuts)
+        .map(|(p, &cut)| TrainPart {
+            train_end: cut,
+            ..*p
+        })
+        .collect();
+    let total = CHOICE_LEAKS.len() * 2;
+    let mut candidates = Vec::with_capacity(total);
+    for leak_rate in CHOICE_LEAKS {
+        for direct_inputs in [false, true] {
+            if !progress(candidates.len() as f64 / total as f64) {
+                return Err(Error::Cancelled);
+            }
+            let mut c = config.clone();
+            c.reservoir.leak_rate = leak_rate;
+            c.readout.direct_inputs = direct_inputs;
+            let (mut sensor, runs) = SoftSensor::train_parts(&short, &c)?;
+            let mut scored = Vec::new();
+            for ((p, run), &cut) in parts.iter().zip(runs).zip(&cuts) {
+                if cut == p.train_end {
+                    continue;
+                }
+                // Training faults reach past the cut: score the rows as training sees them.
+                let faults: Vec<FaultWindow> = p
+                    .faults
+                    .iter()
+                    .filter(|w| w.start < p.train_end && w.end > cut)
+                    .cloned()
+                    .collect();
+                let run = if faults.is_empty() {
+                    run
+                } else {
+                    let clipped: Vec<FaultWindow> = p
+                        .faults
+                        .iter()
+                        .filter(|w| w.start < p.train_end)
+                        .map(|w| FaultWindow {
+                            end: w.end.min(p.train_end),
+                            ..w.clone()
+                        })
+                        .collect();
+                    sensor.run(p.data, &clipped)?
+                };
+                scored.push((run, cut, p.train_end));
+            }
+            let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+            let nt = sensor.target_names.len();
+            let per_target = pooled_scores(&pooled, nt);
+            let finite: Vec<f64> = per_target
+                .iter()
+                .map(|s| s.1)
+                .filter(|v| v.is_finite())
+                .collect();
+            let nmse = if finite.is_empty() {
+                f64::INFINITY
+            } else {
+                finite.iter().sum::<f64>() / finite.len() as f64
+            };
+            candidates.push(Candidate {
+                leak_rate,
+                direct_inputs,
+                nmse,
+            });
+        }
+    }
+    let mut chosen = 0;
+    for (i, c) in candidates.iter().enumerate() {
+        if c.nmse < candidates[chosen].nmse {
+            chosen = i;
+        }
+    }
+    if !candidates[chosen].nmse.is_finite() {
+        return Err(Error::NotEnoughData(format!(
+            "choosing the leak rate on validation: every target is constant over the {rows} validation rows, so no candidate can be scored: train with the leak rate as given"
+        )));
+    }
+    progress(1.0);
+    Ok(Choice {
+        candidates,
+        chosen,
+        rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::log::Dataset;
+
+    /// Targets that follow the inputs at once: the direct inputs help, a fast leak does.
+    fn follow(t: usize) -> Dataset {
+        let mut inputs = Vec::new();
+        let mut targets = Vec::new();
+        for i in 0..t {
+            let s = (i as f64 * 0.29).sin() + 0.3 * (i as f64 * 0.071).cos();
+            let c = (i as f64 * 0.53).cos();
+            inputs.extend([s, c]);
+            targets.push(3.0 * s - c);
+        }
+        Dataset {
+            name: "follow".into(),
+            input_names: vec!["a".into(), "b".into()],
+            target_names: vec!["y".into()],
+            inputs,
+            targets,
+            terrain: None,
+        }
+    }
+
+    #[test]
+    fn the_kept_candidate_has_the_least_validation_nmse() {
+        let d = follow(2000);
+        let parts = [TrainPart {
+            data: &d,
+            train_end: 1600,
+            faults: &[],
+        }];
+        let mut calls = 0;
+        let choice = choose(&parts, &TrainConfig::default(), &mut |_| {
+            calls += 1;
+            true
+        })
+        .unwrap();
+        assert_eq!(choice.candidates.len(), 6);
+        assert_eq!(calls, 7);
+        // Validation is the last 20 % of rows 100 .. 1600.
+        assert_eq!(choice.rows, 1500 - 1200);
+        let best = choice.best().unwrap();
+        assert!(choice.candidates.iter().all(|c| best.nmse <= c.nmse));
+        // A linear target of the inputs now: reading them directly must win.
+        assert!(best.direct_inputs, "{choice:?}");
+        let applied = choice.apply(&TrainConfig::default());
+        assert_eq!(applied.reservoir.leak_rate, best.leak_rate);
+        assert!(applied.readout.direct_inputs);
+    }
+
+    #[test]
+    fn table_1s_leak_rate_is_tried_first() {
+        let table1 = crate::esn::ReservoirParams::default().leak_rate;
+        assert_eq!(CHOICE_LEAKS[0], table1);
+    }
+
+    #[test]
+    fn cancelling_and_too_few_rows_are_errors() {
+        let d = follow(2000);
+        let parts = [TrainPart {
+            data: &d,
+            train_end: 1600,
+            faults: &[],
+        }];
+        let e = choose(&parts, &TrainConfig::default(), &mut |_| false).unwrap_err();
+        assert!(matches!(e, Error::Cancelled));
+        let tiny = [TrainPart {
+            data: &d,
+            train_end: 101,
+            faults: &[],
+        }];
+        let e = choose(&tiny, &TrainConfig::default(), &mut |_| true)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("as given"), "{e}");
+    }
+}
