@@ -197,6 +197,27 @@ fn a_closed_pipe_ends_the_output_quietly() {
 }
 
 #[test]
+fn evaluate_chooses_the_leak_rate_unless_told_to_train_as_given() {
+    let d = dir("method");
+    let log = d.join("walk.csv");
+    std::fs::write(&log, common::log(1500, 0.0)).unwrap();
+    let args = [&["evaluate", "--train", p(&log), "--json"][..], &MAP].concat();
+    let (ok, out, err) = echoleg(&args);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let c = &v["choice"];
+    assert_eq!(c["candidates"].as_array().unwrap().len(), 6, "{c}");
+    let plain: Vec<&str> = args.iter().copied().filter(|a| *a != "--json").collect();
+    let (ok, table, _) = echoleg(&plain);
+    assert!(ok);
+    assert_eq!(table.matches("chosen leak ").count(), 1, "{table}");
+    let (ok, out, err) = echoleg(&[&args[..], &["--method", "as-given"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["choice"].is_null(), "{v}");
+}
+
+#[test]
 fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data");
     let (ok, out, err) = echoleg(&["reproduce", "--seeds", "1", "--data", data, "--json"]);

@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size, read_table};
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::experiments::bench::BenchCase;
-use echoleg::experiments::{EvalEntry, TrainConfig, evaluate};
+use echoleg::experiments::{Choice, EvalEntry, Method, TrainConfig, evaluate_with};
 use echoleg::limits::LOG_BYTES;
 use echoleg::sim::{SimParams, Simulator};
 use echoleg::{Error, Result};
@@ -30,6 +30,24 @@ struct Cli {
 enum ReadoutArg {
     Ridge,
     Rls,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    /// Choose the leak rate (0.3, 0.6, 1) and direct inputs on the last 20 % of the
+    /// training rows (echoleg's default).
+    Validated,
+    /// Table 1's network as the paper trains it (leak 0.3, the states only).
+    AsGiven,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Validated => Method::Validated,
+            MethodArg::AsGiven => Method::AsGiven,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -63,6 +81,9 @@ enum Command {
         /// Ridge β (ridge readout only; default 1e-6).
         #[arg(long)]
         ridge: Option<f64>,
+        /// How the leak rate and direct inputs are set.
+        #[arg(long, value_enum, default_value_t = MethodArg::Validated)]
+        method: MethodArg,
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
@@ -300,6 +321,23 @@ fn reproduce(
     Ok(())
 }
 
+/// The leak rate and direct inputs training chose, and what each candidate scored.
+fn print_choice(c: &Choice) {
+    for (i, x) in c.candidates.iter().enumerate() {
+        outln!(
+            "{} leak {:<4} direct inputs {:<3}  validation nmse {:.5}",
+            if i == c.chosen { "chosen" } else { "      " },
+            x.leak_rate,
+            if x.direct_inputs { "on" } else { "off" },
+            x.nmse
+        );
+    }
+    outln!(
+        "(on {} validation rows of the training log; --method as-given trains Table 1's network)\n",
+        c.rows
+    );
+}
+
 fn print_table(results: &[EvalEntry]) {
     outln!(
         "{:<48} {:>8} {:>10} {:>10} {:>8}",
@@ -409,6 +447,7 @@ fn run(cli: Cli) -> Result<()> {
             units,
             seed,
             ridge,
+            method,
             json,
         } => {
             let mapping = ColumnMapping::from_lists(&inputs, &targets, None);
@@ -438,14 +477,18 @@ fn run(cli: Cli) -> Result<()> {
                 },
                 ..Default::default()
             };
-            let results = evaluate(&train_set, split, &tests, &config)?;
+            let (results, choice) =
+                evaluate_with(&train_set, split, &tests, &config, method.into())?;
             let warnings: Vec<&String> = results.iter().flat_map(|r| &r.warnings).collect();
             if json {
                 outln!(
                     "{}",
-                    serde_json::json!({ "results": results, "warnings": warnings })
+                    serde_json::json!({ "results": results, "warnings": warnings, "choice": choice })
                 );
             } else {
+                if let Some(c) = &choice {
+                    print_choice(c);
+                }
                 print_table(&results);
             }
             for w in &warnings {
