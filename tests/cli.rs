@@ -234,6 +234,20 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
         .map(|k| k["kind"].as_str().unwrap())
         .collect();
     assert_eq!(kinds, ["zero", "minimum", "frozen", "noisy", "missing"]);
+    // echoleg's default method, under the default kind.
+    assert_eq!(v["validated"]["method"], "validated");
+    assert_eq!(v["validated"]["faults"]["kind"], "zero");
+    assert_eq!(
+        v["validated"]["faults"]["table2"].as_array().unwrap().len(),
+        4
+    );
+    assert_eq!(
+        v["validated"]["chosen_with_faults"]
+            .as_array()
+            .unwrap()
+            .len(),
+        1
+    );
     // The first terrain variant is the paper's readout: it gives the fault-trained result.
     let variants = v["terrain_variants"].as_array().unwrap();
     assert_eq!(variants.len(), 6);

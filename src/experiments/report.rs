@@ -676,6 +676,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         let _ = writeln!(s, "{line}\n");
     }
     esn_variants_section(&mut s, r);
+    validated_section(&mut s, r);
 
     let _ = writeln!(
         s,
@@ -927,21 +928,113 @@ fn esn_variants_section(s: &mut String, r: &Report) {
         );
     }
     for v in r.esn_variants.iter().filter(|v| !v.chosen.is_empty()) {
-        // Each choice once, with how many seeds made it, in the order first made.
-        let mut counts: Vec<(&str, usize)> = Vec::new();
-        for c in &v.chosen {
-            match counts.iter_mut().find(|(n, _)| n == c) {
-                Some((_, k)) => *k += 1,
-                None => counts.push((c, 1)),
-            }
-        }
-        let said: Vec<String> = counts
-            .iter()
-            .map(|(c, k)| format!("{c} ({k} of {} seeds)", v.chosen.len()))
-            .collect();
-        let _ = writeln!(s, "\n`{}` chose {}.", v.name, said.join(", "));
+        let _ = writeln!(s, "\n`{}` chose {}.", v.name, choices(&v.chosen));
     }
     let _ = writeln!(s);
+}
+
+/// Each choice once, with how many seeds made it, in the order first made.
+fn choices(chosen: &[String]) -> String {
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    for c in chosen {
+        match counts.iter_mut().find(|(n, _)| n == c) {
+            Some((_, k)) => *k += 1,
+            None => counts.push((c, 1)),
+        }
+    }
+    counts
+        .iter()
+        .map(|(c, k)| format!("{c} ({k} of {} seeds)", chosen.len()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// echoleg's default method under faults, beside Table 1's network and the FIR.
+fn validated_section(s: &mut String, r: &Report) {
+    let v = &r.validated.faults;
+    let _ = writeln!(
+        s,
+        "## echoleg's default method under faults\n\nThe CLI's `evaluate` and the page train Table 1's network with its leak rate and direct inputs chosen on validation rows of the training part (`--method validated`, the `validated` row above); `--method as-given` trains Table 1's network as the paper does. Here each network is chosen with the faults it is trained with (default kind, `{}`), then tested as Table 2 is.\n",
+        v.kind.name()
+    );
+    let _ = writeln!(
+        s,
+        "| train with faults | test with faults | MSE (default method) | R | MSE (Table 1) | MSE (`fir`) | MSE (paper) |\n|---|---|---|---|---|---|---|"
+    );
+    let paper = ["0.0036", "0.0175", "0.0056", "0.0074"];
+    let yn = |b: bool| if b { "yes" } else { "no" };
+    let mut beats = Vec::new();
+    for ((e, t1), p) in v.table2.iter().zip(&r.table2).zip(paper) {
+        let fir = r.baselines_table2.iter().find(|b| {
+            b.name == "fir" && b.train_faults == e.train_faults && b.test_faults == e.test_faults
+        });
+        let fir_mse = fir.map_or("—".to_string(), |f| format!("{:.4}", f.mse));
+        if let Some(f) = fir {
+            let case = format!(
+                "trained {} faults, tested {} ({:.4} vs {:.4})",
+                if e.train_faults { "with" } else { "without" },
+                if e.test_faults { "with" } else { "without" },
+                e.mse_mean,
+                f.mse
+            );
+            beats.push((e.mse_mean < f.mse, case));
+        }
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.4} ± {:.4} | {:.3} ± {:.3} | {:.4} | {fir_mse} | {p} |",
+            yn(e.train_faults),
+            yn(e.test_faults),
+            e.mse_mean,
+            e.mse_std,
+            e.pearson_r,
+            e.pearson_r_std,
+            t1.mse_mean
+        );
+    }
+    let losses: Vec<&str> = beats
+        .iter()
+        .filter(|(won, _)| !won)
+        .map(|(_, c)| c.as_str())
+        .collect();
+    let _ = writeln!(
+        s,
+        "\nThe default method's MSE is below the FIR's in {} of {} cases{}. Terrain accuracy (default method vs Table 1): {}.\n",
+        beats.len() - losses.len(),
+        beats.len(),
+        if losses.is_empty() {
+            String::new()
+        } else {
+            format!("; not when {}", losses.join("; "))
+        },
+        v.terrain
+            .iter()
+            .zip(&r.terrain)
+            .map(|(a, b)| format!(
+                "{} {} ± {} vs {}",
+                a.case.replace('_', " "),
+                pct(a.accuracy),
+                pct(a.accuracy_std),
+                pct(b.accuracy)
+            ))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    let _ = writeln!(
+        s,
+        "Chosen without faults: {}. Chosen with faults: {}.\n",
+        choices(&r.validated.chosen_without_faults),
+        choices(&r.validated.chosen_with_faults)
+    );
+    if let (Some(a), Some(b)) = (v.terrain.get(2), r.terrain.get(2))
+        && a.accuracy + a.accuracy_std < b.accuracy
+    {
+        let _ = writeln!(
+            s,
+            "The choice scores the GRF readout only. The terrain readout reads the same reservoir, and the choice costs it accuracy under the FR fault after fault training ({} against Table 1's {}). For a robot that needs the terrain under faults, `--method as-given` keeps Table 1's leak rate.\n",
+            pct(a.accuracy),
+            pct(b.accuracy)
+        );
+    }
 }
 
 /// Where the 8-joint ESN beats the FIR baseline on NMSE and where it does not, test set

@@ -22,6 +22,7 @@
 use serde::Serialize;
 
 use super::baselines::{Baseline, BaselineKind};
+use super::choice::{Method, choose};
 use super::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
     pooled_scores, split_point,
@@ -265,6 +266,9 @@ pub struct Report {
     pub default_fault_kind: FaultKind,
     /// Every fault experiment for each fault kind, the default first.
     pub by_fault_kind: Vec<FaultKindReport>,
+    /// The fault experiments of echoleg's default method (Table 1 with its leak rate and
+    /// direct inputs chosen on validation), the default fault kind.
+    pub validated: ValidatedReport,
     /// Ways to train and decide the terrain readout, under the default kind's FR fault
     /// after fault training; the first is the paper's (`terrain[2]`).
     pub terrain_variants: Vec<TerrainVariantEntry>,
@@ -283,6 +287,19 @@ pub struct Report {
     pub small_network: SmallEntry,
     /// Series for the figures, from the first seed.
     pub figures: Figures,
+}
+
+/// The fault experiments of echoleg's default method, beside Table 1's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ValidatedReport {
+    /// The method ([`Method::Validated`]).
+    pub method: Method,
+    /// Table 2, Fig. 6, Fig. 7 and terrain, each network trained as chosen.
+    pub faults: FaultKindReport,
+    /// Per seed, the choice for the network trained without faults.
+    pub chosen_without_faults: Vec<String>,
+    /// Per seed, the choice for the network trained with faults.
+    pub chosen_with_faults: Vec<String>,
 }
 
 /// Rows per log.
@@ -557,31 +574,31 @@ enum EsnVariant {
     Validated,
 }
 
-/// The leak rates the validated variant chooses from (Table 1's first).
-const VALIDATED_LEAKS: [f64; 3] = [0.3, 0.6, 1.0];
-
-/// The leak rate and direct inputs with the least NMSE on the last 1 − TRAIN_SPLIT of the
-/// flat training rows, trained on the rows before them (the test sets choose nothing), and
-/// a name for the choice.
-fn validated_config(logs: &Logs, config: &TrainConfig) -> Result<(TrainConfig, String)> {
+/// echoleg's default method ([`Method::Validated`]) on the flat training part, with the
+/// paper's training faults of `faults` where given: the configuration it trains and a name
+/// for the choice ("leak 0.6 + inputs").
+fn validated_config(
+    logs: &Logs,
+    config: &TrainConfig,
+    faults: Option<FaultKind>,
+) -> Result<(TrainConfig, String)> {
     let flat_end = split_point(logs.flat.len(), paper::TRAIN_SPLIT)?;
-    let cut = split_point(flat_end, paper::TRAIN_SPLIT)?;
-    let mut best: Option<(f64, TrainConfig, String)> = None;
-    for leak in VALIDATED_LEAKS {
-        for direct in [false, true] {
-            let mut c = config.clone();
-            c.reservoir.leak_rate = leak;
-            c.readout.direct_inputs = direct;
-            let (sensor, run) = SoftSensor::train(&logs.flat, cut, &c, &[])?;
-            let nmse = sensor.score("validation", &run, cut, flat_end).nmse;
-            if best.as_ref().is_none_or(|(b, _, _)| nmse < *b) {
-                let name = format!("leak {leak}{}", if direct { " + inputs" } else { "" });
-                best = Some((nmse, c, name));
-            }
-        }
-    }
-    best.map(|(_, c, name)| (c, name))
-        .ok_or_else(|| Error::Internal("no validated configuration was tried".into()))
+    let fs = schedule(&logs.flat, flat_end, faults)?;
+    let part = TrainPart {
+        data: &logs.flat,
+        train_end: flat_end,
+        faults: &fs,
+    };
+    let choice = choose(&[part], config, &mut |_| true)?;
+    let best = choice
+        .best()
+        .ok_or_else(|| Error::Internal("no validated configuration was tried".into()))?;
+    let name = format!(
+        "leak {}{}",
+        best.leak_rate,
+        if best.direct_inputs { " + inputs" } else { "" }
+    );
+    Ok((choice.apply(config), name))
 }
 
 impl EsnVariant {
@@ -623,7 +640,7 @@ impl EsnVariant {
             EsnVariant::InputScalingDouble => "input weights doubled: more nonlinear states",
             EsnVariant::Ridge => "the readout by ridge (β = 1e-6) instead of RLS",
             EsnVariant::Validated => {
-                "leak rate (0.3, 0.6 or 1) and direct inputs (off or on) chosen per seed on the last 20 % of the flat training rows, as the FIR's window is"
+                "echoleg's default: leak rate (0.3, 0.6 or 1) and direct inputs (off or on) chosen per seed on the last 20 % of the flat training rows, as the FIR's window is"
             }
         }
     }
@@ -1255,6 +1272,8 @@ pub fn reproduce(
     let mut esn_variants: Vec<Vec<PerTerrain>> =
         EsnVariant::ALL.iter().map(|_| Vec::new()).collect();
     let mut chosen: Vec<String> = Vec::new();
+    let mut validated_seeds: Vec<FaultSeed> = Vec::new();
+    let mut chosen_with_faults: Vec<String> = Vec::new();
     let eight = joint_sets
         .iter()
         .position(|&(joints, _)| joints == 8)
@@ -1269,15 +1288,18 @@ pub fn reproduce(
             out.push(inputs_seed(logs, &config)?);
         }
         // The ESN's variants against the FIR (8 joints; the paper's is Fig. 3's row).
+        let mut validated_plain = None;
         for (v, out) in EsnVariant::ALL.into_iter().zip(esn_variants.iter_mut()) {
             out.push(match v {
                 EsnVariant::Paper => inputs[eight].last().cloned().ok_or_else(|| {
                     Error::Internal("no 8-joint Fig. 3 result for this seed".into())
                 })?,
                 EsnVariant::Validated => {
-                    let (c, name) = validated_config(&l8, &config)?;
+                    let (c, name) = validated_config(&l8, &config, None)?;
                     chosen.push(name);
-                    inputs_seed(&l8, &c)?
+                    let scores = inputs_seed(&l8, &c)?;
+                    validated_plain = Some(c);
+                    scores
                 }
                 _ => inputs_seed(&l8, &v.apply(&config))?,
             });
@@ -1292,6 +1314,15 @@ pub fn reproduce(
                 default_trained = Some(trained);
             }
         }
+        // echoleg's default method under the default kind: each network is chosen with the
+        // faults it is trained with.
+        let plain_c = validated_plain
+            .ok_or_else(|| Error::Internal("no validated configuration for this seed".into()))?;
+        let (fault_c, fault_name) = validated_config(&l8, &config, Some(FaultKind::default()))?;
+        let mut plain_v = train(&l8, &plain_c, None, true)?;
+        let (v_seed, _) = fault_seed(&l8, &fault_c, &mut plain_v, FaultKind::default(), &fr)?;
+        validated_seeds.push(v_seed);
+        chosen_with_faults.push(fault_name);
         // Terrain variants: the default kind's fault-trained network, under the FR fault.
         let mut faulty = default_trained
             .ok_or_else(|| Error::Internal("no network of the default fault kind".into()))?;
@@ -1340,6 +1371,16 @@ pub fn reproduce(
         .find(|r| r.kind == FaultKind::default())
         .ok_or_else(|| Error::Internal("no report of the default fault kind".into()))?
         .clone();
+    let validated = ValidatedReport {
+        method: Method::Validated,
+        faults: summarize(
+            FaultKind::default(),
+            &validated_seeds,
+            &l8.flat.target_names,
+        )?,
+        chosen_without_faults: chosen.clone(),
+        chosen_with_faults,
+    };
     let figures = by_kind
         .iter()
         .zip(FaultKind::ALL)
@@ -1388,6 +1429,7 @@ pub fn reproduce(
         default_fault_kind: FaultKind::default(),
         figures,
         by_fault_kind,
+        validated,
         baselines: [
             BaselineKind::StaticKnee,
             BaselineKind::Linear,
