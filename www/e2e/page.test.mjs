@@ -45,7 +45,14 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   // Every file's scores have the baselines beside them, the FIR with its window.
   const rows = page.locator('#file-metrics tr');
   assert.equal(await rows.count(), 4);
-  for (let i = 1; i < 4; i++) assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}/);
+  for (let i = 1; i < 4; i++) {
+    assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}/);
+    // echoleg's default method beats the linear filter of equal memory on every file.
+    const cells = rows.nth(i).locator('td');
+    const esn = Number(await cells.nth(3).textContent());
+    const fir = Number((await cells.nth(5).textContent()).match(/FIR (0\.\d+)/)[1]);
+    assert.ok(esn < fir, `row ${i}: ESN NMSE ${esn} vs FIR ${fir}`);
+  }
   await page.screenshot({ path: join(shots, 'trained.png') });
   await page.screenshot({ path: join(shots, 'trained-full.png'), fullPage: true });
   assert.deepEqual(errors, []);
@@ -425,10 +432,10 @@ test('out-of-range and empty fields are refused naming the field; Cancel restore
   await page.getByRole('button', { name: 'Dismiss this message' }).click();
   assert.equal(await page.getByTestId('error-message').isVisible(), false);
   await page.locator('#param-split').fill('0.8');
-  await page.locator('#param-leak_rate').fill('');
+  await page.locator('#param-input_scaling').fill('');
   await page.getByTestId('train-button').click();
-  assert.match(await errorText(page, /Leak rate/), /Leak rate is empty/);
-  await page.locator('#param-leak_rate').fill('0.3');
+  assert.match(await errorText(page, /Input scaling/), /Input scaling is empty/);
+  await page.locator('#param-input_scaling').fill('1');
   assert.deepEqual(await allR(page), before);
   // The units field's ceiling is the core's limit.
   assert.equal(await page.locator('#param-units').getAttribute('max'), '4000');
@@ -439,6 +446,37 @@ test('out-of-range and empty fields are refused naming the field; Cancel restore
   await page.waitForFunction(() => /Request cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
   assert.equal(await page.locator('#param-units').inputValue(), '100');
   assert.deepEqual(await allR(page), before);
+  await page.close();
+});
+
+test('training chooses the leak rate on validation rows and the fields show the choice; unticked, the fields train as given', async () => {
+  const { page } = await open(browser, server.url);
+  assert.equal(await page.getByTestId('choose-leak').isChecked(), true);
+  assert.equal(await page.locator('#param-leak_rate').isDisabled(), true);
+  assert.equal(await page.locator('#leak-slider').isDisabled(), true);
+  await train(page);
+  const said = await page.getByTestId('choice-summary').textContent();
+  const m = said.match(/Chosen on \d+ validation rows: leak ([\d.]+)( \+ direct inputs)? \(NMSE (0\.\d+)\)\. Tried: (.*)\.$/);
+  assert.ok(m, said);
+  // Six candidates, the kept one the least NMSE of them.
+  const tried = [...m[4].matchAll(/(0\.\d{4})/g)].map((x) => Number(x[1]));
+  assert.equal(tried.length, 6, said);
+  assert.equal(Math.min(...tried), Number(m[3]));
+  // The fields show what the model holds.
+  assert.equal(Number(await page.locator('#param-leak_rate').inputValue()), Number(m[1]));
+  assert.equal(await page.getByTestId('direct-inputs').isChecked(), m[2] !== undefined);
+  assert.equal(Number(await page.locator('#leak-slider').inputValue()), Number(m[1]));
+  assert.equal((await modelReservoir(page)).leak_rate, Number(m[1]));
+  // Unticked: the paper's network, exactly as the fields say.
+  await page.getByTestId('choose-leak').uncheck();
+  assert.equal(await page.locator('#param-leak_rate').isDisabled(), false);
+  await page.locator('#param-leak_rate').fill('0.3');
+  await page.getByTestId('direct-inputs').uncheck();
+  await train(page);
+  assert.equal(await page.getByTestId('choice-summary').isHidden(), true);
+  assert.equal(await page.locator('#param-leak_rate').inputValue(), '0.3');
+  assert.equal(await page.getByTestId('direct-inputs').isChecked(), false);
+  assert.equal((await modelReservoir(page)).leak_rate, 0.3);
   await page.close();
 });
 
@@ -565,7 +603,9 @@ test('a ridge readout shows only its own parameter, and its model file holds onl
   for (const l of LEGS) assert.ok((await legR(page, l)) > 0.9, `${l} with ridge`);
   await page.locator('summary', { hasText: 'Keep' }).click();
   const model = JSON.parse(await download(page, () => page.getByTestId('export-model').click()));
-  assert.deepEqual(model.config.readout, { kind: 'ridge', ridge: 0.001, bias: true, direct_inputs: false });
+  // Direct inputs are as training chose them, and the checkbox shows it.
+  const direct = await page.getByTestId('direct-inputs').isChecked();
+  assert.deepEqual(model.config.readout, { kind: 'ridge', ridge: 0.001, bias: true, direct_inputs: direct });
   // Fields set back to RLS, then the ridge model imported: the fields show the model.
   await page.locator('#param-kind').selectOption('rls');
   writeFileSync(join(tmp, 'ridge-model.json'), JSON.stringify(model));

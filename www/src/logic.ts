@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineScores, Channel, FaultKindName, FaultWindow, Joint, Leg, ViewData } from './protocol';
+import type { BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -98,6 +98,15 @@ export function baselineSummary(b: BaselineScores | undefined): string {
     if (s) parts.push(`${label} ${fmt(s.nmse, 4)}${s.lags > 1 ? ` (${s.lags} samples)` : ''}`);
   }
   return parts.length ? parts.join('\n') : '—';
+}
+
+/** What the last training chose on its validation rows, in one sentence, with every candidate's NMSE, or "" when the leak rate and direct inputs were as given. */
+export function choiceSummary(c: Choice | null | undefined): string {
+  const best = c?.candidates[c.chosen];
+  if (!c || !best) return '';
+  const name = (x: Candidate) => `leak ${x.leak_rate}${x.direct_inputs ? ' + direct inputs' : ''}`;
+  const tried = c.candidates.map((x) => `${name(x)} ${fmt(x.nmse, 4)}`).join(', ');
+  return `Chosen on ${c.rows} validation rows: ${name(best)} (NMSE ${fmt(best.nmse, 4)}). Tried: ${tried}.`;
 }
 
 /**

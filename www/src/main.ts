@@ -12,6 +12,7 @@ import {
   LEGS,
   faultWindows,
   baselineSummary,
+  choiceSummary,
   describeFaults,
   liveFaults,
   fmt,
@@ -206,8 +207,22 @@ function fillParams(s: Snapshot): void {
   }
   ($('train-faults') as HTMLInputElement).checked = s.options.train_with_faults;
   ($('train-fault-kind') as HTMLSelectElement).value = s.options.fault_kind;
+  ($('choose-leak') as HTMLInputElement).checked = s.options.method === 'validated';
+  ($('direct-inputs') as HTMLInputElement).checked = s.config.readout.direct_inputs;
   syncRuleFields();
   syncSliders(s.config);
+  syncChosenFields();
+}
+
+/** While training chooses them, the leak rate and direct-inputs controls show the model's values and cannot be set. */
+function syncChosenFields(): void {
+  const chosen = ($('choose-leak') as HTMLInputElement).checked;
+  const why = chosen ? 'Chosen on validation rows by each training: untick "Choose leak rate and direct inputs" to set it' : '';
+  for (const id of ['param-leak_rate', 'direct-inputs', 'leak-slider']) {
+    const el = $(id) as HTMLInputElement;
+    el.disabled = chosen;
+    el.title = why;
+  }
 }
 
 function readParams(): { config: TrainConfig; options: TrainOptions } {
@@ -224,13 +239,14 @@ function readParams(): { config: TrainConfig; options: TrainOptions } {
     else if (f.part === 'options') (options as unknown as Record<string, unknown>)[f.key] = v;
     else (config as unknown as Record<string, unknown>)[f.key] = v;
   }
-  const common = { bias: snap.config.readout.bias, direct_inputs: snap.config.readout.direct_inputs };
+  const common = { bias: snap.config.readout.bias, direct_inputs: ($('direct-inputs') as HTMLInputElement).checked };
   config.readout =
     readoutKind() === 'ridge'
       ? { kind: 'ridge', ridge: Number(readout.ridge), ...common }
       : { kind: 'rls', forgetting: Number(readout.forgetting), delta: Number(readout.delta), ...common };
   options.train_with_faults = ($('train-faults') as HTMLInputElement).checked;
   options.fault_kind = kindNamed(($('train-fault-kind') as HTMLSelectElement).value);
+  options.method = ($('choose-leak') as HTMLInputElement).checked ? 'validated' : 'as_given';
   return { config, options };
 }
 
@@ -429,7 +445,14 @@ async function train(): Promise<void> {
     await refreshView();
     render();
     status('Trained. Toggle a leg under Faults to take its sensors away.');
-    if (snap) syncSliders(snap.config);
+    if (snap) {
+      syncSliders(snap.config);
+      // What training chose; the other fields may hold edits a queued retrain will read.
+      if (snap.evaluation?.choice) {
+        ($('param-leak_rate') as HTMLInputElement).value = String(snap.config.reservoir.leak_rate);
+        ($('direct-inputs') as HTMLInputElement).checked = snap.config.readout.direct_inputs;
+      }
+    }
   } else {
     render();
     status('Training failed or was cancelled; the previous model (if any) is kept.');
@@ -875,6 +898,9 @@ function render(): void {
     const b = document.getElementById(`fault-${leg}`);
     b?.setAttribute('aria-pressed', toggles[leg] ? 'true' : 'false');
   }
+  const choice = $('choice-summary');
+  choice.textContent = choiceSummary(snap.evaluation?.choice);
+  choice.hidden = choice.textContent === '';
   const said = describeFaults(toggles);
   $('fault-summary').textContent = said ? `Broken: ${said}.` : 'No sensor is broken.';
   const trained = snap.inputNames !== null;
@@ -1059,6 +1085,7 @@ $('export-csv').onclick = () => {
   }
 };
 $('export-png').onclick = exportPng;
+$('choose-leak').addEventListener('change', syncChosenFields);
 sliderRetrain('leak-slider', 'leak_rate', 'leak-out');
 sliderRetrain('sr-slider', 'spectral_radius', 'sr-out');
 void start();

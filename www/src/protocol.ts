@@ -103,6 +103,28 @@ export interface TrainOptions {
   fault_kind: FaultKindName;
   terrain_window: number;
   sample_rate: number;
+  /** `validated`: training chooses the leak rate and direct inputs on validation rows (echoleg's default); `as_given`: the configuration's (the paper's network). */
+  method: Method;
+}
+
+/** How training sets the leak rate and direct inputs (the core's `Method`). */
+export type Method = 'validated' | 'as_given';
+
+/** One leak rate and direct-inputs setting tried on the validation rows. */
+export interface Candidate {
+  leak_rate: number;
+  direct_inputs: boolean;
+  /** Mean NMSE over targets on the validation rows. */
+  nmse: number;
+}
+
+/** What the last training tried and kept (the core's `Choice`). */
+export interface Choice {
+  candidates: Candidate[];
+  /** Index of the kept candidate. */
+  chosen: number;
+  /** Validation rows scored. */
+  rows: number;
 }
 
 /** Scores of one channel. */
@@ -157,6 +179,8 @@ export interface Evaluation {
   nmse: number;
   pearson_r: number;
   terrain: Confusion | null;
+  /** How the last training chose the leak rate and direct inputs, or null when they were as given. */
+  choice: Choice | null;
 }
 
 /** Input channels `channels` fail over samples `start .. end`. */

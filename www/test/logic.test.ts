@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { baselineSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
+import { baselineSummary, choiceSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
 import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -108,5 +108,21 @@ describe('baselineSummary', () => {
     expect(baselineSummary({ static_knee: score(0.2, 1) })).toBe('static knee 0.2000');
     expect(baselineSummary({})).toBe('—');
     expect(baselineSummary(undefined)).toBe('—');
+  });
+});
+
+describe('choiceSummary', () => {
+  it('names the kept candidate and every one tried, or nothing when none was chosen', () => {
+    const c = {
+      candidates: [
+        { leak_rate: 0.3, direct_inputs: false, nmse: 0.05 },
+        { leak_rate: 0.6, direct_inputs: true, nmse: 0.04 },
+      ],
+      chosen: 1,
+      rows: 2380,
+    };
+    expect(choiceSummary(c)).toBe('Chosen on 2380 validation rows: leak 0.6 + direct inputs (NMSE 0.0400). Tried: leak 0.3 0.0500, leak 0.6 + direct inputs 0.0400.');
+    expect(choiceSummary(null)).toBe('');
+    expect(choiceSummary({ ...c, chosen: 5 })).toBe('');
   });
 });
