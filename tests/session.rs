@@ -412,3 +412,42 @@ fn training_chooses_the_leak_rate_on_validation_and_the_config_shows_it() {
     assert_eq!(e.choice, None);
     assert_eq!(given.config().0, &config);
 }
+
+#[test]
+fn a_baselines_estimate_follows_the_faults_as_the_esns_does() {
+    use echoleg::experiments::baselines::BaselineKind;
+    let mut s = trained();
+    let fitted = s.baselines();
+    assert!(fitted.contains(&(BaselineKind::Linear, 1)), "{fitted:?}");
+    let fir = s
+        .baseline_series("other.csv", 0, BaselineKind::Fir)
+        .unwrap();
+    assert_eq!(fir.len(), 800);
+    // In original units: its error over the scored rows is the RMSE the table reports.
+    let truth = s.series("other.csv", 0, false).unwrap();
+    let rmse = (fir[100..]
+        .iter()
+        .zip(&truth[100..])
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / 700.0)
+        .sqrt();
+    let e = s.evaluate().unwrap();
+    let reported = e.files[1].scores.baselines.fir.as_ref().unwrap().targets[0].rmse;
+    assert!(
+        (rmse - reported).abs() < 1e-9 * reported,
+        "{rmse} vs {reported}"
+    );
+    // A broken sensor changes the FIR's estimate over its window only.
+    s.set_faults(vec![zero_on_input_0(300, 400)]).unwrap();
+    let faulty = s
+        .baseline_series("other.csv", 0, BaselineKind::Fir)
+        .unwrap();
+    assert_eq!(faulty[..300], fir[..300]);
+    assert_ne!(faulty[300..400], fir[300..400]);
+    assert!(
+        s.baseline_series("other.csv", 2, BaselineKind::Fir)
+            .is_err()
+    );
+    assert!(s.baseline_series("nope.csv", 0, BaselineKind::Fir).is_err());
+}

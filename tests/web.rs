@@ -74,6 +74,15 @@ fn session_trains_predicts_and_fault_changes_prediction() {
     assert!(r > 0.95, "R = {r}");
     let pred = s.series("walk.csv", 0, true).unwrap();
     assert_eq!(pred.length(), 2000);
+    // The FIR baseline's estimate, by its core name; an unknown name is an error.
+    let fir = s
+        .baseline_series("walk.csv", 0, JsValue::from_str("fir"))
+        .unwrap();
+    assert_eq!(fir.length(), 2000);
+    assert!(
+        s.baseline_series("walk.csv", 0, JsValue::from_str("arima"))
+            .is_err()
+    );
     let faults = js_sys::JSON::parse(r#"[{"channels": [0], "start": 1600, "end": 1800}]"#).unwrap();
     let faulted = s.set_faults(faults).unwrap();
     let r2 = get(&get(&faulted, "target_r"), "0").as_f64().unwrap();

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::baselines::Baseline;
+use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Choice, Method, choose};
 use super::model;
 use super::pipeline::{
@@ -680,6 +680,42 @@ impl Session {
             &h.run.truth
         };
         Ok(original_units(sensor, src, target))
+    }
+
+    /// One baseline's estimate of one target for one file, in original units, from the
+    /// same (faulted) inputs as the ESN's: what a filter without a reservoir makes of them.
+    pub fn baseline_series(
+        &self,
+        name: &str,
+        target: usize,
+        kind: BaselineKind,
+    ) -> Result<Vec<f64>> {
+        let sensor = self.sensor()?;
+        let h = self.harvested(name)?;
+        let nt = sensor.target_names.len();
+        if target >= nt {
+            return Err(Error::param(
+                "target",
+                target,
+                format!("the model has {nt} targets"),
+            ));
+        }
+        let b = self
+            .baselines
+            .iter()
+            .find(|b| b.kind == kind)
+            .ok_or_else(|| {
+                Error::NotReady(format!(
+                    "no {} baseline was fitted for this model",
+                    kind.name()
+                ))
+            })?;
+        Ok(original_units(sensor, &b.run(&h.run)?.prediction, target))
+    }
+
+    /// The baselines fitted for the current model, with the samples each reads.
+    pub fn baselines(&self) -> Vec<(BaselineKind, usize)> {
+        self.baselines.iter().map(|b| (b.kind, b.window)).collect()
     }
 
     /// Terrain series of a file, one value per sample: the raw readout output, the

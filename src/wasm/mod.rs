@@ -10,6 +10,7 @@ use wasm_bindgen::prelude::*;
 use crate::data::faults::{FaultKind, FaultWindow};
 use crate::data::log::{ColumnMapping, Terrain};
 use crate::experiments::TrainConfig;
+use crate::experiments::baselines::BaselineKind;
 use crate::experiments::session::{Role, Session, TrainOptions};
 
 /// The core's error as a JavaScript `Error` with its message, and its variant in `kind`
@@ -205,6 +206,28 @@ impl WasmSession {
     ) -> Result<Float64Array, JsError> {
         let v = self.inner.series(file, target, predicted).map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// One baseline's (`"fir"`, `"linear"`, `"static_knee"`) estimate of one target for
+    /// one file, in original units, under the current faults.
+    #[wasm_bindgen(js_name = baselineSeries)]
+    pub fn baseline_series(
+        &self,
+        file: &str,
+        target: usize,
+        kind: JsValue,
+    ) -> Result<Float64Array, JsError> {
+        let kind: BaselineKind = from_js(kind, "baseline")?;
+        let v = self
+            .inner
+            .baseline_series(file, target, kind)
+            .map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// The baselines fitted for the model: `[[kind, samples read], …]`.
+    pub fn baselines(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.baselines())
     }
 
     /// Terrain output of a file: `kind` 0 = raw, 1 = filtered, 2 = true target,

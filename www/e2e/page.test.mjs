@@ -40,7 +40,11 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   assert.match(await page.getByTestId('confusion-matrix').textContent(), /Accuracy \d/);
-  for (const l of LEGS) assert.ok(await page.getByTestId(`grf-plot-${l}`).locator('canvas').count() > 0);
+  for (const l of LEGS) {
+    assert.ok(await page.getByTestId(`grf-plot-${l}`).locator('canvas').count() > 0);
+    // The FIR baseline's estimate is drawn beside the ESN's.
+    assert.match(await page.getByTestId(`grf-plot-${l}`).locator('.u-legend').textContent(), /actual.*ESN.*FIR baseline/);
+  }
   assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
   // Every file's scores have the baselines beside them, the FIR with its window.
   const rows = page.locator('#file-metrics tr');

@@ -751,6 +751,7 @@ async function refreshView(): Promise<void> {
     v.time,
     order.map((i) => v.actual[i] ?? new Float64Array(v.time.length)),
     order.map((i) => v.predicted[i] ?? new Float64Array(v.time.length)),
+    v.fir ? order.map((i) => v.fir?.[i] ?? new Float64Array(v.time.length).fill(NaN)) : null,
     LEGS.map((l, k) => `${l} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${toggles[l] ? ` (sensors read ${toggles[l]?.kind})` : ''}`),
     spans(),
     windowRange(),

@@ -140,6 +140,9 @@ export interface Scores {
   below_zero_threshold: number | null;
 }
 
+/** Which baseline (the core's `BaselineKind`). */
+export type BaselineKind = 'fir' | 'linear' | 'static_knee';
+
 /** A model without a reservoir scored on the same rows (the core's `BaselineScore`). */
 export interface BaselineScore {
   /** Samples of each input it reads (1: instantaneous). */
@@ -202,6 +205,10 @@ export interface ViewData {
   targetNames: string[];
   predicted: Float64Array[];
   actual: Float64Array[];
+  /** The FIR baseline's estimate of each target from the same (faulted) inputs, or null when no FIR was fitted. */
+  fir: Float64Array[] | null;
+  /** Samples of each input the FIR reads (0 without one). */
+  firLags: number;
   /** Raw, filtered, true target, window decision. */
   terrain: Float64Array[] | null;
   /** The terrain plot's y-range: at least −0.3 … 1.3, and all of the raw and filtered output. */

@@ -4,6 +4,7 @@
  */
 import { initEsn, Session, Simulation } from './wasm';
 import type {
+  BaselineKind,
   Channel,
   ColumnMapping,
   Envelope,
@@ -102,6 +103,9 @@ function view(s: Session, file: string, ev: Evaluation | null): ViewData {
   const names = s.targetNames() as string[];
   const predicted = names.map((_, i) => s.series(file, i, true));
   const actual = names.map((_, i) => s.series(file, i, false));
+  const fitted = s.baselines() as [BaselineKind, number][];
+  const firLags = fitted.find(([k]) => k === 'fir')?.[1] ?? 0;
+  const fir = firLags > 0 ? names.map((_, i) => s.baselineSeries(file, i, 'fir')) : null;
   const n = actual[0]?.length ?? 0;
   const { options } = s.config() as { options: TrainOptions };
   const time = new Float64Array(n);
@@ -125,7 +129,7 @@ function view(s: Session, file: string, ev: Evaluation | null): ViewData {
         lo = Math.min(lo, v);
         hi = Math.max(hi, v);
       }
-  return { file, time, targetNames: names, predicted, actual, terrain, terrainRange: [lo, hi], scoredFrom };
+  return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom };
 }
 
 function teach(s: Session, file: string, count: number): TeachData {

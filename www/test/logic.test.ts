@@ -60,6 +60,8 @@ describe('predictionsCsv and fmt', () => {
       targetNames: ['a,b'],
       predicted: [Float64Array.from([1, 2])],
       actual: [Float64Array.from([3, 4])],
+      fir: null,
+      firLags: 0,
       terrain: null,
       terrainRange: [-0.3, 1.3],
       scoredFrom: 0,

@@ -58,12 +58,19 @@ export class GrfPlots {
     return Math.max(320, this.root.clientWidth - 8);
   }
 
-  /** Draws (or redraws) the plots over the time range `range` (s). `spans[i]` shades plot i. */
-  set(time: Float64Array, actual: Float64Array[], predicted: Float64Array[], titles: string[], spans: Span[][], range: [number, number]): void {
+  /**
+   * Draws (or redraws) the plots over the time range `range` (s). `spans[i]` shades plot i.
+   * `baseline` is the FIR baseline's estimate per plot, or null (its line is then hidden;
+   * a click on its legend entry hides or shows it).
+   */
+  set(time: Float64Array, actual: Float64Array[], predicted: Float64Array[], baseline: Float64Array[] | null, titles: string[], spans: Span[][], range: [number, number]): void {
     this.spans = spans;
     if (this.plots.length !== this.legs.length) this.build(titles);
+    const none = new Float64Array(time.length).fill(NaN);
     this.plots.forEach((p, i) => {
-      p.setData([time, actual[i] ?? new Float64Array(time.length), predicted[i] ?? new Float64Array(time.length)], false);
+      p.setData([time, actual[i] ?? new Float64Array(time.length), predicted[i] ?? new Float64Array(time.length), baseline?.[i] ?? none], false);
+      // Without a FIR the line goes; with one it comes back (the legend click toggles it too).
+      if (baseline === null && p.series[3]?.show) p.setSeries(3, { show: false });
       const title = p.root.querySelector('.u-title');
       if (title) title.textContent = titles[i] ?? '';
     });
@@ -110,6 +117,7 @@ export class GrfPlots {
           { label: 't (s)', value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
           { label: 'actual', stroke: COLORS.actual, width: 3, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
           { label: 'ESN', stroke: COLORS.predicted, width: 1.5, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
+          { label: 'FIR baseline', stroke: COLORS.baseline, width: 1.5, dash: [6, 4], value: (_u, v) => (v === null || !Number.isFinite(v) ? '—' : v.toFixed(2)) },
         ],
         plugins: [shade(() => this.spans[i] ?? [], () => this.cursorAt)],
         hooks: {
@@ -125,7 +133,7 @@ export class GrfPlots {
           ],
         },
       };
-      const p = new uPlot(opts, [new Float64Array(0), new Float64Array(0), new Float64Array(0)], div);
+      const p = new uPlot(opts, [new Float64Array(0), new Float64Array(0), new Float64Array(0), new Float64Array(0)], div);
       sync.sub(p);
       return p;
     });

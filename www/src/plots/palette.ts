@@ -4,6 +4,8 @@ export const COLORS = {
   // they overlap (black under dark blue was not).
   actual: '#8c8c8c',
   predicted: '#0072B2',
+  // The FIR baseline, dashed: a third line that must not be mistaken for the ESN's.
+  baseline: '#CC79A7',
   filtered: '#E69F00',
   raw: '#56B4E9',
   decision: '#009E73',
