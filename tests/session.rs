@@ -83,6 +83,14 @@ fn the_terrain_filter_runs_over_the_whole_file() {
         decided.iter().any(|v| v.is_finite()),
         "some windows are decided"
     );
+    // The baselines that can classify are scored on the same windows, per file and pooled.
+    let e = s.evaluate().unwrap();
+    let (f, pooled) = (&e.files[0].terrain_baselines, &e.terrain_baselines);
+    assert!(e.files[0].terrain_accuracy.is_some());
+    for acc in [f.fir, f.linear, pooled.fir, pooled.linear] {
+        assert!(acc.is_some_and(|a| (0.0..=1.0).contains(&a)), "{e:?}");
+    }
+    assert_eq!(f, pooled, "one file: its windows are all the windows");
 }
 
 #[test]

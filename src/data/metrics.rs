@@ -179,6 +179,14 @@ impl Confusion {
         }
         Ok(())
     }
+    /// Its items as (true, predicted) pairs, for pooling matrices that are not yet built.
+    pub fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.counts.iter().enumerate().flat_map(|(t, row)| {
+            row.iter()
+                .enumerate()
+                .flat_map(move |(p, &n)| std::iter::repeat_n((t, p), n))
+        })
+    }
     /// Number of items.
     pub fn total(&self) -> usize {
         self.counts.iter().flatten().sum()

@@ -679,6 +679,55 @@ pub fn fit_baselines(
     Baseline::fit_all(parts, &sensor.input_names, &sensor.target_names)
 }
 
+/// The baselines of the terrain readout: fitted, as it is, on rows of runs (their inputs,
+/// with the training faults they hold) to the class targets 0 / 0.5 / 1. A baseline's
+/// output is then filtered and decided as the readout's is ([`classify_terrain_from`]).
+/// The static knee model needs a leg to read, and the terrain has none: it is left out.
+pub fn fit_terrain_baselines(
+    sensor: &SoftSensor,
+    parts: &[(&Run, &[Terrain], std::ops::Range<usize>)],
+) -> Result<Vec<Baseline>> {
+    let runs: Vec<(Run, std::ops::Range<usize>)> = parts
+        .iter()
+        .map(|(run, labels, rows)| {
+            let labelled = Run {
+                states: Vec::new(),
+                features: Vec::new(),
+                inputs: run.inputs.clone(),
+                prediction: Vec::new(),
+                truth: labels.iter().map(|t| t.target()).collect(),
+            };
+            let end = rows.end.min(labels.len());
+            (labelled, rows.start.min(end)..end)
+        })
+        .collect();
+    let refs: Vec<(&Run, std::ops::Range<usize>)> =
+        runs.iter().map(|(r, rows)| (r, rows.clone())).collect();
+    Baseline::fit_all(&refs, &sensor.input_names, &["terrain".to_string()])
+}
+
+/// Each baseline's terrain accuracy over some windows; absent where it was not fitted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct TerrainBaselines {
+    /// Ridge on the inputs and their recent past.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fir: Option<f64>,
+    /// Ridge on the instantaneous inputs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear: Option<f64>,
+}
+
+impl TerrainBaselines {
+    /// Sets the accuracy of `kind`.
+    pub fn set(&mut self, kind: BaselineKind, accuracy: f64) {
+        match kind {
+            BaselineKind::Fir => self.fir = Some(accuracy),
+            BaselineKind::Linear => self.linear = Some(accuracy),
+            BaselineKind::StaticKnee => {}
+        }
+    }
+}
+
 /// The baselines' scores of rows `from .. to` of a run, as [`SoftSensor::score`] scores
 /// the ESN's.
 pub fn score_baselines(

@@ -8,8 +8,9 @@ use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Choice, Method, choose};
 use super::model;
 use super::pipeline::{
-    EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TrainConfig, TrainPart,
-    classify_terrain_from, fit_baselines, pooled_scores, score_baselines, split_point,
+    EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines, TrainConfig, TrainPart,
+    classify_terrain_from, fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines,
+    split_point,
 };
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
@@ -111,6 +112,9 @@ pub struct FileResult {
     pub scores: EvalEntry,
     /// Terrain accuracy over the file's terrain test windows, if any.
     pub terrain_accuracy: Option<f64>,
+    /// The terrain baselines' accuracy over the same windows.
+    #[serde(default)]
+    pub terrain_baselines: TerrainBaselines,
 }
 
 /// Summary of the last evaluation.
@@ -131,6 +135,9 @@ pub struct Evaluation {
     /// How the last training chose the leak rate and direct inputs, if it did.
     #[serde(default)]
     pub choice: Option<Choice>,
+    /// The terrain baselines' accuracy over the terrain test windows of all files.
+    #[serde(default)]
+    pub terrain_baselines: TerrainBaselines,
 }
 
 /// Per-file cached state after training.
@@ -144,16 +151,24 @@ struct Harvested {
     terrain_end: usize,
 }
 
-/// The baselines of an imported model: fitted on the training files' rows before their
-/// held-out tails, with the training faults the model file records (none when it does not
-/// say), as training would have fitted them.
-fn imported_baselines(sensor: &mut SoftSensor, harvested: &[Harvested]) -> Result<Vec<Baseline>> {
+/// The baselines of an imported model, GRF and terrain: fitted on the rows training would
+/// have fitted them on (the training files' rows before their held-out tails, each labelled
+/// file's terrain rows), with the training faults the model file records (none when it
+/// does not say), as training would have fitted them.
+fn imported_baselines(
+    sensor: &mut SoftSensor,
+    harvested: &[Harvested],
+) -> Result<(Vec<Baseline>, Vec<Baseline>)> {
     let washout = sensor.config.reservoir.washout;
     let mut faulty = Vec::new();
-    for h in harvested.iter().filter(|h| h.train_end > 0) {
-        let schedule = sensor
-            .training_faults
-            .windows(h.data.len(), &h.data.input_names)?;
+    for h in harvested {
+        let schedule = if h.train_end > 0 {
+            sensor
+                .training_faults
+                .windows(h.data.len(), &h.data.input_names)?
+        } else {
+            Vec::new()
+        };
         let run = if schedule.is_empty() {
             None
         } else {
@@ -163,6 +178,7 @@ fn imported_baselines(sensor: &mut SoftSensor, harvested: &[Harvested]) -> Resul
     }
     let parts: Vec<(&Run, std::ops::Range<usize>)> = faulty
         .iter()
+        .filter(|(h, _)| h.train_end > 0)
         .map(|(h, run)| {
             (
                 run.as_ref().unwrap_or(&h.run),
@@ -170,10 +186,29 @@ fn imported_baselines(sensor: &mut SoftSensor, harvested: &[Harvested]) -> Resul
             )
         })
         .collect();
-    if parts.is_empty() {
-        return Ok(Vec::new());
-    }
-    fit_baselines(sensor, &parts)
+    let grf = if parts.is_empty() {
+        Vec::new()
+    } else {
+        fit_baselines(sensor, &parts)?
+    };
+    let terrain_parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = faulty
+        .iter()
+        .filter_map(|(h, run)| {
+            h.data.terrain.as_deref().map(|t| {
+                (
+                    run.as_ref().unwrap_or(&h.run),
+                    t,
+                    washout.min(h.terrain_end)..h.terrain_end,
+                )
+            })
+        })
+        .collect();
+    let terrain = if sensor.terrain.is_some() && !terrain_parts.is_empty() {
+        fit_terrain_baselines(sensor, &terrain_parts)?
+    } else {
+        Vec::new()
+    };
+    Ok((grf, terrain))
 }
 
 /// Target `target` of T × targets normalised `values`, in original units.
@@ -210,6 +245,8 @@ pub struct Session {
     /// same training faults), scored beside it; after a model import, on the session's
     /// training rows with the faults the model file records.
     baselines: Vec<Baseline>,
+    /// The terrain readout's baselines, fitted on the rows it learned.
+    terrain_baselines: Vec<Baseline>,
 }
 
 impl Session {
@@ -490,8 +527,10 @@ impl Session {
             .iter()
             .flat_map(|(_, t, r)| t[r.clone()].iter().map(|x| x.index()))
             .collect();
+        let mut terrain_baselines = Vec::new();
         if labels.len() >= 2 {
             sensor.train_terrain(&terrain_parts)?;
+            terrain_baselines = fit_terrain_baselines(&sensor, &terrain_parts)?;
         }
         let learned: Vec<(&Run, std::ops::Range<usize>)> = harvested
             .iter()
@@ -499,6 +538,7 @@ impl Session {
             .map(|h| (&h.run, washout.min(h.train_end)..h.train_end))
             .collect();
         self.baselines = fit_baselines(&sensor, &learned)?;
+        self.terrain_baselines = terrain_baselines;
         self.sensor = Some(sensor);
         self.config = config;
         self.harvested = harvested;
@@ -589,6 +629,7 @@ impl Session {
         let mut files = Vec::new();
         let mut scored = Vec::with_capacity(self.harvested.len());
         let mut pairs = Vec::new();
+        let mut baseline_pairs = vec![Vec::new(); self.terrain_baselines.len()];
         for h in &self.harvested {
             let from = if h.train_end > 0 {
                 h.train_end
@@ -600,15 +641,20 @@ impl Session {
                 score_baselines(sensor, &self.baselines, &h.run, from, h.data.len())?;
             scored.push((&h.run, from.min(h.data.len()), h.data.len()));
             let mut terrain_accuracy = None;
+            let mut terrain_baselines = TerrainBaselines::default();
             if let (Some(_), Some(labels)) = (&sensor.terrain, &h.data.terrain) {
-                let tr = self.terrain_result(sensor, h, labels)?;
+                let out = sensor.terrain_output(&h.run)?;
+                let tr = self.classify(h, &out, labels)?;
                 if tr.windows > 0 {
                     terrain_accuracy = Some(tr.accuracy);
                 }
-                for (t, row) in tr.confusion.counts.iter().enumerate() {
-                    for (p, &n) in row.iter().enumerate() {
-                        pairs.extend(std::iter::repeat_n((t, p), n));
+                pairs.extend(tr.confusion.pairs());
+                for (b, all) in self.terrain_baselines.iter().zip(&mut baseline_pairs) {
+                    let tb = self.classify(h, &b.predict(&h.run)?, labels)?;
+                    if tb.windows > 0 {
+                        terrain_baselines.set(b.kind, tb.accuracy);
                     }
+                    all.extend(tb.confusion.pairs());
                 }
             }
             files.push(FileResult {
@@ -616,6 +662,7 @@ impl Session {
                 scored_from: from,
                 scores,
                 terrain_accuracy,
+                terrain_baselines,
             });
         }
         let per = pooled_scores(&scored, nt);
@@ -632,20 +679,30 @@ impl Session {
                 .as_ref()
                 .map(|_| Confusion::from_pairs(&Terrain::LABELS, pairs)),
             choice: sensor.choice.clone(),
+            terrain_baselines: {
+                let mut t = TerrainBaselines::default();
+                for (b, p) in self.terrain_baselines.iter().zip(baseline_pairs) {
+                    let c = Confusion::from_pairs(&Terrain::LABELS, p);
+                    if c.total() > 0 {
+                        t.set(b.kind, c.accuracy());
+                    }
+                }
+                t
+            },
         })
     }
 
-    fn terrain_result(
+    /// A terrain output of a file (the readout's or a baseline's), filtered and decided.
+    fn classify(
         &self,
-        sensor: &SoftSensor,
         h: &Harvested,
+        out: &[f64],
         labels: &[Terrain],
     ) -> Result<super::pipeline::TerrainResult> {
-        let out = sensor.terrain_output(&h.run)?;
         // The filter runs over the whole file, as on the robot (and in `echoleg
         // reproduce`); only the windows after the rows the readout learned are scored.
         classify_terrain_from(
-            &out,
+            out,
             labels,
             h.terrain_end.min(out.len()),
             self.options.terrain_window,
@@ -735,7 +792,7 @@ impl Session {
                 *t = l.target();
             }
             let from = h.terrain_end.min(n);
-            let tr = self.terrain_result(sensor, h, labels)?;
+            let tr = self.classify(h, &raw, labels)?;
             filtered = tr.filtered;
             let w = self.options.terrain_window;
             for (k, &d) in tr.decisions.iter().enumerate() {
@@ -800,7 +857,7 @@ impl Session {
             });
         }
         // Fitted before anything changes: on error the session stays as it was.
-        let baselines = imported_baselines(&mut sensor, &harvested)?;
+        let (baselines, terrain_baselines) = imported_baselines(&mut sensor, &harvested)?;
         self.config = sensor.config.clone();
         // A retrain repeats the model's method: its choice, or its leak rate and direct
         // inputs as they are.
@@ -825,6 +882,7 @@ impl Session {
             TrainingFaults::Unrecorded => {}
         }
         self.baselines = baselines;
+        self.terrain_baselines = terrain_baselines;
         self.mapping = mapping;
         self.sensor = Some(sensor);
         self.harvested = harvested;
