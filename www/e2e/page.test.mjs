@@ -39,7 +39,8 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   await train(page);
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
-  assert.match(await page.getByTestId('confusion-matrix').textContent(), /Accuracy \d/);
+  // The terrain accuracy has its baselines beside it, pooled and per file.
+  assert.match(await page.getByTestId('confusion-matrix').textContent(), /Accuracy \d+\.\d % over \d+ windows \(without a reservoir: FIR \d+\.\d %, linear \d+\.\d %\)/);
   for (const l of LEGS) {
     assert.ok(await page.getByTestId(`grf-plot-${l}`).locator('canvas').count() > 0);
     // The FIR baseline's estimate is drawn beside the ESN's.
@@ -56,6 +57,7 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
     const esn = Number(await cells.nth(3).textContent());
     const fir = Number((await cells.nth(5).textContent()).match(/FIR (0\.\d+)/)[1]);
     assert.ok(esn < fir, `row ${i}: ESN NMSE ${esn} vs FIR ${fir}`);
+    assert.match(await cells.nth(6).textContent(), /^\d+\.\d %\nFIR \d+\.\d %\nlinear \d+\.\d %$/);
   }
   await page.screenshot({ path: join(shots, 'trained.png') });
   await page.screenshot({ path: join(shots, 'trained-full.png'), fullPage: true });

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, ViewData } from './protocol';
+import type { BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, TerrainBaselines, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -98,6 +98,17 @@ export function baselineSummary(b: BaselineScores | undefined): string {
     if (s) parts.push(`${label} ${fmt(s.nmse, 4)}${s.lags > 1 ? ` (${s.lags} samples)` : ''}`);
   }
   return parts.length ? parts.join('\n') : '—';
+}
+
+/** The terrain baselines' accuracies as text ("FIR 96.0 %, linear 60.0 %"), joined by `sep`, or "" when none was fitted. */
+export function terrainBaselineSummary(b: TerrainBaselines | undefined, sep: string): string {
+  const named: [string, keyof TerrainBaselines][] = [['FIR', 'fir'], ['linear', 'linear']];
+  const parts: string[] = [];
+  for (const [label, key] of named) {
+    const a = b?.[key];
+    if (a !== undefined) parts.push(`${label} ${(a * 100).toFixed(1)} %`);
+  }
+  return parts.join(sep);
 }
 
 /** What the last training chose on its validation rows, in one sentence, with every candidate's NMSE, or "" when the leak rate and direct inputs were as given. */

@@ -13,6 +13,7 @@ import {
   faultWindows,
   baselineSummary,
   choiceSummary,
+  terrainBaselineSummary,
   describeFaults,
   liveFaults,
   fmt,
@@ -825,18 +826,19 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
   for (const c of ['File', 'Scored samples', 'MSE', 'NMSE', 'R', 'vs baselines (NMSE)', 'Terrain accuracy']) {
     const th = document.createElement('th');
     th.textContent = c;
+    if (c === 'Terrain accuracy') th.title = "The terrain readout's accuracy over the file's test windows, then the same windows decided by models without a reservoir fitted as the readout is (FIR: the inputs' last samples; linear: the inputs now).";
     if (c.startsWith('vs baselines')) th.title = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque. Lower NMSE is better.";
     h.append(th);
   }
   ft.append(h);
   for (const f of ev?.files ?? []) {
     const tr = document.createElement('tr');
-    const cells = [f.name + (f.scored_from > 0 && snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), String(f.scores.samples), fmt(f.scores.mse, 4), fmt(f.scores.nmse, 4), fmt(f.scores.pearson_r), baselineSummary(f.scores.baselines), f.terrain_accuracy === null ? '—' : `${(f.terrain_accuracy * 100).toFixed(1)} %`];
+    const cells = [f.name + (f.scored_from > 0 && snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), String(f.scores.samples), fmt(f.scores.mse, 4), fmt(f.scores.nmse, 4), fmt(f.scores.pearson_r), baselineSummary(f.scores.baselines), f.terrain_accuracy === null ? '—' : [`${(f.terrain_accuracy * 100).toFixed(1)} %`, terrainBaselineSummary(f.terrain_baselines, '\n')].filter((x) => x !== '').join('\n')];
     cells.forEach((c, k) => {
       const cell = document.createElement('td');
       cell.textContent = c;
       // The baselines' cell: one line per baseline, each kept whole.
-      if (k === 5) cell.className = 'lines';
+      if (k === 5 || k === 6) cell.className = 'lines';
       tr.append(cell);
     });
     ft.append(tr);
@@ -856,7 +858,8 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
   const total = conf.counts.flat().reduce((a, b) => a + b, 0);
   const right = conf.counts.reduce((a, row, i) => a + (row[i] ?? 0), 0);
   const cap = document.createElement('caption');
-  cap.textContent = `Accuracy ${total ? ((100 * right) / total).toFixed(1) : '—'} % over ${total} windows (rows: true, columns: decided)`;
+  const vs = terrainBaselineSummary(ev.terrain_baselines, ', ');
+  cap.textContent = `Accuracy ${total ? ((100 * right) / total).toFixed(1) : '—'} % over ${total} windows${vs ? ` (without a reservoir: ${vs})` : ''}; rows: true, columns: decided`;
   cm.append(cap);
   const hr = document.createElement('tr');
   for (const c of ['true \\ decided', ...conf.labels]) {

@@ -166,6 +166,14 @@ export interface FileResult {
   scored_from: number;
   scores: { name: string; samples: number; mse: number; nmse: number; pearson_r: number; targets: Scores[]; baselines: BaselineScores };
   terrain_accuracy: number | null;
+  /** The terrain baselines' accuracy over the same windows. */
+  terrain_baselines: TerrainBaselines;
+}
+
+/** Each terrain baseline's accuracy, where it was fitted (the core's `TerrainBaselines`). */
+export interface TerrainBaselines {
+  fir?: number;
+  linear?: number;
 }
 
 /** A 3 × 3 confusion matrix, `counts[true][predicted]`. */
@@ -184,6 +192,8 @@ export interface Evaluation {
   terrain: Confusion | null;
   /** How the last training chose the leak rate and direct inputs, or null when they were as given. */
   choice: Choice | null;
+  /** The terrain baselines' accuracy over the terrain test windows of all files. */
+  terrain_baselines: TerrainBaselines;
 }
 
 /** Input channels `channels` fail over samples `start .. end`. */

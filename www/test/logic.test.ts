@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { baselineSummary, choiceSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
+import { baselineSummary, choiceSummary, terrainBaselineSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
 import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -126,5 +126,14 @@ describe('choiceSummary', () => {
     expect(choiceSummary(c)).toBe('Chosen on 2380 validation rows: leak 0.6 + direct inputs (NMSE 0.0400). Tried: leak 0.3 0.0500, leak 0.6 + direct inputs 0.0400.');
     expect(choiceSummary(null)).toBe('');
     expect(choiceSummary({ ...c, chosen: 5 })).toBe('');
+  });
+});
+
+describe('terrainBaselineSummary', () => {
+  it('lists the fitted terrain baselines as percentages, or nothing', () => {
+    expect(terrainBaselineSummary({ fir: 0.96, linear: 0.6 }, ', ')).toBe('FIR 96.0 %, linear 60.0 %');
+    expect(terrainBaselineSummary({ linear: 1 }, '\n')).toBe('linear 100.0 %');
+    expect(terrainBaselineSummary({}, ', ')).toBe('');
+    expect(terrainBaselineSummary(undefined, ', ')).toBe('');
   });
 });
