@@ -248,6 +248,17 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
             .len(),
         1
     );
+    // The terrain cases of the baselines that can classify (no static knee: no leg).
+    let cases: Vec<(&str, &str)> = v["baselines_terrain"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| (b["name"].as_str().unwrap(), b["case"].as_str().unwrap()))
+        .collect();
+    for case in ["no_faults", "test_faults", "trained_with_faults"] {
+        assert!(cases.contains(&("fir", case)), "{cases:?}");
+        assert!(!cases.contains(&("static_knee", case)), "{cases:?}");
+    }
     // The first terrain variant is the paper's readout: it gives the fault-trained result.
     let variants = v["terrain_variants"].as_array().unwrap();
     assert_eq!(variants.len(), 6);

@@ -572,6 +572,40 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     for e in &r.terrain {
         let _ = writeln!(s, "- `{}`: {:?}", e.case, e.confusion);
     }
+    if !r.baselines_terrain.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nThe baselines that can classify, each fitted as the terrain readout is (same rows, targets, filter and windows; the training faults for the last case), beside the ESN:\n\n| model | no faults | test faults | trained with faults |\n|---|---|---|---|"
+        );
+        let esn: Vec<String> = r.terrain.iter().map(|e| pct(e.accuracy)).collect();
+        let _ = writeln!(s, "| ESN (Table 1) | {} |", esn.join(" | "));
+        let mut names: Vec<(&str, usize)> = Vec::new();
+        for b in &r.baselines_terrain {
+            if !names.iter().any(|(n, _)| *n == b.name) {
+                names.push((&b.name, b.lags));
+            }
+        }
+        for (name, lags) in names {
+            let cell = |case: &str| {
+                r.baselines_terrain
+                    .iter()
+                    .find(|b| b.name == name && b.case == case)
+                    .map_or("—".to_string(), |b| pct(b.accuracy))
+            };
+            let _ = writeln!(
+                s,
+                "| `{name}`{} | {} | {} | {} |",
+                samples_of(lags),
+                cell("no_faults"),
+                cell("test_faults"),
+                cell("trained_with_faults")
+            );
+        }
+        let _ = writeln!(s, "\nTheir confusion matrices:\n");
+        for b in &r.baselines_terrain {
+            let _ = writeln!(s, "- `{}`, `{}`: {:?}", b.name, b.case, b.confusion);
+        }
+    }
     let _ = writeln!(s, "\n![Terrain output](results-fig11.svg)\n");
     let _ = writeln!(
         s,

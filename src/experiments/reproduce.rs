@@ -25,7 +25,7 @@ use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Method, choose};
 use super::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
-    pooled_scores, split_point,
+    fit_terrain_baselines, pooled_scores, split_point,
 };
 use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use crate::data::filter::Sos;
@@ -221,6 +221,22 @@ pub struct BaselineTable2Entry {
     pub pearson_r: f64,
 }
 
+/// A baseline's terrain accuracy in one of the terrain table's cases (it does not depend on
+/// the reservoir's seed).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineClassifyEntry {
+    /// `fir` or `linear_8`.
+    pub name: String,
+    /// Samples of each input it reads.
+    pub lags: usize,
+    /// `no_faults`, `test_faults` or `trained_with_faults`, as in `terrain`.
+    pub case: String,
+    /// Accuracy over the test windows.
+    pub accuracy: f64,
+    /// Confusion (rows true, columns decided: downhill, flat, uphill).
+    pub confusion: Vec<Vec<usize>>,
+}
+
 /// A baseline's NMSE per test set (it does not depend on the reservoir's seed).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BaselineTerrainEntry {
@@ -276,6 +292,8 @@ pub struct Report {
     pub baselines: Vec<ModelEntry>,
     /// Table 2's four cases for each baseline (default fault kind).
     pub baselines_table2: Vec<BaselineTable2Entry>,
+    /// The terrain table's three cases for each baseline that can classify.
+    pub baselines_terrain: Vec<BaselineClassifyEntry>,
     /// The baselines' NMSE per test set (no faults), beside Fig. 3's 8-joint ESN row.
     pub baselines_by_terrain: Vec<BaselineTerrainEntry>,
     /// Changes to the ESN against the FIR baseline (no faults, 8 joints); the first is
@@ -545,11 +563,7 @@ fn terrain_accuracy(
         // Causal filter over the whole run (as live), windows over the test rows only.
         let labels = d.terrain.as_deref().unwrap_or(&[]);
         let tr = classify_terrain_from(&out, labels, end, WINDOW, FS, FilterMode::Causal)?;
-        for (i, row) in tr.confusion.counts.iter().enumerate() {
-            for (j, &n) in row.iter().enumerate() {
-                pairs.extend(std::iter::repeat_n((i, j), n));
-            }
-        }
+        pairs.extend(tr.confusion.pairs());
         filtered_all.extend_from_slice(&tr.filtered[end..]);
         target_all.extend(labels[end..].iter().map(|l| l.target()));
     }
@@ -1121,6 +1135,75 @@ fn baselines_table2(
     Ok(out)
 }
 
+/// The terrain cases for each baseline that can classify (default fault kind): each fitted,
+/// as the terrain readout is, on the three logs' training rows (with the paper's training
+/// faults for the last case), its output filtered and decided as the readout's is.
+fn baselines_terrain(
+    logs: &Logs,
+    config: &TrainConfig,
+    fr: &FrontRight,
+) -> Result<Vec<BaselineClassifyEntry>> {
+    let washout = config.reservoir.washout;
+    let kind = FaultKind::default();
+    let mut out = Vec::new();
+    for train_faults in [false, true] {
+        let faults = train_faults.then_some(kind);
+        let mut t = train(logs, config, faults, false)?;
+        let mut learned = Vec::new();
+        for d in [&logs.flat, &logs.uphill, &logs.downhill] {
+            let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
+            learned.push((t.sensor.run(d, &schedule(d, end, faults)?)?, d, end));
+        }
+        let parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = learned
+            .iter()
+            .map(|(r, d, end)| {
+                let labels = d.terrain.as_deref().unwrap_or(&[]);
+                (r, labels, washout.min(*end)..*end)
+            })
+            .collect();
+        let fitted = fit_terrain_baselines(&t.sensor, &parts)?;
+        let cases: &[(&str, &[usize])] = if train_faults {
+            &[("trained_with_faults", &fr.both)]
+        } else {
+            &[("no_faults", &[]), ("test_faults", &fr.both)]
+        };
+        for &(case, fault) in cases {
+            let mut tested = Vec::new();
+            for d in [&logs.downhill, &logs.flat, &logs.uphill] {
+                let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
+                let run = t
+                    .sensor
+                    .run(d, &slope_test_fault(d, logs, fault, kind, end))?;
+                tested.push((run, d, end));
+            }
+            for b in &fitted {
+                let mut pairs = Vec::new();
+                for (run, d, end) in &tested {
+                    let labels = d.terrain.as_deref().unwrap_or(&[]);
+                    let tr = classify_terrain_from(
+                        &b.predict(run)?,
+                        labels,
+                        *end,
+                        WINDOW,
+                        FS,
+                        FilterMode::Causal,
+                    )?;
+                    pairs.extend(tr.confusion.pairs());
+                }
+                let c = Confusion::from_pairs(&Terrain::LABELS, pairs);
+                out.push(BaselineClassifyEntry {
+                    name: baseline_name(b.kind).into(),
+                    lags: b.window,
+                    case: case.into(),
+                    accuracy: c.accuracy(),
+                    confusion: c.counts,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// The report's name of a baseline (`linear_8`: the 8 instantaneous torques).
 fn baseline_name(kind: BaselineKind) -> &'static str {
     match kind {
@@ -1338,6 +1421,7 @@ pub fn reproduce(
     let config = TrainConfig::default();
     let baselines = baselines_healthy(&l8, &config)?;
     let baselines_table2 = baselines_table2(&l8, &config, &fr)?;
+    let baselines_terrain = baselines_terrain(&l8, &config, &fr)?;
     let baseline_entry = |kind: BaselineKind| {
         baselines
             .iter()
@@ -1440,6 +1524,7 @@ pub fn reproduce(
         .chain(std::iter::once(model_entry("esn", esn())))
         .collect(),
         baselines_table2,
+        baselines_terrain,
         esn_variants: EsnVariant::ALL
             .into_iter()
             .zip(&esn_variants)
