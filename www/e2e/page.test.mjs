@@ -47,6 +47,8 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
     assert.match(await page.getByTestId(`grf-plot-${l}`).locator('.u-legend').textContent(), /actual.*ESN.*FIR baseline/);
   }
   assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
+  // Each leg's NMSE per file has the FIR's for the same leg beside it.
+  for (const l of LEGS) assert.match(await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).textContent(), /0\.\d{4}\nFIR 0\.\d{4}/);
   // Every file's scores have the baselines beside them, the FIR with its window.
   const rows = page.locator('#file-metrics tr');
   assert.equal(await rows.count(), 4);

@@ -806,12 +806,17 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
       leg + (toggles[leg] ? ` ⚠ ${toggles[leg]?.kind}` : ''),
       fmt(ev ? ev.target_r[i] : null),
       ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.pearson_r)) ?? []),
-      ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.nmse, 4)) ?? []),
+      // Each file's NMSE with the FIR baseline's for the same leg beside it.
+      ...(ev?.files.map((f) => {
+        const fir = f.scores.baselines.fir?.targets[i];
+        return `${fmt(f.scores.targets[i]?.nmse, 4)}${fir ? `\nFIR ${fmt(fir.nmse, 4)}` : ''}`;
+      }) ?? []),
       belowZero(ev, i),
     ];
     cells.forEach((c, k) => {
       const cell = document.createElement('td');
       cell.textContent = c;
+      if (c.includes('\n')) cell.className = 'lines';
       if (k === 1) cell.dataset.testid = `metric-r-${leg}`;
       if (k === cells.length - 1) cell.dataset.testid = `metric-below-zero-${leg}`;
       tr.append(cell);
