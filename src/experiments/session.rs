@@ -211,6 +211,19 @@ fn imported_baselines(
     Ok((grf, terrain))
 }
 
+/// Refuses a target index the model does not have.
+fn check_target(sensor: &SoftSensor, target: usize) -> Result<()> {
+    let nt = sensor.target_names.len();
+    if target >= nt {
+        return Err(Error::param(
+            "target",
+            target,
+            format!("the model has {nt} targets"),
+        ));
+    }
+    Ok(())
+}
+
 /// Target `target` of T × targets normalised `values`, in original units.
 fn original_units(sensor: &SoftSensor, values: &[f64], target: usize) -> Vec<f64> {
     let nt = sensor.target_names.len().max(1);
@@ -723,14 +736,7 @@ impl Session {
     pub fn series(&self, name: &str, target: usize, predicted: bool) -> Result<Vec<f64>> {
         let sensor = self.sensor()?;
         let h = self.harvested(name)?;
-        let nt = sensor.target_names.len();
-        if target >= nt {
-            return Err(Error::param(
-                "target",
-                target,
-                format!("the model has {nt} targets"),
-            ));
-        }
+        check_target(sensor, target)?;
         let src = if predicted {
             &h.run.prediction
         } else {
@@ -749,14 +755,7 @@ impl Session {
     ) -> Result<Vec<f64>> {
         let sensor = self.sensor()?;
         let h = self.harvested(name)?;
-        let nt = sensor.target_names.len();
-        if target >= nt {
-            return Err(Error::param(
-                "target",
-                target,
-                format!("the model has {nt} targets"),
-            ));
-        }
+        check_target(sensor, target)?;
         let b = self
             .baselines
             .iter()
