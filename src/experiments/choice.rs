@@ -7,7 +7,6 @@
 use serde::{Deserialize, Serialize};
 
 use super::pipeline::{SoftSensor, TrainConfig, TrainPart, pooled_scores, split_point};
-use crate::data::faults::FaultWindow;
 use crate::error::{Error, Result};
 use crate::paper;
 
@@ -119,25 +118,14 @@ pub fn choose(
                     continue;
                 }
                 // Training faults reach past the cut: score the rows as training sees them.
-                let faults: Vec<FaultWindow> = p
+                let past_cut = p
                     .faults
                     .iter()
-                    .filter(|w| w.start < p.train_end && w.end > cut)
-                    .cloned()
-                    .collect();
-                let run = if faults.is_empty() {
-                    run
+                    .any(|w| w.start < p.train_end && w.end > cut);
+                let run = if past_cut {
+                    sensor.run(p.data, &p.faults_before(p.train_end))?
                 } else {
-                    let clipped: Vec<FaultWindow> = p
-                        .faults
-                        .iter()
-                        .filter(|w| w.start < p.train_end)
-                        .map(|w| FaultWindow {
-                            end: w.end.min(p.train_end),
-                            ..w.clone()
-                        })
-                        .collect();
-                    sensor.run(p.data, &clipped)?
+                    run
                 };
                 scored.push((run, cut, p.train_end));
             }

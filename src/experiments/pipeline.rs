@@ -63,6 +63,20 @@ pub struct TrainPart<'a> {
     pub faults: &'a [FaultWindow],
 }
 
+impl TrainPart<'_> {
+    /// Its faults clipped to rows before `end`.
+    pub fn faults_before(&self, end: usize) -> Vec<FaultWindow> {
+        self.faults
+            .iter()
+            .filter(|w| w.start < end)
+            .map(|w| FaultWindow {
+                end: w.end.min(end),
+                ..w.clone()
+            })
+            .collect()
+    }
+}
+
 /// The outcome of running a sensor over one sequence.
 #[derive(Debug, Clone)]
 pub struct Run {
@@ -285,15 +299,7 @@ impl SoftSensor {
         let mut runs = Vec::with_capacity(parts.len());
         let mut before = 0;
         for (p, d) in &parts {
-            let windows: Vec<FaultWindow> = p
-                .faults
-                .iter()
-                .filter(|w| w.start < p.train_end)
-                .map(|w| FaultWindow {
-                    end: w.end.min(p.train_end),
-                    ..w.clone()
-                })
-                .collect();
+            let windows = p.faults_before(p.train_end);
             // The aligned copy: harvest then borrows it instead of aligning again.
             let run = sensor.harvest(d, &windows)?;
             readout
