@@ -2,13 +2,14 @@
 
 pub mod kernel;
 pub mod params;
+pub mod probe;
 pub mod readout;
 pub mod reservoir;
 pub(crate) mod simd;
 pub mod spectral;
 
 pub use params::{ReadoutKind, ReadoutParams, ReservoirParams, Rule, SparsityConvention};
-pub use readout::{LinearMap, Readout, Ridge, Rls};
+pub use readout::{ErrorSums, LinearMap, Readout, Ridge, RidgePath, Rls};
 pub use reservoir::Reservoir;
 
 mod sealed {

@@ -2,9 +2,11 @@
 //! followed by the inputs). Two learning rules produce the same [`LinearMap`]:
 //! [`Ridge`] (batch, from accumulated XᵀX and XᵀY) and [`Rls`] (online, the paper's).
 
+pub mod path;
 mod ridge;
 mod rls;
 
+pub use path::{ErrorSums, RidgePath};
 pub(crate) use ridge::{Cross, Gram, solve};
 pub use ridge::{Ridge, RidgeSums};
 pub use rls::Rls;

@@ -232,6 +232,14 @@ impl Gram {
     pub(crate) fn count(&self) -> usize {
         self.count
     }
+    /// The upper triangle of XᵀX, row-major F × F (entries below the diagonal are not kept).
+    pub(crate) fn xtx(&self) -> &[f64] {
+        &self.xtx
+    }
+    /// Σx.
+    pub(crate) fn sx(&self) -> &[f64] {
+        &self.sx
+    }
     /// Adds T rows (T × F row-major).
     pub(crate) fn add(&mut self, rows: &[f64]) {
         let f = self.features();
@@ -309,6 +317,15 @@ impl Cross {
             add_rows(&yb[..b * m], &mut self.sy);
             self.count += b;
         }
+    }
+
+    /// XᵀY, row-major F × M.
+    pub(crate) fn xty(&self) -> &[f64] {
+        &self.xty
+    }
+    /// Σy.
+    pub(crate) fn sy(&self) -> &[f64] {
+        &self.sy
     }
 
     /// The sums of the first `k` features alone (k ≤ F), every output.
@@ -424,6 +441,29 @@ pub struct RidgeSums {
 const SUMS_HEADER: usize = 4;
 
 impl RidgeSums {
+    /// No rows yet: F features, M outputs.
+    pub(crate) fn empty(features: usize, outputs: usize) -> Self {
+        Self {
+            gram: Gram::new(features),
+            cross: Cross::new(features, outputs),
+            first_row: 0,
+        }
+    }
+
+    /// Adds the sums of `other` (same F and M) entry by entry.
+    pub(crate) fn merge(&mut self, other: &RidgeSums) {
+        self.gram.merge(&other.gram);
+        self.cross.merge(&other.cross);
+    }
+
+    pub(crate) fn gram(&self) -> &Gram {
+        &self.gram
+    }
+
+    pub(crate) fn cross(&self) -> &Cross {
+        &self.cross
+    }
+
     /// Number of rows summed.
     pub fn count(&self) -> usize {
         self.gram.count
