@@ -192,6 +192,20 @@ impl Reservoir {
         self.noise = StdRng::seed_from_u64(noise_seed(self.params.seed));
     }
 
+    /// Sets x to `state` (N values), keeping the noise stream where it is: the echo state
+    /// property's second copy starts from another state with the same noise to come.
+    pub fn set_state(&mut self, state: &[f32]) -> Result<()> {
+        let n = self.units();
+        if state.len() != n {
+            return Err(Error::Shape(format!(
+                "a state of {} values for a reservoir of {n} units",
+                state.len()
+            )));
+        }
+        self.z[..n].copy_from_slice(state);
+        Ok(())
+    }
+
     /// Advances one sample with input `u` and returns the new state.
     pub fn step(&mut self, u: &[f64]) -> Result<&[f32]> {
         if u.len() != self.inputs {

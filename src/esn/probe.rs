@@ -1,0 +1,228 @@
+//! What a reservoir does with its inputs, measured: the echo state property (two copies
+//! started from different states and driven alike), the response to one impulse, and the
+//! memory capacity (how well a linear readout recalls the input k steps back).
+//!
+//! These are the lessons' figures; each takes a reservoir and inputs and returns numbers.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha12Rng;
+
+use super::Reservoir;
+use crate::data::metrics::pearson_r;
+use crate::error::{Error, Result};
+use crate::esn::params::DEFAULT_BETA;
+use crate::esn::readout::Ridge;
+
+/// A state with every unit uniform in ±1, drawn from `seed`.
+pub fn random_state(units: usize, seed: u64) -> Vec<f32> {
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
+    (0..units).map(|_| rng.random_range(-1.0f32..1.0)).collect()
+}
+
+fn distance(a: &[f32], b: &[f32]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let d = f64::from(*x) - f64::from(*y);
+            d * d
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// ‖x_a(t) − x_b(t)‖₂ at every step of two copies of `reservoir`, one from state 0 and one
+/// from `start`, driven by the same `inputs` (T × inputs) and the same state noise. With
+/// the echo state property it falls towards 0 whatever `start` is.
+pub fn echo_distance(reservoir: &Reservoir, inputs: &[f64], start: &[f32]) -> Result<Vec<f64>> {
+    let mut a = reservoir.clone();
+    a.reset();
+    let mut b = a.clone();
+    b.set_state(start)?;
+    let n = reservoir.units();
+    let mut xa = Vec::with_capacity(inputs.len() / reservoir.inputs().max(1) * n);
+    a.run(inputs, |_, x| xa.extend_from_slice(x))?;
+    let mut out = Vec::with_capacity(xa.len() / n.max(1));
+    b.run(inputs, |t, x| {
+        out.push(distance(&xa[t * n..(t + 1) * n], x))
+    })?;
+    Ok(out)
+}
+
+/// How far one impulse moves the states: ‖x′(t) − x(t)‖₂ for t ≥ `at`, where x′ is driven
+/// by `inputs` with `amplitude` added to channel `channel` at step `at` alone. Both runs start
+/// from state 0 with the same noise, so every difference is the impulse's.
+pub fn impulse_response(
+    reservoir: &Reservoir,
+    inputs: &[f64],
+    channel: usize,
+    at: usize,
+    amplitude: f64,
+) -> Result<Vec<f64>> {
+    let width = reservoir.inputs();
+    let t = inputs.len() / width.max(1);
+    if channel >= width || at >= t {
+        return Err(Error::Shape(format!(
+            "an impulse on channel {channel} at step {at}, for {width} channels and {t} steps"
+        )));
+    }
+    let mut kicked = inputs.to_vec();
+    kicked[at * width + channel] += amplitude;
+    let mut a = reservoir.clone();
+    a.reset();
+    let mut b = a.clone();
+    let n = reservoir.units();
+    let mut xa = Vec::with_capacity(t * n);
+    a.run(inputs, |_, x| xa.extend_from_slice(x))?;
+    let mut out = Vec::with_capacity(t - at);
+    b.run(&kicked, |s, x| {
+        if s >= at {
+            out.push(distance(&xa[s * n..(s + 1) * n], x));
+        }
+    })?;
+    Ok(out)
+}
+
+/// The memory capacity of a reservoir on one input channel.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MemoryCapacity {
+    /// MC(k) for k = 1 … K: the squared correlation between u(t − k) and its linear
+    /// recall from x(t) on held-out steps (0 where the correlation is negative).
+    pub by_delay: Vec<f64>,
+    /// Σₖ MC(k); at most the number of units (Jaeger 2001).
+    pub total: f64,
+    /// Steps the recall was fitted on, and scored on.
+    pub fit_rows: usize,
+    /// See `fit_rows`.
+    pub scored_rows: usize,
+}
+
+/// The memory capacity of `reservoir` on input `channel`: the channel is driven by white
+/// noise uniform in [0, 1] (the range of min–max normalised inputs; the other channels read
+/// 0) for `steps` steps from `seed`; after the washout, one ridge readout (β =
+/// [`DEFAULT_BETA`], with a bias) recalls u(t − 1) … u(t − `max_delay`) from x(t), fitted
+/// on the first half of the steps and scored on the second.
+pub fn memory_capacity(
+    reservoir: &Reservoir,
+    channel: usize,
+    max_delay: usize,
+    steps: usize,
+    seed: u64,
+) -> Result<MemoryCapacity> {
+    let width = reservoir.inputs();
+    if channel >= width {
+        return Err(Error::Shape(format!(
+            "memory capacity of channel {channel} of a reservoir with {width} inputs"
+        )));
+    }
+    if max_delay == 0 {
+        return Err(Error::param("max_delay", max_delay, "must be at least 1"));
+    }
+    let skip = reservoir.params().washout + max_delay;
+    let usable = steps.saturating_sub(skip);
+    if usable < 4 * max_delay.max(reservoir.units()) {
+        return Err(Error::NotEnoughData(format!(
+            "{steps} steps leave {usable} after the washout and {max_delay} delays; memory capacity needs at least {}",
+            4 * max_delay.max(reservoir.units())
+        )));
+    }
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
+    let u: Vec<f64> = (0..steps).map(|_| rng.random_range(0.0..1.0)).collect();
+    let mut inputs = vec![0.0; steps * width];
+    for (row, v) in inputs.chunks_exact_mut(width).zip(&u) {
+        row[channel] = *v;
+    }
+    let mut res = reservoir.clone();
+    res.reset();
+    let states = res.harvest(&inputs)?;
+    let n = res.units();
+    let targets: Vec<f64> = (skip..steps)
+        .flat_map(|t| (1..=max_delay).map(move |k| (t, k)))
+        .map(|(t, k)| u[t - k])
+        .collect();
+    let x = &states[skip * n..];
+    let fit_rows = usable / 2;
+    let mut ridge = Ridge::new(DEFAULT_BETA, true, n, max_delay);
+    ridge.partial_fit(&x[..fit_rows * n], &targets[..fit_rows * max_delay])?;
+    let map = ridge.finish()?;
+    let pred = map.predict(&x[fit_rows * n..])?;
+    let truth = &targets[fit_rows * max_delay..];
+    let by_delay: Vec<f64> = (0..max_delay)
+        .map(|k| {
+            let p: Vec<f64> = pred.iter().skip(k).step_by(max_delay).copied().collect();
+            let a: Vec<f64> = truth.iter().skip(k).step_by(max_delay).copied().collect();
+            let r = pearson_r(&p, &a);
+            if r.is_finite() && r > 0.0 { r * r } else { 0.0 }
+        })
+        .collect();
+    Ok(MemoryCapacity {
+        total: by_delay.iter().sum(),
+        by_delay,
+        fit_rows,
+        scored_rows: usable - fit_rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::esn::ReservoirParams;
+
+    fn reservoir(spectral_radius: f64, leak_rate: f64, inputs: usize) -> Reservoir {
+        let p = ReservoirParams {
+            spectral_radius,
+            leak_rate,
+            ..ReservoirParams::default()
+        };
+        Reservoir::new(&p, inputs).unwrap()
+    }
+
+    fn drive(t: usize, width: usize) -> Vec<f64> {
+        (0..t * width)
+            .map(|i| {
+                let (s, c) = ((i / width) as f64, (i % width) as f64);
+                0.5 + 0.4 * (s * 0.31 + c).sin()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn two_copies_converge_below_unit_spectral_radius() {
+        let r = reservoir(0.5, 0.3, 3);
+        let d = echo_distance(&r, &drive(400, 3), &random_state(100, 7)).unwrap();
+        assert_eq!(d.len(), 400);
+        assert!(d[0] > 1.0, "the copies start apart: {}", d[0]);
+        assert!(d[399] < 1e-5, "and meet: {}", d[399]);
+    }
+
+    #[test]
+    fn a_copy_from_its_own_state_stays_at_distance_zero() {
+        let r = reservoir(0.95, 0.3, 2);
+        let d = echo_distance(&r, &drive(50, 2), &[0.0; 100]).unwrap();
+        assert!(d.iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn an_impulse_fades() {
+        let r = reservoir(0.9, 0.5, 2);
+        let d = impulse_response(&r, &drive(300, 2), 1, 100, 1.0).unwrap();
+        assert_eq!(d.len(), 200);
+        assert!(d[0] > 0.01, "{}", d[0]);
+        assert!(d[199] < 1e-3 * d[0], "{} then {}", d[0], d[199]);
+        assert!(impulse_response(&r, &drive(300, 2), 2, 0, 1.0).is_err());
+        assert!(impulse_response(&r, &drive(300, 2), 0, 300, 1.0).is_err());
+    }
+
+    #[test]
+    fn memory_capacity_is_at_most_the_units_and_recent_inputs_are_recalled() {
+        let r = reservoir(0.95, 1.0, 2);
+        let mc = memory_capacity(&r, 0, 60, 3000, 1).unwrap();
+        assert_eq!(mc.by_delay.len(), 60);
+        assert!(mc.total <= 100.0, "{}", mc.total);
+        assert!(mc.by_delay[0] > 0.9, "MC(1) = {}", mc.by_delay[0]);
+        assert!(mc.by_delay[59] < 0.2, "MC(60) = {}", mc.by_delay[59]);
+        // The same seed, the same figure.
+        assert_eq!(memory_capacity(&r, 0, 60, 3000, 1).unwrap(), mc);
+        assert!(memory_capacity(&r, 2, 10, 3000, 1).is_err());
+        assert!(memory_capacity(&r, 0, 10, 200, 1).is_err());
+    }
+}
