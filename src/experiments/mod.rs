@@ -3,6 +3,7 @@
 pub mod baselines;
 pub mod bench;
 pub mod choice;
+pub mod lessons;
 pub mod model;
 pub mod pipeline;
 pub mod report;

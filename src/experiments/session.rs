@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Choice, Method, choose};
+use super::lessons::{self, BetaCurve, BetaPath};
 use super::model;
 use super::pipeline::{
     EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines, TrainConfig, TrainPart,
@@ -16,7 +17,7 @@ use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
-use crate::esn::spectral;
+use crate::esn::{probe, spectral};
 use crate::paper;
 
 /// What a loaded file is used for.
@@ -260,6 +261,9 @@ pub struct Session {
     baselines: Vec<Baseline>,
     /// The terrain readout's baselines, fitted on the rows it learned.
     terrain_baselines: Vec<Baseline>,
+    /// The β lesson's ridge path on the current runs, built when first asked for and
+    /// cleared with the scores.
+    beta_path: Option<BetaPath>,
 }
 
 impl Session {
@@ -405,6 +409,7 @@ impl Session {
         self.options = options;
         // Washout and terrain window decide the scores of the runs already made.
         self.scores = None;
+        self.beta_path = None;
         Ok(())
     }
 
@@ -630,6 +635,7 @@ impl Session {
     /// Scores the current runs and keeps the result.
     fn rescore(&mut self) -> Result<Evaluation> {
         self.scores = None;
+        self.beta_path = None;
         let e = self.score()?;
         self.scores = Some(e.clone());
         Ok(e)
@@ -824,6 +830,114 @@ impl Session {
             None => crate::esn::Reservoir::new(&self.config.reservoir, 1)?,
         };
         spectral::eigenvalues(&r.w_dense(), r.units())
+    }
+
+    /// The β lesson's path, built on first use from the runs as they are: the rows the GRF
+    /// readout learned and the scored rows.
+    fn beta_path(&mut self) -> Result<&BetaPath> {
+        if self.beta_path.is_none() {
+            let sensor = self.sensor()?;
+            let washout = self.config.reservoir.washout;
+            let train: Vec<(&Run, std::ops::Range<usize>)> = self
+                .harvested
+                .iter()
+                .filter(|h| h.train_end > 0)
+                .map(|h| (&h.run, washout.min(h.train_end)..h.train_end))
+                .collect();
+            let test: Vec<(&Run, std::ops::Range<usize>)> = self
+                .harvested
+                .iter()
+                .map(|h| {
+                    let from = if h.train_end > 0 {
+                        h.train_end
+                    } else {
+                        washout
+                    };
+                    (&h.run, from.min(h.data.len())..h.data.len())
+                })
+                .collect();
+            self.beta_path = Some(BetaPath::new(sensor, &train, &test)?);
+        }
+        self.beta_path
+            .as_ref()
+            .ok_or_else(|| Error::Internal("the ridge path was not kept".into()))
+    }
+
+    /// A ridge readout's mean NMSE over targets on the training and on the scored rows at
+    /// each β, from one eigendecomposition of the training rows' XᵀX (no re-run).
+    pub fn beta_curve(&mut self, betas: &[f64]) -> Result<BetaCurve> {
+        self.beta_path()?.curve(betas)
+    }
+
+    /// The ridge readout's weights at β, targets × features row-major (the states' first,
+    /// then the direct inputs').
+    pub fn beta_weights(&mut self, beta: f64) -> Result<Vec<f64>> {
+        Ok(self.beta_path()?.weights(beta)?.weights)
+    }
+
+    /// The distance between two copies of a reservoir like the model's (with
+    /// `spectral_radius` and `leak_rate`), one from state 0 and one from a random state
+    /// drawn from `seed`, both driven by the first `steps` normalised inputs of file `name`.
+    pub fn echo_distance(
+        &self,
+        name: &str,
+        spectral_radius: f64,
+        leak_rate: f64,
+        steps: usize,
+        seed: u64,
+    ) -> Result<Vec<f64>> {
+        let r = lessons::like(self.sensor()?, spectral_radius, leak_rate)?;
+        let inputs = self.inputs_of(name, steps)?;
+        probe::echo_distance(&r, inputs, &probe::random_state(r.units(), seed))
+    }
+
+    /// How far one impulse of +1 (normalised) on input `channel` at step `at` of file
+    /// `name` moves the states of a reservoir like the model's, at each later step up to `steps`.
+    pub fn impulse_response(
+        &self,
+        name: &str,
+        spectral_radius: f64,
+        leak_rate: f64,
+        channel: usize,
+        at: usize,
+        steps: usize,
+    ) -> Result<Vec<f64>> {
+        let r = lessons::like(self.sensor()?, spectral_radius, leak_rate)?;
+        let inputs = self.inputs_of(name, steps)?;
+        probe::impulse_response(&r, inputs, channel, at, 1.0)
+    }
+
+    /// The memory capacity of a reservoir like the model's on input `channel`
+    /// ([`probe::memory_capacity`], white noise from `seed` over `steps` steps).
+    pub fn memory_capacity(
+        &self,
+        spectral_radius: f64,
+        leak_rate: f64,
+        channel: usize,
+        max_delay: usize,
+        steps: usize,
+        seed: u64,
+    ) -> Result<probe::MemoryCapacity> {
+        let r = lessons::like(self.sensor()?, spectral_radius, leak_rate)?;
+        probe::memory_capacity(&r, channel, max_delay, steps, seed)
+    }
+
+    /// The first `steps` rows (fewer if the file is shorter) of a file's normalised inputs
+    /// after the current faults, T × inputs.
+    fn inputs_of(&self, name: &str, steps: usize) -> Result<&[f64]> {
+        let width = self.sensor()?.input_names.len();
+        let inputs = &self.harvested(name)?.run.inputs;
+        Ok(&inputs[..steps.saturating_mul(width).min(inputs.len())])
+    }
+
+    /// Normalised inputs of a file after the current faults, rows `from .. from + count`,
+    /// T × inputs row-major.
+    pub fn inputs(&self, name: &str, from: usize, count: usize) -> Result<Vec<f64>> {
+        let width = self.sensor()?.input_names.len();
+        let inputs = &self.harvested(name)?.run.inputs;
+        let t = inputs.len() / width.max(1);
+        let (a, b) = (from.min(t), from.saturating_add(count).min(t));
+        Ok(inputs[a * width..b * width].to_vec())
     }
 
     /// The trained model as a JSON model file.

@@ -1,0 +1,96 @@
+//! The numbers behind the page's lessons, from a trained sensor's runs: the ridge readout
+//! at every β from one eigendecomposition (train and test error against β, the weights at
+//! one β), and reservoirs like the sensor's with another spectral radius and leak rate for
+//! the echo state property and memory capacity figures.
+
+use std::ops::Range;
+
+use serde::Serialize;
+
+use super::pipeline::{Run, SoftSensor};
+use crate::error::{Error, Result};
+use crate::esn::readout::path::nmse;
+use crate::esn::{ErrorSums, LinearMap, Reservoir, RidgePath};
+
+/// The β slider's range, log10 of β: 10⁻⁸ … 10⁴.
+pub const LOG10_BETA_RANGE: (f64, f64) = (-8.0, 4.0);
+
+/// Train and test NMSE (mean over targets) at each β.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BetaCurve {
+    /// The β values, as asked.
+    pub beta: Vec<f64>,
+    /// Mean NMSE over targets on the rows the readout learned.
+    pub train_nmse: Vec<f64>,
+    /// Mean NMSE over targets on the scored rows.
+    pub test_nmse: Vec<f64>,
+}
+
+/// Ridge readouts at any β on a sensor's features, with their errors on the rows it
+/// learned and on the rows it is scored on.
+#[derive(Debug, Clone)]
+pub struct BetaPath {
+    path: RidgePath,
+    test: ErrorSums,
+}
+
+impl BetaPath {
+    /// Sums `train` and `test` rows of the runs' features and normalised truth, then
+    /// decomposes the training sums once. The readout learns a bias, as the sensor's does.
+    pub fn new(
+        sensor: &SoftSensor,
+        train: &[(&Run, Range<usize>)],
+        test: &[(&Run, Range<usize>)],
+    ) -> Result<Self> {
+        let (f, m) = (sensor.feature_count(), sensor.target_names.len());
+        let sum = |parts: &[(&Run, Range<usize>)]| -> Result<ErrorSums> {
+            let mut s = ErrorSums::empty(f, m);
+            for (run, rows) in parts {
+                let t = run.truth.len() / m.max(1);
+                let (a, b) = (rows.start.min(t), rows.end.min(t));
+                s.add(&run.features[a * f..b * f], &run.truth[a * m..b * m])?;
+            }
+            Ok(s)
+        };
+        let test = sum(test)?;
+        if test.count() == 0 {
+            return Err(Error::NotEnoughData(
+                "no scored rows to test the readout on: mark a file as test data or keep a held-out tail".into(),
+            ));
+        }
+        Ok(Self {
+            path: RidgePath::new(sum(train)?, sensor.config.readout.bias)?,
+            test,
+        })
+    }
+
+    /// The readout at β.
+    pub fn weights(&self, beta: f64) -> Result<LinearMap> {
+        self.path.solve(beta)
+    }
+
+    /// Train and test NMSE at each β.
+    pub fn curve(&self, betas: &[f64]) -> Result<BetaCurve> {
+        let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let mut c = BetaCurve {
+            beta: betas.to_vec(),
+            train_nmse: Vec::with_capacity(betas.len()),
+            test_nmse: Vec::with_capacity(betas.len()),
+        };
+        for &beta in betas {
+            let map = self.path.solve(beta)?;
+            c.train_nmse.push(mean(self.path.train_nmse(&map)?));
+            c.test_nmse.push(mean(nmse(&map, &self.test)?));
+        }
+        Ok(c)
+    }
+}
+
+/// A reservoir like the sensor's (same units, connectivity, input scaling, bias, noise and
+/// seed: the same random draws) with another spectral radius and leak rate.
+pub fn like(sensor: &SoftSensor, spectral_radius: f64, leak_rate: f64) -> Result<Reservoir> {
+    let mut p = sensor.reservoir.params().clone();
+    p.spectral_radius = spectral_radius;
+    p.leak_rate = leak_rate;
+    Reservoir::new(&p, sensor.reservoir.inputs())
+}

@@ -1,0 +1,138 @@
+//! The lessons' figures on the page's default data show what their text says.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::io::Read;
+
+use echoleg::experiments::Method;
+use echoleg::experiments::session::{Role, Session};
+
+fn gunzip(path: &str) -> Vec<u8> {
+    let f = std::fs::File::open(path).unwrap();
+    let mut out = Vec::new();
+    flate2::read::GzDecoder::new(f)
+        .read_to_end(&mut out)
+        .unwrap();
+    out
+}
+
+/// The page's default session: the three simulated logs, flat trains, the slopes test,
+/// the paper's network as given (Table 1), the 8 Hip2 + Knee inputs.
+fn default_session() -> Session {
+    let mut s = Session::new();
+    for name in ["flat", "uphill", "downhill"] {
+        let bytes = gunzip(&format!(
+            "{}/www/data/{name}.csv.gz",
+            env!("CARGO_MANIFEST_DIR")
+        ));
+        s.load(&format!("{name}.csv"), &bytes).unwrap();
+    }
+    s.set_file("uphill.csv", Role::Test, None).unwrap();
+    s.set_file("downhill.csv", Role::Test, None).unwrap();
+    let (config, options) = s.config();
+    let (config, mut options) = (config.clone(), options.clone());
+    options.method = Method::AsGiven;
+    s.set_config(config, options).unwrap();
+    s.train(&mut |_| true).unwrap();
+    s
+}
+
+/// The first `steps` of `echo_distance` on the flat log at Table 1's leak rate.
+fn distance(s: &Session, spectral_radius: f64) -> Vec<f64> {
+    s.echo_distance("flat.csv", spectral_radius, 0.3, 2000, 1)
+        .unwrap()
+}
+
+#[test]
+fn the_copies_meet_up_to_a_spectral_radius_of_about_1_6_and_not_from_2() {
+    // What the echo state property lesson says: at leak 0.3 on the default data the two
+    // copies meet (down to the f32 rounding floor) well past ρ = 1, and stay apart at 2.
+    let s = default_session();
+    for rho in [0.5, 0.95, 1.5, 1.6] {
+        let d = distance(&s, rho);
+        assert!(d[0] > 1.0, "ρ {rho}: the copies start apart ({})", d[0]);
+        let end = d[1500..].iter().fold(0.0f64, |a, &b| a.max(b));
+        assert!(end < 1e-5, "ρ {rho}: still {end} apart after 1500 steps");
+    }
+    for rho in [2.0, 3.0] {
+        let d = distance(&s, rho);
+        let end = d[1000..].iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        assert!(end > 0.5, "ρ {rho}: the copies came within {end}");
+    }
+    // Below 1 they meet within the washout (100 samples, 5 s).
+    assert!(distance(&s, 0.95)[100] < 1e-3);
+}
+
+#[test]
+fn memory_capacity_grows_with_the_leak_rate_and_stays_below_the_units() {
+    let s = default_session();
+    let mc = |leak: f64| s.memory_capacity(0.95, leak, 0, 100, 4000, 1).unwrap();
+    let (slow, table1, fast) = (mc(0.1), mc(0.3), mc(1.0));
+    for m in [&slow, &table1, &fast] {
+        assert!(m.total > 0.0 && m.total <= 100.0, "{}", m.total);
+    }
+    assert!(
+        slow.total < table1.total && table1.total < fast.total,
+        "{} {} {}",
+        slow.total,
+        table1.total,
+        fast.total
+    );
+    // Without leak the last input is recalled almost exactly; leak 0.1 smooths it away.
+    assert!(fast.by_delay[0] > 0.99, "{}", fast.by_delay[0]);
+    assert!(slow.by_delay[0] < 0.5, "{}", slow.by_delay[0]);
+}
+
+#[test]
+fn an_impulse_fades_in_a_table_1_reservoir() {
+    let s = default_session();
+    let d = s
+        .impulse_response("flat.csv", 0.95, 0.3, 2, 200, 600)
+        .unwrap();
+    assert_eq!(d.len(), 400);
+    assert!(d[0] > 0.1, "{}", d[0]);
+    assert!(d[200] < 1e-5 * d[0], "{} after 10 s", d[200]);
+}
+
+#[test]
+fn the_beta_path_equals_the_ridge_readout_it_re_solves() {
+    let mut s = default_session();
+    let (config, options) = s.config();
+    let (mut config, options) = (config.clone(), options.clone());
+    let beta = 1e-3;
+    config.readout.rule = echoleg::esn::Rule::Ridge { beta };
+    s.set_config(config, options).unwrap();
+    let e = s.train(&mut |_| true).unwrap();
+    let curve = s.beta_curve(&[beta, 1e-6, 1.0]).unwrap();
+    assert!(
+        (curve.test_nmse[0] - e.nmse).abs() <= 1e-9 * e.nmse,
+        "{} vs {}",
+        curve.test_nmse[0],
+        e.nmse
+    );
+    let model: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
+    let trained: Vec<f64> = model["readout"]["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let resolved = s.beta_weights(beta).unwrap();
+    assert_eq!(trained.len(), resolved.len());
+    for (a, b) in resolved.iter().zip(&trained) {
+        assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} vs {b}");
+    }
+    // More β, more training error; β past the data's scale underfits the test rows too.
+    assert!(curve.train_nmse[1] < curve.train_nmse[0] && curve.train_nmse[0] < curve.train_nmse[2]);
+    assert!(curve.test_nmse[2] > curve.test_nmse[0]);
+    // A fault toggled on changes the runs: the path follows them.
+    let before = s.beta_curve(&[beta]).unwrap();
+    s.set_faults(vec![echoleg::data::faults::FaultWindow {
+        channels: vec![1, 2],
+        start: 0,
+        end: 2000,
+        kind: echoleg::data::faults::FaultKind::Zero,
+        seed: 0,
+    }])
+    .unwrap();
+    assert!(s.beta_curve(&[beta]).unwrap().test_nmse[0] > before.test_nmse[0]);
+}
