@@ -26,6 +26,13 @@ fn default_session() -> Session {
         ));
         s.load(&format!("{name}.csv"), &bytes).unwrap();
     }
+    // The page's default inputs: the 8 Hip2 + Knee torques, in the files' column order.
+    let mut mapping = s.mapping().clone();
+    mapping.inputs = ["FL", "FR", "HL", "HR"]
+        .iter()
+        .flat_map(|leg| [format!("{leg}_hip2_tau"), format!("{leg}_knee_tau")])
+        .collect();
+    s.set_mapping(mapping).unwrap();
     s.set_file("uphill.csv", Role::Test, None).unwrap();
     s.set_file("downhill.csv", Role::Test, None).unwrap();
     let (config, options) = s.config();
@@ -36,30 +43,46 @@ fn default_session() -> Session {
     s
 }
 
-/// The first `steps` of `echo_distance` on the flat log at Table 1's leak rate.
-fn distance(s: &Session, spectral_radius: f64) -> Vec<f64> {
-    s.echo_distance("flat.csv", spectral_radius, 0.3, 2000, 1)
+/// `echo_distance` on the flat log over 100 s, the lesson's figure.
+fn distance(s: &Session, spectral_radius: f64, leak_rate: f64) -> Vec<f64> {
+    s.echo_distance("flat.csv", spectral_radius, leak_rate, 2000, 1)
         .unwrap()
 }
 
+fn max(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, &b| a.max(b))
+}
+
+fn min(v: &[f64]) -> f64 {
+    v.iter().fold(f64::INFINITY, |a, &b| a.min(b))
+}
+
 #[test]
-fn the_copies_meet_up_to_a_spectral_radius_of_about_1_6_and_not_from_2() {
+fn the_copies_meet_up_to_a_spectral_radius_of_about_1_8_and_part_from_2() {
     // What the echo state property lesson says: at leak 0.3 on the default data the two
-    // copies meet (down to the f32 rounding floor) well past ρ = 1, and stay apart at 2.
+    // copies meet (down to the f32 rounding floor) well past ρ = 1 and stay apart at 2;
+    // without leak (leak 1) they already part at 1.5.
     let s = default_session();
-    for rho in [0.5, 0.95, 1.5, 1.6] {
-        let d = distance(&s, rho);
+    for rho in [0.5, 0.95, 1.5, 1.7] {
+        let d = distance(&s, rho, 0.3);
         assert!(d[0] > 1.0, "ρ {rho}: the copies start apart ({})", d[0]);
-        let end = d[1500..].iter().fold(0.0f64, |a, &b| a.max(b));
-        assert!(end < 1e-5, "ρ {rho}: still {end} apart after 1500 steps");
+        assert!(
+            max(&d[1500..]) < 1e-5,
+            "ρ {rho}: still {} apart",
+            max(&d[1500..])
+        );
     }
-    for rho in [2.0, 3.0] {
-        let d = distance(&s, rho);
-        let end = d[1000..].iter().fold(f64::INFINITY, |a, &b| a.min(b));
-        assert!(end > 0.5, "ρ {rho}: the copies came within {end}");
+    assert!(max(&distance(&s, 1.8, 0.3)[1500..]) < 1e-4);
+    for (rho, leak) in [(2.0, 0.3), (2.5, 0.3), (1.5, 1.0)] {
+        let d = distance(&s, rho, leak);
+        assert!(
+            min(&d[1000..]) > 1.0,
+            "ρ {rho}, leak {leak}: the copies came within {}",
+            min(&d[1000..])
+        );
     }
     // Below 1 they meet within the washout (100 samples, 5 s).
-    assert!(distance(&s, 0.95)[100] < 1e-3);
+    assert!(distance(&s, 0.95, 0.3)[100] < 1e-3);
 }
 
 #[test]
@@ -77,9 +100,27 @@ fn memory_capacity_grows_with_the_leak_rate_and_stays_below_the_units() {
         table1.total,
         fast.total
     );
-    // Without leak the last input is recalled almost exactly; leak 0.1 smooths it away.
-    assert!(fast.by_delay[0] > 0.99, "{}", fast.by_delay[0]);
+    // What the lesson's "try this" says: at leak 1 MC(1 … 5) are about 1 and the sum
+    // roughly doubles Table 1's; at 0.1 MC(1) is below ½; at ρ = 2.5 it collapses.
+    assert!(
+        fast.by_delay[..5].iter().all(|&m| m > 0.98),
+        "{:?}",
+        &fast.by_delay[..5]
+    );
+    assert!(
+        fast.total > 1.6 * table1.total,
+        "{} vs {}",
+        fast.total,
+        table1.total
+    );
     assert!(slow.by_delay[0] < 0.5, "{}", slow.by_delay[0]);
+    let wild = s.memory_capacity(2.5, 0.3, 0, 100, 4000, 1).unwrap();
+    assert!(
+        wild.total < 0.2 * table1.total,
+        "{} vs {}",
+        wild.total,
+        table1.total
+    );
 }
 
 #[test]
@@ -91,6 +132,11 @@ fn an_impulse_fades_in_a_table_1_reservoir() {
     assert_eq!(d.len(), 400);
     assert!(d[0] > 0.1, "{}", d[0]);
     assert!(d[200] < 1e-5 * d[0], "{} after 10 s", d[200]);
+    // Past the echo state property the kick does not fade.
+    let d = s
+        .impulse_response("flat.csv", 2.5, 0.3, 0, 100, 300)
+        .unwrap();
+    assert!(d[199] > d[0], "{} then {}", d[0], d[199]);
 }
 
 #[test]
