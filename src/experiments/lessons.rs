@@ -12,8 +12,33 @@ use crate::error::{Error, Result};
 use crate::esn::readout::path::nmse;
 use crate::esn::{ErrorSums, LinearMap, Reservoir, RidgePath};
 
-/// The β slider's range, log10 of β: 10⁻⁸ … 10⁴.
-pub const LOG10_BETA_RANGE: (f64, f64) = (-8.0, 4.0);
+/// The sizes of the lessons' figures, defined here once and read by the page
+/// ([`LessonSizes::DEFAULT`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LessonSizes {
+    /// The β slider's range, log10 of β.
+    pub log10_beta: (f64, f64),
+    /// Steps the echo state property's two copies are driven for (100 s at 20 Hz: the
+    /// slowest meeting the lesson shows, ρ = 1.6, takes about 50 s).
+    pub echo_steps: usize,
+    /// Steps of white noise the memory capacity is measured on.
+    pub memory_steps: usize,
+    /// Delays k = 1 … K of the memory capacity curve.
+    pub memory_delays: usize,
+    /// Steps of the impulse response (10 s at 20 Hz).
+    pub impulse_steps: usize,
+}
+
+impl LessonSizes {
+    /// The page's figures.
+    pub const DEFAULT: Self = Self {
+        log10_beta: (-8.0, 4.0),
+        echo_steps: 2000,
+        memory_steps: 4000,
+        memory_delays: 100,
+        impulse_steps: 200,
+    };
+}
 
 /// Train and test NMSE (mean over targets) at each β.
 #[derive(Debug, Clone, PartialEq, Serialize)]

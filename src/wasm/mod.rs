@@ -254,6 +254,94 @@ impl WasmSession {
         Ok(Float64Array::from(flat.as_slice()))
     }
 
+    /// Normalised inputs of a file after the current faults, rows `from .. from + count`,
+    /// row-major.
+    pub fn inputs(&self, file: &str, from: usize, count: usize) -> Result<Float64Array, JsError> {
+        let v = self.inner.inputs(file, from, count).map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// Train and test NMSE of a ridge readout at each β (`BetaCurve`).
+    #[wasm_bindgen(js_name = betaCurve)]
+    pub fn beta_curve(&mut self, betas: &[f64]) -> Result<JsValue, JsError> {
+        to_js(&self.inner.beta_curve(betas).map_err(js_err)?)
+    }
+
+    /// The ridge readout's weights at β, targets × features row-major.
+    #[wasm_bindgen(js_name = betaWeights)]
+    pub fn beta_weights(&mut self, beta: f64) -> Result<Float64Array, JsError> {
+        let v = self.inner.beta_weights(beta).map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// The distance between two copies of a reservoir like the model's at each step.
+    #[wasm_bindgen(js_name = echoDistance)]
+    pub fn echo_distance(
+        &self,
+        file: &str,
+        spectral_radius: f64,
+        leak_rate: f64,
+        steps: usize,
+        seed: u32,
+    ) -> Result<Float64Array, JsError> {
+        let v = self
+            .inner
+            .echo_distance(file, spectral_radius, leak_rate, steps, seed.into())
+            .map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// How far an impulse on input `channel` at step `at` moves the states, per step.
+    #[wasm_bindgen(js_name = impulseResponse)]
+    pub fn impulse_response(
+        &self,
+        file: &str,
+        spectral_radius: f64,
+        leak_rate: f64,
+        channel: usize,
+        at: usize,
+        steps: usize,
+    ) -> Result<Float64Array, JsError> {
+        let v = self
+            .inner
+            .impulse_response(file, spectral_radius, leak_rate, channel, at, steps)
+            .map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
+    /// The memory capacity of a reservoir like the model's on input `channel`
+    /// (`MemoryCapacity`).
+    #[wasm_bindgen(js_name = memoryCapacity)]
+    pub fn memory_capacity(
+        &self,
+        spectral_radius: f64,
+        leak_rate: f64,
+        channel: usize,
+        max_delay: usize,
+        steps: usize,
+        seed: u32,
+    ) -> Result<JsValue, JsError> {
+        to_js(
+            &self
+                .inner
+                .memory_capacity(
+                    spectral_radius,
+                    leak_rate,
+                    channel,
+                    max_delay,
+                    steps,
+                    seed.into(),
+                )
+                .map_err(js_err)?,
+        )
+    }
+
+    /// The sizes of the lessons' figures (`LessonSizes`).
+    #[wasm_bindgen(js_name = lessonSizes)]
+    pub fn lesson_sizes() -> Result<JsValue, JsError> {
+        to_js(&crate::experiments::lessons::LessonSizes::DEFAULT)
+    }
+
     /// Input names of the trained model.
     #[wasm_bindgen(js_name = inputNames)]
     pub fn input_names(&self) -> Result<JsValue, JsError> {
