@@ -560,6 +560,77 @@ test('axe finds no serious or critical violation in any panel, on a desktop and 
   }
 });
 
+/** Opens lesson `l` from the nav and waits until `testid`'s figure is drawn after `action`. */
+async function lessonFigure(page, testid, key, action) {
+  const before = await page.getByTestId(testid).getAttribute(key);
+  await action();
+  await page.waitForFunction(
+    ([t, k, b]) => {
+      const el = document.querySelector(`[data-testid=${t}]`);
+      return el?.getAttribute('data-state') === 'ready' && el.getAttribute(k) !== b;
+    },
+    [testid, key, before],
+    { timeout: 30000 },
+  );
+  return Number(await page.getByTestId(testid).getAttribute(key));
+}
+
+test('the lessons open from a link and their figures show what their text says', async () => {
+  for (const viewport of [{ width: 1440, height: 900 }, { width: 390, height: 844 }]) {
+    const page = await browser.newPage({ viewport });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    // A shared link opens the lesson; before any training it offers to train the lab's model.
+    await page.goto(`${server.url}#lesson=esp`);
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+    assert.ok(await page.locator('#lesson-esp-panel').isVisible());
+    assert.ok(await page.locator('#lab').isHidden());
+    assert.ok(await page.locator('#lesson-esp-panel .needs-model').isVisible());
+    await lessonFigure(page, 'lesson-esp', 'data-last', () => page.locator('#lesson-esp-panel [data-lesson-train]').click());
+    // Table 1: the copies meet; ρ = 2: they stay apart; leak 1 at ρ = 1.5: apart again.
+    const met = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-table1').click());
+    assert.ok(met < 1e-4, `Table 1: still ${met} apart`);
+    const apart = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-sr').fill('2'));
+    assert.ok(apart > 1, `ρ 2: ${apart} apart`);
+    await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-sr').fill('1.5'));
+    const noLeak = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-leak').fill('1'));
+    assert.ok(noLeak > 1, `ρ 1.5, leak 1: ${noLeak} apart`);
+    await page.screenshot({ path: join(shots, `lesson-esp-${viewport.width}.png`), fullPage: true });
+    // Memory capacity: leak 1 roughly doubles Table 1's sum; every sum is at most N.
+    await page.locator('#lesson-nav a[href="#lesson=memory"]').click();
+    await page.waitForSelector('[data-testid=lesson-memory][data-state=ready]');
+    const t1 = await lessonFigure(page, 'lesson-memory', 'data-total', () => page.getByTestId('memory-table1').click());
+    const fast = await lessonFigure(page, 'lesson-memory', 'data-total', () => page.getByTestId('memory-leak').fill('1'));
+    assert.ok(fast > 1.6 * t1 && fast <= 100, `MC ${t1} at Table 1, ${fast} at leak 1`);
+    await page.screenshot({ path: join(shots, `lesson-memory-${viewport.width}.png`), fullPage: true });
+    // The β slider re-solves: the curve is drawn and the marker follows the slider.
+    await page.locator('#lesson-nav a[href="#lesson=readout"]').click();
+    await page.waitForSelector('[data-testid=beta-curve][data-points="49"]');
+    const beta = await lessonFigure(page, 'beta-curve', 'data-beta', () => page.getByTestId('beta-slider').fill('2'));
+    assert.equal(beta, 100);
+    assert.match(await page.locator('#beta-summary').textContent(), /β = 1e\+2: NMSE 0\.\d+ on the training rows, 0\.\d+ on the test rows/);
+    await page.screenshot({ path: join(shots, `lesson-readout-${viewport.width}.png`), fullPage: true });
+    await page.locator('#lesson-nav a[href="#lesson=update"]').click();
+    await page.waitForSelector('#update-inputs[data-state=ready]');
+    await page.screenshot({ path: join(shots, `lesson-update-${viewport.width}.png`), fullPage: true });
+    const width = await page.evaluate(() => document.documentElement.scrollWidth);
+    assert.ok(width <= viewport.width, `${viewport.width} px: the lesson is ${width} px wide`);
+    // axe on the lessons, as on the lab's panels.
+    if (!(await page.evaluate(() => 'axe' in window))) await page.evaluate(axeSource);
+    for (const l of ['update', 'esp', 'memory', 'readout']) {
+      await page.locator(`#lesson-nav a[href="#lesson=${l}"]`).click();
+      const found = await page.evaluate(async () => (await window.axe.run('#learn', { resultTypes: ['violations'] })).violations.map((v) => ({ id: v.id, impact: v.impact, where: v.nodes[0]?.target.join(' ') })));
+      const bad = found.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+      assert.deepEqual(bad, [], `${viewport.width} px, lesson ${l}: ${JSON.stringify(bad)}`);
+    }
+    // Back to the lab: its plots are there as they were.
+    await page.locator('#lesson-nav a[href="#"]').click();
+    assert.ok(await page.locator('#lab').isVisible());
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});
+
 async function download(page, click) {
   const [d] = await Promise.all([page.waitForEvent('download'), click()]);
   const path = join(tmp, d.suggestedFilename());

@@ -4,7 +4,7 @@
  * rebuild after the Wasm module traps (out of memory, a panic), so that one hostile file
  * never leaves the session unusable.
  */
-import type { Envelope, Request, Response, Snapshot, WasmUrls } from './protocol';
+import type { Kind, Replies, Request, RequestOf, Response, Snapshot, WasmUrls } from './protocol';
 
 type Pending = {
   resolve: (r: { snapshot: Snapshot; value: unknown }) => void;
@@ -132,23 +132,27 @@ export class EsnClient {
     return done;
   }
 
-  private post(request: Request, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: unknown }> {
+  private post<K extends Kind>(request: RequestOf<K>, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: unknown }> {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, progress });
-      const env: Envelope = { id, request };
+      // The worker reads it as an Envelope: a request of kind K is one of `Request`'s members.
+      const env: { id: number; request: RequestOf<K> } = { id, request };
       this.worker.postMessage(env, transfer);
     });
   }
 
-  /** Sends a request; resolves with the session snapshot and the request's value. */
-  async send(request: Request, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: unknown }> {
+  /** Sends a request; resolves with the session snapshot and the request's value (`Replies[K]`). */
+  async send<K extends Kind>(request: RequestOf<K>, progress?: (f: number) => void, transfer: Transferable[] = []): Promise<{ snapshot: Snapshot; value: Replies[K] }> {
     await this.ready;
-    return this.post(request, progress, transfer);
+    const { snapshot, value } = await this.post(request, progress, transfer);
+    // The one place a reply's type is asserted: the worker answers a request of kind K with
+    // a value its `reply(K, …)` checked to be Replies[K] (structured clone keeps the type).
+    return { snapshot, value: value as Replies[K] };
   }
 
   /** Loads the Wasm module in the worker; the value is the build it chose (`'strict'` or `'relaxed'`, see `WasmBuild` in wasm.ts). */
-  init(): Promise<{ snapshot: Snapshot; value: unknown }> {
+  init(): Promise<{ snapshot: Snapshot; value: Replies['init'] }> {
     return this.send({ kind: 'init', wasmUrls: this.wasmUrls });
   }
 

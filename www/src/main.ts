@@ -25,12 +25,13 @@ import {
   type Joint,
   type Leg,
 } from './logic';
-import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, InitValue, LiveFrame, ReadoutParams, Request, RidgeReadout, RlsReadout, Role, Scores, Snapshot, TeachData, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, Kind, LiveFrame, ReadoutParams, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Role, Scores, Snapshot, Terrain, TrainConfig, TrainOptions, ViewData } from './protocol';
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
 import { drawEigenvalues, drawStates } from './plots/teach';
 import { drawRobot, drawRobotPlaceholder } from './plots/robot';
+import { Learn } from './learn';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   const el = document.getElementById(id);
@@ -97,8 +98,8 @@ function channelOf(name: string): Channel {
   return snap?.channels[name] ?? { leg: null, joint: null };
 }
 
-async function send(r: Request, progress?: (f: number) => void): Promise<unknown> {
-  const { snapshot, value } = await client.send(r, progress);
+async function send<K extends Kind>(r: RequestOf<K>, progress?: (f: number) => void): Promise<Replies[K]> {
+  const { snapshot, value } = await client.send<K>(r, progress);
   snap = snapshot;
   return value;
 }
@@ -430,8 +431,8 @@ async function train(): Promise<void> {
   const t0 = performance.now();
   const ok = await run('Training', async () => {
     await send({ kind: 'setConfig', config: params.config, options: params.options });
-    const v = (await send({ kind: 'train' }, (f) => (progress.value = f))) as { ms: number };
-    kept.model = (await send({ kind: 'exportModel' })) as string;
+    const v = await send({ kind: 'train' }, (f) => (progress.value = f));
+    kept.model = await send({ kind: 'exportModel' });
     return v;
   });
   clearTimeout(showCancel);
@@ -446,6 +447,7 @@ async function train(): Promise<void> {
     await refreshView();
     render();
     status('Trained. Toggle a leg under Faults to take its sensors away.');
+    learn?.modelChanged();
     if (snap) {
       syncSliders(snap.config);
       // What training chose; the other fields may hold edits a queued retrain will read.
@@ -582,6 +584,7 @@ async function applyFaults(): Promise<void> {
   if (!snap?.inputNames) return;
   const windows = faultWindows(snap.inputNames, channelOf, toggles, faultStart, FAULT_END);
   await run('Faults', () => send({ kind: 'setFaults', faults: windows }));
+  learn?.modelChanged();
 }
 
 /** "To the end of every file": the largest index a 32-bit Wasm usize holds. */
@@ -670,7 +673,7 @@ async function liveLoop(): Promise<void> {
   while (liveState.running) {
     const t0 = performance.now();
     const samples = Number(($('live-speed') as HTMLSelectElement).value);
-    const frame = (await run('Live robot', () => send({ kind: 'liveTick', samples, faults: brokenInputs() }))) as LiveFrame | undefined;
+    const frame = await run('Live robot', () => send({ kind: 'liveTick', samples, faults: brokenInputs() }));
     if (!frame || !liveState.running) break;
     const broken = new Set<string>(LEGS.filter((l) => toggles[l]));
     drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames, channelOf), broken);
@@ -743,7 +746,7 @@ async function refreshView(): Promise<void> {
   const sel = $('view-file') as HTMLSelectElement;
   const names = snap.evaluation.files.map((f) => f.name);
   const file = names.includes(sel.value) ? sel.value : (names[0] ?? '');
-  const v = (await run('Plot', () => send({ kind: 'view', file }))) as ViewData | undefined;
+  const v = await run('Plot', () => send({ kind: 'view', file }));
   if (!v) return;
   view = v;
   const idx = legTargets(v.targetNames, channelOf);
@@ -767,7 +770,7 @@ async function refreshView(): Promise<void> {
 }
 
 async function refreshTeach(file: string): Promise<void> {
-  const t = (await run('Teaching panel', () => send({ kind: 'teach', file, count: 300 }))) as TeachData | undefined;
+  const t = await run('Teaching panel', () => send({ kind: 'teach', file, count: 300 }));
   if (!t) return;
   drawEigenvalues($('eigen-canvas') as HTMLCanvasElement, t.eigRe, t.eigIm, t.spectralRadius);
   drawStates($('states-canvas') as HTMLCanvasElement, t.states, t.units);
@@ -989,7 +992,7 @@ async function start(): Promise<void> {
   const init = await run('Starting', () => client.init());
   if (!init) return;
   snap = init.snapshot;
-  const value = init.value as InitValue;
+  const value = init.value;
   // Which Wasm build runs (strict or relaxed SIMD): for the tests and the curious.
   document.body.dataset.wasm = value.build;
   // The units field's ceiling is the core's, not a copy of it.
@@ -1017,6 +1020,10 @@ async function start(): Promise<void> {
     await run('Mapping', () => send({ kind: 'setMapping', mapping }));
   }
   render();
+  // A new session holds the core's defaults, Table 1.
+  const table1 = init.snapshot.config;
+  learn = new Learn({ send, run, snapshot: () => snap, sizes: value.lessonSizes, table1, train: () => train() });
+  learn.start();
   await refreshTeach('');
   status('Ready: the default data are loaded. Press Train (Table 1 defaults, 8 torques → 4 GRFs).');
   ready = true;
@@ -1024,6 +1031,8 @@ async function start(): Promise<void> {
   runQueued();
 }
 
+/** The Learn view, made once the core has said its lessons' sizes. */
+let learn: Learn | null = null;
 $('train-button').onclick = () => void train();
 $('error-close').onclick = () => showError(null);
 $('cancel-button').onclick = () => void cancelTraining();
@@ -1064,7 +1073,7 @@ $('grf-window').onchange = () => grf.range(windowRange());
 $('grf-pos').oninput = () => grf.range(windowRange());
 $('export-model').onclick = () =>
   void run('Export', async () => {
-    const text = (await send({ kind: 'exportModel' })) as string;
+    const text = await send({ kind: 'exportModel' });
     download('echoleg-model.json', new Blob([text], { type: 'application/json' }));
   });
 $('import-model').onchange = (e) => {
@@ -1082,6 +1091,7 @@ $('import-model').onchange = (e) => {
     showError(null);
     fillParams(snap as Snapshot);
     status(`Model ${file.name} loaded.`);
+    learn?.modelChanged();
     await refreshView();
     render();
   }).then(() => (input.value = ''));

@@ -237,6 +237,70 @@ export interface TeachData {
   statesFrom: number;
 }
 
+/** The sizes of the lessons' figures, from the core (`LessonSizes`). */
+export interface LessonSizes {
+  /** The β slider's range, log10 of β. */
+  log10_beta: [number, number];
+  echo_steps: number;
+  memory_steps: number;
+  memory_delays: number;
+  impulse_steps: number;
+}
+
+/** The update equation lesson: a few units' states and the torques that drive them. */
+export interface UpdateData {
+  /** Seconds from the file's start. */
+  time: Float64Array;
+  inputNames: string[];
+  /** Each input's normalised values over `time`. */
+  inputs: Float64Array[];
+  /** The units shown, 0-based. */
+  units: number[];
+  /** Each shown unit's state over `time`. */
+  traces: Float64Array[];
+}
+
+/** The echo state property lesson: two copies' distance at each step. */
+export interface EchoData {
+  /** Seconds from the start of the drive. */
+  time: Float64Array;
+  distance: Float64Array;
+}
+
+/** The fading memory lesson: one impulse's effect over time and the memory capacity curve. */
+export interface MemoryData {
+  /** Seconds after the impulse. */
+  impulseTime: Float64Array;
+  impulse: Float64Array;
+  /** k = 1 … K (samples back). */
+  delay: Float64Array;
+  /** MC(k). */
+  capacity: Float64Array;
+  /** Σ MC(k). */
+  total: number;
+  units: number;
+  inputName: string;
+}
+
+/** The readout lesson's curve: mean NMSE over targets against β (the core's `BetaCurve`). */
+export interface BetaCurveData {
+  beta: Float64Array;
+  train: Float64Array;
+  test: Float64Array;
+}
+
+/** The ridge readout at one β: each target's weights over the features. */
+export interface BetaWeightsData {
+  beta: number;
+  /** Feature index 0 … F − 1 (the states, then direct inputs). */
+  feature: Float64Array;
+  targetNames: string[];
+  weights: Float64Array[];
+  units: number;
+  /** A y-range every target's bars fit in at any β of the slider, symmetric about 0. */
+  range: [number, number];
+}
+
 /**
  * Where the two builds of the module are: `strict` runs in every browser with SIMD128;
  * `relaxed` (cargo feature `relaxed-simd`, ridge's XᵀX with fused multiply-adds) only
@@ -268,28 +332,71 @@ export interface InitValue {
   faultKinds: FaultKindInfo[];
   /** Each rule at its defaults, RLS first (`Session.readoutDefaults`). */
   readoutDefaults: [RlsReadout, RidgeReadout];
+  lessonSizes: LessonSizes;
 }
 
-/** Page → worker. Every request carries an id; the worker answers with the same id. */
-export type Request =
-  | { kind: 'init'; wasmUrls: WasmUrls }
-  | { kind: 'checkSize'; name: string; size: number }
-  | { kind: 'checkModelSize'; name: string; size: number }
-  | { kind: 'load'; name: string; bytes: ArrayBuffer }
-  | { kind: 'remove'; name: string }
-  | { kind: 'setFile'; name: string; role: Role; terrain: Terrain | null }
-  | { kind: 'setMapping'; mapping: ColumnMapping }
-  | { kind: 'setConfig'; config: TrainConfig; options: TrainOptions }
-  | { kind: 'train' }
-  | { kind: 'setFaults'; faults: FaultWindow[] }
-  | { kind: 'view'; file: string }
-  | { kind: 'teach'; file: string; count: number }
-  | { kind: 'exportModel' }
-  | { kind: 'importModel'; name: string; text: string }
-  | { kind: 'liveStart'; slope: number; seed: number }
+/** Each request's fields beyond its kind. */
+export interface Requests {
+  init: { wasmUrls: WasmUrls };
+  checkSize: { name: string; size: number };
+  checkModelSize: { name: string; size: number };
+  load: { name: string; bytes: ArrayBuffer };
+  remove: { name: string };
+  setFile: { name: string; role: Role; terrain: Terrain | null };
+  setMapping: { mapping: ColumnMapping };
+  setConfig: { config: TrainConfig; options: TrainOptions };
+  train: {};
+  setFaults: { faults: FaultWindow[] };
+  view: { file: string };
+  teach: { file: string; count: number };
+  exportModel: {};
+  importModel: { name: string; text: string };
+  liveStart: { slope: number; seed: number };
   /** `faults`: [model input, what it reads] for every broken sensor. */
-  | { kind: 'liveTick'; samples: number; faults: [number, FaultKindName][] }
-  | { kind: 'liveStop' };
+  liveTick: { samples: number; faults: [number, FaultKindName][] };
+  liveStop: {};
+  lessonUpdate: { file: string; count: number; units: number[] };
+  lessonEcho: { file: string; spectralRadius: number; leakRate: number; seed: number };
+  lessonMemory: { file: string; spectralRadius: number; leakRate: number; channel: number };
+  betaCurve: { betas: number[] };
+  betaWeights: { beta: number };
+}
+
+/** Page → worker. Every request carries an id (in its envelope); the worker answers with the same id. */
+export type Request = { [K in Kind]: RequestOf<K> }[Kind];
+
+/** What each request's reply carries as its value. */
+export interface Replies {
+  init: InitValue;
+  checkSize: undefined;
+  checkModelSize: undefined;
+  load: FileSummary;
+  remove: undefined;
+  setFile: undefined;
+  setMapping: undefined;
+  setConfig: undefined;
+  train: { ms: number };
+  setFaults: undefined;
+  view: ViewData;
+  teach: TeachData;
+  exportModel: string;
+  importModel: undefined;
+  liveStart: undefined;
+  liveTick: LiveFrame;
+  liveStop: undefined;
+  lessonUpdate: UpdateData;
+  lessonEcho: EchoData;
+  lessonMemory: MemoryData;
+  betaCurve: BetaCurveData;
+  betaWeights: BetaWeightsData;
+}
+
+/** A request's kind. */
+export type Kind = keyof Requests;
+/** The request of one kind. */
+export type RequestOf<K extends Kind> = { kind: K } & Requests[K];
+/** Sends a request of kind K and resolves with its reply's value. */
+export type Send = <K extends Kind>(r: RequestOf<K>) => Promise<Replies[K]>;
 
 /** The live robot after a tick: the last simulated sample and the model's estimate. */
 export interface LiveFrame {

@@ -5,6 +5,14 @@
 import { initEsn, Session, Simulation } from './wasm';
 import type {
   BaselineKind,
+  BetaCurveData,
+  BetaWeightsData,
+  EchoData,
+  Kind,
+  LessonSizes,
+  MemoryData,
+  Replies,
+  UpdateData,
   Channel,
   ColumnMapping,
   Envelope,
@@ -26,6 +34,13 @@ import type {
 } from './protocol';
 
 let session: Session | null = null;
+/** The lessons' figure sizes, read from the core once. */
+let sizes: LessonSizes | null = null;
+
+function lessonSizes(): LessonSizes {
+  if (!sizes) throw new Error('the ESN module is not loaded yet');
+  return sizes;
+}
 /** The snapshot last sent: a live tick changes nothing in it, so it is sent again as is. */
 let lastSnapshot: Snapshot | null = null;
 
@@ -155,6 +170,88 @@ function teach(s: Session, file: string, count: number): TeachData {
   return { eigRe, eigIm, spectralRadius: radius, states, units, statesFrom: from };
 }
 
+/** The column `c` of a T × width row-major matrix. */
+function column(m: Float64Array, width: number, c: number): Float64Array {
+  const t = Math.floor(m.length / Math.max(1, width));
+  const out = new Float64Array(t);
+  for (let i = 0; i < t; i++) out[i] = m[i * width + c] ?? NaN;
+  return out;
+}
+
+function seconds(n: number, from: number, rate: number): Float64Array {
+  return Float64Array.from({ length: n }, (_, i) => (from + i) / rate);
+}
+
+function lessonUpdate(s: Session, file: string, count: number, units: number[]): UpdateData {
+  const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
+  const from = config.reservoir.washout;
+  const inputNames = s.inputNames() as string[];
+  const x = s.inputs(file, from, count);
+  const states = s.states(file, from, count);
+  const n = config.reservoir.units;
+  const t = Math.floor(states.length / n);
+  return {
+    time: seconds(t, from, options.sample_rate),
+    inputNames,
+    inputs: inputNames.map((_, c) => column(x, inputNames.length, c)),
+    units,
+    traces: units.map((u) => column(states, n, u)),
+  };
+}
+
+function lessonEcho(s: Session, file: string, spectralRadius: number, leakRate: number, seed: number): EchoData {
+  const { options } = s.config() as { options: TrainOptions };
+  const distance = s.echoDistance(file, spectralRadius, leakRate, lessonSizes().echo_steps, seed);
+  return { time: seconds(distance.length, 0, options.sample_rate), distance };
+}
+
+function lessonMemory(s: Session, file: string, spectralRadius: number, leakRate: number, channel: number): MemoryData {
+  const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
+  // The impulse comes after the washout, on a reservoir the torques already drive.
+  const at = config.reservoir.washout;
+  const impulse = s.impulseResponse(file, spectralRadius, leakRate, channel, at, at + lessonSizes().impulse_steps);
+  const mc = s.memoryCapacity(spectralRadius, leakRate, channel, lessonSizes().memory_delays, lessonSizes().memory_steps, 1) as { by_delay: number[]; total: number };
+  return {
+    impulseTime: seconds(impulse.length, 0, options.sample_rate),
+    impulse,
+    delay: Float64Array.from(mc.by_delay, (_, k) => k + 1),
+    capacity: Float64Array.from(mc.by_delay),
+    total: mc.total,
+    units: config.reservoir.units,
+    inputName: (s.inputNames() as string[])[channel] ?? `input ${channel}`,
+  };
+}
+
+function betaCurve(s: Session, betas: number[]): BetaCurveData {
+  const c = s.betaCurve(Float64Array.from(betas)) as { beta: number[]; train_nmse: number[]; test_nmse: number[] };
+  return { beta: Float64Array.from(c.beta), train: Float64Array.from(c.train_nmse), test: Float64Array.from(c.test_nmse) };
+}
+
+function betaWeights(s: Session, beta: number): BetaWeightsData {
+  const targetNames = s.targetNames() as string[];
+  const w = s.betaWeights(beta);
+  const f = Math.floor(w.length / Math.max(1, targetNames.length));
+  const { config } = s.config() as { config: TrainConfig };
+  // One scale for every β: that of the largest weights, at the slider's least β, so that the
+  // bars visibly shrink as β grows.
+  let top = 0;
+  for (const v of s.betaWeights(10 ** lessonSizes().log10_beta[0])) if (Number.isFinite(v)) top = Math.max(top, Math.abs(v));
+  top = top > 0 ? top * 1.05 : 1;
+  return {
+    beta,
+    feature: Float64Array.from({ length: f }, (_, i) => i),
+    targetNames,
+    weights: targetNames.map((_, o) => w.slice(o * f, (o + 1) * f)),
+    units: config.reservoir.units,
+    range: [-top, top],
+  };
+}
+
+/** A reply's value, checked against the request kind's entry in `Replies`. */
+function reply<K extends Kind>(_kind: K, v: Replies[K]): Replies[K] {
+  return v;
+}
+
 function buffers(v: unknown): Transferable[] {
   const out: Transferable[] = [];
   const walk = (x: unknown): void => {
@@ -173,7 +270,15 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       const build = await initEsn(r.wasmUrls);
       session = new Session();
       lastSnapshot = snapshot(session);
-      const value: InitValue = { build, limits: Session.limits() as Limits, faultKinds: Session.faultKinds() as FaultKindInfo[], readoutDefaults: Session.readoutDefaults() as [RlsReadout, RidgeReadout] };
+      const lessons = Session.lessonSizes() as LessonSizes;
+      sizes = lessons;
+      const value: InitValue = {
+        build,
+        limits: Session.limits() as Limits,
+        faultKinds: Session.faultKinds() as FaultKindInfo[],
+        readoutDefaults: Session.readoutDefaults() as [RlsReadout, RidgeReadout],
+        lessonSizes: lessons,
+      };
       post({ kind: 'ok', id, snapshot: lastSnapshot, value });
       return;
     }
@@ -192,7 +297,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         snap = lastSnapshot;
         break;
       case 'load':
-        value = s.loadCsv(r.name, new Uint8Array(r.bytes));
+        value = reply(r.kind, s.loadCsv(r.name, new Uint8Array(r.bytes)) as FileSummary);
         break;
       case 'remove':
         s.removeFile(r.name);
@@ -212,7 +317,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
           post({ kind: 'progress', id, fraction });
           return true;
         });
-        value = { ms: performance.now() - t0 };
+        value = reply(r.kind, { ms: performance.now() - t0 });
         break;
       }
       case 'setFaults':
@@ -220,13 +325,13 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'view':
         snap = snapshot(s);
-        value = view(s, r.file, snap.evaluation);
+        value = reply(r.kind, view(s, r.file, snap.evaluation));
         break;
       case 'teach':
-        value = teach(s, r.file, r.count);
+        value = reply(r.kind, teach(s, r.file, r.count));
         break;
       case 'exportModel':
-        value = s.exportModel();
+        value = reply(r.kind, s.exportModel());
         break;
       case 'importModel':
         s.importModel(r.name, r.text);
@@ -235,11 +340,31 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         liveStart(s, r.slope, r.seed);
         break;
       case 'liveTick':
-        value = liveTick(s, r.samples, r.faults);
+        value = reply(r.kind, liveTick(s, r.samples, r.faults));
         snap = lastSnapshot; // 20 ticks a second: no re-summarising of files and scores
         break;
       case 'liveStop':
         liveStop();
+        break;
+      case 'lessonUpdate':
+        value = reply(r.kind, lessonUpdate(s, r.file, r.count, r.units));
+        snap = lastSnapshot; // a lesson's figure changes nothing in the session
+        break;
+      case 'lessonEcho':
+        value = reply(r.kind, lessonEcho(s, r.file, r.spectralRadius, r.leakRate, r.seed));
+        snap = lastSnapshot;
+        break;
+      case 'lessonMemory':
+        value = reply(r.kind, lessonMemory(s, r.file, r.spectralRadius, r.leakRate, r.channel));
+        snap = lastSnapshot;
+        break;
+      case 'betaCurve':
+        value = reply(r.kind, betaCurve(s, r.betas));
+        snap = lastSnapshot;
+        break;
+      case 'betaWeights':
+        value = reply(r.kind, betaWeights(s, r.beta));
+        snap = lastSnapshot;
         break;
     }
     lastSnapshot = snap ?? snapshot(s);

@@ -1,0 +1,291 @@
+/**
+ * The Learn view: short lessons on reservoir computing, each with live figures computed by
+ * the core from the model the lab holds (same worker, same session). Which lesson is open
+ * lives in the URL's hash (`#lesson=esp`), so a link opens it.
+ */
+import type { LessonSizes, Replies, Send, Snapshot, TrainConfig } from './protocol';
+import { BarPlot, LinePlot } from './plots/lessons';
+import { COLORS } from './plots/palette';
+
+/** The lessons, in teaching order. */
+export const LESSONS = ['update', 'esp', 'memory', 'readout'] as const;
+/** One lesson. */
+export type Lesson = (typeof LESSONS)[number];
+
+/** What the Learn view needs from the page. */
+export interface LearnContext {
+  /** Sends a request to the worker (the page's, which keeps the snapshot current). */
+  send: Send;
+  /** Runs `f`, showing a failure in the page's error line (then resolves undefined). */
+  run<T>(what: string, f: () => Promise<T>): Promise<T | undefined>;
+  /** The session as the worker last reported it. */
+  snapshot(): Snapshot | null;
+  /** The lessons' figure sizes (from the core). */
+  sizes: LessonSizes;
+  /** The paper's Table 1 configuration (the core's defaults). */
+  table1: TrainConfig;
+  /** Trains the lab's model with the lab's fields. */
+  train(): Promise<void>;
+}
+
+/** Eight colours told apart with the common colour-vision deficiencies (Okabe–Ito, grey for yellow). */
+const EIGHT = ['#0072B2', '#E69F00', '#009E73', '#CC79A7', '#56B4E9', '#D55E00', '#999999', '#000000'];
+
+/** The lesson named by a URL hash (`#lesson=esp`), or null for the lab. */
+export function lessonOf(hash: string): Lesson | null {
+  const v = new URLSearchParams(hash.replace(/^#/, '')).get('lesson');
+  return LESSONS.find((l) => l === v) ?? null;
+}
+
+function el<T extends HTMLElement = HTMLElement>(id: string): T {
+  const e = document.getElementById(id);
+  if (!e) throw new Error(`missing #${id}`);
+  // Each id below names the element type the page's HTML gives it.
+  return e as T;
+}
+
+function slider(id: string): HTMLInputElement {
+  return el<HTMLInputElement>(id);
+}
+
+/**
+ * Runs `f` with the latest arguments: while one run is in flight, further calls only record
+ * their arguments, and the last recorded ones run when it ends (a dragged slider asks for
+ * many figures; only the newest matters).
+ */
+function latest<A extends unknown[]>(f: (...a: A) => Promise<void>): (...a: A) => Promise<void> {
+  let running: Promise<void> | null = null;
+  let next: A | null = null;
+  const go = async (...a: A): Promise<void> => {
+    next = a;
+    if (running) return running;
+    running = (async () => {
+      while (next) {
+        const args = next;
+        next = null;
+        await f(...args);
+      }
+    })();
+    try {
+      await running;
+    } finally {
+      running = null;
+    }
+  };
+  return go;
+}
+
+/** The Learn view's state and figures. */
+export class Learn {
+  private open: Lesson | null = null;
+  private readonly updateInputs: LinePlot;
+  private readonly updateUnits: LinePlot;
+  private readonly echo: LinePlot;
+  private readonly impulse: LinePlot;
+  private readonly memory: LinePlot;
+  private readonly betaCurve: LinePlot;
+  private weights: BarPlot[] = [];
+  /** The β curve of the current model, or null until asked for (a model change clears it). */
+  private curve: Replies['betaCurve'] | null = null;
+  /** What the figures were computed for: the model changes it. */
+  private modelKey = '';
+
+  constructor(private readonly ctx: LearnContext) {
+    const inputs = [0, 1].map((i) => ({ label: `input ${i + 1}`, stroke: EIGHT[i] ?? COLORS.predicted, width: 2 }));
+    this.updateInputs = new LinePlot(el('update-inputs'), { xLabel: 'time (s)', yLabel: 'torque (normalised)', lines: inputs, height: 200 });
+    this.updateUnits = new LinePlot(el('update-units'), { xLabel: 'time (s)', yLabel: 'state x(n)', lines: EIGHT.map((c, i) => ({ label: `unit ${i}`, stroke: c, width: 1.5 })), height: 220 });
+    this.echo = new LinePlot(el('echo-plot'), { xLabel: 'time (s)', yLabel: '‖x_a − x_b‖', logY: true, yRange: [1e-8, 1e2], lines: [{ label: 'distance', stroke: COLORS.predicted }] });
+    this.impulse = new LinePlot(el('impulse-plot'), { xLabel: 'time after the impulse (s)', yLabel: '‖x′ − x‖', logY: true, yRange: [1e-8, 10], lines: [{ label: 'distance', stroke: COLORS.predicted }], height: 200 });
+    this.memory = new LinePlot(el('memory-plot'), { xLabel: 'delay k (samples)', yLabel: 'MC(k)', yRange: [0, 1.05], lines: [{ label: 'MC(k)', stroke: COLORS.decision }], height: 200 });
+    this.betaCurve = new LinePlot(el('beta-curve'), {
+      xLabel: 'ridge β',
+      yLabel: 'NMSE (mean over legs)',
+      logX: true,
+      logY: true,
+      lines: [
+        { label: 'training rows', stroke: COLORS.actual, width: 3 },
+        { label: 'test rows', stroke: COLORS.predicted },
+      ],
+    });
+    for (const id of ['esp-sr', 'esp-leak']) slider(id).addEventListener('input', () => void this.drawEcho());
+    for (const id of ['memory-sr', 'memory-leak']) slider(id).addEventListener('input', () => void this.drawMemory());
+    slider('beta-slider').addEventListener('input', () => void this.drawWeights());
+    for (const which of ['esp', 'memory'] as const) {
+      el<HTMLButtonElement>(`${which}-model`).onclick = () => this.resetSliders(which, 'model');
+      el<HTMLButtonElement>(`${which}-table1`).onclick = () => this.resetSliders(which, 'table1');
+    }
+    for (const b of document.querySelectorAll<HTMLButtonElement>('[data-lesson-train]')) b.onclick = () => void this.ctx.train();
+    window.addEventListener('hashchange', () => this.show(lessonOf(location.hash)));
+  }
+
+  /** Shows the lesson the URL names (or the lab) and draws its figures. */
+  start(): void {
+    const s = this.ctx.sizes;
+    const beta = slider('beta-slider');
+    beta.min = String(s.log10_beta[0]);
+    beta.max = String(s.log10_beta[1]);
+    this.show(lessonOf(location.hash));
+  }
+
+  /** The model or its runs changed (training, an import, a fault): redraw the open lesson. */
+  modelChanged(): void {
+    this.curve = null;
+    this.modelKey = '';
+    if (this.open) void this.draw();
+  }
+
+  private show(lesson: Lesson | null): void {
+    this.open = lesson;
+    el('learn').hidden = lesson === null;
+    el('lab').hidden = lesson !== null;
+    for (const l of LESSONS) el(`lesson-${l}-panel`).hidden = l !== lesson;
+    for (const a of document.querySelectorAll<HTMLAnchorElement>('#lesson-nav a')) {
+      const current = lessonOf(a.hash) === lesson;
+      if (current) a.setAttribute('aria-current', 'page');
+      else a.removeAttribute('aria-current');
+    }
+    if (lesson) void this.draw();
+  }
+
+  /** The file the lessons drive the reservoir with: the first training file. */
+  private file(): string | null {
+    const files = this.ctx.snapshot()?.files ?? [];
+    return (files.find((f) => f.role === 'train') ?? files[0])?.name ?? null;
+  }
+
+  private trained(): boolean {
+    return (this.ctx.snapshot()?.targetNames ?? null) !== null;
+  }
+
+  private async draw(): Promise<void> {
+    const ready = this.trained();
+    for (const n of document.querySelectorAll<HTMLElement>('.needs-model')) n.hidden = ready;
+    for (const f of document.querySelectorAll<HTMLElement>('.lesson-figures')) f.hidden = !ready;
+    if (!ready) return;
+    const snap = this.ctx.snapshot();
+    const r = snap?.config.reservoir;
+    const key = JSON.stringify([snap?.config, snap?.evaluation?.nmse]);
+    if (r && key !== this.modelKey) {
+      // Each lesson's sliders start at the model's values.
+      this.modelKey = key;
+      this.resetSliders('esp');
+      this.resetSliders('memory');
+    }
+    for (const n of document.querySelectorAll<HTMLElement>('[data-lesson-file]')) n.textContent = this.file() ?? '';
+    if (this.open === 'update') await this.drawUpdate();
+    else if (this.open === 'esp') await this.drawEcho();
+    else if (this.open === 'memory') await this.drawMemory();
+    else if (this.open === 'readout') await this.drawReadout();
+  }
+
+  /** Sets a lesson's ρ and leak sliders to the model's values or Table 1's. */
+  private resetSliders(which: 'esp' | 'memory', to: 'model' | 'table1' = 'model'): void {
+    const r = to === 'table1' ? this.ctx.table1.reservoir : this.ctx.snapshot()?.config.reservoir;
+    if (!r) return;
+    slider(`${which}-sr`).value = String(r.spectral_radius);
+    slider(`${which}-leak`).value = String(r.leak_rate);
+    if (this.open === which) void (which === 'esp' ? this.drawEcho() : this.drawMemory());
+  }
+
+  private readonly drawUpdate = latest(async () => {
+    const file = this.file();
+    const snap = this.ctx.snapshot();
+    if (!file || !snap) return;
+    const n = snap.config.reservoir.units;
+    const units = [...new Set(EIGHT.map((_, i) => Math.round((i * (n - 1)) / (EIGHT.length - 1))))];
+    const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonUpdate', file, count: 120, units }));
+    if (!d) return;
+    // The first leg's two torques: all eight at once hide the rhythm in their tangle.
+    this.updateInputs.set(d.time, d.inputs.slice(0, 2), null, d.inputNames.slice(0, 2));
+    this.updateUnits.set(d.time, d.traces, null, d.units.map((u) => `unit ${u}`));
+    el('update-legend').textContent = `The reservoir reads all ${d.inputNames.length} inputs (${d.inputNames.join(', ')}); the top plot shows the first two.`;
+    el('update-inputs').dataset.state = 'ready';
+  });
+
+  private readonly drawEcho = latest(async () => {
+    const file = this.file();
+    if (!file || !this.trained()) return;
+    const spectralRadius = Number(slider('esp-sr').value);
+    const leakRate = Number(slider('esp-leak').value);
+    el('esp-sr-out').textContent = spectralRadius.toFixed(2);
+    el('esp-leak-out').textContent = leakRate.toFixed(2);
+    const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonEcho', file, spectralRadius, leakRate, seed: 1 }));
+    if (!d) return;
+    this.echo.set(d.time, [d.distance]);
+    const fig = el('lesson-esp');
+    const last = d.distance[d.distance.length - 1] ?? NaN;
+    fig.dataset.last = String(last);
+    fig.dataset.spectralRadius = String(spectralRadius);
+    fig.dataset.state = 'ready';
+    const seconds = d.time[d.time.length - 1] ?? 0;
+    el('esp-verdict').textContent =
+      last < 1e-4
+        ? `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}: after ${seconds.toFixed(0)} s the copies are ${last.toExponential(1)} apart — they met: the state forgot where it started.`
+        : `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}: after ${seconds.toFixed(0)} s the copies are still ${last.toPrecision(2)} apart — no echo state property here.`;
+  });
+
+  private readonly drawMemory = latest(async () => {
+    const file = this.file();
+    if (!file || !this.trained()) return;
+    const spectralRadius = Number(slider('memory-sr').value);
+    const leakRate = Number(slider('memory-leak').value);
+    el('memory-sr-out').textContent = spectralRadius.toFixed(2);
+    el('memory-leak-out').textContent = leakRate.toFixed(2);
+    const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonMemory', file, spectralRadius, leakRate, channel: 0 }));
+    if (!d) return;
+    this.impulse.set(d.impulseTime, [d.impulse]);
+    this.memory.set(d.delay, [d.capacity]);
+    const fig = el('lesson-memory');
+    fig.dataset.total = String(d.total);
+    fig.dataset.state = 'ready';
+    el('memory-total').textContent = `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}, input ${d.inputName}: memory capacity Σ MC(k) = ${d.total.toFixed(1)} of at most ${d.units} (one per unit); MC(1) = ${(d.capacity[0] ?? 0).toFixed(2)}.`;
+  });
+
+  private async drawReadout(): Promise<void> {
+    if (!this.curve) {
+      const [lo, hi] = this.ctx.sizes.log10_beta;
+      const betas = Array.from({ length: 49 }, (_, i) => 10 ** (lo + ((hi - lo) * i) / 48));
+      const c = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'betaCurve', betas }));
+      if (!c) return;
+      this.curve = c;
+      el('beta-curve').dataset.points = String(c.beta.length);
+    }
+    await this.drawWeights();
+  }
+
+  private readonly drawWeights = latest(async () => {
+    if (!this.trained()) return;
+    const beta = 10 ** Number(slider('beta-slider').value);
+    el('beta-out').textContent = beta.toExponential(0);
+    const w = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'betaWeights', beta }));
+    if (!w) return;
+    const root = el('beta-weights');
+    if (this.weights.length !== w.targetNames.length) {
+      root.replaceChildren();
+      this.weights = w.targetNames.map((name) => {
+        const div = document.createElement('div');
+        div.className = 'plot';
+        root.append(div);
+        return new BarPlot(div, `${name} weights`, 'weight');
+      });
+    }
+    w.weights.forEach((ys, i) => this.weights[i]?.set(w.feature, ys, w.range));
+    if (this.curve) {
+      this.betaCurve.set(this.curve.beta, [this.curve.train, this.curve.test], beta);
+      const i = this.nearest(this.curve.beta, beta);
+      const best = this.nearest(this.curve.test, Math.min(...this.curve.test));
+      el('beta-summary').textContent = `β = ${beta.toExponential(0)}: NMSE ${(this.curve.train[i] ?? NaN).toFixed(4)} on the training rows, ${(this.curve.test[i] ?? NaN).toFixed(4)} on the test rows. The test rows' least: ${(this.curve.test[best] ?? NaN).toFixed(4)} at β = ${(this.curve.beta[best] ?? NaN).toExponential(0)}.`;
+    }
+    el('beta-curve').dataset.beta = String(beta);
+    el('beta-curve').dataset.state = 'ready';
+  });
+
+  /** The index of the value of `xs` nearest `x` (in log terms for β). */
+  private nearest(xs: Float64Array, x: number): number {
+    let best = 0;
+    xs.forEach((v, i) => {
+      if (Math.abs(Math.log(v / x)) < Math.abs(Math.log((xs[best] ?? v) / x))) best = i;
+    });
+    return best;
+  }
+}
