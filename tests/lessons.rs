@@ -16,8 +16,13 @@ fn gunzip(path: &str) -> Vec<u8> {
 }
 
 /// The page's default session: the three simulated logs, flat trains, the slopes test,
-/// the paper's network as given (Table 1), the 8 Hip2 + Knee inputs.
+/// the 8 Hip2 + Knee inputs, the paper's network as given (Table 1).
 fn default_session() -> Session {
+    session_with(Method::AsGiven)
+}
+
+/// The default session trained by `method`.
+fn session_with(method: Method) -> Session {
     let mut s = Session::new();
     for name in ["flat", "uphill", "downhill"] {
         let bytes = gunzip(&format!(
@@ -37,7 +42,7 @@ fn default_session() -> Session {
     s.set_file("downhill.csv", Role::Test, None).unwrap();
     let (config, options) = s.config();
     let (config, mut options) = (config.clone(), options.clone());
-    options.method = Method::AsGiven;
+    options.method = method;
     s.set_config(config, options).unwrap();
     s.train(&mut |_| true).unwrap();
     s
@@ -181,4 +186,39 @@ fn the_beta_path_equals_the_ridge_readout_it_re_solves() {
     }])
     .unwrap();
     assert!(s.beta_curve(&[beta]).unwrap().test_nmse[0] > before.test_nmse[0]);
+}
+
+#[test]
+fn beta_trims_unneeded_weight_before_it_costs_error_on_the_page_model() {
+    // What the readout lesson says of the page's default model (leak rate and direct
+    // inputs chosen on validation): up to β = 10⁻² both errors stay put while the weights
+    // shrink by a third; from 10⁻¹ both rise; at 10⁴ the NMSE is about 0.5.
+    let mut s = session_with(Method::Validated);
+    let betas: Vec<f64> = (-8..=4).map(|k| 10f64.powi(k)).collect();
+    let c = s.beta_curve(&betas).unwrap();
+    assert!(
+        c.train_nmse.windows(2).all(|w| w[0] <= w[1] * (1.0 + 1e-9)),
+        "{:?}",
+        c.train_nmse
+    );
+    for i in 0..=6 {
+        assert!(
+            (c.test_nmse[i] / c.test_nmse[0] - 1.0).abs() < 0.01,
+            "β {:e}: {:?}",
+            c.beta[i],
+            c.test_nmse
+        );
+    }
+    assert!(c.test_nmse[7] > c.test_nmse[0] * 1.03 && c.train_nmse[7] > c.train_nmse[0] * 1.03);
+    assert!((0.3..0.7).contains(&c.test_nmse[12]), "{}", c.test_nmse[12]);
+    let norm = |b: f64, s: &mut Session| {
+        s.beta_weights(b)
+            .unwrap()
+            .iter()
+            .map(|w| w * w)
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (small, trimmed) = (norm(1e-8, &mut s), norm(1e-2, &mut s));
+    assert!(trimmed < 0.75 * small, "|W| {small} → {trimmed}");
 }
