@@ -162,6 +162,117 @@ pub fn memory_capacity(
     })
 }
 
+/// The lowest and highest frequency (Hz) [`rhythm_order`] looks for a rhythm in: a walk's
+/// strides, not the drift of a slope or the jitter of a sample.
+pub const RHYTHM_HZ: (f64, f64) = (0.3, 5.0);
+
+/// The units of `states` (T × N, f32) ordered by the phase of their oscillation at the
+/// states' strongest rhythm: the frequency in [`RHYTHM_HZ`] at which the sum over units of
+/// the (mean-removed) power is greatest. Drawn in this order a gait shows as slanting
+/// stripes. Units that do not oscillate at it (less than 1 % of the strongest unit's
+/// amplitude) come last, in index order.
+pub fn rhythm_order(states: &[f32], units: usize, sample_rate: f64) -> Vec<usize> {
+    let t = states.len() / units.max(1);
+    let identity: Vec<usize> = (0..units).collect();
+    if t < 4 || sample_rate.is_nan() || sample_rate <= 0.0 {
+        return identity;
+    }
+    let mean: Vec<f64> = (0..units)
+        .map(|n| {
+            (0..t)
+                .map(|k| f64::from(states[k * units + n]))
+                .sum::<f64>()
+                / t as f64
+        })
+        .collect();
+    // The DFT of each unit at bin b: Σ_k (x_k − x̄)·e^(−2πi·b·k/T).
+    let coefficient = |n: usize, b: usize| -> (f64, f64) {
+        let w = -2.0 * std::f64::consts::PI * b as f64 / t as f64;
+        (0..t).fold((0.0, 0.0), |(re, im), k| {
+            let v = f64::from(states[k * units + n]) - mean[n];
+            let a = w * k as f64;
+            (re + v * a.cos(), im + v * a.sin())
+        })
+    };
+    let hz = |b: usize| b as f64 * sample_rate / t as f64;
+    let bins: Vec<usize> = (1..=t / 2)
+        .filter(|&b| (RHYTHM_HZ.0..=RHYTHM_HZ.1).contains(&hz(b)))
+        .collect();
+    let power = |b: usize| -> f64 {
+        (0..units)
+            .map(|n| {
+                let (re, im) = coefficient(n, b);
+                re * re + im * im
+            })
+            .sum()
+    };
+    let Some(best) = bins
+        .iter()
+        .copied()
+        .map(|b| (b, power(b)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(b, _)| b)
+    else {
+        return identity;
+    };
+    let at: Vec<(f64, f64)> = (0..units)
+        .map(|n| {
+            let (re, im) = coefficient(n, best);
+            (im.atan2(re), re.hypot(im))
+        })
+        .collect();
+    let top = at.iter().fold(0.0f64, |a, p| a.max(p.1));
+    let mut order = identity;
+    order.sort_by(|&a, &b| {
+        let (pa, aa) = at[a];
+        let (pb, ab) = at[b];
+        let (quiet_a, quiet_b) = (aa < 0.01 * top, ab < 0.01 * top);
+        quiet_a.cmp(&quiet_b).then(if quiet_a {
+            a.cmp(&b)
+        } else {
+            pa.total_cmp(&pb)
+        })
+    });
+    order
+}
+
+/// A window of states as the teaching heatmap draws them: each unit's deviation from its
+/// mean over the window (the rhythm, without the offset that would hide it), the units in
+/// [`rhythm_order`], and the largest deviation (the colour scale's end).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RhythmView {
+    /// Units top to bottom.
+    pub order: Vec<usize>,
+    /// x(t) − mean over the window, T × N row-major, columns in unit index order.
+    pub deviation: Vec<f64>,
+    /// max |deviation| (1 when every unit is flat).
+    pub scale: f64,
+}
+
+/// [`RhythmView`] of `states` (T × N).
+pub fn rhythm_view(states: &[f32], units: usize, sample_rate: f64) -> RhythmView {
+    let t = states.len() / units.max(1);
+    let mean: Vec<f64> = (0..units)
+        .map(|n| {
+            (0..t)
+                .map(|k| f64::from(states[k * units + n]))
+                .sum::<f64>()
+                / t.max(1) as f64
+        })
+        .collect();
+    let deviation: Vec<f64> = states[..t * units]
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| f64::from(v) - mean[i % units])
+        .collect();
+    let top = deviation.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    RhythmView {
+        order: rhythm_order(states, units, sample_rate),
+        deviation,
+        scale: if top > 0.0 { top } else { 1.0 },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -183,6 +294,32 @@ mod tests {
                 0.5 + 0.4 * (s * 0.31 + c).sin()
             })
             .collect()
+    }
+
+    #[test]
+    fn rhythm_order_sorts_units_by_their_phase_at_the_gait_frequency() {
+        // Unit n peaks at phase 2π·p(n)/5 of a 1.25 Hz rhythm, plus a slow drift; unit 3 is
+        // flat. Sorted, the phases rise and the flat unit comes last.
+        let (units, t, rate) = (5, 160, 20.0);
+        let phase = [3usize, 0, 4, 0, 1];
+        let states: Vec<f32> = (0..t)
+            .flat_map(|k| {
+                (0..units).map(move |n| {
+                    if n == 3 {
+                        0.2
+                    } else {
+                        let s = k as f64 / rate;
+                        let p = 2.0 * std::f64::consts::PI * phase[n] as f64 / 5.0;
+                        ((2.0 * std::f64::consts::PI * 1.25 * s - p).cos() + 0.05 * s) as f32
+                    }
+                })
+            })
+            .collect();
+        assert_eq!(rhythm_order(&states, units, rate), vec![4, 1, 2, 0, 3]);
+        assert_eq!(
+            rhythm_order(&states[..3 * units], units, rate),
+            vec![0, 1, 2, 3, 4]
+        );
     }
 
     #[test]

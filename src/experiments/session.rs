@@ -823,6 +823,20 @@ impl Session {
             .collect())
     }
 
+    /// A file's states, rows `from .. from + count`, as the teaching heatmap draws them
+    /// ([`probe::rhythm_view`]: deviations from each unit's mean, units by gait phase).
+    pub fn rhythm_view(&self, name: &str, from: usize, count: usize) -> Result<probe::RhythmView> {
+        let n = self.sensor()?.reservoir.units();
+        let h = self.harvested(name)?;
+        let t = h.run.states.len() / n.max(1);
+        let (a, b) = (from.min(t), from.saturating_add(count).min(t));
+        Ok(probe::rhythm_view(
+            &h.run.states[a * n..b * n],
+            n,
+            self.options.sample_rate,
+        ))
+    }
+
     /// Eigenvalues of the trained (or, untrained, of a freshly built) reservoir's W.
     pub fn eigenvalues(&self) -> Result<Vec<(f64, f64)>> {
         let r = match &self.sensor {

@@ -247,6 +247,13 @@ impl WasmSession {
         Ok(Float64Array::from(v.as_slice()))
     }
 
+    /// A file's states as the teaching heatmap draws them (`RhythmView`: `order`,
+    /// `deviation`, `scale`).
+    #[wasm_bindgen(js_name = rhythmView)]
+    pub fn rhythm_view(&self, file: &str, from: usize, count: usize) -> Result<JsValue, JsError> {
+        to_js(&self.inner.rhythm_view(file, from, count).map_err(js_err)?)
+    }
+
     /// Eigenvalues of W, interleaved `[re0, im0, re1, im1, …]`.
     pub fn eigenvalues(&self) -> Result<Float64Array, JsError> {
         let ev = self.inner.eigenvalues().map_err(js_err)?;
@@ -381,6 +388,8 @@ pub struct Bench {
     inner: crate::experiments::bench::BenchCase,
     /// This worker's half of a two-worker ridge fit, between `ridgeHalf` and `ridgeFinish`.
     half: Option<crate::esn::readout::RidgeSums>,
+    /// The β lesson's path on the kept states, from `betaPath`.
+    path: Option<crate::esn::RidgePath>,
 }
 
 fn map_values(m: &crate::esn::LinearMap) -> Float64Array {
@@ -410,11 +419,27 @@ impl Bench {
         Ok(Bench {
             inner: crate::experiments::bench::BenchCase::new(units, steps).map_err(js_err)?,
             half: None,
+            path: None,
         })
     }
     /// Runs the reservoir over all steps (keeps the states).
     pub fn harvest(&mut self) -> Result<(), JsError> {
         self.inner.harvest().map_err(js_err)
+    }
+    /// Sums the kept states for the β lesson and decomposes their XᵀX once (kept).
+    #[wasm_bindgen(js_name = betaPath)]
+    pub fn beta_path(&mut self) -> Result<(), JsError> {
+        self.path = Some(self.inner.beta_path().map_err(js_err)?);
+        Ok(())
+    }
+    /// One point of the β curve from the kept path: the readout at β and its training NMSE.
+    #[wasm_bindgen(js_name = betaPoint)]
+    pub fn beta_point(&self, beta: f64) -> Result<f64, JsError> {
+        let path = self
+            .path
+            .as_ref()
+            .ok_or_else(|| JsError::new("call betaPath first"))?;
+        crate::experiments::bench::BenchCase::beta_point(path, beta).map_err(js_err)
     }
     /// Fits a ridge readout on the kept states.
     pub fn ridge(&self) -> Result<(), JsError> {
