@@ -40,7 +40,8 @@ pub fn synthetic(steps: usize) -> BenchData {
 use crate::error::Result;
 use crate::esn::readout::RidgeSums;
 use crate::esn::{
-    LinearMap, Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge,
+    ErrorSums, LinearMap, Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams, Ridge,
+    RidgePath,
 };
 
 /// Outputs of the benchmark's targets.
@@ -159,6 +160,25 @@ impl BenchCase {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn ridge_map_two_threads(&self) -> Result<LinearMap> {
         ridge_two_threads(&self.states, &self.data.targets, self.reservoir.units())
+    }
+
+    /// The β lesson's set-up on the kept states: their sums (with Σy²) and one
+    /// eigendecomposition of XᵀX.
+    pub fn beta_path(&self) -> Result<RidgePath> {
+        let sums = ErrorSums::new(
+            &self.states,
+            &self.data.targets,
+            self.reservoir.units(),
+            OUTPUTS,
+        )?;
+        RidgePath::new(sums, true)
+    }
+
+    /// One point of the β lesson's curve: the readout at β and its training NMSE (mean
+    /// over targets), from the path alone.
+    pub fn beta_point(path: &RidgePath, beta: f64) -> Result<f64> {
+        let e = path.train_nmse(&path.solve(beta)?)?;
+        Ok(e.iter().sum::<f64>() / e.len().max(1) as f64)
     }
 
     /// Solves from both halves' sums, given in either order (they are added in row

@@ -101,10 +101,17 @@ const ridge_two_same_bits = one.length === two.length && one.every((v, i) => Obj
 helper.terminate();
 
 const rls_ms = time(() => b.rls());
+// The β lesson: one decomposition of the kept XᵀX, then each β a rescale (vs ridge_ms, a
+// fresh fit from the rows); 50 β values are one curve of the lesson.
+const beta_path_ms = time(() => b.betaPath());
+const beta_ms = time(() => b.betaPoint(1e-3));
+const beta50_ms = time(() => {
+  for (let i = 0; i < 50; i++) b.betaPoint(10 ** (-8 + (12 * i) / 49));
+});
 const w = b.w();
 const win = b.w_in();
 const u = b.inputs();
 const m = win.length / units;
 const js_harvest_ms = withJs ? time(() => jsHarvest(w, win, u, units, m, steps, 0.3)) : NaN;
-window.benchResult = { units, steps, module, harvest_ms, ridge_ms, ridge_two_ms, ridge_two_same_bits, rls_ms, js_harvest_ms };
+window.benchResult = { units, steps, module, harvest_ms, ridge_ms, ridge_two_ms, ridge_two_same_bits, rls_ms, js_harvest_ms, beta_path_ms, beta_ms, beta50_ms };
 document.getElementById('out').textContent = JSON.stringify(window.benchResult);

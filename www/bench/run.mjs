@@ -104,4 +104,5 @@ if (peer) {
 if (peer && peerOne) {
   console.log(`ridge, core for core: ReservoirPy on one core ${peerOne.ridge_ms.toFixed(1)} ms / wasm on one worker = ${r(peerOne.ridge_ms, wasm.ridge_ms)}×; ReservoirPy on two ${peer.ridge_ms.toFixed(1)} ms / wasm on two workers = ${r(peer.ridge_ms, wasm.ridge_two_ms)}×`);
 }
-console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms }));
+console.log(`beta:    wasm ${wasm.beta_ms.toFixed(3)} ms per β, 50 β ${wasm.beta50_ms.toFixed(1)} ms, after one decomposition of ${wasm.beta_path_ms.toFixed(1)} ms (fresh ridge fit / one β ${r(wasm.ridge_ms, wasm.beta_ms)}×); native ${native.beta_ms.toFixed(3)} ms per β (wasm/native ${r(wasm.beta_ms, native.beta_ms)}×)`);
+console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms, beta_ms: wasm.beta_ms, beta50_ms: wasm.beta50_ms }));

@@ -417,9 +417,14 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
     // are those of the one-thread fit; see `Ridge::partial_fit`).
     let ridge_two_ms = median_ms(runs, || case.ridge_map_two_threads().map(|_| ()))?;
     let rls_ms = median_ms(runs, || case.fit(ReadoutKind::Rls))?;
+    // The β lesson: one decomposition, then each β from it (baseline: the fresh fit above).
+    let beta_path_ms = median_ms(runs, || case.beta_path().map(|_| ()))?;
+    let path = case.beta_path()?;
+    let beta_ms = median_ms(runs, || BenchCase::beta_point(&path, 1e-3).map(|_| ()))?;
     let out = serde_json::json!({
         "units": units, "steps": steps,
         "harvest_ms": harvest_ms, "ridge_ms": ridge_ms, "rls_ms": rls_ms,
+        "beta_ms": beta_ms, "beta_path_ms": beta_path_ms,
     });
     if json {
         outln!("{out}");
@@ -430,6 +435,10 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
         outln!("ridge   {ridge_ms:9.2} ms   (ReservoirPy, N=100/25k: 15 ms)");
         outln!("ridge   {ridge_two_ms:9.2} ms   on two threads");
         outln!("rls     {rls_ms:9.2} ms   (ReservoirPy, N=100/25k: 1100 ms)");
+        outln!(
+            "beta    {beta_ms:9.3} ms   per β from the kept decomposition ({beta_path_ms:.2} ms once); a fresh ridge fit / one β = {:.0}×",
+            ridge_ms / beta_ms
+        );
         outln!("{out}");
     }
     Ok(())
