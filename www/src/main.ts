@@ -29,7 +29,7 @@ import type { Channel, ColumnMapping, Evaluation, FaultKindInfo, FaultKindName, 
 import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
-import { drawEigenvalues, drawStates } from './plots/teach';
+import { drawEigenvalues, drawStates, stateAt, type StatesView } from './plots/teach';
 import { drawRobot, drawRobotPlaceholder } from './plots/robot';
 import { Learn } from './learn';
 
@@ -769,11 +769,25 @@ async function refreshView(): Promise<void> {
   await refreshTeach(file);
 }
 
+/** The heatmap as last drawn, for its hover read-out. */
+let statesView: StatesView | null = null;
+
 async function refreshTeach(file: string): Promise<void> {
-  const t = await run('Teaching panel', () => send({ kind: 'teach', file, count: 300 }));
+  // 6 s after the washout: a few trot cycles, each sample still a visible column.
+  const t = await run('Teaching panel', () => send({ kind: 'teach', file, count: 120 }));
   if (!t) return;
-  drawEigenvalues($('eigen-canvas') as HTMLCanvasElement, t.eigRe, t.eigIm, t.spectralRadius);
-  drawStates($('states-canvas') as HTMLCanvasElement, t.states, t.units);
+  drawEigenvalues($<HTMLCanvasElement>('eigen-canvas'), t.eigRe, t.eigIm, t.spectralRadius);
+  statesView = { deviation: t.deviation, scale: t.scale, units: t.units, order: t.order, from: t.statesFrom / t.rate, rate: t.rate };
+  drawStates($<HTMLCanvasElement>('states-canvas'), statesView);
+}
+
+function hoverStates(e: MouseEvent): void {
+  const canvas = $<HTMLCanvasElement>('states-canvas');
+  const out = $('states-readout');
+  const r = canvas.getBoundingClientRect();
+  const k = Number(canvas.dataset.designWidth ?? canvas.width) / Math.max(1, r.width);
+  const at = statesView ? stateAt(canvas, statesView, (e.clientX - r.left) * k, (e.clientY - r.top) * k) : null;
+  out.textContent = at ? `unit ${at.unit}, t = ${at.seconds.toFixed(2)} s: x − its mean = ${at.value >= 0 ? '+' : ''}${at.value.toFixed(3)}` : 'Point at the heatmap to read a state.';
 }
 
 /** The largest of `pick(target i's scores)` over the files that have it, or null. */
@@ -1105,6 +1119,7 @@ $('export-csv').onclick = () => {
 };
 $('export-png').onclick = exportPng;
 $('choose-leak').addEventListener('change', syncChosenFields);
+$('states-canvas').addEventListener('mousemove', hoverStates);
 sliderRetrain('leak-slider', 'leak_rate', 'leak-out');
 sliderRetrain('sr-slider', 'spectral_radius', 'sr-out');
 void start();

@@ -231,10 +231,16 @@ export interface TeachData {
   eigRe: Float64Array;
   eigIm: Float64Array;
   spectralRadius: number;
-  /** T × N states, row-major. */
-  states: Float64Array;
+  /** T × N states minus each unit's mean over the window, row-major. */
+  deviation: Float64Array;
+  /** The largest |deviation|: the colour scale's ends. */
+  scale: number;
   units: number;
   statesFrom: number;
+  /** Units top to bottom: by the phase of their gait-rhythm oscillation (the core's `rhythm_order`). */
+  order: number[];
+  /** Samples per second. */
+  rate: number;
 }
 
 /** The sizes of the lessons' figures, from the core (`LessonSizes`). */

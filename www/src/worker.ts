@@ -160,14 +160,20 @@ function teach(s: Session, file: string, count: number): TeachData {
   }
   const { config } = s.config() as { config: TrainConfig };
   const units = config.reservoir.units;
-  let states: Float64Array = new Float64Array(0);
+  let deviation: Float64Array = new Float64Array(0);
+  let order: number[] = [];
+  let scale = 1;
   const from = config.reservoir.washout;
   try {
-    states = s.states(file, from, count);
+    const v = s.rhythmView(file, from, count) as { order: number[]; deviation: number[]; scale: number };
+    deviation = Float64Array.from(v.deviation);
+    order = v.order;
+    scale = v.scale;
   } catch {
     // Untrained: eigenvalues only.
   }
-  return { eigRe, eigIm, spectralRadius: radius, states, units, statesFrom: from };
+  const { options } = s.config() as { options: TrainOptions };
+  return { eigRe, eigIm, spectralRadius: radius, deviation, scale, units, statesFrom: from, order, rate: options.sample_rate };
 }
 
 /** The column `c` of a T × width row-major matrix. */
