@@ -560,6 +560,32 @@ test('axe finds no serious or critical violation in any panel, on a desktop and 
   }
 });
 
+test('Reset to Table 1 and the presets train what their fields show, and every field explains itself', async () => {
+  const { page } = await open(browser, server.url);
+  for (const key of ['units', 'leak_rate', 'spectral_radius', 'ridge']) {
+    const title = await page.getByTestId(`param-${key}`).evaluate((el) => el.closest('label')?.title ?? '');
+    assert.ok(title.length > 40, `param-${key} has no tooltip: '${title}'`);
+  }
+  await page.getByTestId('reset-table1').click();
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  assert.equal(await page.getByTestId('param-leak_rate').inputValue(), '0.3');
+  assert.equal(await page.getByTestId('param-spectral_radius').inputValue(), '0.95');
+  assert.equal(await page.getByTestId('param-units').inputValue(), '100');
+  assert.equal(await page.getByTestId('choose-leak').isChecked(), false);
+  const paper = await allR(page);
+  await page.getByTestId('preset-unstable').click();
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  assert.equal(await page.getByTestId('param-spectral_radius').inputValue(), '2.5');
+  const unstable = await allR(page);
+  console.log(`# R, Table 1: ${JSON.stringify(paper)}; unstable (ρ 2.5): ${JSON.stringify(unstable)}`);
+  for (const l of LEGS) assert.ok(unstable[l] < paper[l], `${l}: R ${unstable[l]} at ρ 2.5, ${paper[l]} at Table 1`);
+  await page.getByTestId('preset-faults').click();
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  assert.equal(await page.locator('#train-faults').isChecked(), true);
+  assert.equal(await page.getByTestId('param-spectral_radius').inputValue(), '0.95');
+  await page.close();
+});
+
 /** Opens lesson `l` from the nav and waits until `testid`'s figure is drawn after `action`. */
 async function lessonFigure(page, testid, key, action) {
   const before = await page.getByTestId(testid).getAttribute(key);

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, TerrainBaselines, ViewData } from './protocol';
+import type { BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -160,4 +160,26 @@ export async function gunzip(data: ArrayBuffer): Promise<ArrayBuffer> {
   if (head[0] !== 0x1f || head[1] !== 0x8b) return data;
   const stream = new Blob([data]).stream().pipeThrough(new DecompressionStream('gzip'));
   return new Response(stream).arrayBuffer();
+}
+
+/** The Train panel's presets, in the order of their buttons. */
+export const CONFIG_PRESET_NAMES = ['paper', 'memoryless', 'unstable', 'faults'] as const;
+/** A preset's name. */
+export type ConfigPreset = (typeof CONFIG_PRESET_NAMES)[number];
+/** What each preset is and what it teaches (the buttons' tooltips). */
+export const CONFIG_PRESETS: Record<ConfigPreset, string> = {
+  paper: "The paper's network exactly: Table 1's hyperparameters, the leak rate and direct inputs as given.",
+  memoryless: 'Too little memory: leak 1 and ρ 0.1, so each state is little more than a squashed copy of the current torques.',
+  unstable: 'Unstable reservoir: ρ 2.5 at leak 0.3, past where the echo state property holds on this data (lesson 2).',
+  faults: "Fault-trained: Table 1 trained with the paper's fault schedule (a leg's Hip2 + Knee read zero for 100 of every 500 samples, legs in turn).",
+};
+
+/** The configuration of preset `name`, built on the core's defaults (Table 1). */
+export function presetConfig(name: ConfigPreset, table1: { config: TrainConfig; options: TrainOptions }): { config: TrainConfig; options: TrainOptions } {
+  const config: TrainConfig = structuredClone(table1.config);
+  const options: TrainOptions = { ...table1.options, method: 'as_given', train_with_faults: false };
+  if (name === 'memoryless') Object.assign(config.reservoir, { leak_rate: 1, spectral_radius: 0.1 });
+  if (name === 'unstable') config.reservoir.spectral_radius = 2.5;
+  if (name === 'faults') options.train_with_faults = true;
+  return { config, options };
 }
