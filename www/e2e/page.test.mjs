@@ -586,6 +586,35 @@ test('Reset to Table 1 and the presets train what their fields show, and every f
   await page.close();
 });
 
+test('the link is the state: a shared URL restores the fields, inputs, faults and lesson, and trains the same model', async () => {
+  const { page } = await open(browser, server.url);
+  await page.getByTestId('choose-leak').uncheck();
+  await page.getByTestId('param-spectral_radius').fill('1.2');
+  await page.getByTestId('param-leak_rate').fill('0.5');
+  await train(page);
+  await andRedraw(page, () => page.getByTestId('fault-FR').click());
+  await page.locator('#lesson-nav a[href="#lesson=memory"]').click();
+  const href = page.url();
+  assert.match(href, /lesson=memory/);
+  assert.match(href, /p\.spectral_radius=1\.2/);
+  assert.match(href, /f\.FR=hip2%2Bknee%3Azero|f\.FR=hip2\+knee:zero/);
+  await page.locator('#lesson-nav a[href="#"]').click();
+  const before = await allR(page);
+  const { page: fresh } = await open(browser, href);
+  assert.ok(await fresh.locator('#lesson-memory-panel').isVisible(), 'the shared lesson is open');
+  assert.equal(await fresh.getByTestId('param-spectral_radius').inputValue(), '1.2');
+  assert.equal(await fresh.getByTestId('param-leak_rate').inputValue(), '0.5');
+  assert.equal(await fresh.getByTestId('choose-leak').isChecked(), false);
+  assert.equal(await fresh.getByTestId('fault-FR').getAttribute('aria-pressed'), 'true');
+  await fresh.locator('#lesson-memory-panel [data-lesson-train]').click();
+  await fresh.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  await fresh.locator('#lesson-nav a[href="#"]').click();
+  await fresh.waitForFunction(() => document.querySelector('[data-testid=metric-r-FR]')?.textContent !== '');
+  assert.deepEqual(await allR(fresh), before);
+  await page.close();
+  await fresh.close();
+});
+
 /** Opens lesson `l` from the nav and waits until `testid`'s figure is drawn after `action`. */
 async function lessonFigure(page, testid, key, action) {
   const before = await page.getByTestId(testid).getAttribute(key);

@@ -116,6 +116,17 @@ export class Learn {
     }
     for (const b of document.querySelectorAll<HTMLButtonElement>('[data-lesson-train]')) b.onclick = () => void this.ctx.train();
     window.addEventListener('hashchange', () => this.show(lessonOf(location.hash)));
+    // The nav changes the lesson only: the rest of the link (fields, faults) stays.
+    for (const a of document.querySelectorAll<HTMLAnchorElement>('#lesson-nav a')) {
+      a.addEventListener('click', (e) => {
+        e.preventDefault();
+        const q = new URLSearchParams(location.hash.replace(/^#/, ''));
+        const lesson = lessonOf(a.hash);
+        if (lesson) q.set('lesson', lesson);
+        else q.delete('lesson');
+        location.hash = q.toString();
+      });
+    }
   }
 
   /** Shows the lesson the URL names (or the lab) and draws its figures. */

@@ -183,3 +183,76 @@ export function presetConfig(name: ConfigPreset, table1: { config: TrainConfig; 
   if (name === 'faults') options.train_with_faults = true;
   return { config, options };
 }
+
+/**
+ * What a shared link carries (the URL's hash): the open lesson, the Train panel's fields
+ * and boxes where they differ from Table 1, the model's inputs and the broken sensors.
+ */
+export interface ShareState {
+  /** The open lesson, or null for the lab. */
+  lesson: string | null;
+  /** Field key (`units`, `leak_rate`, …) → its text as typed. */
+  fields: Record<string, string>;
+  /** The Train panel's boxes and the training faults' kind, where set. */
+  method: 'validated' | 'as_given' | null;
+  directInputs: boolean | null;
+  trainFaults: boolean | null;
+  trainFaultKind: FaultKindName | null;
+  /** The model's input columns, or null for the page's default (8: Hip2 + Knee). */
+  inputs: string[] | null;
+  /** The broken sensors. */
+  faults: FaultToggles;
+}
+
+const FAULT_KINDS: readonly FaultKindName[] = ['zero', 'minimum', 'frozen', 'noisy', 'missing'];
+const JOINT_NAMES: readonly Joint[] = ['hip1', 'hip2', 'knee'];
+const LEG_NAMES: readonly Leg[] = ['FL', 'FR', 'HL', 'HR'];
+
+/** The hash (without `#`) of a share state: `lesson=…&p.units=…&f.FR=hip2+knee:zero…`. */
+export function encodeShare(s: ShareState): string {
+  const q = new URLSearchParams();
+  if (s.lesson) q.set('lesson', s.lesson);
+  for (const [k, v] of Object.entries(s.fields)) q.set(`p.${k}`, v);
+  if (s.method) q.set('method', s.method);
+  if (s.directInputs !== null) q.set('direct', s.directInputs ? '1' : '0');
+  if (s.trainFaults !== null) q.set('tf', s.trainFaults ? '1' : '0');
+  if (s.trainFaultKind) q.set('tfk', s.trainFaultKind);
+  if (s.inputs) q.set('inputs', s.inputs.join(','));
+  for (const leg of LEG_NAMES) {
+    const f = s.faults[leg];
+    if (f) q.set(`f.${leg}`, `${f.joints.join('+')}:${f.kind}`);
+  }
+  return q.toString();
+}
+
+/** Reads a hash (with or without `#`) back; what it does not name stays null or empty, and unknown values are dropped. */
+export function decodeShare(hash: string, fieldKeys: readonly string[]): ShareState {
+  const q = new URLSearchParams(hash.replace(/^#/, ''));
+  const flag = (k: string): boolean | null => (q.get(k) === '1' ? true : q.get(k) === '0' ? false : null);
+  const fields: Record<string, string> = {};
+  for (const k of fieldKeys) {
+    const v = q.get(`p.${k}`);
+    if (v !== null) fields[k] = v;
+  }
+  const method = q.get('method');
+  const faults: FaultToggles = {};
+  for (const leg of LEG_NAMES) {
+    const v = q.get(`f.${leg}`);
+    if (v === null) continue;
+    const [joints = '', kind = ''] = v.split(':');
+    const js = JOINT_NAMES.filter((j) => joints.split('+').includes(j));
+    const k = FAULT_KINDS.find((x) => x === kind);
+    if (js.length > 0 && k) faults[leg] = { joints: js, kind: k };
+  }
+  const inputs = q.get('inputs');
+  return {
+    lesson: q.get('lesson'),
+    fields,
+    method: method === 'validated' || method === 'as_given' ? method : null,
+    directInputs: flag('direct'),
+    trainFaults: flag('tf'),
+    trainFaultKind: FAULT_KINDS.find((x) => x === q.get('tfk')) ?? null,
+    inputs: inputs ? inputs.split(',').filter((x) => x !== '') : null,
+    faults,
+  };
+}

@@ -20,11 +20,14 @@ import {
   gunzip,
   legTargets,
   predictionsCsv,
+  decodeShare,
+  encodeShare,
   presetConfig,
   presetInputs,
   CONFIG_PRESETS,
   CONFIG_PRESET_NAMES,
   type ConfigPreset,
+  type ShareState,
   type FaultToggles,
   type Joint,
   type Leg,
@@ -35,7 +38,7 @@ import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
 import { drawEigenvalues, drawStates, stateAt, type StatesView } from './plots/teach';
 import { drawRobot, drawRobotPlaceholder } from './plots/robot';
-import { Learn } from './learn';
+import { Learn, lessonOf } from './learn';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   const el = document.getElementById(id);
@@ -203,16 +206,22 @@ function fieldValue(f: Field): string | number {
   return f.kind === 'select' ? el.value : Number(el.value);
 }
 
-function fillParams(s: Snapshot): void {
+/** Each field's text for a configuration, as the form shows it. */
+function fieldTexts(config: TrainConfig, options: TrainOptions): Record<string, string> {
   const src: Record<string, Record<string, unknown>> = {
-    reservoir: s.config.reservoir as unknown as Record<string, unknown>,
-    readout: readoutView(s.config.readout),
-    options: s.options as unknown as Record<string, unknown>,
-    top: s.config as unknown as Record<string, unknown>,
+    reservoir: config.reservoir as unknown as Record<string, unknown>,
+    readout: readoutView(config.readout),
+    options: options as unknown as Record<string, unknown>,
+    top: config as unknown as Record<string, unknown>,
   };
+  return Object.fromEntries(FIELDS.map((f) => [f.key, String(src[f.part]?.[f.key] ?? '')]));
+}
+
+function fillParams(s: Snapshot): void {
+  const texts = fieldTexts(s.config, s.options);
   for (const f of FIELDS) {
     const el = document.getElementById(`param-${f.key}`) as HTMLInputElement | HTMLSelectElement;
-    el.value = String(src[f.part]?.[f.key] ?? '');
+    el.value = texts[f.key] ?? '';
   }
   ($('train-faults') as HTMLInputElement).checked = s.options.train_with_faults;
   ($('train-fault-kind') as HTMLSelectElement).value = s.options.fault_kind;
@@ -257,6 +266,66 @@ function readParams(): { config: TrainConfig; options: TrainOptions } {
   options.fault_kind = kindNamed(($('train-fault-kind') as HTMLSelectElement).value);
   options.method = ($('choose-leak') as HTMLInputElement).checked ? 'validated' : 'as_given';
   return { config, options };
+}
+
+// ---------- the shareable link ----------
+
+/** The inputs the page maps by default (the 8 Hip2 + Knee torques of the default data). */
+let defaultInputs: string[] = [];
+
+/** What the page shows now, as a link carries it: only what differs from Table 1 and the default inputs. */
+function shareState(): ShareState {
+  const t1 = table1 ? fieldTexts(table1.config, table1.options) : {};
+  const fields: Record<string, string> = {};
+  for (const f of FIELDS) {
+    const el = document.getElementById(`param-${f.key}`) as HTMLInputElement | HTMLSelectElement;
+    if (el.value !== t1[f.key]) fields[f.key] = el.value;
+  }
+  const method = $<HTMLInputElement>('choose-leak').checked ? 'validated' : 'as_given';
+  const direct = $<HTMLInputElement>('direct-inputs').checked;
+  const tf = $<HTMLInputElement>('train-faults').checked;
+  const tfk = kindNamed($<HTMLSelectElement>('train-fault-kind').value);
+  const inputs = snap?.mapping.inputs ?? [];
+  return {
+    lesson: lessonOf(location.hash),
+    fields,
+    method: method !== table1?.options.method ? method : null,
+    directInputs: direct !== table1?.config.readout.direct_inputs ? direct : null,
+    trainFaults: tf !== table1?.options.train_with_faults ? tf : null,
+    trainFaultKind: tfk !== table1?.options.fault_kind ? tfk : null,
+    inputs: inputs.join(',') !== defaultInputs.join(',') ? inputs : null,
+    faults: toggles,
+  };
+}
+
+/** Makes `location.href` the link to what the page shows (no new history entry). */
+function updateUrl(): void {
+  if (!ready) return;
+  const hash = encodeShare(shareState());
+  history.replaceState(null, '', hash ? `#${hash}` : `${location.pathname}${location.search}`);
+}
+
+/** Restores the fields, inputs and broken sensors a shared link carries; true if it carried any. */
+async function restoreShared(): Promise<boolean> {
+  const shared = decodeShare(location.hash, FIELDS.map((f) => f.key));
+  if (shared.inputs && snap) await run('Mapping', () => send({ kind: 'setMapping', mapping: { ...snap!.mapping, inputs: shared.inputs ?? [] } }));
+  for (const [k, v] of Object.entries(shared.fields)) {
+    const el = document.getElementById(`param-${k}`);
+    if (el instanceof HTMLInputElement || el instanceof HTMLSelectElement) el.value = v;
+  }
+  if (shared.method) $<HTMLInputElement>('choose-leak').checked = shared.method === 'validated';
+  if (shared.directInputs !== null) $<HTMLInputElement>('direct-inputs').checked = shared.directInputs;
+  if (shared.trainFaults !== null) $<HTMLInputElement>('train-faults').checked = shared.trainFaults;
+  if (shared.trainFaultKind) $<HTMLSelectElement>('train-fault-kind').value = shared.trainFaultKind;
+  syncRuleFields();
+  syncChosenFields();
+  // The broken sensors, applied after the first training (as a toggle before training would be).
+  for (const [leg, f] of Object.entries(shared.faults)) {
+    for (const j of JOINTS) $<HTMLInputElement>(`fault-${leg}-${j}`).checked = f.joints.includes(j);
+    $<HTMLSelectElement>(`fault-kind-${leg}`).value = f.kind;
+  }
+  toggles = shared.faults;
+  return Object.keys(shared.fields).length > 0 || shared.inputs !== null || shared.method !== null || shared.directInputs !== null || shared.trainFaults !== null || Object.keys(shared.faults).length > 0;
 }
 
 // ---------- files and mapping ----------
@@ -454,6 +523,7 @@ async function train(): Promise<void> {
     await refreshView();
     render();
     status('Trained. Toggle a leg under Faults to take its sensors away.');
+    updateUrl();
     learn?.modelChanged();
     if (snap) {
       syncSliders(snap.config);
@@ -590,6 +660,7 @@ async function toggleLeg(leg: Leg, refresh = false): Promise<void> {
   await applyFaults();
   await refreshView();
   render();
+  updateUrl();
 }
 
 async function applyFaults(): Promise<void> {
@@ -1045,20 +1116,27 @@ async function start(): Promise<void> {
     const mapping = { ...snap.mapping, inputs: presetInputs(cols.length ? cols : snap.mapping.inputs, channelOf, 8) };
     await run('Mapping', () => send({ kind: 'setMapping', mapping }));
   }
-  render();
+  defaultInputs = snap?.mapping.inputs ?? [];
   // A new session holds the core's defaults, Table 1.
   table1 = { config: init.snapshot.config, options: init.snapshot.options };
   learn = new Learn({ send, run, snapshot: () => snap, sizes: value.lessonSizes, table1: table1.config, train: () => train() });
+  const shared = await restoreShared();
+  render();
   learn.start();
   await refreshTeach('');
-  status('Ready: the default data are loaded. Press Train (Table 1 defaults, 8 torques → 4 GRFs).');
+  status(shared ? 'Ready: the shared link set the fields, inputs and faults. Press Train to reproduce its model.' : 'Ready: the default data are loaded. Press Train (the defaults: 8 torques → 4 GRFs).');
   ready = true;
+  updateUrl();
   document.body.dataset.ready = 'true';
   runQueued();
 }
 
 /** The Learn view, made once the core has said its lessons' sizes. */
 let learn: Learn | null = null;
+// Every edit of the Train panel, a fault toggle or a lesson change updates the link.
+$('controls').addEventListener('input', updateUrl);
+$('controls').addEventListener('change', updateUrl);
+window.addEventListener('hashchange', updateUrl);
 $('train-button').onclick = () => void train();
 $('error-close').onclick = () => showError(null);
 $('cancel-button').onclick = () => void cancelTraining();

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { baselineSummary, choiceSummary, terrainBaselineSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
+import { baselineSummary, choiceSummary, decodeShare, encodeShare, presetConfig, type ShareState, terrainBaselineSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
 import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -135,5 +135,47 @@ describe('terrainBaselineSummary', () => {
     expect(terrainBaselineSummary({ linear: 1 }, '\n')).toBe('linear 100.0 %');
     expect(terrainBaselineSummary({}, ', ')).toBe('');
     expect(terrainBaselineSummary(undefined, ', ')).toBe('');
+  });
+});
+
+describe('encodeShare and decodeShare', () => {
+  const keys = ['units', 'leak_rate', 'spectral_radius', 'ridge'];
+  it('round-trip every part of the state', () => {
+    const s: ShareState = {
+      lesson: 'esp',
+      fields: { leak_rate: '0.6', spectral_radius: '1.25' },
+      method: 'as_given',
+      directInputs: true,
+      trainFaults: false,
+      trainFaultKind: 'frozen',
+      inputs: ['FL_hip2_tau', 'FL_knee_tau'],
+      faults: { FR: { joints: ['hip2', 'knee'], kind: 'zero' }, HL: { joints: ['knee'], kind: 'noisy' } },
+    };
+    const hash = encodeShare(s);
+    expect(hash).toContain('lesson=esp');
+    expect(decodeShare(`#${hash}`, keys)).toEqual(s);
+  });
+  it('drop what they do not know and keep the rest', () => {
+    const d = decodeShare('#p.units=50&p.evil=1&method=chaos&f.FR=elbow:zero&f.HL=knee:sideways&f.HR=knee:frozen&tfk=lava', keys);
+    expect(d.fields).toEqual({ units: '50' });
+    expect(d.method).toBeNull();
+    expect(d.trainFaultKind).toBeNull();
+    expect(d.faults).toEqual({ HR: { joints: ['knee'], kind: 'frozen' } });
+    expect(decodeShare('', keys)).toEqual({ lesson: null, fields: {}, method: null, directInputs: null, trainFaults: null, trainFaultKind: null, inputs: null, faults: {} });
+  });
+});
+
+describe('presetConfig', () => {
+  const table1 = {
+    config: { reservoir: { units: 100, leak_rate: 0.3, spectral_radius: 0.95 }, readout: { kind: 'rls' }, scaling: 'min_max' },
+    options: { method: 'validated', train_with_faults: false },
+  } as unknown as Parameters<typeof presetConfig>[1];
+  it('builds on Table 1, as given, and leaves Table 1 alone', () => {
+    expect(presetConfig('paper', table1).options.method).toBe('as_given');
+    expect(presetConfig('unstable', table1).config.reservoir.spectral_radius).toBe(2.5);
+    const m = presetConfig('memoryless', table1).config.reservoir;
+    expect([m.leak_rate, m.spectral_radius]).toEqual([1, 0.1]);
+    expect(presetConfig('faults', table1).options.train_with_faults).toBe(true);
+    expect(table1.config.reservoir.spectral_radius).toBe(0.95);
   });
 });
