@@ -64,43 +64,103 @@ impl Choice {
     }
 }
 
-/// Tries each candidate on `parts`: each part's rows `washout .. train_end` are split
-/// [`paper::TRAIN_SPLIT`] / rest, the first rows train (with the part's faults), the rest
-/// are scored with the same faults as training would put there, as the FIR baseline's
-/// windows are validated. Parts too short to split are trained on whole and not scored.
-/// `progress(f)` gets the fraction done and returns false to cancel.
+/// The training parts cut for validation: each part's rows `washout .. train_end` split
+/// [`paper::TRAIN_SPLIT`] / rest; parts too short to split train on whole and are not scored.
+#[derive(Debug, Clone)]
+pub struct ValidationSplit<'a> {
+    /// The parts as given.
+    pub parts: Vec<TrainPart<'a>>,
+    /// The same parts ending at their cut: what a candidate trains on.
+    pub short: Vec<TrainPart<'a>>,
+    /// Where each part's validation rows start (its `train_end` when it has none).
+    pub cuts: Vec<usize>,
+    /// Validation rows over all parts.
+    pub rows: usize,
+}
+
+impl<'a> ValidationSplit<'a> {
+    /// Cuts `parts` after a washout of `washout`; no validation rows at all is an error.
+    pub fn new(parts: &[TrainPart<'a>], washout: usize) -> Result<Self> {
+        let mut cuts = Vec::with_capacity(parts.len());
+        for p in parts {
+            let learned = p.train_end.saturating_sub(washout);
+            let cut = washout + split_point(learned, paper::TRAIN_SPLIT)?;
+            // A part whose first rows cannot train keeps all its rows for training.
+            cuts.push(if cut > washout && cut < p.train_end {
+                cut
+            } else {
+                p.train_end
+            });
+        }
+        let rows: usize = parts.iter().zip(&cuts).map(|(p, c)| p.train_end - c).sum();
+        if rows == 0 {
+            return Err(Error::NotEnoughData(format!(
+                "choosing on validation needs training rows after the washout of {washout} to hold out; none of the {} training file(s) has them: train with the parameters as given",
+                parts.len()
+            )));
+        }
+        let short = parts
+            .iter()
+            .zip(&cuts)
+            .map(|(p, &cut)| TrainPart {
+                train_end: cut,
+                ..*p
+            })
+            .collect();
+        Ok(Self {
+            parts: parts.to_vec(),
+            short,
+            cuts,
+            rows,
+        })
+    }
+
+    /// Trains `config` on the first rows and returns its mean NMSE over targets on the
+    /// validation rows (scored with the training faults that fall there; infinite when
+    /// no target varies there).
+    pub fn nmse(&self, config: &TrainConfig) -> Result<f64> {
+        let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
+        let mut scored = Vec::new();
+        for ((p, run), &cut) in self.parts.iter().zip(runs).zip(&self.cuts) {
+            if cut == p.train_end {
+                continue;
+            }
+            // Training faults reach past the cut: score the rows as training sees them.
+            let past_cut = p
+                .faults
+                .iter()
+                .any(|w| w.start < p.train_end && w.end > cut);
+            let run = if past_cut {
+                sensor.run(p.data, &p.faults_before(p.train_end))?
+            } else {
+                run
+            };
+            scored.push((run, cut, p.train_end));
+        }
+        let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+        let per_target = pooled_scores(&pooled, sensor.target_names.len());
+        let finite: Vec<f64> = per_target
+            .iter()
+            .map(|s| s.1)
+            .filter(|v| v.is_finite())
+            .collect();
+        Ok(if finite.is_empty() {
+            f64::INFINITY
+        } else {
+            finite.iter().sum::<f64>() / finite.len() as f64
+        })
+    }
+}
+
+/// Tries each candidate on `parts` ([`ValidationSplit`]), as the FIR baseline's windows
+/// are validated. `progress(f)` gets the fraction done and returns false to cancel.
 pub fn choose(
     parts: &[TrainPart<'_>],
     config: &TrainConfig,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Choice> {
-    let washout = config.reservoir.washout;
-    let mut cuts = Vec::with_capacity(parts.len());
-    for p in parts {
-        let learned = p.train_end.saturating_sub(washout);
-        let cut = washout + split_point(learned, paper::TRAIN_SPLIT)?;
-        // A part whose first rows cannot train keeps all its rows for training.
-        cuts.push(if cut > washout && cut < p.train_end {
-            cut
-        } else {
-            p.train_end
-        });
-    }
-    let rows: usize = parts.iter().zip(&cuts).map(|(p, c)| p.train_end - c).sum();
-    if rows == 0 {
-        return Err(Error::NotEnoughData(format!(
-            "choosing the leak rate on validation needs training rows after the washout of {washout} to hold out; none of the {} training file(s) has them: train with the leak rate as given",
-            parts.len()
-        )));
-    }
-    let short: Vec<TrainPart<'_>> = parts
-        .iter()
-        .zip(&cuts)
-        .map(|(p, &cut)| TrainPart {
-            train_end: cut,
-            ..*p
-        })
-        .collect();
+    let split = ValidationSplit::new(parts, config.reservoir.washout)?;
+    let rows = split.rows;
     let total = CHOICE_LEAKS.len() * 2;
     let mut candidates = Vec::with_capacity(total);
     for leak_rate in CHOICE_LEAKS {
@@ -111,41 +171,10 @@ pub fn choose(
             let mut c = config.clone();
             c.reservoir.leak_rate = leak_rate;
             c.readout.direct_inputs = direct_inputs;
-            let (mut sensor, runs) = SoftSensor::train_parts(&short, &c)?;
-            let mut scored = Vec::new();
-            for ((p, run), &cut) in parts.iter().zip(runs).zip(&cuts) {
-                if cut == p.train_end {
-                    continue;
-                }
-                // Training faults reach past the cut: score the rows as training sees them.
-                let past_cut = p
-                    .faults
-                    .iter()
-                    .any(|w| w.start < p.train_end && w.end > cut);
-                let run = if past_cut {
-                    sensor.run(p.data, &p.faults_before(p.train_end))?
-                } else {
-                    run
-                };
-                scored.push((run, cut, p.train_end));
-            }
-            let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-            let nt = sensor.target_names.len();
-            let per_target = pooled_scores(&pooled, nt);
-            let finite: Vec<f64> = per_target
-                .iter()
-                .map(|s| s.1)
-                .filter(|v| v.is_finite())
-                .collect();
-            let nmse = if finite.is_empty() {
-                f64::INFINITY
-            } else {
-                finite.iter().sum::<f64>() / finite.len() as f64
-            };
             candidates.push(Candidate {
                 leak_rate,
                 direct_inputs,
-                nmse,
+                nmse: split.nmse(&c)?,
             });
         }
     }
