@@ -9,6 +9,7 @@ pub mod pipeline;
 pub mod report;
 pub mod reproduce;
 pub mod session;
+pub mod tune;
 
 pub use choice::{Choice, Method};
 pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate, evaluate_with};
