@@ -218,6 +218,77 @@ fn evaluate_chooses_the_leak_rate_unless_told_to_train_as_given() {
 }
 
 #[test]
+fn tune_prints_its_contract_and_evaluate_tune_trains_the_best() {
+    let d = dir("tune");
+    let (log, other) = (d.join("walk.csv"), d.join("other.csv"));
+    std::fs::write(&log, common::log(1500, 0.0)).unwrap();
+    std::fs::write(&other, common::log(800, 1.0)).unwrap();
+    let grid = "spectral_radius=0.5|1,leak_rate=0.3|1,units=30,seeds=2";
+    let args = [
+        &[
+            "tune",
+            "--train",
+            p(&log),
+            "--test",
+            p(&other),
+            "--grid",
+            grid,
+            "--json",
+        ][..],
+        &MAP,
+    ]
+    .concat();
+    let (ok, out, err) = echoleg(&args);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in ["spectral_radius", "leak_rate", "units", "seed"] {
+        assert!(v["best"][key].is_number(), "best.{key}: {v}");
+    }
+    let trials = v["trials"].as_array().unwrap();
+    assert_eq!(trials.len(), 8);
+    let least = trials
+        .iter()
+        .map(|t| t["validation_nmse"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(v["validation_nmse"].as_f64().unwrap(), least);
+    assert!(v["elapsed_ms"].as_f64().unwrap() > 0.0);
+    // The same search, the same best: the trials run on several threads, in any order.
+    let (_, again, _) = echoleg(&args);
+    let w: serde_json::Value = serde_json::from_str(&again).unwrap();
+    assert_eq!((&w["best"], &w["trials"]), (&v["best"], &v["trials"]));
+    // The test logs chose nothing: the best is the same without them.
+    let no_tests: Vec<&str> = args
+        .iter()
+        .copied()
+        .filter(|a| *a != "--test" && *a != p(&other))
+        .collect();
+    let (ok, out, err) = echoleg(&no_tests);
+    assert!(ok, "{err}");
+    let u: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(u["best"], v["best"]);
+    let eval = [
+        &[
+            "evaluate",
+            "--train",
+            p(&log),
+            "--tune",
+            "--grid",
+            grid,
+            "--json",
+        ][..],
+        &MAP,
+    ]
+    .concat();
+    let (ok, out, err) = echoleg(&eval);
+    assert!(ok, "{err}");
+    let e: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(e["tuned"], v["best"], "{e}");
+    assert!(e["results"].is_array() && e["choice"].is_null());
+    let (ok, _, err) = echoleg(&[&args[..3], &["--grid", "rho=1"], &MAP].concat());
+    assert!(!ok && err.contains("grid"), "{err}");
+}
+
+#[test]
 fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data");
     let (ok, out, err) = echoleg(&["reproduce", "--seeds", "1", "--data", data, "--json"]);

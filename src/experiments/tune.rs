@@ -45,13 +45,15 @@ fn spaced(a: f64, b: f64, n: usize) -> Vec<f64> {
     if n <= 1 {
         return vec![a];
     }
-    // The last value is `b` itself: rounding must not push it past a bound (leak 1).
+    // The last value is `b` itself: rounding must not push it past a bound (leak 1); the
+    // others are rounded to 12 decimals, so that 0.1:0.9:5 gives 0.7, not 0.7000000000000001.
     (0..n)
         .map(|i| {
             if i + 1 == n {
                 b
             } else {
-                a + (b - a) * i as f64 / (n - 1) as f64
+                let v = a + (b - a) * i as f64 / (n - 1) as f64;
+                (v * 1e12).round() / 1e12
             }
         })
         .collect()

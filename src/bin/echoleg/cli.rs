@@ -1,4 +1,4 @@
-//! The command line's subcommands: evaluate, simulate, reproduce, bench.
+//! The command line's subcommands: evaluate, tune, simulate, reproduce, bench.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size, read_table};
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::experiments::bench::BenchCase;
+use echoleg::experiments::tune::{Grid, TrialScore, Tuned};
 use echoleg::experiments::{Choice, EvalEntry, Method, TrainConfig, evaluate_with};
 use echoleg::limits::LOG_BYTES;
 use echoleg::sim::{SimParams, Simulator};
@@ -84,6 +85,42 @@ enum Command {
         /// How the leak rate and direct inputs are set.
         #[arg(long, value_enum, default_value_t = MethodArg::Validated)]
         method: MethodArg,
+        /// Search the grid (`echoleg tune`) on the training part first and train the best
+        /// reservoir; the grid then sets the leak rate, so `--method` is as-given.
+        #[arg(long)]
+        tune: bool,
+        /// The grid `--tune` searches.
+        #[arg(long, default_value = Grid::DEFAULT_SPEC)]
+        grid: String,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Search spectral radius × leak rate × units (several reservoir seeds each) on a
+    /// validation split of the training part, every core at once; the test logs choose
+    /// nothing and are scored with Table 1's network and the best one.
+    Tune {
+        /// Training log (CSV).
+        #[arg(long)]
+        train: PathBuf,
+        /// Fraction of the training log used for training (its last 20 % validates).
+        #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
+        split: f64,
+        /// Test logs, scored after the search.
+        #[arg(long)]
+        test: Vec<PathBuf>,
+        /// Input columns: names or globs, comma-separated.
+        #[arg(long)]
+        inputs: String,
+        /// Target columns: names or globs, comma-separated.
+        #[arg(long)]
+        targets: String,
+        /// Axes `from:to:count`, `a|b|c` or one value; `seeds=k` reservoirs per point.
+        #[arg(long, default_value = Grid::DEFAULT_SPEC)]
+        grid: String,
+        /// First reservoir seed.
+        #[arg(long, default_value_t = 42)]
+        seed: u64,
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
@@ -444,6 +481,130 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// Searches `grid` on the training part `0 .. split` of `train` (its last 20 % validates),
+/// every trial on a core of its own (rayon).
+fn search(train: &Dataset, split: f64, config: &TrainConfig, grid: &Grid) -> Result<Tuned> {
+    use echoleg::experiments::choice::ValidationSplit;
+    use echoleg::experiments::pipeline::{TrainPart, split_point};
+    use rayon::prelude::*;
+    let part = TrainPart {
+        data: train,
+        train_end: split_point(train.len(), split)?,
+        faults: &[],
+    };
+    let parts = [part];
+    let validation = ValidationSplit::new(&parts, config.reservoir.washout)?;
+    let scores = grid
+        .trials(config.reservoir.seed)
+        .par_iter()
+        .map(|t| {
+            Ok(TrialScore {
+                trial: *t,
+                validation_nmse: t.score(&validation, config)?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Tuned::from_scores(scores)
+}
+
+/// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given.
+fn test_nmse(
+    train: &Dataset,
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+) -> Result<Vec<(String, f64)>> {
+    let (results, _) = evaluate_with(train, split, tests, config, Method::AsGiven)?;
+    Ok(results.into_iter().map(|r| (r.name, r.nmse)).collect())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn tune(
+    train: PathBuf,
+    split: f64,
+    test: Vec<PathBuf>,
+    inputs: String,
+    targets: String,
+    grid: String,
+    seed: u64,
+    json: bool,
+) -> Result<()> {
+    let grid = Grid::parse(&grid)?;
+    let mapping = ColumnMapping::from_lists(&inputs, &targets, None);
+    let train_set = read_dataset(&train, &mapping)?;
+    let tests = test
+        .iter()
+        .map(|p| read_dataset(p, &mapping))
+        .collect::<Result<Vec<_>>>()?;
+    let mut config = TrainConfig::default();
+    config.reservoir.seed = seed;
+    let t0 = Instant::now();
+    let tuned = search(&train_set, split, &config, &grid)?;
+    let elapsed_ms = t0.elapsed().as_secs_f64() * 1e3;
+    // The test logs, with Table 1's network and the best one (both as given, RLS).
+    let table1 = test_nmse(&train_set, split, &tests, &config)?;
+    let best = test_nmse(&train_set, split, &tests, &tuned.apply(&config))?;
+    let compared: Vec<serde_json::Value> = table1
+        .iter()
+        .zip(&best)
+        .map(|((name, a), (_, b))| serde_json::json!({ "name": name, "table1_nmse": a, "tuned_nmse": b }))
+        .collect();
+    if json {
+        outln!(
+            "{}",
+            serde_json::json!({
+                "best": tuned.best,
+                "validation_nmse": tuned.validation_nmse,
+                "trials": tuned.trials,
+                "elapsed_ms": elapsed_ms,
+                "tests": compared,
+            })
+        );
+        return Ok(());
+    }
+    outln!(
+        "{} trials in {:.1} s on {} cores (validation: the last 20 % of the training part)",
+        tuned.trials.len(),
+        elapsed_ms / 1e3,
+        rayon::current_num_threads()
+    );
+    outln!(
+        "{:>15} {:>9} {:>6} {:>6} {:>15}",
+        "spectral_radius",
+        "leak_rate",
+        "units",
+        "seed",
+        "validation_nmse"
+    );
+    for t in &tuned.trials {
+        let mark = if t.trial == tuned.best {
+            "  ← best"
+        } else {
+            ""
+        };
+        outln!(
+            "{:>15.3} {:>9.3} {:>6} {:>6} {:>15.5}{mark}",
+            t.trial.spectral_radius,
+            t.trial.leak_rate,
+            t.trial.units,
+            t.trial.seed,
+            t.validation_nmse
+        );
+    }
+    outln!(
+        "best: spectral_radius {:.4} leak_rate {:.4} units {} seed {} (validation NMSE {:.5})",
+        tuned.best.spectral_radius,
+        tuned.best.leak_rate,
+        tuned.best.units,
+        tuned.best.seed,
+        tuned.validation_nmse
+    );
+    for ((name, a), (_, b)) in table1.iter().zip(&best) {
+        outln!("{name}: NMSE {a:.4} with Table 1, {b:.4} with the best (both RLS, as given)");
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Evaluate {
@@ -457,6 +618,8 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             ridge,
             method,
+            tune,
+            grid,
             json,
         } => {
             let mapping = ColumnMapping::from_lists(&inputs, &targets, None);
@@ -486,15 +649,30 @@ fn run(cli: Cli) -> Result<()> {
                 },
                 ..Default::default()
             };
-            let (results, choice) =
-                evaluate_with(&train_set, split, &tests, &config, method.into())?;
+            let (tuned, config, method) = if tune {
+                let t = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
+                let c = t.apply(&config);
+                (Some(t.best), c, Method::AsGiven)
+            } else {
+                (None, config, method.into())
+            };
+            let (results, choice) = evaluate_with(&train_set, split, &tests, &config, method)?;
             let warnings: Vec<&String> = results.iter().flat_map(|r| &r.warnings).collect();
             if json {
                 outln!(
                     "{}",
-                    serde_json::json!({ "results": results, "warnings": warnings, "choice": choice })
+                    serde_json::json!({ "results": results, "warnings": warnings, "choice": choice, "tuned": tuned })
                 );
             } else {
+                if let Some(t) = &tuned {
+                    outln!(
+                        "tuned on the training part: spectral_radius {} leak_rate {} units {} seed {}",
+                        t.spectral_radius,
+                        t.leak_rate,
+                        t.units,
+                        t.seed
+                    );
+                }
                 if let Some(c) = &choice {
                     print_choice(c);
                 }
@@ -505,6 +683,16 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
+        Command::Tune {
+            train,
+            split,
+            test,
+            inputs,
+            targets,
+            grid,
+            seed,
+            json,
+        } => tune(train, split, test, inputs, targets, grid, seed, json),
         Command::Bench { units, steps, json } => bench(units, steps, json),
         Command::Reproduce {
             seeds,
