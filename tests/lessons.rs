@@ -222,3 +222,35 @@ fn beta_trims_unneeded_weight_before_it_costs_error_on_the_page_model() {
     let (small, trimmed) = (norm(1e-8, &mut s), norm(1e-2, &mut s));
     assert!(trimmed < 0.75 * small, "|W| {small} → {trimmed}");
 }
+#[test]
+fn the_sweep_on_the_page_model_says_what_the_lesson_says() {
+    // Lesson 5 on the page's default model (validated: leak and direct inputs chosen), the
+    // default grid, scored as the page's sweep workers score it.
+    use echoleg::experiments::tune::{Grid, Sweeper, Tuned};
+    let s = session_with(Method::Validated);
+    let data = s.tune_data(&Grid::default()).unwrap();
+    let grid = data.grid.clone();
+    let sweeper = Sweeper::new(data).unwrap();
+    let scores: Vec<_> = (0..sweeper.trials().len())
+        .map(|i| sweeper.score(i).unwrap())
+        .collect();
+    let cells = Tuned::cells(&grid, &scores);
+    let (nr, nl) = (grid.spectral_radius.len(), grid.leak_rate.len());
+    let at = |r: usize, l: usize| cells[r * nl + l];
+    let (best, least) = cells
+        .iter()
+        .enumerate()
+        .fold((0, f64::INFINITY), |b, (i, &v)| if v < b.1 { (i, v) } else { b });
+    let leak = |x: f64| grid.leak_rate.iter().position(|&l| l == x).unwrap();
+    let slow: Vec<f64> = (0..nr).map(|r| at(r, leak(0.1))).collect();
+    assert!(slow.iter().all(|&v| v > 1.3 * least && (0.045..0.065).contains(&v)), "leak 0.1: {slow:?}, best {least}");
+    let seven: Vec<f64> = (0..nr).map(|r| at(r, leak(0.7))).collect();
+    let (lo, hi) = (min(&seven), max(&seven));
+    assert!(hi / lo < 1.2, "leak 0.7: {seven:?}");
+    let (br, bl) = (grid.spectral_radius[best / nl], grid.leak_rate[best % nl]);
+    assert!(bl >= 0.5 && br <= 1.0, "best cell ρ {br}, leak {bl}");
+    for r in [0.75, 1.0] {
+        let v = at(grid.spectral_radius.iter().position(|&x| x == r).unwrap(), leak(0.3));
+        assert!((0.038..0.047).contains(&v), "ρ {r}, leak 0.3: {v}");
+    }
+}

@@ -13,6 +13,7 @@ use super::pipeline::{
     classify_terrain_from, fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines,
     split_point,
 };
+use super::tune::{Grid, OwnedPart, TuneData};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
 use crate::data::metrics::Confusion;
@@ -447,6 +448,57 @@ impl Session {
         Ok((train_end, terrain_end))
     }
 
+    /// The faults training injects, as the options say.
+    fn training_faults(&self) -> TrainingFaults {
+        if self.options.train_with_faults {
+            TrainingFaults::Paper {
+                kind: self.options.fault_kind,
+                period: self.options.fault_period,
+                length: self.options.fault_length,
+            }
+        } else {
+            TrainingFaults::None
+        }
+    }
+
+    /// What the page's sweep workers need to search `grid` (the lab's units and seed
+    /// replace its units and first seed) on the rows training would learn: the
+    /// configuration, the grid and each training part, owned.
+    pub fn tune_data(&self, grid: &Grid) -> Result<TuneData> {
+        let training_faults = self.training_faults();
+        let mut parts = Vec::new();
+        for (d, role) in self.datasets()? {
+            let (train_end, _) = self.held_out(&d, role)?;
+            if train_end == 0 {
+                continue;
+            }
+            parts.push(OwnedPart {
+                faults: training_faults.windows(d.len(), &d.input_names)?,
+                name: d.name,
+                input_names: d.input_names,
+                target_names: d.target_names,
+                inputs: d.inputs,
+                targets: d.targets,
+                train_end,
+            });
+        }
+        if parts.is_empty() {
+            return Err(Error::NotReady(
+                "mark at least one file as training data".into(),
+            ));
+        }
+        let grid = Grid {
+            units: vec![self.config.reservoir.units],
+            ..grid.clone()
+        };
+        grid.check()?;
+        Ok(TuneData {
+            config: self.config.clone(),
+            grid,
+            parts,
+        })
+    }
+
     /// Trains the GRF readout (and the terrain readout when labels exist) and harvests
     /// every file once. On error the previous model stays.
     pub fn train(&mut self, progress: &mut dyn FnMut(f64) -> bool) -> Result<Evaluation> {
@@ -468,15 +520,7 @@ impl Session {
             .map(|(d, r)| self.held_out(d, *r))
             .collect::<Result<_>>()?;
         let train_ends: Vec<usize> = ends.iter().map(|e| e.0).collect();
-        let training_faults = if self.options.train_with_faults {
-            TrainingFaults::Paper {
-                kind: self.options.fault_kind,
-                period: self.options.fault_period,
-                length: self.options.fault_length,
-            }
-        } else {
-            TrainingFaults::None
-        };
+        let training_faults = self.training_faults();
         let schedules: Vec<Vec<FaultWindow>> = data
             .iter()
             .map(|(d, _)| training_faults.windows(d.len(), &d.input_names))

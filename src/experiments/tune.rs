@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use super::choice::ValidationSplit;
 use super::pipeline::{TrainConfig, TrainPart};
+use crate::data::faults::FaultWindow;
+use crate::data::log::Dataset;
 use crate::error::{Error, Result};
 use crate::esn::ReadoutParams;
 use crate::esn::params::{DEFAULT_BETA, MAX_UNITS, MIN_LEAK_RATE};
@@ -340,10 +342,130 @@ pub fn tune(
     Tuned::from_scores(scores)
 }
 
+/// One training part, owned: what the page's sweep workers receive instead of the logs
+/// (no second parse of any file).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OwnedPart {
+    /// The mapped log.
+    pub name: String,
+    /// Its input columns.
+    pub input_names: Vec<String>,
+    /// Its target columns.
+    pub target_names: Vec<String>,
+    /// T × inputs, original units.
+    pub inputs: Vec<f64>,
+    /// T × targets, original units.
+    pub targets: Vec<f64>,
+    /// One past its last training row.
+    pub train_end: usize,
+    /// The training faults.
+    pub faults: Vec<FaultWindow>,
+}
+
+/// Everything a search needs, owned: the configuration, the grid and the training parts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TuneData {
+    /// The configuration each trial changes.
+    pub config: TrainConfig,
+    /// The grid.
+    pub grid: Grid,
+    /// The training parts.
+    pub parts: Vec<OwnedPart>,
+}
+
+impl TuneData {
+    /// Checks what arrived (sizes, values, the grid and the configuration) and makes the
+    /// datasets; anything inconsistent is an error naming the part.
+    pub fn datasets(&self) -> Result<Vec<Dataset>> {
+        self.grid.check()?;
+        self.config.reservoir.check()?;
+        self.parts
+            .iter()
+            .map(|p| {
+                let (ni, nt) = (p.input_names.len(), p.target_names.len());
+                let t = p.inputs.len() / ni.max(1);
+                if ni == 0 || nt == 0 || p.inputs.len() != t * ni || p.targets.len() != t * nt {
+                    return Err(Error::Shape(format!(
+                        "tune data '{}': {} input and {} target values for {ni} inputs and {nt} targets",
+                        p.name,
+                        p.inputs.len(),
+                        p.targets.len()
+                    )));
+                }
+                if p.train_end > t || p.inputs.iter().chain(&p.targets).any(|v| !v.is_finite()) {
+                    return Err(Error::Shape(format!(
+                        "tune data '{}': training ends at {} of {t} rows, or a value is not finite",
+                        p.name, p.train_end
+                    )));
+                }
+                Ok(Dataset {
+                    name: p.name.clone(),
+                    input_names: p.input_names.clone(),
+                    target_names: p.target_names.clone(),
+                    inputs: p.inputs.clone(),
+                    targets: p.targets.clone(),
+                    terrain: None,
+                })
+            })
+            .collect()
+    }
+}
+
+/// A search in progress in one worker: the datasets made once, any trial scored on demand.
+#[derive(Debug, Clone)]
+pub struct Sweeper {
+    data: TuneData,
+    datasets: Vec<Dataset>,
+    trials: Vec<Trial>,
+}
+
+impl Sweeper {
+    /// Checks `data` and makes its datasets.
+    pub fn new(data: TuneData) -> Result<Self> {
+        let datasets = data.datasets()?;
+        let trials = data.grid.trials(data.config.reservoir.seed);
+        Ok(Self {
+            data,
+            datasets,
+            trials,
+        })
+    }
+
+    /// The grid's trials, in order.
+    pub fn trials(&self) -> &[Trial] {
+        &self.trials
+    }
+
+    /// Trial `i`'s validation NMSE.
+    pub fn score(&self, i: usize) -> Result<TrialScore> {
+        let trial = *self.trials.get(i).ok_or_else(|| {
+            Error::param(
+                "trial",
+                i,
+                format!("the grid has {} trials", self.trials.len()),
+            )
+        })?;
+        let parts: Vec<TrainPart<'_>> = self
+            .datasets
+            .iter()
+            .zip(&self.data.parts)
+            .map(|(d, p)| TrainPart {
+                data: d,
+                train_end: p.train_end,
+                faults: &p.faults,
+            })
+            .collect();
+        let split = ValidationSplit::new(&parts, self.data.config.reservoir.washout)?;
+        Ok(TrialScore {
+            trial,
+            validation_nmse: trial.score(&split, &self.data.config)?,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::log::Dataset;
 
     #[test]
     fn the_grid_parses_and_names_what_is_wrong() {
@@ -414,6 +536,28 @@ mod tests {
             tune(&parts, &config, &grid, &mut |f| f < 0.5),
             Err(Error::Cancelled)
         ));
+        // A sweeper (the page's workers) scores each trial as the search did.
+        let data = TuneData {
+            config: config.clone(),
+            grid: grid.clone(),
+            parts: vec![OwnedPart {
+                name: d.name.clone(),
+                input_names: d.input_names.clone(),
+                target_names: d.target_names.clone(),
+                inputs: d.inputs.clone(),
+                targets: d.targets.clone(),
+                train_end: 800,
+                faults: vec![],
+            }],
+        };
+        let sweeper = Sweeper::new(data.clone()).unwrap();
+        for (i, t) in tuned.trials.iter().enumerate() {
+            assert_eq!(sweeper.score(i).unwrap(), *t);
+        }
+        assert!(sweeper.score(8).is_err());
+        let mut bad = data;
+        bad.parts[0].targets.pop();
+        assert!(Sweeper::new(bad).unwrap_err().to_string().contains("delay"));
         let applied = tuned.apply(&config);
         assert_eq!(
             applied.reservoir.spectral_radius,

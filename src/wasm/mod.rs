@@ -343,6 +343,28 @@ impl WasmSession {
         )
     }
 
+    /// What the sweep workers need to search the grid `spec` (`Grid::parse`; empty: the
+    /// default grid) on the training rows (`TuneData`).
+    #[wasm_bindgen(js_name = tuneData)]
+    pub fn tune_data(&self, spec: &str) -> Result<JsValue, JsError> {
+        let grid = if spec.is_empty() {
+            crate::experiments::tune::Grid::default()
+        } else {
+            crate::experiments::tune::Grid::parse(spec).map_err(js_err)?
+        };
+        to_js(&self.inner.tune_data(&grid).map_err(js_err)?)
+    }
+
+    /// The heat map's cells of `grid` (`Grid`) from the trial scores so far
+    /// (`TrialScore[]`): the mean over seeds, NaN where none has come.
+    #[wasm_bindgen(js_name = sweepCells)]
+    pub fn sweep_cells(grid: JsValue, scores: JsValue) -> Result<Float64Array, JsError> {
+        let grid: crate::experiments::tune::Grid = from_js(grid, "grid")?;
+        let scores: Vec<crate::experiments::tune::TrialScore> = from_js(scores, "scores")?;
+        let cells = crate::experiments::tune::Tuned::cells(&grid, &scores);
+        Ok(Float64Array::from(cells.as_slice()))
+    }
+
     /// The sizes of the lessons' figures (`LessonSizes`).
     #[wasm_bindgen(js_name = lessonSizes)]
     pub fn lesson_sizes() -> Result<JsValue, JsError> {
@@ -380,6 +402,33 @@ impl WasmSession {
 pub fn determinism_probe(seed: u64, steps: usize) -> Result<Float64Array, JsError> {
     let v = crate::experiments::bench::determinism_probe(seed, steps).map_err(js_err)?;
     Ok(Float64Array::from(v.as_slice()))
+}
+
+/// One sweep worker's share of a search: the training parts made once, any trial scored.
+#[wasm_bindgen]
+pub struct Sweeper {
+    inner: crate::experiments::tune::Sweeper,
+}
+
+#[wasm_bindgen]
+impl Sweeper {
+    /// Checks the `TuneData` the page's worker sent and makes its datasets.
+    #[wasm_bindgen(constructor)]
+    pub fn new(data: JsValue) -> Result<Sweeper, JsError> {
+        let data = from_js(data, "tune data")?;
+        Ok(Sweeper {
+            inner: crate::experiments::tune::Sweeper::new(data).map_err(js_err)?,
+        })
+    }
+    /// Trials in the grid.
+    #[wasm_bindgen(js_name = trialCount)]
+    pub fn trial_count(&self) -> usize {
+        self.inner.trials().len()
+    }
+    /// Trial `i` and its validation NMSE (`TrialScore`).
+    pub fn score(&self, i: usize) -> Result<JsValue, JsError> {
+        to_js(&self.inner.score(i).map_err(js_err)?)
+    }
 }
 
 /// Benchmark kernels, timed by the caller (the core has no clock).
