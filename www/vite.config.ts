@@ -26,9 +26,11 @@ function assets(single: boolean): Plugin {
         single ? 'const relaxed = null;' : `import relaxed from ${JSON.stringify(here('../pkg/relaxed/echoleg_bg.wasm') + q)};`,
         ...data.map((d) => `import ${d} from ${JSON.stringify(here(`./data/${d}.csv.gz`) + q)};`),
         `import EsnWorker from ${JSON.stringify(here('./src/worker.ts') + w)};`,
+        `import SweepWorker from ${JSON.stringify(here('./src/sweep-worker.ts') + w)};`,
         `export const wasmUrls = { strict: wasm, relaxed };`,
         `export const dataUrls = { ${data.join(', ')} };`,
         `export const makeWorker = () => new EsnWorker();`,
+        `export const makeSweepWorker = () => new SweepWorker();`,
       ].join('\n');
     },
   };

@@ -615,6 +615,32 @@ test('the link is the state: a shared URL restores the fields, inputs, faults an
   await fresh.close();
 });
 
+test('the sweep fills its heat map on every core, and Cancel stops it', async () => {
+  const { page, errors } = await open(browser, `${server.url}#lesson=sweep`);
+  await page.locator('#lesson-sweep-panel [data-lesson-train]').click();
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  const map = page.getByTestId('sweep-heatmap');
+  await page.getByTestId('sweep-run').click();
+  await page.waitForFunction(() => document.querySelector('[data-testid=sweep-heatmap]')?.dataset.state === 'done', null, { timeout: 120000 });
+  assert.equal(await map.getAttribute('data-total'), '25');
+  assert.equal(await map.getAttribute('data-filled'), '25');
+  console.log(`# sweep: ${await page.locator('#sweep-summary').textContent()}`);
+  await page.screenshot({ path: join(shots, 'lesson-sweep.png'), fullPage: true });
+  // Again, cancelled once the first cells are in: the count stops where it was.
+  await page.getByTestId('sweep-run').click();
+  await page.waitForFunction(() => Number(document.querySelector('[data-testid=sweep-heatmap]')?.dataset.filled) >= 1, null, { timeout: 60000 });
+  await page.getByTestId('sweep-cancel').click();
+  await page.waitForFunction(() => document.querySelector('[data-testid=sweep-heatmap]')?.dataset.state === 'stopped');
+  const stopped = Number(await map.getAttribute('data-filled'));
+  assert.ok(stopped < 25, `${stopped} cells after Cancel`);
+  await page.waitForTimeout(1500);
+  assert.equal(Number(await map.getAttribute('data-filled')), stopped);
+  assert.match(await page.locator('#sweep-summary').textContent(), /Cancelled after \d+ of 75 trials/);
+  assert.equal(await page.getByTestId('sweep-run').isEnabled(), true);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 /** Opens lesson `l` from the nav and waits until `testid`'s figure is drawn after `action`. */
 async function lessonFigure(page, testid, key, action) {
   const before = await page.getByTestId(testid).getAttribute(key);
@@ -672,7 +698,7 @@ test('the lessons open from a link and their figures show what their text says',
     assert.ok(width <= viewport.width, `${viewport.width} px: the lesson is ${width} px wide`);
     // axe on the lessons, as on the lab's panels.
     if (!(await page.evaluate(() => 'axe' in window))) await page.evaluate(axeSource);
-    for (const l of ['update', 'esp', 'memory', 'readout']) {
+    for (const l of ['update', 'esp', 'memory', 'readout', 'sweep']) {
       await page.locator(`#lesson-nav a[href="#lesson=${l}"]`).click();
       const found = await page.evaluate(async () => (await window.axe.run('#learn', { resultTypes: ['violations'] })).violations.map((v) => ({ id: v.id, impact: v.impact, where: v.nodes[0]?.target.join(' ') })));
       const bad = found.filter((v) => v.impact === 'serious' || v.impact === 'critical');

@@ -3,12 +3,14 @@
  * the core from the model the lab holds (same worker, same session). Which lesson is open
  * lives in the URL's hash (`#lesson=esp`), so a link opens it.
  */
-import type { LessonSizes, Replies, Send, Snapshot, TrainConfig } from './protocol';
+import type { Grid, LessonSizes, Replies, Send, Snapshot, TrainConfig, TrialScore, WasmUrls } from './protocol';
+import { drawSweep } from './plots/heatmap';
+import { Sweep, SweepCancelled } from './sweep';
 import { BarPlot, LinePlot } from './plots/lessons';
 import { COLORS } from './plots/palette';
 
 /** The lessons, in teaching order. */
-export const LESSONS = ['update', 'esp', 'memory', 'readout'] as const;
+export const LESSONS = ['update', 'esp', 'memory', 'readout', 'sweep'] as const;
 /** One lesson. */
 export type Lesson = (typeof LESSONS)[number];
 
@@ -26,6 +28,11 @@ export interface LearnContext {
   table1: TrainConfig;
   /** Trains the lab's model with the lab's fields. */
   train(): Promise<void>;
+  /** Starts a sweep worker, and where it loads the Wasm module from. */
+  makeSweepWorker: () => Worker;
+  wasmUrls: WasmUrls;
+  /** Shows an error in the page's error line. */
+  showError(message: string): void;
 }
 
 /** Eight colours told apart with the common colour-vision deficiencies (Okabe–Ito, grey for yellow). */
@@ -115,6 +122,8 @@ export class Learn {
       el<HTMLButtonElement>(`${which}-table1`).onclick = () => this.resetSliders(which, 'table1');
     }
     for (const b of document.querySelectorAll<HTMLButtonElement>('[data-lesson-train]')) b.onclick = () => void this.ctx.train();
+    el<HTMLButtonElement>('sweep-run').onclick = () => void this.runSweep();
+    el<HTMLButtonElement>('sweep-cancel').onclick = () => this.sweep?.cancel();
     window.addEventListener('hashchange', () => this.show(lessonOf(location.hash)));
     // The nav changes the lesson only: the rest of the link (fields, faults) stays.
     for (const a of document.querySelectorAll<HTMLAnchorElement>('#lesson-nav a')) {
@@ -187,6 +196,7 @@ export class Learn {
     else if (this.open === 'esp') await this.drawEcho();
     else if (this.open === 'memory') await this.drawMemory();
     else if (this.open === 'readout') await this.drawReadout();
+    else if (this.open === 'sweep') el<HTMLButtonElement>('sweep-run').disabled = this.sweep !== null;
   }
 
   /** Sets a lesson's ρ and leak sliders to the model's values or Table 1's. */
@@ -289,6 +299,70 @@ export class Learn {
     }
     el('beta-curve').dataset.beta = String(beta);
     el('beta-curve').dataset.state = 'ready';
+  });
+
+  private sweep: Sweep | null = null;
+
+  /** Scores the grid on every core, filling the heat map cell by cell. */
+  private async runSweep(): Promise<void> {
+    const fig = el('sweep-heatmap');
+    const run = el<HTMLButtonElement>('sweep-run');
+    const cancel = el<HTMLButtonElement>('sweep-cancel');
+    const data = await this.ctx.run('Sweep', () => this.ctx.send({ kind: 'tuneData', grid: '' }));
+    if (!data) return;
+    const workers = Math.max(1, navigator.hardwareConcurrency || 2);
+    const cells = data.grid.spectral_radius.length * data.grid.leak_rate.length;
+    fig.dataset.filled = '0';
+    fig.dataset.total = String(cells);
+    fig.dataset.state = 'running';
+    delete fig.dataset.ms;
+    const scores: TrialScore[] = [];
+    const progress = el<HTMLProgressElement>('sweep-progress');
+    progress.max = data.trials;
+    progress.value = 0;
+    run.disabled = true;
+    cancel.disabled = false;
+    const t0 = performance.now();
+    this.sweep = new Sweep(this.ctx.makeSweepWorker, this.ctx.wasmUrls);
+    el('sweep-summary').textContent = `Scoring ${data.trials} trials (${cells} cells × ${data.grid.seeds} reservoir seeds) on ${workers} workers…`;
+    try {
+      await this.sweep.run(data, workers, (_i, score) => {
+        scores.push(score);
+        progress.value = scores.length;
+        void this.drawCells(data.grid, scores);
+      });
+      await this.drawCells(data.grid, scores);
+      const ms = performance.now() - t0;
+      fig.dataset.ms = String(ms);
+      fig.dataset.state = 'done';
+      const best = scores.reduce((a, b) => (b.validation_nmse < a.validation_nmse ? b : a));
+      el('sweep-summary').textContent = `${data.trials} trials in ${(ms / 1000).toFixed(1)} s on ${workers} workers. Best trial: ρ ${best.spectral_radius}, leak ${best.leak_rate}, seed ${best.seed} (validation NMSE ${best.validation_nmse.toFixed(4)}). Set those in the lab and train to use it.`;
+    } catch (e) {
+      fig.dataset.state = 'stopped';
+      if (e instanceof SweepCancelled) el('sweep-summary').textContent = `Cancelled after ${scores.length} of ${data.trials} trials.`;
+      else this.ctx.showError(`Sweep: ${e instanceof Error ? e.message : String(e)}`);
+    } finally {
+      run.disabled = false;
+      cancel.disabled = true;
+      this.sweep = null;
+    }
+  }
+
+  private readonly drawCells = latest(async (grid: Grid, scores: TrialScore[]) => {
+    const c = await this.ctx.run('Sweep', () => this.ctx.send({ kind: 'sweepCells', grid, scores: [...scores] }));
+    if (!c) return;
+    const t1 = this.ctx.table1.reservoir;
+    drawSweep(el<HTMLCanvasElement>('sweep-canvas'), {
+      spectralRadius: grid.spectral_radius,
+      leakRate: grid.leak_rate,
+      cells: c.cells,
+      best: c.best,
+      range: c.range,
+      mark: { spectralRadius: t1.spectral_radius, leakRate: t1.leak_rate },
+    });
+    // Only ever up: a late reply of fewer scores must not lower the count.
+    const fig = el('sweep-heatmap');
+    fig.dataset.filled = String(Math.max(Number(fig.dataset.filled ?? 0), c.filled));
   });
 
   /** The index of the value of `xs` nearest `x` (in log terms for β). */

@@ -5,7 +5,7 @@
  */
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
-import { dataUrls, makeWorker, wasmUrls } from 'virtual:echoleg-assets';
+import { dataUrls, makeSweepWorker, makeWorker, wasmUrls } from 'virtual:echoleg-assets';
 import { Cancelled, EsnClient, WorkerRestarted } from './client';
 import {
   JOINTS,
@@ -1119,7 +1119,7 @@ async function start(): Promise<void> {
   defaultInputs = snap?.mapping.inputs ?? [];
   // A new session holds the core's defaults, Table 1.
   table1 = { config: init.snapshot.config, options: init.snapshot.options };
-  learn = new Learn({ send, run, snapshot: () => snap, sizes: value.lessonSizes, table1: table1.config, train: () => train() });
+  learn = new Learn({ send, run, snapshot: () => snap, sizes: value.lessonSizes, table1: table1.config, train: () => train(), makeSweepWorker, wasmUrls, showError });
   const shared = await restoreShared();
   render();
   learn.start();

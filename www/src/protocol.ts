@@ -307,6 +307,47 @@ export interface BetaWeightsData {
   range: [number, number];
 }
 
+/** The hyperparameter grid (the core's `Grid`). */
+export interface Grid {
+  spectral_radius: number[];
+  leak_rate: number[];
+  units: number[];
+  seeds: number;
+}
+
+/** One trial of the grid and its validation NMSE (the core's `TrialScore`). */
+export interface TrialScore {
+  spectral_radius: number;
+  leak_rate: number;
+  units: number;
+  seed: number;
+  validation_nmse: number;
+}
+
+/** What the sweep workers receive: the core's `TuneData`, passed through untouched. */
+export interface TuneDataValue {
+  /** The core's `TuneData` as serde-wasm-bindgen made it. */
+  data: unknown;
+  grid: Grid;
+  trials: number;
+}
+
+/** The heat map's cells: mean validation NMSE over seeds, ρ slowest (NaN: not scored yet). */
+export interface SweepCells {
+  cells: Float64Array;
+  /** Index of the least cell scored so far, or −1. */
+  best: number;
+  /** Cells scored so far (at least one seed). */
+  filled: number;
+  /** The least and the largest scored cell: the colour scale's ends. */
+  range: [number, number];
+}
+
+/** Page → sweep worker. */
+export type SweepIn = { kind: 'start'; wasmUrls: WasmUrls; data: unknown } | { kind: 'trial'; index: number };
+/** Sweep worker → page. */
+export type SweepOut = { kind: 'ready'; trials: number } | { kind: 'score'; index: number; score: TrialScore } | { kind: 'error'; message: string };
+
 /**
  * Where the two builds of the module are: `strict` runs in every browser with SIMD128;
  * `relaxed` (cargo feature `relaxed-simd`, ridge's XᵀX with fused multiply-adds) only
@@ -366,6 +407,9 @@ export interface Requests {
   lessonMemory: { file: string; spectralRadius: number; leakRate: number; channel: number };
   betaCurve: { betas: number[] };
   betaWeights: { beta: number };
+  /** The training parts and grid for the sweep workers; `grid` as `echoleg tune --grid` ("" = default). */
+  tuneData: { grid: string };
+  sweepCells: { grid: Grid; scores: TrialScore[] };
 }
 
 /** Page → worker. Every request carries an id (in its envelope); the worker answers with the same id. */
@@ -395,6 +439,8 @@ export interface Replies {
   lessonMemory: MemoryData;
   betaCurve: BetaCurveData;
   betaWeights: BetaWeightsData;
+  tuneData: TuneDataValue;
+  sweepCells: SweepCells;
 }
 
 /** A request's kind. */

@@ -5,4 +5,6 @@ declare module 'virtual:echoleg-assets' {
   export const dataUrls: { flat: string; uphill: string; downhill: string };
   /** Starts the ESN worker. */
   export const makeWorker: () => Worker;
+  /** Starts a sweep worker (one per core during a hyperparameter sweep). */
+  export const makeSweepWorker: () => Worker;
 }

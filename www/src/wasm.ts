@@ -1,11 +1,12 @@
 /**
  * The only module that imports the wasm-pack output (`../pkg`). It loads the module once
- * and hands out the core's `Session` and `Simulation`; everything else talks to the worker.
+ * and hands out the core's `Session`, `Simulation` and `Sweeper`; everything else talks to the
+ * workers.
  */
-import init, { Session, Simulation } from '../../pkg/echoleg.js';
+import init, { Session, Simulation, Sweeper } from '../../pkg/echoleg.js';
 import type { WasmUrls } from './protocol';
 
-export { Session, Simulation };
+export { Session, Simulation, Sweeper };
 
 /** Which build was instantiated. */
 export type WasmBuild = 'strict' | 'relaxed';

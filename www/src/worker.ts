@@ -8,6 +8,7 @@ import type {
   BetaCurveData,
   BetaWeightsData,
   EchoData,
+  Grid,
   Kind,
   LessonSizes,
   MemoryData,
@@ -372,6 +373,28 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         value = reply(r.kind, betaWeights(s, r.beta));
         snap = lastSnapshot;
         break;
+      case 'tuneData': {
+        const data = s.tuneData(r.grid) as { grid: Grid };
+        const g = data.grid;
+        value = reply(r.kind, { data, grid: g, trials: g.spectral_radius.length * g.leak_rate.length * g.units.length * g.seeds });
+        snap = lastSnapshot;
+        break;
+      }
+      case 'sweepCells': {
+        const cells = Session.sweepCells(r.grid, r.scores);
+        let best = -1;
+        let filled = 0;
+        let [lo, hi] = [Infinity, -Infinity];
+        cells.forEach((v, i) => {
+          if (!Number.isFinite(v)) return;
+          filled++;
+          [lo, hi] = [Math.min(lo, v), Math.max(hi, v)];
+          if (best < 0 || v < (cells[best] ?? Infinity)) best = i;
+        });
+        value = reply(r.kind, { cells, best, filled, range: filled > 0 ? [lo, hi] : [0, 1] });
+        snap = lastSnapshot;
+        break;
+      }
     }
     lastSnapshot = snap ?? snapshot(s);
     post({ kind: 'ok', id, snapshot: lastSnapshot, value }, buffers(value));
