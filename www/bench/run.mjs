@@ -14,7 +14,7 @@ const units = Number(process.env.UNITS ?? 100);
 const steps = Number(process.env.STEPS ?? 25000);
 // Extra query of the bench page, e.g. BENCH_QUERY='runs=15&stat=min&js=0' (scripts/bench-ab.sh).
 const query = process.env.BENCH_QUERY ? `&${process.env.BENCH_QUERY}` : '';
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
 const server = createServer(async (req, res) => {
   const path = normalize(join(repo, decodeURIComponent(new URL(req.url, 'http://x').pathname)));
   if (!path.startsWith(repo)) return res.writeHead(403).end();
@@ -85,6 +85,26 @@ for (let i = 0; i < rounds; i++) {
   peer = best(peer, peerRun());
   peerOne = best(peerOne, peerOneCoreRun());
 }
+// The page's sweep (lesson 5): the built page (www/dist) on the default data, the lab model
+// trained, then the default 75-trial grid on every worker; its baseline is the same search
+// natively (`echoleg tune`, rayon over the same cores).
+async function sweepPage() {
+  const page = await browser.newPage();
+  await page.goto(`http://127.0.0.1:${port}/www/dist/index.html#lesson=sweep`);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 60000 });
+  await page.locator('#lesson-sweep-panel [data-lesson-train]').click();
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 120000 });
+  await page.getByTestId('sweep-run').click();
+  await page.waitForFunction(() => document.querySelector('[data-testid=sweep-heatmap]')?.dataset.state === 'done', null, { timeout: 300000 });
+  const ms = Number(await page.getByTestId('sweep-heatmap').getAttribute('data-ms'));
+  const workers = await page.evaluate(() => navigator.hardwareConcurrency);
+  await page.close();
+  return { ms, workers };
+}
+const sweep = await sweepPage();
+const nativeTune = JSON.parse(
+  execFileSync(join(repo, 'target/release/echoleg'), ['tune', '--train', join(repo, 'www/data/flat.csv.gz'), '--inputs', '*_hip2_tau,*_knee_tau', '--targets', '*_grf', '--json'], { encoding: 'utf8' }),
+).elapsed_ms;
 await browser.close();
 server.close();
 const r = (a, b) => (a / b).toFixed(2);
@@ -105,4 +125,5 @@ if (peer && peerOne) {
   console.log(`ridge, core for core: ReservoirPy on one core ${peerOne.ridge_ms.toFixed(1)} ms / wasm on one worker = ${r(peerOne.ridge_ms, wasm.ridge_ms)}×; ReservoirPy on two ${peer.ridge_ms.toFixed(1)} ms / wasm on two workers = ${r(peer.ridge_ms, wasm.ridge_two_ms)}×`);
 }
 console.log(`beta:    wasm ${wasm.beta_ms.toFixed(3)} ms per β, 50 β ${wasm.beta50_ms.toFixed(1)} ms, after one decomposition of ${wasm.beta_path_ms.toFixed(1)} ms (fresh ridge fit / one β ${r(wasm.ridge_ms, wasm.beta_ms)}×); native ${native.beta_ms.toFixed(3)} ms per β (wasm/native ${r(wasm.beta_ms, native.beta_ms)}×)`);
-console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms, beta_ms: wasm.beta_ms, beta50_ms: wasm.beta50_ms }));
+console.log(`sweep:   the page's 75-trial grid on the default data ${sweep.ms.toFixed(0)} ms on ${sweep.workers} workers; native echoleg tune ${nativeTune.toFixed(0)} ms (page/native ${r(sweep.ms, nativeTune)}×)`);
+console.log(JSON.stringify({ units, steps, harvest_ms: wasm.harvest_ms, ridge_ms: wasm.ridge_ms, rls_ms: wasm.rls_ms, beta_ms: wasm.beta_ms, beta50_ms: wasm.beta50_ms, sweep75_ms: sweep.ms }));
