@@ -237,20 +237,59 @@ fn the_sweep_on_the_page_model_says_what_the_lesson_says() {
     let cells = Tuned::cells(&grid, &scores);
     let (nr, nl) = (grid.spectral_radius.len(), grid.leak_rate.len());
     let at = |r: usize, l: usize| cells[r * nl + l];
-    let (best, least) = cells
-        .iter()
-        .enumerate()
-        .fold((0, f64::INFINITY), |b, (i, &v)| if v < b.1 { (i, v) } else { b });
+    let (best, least) =
+        cells.iter().enumerate().fold(
+            (0, f64::INFINITY),
+            |b, (i, &v)| if v < b.1 { (i, v) } else { b },
+        );
     let leak = |x: f64| grid.leak_rate.iter().position(|&l| l == x).unwrap();
     let slow: Vec<f64> = (0..nr).map(|r| at(r, leak(0.1))).collect();
-    assert!(slow.iter().all(|&v| v > 1.3 * least && (0.045..0.065).contains(&v)), "leak 0.1: {slow:?}, best {least}");
+    assert!(
+        slow.iter()
+            .all(|&v| v > 1.3 * least && (0.045..0.065).contains(&v)),
+        "leak 0.1: {slow:?}, best {least}"
+    );
     let seven: Vec<f64> = (0..nr).map(|r| at(r, leak(0.7))).collect();
     let (lo, hi) = (min(&seven), max(&seven));
     assert!(hi / lo < 1.2, "leak 0.7: {seven:?}");
     let (br, bl) = (grid.spectral_radius[best / nl], grid.leak_rate[best % nl]);
     assert!(bl >= 0.5 && br <= 1.0, "best cell ρ {br}, leak {bl}");
     for r in [0.75, 1.0] {
-        let v = at(grid.spectral_radius.iter().position(|&x| x == r).unwrap(), leak(0.3));
+        let v = at(
+            grid.spectral_radius.iter().position(|&x| x == r).unwrap(),
+            leak(0.3),
+        );
         assert!((0.038..0.047).contains(&v), "ρ {r}, leak 0.3: {v}");
+    }
+}
+
+#[test]
+fn the_fault_trained_network_keeps_every_leg_the_plain_one_loses() {
+    // Lesson 6 on the page's default model: each leg's Hip2 + Knee read zero over 40-60 s
+    // of uphill.csv; the network trained with the paper's faults is the better one on every
+    // leg, by a wide margin.
+    let mut s = session_with(Method::Validated);
+    let inputs = s.input_names().unwrap();
+    let targets = s.target_names().unwrap();
+    for (t, leg) in ["FL", "FR", "HL", "HR"].iter().enumerate() {
+        assert!(targets[t].starts_with(leg));
+        let channels: Vec<usize> = inputs
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.starts_with(leg))
+            .map(|(i, _)| i)
+            .collect();
+        let p = s.fault_pair("uphill.csv", &channels, t, 800, 1200).unwrap();
+        println!(
+            "{leg}: plain {:.3}, fault-trained {:.3}",
+            p.plain_nmse, p.trained_nmse
+        );
+        assert!(
+            p.trained_nmse < 0.5 * p.plain_nmse,
+            "{leg}: {} vs {}",
+            p.trained_nmse,
+            p.plain_nmse
+        );
+        assert_eq!(p.truth.len(), p.plain.len());
     }
 }

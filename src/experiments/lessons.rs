@@ -119,3 +119,19 @@ pub fn like(sensor: &SoftSensor, spectral_radius: f64, leak_rate: f64) -> Result
     p.leak_rate = leak_rate;
     Reservoir::new(&p, sensor.reservoir.inputs())
 }
+
+/// The fault lesson (the paper's Fig. 4 against its Fig. 5): one target of one file under a
+/// sensor fault, estimated by the lab's network trained without faults and with them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultPair {
+    /// The measured target over the file, original units.
+    pub truth: Vec<f64>,
+    /// The estimate of the network trained without faults.
+    pub plain: Vec<f64>,
+    /// The estimate of the network trained with the paper's fault schedule.
+    pub trained: Vec<f64>,
+    /// NMSE of each over the fault window.
+    pub plain_nmse: f64,
+    /// See `plain_nmse`.
+    pub trained_nmse: f64,
+}

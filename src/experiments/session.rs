@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Choice, Method, choose};
-use super::lessons::{self, BetaCurve, BetaPath};
+use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use super::model;
 use super::pipeline::{
     EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines, TrainConfig, TrainPart,
@@ -265,6 +265,9 @@ pub struct Session {
     /// The β lesson's ridge path on the current runs, built when first asked for and
     /// cleared with the scores.
     beta_path: Option<BetaPath>,
+    /// The fault lesson's two networks (trained without and with the paper's faults on the
+    /// lab's configuration), built when first asked for and cleared by a new model.
+    fault_pair: Option<Box<(SoftSensor, SoftSensor)>>,
 }
 
 impl Session {
@@ -602,6 +605,7 @@ impl Session {
         self.baselines = fit_baselines(&sensor, &learned)?;
         self.terrain_baselines = terrain_baselines;
         self.sensor = Some(sensor);
+        self.fault_pair = None;
         self.config = config;
         self.harvested = harvested;
         self.live = None;
@@ -998,6 +1002,76 @@ impl Session {
         Ok(inputs[a * width..b * width].to_vec())
     }
 
+    /// The fault lesson: the lab model's configuration trained on the same rows without
+    /// faults and with the paper's schedule (sensors reading zero), both run over file
+    /// `name` with model inputs `channels` reading zero over rows `start .. end`; target
+    /// `target` in original units, and each network's NMSE over the window. The two
+    /// networks are trained on first use and kept until the next model.
+    pub fn fault_pair(
+        &mut self,
+        name: &str,
+        channels: &[usize],
+        target: usize,
+        start: usize,
+        end: usize,
+    ) -> Result<FaultPair> {
+        check_target(self.sensor()?, target)?;
+        if self.fault_pair.is_none() {
+            let data = self.tune_data(&Grid::default())?;
+            let datasets = data.datasets()?;
+            let schedule = TrainingFaults::Paper {
+                kind: FaultKind::Zero,
+                period: self.options.fault_period,
+                length: self.options.fault_length,
+            };
+            let schedules: Vec<Vec<FaultWindow>> = datasets
+                .iter()
+                .map(|d| schedule.windows(d.len(), &d.input_names))
+                .collect::<Result<_>>()?;
+            let parts = |faulted: bool| -> Vec<TrainPart<'_>> {
+                datasets
+                    .iter()
+                    .zip(&data.parts)
+                    .zip(&schedules)
+                    .map(|((d, p), s)| TrainPart {
+                        data: d,
+                        train_end: p.train_end,
+                        faults: if faulted { s } else { &[] },
+                    })
+                    .collect()
+            };
+            let config = &self.sensor()?.config;
+            let (plain, _) = SoftSensor::train_parts(&parts(false), config)?;
+            let (trained, _) = SoftSensor::train_parts(&parts(true), config)?;
+            self.fault_pair = Some(Box::new((plain, trained)));
+        }
+        let data = self.harvested(name)?.data.clone();
+        let pair = self
+            .fault_pair
+            .as_mut()
+            .ok_or_else(|| Error::Internal("the fault lesson's networks were not kept".into()))?;
+        let window = [FaultWindow {
+            channels: channels.to_vec(),
+            start,
+            end,
+            kind: FaultKind::Zero,
+            seed: 0,
+        }];
+        let plain_run = pair.0.run(&data, &window)?;
+        let trained_run = pair.1.run(&data, &window)?;
+        let plain = original_units(&pair.0, &plain_run.prediction, target);
+        let trained = original_units(&pair.1, &trained_run.prediction, target);
+        let truth = original_units(&pair.0, &plain_run.truth, target);
+        let (a, b) = (start.min(truth.len()), end.min(truth.len()));
+        Ok(FaultPair {
+            plain_nmse: crate::data::metrics::nmse(&plain[a..b], &truth[a..b]),
+            trained_nmse: crate::data::metrics::nmse(&trained[a..b], &truth[a..b]),
+            truth,
+            plain,
+            trained,
+        })
+    }
+
     /// The trained model as a JSON model file.
     pub fn export_model(&self) -> Result<String> {
         model::save(self.sensor()?, &self.mapping)
@@ -1056,6 +1130,7 @@ impl Session {
         self.terrain_baselines = terrain_baselines;
         self.mapping = mapping;
         self.sensor = Some(sensor);
+        self.fault_pair = None;
         self.harvested = harvested;
         self.live = None;
         self.faults.clear();

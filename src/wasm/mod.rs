@@ -365,6 +365,27 @@ impl WasmSession {
         Ok(Float64Array::from(cells.as_slice()))
     }
 
+    /// The fault lesson (`FaultPair`): target `target` of `file` with model inputs
+    /// `channels` reading zero over rows `start .. end`, by the lab's network trained
+    /// without faults and with the paper's schedule.
+    #[wasm_bindgen(js_name = faultPair)]
+    pub fn fault_pair(
+        &mut self,
+        file: &str,
+        channels: &[u32],
+        target: usize,
+        start: usize,
+        end: usize,
+    ) -> Result<JsValue, JsError> {
+        let channels: Vec<usize> = channels.iter().map(|&c| c as usize).collect();
+        to_js(
+            &self
+                .inner
+                .fault_pair(file, &channels, target, start, end)
+                .map_err(js_err)?,
+        )
+    }
+
     /// The sizes of the lessons' figures (`LessonSizes`).
     #[wasm_bindgen(js_name = lessonSizes)]
     pub fn lesson_sizes() -> Result<JsValue, JsError> {
