@@ -691,6 +691,18 @@ test('the lessons open from a link and their figures show what their text says',
     assert.equal(beta, 100);
     assert.match(await page.locator('#beta-summary').textContent(), /β = 1e\+2: NMSE 0\.\d+ on the training rows, 0\.\d+ on the test rows/);
     await page.screenshot({ path: join(shots, `lesson-readout-${viewport.width}.png`), fullPage: true });
+    // Faults: the fault-trained network keeps the broken leg, the plain one loses it.
+    await page.locator('#lesson-nav a[href="#lesson=faults"]').click();
+    await page.waitForSelector('[data-testid=lesson-faults][data-state=ready]', { timeout: 60000 });
+    const f = page.getByTestId('lesson-faults');
+    const [plain, faulted] = [Number(await f.getAttribute('data-plain-nmse')), Number(await f.getAttribute('data-trained-nmse'))];
+    assert.ok(faulted < 0.5 * plain, `FR under a fault: NMSE ${faulted} fault-trained, ${plain} plain`);
+    await page.screenshot({ path: join(shots, `lesson-faults-${viewport.width}.png`), fullPage: true });
+    // Terrain: the second readout, filtered and decided, with its confusion matrix.
+    await page.locator('#lesson-nav a[href="#lesson=terrain"]').click();
+    await page.waitForSelector('[data-testid=lesson-terrain][data-state=ready]', { timeout: 60000 });
+    assert.match(await page.locator('#lesson-confusion caption').textContent(), /Accuracy \d+\.\d % over \d+ windows/);
+    await page.screenshot({ path: join(shots, `lesson-terrain-${viewport.width}.png`), fullPage: true });
     await page.locator('#lesson-nav a[href="#lesson=update"]').click();
     await page.waitForSelector('#update-inputs[data-state=ready]');
     await page.screenshot({ path: join(shots, `lesson-update-${viewport.width}.png`), fullPage: true });
@@ -698,7 +710,7 @@ test('the lessons open from a link and their figures show what their text says',
     assert.ok(width <= viewport.width, `${viewport.width} px: the lesson is ${width} px wide`);
     // axe on the lessons, as on the lab's panels.
     if (!(await page.evaluate(() => 'axe' in window))) await page.evaluate(axeSource);
-    for (const l of ['update', 'esp', 'memory', 'readout', 'sweep']) {
+    for (const l of ['update', 'esp', 'memory', 'readout', 'sweep', 'faults', 'terrain']) {
       await page.locator(`#lesson-nav a[href="#lesson=${l}"]`).click();
       const found = await page.evaluate(async () => (await window.axe.run('#learn', { resultTypes: ['violations'] })).violations.map((v) => ({ id: v.id, impact: v.impact, where: v.nodes[0]?.target.join(' ') })));
       const bad = found.filter((v) => v.impact === 'serious' || v.impact === 'critical');

@@ -6,11 +6,13 @@
 import type { Grid, LessonSizes, Replies, Send, Snapshot, TrainConfig, TrialScore, WasmUrls } from './protocol';
 import { drawSweep } from './plots/heatmap';
 import { Sweep, SweepCancelled } from './sweep';
+import { TerrainPlot } from './plots/terrain';
+import { renderConfusion } from './confusion';
 import { BarPlot, LinePlot } from './plots/lessons';
 import { COLORS } from './plots/palette';
 
 /** The lessons, in teaching order. */
-export const LESSONS = ['update', 'esp', 'memory', 'readout', 'sweep'] as const;
+export const LESSONS = ['update', 'esp', 'memory', 'readout', 'sweep', 'faults', 'terrain'] as const;
 /** One lesson. */
 export type Lesson = (typeof LESSONS)[number];
 
@@ -92,6 +94,8 @@ export class Learn {
   private readonly memory: LinePlot;
   private readonly betaCurve: LinePlot;
   private weights: BarPlot[] = [];
+  private readonly terrain: TerrainPlot;
+  private readonly faults: LinePlot;
   /** The β curve of the current model, or null until asked for (a model change clears it). */
   private curve: Replies['betaCurve'] | null = null;
   /** What the figures were computed for: the model changes it. */
@@ -114,6 +118,20 @@ export class Learn {
         { label: 'test rows', stroke: COLORS.predicted },
       ],
     });
+    this.terrain = new TerrainPlot(el('lesson-terrain'));
+    this.faults = new LinePlot(el('fault-plot'), {
+      xLabel: 'time (s)',
+      yLabel: 'GRF (N)',
+      lines: [
+        { label: 'measured', stroke: COLORS.actual, width: 3 },
+        { label: 'trained without faults', stroke: COLORS.filtered },
+        { label: 'trained with faults', stroke: COLORS.predicted },
+      ],
+      height: 260,
+    });
+    el<HTMLSelectElement>('fault-leg').onchange = () => void this.drawFaults();
+    el<HTMLSelectElement>('fault-file').onchange = () => void this.drawFaults();
+    el<HTMLSelectElement>('terrain-file').onchange = () => void this.drawTerrain();
     for (const id of ['esp-sr', 'esp-leak']) slider(id).addEventListener('input', () => void this.drawEcho());
     for (const id of ['memory-sr', 'memory-leak']) slider(id).addEventListener('input', () => void this.drawMemory());
     slider('beta-slider').addEventListener('input', () => void this.drawWeights());
@@ -197,6 +215,8 @@ export class Learn {
     else if (this.open === 'memory') await this.drawMemory();
     else if (this.open === 'readout') await this.drawReadout();
     else if (this.open === 'sweep') el<HTMLButtonElement>('sweep-run').disabled = this.sweep !== null;
+    else if (this.open === 'faults') await this.drawFaults();
+    else if (this.open === 'terrain') await this.drawTerrain();
   }
 
   /** Sets a lesson's ρ and leak sliders to the model's values or Table 1's. */
@@ -299,6 +319,57 @@ export class Learn {
     }
     el('beta-curve').dataset.beta = String(beta);
     el('beta-curve').dataset.state = 'ready';
+  });
+
+  /** Fills a file select with the evaluated files, keeping its choice, else the first test file. */
+  private fillFiles(sel: HTMLSelectElement): string {
+    const snap = this.ctx.snapshot();
+    const files = snap?.evaluation?.files.map((f) => f.name) ?? [];
+    if (files.join() !== [...sel.options].map((o) => o.value).join()) {
+      const keep = sel.value;
+      sel.replaceChildren(...files.map((f) => new Option(f, f)));
+      // The first test file: the one the readouts never saw.
+      const test = snap?.files.find((f) => f.role === 'test')?.name;
+      sel.value = files.includes(keep) ? keep : (test ?? files[0] ?? '');
+    }
+    return sel.value;
+  }
+
+  private readonly drawFaults = latest(async () => {
+    const file = this.fillFiles(el<HTMLSelectElement>('fault-file'));
+    const legValue = el<HTMLSelectElement>('fault-leg').value;
+    const leg = (['FL', 'FR', 'HL', 'HR'] as const).find((l) => l === legValue) ?? 'FR';
+    if (!file) return;
+    const rate = this.ctx.snapshot()?.options.sample_rate ?? 20;
+    // 20 s of fault from 40 s on: well after the washout, long enough to see the estimate settle.
+    const [start, end] = [Math.round(40 * rate), Math.round(60 * rate)];
+    el('fault-summary-lesson').textContent = 'Training the two networks (once per model)…';
+    const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonFaults', file, leg, start, end }));
+    if (!d) return;
+    this.faults.set(d.time, [d.truth, d.plain, d.trained], null, null, d.fault);
+    const fig = el('lesson-faults');
+    fig.dataset.plainNmse = String(d.plainNmse);
+    fig.dataset.trainedNmse = String(d.trainedNmse);
+    fig.dataset.state = 'ready';
+    el('fault-summary-lesson').textContent = `${d.target} while ${d.broken.join(' and ')} read 0 N·m (shaded, ${d.fault[0]}–${d.fault[1]} s): NMSE over the fault ${d.plainNmse.toFixed(3)} for the network trained without faults, ${d.trainedNmse.toFixed(3)} for the one trained with them.`;
+  });
+
+  private readonly drawTerrain = latest(async () => {
+    const file = this.fillFiles(el<HTMLSelectElement>('terrain-file'));
+    if (!file) return;
+    const v = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'view', file }));
+    if (!v) return;
+    const fig = el('lesson-terrain');
+    if (v.terrain) {
+      const [raw, filtered, truth, decided] = v.terrain;
+      this.terrain.set(v.time, raw ?? new Float64Array(0), filtered ?? new Float64Array(0), truth ?? new Float64Array(0), decided ?? new Float64Array(0), v.terrainRange);
+      fig.dataset.state = 'ready';
+    } else {
+      this.terrain.clear('No terrain readout: the training data need terrain labels of at least two classes.');
+      fig.dataset.state = 'none';
+    }
+    renderConfusion(el('lesson-confusion'), this.ctx.snapshot()?.evaluation ?? null);
+    fig.dataset.file = file;
   });
 
   private sweep: Sweep | null = null;

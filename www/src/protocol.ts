@@ -307,6 +307,23 @@ export interface BetaWeightsData {
   range: [number, number];
 }
 
+/** The fault lesson: one leg's GRF around a fault window, by the plain and the fault-trained network. */
+export interface FaultLessonData {
+  /** Seconds from the file's start, over the window shown. */
+  time: Float64Array;
+  truth: Float64Array;
+  plain: Float64Array;
+  trained: Float64Array;
+  /** NMSE of each over the fault window. */
+  plainNmse: number;
+  trainedNmse: number;
+  /** The fault window, in seconds. */
+  fault: [number, number];
+  /** The model inputs that read zero, and the target shown. */
+  broken: string[];
+  target: string;
+}
+
 /** The hyperparameter grid (the core's `Grid`). */
 export interface Grid {
   spectral_radius: number[];
@@ -410,6 +427,8 @@ export interface Requests {
   /** The training parts and grid for the sweep workers; `grid` as `echoleg tune --grid` ("" = default). */
   tuneData: { grid: string };
   sweepCells: { grid: Grid; scores: TrialScore[] };
+  /** Samples `start .. end` of `file`: `leg`'s Hip2 and Knee read zero. */
+  lessonFaults: { file: string; leg: Leg; start: number; end: number };
 }
 
 /** Page → worker. Every request carries an id (in its envelope); the worker answers with the same id. */
@@ -441,6 +460,7 @@ export interface Replies {
   betaWeights: BetaWeightsData;
   tuneData: TuneDataValue;
   sweepCells: SweepCells;
+  lessonFaults: FaultLessonData;
 }
 
 /** A request's kind. */

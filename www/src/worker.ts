@@ -8,7 +8,9 @@ import type {
   BetaCurveData,
   BetaWeightsData,
   EchoData,
+  FaultLessonData,
   Grid,
+  Leg,
   Kind,
   LessonSizes,
   MemoryData,
@@ -254,6 +256,35 @@ function betaWeights(s: Session, beta: number): BetaWeightsData {
   };
 }
 
+function lessonFaults(s: Session, file: string, leg: Leg, start: number, end: number): FaultLessonData {
+  const inputs = s.inputNames() as string[];
+  const targets = s.targetNames() as string[];
+  const inCh = Session.classifyColumns(inputs) as Channel[];
+  const tCh = Session.classifyColumns(targets) as Channel[];
+  // The paper's faults: the leg's Hip2 and Knee sensors.
+  const channels = inputs.flatMap((_, i) => (inCh[i]?.leg === leg && (inCh[i]?.joint === 'hip2' || inCh[i]?.joint === 'knee') ? [i] : []));
+  const target = tCh.findIndex((c) => c.leg === leg);
+  if (channels.length === 0 || target < 0) throw new Error(`the model has no ${leg} Hip2/Knee inputs or no ${leg} target`);
+  const p = s.faultPair(file, Uint32Array.from(channels), target, start, end) as { truth: number[]; plain: number[]; trained: number[]; plain_nmse: number; trained_nmse: number };
+  const { options } = s.config() as { options: TrainOptions };
+  const rate = options.sample_rate;
+  // The fault and as long again on each side.
+  const span = end - start;
+  const a = Math.max(0, start - span);
+  const b = Math.min(p.truth.length, end + span);
+  return {
+    time: seconds(b - a, a, rate),
+    truth: Float64Array.from(p.truth.slice(a, b)),
+    plain: Float64Array.from(p.plain.slice(a, b)),
+    trained: Float64Array.from(p.trained.slice(a, b)),
+    plainNmse: p.plain_nmse,
+    trainedNmse: p.trained_nmse,
+    fault: [start / rate, end / rate],
+    broken: channels.map((c) => inputs[c] ?? ''),
+    target: targets[target] ?? '',
+  };
+}
+
 /** A reply's value, checked against the request kind's entry in `Replies`. */
 function reply<K extends Kind>(_kind: K, v: Replies[K]): Replies[K] {
   return v;
@@ -371,6 +402,10 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'betaWeights':
         value = reply(r.kind, betaWeights(s, r.beta));
+        snap = lastSnapshot;
+        break;
+      case 'lessonFaults':
+        value = reply(r.kind, lessonFaults(s, r.file, r.leg, r.start, r.end));
         snap = lastSnapshot;
         break;
       case 'tuneData': {

@@ -42,13 +42,16 @@ export class LinePlot {
   }
 
   private observer: ResizeObserver | null = null;
+  /** An x-range to shade (a fault window), or null. */
+  private shaded: [number, number] | null = null;
 
   /**
    * Draws `ys` (each as long as `x`) and a vertical marker at x = `marker` when given.
    * `labels` renames the lines (the chart is rebuilt when they change).
    */
-  set(x: Float64Array, ys: Float64Array[], marker: number | null = null, labels: string[] | null = null): void {
+  set(x: Float64Array, ys: Float64Array[], marker: number | null = null, labels: string[] | null = null, shade: [number, number] | null = null): void {
     this.markerAt = marker;
+    this.shaded = shade;
     const data: uPlot.AlignedData = [x, ...ys];
     if (labels && labels.some((l, i) => l !== this.options.lines[i]?.label)) {
       this.options.lines.forEach((l, i) => (l.label = labels[i] ?? l.label));
@@ -78,6 +81,14 @@ export class LinePlot {
         plugins: [
           {
             hooks: {
+              drawClear: (u: uPlot) => {
+                if (!this.shaded) return;
+                const { left, top, width, height } = u.bbox;
+                const a = Math.max(left, Math.min(left + width, u.valToPos(this.shaded[0], 'x', true)));
+                const b = Math.max(left, Math.min(left + width, u.valToPos(this.shaded[1], 'x', true)));
+                u.ctx.fillStyle = COLORS.fault;
+                u.ctx.fillRect(a, top, b - a, height);
+              },
               draw: (u: uPlot) => {
                 if (this.markerAt === null) return;
                 const px = u.valToPos(this.markerAt, 'x', true);
