@@ -9,7 +9,7 @@ import { Sweep, SweepCancelled } from './sweep';
 import { TerrainPlot } from './plots/terrain';
 import { renderConfusion } from './confusion';
 import { BarPlot, LinePlot } from './plots/lessons';
-import { COLORS } from './plots/palette';
+import { COLORS, ink } from './plots/palette';
 
 /** The lessons, in teaching order. */
 export const LESSONS = ['update', 'esp', 'memory', 'readout', 'sweep', 'faults', 'terrain'] as const;
@@ -37,8 +37,9 @@ export interface LearnContext {
   showError(message: string): void;
 }
 
-/** Eight colours told apart with the common colour-vision deficiencies (Okabe–Ito, grey for yellow). */
-const EIGHT = ['#0072B2', '#E69F00', '#009E73', '#CC79A7', '#56B4E9', '#D55E00', '#999999', '#000000'];
+/** Eight colours told apart with the common colour-vision deficiencies (Okabe–Ito, grey for yellow; the last is the page's ink, black or white by scheme). */
+const EIGHT = ['#0072B2', '#E69F00', '#009E73', '#CC79A7', '#56B4E9', '#D55E00', '#999999', 'ink'];
+const colourOf = (c: string): string => (c === 'ink' ? ink().text : c);
 
 /** The lesson named by a URL hash (`#lesson=esp`), or null for the lab. */
 export function lessonOf(hash: string): Lesson | null {
@@ -102,9 +103,9 @@ export class Learn {
   private modelKey = '';
 
   constructor(private readonly ctx: LearnContext) {
-    const inputs = [0, 1].map((i) => ({ label: `input ${i + 1}`, stroke: EIGHT[i] ?? COLORS.predicted, width: 2 }));
+    const inputs = [0, 1].map((i) => ({ label: `input ${i + 1}`, stroke: colourOf(EIGHT[i] ?? COLORS.predicted), width: 2 }));
     this.updateInputs = new LinePlot(el('update-inputs'), { xLabel: 'time (s)', yLabel: 'torque (normalised)', lines: inputs, height: 200 });
-    this.updateUnits = new LinePlot(el('update-units'), { xLabel: 'time (s)', yLabel: 'state x(n)', lines: EIGHT.map((c, i) => ({ label: `unit ${i}`, stroke: c, width: 1.5 })), height: 220 });
+    this.updateUnits = new LinePlot(el('update-units'), { xLabel: 'time (s)', yLabel: 'state x(n)', lines: EIGHT.map((c, i) => ({ label: `unit ${i}`, stroke: colourOf(c), width: 1.5 })), height: 220 });
     this.echo = new LinePlot(el('echo-plot'), { xLabel: 'time (s)', yLabel: '‖x_a − x_b‖', logY: true, yRange: [1e-8, 1e2], lines: [{ label: 'distance', stroke: COLORS.predicted }] });
     this.impulse = new LinePlot(el('impulse-plot'), { xLabel: 'time after the impulse (s)', yLabel: '‖x′ − x‖', logY: true, yRange: [1e-8, 10], lines: [{ label: 'distance', stroke: COLORS.predicted }], height: 200 });
     this.memory = new LinePlot(el('memory-plot'), { xLabel: 'delay k (samples)', yLabel: 'MC(k)', yRange: [0, 1.05], lines: [{ label: 'MC(k)', stroke: COLORS.decision }], height: 200 });

@@ -3,7 +3,7 @@
  * axis. They draw the columns they are given: no maths here.
  */
 import uPlot from 'uplot';
-import { COLORS } from './palette';
+import { COLORS, axisInk } from './palette';
 
 /** A shaded span in seconds. */
 export interface Span {
@@ -110,8 +110,8 @@ export class GrfPlots {
         cursor: { sync: { key: sync.key, setSeries: true }, drag: { x: true, y: false } },
         legend: { show: true },
         axes: [
-          { label: 'time (s)', labelSize: 18, size: 36 },
-          { label: 'GRF (N)', labelSize: 18, size: 48 },
+          { ...axisInk(), label: 'time (s)', labelSize: 18, size: 36 },
+          { ...axisInk(), label: 'GRF (N)', labelSize: 18, size: 48 },
         ],
         series: [
           { label: 't (s)', value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },

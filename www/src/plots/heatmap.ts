@@ -1,5 +1,6 @@
 /** The sweep's heat map: one cell per (spectral radius, leak rate), coloured by its score. */
 import { fitCanvas } from './canvas';
+import { ink } from './palette';
 
 /** Viridis at five stops: light (low, good) to dark (high), readable with colour-vision deficiencies. */
 const STOPS: [number, number, number][] = [
@@ -50,6 +51,7 @@ export function drawSweep(canvas: HTMLCanvasElement, v: SweepView): void {
   const fitted = fitCanvas(canvas);
   if (!fitted) return;
   const { ctx, w, h } = fitted;
+  const k = ink();
   const cols = v.leakRate.length;
   const rows = v.spectralRadius.length;
   ctx.clearRect(0, 0, w, h);
@@ -66,9 +68,9 @@ export function drawSweep(canvas: HTMLCanvasElement, v: SweepView): void {
       const y = PAD.top + (rows - 1 - r) * ch;
       const value = v.cells[r * cols + c] ?? NaN;
       const f = hi > lo ? (value - lo) / (hi - lo) : 0;
-      ctx.fillStyle = Number.isFinite(value) ? colour(f) : '#f2f2f2';
+      ctx.fillStyle = Number.isFinite(value) ? colour(f) : k.grid;
       ctx.fillRect(x + 1, y + 1, cw - 2, ch - 2);
-      ctx.fillStyle = Number.isFinite(value) && f > 0.45 ? '#fff' : '#111';
+      ctx.fillStyle = !Number.isFinite(value) ? k.text : f > 0.45 ? '#fff' : '#111';
       ctx.fillText(Number.isFinite(value) ? value.toFixed(4) : '…', x + cw / 2, y + ch / 2);
     }
   }
@@ -82,13 +84,13 @@ export function drawSweep(canvas: HTMLCanvasElement, v: SweepView): void {
   if (v.mark) {
     const x = PAD.left + (along(v.leakRate, v.mark.leakRate) + 0.5) * cw;
     const y = PAD.top + (rows - 0.5 - along(v.spectralRadius, v.mark.spectralRadius)) * ch;
-    ctx.strokeStyle = '#000';
+    ctx.strokeStyle = k.text;
     ctx.lineWidth = 2;
     ctx.beginPath();
     ctx.arc(x, y, Math.min(cw / 2.1, ch / 2.2), 0, 2 * Math.PI);
     ctx.stroke();
   }
-  ctx.fillStyle = '#333';
+  ctx.fillStyle = k.text;
   v.leakRate.forEach((l, c) => ctx.fillText(String(l), PAD.left + (c + 0.5) * cw, h - PAD.bottom + 12));
   ctx.fillText('leak rate', PAD.left + (w - PAD.left - PAD.right) / 2, h - 10);
   ctx.textAlign = 'right';

@@ -3,7 +3,7 @@
  * and bars for readout weights. They draw the columns they are given: no maths here.
  */
 import uPlot from 'uplot';
-import { COLORS } from './palette';
+import { COLORS, axisInk } from './palette';
 
 /** One line of a {@link LinePlot}. */
 export interface Line {
@@ -73,9 +73,9 @@ export class LinePlot {
           y: { ...(o.logY ? { distr: 3, log: 10 } : {}), ...(o.yRange ? { range: (): [number, number] => o.yRange ?? [0, 1] } : {}) },
         },
         axes: [
-          { label: o.xLabel, labelSize: 18, size: 40, ...(o.logX ? { space: 44, values: (_u: uPlot, v: number[]) => v.map((t) => (t === null ? '' : t.toExponential(0))) } : {}) },
+          { ...axisInk(), label: o.xLabel, labelSize: 18, size: 40, ...(o.logX ? { space: 44, values: (_u: uPlot, v: number[]) => v.map((t) => (t === null ? '' : t.toExponential(0))) } : {}) },
           // Log axes: a tick every other decade at most, so that eight decades stay readable.
-          { label: o.yLabel, labelSize: 18, size: 64, ...(o.logY ? { space: 24, values: (_u: uPlot, v: number[]) => v.map((t) => (t === null ? '' : t.toExponential(0))) } : {}) },
+          { ...axisInk(), label: o.yLabel, labelSize: 18, size: 64, ...(o.logY ? { space: 24, values: (_u: uPlot, v: number[]) => v.map((t) => (t === null ? '' : t.toExponential(0))) } : {}) },
         ],
         series: [{ label: o.xLabel, value: fmt }, ...o.lines.map((l) => ({ label: l.label, stroke: l.stroke, width: l.width ?? 2, dash: l.dash, value: fmt, points: { show: false } }))],
         plugins: [
@@ -143,8 +143,8 @@ export class BarPlot {
         height: 170,
         scales: { x: { time: false }, y: { range: () => this.range } },
         axes: [
-          { label: 'feature (unit)', labelSize: 16, size: 34 },
-          { label: this.yLabel, labelSize: 16, size: 56, splits: () => [this.range[0], this.range[0] / 2, 0, this.range[1] / 2, this.range[1]], values: (_u, v) => v.map((t) => t.toPrecision(2)) },
+          { ...axisInk(), label: 'feature (unit)', labelSize: 16, size: 34 },
+          { ...axisInk(), label: this.yLabel, labelSize: 16, size: 56, splits: () => [this.range[0], this.range[0] / 2, 0, this.range[1] / 2, this.range[1]], values: (_u, v) => v.map((t) => t.toPrecision(2)) },
         ],
         legend: { show: false },
         series: [{}, { label: this.title, stroke: COLORS.predicted, fill: COLORS.predicted, width: 0, paths: bars, points: { show: false } }],

@@ -13,3 +13,16 @@ export const COLORS = {
   train: 'rgba(120, 120, 120, 0.12)',
   cursor: '#D55E00',
 } as const;
+
+/** The page's ink for hand-drawn and uPlot axes, ticks and labels, from the CSS (light or dark scheme). */
+export function ink(): { text: string; axis: string; grid: string } {
+  const css = getComputedStyle(document.documentElement);
+  const v = (name: string, fallback: string): string => css.getPropertyValue(name).trim() || fallback;
+  return { text: v('--plot-ink', '#222'), axis: v('--plot-axis', '#999'), grid: v('--plot-grid', '#e6e6e6') };
+}
+
+/** uPlot axis colours in the page's scheme: spread into each axis. */
+export function axisInk(): { stroke: string; grid: { stroke: string; width: number }; ticks: { stroke: string; width: number } } {
+  const k = ink();
+  return { stroke: k.text, grid: { stroke: k.grid, width: 1 }, ticks: { stroke: k.grid, width: 1 } };
+}

@@ -5,7 +5,7 @@
  */
 import { fitCanvas } from './canvas';
 import type { LiveFrame } from '../protocol';
-import { COLORS } from './palette';
+import { COLORS, ink } from './palette';
 
 /** Legs in the order of the pose (FL, FR, HL, HR). */
 const POSE_LEGS = ['FL', 'FR', 'HL', 'HR'] as const;
@@ -23,6 +23,7 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
   if (!fitted) return;
   const { ctx, w, h } = fitted;
   ctx.clearRect(0, 0, w, h);
+  const k0 = ink();
   const s = w / VIEW_WIDTH;
   const cx = f.pose[0] ?? 0;
   const th = (f.slope * Math.PI) / 180;
@@ -43,15 +44,15 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
     ctx.setLineDash([]);
   };
   // Ground with ticks every 5 cm, so the walk is visible.
-  line([at(cx - 1, 0), at(cx + 1, 0)], '#444', 2);
-  for (let x = Math.floor((cx - 1) / 0.05) * 0.05; x < cx + 1; x += 0.05) line([at(x, 0), at(x - 0.015, -0.015)], '#999', 1);
+  line([at(cx - 1, 0), at(cx + 1, 0)], k0.text, 2);
+  for (let x = Math.floor((cx - 1) / 0.05) * 0.05; x < cx + 1; x += 0.05) line([at(x, 0), at(x - 0.015, -0.015)], k0.axis, 1);
   // Legs on the far (right) side first, dashed.
   const order = [1, 3, 0, 2];
   for (const l of order) {
     const leg = POSE_LEGS[l] ?? 'FL';
     const p = (k: number): [number, number] => at(f.pose[3 + 6 * l + 2 * k] ?? 0, f.pose[4 + 6 * l + 2 * k] ?? 0);
     const far = l % 2 === 1;
-    const color = dead.has(leg) ? COLORS.cursor : far ? '#8aa' : '#234';
+    const color = dead.has(leg) ? COLORS.cursor : far ? k0.axis : k0.text;
     line([p(0), p(1), p(2)], color, far ? 3 : 4, far ? [6, 4] : []);
   }
   // Trunk: 30 × 5 cm, pitched.
@@ -63,7 +64,7 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
   ctx.beginPath();
   body.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
   ctx.fill();
-  line(body, '#234', 2);
+  line(body, k0.text, 2);
   // GRF arrows at the feet, normal to the ground.
   const arrow = (x0: number, y0: number, n: number, color: string): void => {
     if (!Number.isFinite(n) || n <= 0) return;
@@ -78,18 +79,18 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
     if (k < 0) return;
     const [fx, fy] = at(f.pose[3 + 6 * l + 4] ?? 0, f.pose[3 + 6 * l + 5] ?? 0);
     const off = l % 2 === 1 ? 5 : -5;
-    arrow(fx + off - 3, fy, f.actual[k] ?? NaN, '#111');
+    arrow(fx + off - 3, fy, f.actual[k] ?? NaN, k0.text);
     arrow(fx + off + 3, fy, f.estimate[k] ?? NaN, COLORS.predicted);
   });
-  ctx.fillStyle = '#222';
+  ctx.fillStyle = k0.text;
   ctx.font = '13px sans-serif';
   const terrain = f.slope === 0 ? 'flat' : f.slope > 0 ? `uphill +${f.slope}°` : `downhill ${f.slope}°`;
   ctx.fillText(`t = ${f.t.toFixed(1)} s · ${terrain} · arrows: GRF normal to the ground, 1 N = ${PX_PER_N} px`, 8, 18);
-  ctx.fillStyle = '#111';
+  ctx.fillStyle = k0.text;
   ctx.fillText('■ physics', 8, h - 12);
   ctx.fillStyle = COLORS.predicted;
   ctx.fillText('■ ESN estimate', 90, h - 12);
-  ctx.fillStyle = '#557';
+  ctx.fillStyle = k0.axis;
   ctx.fillText('solid: left legs · dashed: right legs', 210, h - 12);
 }
 
@@ -99,13 +100,14 @@ export function drawRobotPlaceholder(canvas: HTMLCanvasElement, text: string): v
   if (!fitted) return;
   const { ctx, w, h, scale } = fitted;
   ctx.clearRect(0, 0, w, h);
-  ctx.strokeStyle = '#444';
+  const k0 = ink();
+  ctx.strokeStyle = k0.text;
   ctx.lineWidth = 2;
   ctx.beginPath();
   ctx.moveTo(0, h - 70);
   ctx.lineTo(w, h - 70);
   ctx.stroke();
-  ctx.fillStyle = '#555';
+  ctx.fillStyle = k0.text;
   // At least 14 CSS px on a narrow screen, wrapped to the canvas.
   const size = Math.max(15, 14 / scale);
   ctx.font = `${size}px sans-serif`;

@@ -1,5 +1,6 @@
 /** Canvas drawings for the teaching panel: eigenvalues of W and a heatmap of states. */
 import { fitCanvas } from './canvas';
+import { ink } from './palette';
 
 /** Half the width of the eigenvalue plane: the spectral radius slider's range, fixed so that scaling W visibly moves the cloud. */
 const PLANE = 1.6;
@@ -12,6 +13,7 @@ export function drawEigenvalues(canvas: HTMLCanvasElement, re: Float64Array, im:
   const fitted = fitCanvas(canvas);
   if (!fitted) return;
   const { ctx, w, h } = fitted;
+  const k = ink();
   const extent = Math.max(PLANE, radius * 1.1);
   const pad = 26;
   const scale = (Math.min(w, h) / 2 - pad) / extent;
@@ -22,8 +24,8 @@ export function drawEigenvalues(canvas: HTMLCanvasElement, re: Float64Array, im:
   ctx.lineWidth = 1;
   // Grid and ticks every 0.5 (every 1 when the plane had to widen).
   const step = extent > 3 ? Math.ceil(extent / 3) : 0.5;
-  ctx.strokeStyle = '#e6e6e6';
-  ctx.fillStyle = '#555';
+  ctx.strokeStyle = k.grid;
+  ctx.fillStyle = k.text;
   ctx.textAlign = 'center';
   for (let v = -Math.floor(extent / step) * step; v <= extent + 1e-9; v += step) {
     const x = cx + v * scale;
@@ -41,7 +43,7 @@ export function drawEigenvalues(canvas: HTMLCanvasElement, re: Float64Array, im:
       ctx.textAlign = 'center';
     }
   }
-  ctx.strokeStyle = '#999';
+  ctx.strokeStyle = k.axis;
   ctx.beginPath();
   ctx.moveTo(cx - extent * scale, cy);
   ctx.lineTo(cx + extent * scale, cy);
@@ -64,7 +66,7 @@ export function drawEigenvalues(canvas: HTMLCanvasElement, re: Float64Array, im:
     ctx.arc(cx + (re[i] ?? 0) * scale, cy - (im[i] ?? 0) * scale, 2.5, 0, 2 * Math.PI);
     ctx.fill();
   }
-  ctx.fillStyle = '#222';
+  ctx.fillStyle = k.text;
   ctx.font = '12px system-ui, sans-serif';
   ctx.textAlign = 'left';
   ctx.fillText('Re', cx + extent * scale - 16, cy - 6);
@@ -105,6 +107,7 @@ export function drawStates(canvas: HTMLCanvasElement, view: StatesView): void {
   const { deviation, scale, units, order, from, rate } = view;
   if (!fitted || units === 0) return;
   const { ctx, w, h } = fitted;
+  const k = ink();
   const t = Math.floor(deviation.length / units);
   ctx.clearRect(0, 0, w, h);
   if (t === 0) return;
@@ -127,10 +130,10 @@ export function drawStates(canvas: HTMLCanvasElement, view: StatesView): void {
   const ph = h - HEAT.top - HEAT.bottom;
   ctx.imageSmoothingEnabled = false;
   ctx.drawImage(tmp, HEAT.left, HEAT.top, pw, ph);
-  ctx.strokeStyle = '#999';
+  ctx.strokeStyle = k.axis;
   ctx.strokeRect(HEAT.left, HEAT.top, pw, ph);
   // Time axis: a tick every second (every 5 s past 20 s).
-  ctx.fillStyle = '#333';
+  ctx.fillStyle = k.text;
   ctx.font = '11px system-ui, sans-serif';
   ctx.textAlign = 'center';
   const span = t / rate;
@@ -158,7 +161,7 @@ export function drawStates(canvas: HTMLCanvasElement, view: StatesView): void {
     ctx.fillRect(bx, HEAT.top + i, bw, 1);
   }
   ctx.strokeRect(bx, HEAT.top, bw, ph);
-  ctx.fillStyle = '#333';
+  ctx.fillStyle = k.text;
   ctx.textAlign = 'left';
   ctx.fillText(`+${scale.toFixed(2)}`, bx + bw + 3, HEAT.top + 8);
   ctx.fillText('0', bx + bw + 3, HEAT.top + ph / 2 + 4);

@@ -1,6 +1,6 @@
 /** The terrain readout over time: raw and filtered output, the truth and the window decisions. */
 import uPlot from 'uplot';
-import { COLORS } from './palette';
+import { COLORS, axisInk } from './palette';
 
 /** One uPlot chart of the four terrain series. */
 export class TerrainPlot {
@@ -25,8 +25,9 @@ export class TerrainPlot {
           // The worker's range: a fixed −0.3 … 1.3 clipped the output a fault drives further.
           scales: { x: { time: false }, y: { range: () => this.yRange } },
           axes: [
-            { label: 'time (s)', labelSize: 18, size: 36 },
+            { ...axisInk(), label: 'time (s)', labelSize: 18, size: 36 },
             {
+              ...axisInk(),
               label: 'terrain output',
               labelSize: 18,
               size: 70,
