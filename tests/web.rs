@@ -31,6 +31,21 @@ fn same_seed_same_model_as_native() {
 }
 
 #[wasm_bindgen_test]
+fn the_lessons_numbers_are_the_natives() {
+    // Echo distances, memory capacity, the β curve and the heatmap's order on the shared
+    // session, against the fixture tests/lessons.rs pins natively.
+    let pinned: Vec<f64> = serde_json::from_str(include_str!("fixtures/lessons.json")).unwrap();
+    let v = common::lesson_numbers(&mut common::trained());
+    assert_eq!(v.len(), pinned.len());
+    for (i, (a, b)) in v.iter().zip(&pinned).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "value {i}: wasm {a} vs native {b}"
+        );
+    }
+}
+
+#[wasm_bindgen_test]
 fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_worker() {
     // What www/bench does with a second worker, here in one: half 1 copied out, summed by
     // `ridgeSums`, added to half 0 by `ridgeFinish`.

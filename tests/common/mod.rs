@@ -30,3 +30,30 @@ pub fn trained() -> echoleg::experiments::session::Session {
     s.train(&mut |_| true).unwrap();
     s
 }
+
+/// The lessons' numbers on the [`trained`] session, for the native fixture and the browser:
+/// echo distances, memory capacity, the β curve and the heatmap's unit order.
+// Not every test crate that includes this module uses it.
+#[allow(dead_code)]
+pub fn lesson_numbers(s: &mut echoleg::experiments::session::Session) -> Vec<f64> {
+    let mut v: Vec<f64> = s
+        .echo_distance("walk.csv", 0.95, 0.3, 300, 1)
+        .unwrap()
+        .into_iter()
+        .step_by(10)
+        .collect();
+    let mc = s.memory_capacity(0.95, 0.3, 0, 20, 1000, 1).unwrap();
+    v.extend(&mc.by_delay);
+    v.push(mc.total);
+    let c = s.beta_curve(&[1e-6, 1e-2, 1.0]).unwrap();
+    v.extend(c.train_nmse.iter().chain(&c.test_nmse));
+    v.extend(
+        s.rhythm_view("walk.csv", 100, 120)
+            .unwrap()
+            .order
+            .iter()
+            .take(10)
+            .map(|&u| u as f64),
+    );
+    v
+}
