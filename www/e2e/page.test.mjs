@@ -613,6 +613,20 @@ test('the link is the state: a shared URL restores the fields, inputs, faults an
   assert.deepEqual(await allR(fresh), before);
   await page.close();
   await fresh.close();
+  // A lesson's slider moved away from the model's value is in the link too.
+  const { page: third } = await open(browser, `${server.url}#lesson=esp`);
+  await third.locator('#lesson-esp-panel [data-lesson-train]').click();
+  await third.waitForSelector('[data-testid=lesson-esp][data-state=ready]', { timeout: 60000 });
+  await third.getByTestId('esp-sr').fill('2');
+  await third.waitForFunction(() => document.querySelector('[data-testid=lesson-esp]')?.dataset.spectralRadius === '2');
+  const link = third.url();
+  assert.match(link, /l\.esp_sr=2/);
+  const { page: fourth } = await open(browser, link);
+  await fourth.locator('#lesson-esp-panel [data-lesson-train]').click();
+  await fourth.waitForFunction(() => document.querySelector('[data-testid=lesson-esp]')?.dataset.spectralRadius === '2', null, { timeout: 60000 });
+  assert.equal(await fourth.getByTestId('esp-sr').inputValue(), '2');
+  await third.close();
+  await fourth.close();
 });
 
 test('the sweep fills its heat map on every core, and Cancel stops it', async () => {

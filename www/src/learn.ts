@@ -97,6 +97,49 @@ export class Learn {
   private weights: BarPlot[] = [];
   private readonly terrain: TerrainPlot;
   private readonly faults: LinePlot;
+  /** Lesson controls a shared link set, applied once the model's values are in place. */
+  private pendingParams: Record<string, string> = {};
+  /** The lesson controls a link carries: id in the page → key in the link. */
+  private static readonly SHARED: Record<string, string> = {
+    'esp-sr': 'esp_sr',
+    'esp-leak': 'esp_leak',
+    'memory-sr': 'memory_sr',
+    'memory-leak': 'memory_leak',
+    'beta-slider': 'beta',
+    'fault-leg': 'fault_leg',
+  };
+  /** Where each shared control started with the current model: a link names only what moved. */
+  private baseline: Record<string, string> = {};
+
+  /** The open lesson's controls that moved from where they started, for the link. */
+  shareParams(): Record<string, string> {
+    const out: Record<string, string> = {};
+    if (!this.open) return out;
+    for (const [id, key] of Object.entries(Learn.SHARED)) {
+      const e = document.getElementById(id);
+      if (!(e instanceof HTMLInputElement || e instanceof HTMLSelectElement)) continue;
+      if (!e.closest(`#lesson-${this.open}-panel`)) continue;
+      const start = this.baseline[id];
+      if (start !== undefined && e.value !== start) out[key] = e.value;
+    }
+    return out;
+  }
+
+  /** The lesson controls a shared link carries; they are set once the model is there. */
+  restore(params: Record<string, string>): void {
+    this.pendingParams = params;
+  }
+
+  /** Sets the controls a link carried (after the model's values), once. */
+  private applyPending(): void {
+    for (const [id, key] of Object.entries(Learn.SHARED)) {
+      const v = this.pendingParams[key];
+      const e = document.getElementById(id);
+      if (v !== undefined && (e instanceof HTMLInputElement || e instanceof HTMLSelectElement)) e.value = v;
+    }
+    this.pendingParams = {};
+  }
+
   /** The β curve of the current model, or null until asked for (a model change clears it). */
   private curve: Replies['betaCurve'] | null = null;
   /** What the figures were computed for: the model changes it. */
@@ -205,10 +248,15 @@ export class Learn {
     const r = snap?.config.reservoir;
     const key = JSON.stringify([snap?.config, snap?.evaluation?.nmse]);
     if (r && key !== this.modelKey) {
-      // Each lesson's sliders start at the model's values.
+      // Each lesson's sliders start at the model's values; a shared link's then apply.
       this.modelKey = key;
       this.resetSliders('esp');
       this.resetSliders('memory');
+      for (const id of Object.keys(Learn.SHARED)) {
+        const e = document.getElementById(id);
+        if (e instanceof HTMLInputElement || e instanceof HTMLSelectElement) this.baseline[id] = e.value;
+      }
+      this.applyPending();
     }
     for (const n of document.querySelectorAll<HTMLElement>('[data-lesson-file]')) n.textContent = this.file() ?? '';
     if (this.open === 'update') await this.drawUpdate();

@@ -202,6 +202,8 @@ export interface ShareState {
   inputs: string[] | null;
   /** The broken sensors. */
   faults: FaultToggles;
+  /** The open lesson's controls moved away from the model's values (`esp_sr` → `2`, …). */
+  lessonParams: Record<string, string>;
 }
 
 const FAULT_KINDS: readonly FaultKindName[] = ['zero', 'minimum', 'frozen', 'noisy', 'missing'];
@@ -222,6 +224,7 @@ export function encodeShare(s: ShareState): string {
     const f = s.faults[leg];
     if (f) q.set(`f.${leg}`, `${f.joints.join('+')}:${f.kind}`);
   }
+  for (const [k, v] of Object.entries(s.lessonParams)) q.set(`l.${k}`, v);
   return q.toString();
 }
 
@@ -245,6 +248,8 @@ export function decodeShare(hash: string, fieldKeys: readonly string[]): ShareSt
     if (js.length > 0 && k) faults[leg] = { joints: js, kind: k };
   }
   const inputs = q.get('inputs');
+  const lessonParams: Record<string, string> = {};
+  for (const [k, v] of q) if (k.startsWith('l.') && /^[a-z_]+$/.test(k.slice(2))) lessonParams[k.slice(2)] = v;
   return {
     lesson: q.get('lesson'),
     fields,
@@ -254,5 +259,6 @@ export function decodeShare(hash: string, fieldKeys: readonly string[]): ShareSt
     trainFaultKind: FAULT_KINDS.find((x) => x === q.get('tfk')) ?? null,
     inputs: inputs ? inputs.split(',').filter((x) => x !== '') : null,
     faults,
+    lessonParams,
   };
 }

@@ -296,6 +296,7 @@ function shareState(): ShareState {
     trainFaultKind: tfk !== table1?.options.fault_kind ? tfk : null,
     inputs: inputs.join(',') !== defaultInputs.join(',') ? inputs : null,
     faults: toggles,
+    lessonParams: learn?.shareParams() ?? {},
   };
 }
 
@@ -1085,6 +1086,7 @@ async function start(): Promise<void> {
   table1 = { config: init.snapshot.config, options: init.snapshot.options };
   learn = new Learn({ send, run, snapshot: () => snap, sizes: value.lessonSizes, table1: table1.config, train: () => train(), makeSweepWorker, wasmUrls, showError });
   const shared = await restoreShared();
+  learn.restore(decodeShare(location.hash, FIELDS.map((f) => f.key)).lessonParams);
   render();
   learn.start();
   await refreshTeach('');
@@ -1100,6 +1102,8 @@ let learn: Learn | null = null;
 // Every edit of the Train panel, a fault toggle or a lesson change updates the link.
 $('controls').addEventListener('input', updateUrl);
 $('controls').addEventListener('change', updateUrl);
+$('learn').addEventListener('input', updateUrl);
+$('learn').addEventListener('change', updateUrl);
 window.addEventListener('hashchange', updateUrl);
 $('train-button').onclick = () => void train();
 $('error-close').onclick = () => showError(null);

@@ -150,6 +150,7 @@ describe('encodeShare and decodeShare', () => {
       trainFaultKind: 'frozen',
       inputs: ['FL_hip2_tau', 'FL_knee_tau'],
       faults: { FR: { joints: ['hip2', 'knee'], kind: 'zero' }, HL: { joints: ['knee'], kind: 'noisy' } },
+      lessonParams: { esp_sr: '2', beta: '-3' },
     };
     const hash = encodeShare(s);
     expect(hash).toContain('lesson=esp');
@@ -161,7 +162,8 @@ describe('encodeShare and decodeShare', () => {
     expect(d.method).toBeNull();
     expect(d.trainFaultKind).toBeNull();
     expect(d.faults).toEqual({ HR: { joints: ['knee'], kind: 'frozen' } });
-    expect(decodeShare('', keys)).toEqual({ lesson: null, fields: {}, method: null, directInputs: null, trainFaults: null, trainFaultKind: null, inputs: null, faults: {} });
+    expect(decodeShare('', keys)).toEqual({ lesson: null, fields: {}, method: null, directInputs: null, trainFaults: null, trainFaultKind: null, inputs: null, faults: {}, lessonParams: {} });
+    expect(decodeShare('#l.esp_sr=2&l.Bad-Key=1', keys).lessonParams).toEqual({ esp_sr: '2' });
   });
 });
 
