@@ -51,25 +51,47 @@ impl From<MethodArg> for Method {
     }
 }
 
+/// The logs of `evaluate` and `tune` and how their columns are read.
+#[derive(clap::Args)]
+struct Logs {
+    /// Training log (CSV, or .csv.gz).
+    #[arg(long)]
+    train: PathBuf,
+    /// Fraction of the training log used for training (the rest is held out; `tune` and
+    /// the validated method also validate on the last 20 % of that fraction).
+    #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
+    split: f64,
+    /// Test logs, each run from a zero state; they choose nothing.
+    #[arg(long)]
+    test: Vec<PathBuf>,
+    /// Input columns: names or globs, comma-separated.
+    #[arg(long)]
+    inputs: String,
+    /// Target columns: names or globs, comma-separated.
+    #[arg(long)]
+    targets: String,
+}
+
+impl Logs {
+    /// The training log and the test logs, mapped.
+    fn read(&self) -> Result<(Dataset, Vec<Dataset>)> {
+        let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
+        let train = read_dataset(&self.train, &mapping)?;
+        let tests = self
+            .test
+            .iter()
+            .map(|p| read_dataset(p, &mapping))
+            .collect::<Result<Vec<_>>>()?;
+        Ok((train, tests))
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Train on the first part of a log, score its tail and any test logs.
     Evaluate {
-        /// Training log (CSV).
-        #[arg(long)]
-        train: PathBuf,
-        /// Fraction of the training log used for training.
-        #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
-        split: f64,
-        /// Test logs, each run from a zero state.
-        #[arg(long)]
-        test: Vec<PathBuf>,
-        /// Input columns: names or globs, comma-separated.
-        #[arg(long)]
-        inputs: String,
-        /// Target columns: names or globs, comma-separated.
-        #[arg(long)]
-        targets: String,
+        #[command(flatten)]
+        logs: Logs,
         /// Readout learning rule.
         #[arg(long, value_enum, default_value_t = ReadoutArg::Rls)]
         readout: ReadoutArg,
@@ -100,21 +122,8 @@ enum Command {
     /// validation split of the training part, every core at once; the test logs choose
     /// nothing and are scored with Table 1's network and the best one.
     Tune {
-        /// Training log (CSV).
-        #[arg(long)]
-        train: PathBuf,
-        /// Fraction of the training log used for training (its last 20 % validates).
-        #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
-        split: f64,
-        /// Test logs, scored after the search.
-        #[arg(long)]
-        test: Vec<PathBuf>,
-        /// Input columns: names or globs, comma-separated.
-        #[arg(long)]
-        inputs: String,
-        /// Target columns: names or globs, comma-separated.
-        #[arg(long)]
-        targets: String,
+        #[command(flatten)]
+        logs: Logs,
         /// Axes `from:to:count`, `a|b|c` or one value; `seeds=k` reservoirs per point.
         #[arg(long, default_value = Grid::DEFAULT_SPEC)]
         grid: String,
@@ -518,24 +527,10 @@ fn test_nmse(
     Ok(results.into_iter().map(|r| (r.name, r.nmse)).collect())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn tune(
-    train: PathBuf,
-    split: f64,
-    test: Vec<PathBuf>,
-    inputs: String,
-    targets: String,
-    grid: String,
-    seed: u64,
-    json: bool,
-) -> Result<()> {
-    let grid = Grid::parse(&grid)?;
-    let mapping = ColumnMapping::from_lists(&inputs, &targets, None);
-    let train_set = read_dataset(&train, &mapping)?;
-    let tests = test
-        .iter()
-        .map(|p| read_dataset(p, &mapping))
-        .collect::<Result<Vec<_>>>()?;
+fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
+    let grid = Grid::parse(grid)?;
+    let split = logs.split;
+    let (train_set, tests) = logs.read()?;
     let mut config = TrainConfig::default();
     config.reservoir.seed = seed;
     let t0 = Instant::now();
@@ -608,11 +603,7 @@ fn tune(
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Evaluate {
-            train,
-            split,
-            test,
-            inputs,
-            targets,
+            logs,
             readout,
             units,
             seed,
@@ -622,12 +613,8 @@ fn run(cli: Cli) -> Result<()> {
             grid,
             json,
         } => {
-            let mapping = ColumnMapping::from_lists(&inputs, &targets, None);
-            let train_set = read_dataset(&train, &mapping)?;
-            let tests = test
-                .iter()
-                .map(|p| read_dataset(p, &mapping))
-                .collect::<Result<Vec<_>>>()?;
+            let split = logs.split;
+            let (train_set, tests) = logs.read()?;
             let config = TrainConfig {
                 reservoir: ReservoirParams {
                     units,
@@ -684,15 +671,11 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Tune {
-            train,
-            split,
-            test,
-            inputs,
-            targets,
+            logs,
             grid,
             seed,
             json,
-        } => tune(train, split, test, inputs, targets, grid, seed, json),
+        } => tune(&logs, &grid, seed, json),
         Command::Bench { units, steps, json } => bench(units, steps, json),
         Command::Reproduce {
             seeds,
