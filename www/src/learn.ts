@@ -58,6 +58,15 @@ function slider(id: string): HTMLInputElement {
   return el<HTMLInputElement>(id);
 }
 
+/** A lesson's ρ and leak sliders, their values shown beside them. */
+function readSliders(which: 'esp' | 'memory'): { spectralRadius: number; leakRate: number } {
+  const spectralRadius = Number(slider(`${which}-sr`).value);
+  const leakRate = Number(slider(`${which}-leak`).value);
+  el(`${which}-sr-out`).textContent = spectralRadius.toFixed(2);
+  el(`${which}-leak-out`).textContent = leakRate.toFixed(2);
+  return { spectralRadius, leakRate };
+}
+
 /**
  * Runs `f` with the latest arguments: while one run is in flight, further calls only record
  * their arguments, and the last recorded ones run when it ends (a dragged slider asks for
@@ -295,10 +304,7 @@ export class Learn {
   private readonly drawEcho = latest(async () => {
     const file = this.file();
     if (!file || !this.trained()) return;
-    const spectralRadius = Number(slider('esp-sr').value);
-    const leakRate = Number(slider('esp-leak').value);
-    el('esp-sr-out').textContent = spectralRadius.toFixed(2);
-    el('esp-leak-out').textContent = leakRate.toFixed(2);
+    const { spectralRadius, leakRate } = readSliders('esp');
     const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonEcho', file, spectralRadius, leakRate, seed: 1 }));
     if (!d) return;
     this.echo.set(d.time, [d.distance]);
@@ -317,10 +323,7 @@ export class Learn {
   private readonly drawMemory = latest(async () => {
     const file = this.file();
     if (!file || !this.trained()) return;
-    const spectralRadius = Number(slider('memory-sr').value);
-    const leakRate = Number(slider('memory-leak').value);
-    el('memory-sr-out').textContent = spectralRadius.toFixed(2);
-    el('memory-leak-out').textContent = leakRate.toFixed(2);
+    const { spectralRadius, leakRate } = readSliders('memory');
     const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonMemory', file, spectralRadius, leakRate, channel: 0 }));
     if (!d) return;
     this.impulse.set(d.impulseTime, [d.impulse]);

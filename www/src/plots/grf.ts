@@ -4,43 +4,9 @@
  */
 import uPlot from 'uplot';
 import { COLORS, axisInk } from './palette';
+import { marks as shade, type Span } from './marks';
 
-/** A shaded span in seconds. */
-export interface Span {
-  from: number;
-  to: number;
-  color: string;
-}
-
-function shade(spans: () => Span[], cursor: () => number | null): uPlot.Plugin {
-  return {
-    hooks: {
-      drawClear: (u: uPlot) => {
-        const { ctx } = u;
-        const { left, top, width, height } = u.bbox;
-        for (const s of spans()) {
-          // Clipped to the plotting area so a span never covers the axes.
-          const a = Math.max(left, Math.min(left + width, u.valToPos(s.from, 'x', true)));
-          const b = Math.max(left, Math.min(left + width, u.valToPos(s.to, 'x', true)));
-          if (b <= a) continue;
-          ctx.fillStyle = s.color;
-          ctx.fillRect(a, top, b - a, height);
-        }
-      },
-      draw: (u: uPlot) => {
-        const c = cursor();
-        if (c === null) return;
-        const x = u.valToPos(c, 'x', true);
-        u.ctx.strokeStyle = COLORS.cursor;
-        u.ctx.lineWidth = 2;
-        u.ctx.beginPath();
-        u.ctx.moveTo(x, u.bbox.top);
-        u.ctx.lineTo(x, u.bbox.top + u.bbox.height);
-        u.ctx.stroke();
-      },
-    },
-  };
-}
+export type { Span };
 
 /** The group of four GRF plots. */
 export class GrfPlots {

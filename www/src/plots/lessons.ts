@@ -4,6 +4,7 @@
  */
 import uPlot from 'uplot';
 import { COLORS, axisInk } from './palette';
+import { marks } from './marks';
 
 /** One line of a {@link LinePlot}. */
 export interface Line {
@@ -79,30 +80,10 @@ export class LinePlot {
         ],
         series: [{ label: o.xLabel, value: fmt }, ...o.lines.map((l) => ({ label: l.label, stroke: l.stroke, width: l.width ?? 2, dash: l.dash, value: fmt, points: { show: false } }))],
         plugins: [
-          {
-            hooks: {
-              drawClear: (u: uPlot) => {
-                if (!this.shaded) return;
-                const { left, top, width, height } = u.bbox;
-                const a = Math.max(left, Math.min(left + width, u.valToPos(this.shaded[0], 'x', true)));
-                const b = Math.max(left, Math.min(left + width, u.valToPos(this.shaded[1], 'x', true)));
-                u.ctx.fillStyle = COLORS.fault;
-                u.ctx.fillRect(a, top, b - a, height);
-              },
-              draw: (u: uPlot) => {
-                if (this.markerAt === null) return;
-                const px = u.valToPos(this.markerAt, 'x', true);
-                u.ctx.save();
-                u.ctx.strokeStyle = COLORS.cursor;
-                u.ctx.lineWidth = 2;
-                u.ctx.beginPath();
-                u.ctx.moveTo(px, u.bbox.top);
-                u.ctx.lineTo(px, u.bbox.top + u.bbox.height);
-                u.ctx.stroke();
-                u.ctx.restore();
-              },
-            },
-          },
+          marks(
+            () => (this.shaded ? [{ from: this.shaded[0], to: this.shaded[1], color: COLORS.fault }] : []),
+            () => this.markerAt,
+          ),
         ],
       },
       data,
