@@ -464,32 +464,44 @@ impl Session {
         }
     }
 
+    /// The files that train the GRF readout, mapped, each with the end of its training rows;
+    /// none is an error.
+    fn training_datasets(&self) -> Result<Vec<(Dataset, usize)>> {
+        let mut out = Vec::new();
+        for (d, role) in self.datasets()? {
+            let (train_end, _) = self.held_out(&d, role)?;
+            if train_end > 0 {
+                out.push((d, train_end));
+            }
+        }
+        if out.is_empty() {
+            return Err(Error::NotReady(
+                "mark at least one file as training data".into(),
+            ));
+        }
+        Ok(out)
+    }
+
     /// What the page's sweep workers need to search `grid` (the lab's units and seed
     /// replace its units and first seed) on the rows training would learn: the
     /// configuration, the grid and each training part, owned.
     pub fn tune_data(&self, grid: &Grid) -> Result<TuneData> {
         let training_faults = self.training_faults();
-        let mut parts = Vec::new();
-        for (d, role) in self.datasets()? {
-            let (train_end, _) = self.held_out(&d, role)?;
-            if train_end == 0 {
-                continue;
-            }
-            parts.push(OwnedPart {
-                faults: training_faults.windows(d.len(), &d.input_names)?,
-                name: d.name,
-                input_names: d.input_names,
-                target_names: d.target_names,
-                inputs: d.inputs,
-                targets: d.targets,
-                train_end,
-            });
-        }
-        if parts.is_empty() {
-            return Err(Error::NotReady(
-                "mark at least one file as training data".into(),
-            ));
-        }
+        let parts = self
+            .training_datasets()?
+            .into_iter()
+            .map(|(d, train_end)| {
+                Ok(OwnedPart {
+                    faults: training_faults.windows(d.len(), &d.input_names)?,
+                    name: d.name,
+                    input_names: d.input_names,
+                    target_names: d.target_names,
+                    inputs: d.inputs,
+                    targets: d.targets,
+                    train_end,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let grid = Grid {
             units: vec![self.config.reservoir.units],
             ..grid.clone()
@@ -1017,8 +1029,7 @@ impl Session {
     ) -> Result<FaultPair> {
         check_target(self.sensor()?, target)?;
         if self.fault_pair.is_none() {
-            let data = self.tune_data(&Grid::default())?;
-            let datasets = data.datasets()?;
+            let datasets = self.training_datasets()?;
             let schedule = TrainingFaults::Paper {
                 kind: FaultKind::Zero,
                 period: self.options.fault_period,
@@ -1026,16 +1037,15 @@ impl Session {
             };
             let schedules: Vec<Vec<FaultWindow>> = datasets
                 .iter()
-                .map(|d| schedule.windows(d.len(), &d.input_names))
+                .map(|(d, _)| schedule.windows(d.len(), &d.input_names))
                 .collect::<Result<_>>()?;
             let parts = |faulted: bool| -> Vec<TrainPart<'_>> {
                 datasets
                     .iter()
-                    .zip(&data.parts)
                     .zip(&schedules)
-                    .map(|((d, p), s)| TrainPart {
+                    .map(|((d, train_end), s)| TrainPart {
                         data: d,
-                        train_end: p.train_end,
+                        train_end: *train_end,
                         faults: if faulted { s } else { &[] },
                     })
                     .collect()
