@@ -241,6 +241,13 @@ fn original_units(sensor: &SoftSensor, values: &[f64], target: usize) -> Vec<f64
         .collect()
 }
 
+/// Rows `from .. from + count` of a T × `width` row-major matrix, clipped to its rows.
+fn rows<T>(values: &[T], width: usize, from: usize, count: usize) -> &[T] {
+    let t = values.len() / width.max(1);
+    let (a, b) = (from.min(t), from.saturating_add(count).min(t));
+    &values[a * width..b * width]
+}
+
 /// The whole state behind the page.
 #[derive(Debug, Clone, Default)]
 pub struct Session {
@@ -874,27 +881,16 @@ impl Session {
     /// Reservoir states of a file, rows `from .. from + count`, T × N row-major.
     pub fn states(&self, name: &str, from: usize, count: usize) -> Result<Vec<f64>> {
         let n = self.sensor()?.reservoir.units();
-        let h = self.harvested(name)?;
-        let t = h.run.states.len() / n;
-        let (a, b) = (from.min(t), from.saturating_add(count).min(t));
-        Ok(h.run.states[a * n..b * n]
-            .iter()
-            .map(|&v| f64::from(v))
-            .collect())
+        let states = rows(&self.harvested(name)?.run.states, n, from, count);
+        Ok(states.iter().map(|&v| f64::from(v)).collect())
     }
 
     /// A file's states, rows `from .. from + count`, as the teaching heatmap draws them
     /// ([`probe::rhythm_view`]: deviations from each unit's mean, units by gait phase).
     pub fn rhythm_view(&self, name: &str, from: usize, count: usize) -> Result<probe::RhythmView> {
         let n = self.sensor()?.reservoir.units();
-        let h = self.harvested(name)?;
-        let t = h.run.states.len() / n.max(1);
-        let (a, b) = (from.min(t), from.saturating_add(count).min(t));
-        Ok(probe::rhythm_view(
-            &h.run.states[a * n..b * n],
-            n,
-            self.options.sample_rate,
-        ))
+        let states = rows(&self.harvested(name)?.run.states, n, from, count);
+        Ok(probe::rhythm_view(states, n, self.options.sample_rate))
     }
 
     /// Eigenvalues of the trained (or, untrained, of a freshly built) reservoir's W.
@@ -1000,18 +996,14 @@ impl Session {
     /// after the current faults, T × inputs.
     fn inputs_of(&self, name: &str, steps: usize) -> Result<&[f64]> {
         let width = self.sensor()?.input_names.len();
-        let inputs = &self.harvested(name)?.run.inputs;
-        Ok(&inputs[..steps.saturating_mul(width).min(inputs.len())])
+        Ok(rows(&self.harvested(name)?.run.inputs, width, 0, steps))
     }
 
     /// Normalised inputs of a file after the current faults, rows `from .. from + count`,
     /// T × inputs row-major.
     pub fn inputs(&self, name: &str, from: usize, count: usize) -> Result<Vec<f64>> {
         let width = self.sensor()?.input_names.len();
-        let inputs = &self.harvested(name)?.run.inputs;
-        let t = inputs.len() / width.max(1);
-        let (a, b) = (from.min(t), from.saturating_add(count).min(t));
-        Ok(inputs[a * width..b * width].to_vec())
+        Ok(rows(&self.harvested(name)?.run.inputs, width, from, count).to_vec())
     }
 
     /// The fault lesson: the lab model's configuration trained on the same rows without
