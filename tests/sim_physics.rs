@@ -209,3 +209,64 @@ fn first_200_samples_match_the_fixture() {
     }
     assert_eq!(csv.len(), want.len(), "simulator output changed in length");
 }
+
+/// What the page's 3D view draws is a rigid robot where the physics has it: a unit
+/// quaternion, each hip at its place in the trunk frame, links of their lengths, the left
+/// legs on the left, a foot on the ground, and the side view the same points seen from +z.
+#[test]
+fn the_pose_is_the_rigid_robot_on_the_ground() {
+    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    let p = SimParams {
+        slope_deg: 5.0,
+        seed: SEED,
+        ..Default::default()
+    };
+    let r = p.robot.clone();
+    let mut sim = Simulator::new(p).expect("sim");
+    sim.run(2.0).expect("walks");
+    for _ in 0..40 {
+        sim.sample().expect("walks");
+        let pose = sim.pose();
+        let [x, y, z, w] = pose.rotation;
+        let norm = (x * x + y * y + z * z + w * w).sqrt();
+        assert!((norm - 1.0).abs() < 1e-5, "|q| = {norm}");
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+        let trunk = Vector3::from(pose.trunk);
+        let d = |a: [f64; 3], b: [f64; 3]| (Vector3::from(a) - Vector3::from(b)).norm();
+        for (l, [hip, knee, foot]) in pose.legs.iter().enumerate() {
+            let local = q.inverse() * (Vector3::from(*hip) - trunk);
+            let want = Vector3::from(r.hip(l));
+            assert!(
+                (local - want).norm() < 0.01,
+                "leg {l}: hip at {local:?} in the trunk frame, not {want:?}"
+            );
+            assert!(
+                (d(*hip, *knee) - r.thigh_length).abs() < 1e-3,
+                "leg {l}: thigh"
+            );
+            assert!(
+                (d(*knee, *foot) - r.shank_length).abs() < 1e-3,
+                "leg {l}: shank"
+            );
+            let left = l % 2 == 0;
+            assert_eq!(foot[2] < pose.trunk[2], left, "leg {l}: foot z {}", foot[2]);
+        }
+        let lowest = pose
+            .legs
+            .iter()
+            .map(|l| l[2][1])
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (lowest - r.foot_radius).abs() < 0.01,
+            "the lowest foot's centre at y = {lowest}, not one foot radius ({}) above the ground",
+            r.foot_radius
+        );
+        let side = pose.side_view();
+        let flat = pose.to_flat();
+        assert_eq!((side.len(), flat.len()), (27, 43));
+        assert_eq!(&side[..2], &flat[..2]);
+        for k in 0..12 {
+            assert_eq!(&side[3 + 2 * k..5 + 2 * k], &flat[7 + 3 * k..9 + 3 * k]);
+        }
+    }
+}

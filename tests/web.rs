@@ -197,7 +197,8 @@ fn simulator_matches_native_first_200_samples() {
     assert_eq!(csv, include_str!("fixtures/sim_flat_seed1_200.csv"));
 }
 
-/// The live API: one tick gives the 31 logged numbers; the pose 27, the feet on the ground.
+/// The live API: one tick gives the 31 logged numbers; the pose 27 (43 in 3D), the feet on
+/// the ground.
 #[wasm_bindgen_test]
 fn simulator_ticks_and_poses_for_the_page() {
     let mut sim = Simulation::new(5.0, 3).unwrap();
@@ -212,6 +213,13 @@ fn simulator_ticks_and_poses_for_the_page() {
         .map(|l| pose[3 + l * 6 + 5])
         .fold(f64::INFINITY, f64::min);
     assert!(lowest_foot.abs() < 0.03, "lowest foot at y = {lowest_foot}");
+    // The 3D pose is the same points with z, after the trunk's centre and rotation.
+    let pose3d = sim.pose3d().to_vec();
+    assert_eq!(pose3d.len(), 43);
+    for k in 0..12 {
+        assert_eq!(pose[3 + 2 * k..5 + 2 * k], pose3d[7 + 3 * k..9 + 3 * k]);
+    }
+    assert_eq!(sim.body().to_vec(), [0.30, 0.06, 0.175, 0.012]);
 }
 
 #[wasm_bindgen_test]

@@ -163,19 +163,34 @@ impl Sample {
     }
 }
 
-/// Poses for drawing a side view: trunk centre and, per leg, hip, knee and foot (x, y).
+/// Where the robot is, for drawing it: the trunk's centre and orientation and, per leg,
+/// the hip, knee and foot points, in the world frame (x forward, y up from the ground, z to
+/// the robot's right; the slope is in gravity, so the ground is y = 0).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Pose2d {
-    /// Trunk centre and pitch (x, y, pitch).
+pub struct Pose {
+    /// Trunk centre (x, y, z), metres.
     pub trunk: [f64; 3],
-    /// Per leg: hip, knee, foot points (x, y).
-    pub legs: [[[f64; 2]; 3]; 4],
+    /// Trunk orientation, a unit quaternion (x, y, z, w).
+    pub rotation: [f64; 4],
+    /// Trunk pitch (rad, nose up), the side view's angle.
+    pub pitch: f64,
+    /// Per leg (FL, FR, HL, HR): hip, knee, foot points (x, y, z), metres.
+    pub legs: [[[f64; 3]; 3]; 4],
 }
 
-impl Pose2d {
-    /// Flat: trunk x, y, pitch, then per leg hip, knee and foot (x, y) — 27 numbers.
+impl Pose {
+    /// The side view: trunk x, y, pitch, then per leg hip, knee and foot (x, y) — 27 numbers.
+    pub fn side_view(&self) -> Vec<f64> {
+        let mut v = vec![self.trunk[0], self.trunk[1], self.pitch];
+        v.extend(self.legs.iter().flatten().flat_map(|p| [p[0], p[1]]));
+        v
+    }
+
+    /// The 3D view: trunk centre (3), rotation (4), then per leg hip, knee and foot (x, y, z)
+    /// — 43 numbers.
     pub fn to_flat(&self) -> Vec<f64> {
         let mut v = self.trunk.to_vec();
+        v.extend(self.rotation);
         v.extend(self.legs.iter().flatten().flatten());
         v
     }
@@ -447,19 +462,21 @@ impl Simulator {
         (0..n).map(|_| self.sample()).collect()
     }
 
-    /// Side-view poses of trunk and legs (x forward, y up).
-    pub fn pose(&self) -> Pose2d {
+    /// The trunk's and legs' pose now.
+    pub fn pose(&self) -> Pose {
         let b = &self.world.bodies;
-        let t = b[self.robot.trunk].translation();
+        let trunk = self.trunk();
+        let t = trunk.translation();
+        let q = trunk.rotation();
         let [_, pitch] = self.attitude();
         let r = &self.params.robot;
-        let mut legs = [[[0.0; 2]; 3]; 4];
+        let mut legs = [[[0.0; 3]; 3]; 4];
         for (l, leg) in self.robot.legs.iter().enumerate() {
             let thigh = &b[leg.links[1]];
             let shank = &b[leg.links[2]];
             let pt = |body: &RigidBody, dy: f64| {
                 let p = body.position() * Vector::new(0.0, dy as f32, 0.0);
-                [f64::from(p.x), f64::from(p.y)]
+                [f64::from(p.x), f64::from(p.y), f64::from(p.z)]
             };
             legs[l] = [
                 pt(thigh, r.thigh_length / 2.0),
@@ -467,8 +484,10 @@ impl Simulator {
                 pt(shank, -r.shank_length / 2.0),
             ];
         }
-        Pose2d {
-            trunk: [f64::from(t.x), f64::from(t.y), pitch],
+        Pose {
+            trunk: [f64::from(t.x), f64::from(t.y), f64::from(t.z)],
+            rotation: [q.x, q.y, q.z, q.w].map(f64::from),
+            pitch,
             legs,
         }
     }

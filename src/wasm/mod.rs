@@ -648,7 +648,20 @@ impl Simulation {
 
     /// Side-view poses: trunk x, y, pitch, then per leg hip, knee, foot (x, y).
     pub fn pose(&self) -> Float64Array {
+        Float64Array::from(self.inner.pose().side_view().as_slice())
+    }
+
+    /// The 3D pose: trunk centre (x, y, z), rotation quaternion (x, y, z, w), then per leg
+    /// hip, knee, foot (x, y, z); x forward, y up from the ground, z to the right.
+    pub fn pose3d(&self) -> Float64Array {
         Float64Array::from(self.inner.pose().to_flat().as_slice())
+    }
+
+    /// The drawn body's sizes (m): trunk length, height, width, then the foot radius.
+    pub fn body(&self) -> Float64Array {
+        let r = &self.inner.params().robot;
+        let [l, h, w] = r.trunk_size;
+        Float64Array::from([l, h, w, r.foot_radius].as_slice())
     }
 
     /// Simulates `samples` samples and returns them as canonical CSV text.
