@@ -104,7 +104,11 @@ const rls_ms = time(() => b.rls());
 // The β lesson: one decomposition of the kept XᵀX, then each β a rescale (vs ridge_ms, a
 // fresh fit from the rows); 50 β values are one curve of the lesson.
 const beta_path_ms = time(() => b.betaPath());
-const beta_ms = time(() => b.betaPoint(1e-3));
+// One β takes less than the page's timer resolution (0.1 ms without cross-origin
+// isolation): time twenty and divide, or the minimum over runs reads 0.
+const beta_ms = time(() => {
+  for (let i = 0; i < 20; i++) b.betaPoint(1e-3);
+}) / 20;
 const beta50_ms = time(() => {
   for (let i = 0; i < 50; i++) b.betaPoint(10 ** (-8 + (12 * i) / 49));
 });
