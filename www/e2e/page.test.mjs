@@ -178,17 +178,81 @@ test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sens
   }
   const mae = err / n;
   assert.ok(mae < 3, `mean |ESN − physics| over the live frames = ${mae.toFixed(2)} N`);
+  // Drawn in 3D where the browser has WebGL: the ESN's blue arrows at the feet, no leg in
+  // the fault colour until a leg's sensors are off.
+  assert.equal(await page.getByTestId('live-stage').getAttribute('data-view'), '3d');
+  const before = await liveColours(page);
+  assert.ok(before.esn > 150, `${before.esn} pixels of the ESN's arrows`);
+  assert.equal(before.fault, 0, 'no leg drawn in the fault colour');
   await andRedraw(page, () => page.getByTestId('fault-FR').click());
   await page.waitForFunction(() => /FR ⚠ sensors read zero/.test(document.querySelector('[data-testid=live-table]')?.textContent ?? ''));
   const t1 = await liveT();
   await page.waitForFunction((t) => Number(document.body.dataset.liveT ?? 0) > t + 1, t1);
-  await page.locator('#live-canvas').scrollIntoViewIfNeeded();
+  const after = await liveColours(page);
+  assert.ok(after.fault > 150, `${after.fault} pixels of FR in the fault colour`);
+  assert.match(await page.locator('#live-legend').textContent(), /uphill \+5° \(dashed: level\).*FR: sensors off/);
+  await page.locator('#live-stage').scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(shots, 'live.png') });
   await page.getByTestId('live-button').click();
   assert.equal(await page.locator('#live-status').textContent(), 'Stopped.');
+  // Stopped, a drag turns the camera (the picture changes), and the side view redraws the
+  // last frame.
+  const frames = Number(await page.getByTestId('live-3d').getAttribute('data-frames'));
+  const still = await page.getByTestId('live-3d-canvas').screenshot();
+  const box = await page.getByTestId('live-3d-canvas').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 150, box.y + box.height / 2 - 40, { steps: 8 });
+  await page.mouse.up();
+  assert.notDeepEqual(await page.getByTestId('live-3d-canvas').screenshot(), still, 'dragging turned the view');
+  assert.equal(Number(await page.getByTestId('live-3d').getAttribute('data-frames')), frames, 'no frame drawn while stopped');
+  await page.getByTestId('live-view').selectOption('side');
+  assert.equal(await page.getByTestId('live-stage').getAttribute('data-view'), 'side');
+  assert.equal(await page.getByTestId('live-canvas').isVisible(), true);
+  assert.equal(await page.getByTestId('live-3d').isVisible(), false);
   assert.deepEqual(errors, []);
-  console.log(`# live: mean |ESN − physics| ${mae.toFixed(2)} N at t = ${t1} s`);
+  console.log(`# live: mean |ESN − physics| ${mae.toFixed(2)} N at t = ${t1} s; 3D: ${before.esn} ESN-arrow pixels, ${after.fault} fault-leg pixels`);
   await page.close();
+});
+
+/** Pixels of the 3D view in the ESN arrows' blue and in the fault colour (lit, so a hue range). */
+function liveColours(page) {
+  return page.evaluate(() => {
+    const src = document.querySelector('[data-testid=live-3d-canvas]');
+    const c = document.createElement('canvas');
+    [c.width, c.height] = [src.width, src.height];
+    const ctx = c.getContext('2d');
+    ctx.drawImage(src, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let esn = 0;
+    let fault = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+      if (r < 40 && g > 80 && g < 140 && b > 140) esn++;
+      if (r > 120 && g > 0.3 * r && g < 0.6 * r && b < 0.15 * r) fault++;
+    }
+    return { esn, fault };
+  });
+}
+
+test('without WebGL the live robot walks in the side view, and the 3D option says why', async () => {
+  const flat = await launch(['--disable-3d-apis']);
+  try {
+    const { page, errors } = await open(flat, server.url);
+    const option = page.getByTestId('live-view').locator('option[value="3d"]');
+    assert.equal(await option.isDisabled(), true);
+    assert.match(await option.textContent(), /unavailable: this browser has no WebGL 2/);
+    assert.equal(await page.getByTestId('live-view').inputValue(), 'side');
+    await train(page);
+    await page.getByTestId('live-button').click();
+    await page.waitForFunction(() => Number(document.body.dataset.liveT ?? 0) >= 1, null, { timeout: 60000 });
+    assert.equal(await page.getByTestId('live-stage').getAttribute('data-view'), 'side');
+    assert.equal(await page.getByTestId('live-canvas').isVisible(), true);
+    await page.getByTestId('live-button').click();
+    assert.deepEqual(errors, []);
+  } finally {
+    await flat.close();
+  }
 });
 
 /** The lines of the shipped flat log, its header first. */

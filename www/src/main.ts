@@ -37,7 +37,7 @@ import { COLORS } from './plots/palette';
 import { GrfPlots, type Span } from './plots/grf';
 import { TerrainPlot } from './plots/terrain';
 import { drawEigenvalues, drawStates, stateAt, type StatesView } from './plots/teach';
-import { drawRobot, drawRobotPlaceholder } from './plots/robot';
+import { LiveView } from './plots/live-view';
 import { Learn, lessonOf } from './learn';
 import { renderConfusion } from './confusion';
 
@@ -704,6 +704,13 @@ function togglePlay(): void {
 // ---------- live robot ----------
 
 const liveState = { running: false, seed: 1 };
+const liveView = new LiveView({
+  stage: $('live-stage'),
+  host3d: $('live-3d'),
+  canvas: $('live-canvas') as HTMLCanvasElement,
+  legend: $('live-legend'),
+  select: $('live-view') as HTMLSelectElement,
+});
 
 /** [model input, what it reads] for every broken sensor under the current toggles. */
 function brokenInputs(): [number, FaultKindName][] {
@@ -761,7 +768,7 @@ async function liveLoop(): Promise<void> {
     const frame = await run('Live robot', () => send({ kind: 'liveTick', samples, faults: brokenInputs() }));
     if (!frame || !liveState.running) break;
     const broken = new Set<string>(LEGS.filter((l) => toggles[l]));
-    drawRobot($('live-canvas') as HTMLCanvasElement, frame, legTargets(frame.targetNames, channelOf), broken);
+    await liveView.draw(frame, legTargets(frame.targetNames, channelOf), broken);
     renderLiveTable(frame);
     document.body.dataset.liveT = frame.t.toFixed(2);
     await new Promise((r) => setTimeout(r, Math.max(0, 50 - (performance.now() - t0))));
@@ -785,7 +792,7 @@ async function toggleLive(): Promise<void> {
   const slope = Number(($('live-terrain') as HTMLSelectElement).value);
   $('live-status').textContent = 'Standing up…';
   const ok = await run('Live robot', async () => {
-    await send({ kind: 'liveStart', slope, seed: liveState.seed++ });
+    liveView.start(await send({ kind: 'liveStart', slope, seed: liveState.seed++ }));
     return true;
   });
   if (!ok) {
@@ -1050,7 +1057,7 @@ function exportPng(): void {
 
 async function start(): Promise<void> {
   buildParams();
-  drawRobotPlaceholder($('live-canvas') as HTMLCanvasElement, 'Train a model, then press Walk: the robot walks here and the ESN estimates its GRFs.');
+  liveView.placeholder('Train a model, then press Walk: the robot walks here and the ESN estimates its GRFs.');
   const init = await run('Starting', () => client.init());
   if (!init) return;
   snap = init.snapshot;

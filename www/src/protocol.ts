@@ -450,7 +450,7 @@ export interface Replies {
   teach: TeachData;
   exportModel: string;
   importModel: undefined;
-  liveStart: undefined;
+  liveStart: RobotBody;
   liveTick: LiveFrame;
   liveStop: undefined;
   lessonUpdate: UpdateData;
@@ -470,6 +470,13 @@ export type RequestOf<K extends Kind> = { kind: K } & Requests[K];
 /** Sends a request of kind K and resolves with its reply's value. */
 export type Send = <K extends Kind>(r: RequestOf<K>) => Promise<Replies[K]>;
 
+/** The simulated robot's drawn sizes (m), for the 3D view. */
+export interface RobotBody {
+  /** Trunk box length (x), height (y) and width (z). */
+  trunk: [number, number, number];
+  footRadius: number;
+}
+
 /** The live robot after a tick: the last simulated sample and the model's estimate. */
 export interface LiveFrame {
   /** Simulated time (s). */
@@ -478,6 +485,11 @@ export interface LiveFrame {
   slope: number;
   /** Trunk x, y, pitch, then per leg (FL, FR, HL, HR) hip, knee, foot (x, y), in metres. */
   pose: Float64Array;
+  /**
+   * The same in 3D: trunk centre (x, y, z), rotation quaternion (x, y, z, w), then per leg
+   * hip, knee, foot (x, y, z); x forward, y up from the ground, z to the robot's right.
+   */
+  pose3d: Float64Array;
   /** The model's target names. */
   targetNames: string[];
   /** Each target's simulated value (NaN if the simulator has no such column). */

@@ -29,6 +29,7 @@ import type {
   Response,
   RidgeReadout,
   RlsReadout,
+  RobotBody,
   Snapshot,
   TeachData,
   TrainConfig,
@@ -50,7 +51,7 @@ let lastSnapshot: Snapshot | null = null;
 /** The live robot: the simulator and where the model's targets are in its rows. */
 let live: { sim: Simulation; slope: number; targetCols: number[]; targetNames: string[] } | null = null;
 
-function liveStart(s: Session, slope: number, seed: number): void {
+function liveStart(s: Session, slope: number, seed: number): RobotBody {
   liveStop();
   const columns = Simulation.tickColumns() as string[];
   const sim = new Simulation(slope, BigInt(seed));
@@ -62,6 +63,8 @@ function liveStart(s: Session, slope: number, seed: number): void {
   }
   const targetNames = s.targetNames() as string[];
   live = { sim, slope, targetNames, targetCols: targetNames.map((n) => columns.indexOf(n)) };
+  const [length = 0, height = 0, width = 0, footRadius = 0] = sim.body();
+  return { trunk: [length, height, width], footRadius };
 }
 
 function liveStop(): void {
@@ -78,7 +81,7 @@ function liveTick(s: Session, samples: number, faults: [number, FaultKindName][]
     estimate = s.liveStep(row, faults);
   }
   const actual = Float64Array.from(live.targetCols, (c) => (c >= 0 ? (row[c] ?? NaN) : NaN));
-  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), targetNames: live.targetNames, actual, estimate };
+  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), pose3d: live.sim.pose3d(), targetNames: live.targetNames, actual, estimate };
 }
 
 function post(msg: Response, transfer: Transferable[] = []): void {
@@ -375,7 +378,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         s.importModel(r.name, r.text);
         break;
       case 'liveStart':
-        liveStart(s, r.slope, r.seed);
+        value = reply(r.kind, liveStart(s, r.slope, r.seed));
         break;
       case 'liveTick':
         value = reply(r.kind, liveTick(s, r.samples, r.faults));

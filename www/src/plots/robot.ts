@@ -1,6 +1,6 @@
 /**
  * Side view of the live simulated robot: ground, trunk, legs, and at each foot two arrows
- * normal to the ground: the simulated GRF (black) and the ESN's estimate (blue). Drawing
+ * normal to the ground: the simulated GRF (grey, as in the plots) and the ESN's estimate (blue). Drawing
  * only: the frame comes from the worker.
  */
 import { fitCanvas } from './canvas';
@@ -79,19 +79,24 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
     if (k < 0) return;
     const [fx, fy] = at(f.pose[3 + 6 * l + 4] ?? 0, f.pose[3 + 6 * l + 5] ?? 0);
     const off = l % 2 === 1 ? 5 : -5;
-    arrow(fx + off - 3, fy, f.actual[k] ?? NaN, k0.text);
+    arrow(fx + off - 3, fy, f.actual[k] ?? NaN, COLORS.actual);
     arrow(fx + off + 3, fy, f.estimate[k] ?? NaN, COLORS.predicted);
   });
   ctx.fillStyle = k0.text;
   ctx.font = '13px sans-serif';
-  const terrain = f.slope === 0 ? 'flat' : f.slope > 0 ? `uphill +${f.slope}°` : `downhill ${f.slope}°`;
+  const terrain = terrainText(f.slope);
   ctx.fillText(`t = ${f.t.toFixed(1)} s · ${terrain} · arrows: GRF normal to the ground, 1 N = ${PX_PER_N} px`, 8, 18);
-  ctx.fillStyle = k0.text;
+  ctx.fillStyle = COLORS.actual;
   ctx.fillText('■ physics', 8, h - 12);
   ctx.fillStyle = COLORS.predicted;
   ctx.fillText('■ ESN estimate', 90, h - 12);
   ctx.fillStyle = k0.axis;
   ctx.fillText('solid: left legs · dashed: right legs', 210, h - 12);
+}
+
+/** The terrain of a slope in words. */
+export function terrainText(slope: number): string {
+  return slope === 0 ? 'flat' : slope > 0 ? `uphill +${slope}°` : `downhill ${slope}°`;
 }
 
 /** What the canvas shows before the robot walks: a ground line and a hint. */
