@@ -355,6 +355,13 @@ impl WasmSession {
         to_js(&self.inner.tune_data(&grid).map_err(js_err)?)
     }
 
+    /// How many trials `grid` (`Grid`) holds: its cells times its seeds.
+    #[wasm_bindgen(js_name = trialCount)]
+    pub fn trial_count(grid: JsValue) -> Result<usize, JsError> {
+        let grid: crate::experiments::tune::Grid = from_js(grid, "grid")?;
+        Ok(grid.trial_count())
+    }
+
     /// The heat map's cells of `grid` (`Grid`) from the trial scores so far
     /// (`TrialScore[]`): the mean over seeds, NaN where none has come.
     #[wasm_bindgen(js_name = sweepCells)]

@@ -414,7 +414,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       case 'tuneData': {
         const data = s.tuneData(r.grid) as { grid: Grid };
         const g = data.grid;
-        value = reply(r.kind, { data, grid: g, trials: g.spectral_radius.length * g.leak_rate.length * g.units.length * g.seeds });
+        value = reply(r.kind, { data, grid: g, trials: Session.trialCount(g) });
         snap = lastSnapshot;
         break;
       }
