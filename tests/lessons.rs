@@ -5,6 +5,7 @@ mod common;
 
 use std::io::Read;
 
+use echoleg::esn::probe::mean_step_change;
 use echoleg::experiments::Method;
 use echoleg::experiments::session::{Role, Session};
 
@@ -127,6 +128,24 @@ fn memory_capacity_grows_with_the_leak_rate_and_stays_below_the_units() {
         "{} vs {}",
         wild.total,
         table1.total
+    );
+}
+
+#[test]
+fn the_leak_rate_sets_how_fast_the_units_follow_the_torques() {
+    // Lesson 1's slider: at the model's leak rate the traces are the model's states; at 1
+    // the units follow each torque step at once, at 0.1 they move several times less.
+    let s = default_session();
+    let (from, count) = (100, 120);
+    let own = s.states_at_leak("flat.csv", 0.3, from, count).unwrap();
+    assert_eq!(own, s.states("flat.csv", from, count).unwrap());
+    let at = |a| mean_step_change(&s.states_at_leak("flat.csv", a, from, count).unwrap(), 100);
+    let (slow, table1, fast) = (at(0.1), at(0.3), at(1.0));
+    println!("mean |Δx| a step: leak 0.1 {slow:.4}, 0.3 {table1:.4}, 1 {fast:.4}");
+    assert!(slow < table1 && table1 < fast, "{slow} {table1} {fast}");
+    assert!(
+        fast > 3.0 * slow,
+        "leak 1 moves {fast}, leak 0.1 {slow} a step"
     );
 }
 

@@ -1,6 +1,7 @@
 //! What a reservoir does with its inputs, measured: the echo state property (two copies
 //! started from different states and driven alike), the response to one impulse, and the
-//! memory capacity (how well a linear readout recalls the input k steps back).
+//! memory capacity (how well a linear readout recalls the input k steps back), and how fast
+//! the states move.
 //!
 //! These are the lessons' figures; each takes a reservoir and inputs and returns numbers.
 
@@ -46,6 +47,21 @@ pub fn echo_distance(reservoir: &Reservoir, inputs: &[f64], start: &[f32]) -> Re
         out.push(distance(&xa[t * n..(t + 1) * n], x))
     })?;
     Ok(out)
+}
+
+/// How fast states move: the mean |x(n) − x(n − 1)| over the units and the rows of
+/// `states` (T × `units`, row-major); 0 with fewer than two rows.
+pub fn mean_step_change(states: &[f64], units: usize) -> f64 {
+    let t = states.len() / units.max(1);
+    if t < 2 {
+        return 0.0;
+    }
+    let total: f64 = states
+        .chunks_exact(units)
+        .zip(states.chunks_exact(units).skip(1))
+        .map(|(a, b)| a.iter().zip(b).map(|(x, y)| (y - x).abs()).sum::<f64>())
+        .sum();
+    total / ((t - 1) * units) as f64
 }
 
 /// How far one impulse moves the states: ‖x′(t) − x(t)‖₂ for t ≥ `at`, where x′ is driven
@@ -277,6 +293,15 @@ pub fn rhythm_view(states: &[f32], units: usize, sample_rate: f64) -> RhythmView
 mod tests {
     use super::*;
     use crate::esn::ReservoirParams;
+
+    #[test]
+    fn the_mean_step_change_of_a_ramp_is_its_slope() {
+        // Two units, three rows: unit 0 climbs 0.1 a step, unit 1 falls 0.3.
+        let x = [0.0, 1.0, 0.1, 0.7, 0.2, 0.4];
+        assert!((mean_step_change(&x, 2) - 0.2).abs() < 1e-12);
+        assert_eq!(mean_step_change(&x[..2], 2), 0.0);
+        assert_eq!(mean_step_change(&[], 0), 0.0);
+    }
 
     fn reservoir(spectral_radius: f64, leak_rate: f64, inputs: usize) -> Reservoir {
         let p = ReservoirParams {

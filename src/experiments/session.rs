@@ -885,6 +885,26 @@ impl Session {
         Ok(states.iter().map(|&v| f64::from(v)).collect())
     }
 
+    /// Lesson 1's traces: the states a reservoir like the model's but with `leak_rate`
+    /// takes over file `name` from its start, rows `from .. from + count`, T × units
+    /// row-major (see [`probe::mean_step_change`] for how fast they move). At the model's
+    /// leak rate these are the model's states.
+    pub fn states_at_leak(
+        &self,
+        name: &str,
+        leak_rate: f64,
+        from: usize,
+        count: usize,
+    ) -> Result<Vec<f64>> {
+        let sensor = self.sensor()?;
+        let mut r = lessons::like(sensor, sensor.reservoir.params().spectral_radius, leak_rate)?;
+        let states = r.harvest(self.inputs_of(name, from.saturating_add(count))?)?;
+        Ok(rows(&states, r.units(), from, count)
+            .iter()
+            .map(|&v| f64::from(v))
+            .collect())
+    }
+
     /// A file's states, rows `from .. from + count`, as the teaching heatmap draws them
     /// ([`probe::rhythm_view`]: deviations from each unit's mean, units by gait phase).
     pub fn rhythm_view(&self, name: &str, from: usize, count: usize) -> Result<probe::RhythmView> {

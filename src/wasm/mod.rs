@@ -247,6 +247,29 @@ impl WasmSession {
         Ok(Float64Array::from(v.as_slice()))
     }
 
+    /// The mean |x(n) − x(n − 1)| of `states` (T × `units`, row-major): how fast they move.
+    #[wasm_bindgen(js_name = meanStepChange)]
+    pub fn mean_step_change(states: &[f64], units: usize) -> f64 {
+        crate::esn::probe::mean_step_change(states, units)
+    }
+
+    /// Lesson 1: the states of a reservoir like the model's at `leak_rate` over a file,
+    /// rows `from .. from + count`, row-major.
+    #[wasm_bindgen(js_name = statesAtLeak)]
+    pub fn states_at_leak(
+        &self,
+        file: &str,
+        leak_rate: f64,
+        from: usize,
+        count: usize,
+    ) -> Result<Float64Array, JsError> {
+        let v = self
+            .inner
+            .states_at_leak(file, leak_rate, from, count)
+            .map_err(js_err)?;
+        Ok(Float64Array::from(v.as_slice()))
+    }
+
     /// A file's states as the teaching heatmap draws them (`RhythmView`: `order`,
     /// `deviation`, `scale`).
     #[wasm_bindgen(js_name = rhythmView)]

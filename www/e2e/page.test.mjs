@@ -781,8 +781,14 @@ test('the lessons open from a link and their figures show what their text says',
     await page.waitForSelector('[data-testid=lesson-terrain][data-state=ready]', { timeout: 60000 });
     assert.match(await page.locator('#lesson-confusion caption').textContent(), /Accuracy \d+\.\d % over \d+ windows/);
     await page.screenshot({ path: join(shots, `lesson-terrain-${viewport.width}.png`), fullPage: true });
+    // The update equation: the leak slider redraws the traces; at 1 they move several
+    // times more a sample than at 0.1.
     await page.locator('#lesson-nav a[href="#lesson=update"]').click();
     await page.waitForSelector('#update-inputs[data-state=ready]');
+    const slow = await lessonFigure(page, 'lesson-update', 'data-step-change', () => page.getByTestId('update-leak').fill('0.1'));
+    const quick = await lessonFigure(page, 'lesson-update', 'data-step-change', () => page.getByTestId('update-leak').fill('1'));
+    assert.ok(quick > 3 * slow, `mean |Δx| a sample: ${slow} at leak 0.1, ${quick} at 1`);
+    assert.match(await page.locator('#update-speed').textContent(), /at a = 1\.00, a unit moves 0\.\d{4} a sample/);
     await page.screenshot({ path: join(shots, `lesson-update-${viewport.width}.png`), fullPage: true });
     const width = await page.evaluate(() => document.documentElement.scrollWidth);
     assert.ok(width <= viewport.width, `${viewport.width} px: the lesson is ${width} px wide`);

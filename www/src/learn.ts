@@ -110,6 +110,7 @@ export class Learn {
   private pendingParams: Record<string, string> = {};
   /** The lesson controls a link carries: id in the page → key in the link. */
   private static readonly SHARED: Record<string, string> = {
+    'update-leak': 'update_leak',
     'esp-sr': 'esp_sr',
     'esp-leak': 'esp_leak',
     'memory-sr': 'memory_sr',
@@ -185,6 +186,8 @@ export class Learn {
     el<HTMLSelectElement>('fault-leg').onchange = () => void this.drawFaults();
     el<HTMLSelectElement>('fault-file').onchange = () => void this.drawFaults();
     el<HTMLSelectElement>('terrain-file').onchange = () => void this.drawTerrain();
+    slider('update-leak').addEventListener('input', () => void this.drawUpdate());
+    el<HTMLButtonElement>('update-model').onclick = () => this.resetSliders('update', 'model');
     for (const id of ['esp-sr', 'esp-leak']) slider(id).addEventListener('input', () => void this.drawEcho());
     for (const id of ['memory-sr', 'memory-leak']) slider(id).addEventListener('input', () => void this.drawMemory());
     slider('beta-slider').addEventListener('input', () => void this.drawWeights());
@@ -259,6 +262,7 @@ export class Learn {
     if (r && key !== this.modelKey) {
       // Each lesson's sliders start at the model's values; a shared link's then apply.
       this.modelKey = key;
+      this.resetSliders('update');
       this.resetSliders('esp');
       this.resetSliders('memory');
       for (const id of Object.keys(Learn.SHARED)) {
@@ -277,13 +281,13 @@ export class Learn {
     else if (this.open === 'terrain') await this.drawTerrain();
   }
 
-  /** Sets a lesson's ρ and leak sliders to the model's values or Table 1's. */
-  private resetSliders(which: 'esp' | 'memory', to: 'model' | 'table1' = 'model'): void {
+  /** Sets a lesson's sliders (ρ and leak; lesson 1 has leak only) to the model's values or Table 1's. */
+  private resetSliders(which: 'update' | 'esp' | 'memory', to: 'model' | 'table1' = 'model'): void {
     const r = to === 'table1' ? this.ctx.table1.reservoir : this.ctx.snapshot()?.config.reservoir;
     if (!r) return;
-    slider(`${which}-sr`).value = String(r.spectral_radius);
+    if (which !== 'update') slider(`${which}-sr`).value = String(r.spectral_radius);
     slider(`${which}-leak`).value = String(r.leak_rate);
-    if (this.open === which) void (which === 'esp' ? this.drawEcho() : this.drawMemory());
+    if (this.open === which) void (which === 'update' ? this.drawUpdate() : which === 'esp' ? this.drawEcho() : this.drawMemory());
   }
 
   private readonly drawUpdate = latest(async () => {
@@ -292,12 +296,16 @@ export class Learn {
     if (!file || !snap) return;
     const n = snap.config.reservoir.units;
     const units = [...new Set(EIGHT.map((_, i) => Math.round((i * (n - 1)) / (EIGHT.length - 1))))];
-    const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonUpdate', file, count: 120, units }));
+    const leakRate = Number(slider('update-leak').value);
+    el('update-leak-out').textContent = leakRate.toFixed(2);
+    const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonUpdate', file, count: 120, units, leakRate }));
     if (!d) return;
     // The first leg's two torques: all eight at once hide the rhythm in their tangle.
     this.updateInputs.set(d.time, d.inputs.slice(0, 2), null, d.inputNames.slice(0, 2));
     this.updateUnits.set(d.time, d.traces, null, d.units.map((u) => `unit ${u}`));
     el('update-legend').textContent = `The reservoir reads all ${d.inputNames.length} inputs (${d.inputNames.join(', ')}); the top plot shows the first two.`;
+    el('update-speed').textContent = `now, at a = ${leakRate.toFixed(2)}, a unit moves ${d.stepChange.toFixed(4)} a sample on average (all ${n} units, these 6 s).`;
+    el('update-inputs').dataset.stepChange = String(d.stepChange);
     el('update-inputs').dataset.state = 'ready';
   });
 

@@ -264,6 +264,8 @@ export interface UpdateData {
   units: number[];
   /** Each shown unit's state over `time`. */
   traces: Float64Array[];
+  /** The mean |x(n) − x(n − 1)| over all units and `time`: how fast the states move. */
+  stepChange: number;
 }
 
 /** The echo state property lesson: two copies' distance at each step. */
@@ -419,7 +421,8 @@ export interface Requests {
   /** `faults`: [model input, what it reads] for every broken sensor. */
   liveTick: { samples: number; faults: [number, FaultKindName][] };
   liveStop: {};
-  lessonUpdate: { file: string; count: number; units: number[] };
+  /** `leakRate`: the lesson's slider; the model's other parameters and draws. */
+  lessonUpdate: { file: string; count: number; units: number[]; leakRate: number };
   lessonEcho: { file: string; spectralRadius: number; leakRate: number; seed: number };
   lessonMemory: { file: string; spectralRadius: number; leakRate: number; channel: number };
   betaCurve: { betas: number[] };

@@ -194,12 +194,12 @@ function seconds(n: number, from: number, rate: number): Float64Array {
   return Float64Array.from({ length: n }, (_, i) => (from + i) / rate);
 }
 
-function lessonUpdate(s: Session, file: string, count: number, units: number[]): UpdateData {
+function lessonUpdate(s: Session, file: string, count: number, units: number[], leakRate: number): UpdateData {
   const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
   const from = config.reservoir.washout;
   const inputNames = s.inputNames() as string[];
   const x = s.inputs(file, from, count);
-  const states = s.states(file, from, count);
+  const states = s.statesAtLeak(file, leakRate, from, count);
   const n = config.reservoir.units;
   const t = Math.floor(states.length / n);
   return {
@@ -208,6 +208,7 @@ function lessonUpdate(s: Session, file: string, count: number, units: number[]):
     inputs: inputNames.map((_, c) => column(x, inputNames.length, c)),
     units,
     traces: units.map((u) => column(states, n, u)),
+    stepChange: Session.meanStepChange(states, n),
   };
 }
 
@@ -388,7 +389,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         liveStop();
         break;
       case 'lessonUpdate':
-        value = reply(r.kind, lessonUpdate(s, r.file, r.count, r.units));
+        value = reply(r.kind, lessonUpdate(s, r.file, r.count, r.units, r.leakRate));
         snap = lastSnapshot; // a lesson's figure changes nothing in the session
         break;
       case 'lessonEcho':
