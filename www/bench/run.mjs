@@ -117,6 +117,11 @@ if (!wasm.ridge_two_same_bits) throw new Error('the two-worker ridge fit differs
 console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.toFixed(1)} ms (wasm/native ${r(wasm.rls_ms, native.rls_ms)}×)`);
 if (strict) {
   console.log(`strict build (no relaxed SIMD), same browser: harvest ${strict.harvest_ms.toFixed(1)} ms, ridge ${strict.ridge_ms.toFixed(1)} ms (strict/relaxed ${r(strict.ridge_ms, wasm.ridge_ms)}×), rls ${strict.rls_ms.toFixed(1)} ms`);
+  // The builds differ only in ridge's XᵀX (RLS and the harvest are the same code in both),
+  // so ridge decides which one the page should load; within 5 % is a tie at one round.
+  const ratio = strict.ridge_ms / wasm.ridge_ms;
+  const verdict = ratio >= 1.05 ? 'relaxed is faster here: the page loads the right build' : ratio <= 0.95 ? '⚠ strict is faster here: the page loads the slower build' : 'a tie within 5 %';
+  console.log(`build choice: the page loads ${wasm.module}; ridge strict/relaxed ${ratio.toFixed(2)}× over ${rounds} round(s): ${verdict}`);
 }
 if (peer) {
   console.log(`vs ${peerFrom}: harvest ${peer.harvest_ms.toFixed(1)} ms, ridge ${peer.ridge_ms.toFixed(1)} ms, rls ${peer.rls_ms.toFixed(1)} ms; peer/wasm: harvest ${r(peer.harvest_ms, wasm.harvest_ms)}×, ridge ${r(peer.ridge_ms, wasm.ridge_ms)}×, rls ${r(peer.rls_ms, wasm.rls_ms)}×`);
