@@ -242,7 +242,25 @@ fn beta_trims_unneeded_weight_before_it_costs_error_on_the_page_model() {
     };
     let (small, trimmed) = (norm(1e-8, &mut s), norm(1e-2, &mut s));
     assert!(trimmed < 0.75 * small, "|W| {small} → {trimmed}");
+    // The bars' one scale is the largest weight at the slider's least β, and no β of the
+    // slider draws a bar past it.
+    let largest = |b: f64, s: &mut Session| {
+        s.beta_weights(b)
+            .unwrap()
+            .iter()
+            .fold(0.0f64, |a, w| a.max(w.abs()))
+    };
+    let scale = s.beta_weight_scale().unwrap();
+    assert_eq!(scale, largest(1e-8, &mut s));
+    for b in [1e-6, 1e-2, 1.0, 1e4] {
+        assert!(
+            largest(b, &mut s) <= scale,
+            "β {b:e}: a weight of {} past the scale {scale}",
+            largest(b, &mut s)
+        );
+    }
 }
+
 #[test]
 fn the_sweep_on_the_page_model_says_what_the_lesson_says() {
     // Lesson 5 on the page's default model (validated: leak and direct inputs chosen), the

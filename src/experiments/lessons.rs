@@ -57,6 +57,7 @@ pub struct BetaCurve {
 pub struct BetaPath {
     path: RidgePath,
     test: ErrorSums,
+    largest: f64,
 }
 
 impl BetaPath {
@@ -83,10 +84,25 @@ impl BetaPath {
                 "no scored rows to test the readout on: mark a file as test data or keep a held-out tail".into(),
             ));
         }
+        let path = RidgePath::new(sum(train)?, sensor.config.readout.bias)?;
+        let least = 10f64.powf(LessonSizes::DEFAULT.log10_beta.0);
+        let largest = path
+            .solve(least)?
+            .weights
+            .iter()
+            .filter(|w| w.is_finite())
+            .fold(0.0f64, |a, w| a.max(w.abs()));
         Ok(Self {
-            path: RidgePath::new(sum(train)?, sensor.config.readout.bias)?,
+            path,
             test,
+            largest,
         })
+    }
+
+    /// The largest |weight| at the slider's least β: one scale for the bars at every β, so
+    /// that they visibly shrink as β grows.
+    pub fn largest_weight(&self) -> f64 {
+        self.largest
     }
 
     /// The readout at β.

@@ -965,6 +965,11 @@ impl Session {
         Ok(self.beta_path()?.weights(beta)?.weights)
     }
 
+    /// The largest |weight| of the β lesson's readout over the slider's range (at its least β).
+    pub fn beta_weight_scale(&mut self) -> Result<f64> {
+        Ok(self.beta_path()?.largest_weight())
+    }
+
     /// The distance between two copies of a reservoir like the model's (with
     /// `spectral_radius` and `leak_rate`), one from state 0 and one from a random state
     /// drawn from `seed`, both driven by the first `steps` normalised inputs of file `name`.

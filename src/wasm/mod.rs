@@ -304,6 +304,12 @@ impl WasmSession {
         Ok(Float64Array::from(v.as_slice()))
     }
 
+    /// The largest |weight| of the β lesson's readout over the slider's range: the bars' scale.
+    #[wasm_bindgen(js_name = betaWeightScale)]
+    pub fn beta_weight_scale(&mut self) -> Result<f64, JsError> {
+        self.inner.beta_weight_scale().map_err(js_err)
+    }
+
     /// The distance between two copies of a reservoir like the model's at each step.
     #[wasm_bindgen(js_name = echoDistance)]
     pub fn echo_distance(

@@ -245,11 +245,10 @@ function betaWeights(s: Session, beta: number): BetaWeightsData {
   const w = s.betaWeights(beta);
   const f = Math.floor(w.length / Math.max(1, targetNames.length));
   const { config } = s.config() as { config: TrainConfig };
-  // One scale for every β: that of the largest weights, at the slider's least β, so that the
-  // bars visibly shrink as β grows.
-  let top = 0;
-  for (const v of s.betaWeights(10 ** lessonSizes().log10_beta[0])) if (Number.isFinite(v)) top = Math.max(top, Math.abs(v));
-  top = top > 0 ? top * 1.05 : 1;
+  // One scale for every β (the core's: the largest weight at the slider's least β), so the
+  // bars visibly shrink as β grows; 5 % of room.
+  const largest = s.betaWeightScale();
+  const top = largest > 0 ? largest * 1.05 : 1;
   return {
     beta,
     feature: Float64Array.from({ length: f }, (_, i) => i),
