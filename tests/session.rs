@@ -117,6 +117,57 @@ fn live_steps_follow_the_trained_model_and_need_a_start() {
 }
 
 #[test]
+fn live_baselines_estimate_what_their_batch_runs_do_on_the_same_rows() {
+    // Run over a whole file live, each baseline gives at every row what the same baseline
+    // gives over the file in one batch (the page's plots), from the same inputs.
+    use echoleg::experiments::baselines::BaselineKind;
+    let mut s = trained();
+    let columns = ["t", "FL_knee_tau", "FR_knee_tau"].map(String::from);
+    s.live_start(&columns).unwrap();
+    assert!(
+        s.live_baselines()
+            .unwrap()
+            .iter()
+            .all(|(_, v)| v.is_empty()),
+        "nothing before the first step"
+    );
+    let text = log(800, 1.0);
+    let kinds = [
+        BaselineKind::Fir,
+        BaselineKind::Linear,
+        BaselineKind::StaticKnee,
+    ];
+    let batch: Vec<Vec<Vec<f64>>> = kinds
+        .iter()
+        .map(|&k| {
+            (0..2)
+                .map(|t| s.baseline_series("other.csv", t, k).unwrap())
+                .collect()
+        })
+        .collect();
+    for (i, line) in text.lines().skip(1).enumerate() {
+        let v: Vec<f64> = line
+            .split(',')
+            .take(3)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        s.live_step(&v, &[]).unwrap();
+        let live = s.live_baselines().unwrap();
+        assert_eq!(live.iter().map(|(k, _)| *k).collect::<Vec<_>>(), kinds);
+        for ((_, est), want) in live.iter().zip(&batch) {
+            for t in 0..2 {
+                assert!(
+                    (est[t] - want[t][i]).abs() < 1e-9,
+                    "row {i} target {t}: {} live, {} batch",
+                    est[t],
+                    want[t][i]
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn a_file_summary_says_whether_the_mapping_fits_it() {
     let mut s = Session::new();
     let walk = s.load("walk.csv", log(300, 0.0).as_bytes()).unwrap();

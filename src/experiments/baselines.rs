@@ -300,6 +300,62 @@ impl Baseline {
     }
 }
 
+/// A baseline run one sample at a time on the normalised (faulted) inputs a live ESN reads,
+/// as [`Baseline::predict`] runs a whole log: it keeps the last `window` input rows, which
+/// read 0 before the first sample as before a run's start.
+#[derive(Debug, Clone)]
+pub struct LiveBaseline {
+    baseline: Baseline,
+    /// The last `window` input rows, newest first (window × inputs).
+    recent: Vec<f64>,
+    /// One group's lagged features (a buffer kept between steps).
+    x: Vec<f64>,
+}
+
+impl LiveBaseline {
+    /// Starts `baseline` with no samples seen.
+    pub fn new(baseline: Baseline) -> Self {
+        let recent = vec![0.0; baseline.window * baseline.inputs];
+        Self {
+            baseline,
+            recent,
+            x: Vec::new(),
+        }
+    }
+
+    /// Which baseline.
+    pub fn kind(&self) -> BaselineKind {
+        self.baseline.kind
+    }
+
+    /// One sample: `u` holds the normalised inputs; returns every target, normalised.
+    pub fn step(&mut self, u: &[f64]) -> Result<Vec<f64>> {
+        let b = &self.baseline;
+        let n = b.inputs;
+        if u.len() != n {
+            return Err(Error::Shape(format!(
+                "{} baseline: a live row of {} inputs for {n}",
+                b.kind.name(),
+                u.len()
+            )));
+        }
+        self.recent.copy_within(..(b.window - 1) * n, n);
+        self.recent[..n].copy_from_slice(u);
+        let mut out = vec![0.0; b.outputs];
+        for g in &b.groups {
+            self.x.clear();
+            for lag in 0..b.window {
+                let row = &self.recent[lag * n..(lag + 1) * n];
+                self.x.extend(g.cols.iter().map(|&c| row[c]));
+            }
+            for (&k, v) in g.targets.iter().zip(g.map.predict(&self.x)?) {
+                out[k] = v;
+            }
+        }
+        Ok(out)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -373,6 +429,30 @@ mod tests {
             lagged(&r, 2, &[0, 1], 3, 0..1),
             [r.inputs[0], r.inputs[1], 0.0, 0.0, 0.0, 0.0]
         );
+    }
+
+    #[test]
+    fn a_live_baseline_step_by_step_predicts_what_the_batch_run_does() {
+        let r = run(300);
+        let ni = names(&["FR_hip2_tau", "FR_knee_tau"]);
+        let nt = names(&["FR_grf", "FL_grf"]);
+        for b in Baseline::fit_all(&[(&r, 0..250)], &ni, &nt).unwrap() {
+            let batch = b.predict(&r).unwrap();
+            let mut live = LiveBaseline::new(b.clone());
+            for (t, u) in r.inputs.chunks_exact(2).enumerate() {
+                let p = live.step(u).unwrap();
+                for k in 0..2 {
+                    let want = batch[t * 2 + k];
+                    assert!(
+                        (p[k] - want).abs() < 1e-12,
+                        "{:?} row {t} target {k}: {} vs {want}",
+                        b.kind,
+                        p[k]
+                    );
+                }
+            }
+            assert!(live.step(&[0.0]).is_err());
+        }
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::baselines::{Baseline, BaselineKind};
+use super::baselines::{Baseline, BaselineKind, LiveBaseline};
 use super::choice::{Choice, Method, choose};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::log::{Dataset, Terrain};
@@ -477,6 +477,8 @@ pub struct LiveSensor {
     /// Each input's last healthy normalised reading, which a frozen sensor holds.
     held: Vec<f64>,
     reader: FaultReader,
+    /// Models without a reservoir fed the same inputs, and their last estimates (original units).
+    baselines: Vec<(LiveBaseline, Vec<f64>)>,
 }
 
 impl LiveSensor {
@@ -508,7 +510,26 @@ impl LiveSensor {
             reader: FaultReader::new(0),
             input_cols,
             sensor,
+            baselines: Vec::new(),
         })
+    }
+
+    /// Runs `baselines` beside the ESN on the same (faulted) inputs, each sample.
+    pub fn with_baselines(mut self, baselines: &[Baseline]) -> Self {
+        self.baselines = baselines
+            .iter()
+            .map(|b| (LiveBaseline::new(b.clone()), Vec::new()))
+            .collect();
+        self
+    }
+
+    /// Each baseline's estimate of the targets at the last step, original units (empty
+    /// before the first).
+    pub fn baseline_estimates(&self) -> Vec<(BaselineKind, &[f64])> {
+        self.baselines
+            .iter()
+            .map(|(b, last)| (b.kind(), last.as_slice()))
+            .collect()
     }
 
     /// One sample: `row` holds the live columns, `faults` lists model inputs whose sensors
@@ -568,6 +589,10 @@ impl LiveSensor {
             let mut y = [0.0];
             t.predict_into(features, &mut y);
             result.push(y[0]);
+        }
+        for (b, last) in &mut self.baselines {
+            *last = b.step(&self.u)?;
+            self.sensor.target_norm.invert(last);
         }
         Ok(result)
     }

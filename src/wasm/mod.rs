@@ -192,6 +192,12 @@ impl WasmSession {
         Ok(Float64Array::from(out.as_slice()))
     }
 
+    /// The baselines' estimates at the last live step: `[[kind, values], …]`, original units.
+    #[wasm_bindgen(js_name = liveBaselines)]
+    pub fn live_baselines(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.live_baselines().map_err(js_err)?)
+    }
+
     /// The current evaluation.
     pub fn evaluation(&self) -> Result<JsValue, JsError> {
         to_js(&self.inner.evaluate().map_err(js_err)?)

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -89,11 +89,16 @@ export function fmt(x: number | null | undefined, digits = 3): string {
   return x === null || x === undefined || !Number.isFinite(x) ? '—' : x.toFixed(digits);
 }
 
+/** How the page names each baseline. */
+export const BASELINE_LABELS: Record<BaselineKind, string> = { fir: 'FIR', linear: 'linear', static_knee: 'static knee' };
+/** The order the page lists baselines in: the one of equal memory first. */
+export const BASELINES: readonly BaselineKind[] = ['fir', 'linear', 'static_knee'];
+
 /** The baselines' NMSE of one file, one line each as the metrics table shows them ("FIR 0.0312 (10 samples)", "linear 0.1204", "static knee 0.2100"), or "—" when none was fitted. */
 export function baselineSummary(b: BaselineScores | undefined): string {
   const parts: string[] = [];
-  const named: [string, keyof BaselineScores][] = [['FIR', 'fir'], ['linear', 'linear'], ['static knee', 'static_knee']];
-  for (const [label, key] of named) {
+  for (const key of BASELINES) {
+    const label = BASELINE_LABELS[key];
     const s = b?.[key];
     if (s) parts.push(`${label} ${fmt(s.nmse, 4)}${s.lags > 1 ? ` (${s.lags} samples)` : ''}`);
   }
@@ -102,9 +107,9 @@ export function baselineSummary(b: BaselineScores | undefined): string {
 
 /** The terrain baselines' accuracies as text ("FIR 96.0 %, linear 60.0 %"), joined by `sep`, or "" when none was fitted. */
 export function terrainBaselineSummary(b: TerrainBaselines | undefined, sep: string): string {
-  const named: [string, keyof TerrainBaselines][] = [['FIR', 'fir'], ['linear', 'linear']];
   const parts: string[] = [];
-  for (const [label, key] of named) {
+  for (const key of ['fir', 'linear'] as const) {
+    const label = BASELINE_LABELS[key];
     const a = b?.[key];
     if (a !== undefined) parts.push(`${label} ${(a * 100).toFixed(1)} %`);
   }

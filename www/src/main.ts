@@ -8,6 +8,7 @@ import './style.css';
 import { dataUrls, makeSweepWorker, makeWorker, wasmUrls } from 'virtual:echoleg-assets';
 import { Cancelled, EsnClient, WorkerRestarted } from './client';
 import {
+  BASELINE_LABELS,
   JOINTS,
   LEGS,
   faultWindows,
@@ -721,9 +722,17 @@ function brokenInputs(): [number, FaultKindName][] {
 function renderLiveTable(f: LiveFrame): void {
   const table = $('live-table');
   const head = document.createElement('tr');
-  for (const t of ['Leg', 'physics (N)', 'ESN (N)']) {
+  const baselineTip = "The same (faulted) torques through a model without a reservoir, fitted on the ESN's training rows: FIR reads each input's last samples, linear the inputs now, static knee the leg's own knee torque.";
+  const cols: [string, string][] = [
+    ['Leg', ''],
+    ['physics (N)', 'The simulated ground reaction force'],
+    ['ESN (N)', "The ESN's estimate from the torques"],
+    ...f.baselines.map((b): [string, string] => [`${BASELINE_LABELS[b.kind]} (N)`, baselineTip]),
+  ];
+  for (const [t, tip] of cols) {
     const th = document.createElement('th');
     th.textContent = t;
+    if (tip) th.title = tip;
     head.append(th);
   }
   const rows = [head];
@@ -745,6 +754,12 @@ function renderLiveTable(f: LiveFrame): void {
     e.textContent = `${fmt(est, 1)}${pulls ? ' ⚠' : ''}`;
     e.title = pulls ? `Below ${fmt(threshold, 1)} N: a foot cannot pull on the ground` : '';
     tr.append(name, a, e);
+    for (const b of f.baselines) {
+      const td = document.createElement('td');
+      td.textContent = fmt(b.estimate[k], 1);
+      td.className = 'baseline';
+      tr.append(td);
+    }
     rows.push(tr);
   }
   if (f.estimate.length > f.targetNames.length) {
@@ -752,7 +767,7 @@ function renderLiveTable(f: LiveFrame): void {
     const name = document.createElement('td');
     name.textContent = 'terrain (raw)';
     const v = document.createElement('td');
-    v.colSpan = 2;
+    v.colSpan = 2 + f.baselines.length;
     v.textContent = `${fmt(f.estimate[f.targetNames.length], 2)} (0 down, 0.5 flat, 1 up)`;
     tr.append(name, v);
     rows.push(tr);

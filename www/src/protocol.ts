@@ -499,6 +499,8 @@ export interface LiveFrame {
   actual: Float64Array;
   /** The ESN's estimate of each target, then the raw terrain output if trained. */
   estimate: Float64Array;
+  /** The baselines' estimates of each target from the same (faulted) inputs. */
+  baselines: { kind: BaselineKind; estimate: Float64Array }[];
 }
 
 /** The state the page mirrors after every request. */

@@ -81,7 +81,8 @@ function liveTick(s: Session, samples: number, faults: [number, FaultKindName][]
     estimate = s.liveStep(row, faults);
   }
   const actual = Float64Array.from(live.targetCols, (c) => (c >= 0 ? (row[c] ?? NaN) : NaN));
-  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), pose3d: live.sim.pose3d(), targetNames: live.targetNames, actual, estimate };
+  const baselines = (s.liveBaselines() as [BaselineKind, number[]][]).map(([kind, v]) => ({ kind, estimate: Float64Array.from(v) }));
+  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), pose3d: live.sim.pose3d(), targetNames: live.targetNames, actual, estimate, baselines };
 }
 
 function post(msg: Response, transfer: Transferable[] = []): void {
