@@ -771,6 +771,12 @@ test('the lessons open from a link and their figures show what their text says',
     const beta = await lessonFigure(page, 'beta-curve', 'data-beta', () => page.getByTestId('beta-slider').fill('2'));
     assert.equal(beta, 100);
     assert.match(await page.locator('#beta-summary').textContent(), /β = 1e\+2: NMSE 0\.\d+ on the training rows, 0\.\d+ on the test rows/);
+    // ESN against the FIR baseline on the same window: on the default data the reservoir wins.
+    await page.waitForSelector('[data-testid=lesson-fir][data-state=ready]');
+    const fir = page.getByTestId('lesson-fir');
+    const [esnNmse, firNmse] = [Number(await fir.getAttribute('data-esn-nmse')), Number(await fir.getAttribute('data-fir-nmse'))];
+    assert.ok(esnNmse < firNmse, `FR on the first test file: ESN NMSE ${esnNmse}, FIR ${firNmse}`);
+    assert.match(await page.locator('#fir-summary').textContent(), /NMSE 0\.\d{4} for the ESN, 0\.\d{4} for the FIR — the reservoir's states fit \d+ % less error/);
     await page.screenshot({ path: join(shots, `lesson-readout-${viewport.width}.png`), fullPage: true });
     // Faults: the fault-trained network keeps the broken leg, the plain one loses it.
     await page.locator('#lesson-nav a[href="#lesson=faults"]').click();

@@ -106,6 +106,7 @@ export class Learn {
   private weights: BarPlot[] = [];
   private readonly terrain: TerrainPlot;
   private readonly faults: LinePlot;
+  private readonly fir: LinePlot;
   /** Lesson controls a shared link set, applied once the model's values are in place. */
   private pendingParams: Record<string, string> = {};
   /** The lesson controls a link carries: id in the page → key in the link. */
@@ -183,6 +184,18 @@ export class Learn {
       ],
       height: 260,
     });
+    this.fir = new LinePlot(el('lesson-fir'), {
+      xLabel: 'time (s)',
+      yLabel: 'GRF (N)',
+      lines: [
+        { label: 'measured', stroke: COLORS.actual, width: 3 },
+        { label: 'ESN', stroke: COLORS.predicted, width: 1.5 },
+        { label: 'FIR', stroke: COLORS.baseline, width: 1.5, dash: [6, 4] },
+      ],
+      height: 240,
+    });
+    el<HTMLSelectElement>('fir-leg').onchange = () => void this.drawFir();
+    el<HTMLSelectElement>('fir-file').onchange = () => void this.drawFir();
     el<HTMLSelectElement>('fault-leg').onchange = () => void this.drawFaults();
     el<HTMLSelectElement>('fault-file').onchange = () => void this.drawFaults();
     el<HTMLSelectElement>('terrain-file').onchange = () => void this.drawTerrain();
@@ -352,7 +365,40 @@ export class Learn {
       el('beta-curve').dataset.points = String(c.beta.length);
     }
     await this.drawWeights();
+    await this.drawFir();
   }
+
+  /** Lesson 4's last figure: the ESN and the FIR baseline on the same 10 s of scored rows. */
+  private readonly drawFir = latest(async () => {
+    const file = this.fillFiles(el<HTMLSelectElement>('fir-file'));
+    const snap = this.ctx.snapshot();
+    const result = snap?.evaluation?.files.find((f) => f.name === file);
+    if (!file || !snap || !result) return;
+    const leg = el<HTMLSelectElement>('fir-leg').value;
+    const v = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'view', file }));
+    if (!v) return;
+    const k = v.targetNames.findIndex((n) => snap.channels[n]?.leg === leg);
+    const fig = el('lesson-fir');
+    const fir = v.fir?.[k];
+    const esnScore = result.scores.targets[k];
+    const firScore = result.scores.baselines.fir?.targets[k];
+    if (k < 0 || !fir || !esnScore || !firScore) {
+      el('fir-summary').textContent = k < 0 ? `The model has no ${leg} target.` : 'No FIR baseline was fitted for this model.';
+      fig.dataset.state = 'none';
+      return;
+    }
+    const rate = snap.options.sample_rate;
+    const [a, b] = [v.scoredFrom, Math.min(v.time.length, v.scoredFrom + Math.round(10 * rate))];
+    const cut = (x: Float64Array | undefined): Float64Array => (x ?? new Float64Array(0)).subarray(a, b);
+    this.fir.set(cut(v.time), [cut(v.actual[k]), cut(v.predicted[k]), cut(fir)]);
+    const [e, f] = [esnScore.nmse, firScore.nmse];
+    const window = `${v.firLags} samples (${(v.firLags / rate).toFixed(2)} s)`;
+    const verdict = e < f ? `the reservoir's states fit ${((1 - e / f) * 100).toFixed(0)} % less error than the torques' last ${window}` : `here the last ${window} of torques do as well as the reservoir or better: its memory buys nothing on this leg`;
+    el('fir-summary').textContent = `${v.targetNames[k]} on ${file}'s scored rows (${result.scores.samples} samples): NMSE ${e.toFixed(4)} for the ESN, ${f.toFixed(4)} for the FIR — ${verdict}.`;
+    fig.dataset.esnNmse = String(e);
+    fig.dataset.firNmse = String(f);
+    fig.dataset.state = 'ready';
+  });
 
   private readonly drawWeights = latest(async () => {
     if (!this.trained()) return;
