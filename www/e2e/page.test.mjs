@@ -929,10 +929,25 @@ test('the single-file build runs from file://', async () => {
   const { page, errors } = await open(browser, url);
   // The single file carries the strict build only.
   assert.equal(await page.evaluate(() => document.body.dataset.wasm), 'strict');
+  await page.getByTestId('choose-leak').uncheck();
+  await page.getByTestId('param-spectral_radius').fill('1.2');
   await train(page);
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   await page.screenshot({ path: join(shots, 'single-file.png') });
+  // The three.js view is inlined too: the robot walks in 3D from file://.
+  await page.getByTestId('live-button').click();
+  await page.waitForFunction(() => Number(document.body.dataset.liveT ?? 0) >= 1, null, { timeout: 60000 });
+  assert.equal(await page.getByTestId('live-stage').getAttribute('data-view'), '3d');
+  await page.getByTestId('live-button').click();
+  // The link works here as in the served page: a fresh page from it trains the same model.
+  const link = page.url();
+  assert.match(link, /^file:.*#.*p\.spectral_radius=1\.2/);
+  const { page: fresh } = await open(browser, link);
+  assert.equal(await fresh.getByTestId('param-spectral_radius').inputValue(), '1.2');
+  await train(fresh);
+  assert.deepEqual(await allR(fresh), r);
   assert.deepEqual(errors, []);
   await page.close();
+  await fresh.close();
 });
