@@ -510,3 +510,45 @@ fn a_baselines_estimate_follows_the_faults_as_the_esns_does() {
     );
     assert!(s.baseline_series("nope.csv", 0, BaselineKind::Fir).is_err());
 }
+
+#[test]
+fn the_pooled_baseline_scores_weigh_each_file_by_its_scored_rows() {
+    // Over all files, an MSE is the files' MSEs weighted by their scored samples: for the
+    // ESN's "All legs" line and for each baseline's beside it.
+    let s = trained();
+    let e = s.evaluate().unwrap();
+    let weighted = |of: &dyn Fn(&echoleg::experiments::pipeline::EvalEntry) -> f64| {
+        let n: usize = e.files.iter().map(|f| f.scores.samples).sum();
+        e.files
+            .iter()
+            .map(|f| f.scores.samples as f64 * of(&f.scores))
+            .sum::<f64>()
+            / n as f64
+    };
+    assert!((e.mse - weighted(&|s| s.mse)).abs() < 1e-12 * e.mse.max(1.0));
+    let pooled = [
+        &e.baselines.fir,
+        &e.baselines.linear,
+        &e.baselines.static_knee,
+    ];
+    for (k, b) in pooled.iter().enumerate() {
+        let b = b.as_ref().expect("every baseline fits these logs");
+        let want = weighted(&|s| {
+            [
+                &s.baselines.fir,
+                &s.baselines.linear,
+                &s.baselines.static_knee,
+            ][k]
+                .as_ref()
+                .unwrap()
+                .mse
+        });
+        assert!(
+            (b.mse - want).abs() < 1e-12,
+            "baseline {k}: pooled MSE {} vs {want}",
+            b.mse
+        );
+        assert_eq!(b.targets.len(), 2);
+        assert!(b.nmse.is_finite() && b.pearson_r.is_finite());
+    }
+}

@@ -768,9 +768,25 @@ pub fn score_baselines(
     from: usize,
     to: usize,
 ) -> Result<BaselineScores> {
+    let runs = fitted
+        .iter()
+        .map(|b| b.run(run))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(score_baseline_runs(sensor, fitted, &runs, from, to))
+}
+
+/// Rows `from .. to` of each baseline's run (`runs[k]` is `fitted[k]`'s), scored as the
+/// ESN's rows are.
+pub fn score_baseline_runs(
+    sensor: &SoftSensor,
+    fitted: &[Baseline],
+    runs: &[Run],
+    from: usize,
+    to: usize,
+) -> BaselineScores {
     let mut out = BaselineScores::default();
-    for b in fitted {
-        let e = sensor.score("", &b.run(run)?, from, to);
+    for (b, run) in fitted.iter().zip(runs) {
+        let e = sensor.score("", run, from, to);
         let score = Some(BaselineScore {
             lags: b.window,
             mse: e.mse,
@@ -784,7 +800,26 @@ pub fn score_baselines(
             BaselineKind::StaticKnee => out.static_knee = score,
         }
     }
-    Ok(out)
+    out
+}
+
+/// Rows `from .. to` of several runs' predictions and truth (`targets` wide), one after
+/// another: one run to score pooled, as [`pooled_scores`] pools the ESN's.
+pub fn pool(parts: &[(&Run, usize, usize)], targets: usize) -> Run {
+    let mut out = Run {
+        states: Vec::new(),
+        features: Vec::new(),
+        inputs: Vec::new(),
+        prediction: Vec::new(),
+        truth: Vec::new(),
+    };
+    for (run, a, b) in parts {
+        let rows = a * targets..b * targets;
+        out.prediction
+            .extend_from_slice(&run.prediction[rows.clone()]);
+        out.truth.extend_from_slice(&run.truth[rows]);
+    }
+    out
 }
 
 /// Train on the first `split` of `train` (after washout) with `config` as given, score

@@ -9,9 +9,9 @@ use super::choice::{Choice, Method, choose};
 use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use super::model;
 use super::pipeline::{
-    EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines, TrainConfig, TrainPart,
-    classify_terrain_from, fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines,
-    split_point,
+    BaselineScores, EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines,
+    TrainConfig, TrainPart, classify_terrain_from, fit_baselines, fit_terrain_baselines, pool,
+    pooled_scores, score_baseline_runs, split_point,
 };
 use super::tune::{Grid, OwnedPart, TuneData};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
@@ -140,6 +140,10 @@ pub struct Evaluation {
     /// The terrain baselines' accuracy over the terrain test windows of all files.
     #[serde(default)]
     pub terrain_baselines: TerrainBaselines,
+    /// The baselines' scores over all scored rows of all files, pooled as `mse`, `nmse`
+    /// and `pearson_r` are.
+    #[serde(default)]
+    pub baselines: BaselineScores,
 }
 
 /// Per-file cached state after training.
@@ -730,6 +734,9 @@ impl Session {
         let mut scored = Vec::with_capacity(self.harvested.len());
         let mut pairs = Vec::new();
         let mut baseline_pairs = vec![Vec::new(); self.terrain_baselines.len()];
+        // Each GRF baseline's run of each file, with its scored rows, for the pooled scores.
+        let mut baseline_runs: Vec<Vec<(Run, usize, usize)>> =
+            vec![Vec::new(); self.baselines.len()];
         for h in &self.harvested {
             let from = if h.train_end > 0 {
                 h.train_end
@@ -737,9 +744,18 @@ impl Session {
                 washout
             };
             let mut scores = sensor.score(&h.data.name, &h.run, from, h.data.len());
+            let runs = self
+                .baselines
+                .iter()
+                .map(|b| b.run(&h.run))
+                .collect::<Result<Vec<_>>>()?;
             scores.baselines =
-                score_baselines(sensor, &self.baselines, &h.run, from, h.data.len())?;
-            scored.push((&h.run, from.min(h.data.len()), h.data.len()));
+                score_baseline_runs(sensor, &self.baselines, &runs, from, h.data.len());
+            let rows = (from.min(h.data.len()), h.data.len());
+            for (all, run) in baseline_runs.iter_mut().zip(runs) {
+                all.push((run, rows.0, rows.1));
+            }
+            scored.push((&h.run, rows.0, rows.1));
             let mut terrain_accuracy = None;
             let mut terrain_baselines = TerrainBaselines::default();
             if let (Some(_), Some(labels)) = (&sensor.terrain, &h.data.terrain) {
@@ -767,6 +783,18 @@ impl Session {
         }
         let per = pooled_scores(&scored, nt);
         let target_r: Vec<f64> = per.iter().map(|p| p.2).collect();
+        let pooled_baselines: Vec<Run> = baseline_runs
+            .iter()
+            .map(|parts| {
+                pool(
+                    &parts
+                        .iter()
+                        .map(|(r, a, b)| (r, *a, *b))
+                        .collect::<Vec<_>>(),
+                    nt,
+                )
+            })
+            .collect();
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         Ok(Evaluation {
             files,
@@ -779,6 +807,13 @@ impl Session {
                 .as_ref()
                 .map(|_| Confusion::from_pairs(&Terrain::LABELS, pairs)),
             choice: sensor.choice.clone(),
+            baselines: score_baseline_runs(
+                sensor,
+                &self.baselines,
+                &pooled_baselines,
+                0,
+                usize::MAX,
+            ),
             terrain_baselines: {
                 let mut t = TerrainBaselines::default();
                 for (b, p) in self.terrain_baselines.iter().zip(baseline_pairs) {

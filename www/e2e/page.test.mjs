@@ -49,6 +49,11 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
   // Each leg's NMSE per file has the FIR's for the same leg beside it.
   for (const l of LEGS) assert.match(await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).textContent(), /0\.\d{4}\nFIR 0\.\d{4}/);
+  // The "All legs" line too, pooled over every scored row, and the ESN beats the FIR there.
+  const overall = await page.locator('#overall').textContent();
+  const pooled = overall.match(/NMSE (0\.\d{4}) \(normalised units\) · without a reservoir, NMSE: FIR (0\.\d{4}) \(\d+ samples\), linear 0\.\d{4}, static knee 0\.\d{4}$/);
+  assert.ok(pooled, overall);
+  assert.ok(Number(pooled[1]) < Number(pooled[2]), overall);
   // Every file's scores have the baselines beside them, the FIR with its window.
   const rows = page.locator('#file-metrics tr');
   assert.equal(await rows.count(), 4);

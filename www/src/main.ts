@@ -947,7 +947,10 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
     });
     table.append(tr);
   }
-  $('overall').textContent = ev ? `All legs: R ${fmt(ev.pearson_r)} · MSE ${fmt(ev.mse, 4)} · NMSE ${fmt(ev.nmse, 4)} (normalised units)` : 'Not trained yet: press Train.';
+  const without = ev ? baselineSummary(ev.baselines).replaceAll('\n', ', ') : '—';
+  $('overall').textContent = ev
+    ? `All legs: R ${fmt(ev.pearson_r)} · MSE ${fmt(ev.mse, 4)} · NMSE ${fmt(ev.nmse, 4)} (normalised units)${without === '—' ? '' : ` · without a reservoir, NMSE: ${without}`}`
+    : 'Not trained yet: press Train.';
 
   const ft = $('file-metrics');
   ft.replaceChildren();

@@ -194,6 +194,8 @@ export interface Evaluation {
   choice: Choice | null;
   /** The terrain baselines' accuracy over the terrain test windows of all files. */
   terrain_baselines: TerrainBaselines;
+  /** The baselines' scores over all scored rows of all files, pooled as the ESN's are. */
+  baselines: BaselineScores;
 }
 
 /** Input channels `channels` fail over samples `start .. end`. */
