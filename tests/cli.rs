@@ -361,5 +361,24 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
         }
         // The healthy case does not depend on the kind.
         assert_eq!(k["table2"][0], v["table2"][0]);
+        // Beside every fault table, the baselines' (three models): Table 2's four cases,
+        // Fig. 6's four legs, Fig. 7's three faults fitted without and with faults.
+        let b = &k["baselines"];
+        let len = |key: &str| b[key].as_array().map_or(0, Vec::len);
+        assert_eq!(
+            (len("table2"), len("fig6"), len("fig7")),
+            (12, 12, 18),
+            "{b}"
+        );
+        for e in b["fig7"].as_array().unwrap() {
+            assert!(e["nmse"].as_f64().is_some_and(|x| x > 0.0), "{e}");
+        }
     }
+    // The top-level baselines' Table 2 is the default kind's; the validated method's report
+    // carries no second copy.
+    assert_eq!(
+        v["baselines_table2"],
+        v["by_fault_kind"][0]["baselines"]["table2"]
+    );
+    assert!(v["validated"]["faults"].get("baselines").is_none());
 }

@@ -4,7 +4,7 @@
 use crate::paper;
 use std::fmt::Write;
 
-use super::reproduce::{FaultKindReport, Report};
+use super::reproduce::{BaselineFaults, FaultKindReport, Report};
 use crate::data::faults::FaultKind;
 use crate::data::log::Terrain;
 
@@ -304,19 +304,47 @@ pub fn paper_distance(k: &FaultKindReport) -> f64 {
 /// FR's MSE over the mean of the other legs' under the FR fault: how concentrated the
 /// damage is on the faulty leg (Fig. 6).
 pub fn fr_share(k: &FaultKindReport, trained: bool) -> f64 {
-    let pick = |e: &super::reproduce::Fig6Entry| {
-        if trained {
+    share_of_fr(k.fig6.iter().map(|e| {
+        let mse = if trained {
             e.mse_trained_with
         } else {
             e.mse_trained_without
-        }
-    };
-    let fr: Vec<f64> = k.fig6.iter().filter(|e| e.leg == "FR").map(pick).collect();
-    let others: Vec<f64> = k.fig6.iter().filter(|e| e.leg != "FR").map(pick).collect();
+        };
+        (e.leg.as_str(), mse)
+    }))
+}
+
+/// FR's MSE over the mean of the other legs' MSE, from (leg, MSE) pairs; NaN without both.
+fn share_of_fr<'a>(legs: impl Iterator<Item = (&'a str, f64)>) -> f64 {
+    let (fr, others): (Vec<_>, Vec<_>) = legs.partition(|(leg, _)| *leg == "FR");
     match (fr.first(), others.is_empty()) {
-        (Some(f), false) => f / (others.iter().sum::<f64>() / others.len() as f64),
+        (Some((_, f)), false) => {
+            f / (others.iter().map(|o| o.1).sum::<f64>() / others.len() as f64)
+        }
         _ => f64::NAN,
     }
+}
+
+/// The baselines' names with their windows, in the order the report lists them.
+fn baseline_models(b: &BaselineFaults) -> Vec<(String, usize)> {
+    let mut out: Vec<(String, usize)> = Vec::new();
+    for e in &b.table2 {
+        if !out.iter().any(|(n, _)| *n == e.name) {
+            out.push((e.name.clone(), e.lags));
+        }
+    }
+    out
+}
+
+/// One baseline's Fig. 7 NMSE, fitted without → with faults, for FR fault `fault`.
+fn baseline_fig7(b: &BaselineFaults, name: &str, fault: &str) -> String {
+    let of = |with: bool| {
+        b.fig7
+            .iter()
+            .find(|e| e.name == name && e.fault == fault && e.train_faults == with)
+            .map_or(f64::NAN, |e| e.nmse)
+    };
+    format!("{:.4} → {:.4}", of(false), of(true))
 }
 
 /// Table 2, Fig. 6, Fig. 7 and terrain for every fault kind, with the paper beside.
@@ -376,6 +404,47 @@ fn fault_kinds_section(s: &mut String, r: &Report) {
     }
     let _ = writeln!(
         s,
+        "The baselines under each kind, fitted on the same rows with and without the same training faults (they do not depend on the reservoir's seed):\n\n| kind | model | Table 2 MSE: no/no, no/yes, yes/no, yes/yes | FR share, trained without → with | Fig. 7 NMSE, both joints, without → with |\n|---|---|---|---|---|"
+    );
+    for k in &r.by_fault_kind {
+        let Some(b) = &k.baselines else { continue };
+        for (name, lags) in baseline_models(b) {
+            let mse = |train: bool, test: bool| {
+                b.table2
+                    .iter()
+                    .find(|e| e.name == name && e.train_faults == train && e.test_faults == test)
+                    .map_or(f64::NAN, |e| e.mse)
+            };
+            let share = |with: bool| {
+                share_of_fr(b.fig6.iter().filter(|e| e.name == name).map(|e| {
+                    (
+                        e.leg.as_str(),
+                        if with {
+                            e.mse_trained_with
+                        } else {
+                            e.mse_trained_without
+                        },
+                    )
+                }))
+            };
+            let _ = writeln!(
+                s,
+                "| `{}` | `{name}`{} | {:.4}, {:.4}, {:.4}, {:.4} | {:.1}× → {:.1}× | {} |",
+                k.kind.name(),
+                samples_of(lags),
+                mse(false, false),
+                mse(false, true),
+                mse(true, false),
+                mse(true, true),
+                share(false),
+                share(true),
+                baseline_fig7(b, &name, "both")
+            );
+        }
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
         "### Fig. 6: per-leg MSE under the FR fault (fault windows, normalised units)\n"
     );
     let legs: Vec<&str> = r
@@ -403,6 +472,21 @@ fn fault_kinds_section(s: &mut String, r: &Report) {
                 .collect::<Vec<_>>()
                 .join(" | ")
         );
+        let Some(b) = &k.baselines else { continue };
+        for (name, lags) in baseline_models(b) {
+            let _ = writeln!(
+                s,
+                "| `{}` · `{name}`{} | {} |",
+                k.kind.name(),
+                samples_of(lags),
+                b.fig6
+                    .iter()
+                    .filter(|e| e.name == name)
+                    .map(|e| format!("{:.4} → {:.4}", e.mse_trained_without, e.mse_trained_with))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
+            );
+        }
     }
     let _ = writeln!(
         s,
@@ -425,6 +509,18 @@ fn fault_kinds_section(s: &mut String, r: &Report) {
             cell(1),
             cell(2)
         );
+        let Some(b) = &k.baselines else { continue };
+        for (name, lags) in baseline_models(b) {
+            let _ = writeln!(
+                s,
+                "| `{}` · `{name}`{} | {} | {} | {} |",
+                k.kind.name(),
+                samples_of(lags),
+                baseline_fig7(b, &name, "hip2"),
+                baseline_fig7(b, &name, "knee"),
+                baseline_fig7(b, &name, "both")
+            );
+        }
     }
     let _ = writeln!(s);
 }
@@ -726,6 +822,61 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
             s,
             "| {} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
             a.fault, a.nmse_mean, a.nmse_std, b.nmse_mean, b.nmse_std
+        );
+    }
+    let default_baselines = r
+        .by_fault_kind
+        .iter()
+        .find(|k| k.kind == r.default_fault_kind)
+        .and_then(|k| k.baselines.as_ref());
+    if let Some(b) = default_baselines {
+        let _ = writeln!(
+            s,
+            "\nThe baselines on the same fault windows, fitted without → with the same training faults:\n\n| model | hip2 | knee | both |\n|---|---|---|---|"
+        );
+        for (name, lags) in baseline_models(b) {
+            let _ = writeln!(
+                s,
+                "| `{name}`{} | {} | {} | {} |",
+                samples_of(lags),
+                baseline_fig7(b, &name, "hip2"),
+                baseline_fig7(b, &name, "knee"),
+                baseline_fig7(b, &name, "both")
+            );
+        }
+        // Cell by cell, where the ESN's mean NMSE is below the FIR's.
+        let (mut wins, mut losses) = (Vec::new(), Vec::new());
+        for e in &r.fault_kinds {
+            let fir = b.fig7.iter().find(|f| {
+                f.name == "fir" && f.fault == e.fault && f.train_faults == e.train_faults
+            });
+            if let Some(f) = fir {
+                let case = format!(
+                    "{} failing, trained {} faults ({:.4} vs {:.4})",
+                    e.fault,
+                    if e.train_faults { "with" } else { "without" },
+                    e.nmse_mean,
+                    f.nmse
+                );
+                if e.nmse_mean < f.nmse {
+                    wins.push(case);
+                } else {
+                    losses.push(case);
+                }
+            }
+        }
+        let list = |v: &[String]| {
+            if v.is_empty() {
+                "never".to_string()
+            } else {
+                v.join("; ")
+            }
+        };
+        let _ = writeln!(
+            s,
+            "\nThe ESN's NMSE (ESN vs FIR) is below the FIR's when {}; not when {}.",
+            list(&wins),
+            list(&losses)
         );
     }
     let _ = writeln!(s, "\n![NMSE by fault](results-fig7.svg)\n");
@@ -1167,6 +1318,7 @@ mod tests {
                 leg("HL", 3.0, 1.0),
             ],
             fig7: vec![],
+            baselines: None,
         };
         assert_eq!(paper_distance(&k), 0.0);
         assert_eq!((fr_share(&k, false), fr_share(&k, true)), (4.0, 2.0));

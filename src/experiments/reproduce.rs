@@ -154,6 +154,10 @@ pub struct FaultKindReport {
     pub fig6: Vec<Fig6Entry>,
     /// Fig. 7.
     pub fig7: Vec<Fig7Entry>,
+    /// The same tables for the baselines, fitted with and without this kind's training
+    /// faults (absent where the report is of another method's networks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baselines: Option<BaselineFaults>,
 }
 
 /// The terrain accuracy of one way to train or decide the terrain readout.
@@ -219,6 +223,48 @@ pub struct BaselineTable2Entry {
     pub mse: f64,
     /// Pearson R over the fault windows.
     pub pearson_r: f64,
+}
+
+/// Fig. 6 for one baseline: one leg's MSE over the FR fault windows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineFig6Entry {
+    /// `static_knee`, `linear_8` or `fir`.
+    pub name: String,
+    /// Samples of each input it reads.
+    pub lags: usize,
+    /// The leg of the target, as in [`Fig6Entry`].
+    pub leg: String,
+    /// MSE (normalised units), fitted without training faults.
+    pub mse_trained_without: f64,
+    /// The same, fitted with the kind's training faults.
+    pub mse_trained_with: f64,
+}
+
+/// Fig. 7 for one baseline: NMSE under one choice of front right joints failing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineFig7Entry {
+    /// `static_knee`, `linear_8` or `fir`.
+    pub name: String,
+    /// Samples of each input it reads.
+    pub lags: usize,
+    /// `hip2`, `knee` or `both`.
+    pub fault: String,
+    /// Fitted with the kind's training faults.
+    pub train_faults: bool,
+    /// NMSE over the fault windows.
+    pub nmse: f64,
+}
+
+/// Table 2, Fig. 6 and Fig. 7 for every baseline under one fault kind. They do not
+/// depend on the reservoir's seed: fitted once per kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineFaults {
+    /// Table 2.
+    pub table2: Vec<BaselineTable2Entry>,
+    /// Fig. 6.
+    pub fig6: Vec<BaselineFig6Entry>,
+    /// Fig. 7.
+    pub fig7: Vec<BaselineFig7Entry>,
 }
 
 /// A baseline's terrain accuracy in one of the terrain table's cases (it does not depend on
@@ -1020,9 +1066,7 @@ fn summarize(kind: FaultKind, seeds: &[FaultSeed], targets: &[String]) -> Result
         .iter()
         .enumerate()
         .map(|(c, name)| Fig6Entry {
-            leg: legs::classify(name)
-                .leg
-                .map_or_else(|| name.clone(), |l| format!("{l:?}")),
+            leg: leg_of(name),
             mse_trained_without: stat(&|s| s.fig6[0].get(c).copied().unwrap_or(f64::NAN)).mean,
             mse_trained_with: stat(&|s| s.fig6[1].get(c).copied().unwrap_or(f64::NAN)).mean,
         })
@@ -1045,6 +1089,7 @@ fn summarize(kind: FaultKind, seeds: &[FaultSeed], targets: &[String]) -> Result
         terrain,
         fig6,
         fig7,
+        baselines: None,
     })
 }
 
@@ -1101,27 +1146,38 @@ fn as_parts(runs: &[(Run, usize, usize)]) -> Vec<(&Run, usize, usize)> {
     runs.iter().map(|(r, a, b)| (r, *a, *b)).collect()
 }
 
-/// Table 2 for the baselines: fitted on the flat training rows of a network trained
-/// without and with the default kind's training faults (their inputs, so the same faults),
-/// scored over the same FR fault windows as the ESN. Seed-independent: fitted once.
-fn baselines_table2(
+/// Table 2, Fig. 6 and Fig. 7 for the baselines under fault kind `kind`: fitted on the
+/// flat training rows of `plain` (no training faults; `plain_fits` are its baselines) and of
+/// a network trained with `kind`'s faults (their inputs, so the same faults), scored over
+/// the same FR fault windows as the ESN.
+fn baseline_faults(
     logs: &Logs,
     config: &TrainConfig,
     fr: &FrontRight,
-) -> Result<Vec<BaselineTable2Entry>> {
+    plain: &mut Trained,
+    plain_fits: &[Baseline],
+    kind: FaultKind,
+) -> Result<BaselineFaults> {
     let washout = config.reservoir.washout;
-    let kind = FaultKind::default();
-    let mut out = Vec::new();
-    for train_faults in [false, true] {
-        let mut t = train(logs, config, train_faults.then_some(kind), false)?;
+    let mut trained = train(logs, config, Some(kind), false)?;
+    let trained_fits = fit_baselines(
+        &trained.sensor,
+        &[(&trained.flat_run, washout..trained.flat_end)],
+    )?;
+    let (mut table2, mut fig7) = (Vec::new(), Vec::new());
+    // Per baseline, the per-target MSE under the FR fault: [fitted without, with].
+    let mut fig6: Vec<[Vec<f64>; 2]> = vec![[Vec::new(), Vec::new()]; plain_fits.len()];
+    for (train_faults, t, fitted) in [
+        (false, &mut *plain, plain_fits),
+        (true, &mut trained, &trained_fits[..]),
+    ] {
         let nt = t.sensor.target_names.len();
-        let fitted = fit_baselines(&t.sensor, &[(&t.flat_run, washout..t.flat_end)])?;
         for (test_faults, fault) in [(false, &[][..]), (true, &fr.both[..])] {
-            let runs = fault_runs(&mut t, logs, washout, fault, kind)?;
-            for b in &fitted {
+            let runs = fault_runs(t, logs, washout, fault, kind)?;
+            for (i, b) in fitted.iter().enumerate() {
                 let own = baseline_runs(b, &runs)?;
                 let (mse, _, pearson_r) = pooled(&as_parts(&own), nt);
-                out.push(BaselineTable2Entry {
+                table2.push(BaselineTable2Entry {
                     name: baseline_name(b.kind).into(),
                     lags: b.window,
                     train_faults,
@@ -1129,10 +1185,52 @@ fn baselines_table2(
                     mse,
                     pearson_r,
                 });
+                if test_faults && let Some(f) = fig6.get_mut(i) {
+                    f[usize::from(train_faults)] = pooled_scores(&as_parts(&own), nt)
+                        .iter()
+                        .map(|p| p.0)
+                        .collect();
+                }
+            }
+        }
+        for (name, fault) in [("hip2", &fr.hip2), ("knee", &fr.knee), ("both", &fr.both)] {
+            let runs = fault_runs(t, logs, washout, fault, kind)?;
+            for b in fitted {
+                fig7.push(BaselineFig7Entry {
+                    name: baseline_name(b.kind).into(),
+                    lags: b.window,
+                    fault: name.into(),
+                    train_faults,
+                    nmse: pooled(&as_parts(&baseline_runs(b, &runs)?), nt).1,
+                });
             }
         }
     }
-    Ok(out)
+    let targets = &logs.flat.target_names;
+    let fig6 = plain_fits
+        .iter()
+        .zip(&fig6)
+        .flat_map(|(b, [without, with])| {
+            targets
+                .iter()
+                .enumerate()
+                .map(move |(c, name)| BaselineFig6Entry {
+                    name: baseline_name(b.kind).into(),
+                    lags: b.window,
+                    leg: leg_of(name),
+                    mse_trained_without: without.get(c).copied().unwrap_or(f64::NAN),
+                    mse_trained_with: with.get(c).copied().unwrap_or(f64::NAN),
+                })
+        })
+        .collect();
+    Ok(BaselineFaults { table2, fig6, fig7 })
+}
+
+/// The leg of a target as Fig. 6 names it (`FR`), or the target's name.
+fn leg_of(name: &str) -> String {
+    legs::classify(name)
+        .leg
+        .map_or_else(|| name.to_string(), |l| format!("{l:?}"))
 }
 
 /// The terrain cases for each baseline that can classify (default fault kind): each fitted,
@@ -1420,7 +1518,24 @@ pub fn reproduce(
     // (e) baselines do not depend on the seed.
     let config = TrainConfig::default();
     let baselines = baselines_healthy(&l8, &config)?;
-    let baselines_table2 = baselines_table2(&l8, &config, &fr)?;
+    // The baselines under every fault kind; the plain network's inputs (no training
+    // faults) and its baselines serve every kind.
+    let mut plain = train(&l8, &config, None, false)?;
+    let plain_fits = fit_baselines(
+        &plain.sensor,
+        &[(&plain.flat_run, config.reservoir.washout..plain.flat_end)],
+    )?;
+    let mut baseline_by_kind = Vec::new();
+    for kind in FaultKind::ALL {
+        baseline_by_kind.push(baseline_faults(
+            &l8,
+            &config,
+            &fr,
+            &mut plain,
+            &plain_fits,
+            kind,
+        )?);
+    }
     let baselines_terrain = baselines_terrain(&l8, &config, &fr)?;
     let baseline_entry = |kind: BaselineKind| {
         baselines
@@ -1448,7 +1563,13 @@ pub fn reproduce(
     let by_fault_kind = FaultKind::ALL
         .into_iter()
         .zip(&by_kind)
-        .map(|(kind, seeds)| summarize(kind, seeds, &l8.flat.target_names))
+        .zip(baseline_by_kind)
+        .map(|((kind, seeds), baselines)| {
+            Ok(FaultKindReport {
+                baselines: Some(baselines),
+                ..summarize(kind, seeds, &l8.flat.target_names)?
+            })
+        })
         .collect::<Result<Vec<_>>>()?;
     let default = by_fault_kind
         .iter()
@@ -1523,7 +1644,11 @@ pub fn reproduce(
         .filter_map(baseline_entry)
         .chain(std::iter::once(model_entry("esn", esn())))
         .collect(),
-        baselines_table2,
+        baselines_table2: default
+            .baselines
+            .as_ref()
+            .map(|b| b.table2.clone())
+            .unwrap_or_default(),
         baselines_terrain,
         esn_variants: EsnVariant::ALL
             .into_iter()
