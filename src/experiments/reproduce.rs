@@ -1102,15 +1102,19 @@ struct BaselineResult {
     nmse: PerTerrain,
 }
 
-/// Every baseline ([`super::baselines`]) on the 8-joint logs, without faults. They read
-/// the normalised inputs, which do not depend on the reservoir's seed: fitted once.
-fn baselines_healthy(logs: &Logs, config: &TrainConfig) -> Result<Vec<BaselineResult>> {
-    let mut t = train(logs, config, None, false)?;
+/// Every baseline ([`super::baselines`]) on the 8-joint logs, without faults: `fitted`, the
+/// baselines of `t` (a network trained without faults, whose inputs they read). The
+/// normalised inputs do not depend on the reservoir's seed: fitted once.
+fn baselines_healthy(
+    logs: &Logs,
+    config: &TrainConfig,
+    t: &mut Trained,
+    fitted: &[Baseline],
+) -> Result<Vec<BaselineResult>> {
     let washout = config.reservoir.washout;
     let nt = t.sensor.target_names.len();
-    let fitted = fit_baselines(&t.sensor, &[(&t.flat_run, washout..t.flat_end)])?;
     let mut tests = Vec::new();
-    for (d, from, to) in test_sets(logs, &t, washout) {
+    for (d, from, to) in test_sets(logs, t, washout) {
         tests.push((t.sensor.run(d, &[])?, from, to));
     }
     fitted
@@ -1148,7 +1152,7 @@ fn as_parts(runs: &[(Run, usize, usize)]) -> Vec<(&Run, usize, usize)> {
 
 /// Table 2, Fig. 6 and Fig. 7 for the baselines under fault kind `kind`: fitted on the
 /// flat training rows of `plain` (no training faults; `plain_fits` are its baselines) and of
-/// a network trained with `kind`'s faults (their inputs, so the same faults), scored over
+/// `trained` (trained with `kind`'s faults: its inputs carry the same faults), scored over
 /// the same FR fault windows as the ESN.
 fn baseline_faults(
     logs: &Logs,
@@ -1156,10 +1160,10 @@ fn baseline_faults(
     fr: &FrontRight,
     plain: &mut Trained,
     plain_fits: &[Baseline],
+    trained: &mut Trained,
     kind: FaultKind,
 ) -> Result<BaselineFaults> {
     let washout = config.reservoir.washout;
-    let mut trained = train(logs, config, Some(kind), false)?;
     let trained_fits = fit_baselines(
         &trained.sensor,
         &[(&trained.flat_run, washout..trained.flat_end)],
@@ -1169,7 +1173,7 @@ fn baseline_faults(
     let mut fig6: Vec<[Vec<f64>; 2]> = vec![[Vec::new(), Vec::new()]; plain_fits.len()];
     for (train_faults, t, fitted) in [
         (false, &mut *plain, plain_fits),
-        (true, &mut trained, &trained_fits[..]),
+        (true, &mut *trained, &trained_fits[..]),
     ] {
         let nt = t.sensor.target_names.len();
         for (test_faults, fault) in [(false, &[][..]), (true, &fr.both[..])] {
@@ -1240,13 +1244,13 @@ fn baselines_terrain(
     logs: &Logs,
     config: &TrainConfig,
     fr: &FrontRight,
+    [plain, faulty]: [&mut Trained; 2],
 ) -> Result<Vec<BaselineClassifyEntry>> {
     let washout = config.reservoir.washout;
     let kind = FaultKind::default();
     let mut out = Vec::new();
-    for train_faults in [false, true] {
+    for (train_faults, t) in [(false, plain), (true, faulty)] {
         let faults = train_faults.then_some(kind);
-        let mut t = train(logs, config, faults, false)?;
         let mut learned = Vec::new();
         for d in [&logs.flat, &logs.uphill, &logs.downhill] {
             let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
@@ -1515,28 +1519,35 @@ pub fn reproduce(
         models.push(models_seed(&l8, flat, &config, &mut plain)?);
         progress(k + 1, seeds);
     }
-    // (e) baselines do not depend on the seed.
+    // (e) baselines do not depend on the seed. One network trained without faults and
+    // one per kind with them give their inputs (and so their faults) to every baseline table.
     let config = TrainConfig::default();
-    let baselines = baselines_healthy(&l8, &config)?;
-    // The baselines under every fault kind; the plain network's inputs (no training
-    // faults) and its baselines serve every kind.
     let mut plain = train(&l8, &config, None, false)?;
     let plain_fits = fit_baselines(
         &plain.sensor,
         &[(&plain.flat_run, config.reservoir.washout..plain.flat_end)],
     )?;
+    let baselines = baselines_healthy(&l8, &config, &mut plain, &plain_fits)?;
     let mut baseline_by_kind = Vec::new();
+    let mut default_faulty = None;
     for kind in FaultKind::ALL {
+        let mut trained = train(&l8, &config, Some(kind), false)?;
         baseline_by_kind.push(baseline_faults(
             &l8,
             &config,
             &fr,
             &mut plain,
             &plain_fits,
+            &mut trained,
             kind,
         )?);
+        if kind == FaultKind::default() {
+            default_faulty = Some(trained);
+        }
     }
-    let baselines_terrain = baselines_terrain(&l8, &config, &fr)?;
+    let mut faulty = default_faulty
+        .ok_or_else(|| Error::Internal("no baseline network of the default fault kind".into()))?;
+    let baselines_terrain = baselines_terrain(&l8, &config, &fr, [&mut plain, &mut faulty])?;
     let baseline_entry = |kind: BaselineKind| {
         baselines
             .iter()
