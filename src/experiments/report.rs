@@ -933,9 +933,18 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
             e.name, e.mse, e.pearson_r
         );
     }
+    if let Some(fir) = r.baselines.iter().find(|b| b.name == "fir") {
+        let _ = writeln!(
+            s,
+            "| `fir`{} (no reservoir, the same rows) | {:.4} | {:.3} | — |",
+            fir.lags.map(samples_of).unwrap_or_default(),
+            fir.mse,
+            fir.pearson_r
+        );
+    }
     let _ = writeln!(
         s,
-        "\n## §3.2's small network ({} units, FR leg only)\n\nFR Hip2 + Knee torques with sensor noise (sd {} N·m), {}-order {} Hz Butterworth (causal), z-score, {} patterns split {:.0} / {:.0}, to the FR GRF: MSE {:.3} (z-score units), R {:.3}. The paper, on the real robot with motor currents: MSE 0.5, R 0.72.\n",
+        "\n## §3.2's small network ({} units, FR leg only)\n\nFR Hip2 + Knee torques with sensor noise (sd {} N·m), {}-order {} Hz Butterworth (causal), z-score, {} patterns split {:.0} / {:.0}, to the FR GRF: MSE {:.3} (z-score units), R {:.3}; the FIR baseline on the same inputs and rows: MSE {:.3}, R {:.3}. The paper, on the real robot with motor currents: MSE 0.5, R 0.72.\n",
         r.small_network.units,
         r.small_network.noise_sd,
         ordinal(paper::REAL_ROBOT_FILTER_ORDER),
@@ -944,7 +953,9 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         paper::TRAIN_SPLIT * 100.0,
         (1.0 - paper::TRAIN_SPLIT) * 100.0,
         r.small_network.mse,
-        r.small_network.pearson_r
+        r.small_network.pearson_r,
+        r.small_network.fir_mse,
+        r.small_network.fir_pearson_r
     );
 
     let _ = writeln!(s, "## Discussion\n");

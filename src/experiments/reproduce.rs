@@ -25,7 +25,7 @@ use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Method, choose};
 use super::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
-    fit_terrain_baselines, pooled_scores, split_point,
+    fit_terrain_baselines, pooled_scores, score_baselines, split_point,
 };
 use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use crate::data::filter::Sos;
@@ -307,6 +307,11 @@ pub struct SmallEntry {
     pub mse: f64,
     /// Pearson R there, mean over seeds.
     pub pearson_r: f64,
+    /// The FIR baseline on the same noisy, filtered inputs and rows (its window chosen on
+    /// the training rows' validation tail): MSE, mean over seeds.
+    pub fir_mse: f64,
+    /// Its Pearson R, mean over seeds.
+    pub fir_pearson_r: f64,
 }
 
 /// Everything `echoleg reproduce` reports.
@@ -1322,8 +1327,8 @@ const SMALL_NOISE: f64 = 0.1;
 /// Gaussian-like sensor noise (sd [`SMALL_NOISE`] N·m), low-passed by §3.2's Butterworth
 /// (causal; [`paper::REAL_ROBOT_FILTER_ORDER`], [`paper::REAL_ROBOT_FILTER_HZ`]), z-scored,
 /// to its GRF; the first [`SMALL_SAMPLES`] flat samples split as [`paper::TRAIN_SPLIT`].
-/// Returns (MSE, R).
-fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
+/// Returns the network's (MSE, R) and the FIR baseline's on the same rows.
+fn small_network(flat: &Table, seed: u64) -> Result<[Score; 2]> {
     use rand::SeedableRng;
     let m = ColumnMapping::from_lists("FR_hip2_tau,FR_knee_tau", "FR_grf", None);
     let mut d = flat.dataset(&m)?;
@@ -1350,7 +1355,11 @@ fn small_network(flat: &Table, seed: u64) -> Result<(f64, f64)> {
     let end = split_point(n, paper::TRAIN_SPLIT)?;
     let (sensor, run) = SoftSensor::train(&d, end, &config, &[])?;
     let e = sensor.score("small", &run, end, n);
-    Ok((e.mse, e.pearson_r))
+    let fitted = fit_baselines(&sensor, &[(&run, config.reservoir.washout..end)])?;
+    let fir = score_baselines(&sensor, &fitted, &run, end, n)?
+        .fir
+        .ok_or_else(|| Error::Internal("no FIR baseline for the small network".into()))?;
+    Ok([(e.mse, e.pearson_r).into(), (fir.mse, fir.pearson_r).into()])
 }
 
 /// A healthy score: MSE and R, each the mean over targets.
@@ -1399,6 +1408,7 @@ struct ModelsSeed {
     rls: Score,
     ridge: Score,
     small: Score,
+    small_fir: Score,
 }
 
 fn models_seed(
@@ -1408,13 +1418,15 @@ fn models_seed(
     plain: &mut Trained,
 ) -> Result<ModelsSeed> {
     let washout = config.reservoir.washout;
+    let [small, small_fir] = small_network(flat, config.reservoir.seed)?;
     let mut ridge_cfg = config.clone();
     ridge_cfg.readout.rule = Rule::of(ReadoutKind::Ridge);
     let mut ridge = train(l8, &ridge_cfg, None, false)?;
     Ok(ModelsSeed {
         rls: healthy(plain, l8, washout)?.into(),
         ridge: healthy(&mut ridge, l8, washout)?.into(),
-        small: small_network(flat, config.reservoir.seed)?.into(),
+        small,
+        small_fir,
     })
 }
 
@@ -1559,6 +1571,7 @@ pub fn reproduce(
     };
     let esn = || models.iter().map(|m| m.rls);
     let small = model_entry("small", models.iter().map(|m| m.small));
+    let small_fir = model_entry("fir", models.iter().map(|m| m.small_fir));
     // Mean (or sample SD) over seeds, terrain by terrain.
     let per = |seeds: &[PerTerrain], sd: bool| {
         let f = |g: fn(&PerTerrain) -> f64| {
@@ -1694,6 +1707,8 @@ pub fn reproduce(
             noise_sd: SMALL_NOISE,
             mse: small.mse,
             pearson_r: small.pearson_r,
+            fir_mse: small_fir.mse,
+            fir_pearson_r: small_fir.pearson_r,
         },
     })
 }
