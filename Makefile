@@ -1,5 +1,5 @@
 # The README's two commands: `make demo` and `make test`.
-.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce fuzz
+.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce screenshots fuzz
 
 HOST ?= 127.0.0.1
 PORT ?= 8080
@@ -52,6 +52,10 @@ bench:
 	cargo bench --bench sim
 
 ## The paper's experiments on the default dataset → docs/RESULTS.md (10 seeds, ~35 s).
+## Retakes the README's pictures (docs/screenshot*.png) from the built page.
+screenshots: setup build-www
+	cd www && node e2e/readme-shots.mjs
+
 reproduce:
 	cargo build --release --bin echoleg
 	./target/release/echoleg reproduce --seeds 10 --out docs/RESULTS.md
