@@ -26,7 +26,7 @@ lint:
 	cargo fmt --check
 	cargo clippy --all-targets --target $(HOST_TARGET) -- -D warnings
 	cargo clippy --all-targets --target wasm32-unknown-unknown -- -D warnings
-	cargo clippy --all-targets --target wasm32-unknown-unknown --features relaxed-simd -- -D warnings
+	cargo clippy --all-targets --target wasm32-unknown-unknown --features relaxed-simd,bench -- -D warnings
 
 test-rust:
 	cargo test --target $(HOST_TARGET)
@@ -38,7 +38,7 @@ test-rust:
 # --lib --bins --test '*': the test targets only; cargo test would also build the examples, each a
 # full LTO link for wasm32.
 test-wasm:
-	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome -- --lib --bins --test '*'
+	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome -- --features bench --lib --bins --test '*'
 
 test-www: build-www
 	npm --prefix www test

@@ -15,11 +15,14 @@ export BENCH_QUERY=${BENCH_QUERY:-runs=15&stat=min&js=0}
 work=$repo/target/bench-ab
 rm -rf "$work" && mkdir -p "$work"
 git worktree add --force --detach "$work/src" "$ref" >/dev/null 2>&1
-trap 'git worktree remove --force "$work/src" >/dev/null 2>&1 || true; rm -rf pkg && mv "$work/pkg-work" pkg 2>/dev/null || true' EXIT
-build() { # $1 = source dir, $2 = out dir (both builds, as npm run wasm makes them)
-  (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2" --no-pack >/dev/null 2>&1)
+trap 'git worktree remove --force "$work/src" >/dev/null 2>&1 || true; rm -rf pkg-bench && mv "$work/pkg-work" pkg-bench 2>/dev/null || true' EXIT
+build() { # $1 = source dir, $2 = out dir (both builds, as npm run wasm-bench makes them)
+  # The bench's bindings: behind the `bench` feature since it exists, built in before.
+  local bench=""
+  if grep -q '^bench = ' "$1/Cargo.toml"; then bench="bench"; fi
+  (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2" --no-pack -- --features "$bench" >/dev/null 2>&1)
   if grep -q '^relaxed-simd' "$1/Cargo.toml"; then
-    (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2/relaxed" --no-pack -- --features relaxed-simd >/dev/null 2>&1)
+    (cd "$1" && CARGO_TARGET_DIR="$repo/target" wasm-pack build --release --target web --out-dir "$2/relaxed" --no-pack -- --features "relaxed-simd,$bench" >/dev/null 2>&1)
   fi
 }
 echo "building $ref and the working tree…" >&2
@@ -27,7 +30,7 @@ build "$work/src" "$work/pkg-ref"
 build "$repo" "$work/pkg-work"
 for _ in $(seq "$runs"); do
   for v in ref work; do
-    rm -rf pkg && cp -r "$work/pkg-$v" pkg
+    rm -rf pkg-bench && cp -r "$work/pkg-$v" pkg-bench
     echo "$v $(node www/bench/run.mjs 2>/dev/null | tail -1)"
   done
 done | python3 -c '

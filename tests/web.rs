@@ -1,7 +1,9 @@
 //! Browser tests of the Wasm API (`wasm-pack test --headless --chrome`).
 #![cfg(target_arch = "wasm32")]
 
-use echoleg::wasm::{Bench, Simulation, WasmSession, determinism_probe, ridge_sums};
+#[cfg(feature = "bench")]
+use echoleg::wasm::{Bench, ridge_sums};
+use echoleg::wasm::{Simulation, WasmSession, determinism_probe};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
@@ -45,6 +47,8 @@ fn the_lessons_numbers_are_the_natives() {
     }
 }
 
+// The bench's bindings exist with `--features bench` (as `make test-wasm` builds them).
+#[cfg(feature = "bench")]
 #[wasm_bindgen_test]
 fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_worker() {
     // What www/bench does with a second worker, here in one: half 1 copied out, summed by

@@ -1,7 +1,7 @@
 // Times the Wasm kernels (harvest, ridge, RLS) in the browser, and a plain-JavaScript
 // harvest with the same weights as the baseline of the same page. Results go to
 // window.benchResult for bench/run.mjs.
-import init, { Bench } from '../../pkg/echoleg.js';
+import init, { Bench } from '../../pkg-bench/echoleg.js';
 
 const params = new URLSearchParams(location.search);
 const units = Number(params.get('units') ?? 100);
@@ -45,7 +45,7 @@ function jsHarvest(w, win, u, n, m, t, leak) {
   return states;
 }
 
-// The relaxed-SIMD build (pkg/relaxed, fused multiply-adds in ridge's XᵀX) where the
+// The relaxed-SIMD build (pkg-bench/relaxed, fused multiply-adds in ridge's XᵀX) where the
 // engine has relaxed SIMD and the build exists, unless `module=strict`. The probe is
 // RELAXED_PROBE of src/wasm.ts (this page is plain JS, served without a bundler).
 const RELAXED_PROBE = new Uint8Array([
@@ -53,7 +53,7 @@ const RELAXED_PROBE = new Uint8Array([
   0x01, 0x7b, 0x03, 0x02, 0x01, 0x00, 0x0a, 0x0d, 0x01, 0x0b, 0x00, 0x20, 0x00, 0x20, 0x01, 0x20,
   0x02, 0xfd, 0x87, 0x02, 0x0b,
 ]);
-const relaxedUrl = new URL('../../pkg/relaxed/echoleg_bg.wasm', import.meta.url);
+const relaxedUrl = new URL('../../pkg-bench/relaxed/echoleg_bg.wasm', import.meta.url);
 let module = 'strict';
 if (params.get('module') !== 'strict' && WebAssembly.validate(RELAXED_PROBE) && (await fetch(relaxedUrl, { method: 'HEAD' })).ok) {
   module = 'relaxed';
@@ -75,7 +75,7 @@ const reply = () =>
     helper.onmessage = ({ data }) => (data.error ? reject(new Error(data.error)) : resolve(data));
   });
 let answer = reply();
-helper.postMessage({ wasm: (module === 'relaxed' ? relaxedUrl : new URL('../../pkg/echoleg_bg.wasm', import.meta.url)).href });
+helper.postMessage({ wasm: (module === 'relaxed' ? relaxedUrl : new URL('../../pkg-bench/echoleg_bg.wasm', import.meta.url)).href });
 await answer;
 let states = b.halfStates(1);
 let targets = b.halfTargets(1);

@@ -2,7 +2,7 @@
 // Wasm build sums the rows the page posts (half 1 of the states) and posts the flat sums
 // back; the page adds them to its own half's (`Bench.ridgeFinish`). The sums are counted
 // from zero over a fixed half, so the result has the bits of a fit in one worker.
-import init, { ridgeSums } from '../../pkg/echoleg.js';
+import init, { ridgeSums } from '../../pkg-bench/echoleg.js';
 
 let ready = null;
 onmessage = async ({ data }) => {
