@@ -47,6 +47,18 @@ fn the_lessons_numbers_are_the_natives() {
     }
 }
 
+/// The bench's clock is the browser's: each timed run is a finite, non-negative time.
+#[cfg(feature = "bench")]
+#[wasm_bindgen_test]
+fn the_bench_times_its_kernels_by_the_browsers_clock() {
+    let mut b = Bench::new(20, 300).unwrap();
+    let t = b.timed("harvest", 3).unwrap().to_vec();
+    assert_eq!(t.len(), 3);
+    assert!(t.iter().all(|ms| ms.is_finite() && *ms >= 0.0), "{t:?}");
+    assert_eq!(b.timed("ridge", 2).unwrap().length(), 2);
+    assert!(b.timed("gemm", 1).is_err());
+}
+
 // The bench's bindings exist with `--features bench` (as `make test-wasm` builds them).
 #[cfg(feature = "bench")]
 #[wasm_bindgen_test]

@@ -6,6 +6,18 @@ use wasm_bindgen::prelude::*;
 
 use super::js_err;
 
+/// The performance clock of the page or of the worker the bench runs in.
+fn performance() -> Result<web_sys::Performance, JsError> {
+    let global = js_sys::global();
+    let clock = match global.dyn_ref::<web_sys::Window>() {
+        Some(w) => w.performance(),
+        None => global
+            .dyn_ref::<web_sys::WorkerGlobalScope>()
+            .and_then(web_sys::WorkerGlobalScope::performance),
+    };
+    clock.ok_or_else(|| JsError::new("no performance clock in this context"))
+}
+
 /// Benchmark kernels, timed by the caller (the core has no clock).
 #[wasm_bindgen]
 pub struct Bench {
@@ -140,6 +152,28 @@ impl Bench {
     /// Fits an RLS readout on the kept states.
     pub fn rls(&self) -> Result<(), JsError> {
         self.inner.fit(crate::esn::ReadoutKind::Rls).map_err(js_err)
+    }
+    /// Runs kernel `name` (`harvest`, `ridge` or `rls`) `runs` times and returns each run's
+    /// milliseconds by the browser's performance clock, read here: no call into JavaScript
+    /// between the two clock reads but the kernel's.
+    pub fn timed(&mut self, name: &str, runs: usize) -> Result<Float64Array, JsError> {
+        let clock = performance()?;
+        let mut out = Vec::with_capacity(runs);
+        for _ in 0..runs {
+            let t0 = clock.now();
+            match name {
+                "harvest" => self.harvest()?,
+                "ridge" => self.ridge()?,
+                "rls" => self.rls()?,
+                other => {
+                    return Err(JsError::new(&format!(
+                        "no kernel '{other}': harvest, ridge or rls"
+                    )));
+                }
+            }
+            out.push(clock.now() - t0);
+        }
+        Ok(Float64Array::from(out.as_slice()))
     }
     /// Reservoir inputs (T × 8) for a JavaScript baseline.
     pub fn inputs(&self) -> Float64Array {

@@ -62,8 +62,9 @@ if (params.get('module') !== 'strict' && WebAssembly.validate(RELAXED_PROBE) && 
   await init();
 }
 const b = new Bench(units, steps);
-const harvest_ms = time(() => b.harvest());
-const ridge_ms = time(() => b.ridge());
+// The Wasm kernels are timed inside Wasm (`Bench.timed`, web-sys's performance clock).
+const harvest_ms = stat([...b.timed('harvest', runs)]);
+const ridge_ms = stat([...b.timed('ridge', runs)]);
 
 // Ridge on two workers (this page and half-worker.js, the same build): half 1 of the
 // states is copied out of Wasm memory and posted (timed, as a real caller would pay it),
@@ -100,7 +101,7 @@ const one = b.ridgeValues();
 const ridge_two_same_bits = one.length === two.length && one.every((v, i) => Object.is(v, two[i]));
 helper.terminate();
 
-const rls_ms = time(() => b.rls());
+const rls_ms = stat([...b.timed('rls', runs)]);
 // The β lesson: one decomposition of the kept XᵀX, then each β a rescale (vs ridge_ms, a
 // fresh fit from the rows); 50 β values are one curve of the lesson.
 const beta_path_ms = time(() => b.betaPath());

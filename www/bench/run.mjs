@@ -118,9 +118,16 @@ console.log(`rls:     wasm ${wasm.rls_ms.toFixed(1)} ms, native ${native.rls_ms.
 if (strict) {
   console.log(`strict build (no relaxed SIMD), same browser: harvest ${strict.harvest_ms.toFixed(1)} ms, ridge ${strict.ridge_ms.toFixed(1)} ms (strict/relaxed ${r(strict.ridge_ms, wasm.ridge_ms)}×), rls ${strict.rls_ms.toFixed(1)} ms`);
   // The builds differ only in ridge's XᵀX (RLS and the harvest are the same code in both),
-  // so ridge decides which one the page should load; within 5 % is a tie at one round.
+  // so ridge decides which one the page should load, over enough interleaved rounds.
   const ratio = strict.ridge_ms / wasm.ridge_ms;
-  const verdict = ratio >= 1.05 ? 'relaxed is faster here: the page loads the right build' : ratio <= 0.95 ? '⚠ strict is faster here: the page loads the slower build' : 'a tie within 5 %';
+  const verdict =
+    rounds < 3
+      ? 'too few rounds to decide on a drifting host (ROUNDS=6 for a verdict)'
+      : ratio >= 1.05
+        ? 'relaxed is faster here: the page loads the right build'
+        : ratio <= 0.95
+          ? '⚠ strict is faster here: the page loads the slower build'
+          : 'a tie within 5 %';
   console.log(`build choice: the page loads ${wasm.module}; ridge strict/relaxed ${ratio.toFixed(2)}× over ${rounds} round(s): ${verdict}`);
 }
 if (peer) {
