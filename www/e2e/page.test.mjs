@@ -307,6 +307,26 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   await page.close();
 });
 
+test('a score that means nothing says so: a target constant over the scored rows', async () => {
+  // FR's force reads 0 over the held-out tail (a dead load cell): its NMSE and R there are
+  // undefined, and the page says why next to the "—".
+  const { page, errors } = await open(browser, server.url);
+  const lines = flatLines().slice(0, 4001);
+  const fr = lines[0].split(',').indexOf('FR_grf');
+  const csv = lines.map((l, i) => (i > 3200 ? l.split(',').map((v, c) => (c === fr ? '0' : v)).join(',') : l)).join('\n') + '\n';
+  const file = join(tmp, 'dead_load_cell.csv');
+  writeFileSync(file, csv);
+  await page.getByTestId('file-input').setInputFiles(file);
+  await page.waitForFunction(() => /dead_load_cell/.test(document.getElementById('status')?.textContent ?? ''));
+  await train(page);
+  const warnings = page.getByTestId('score-warnings');
+  assert.equal(await warnings.isVisible(), true);
+  assert.match(await warnings.textContent(), /dead_load_cell\.csv: target 'FR_grf' is constant over the \d+ scored samples: its NMSE and R are undefined/);
+  assert.equal(await page.getByTestId('metric-r-FR').textContent(), '—');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a 100 MB log loads and trains', async () => {
   // The shipped flat walk, repeated to 100 MB: 405 000 rows, 5.6 h at 20 Hz.
   const lines = flatLines();

@@ -976,6 +976,13 @@ function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): voi
     ft.append(tr);
   }
 
+  // The core's caveats on the scores (an undefined NMSE of a constant target, …), said
+  // beside them rather than left as a silent "—".
+  const warnings = $('score-warnings');
+  const lines = ev?.files.flatMap((f) => f.scores.warnings) ?? [];
+  warnings.replaceChildren(...lines.map((w) => Object.assign(document.createElement('li'), { textContent: `⚠ ${w}` })));
+  warnings.hidden = lines.length === 0;
+
   renderConfusion($('confusion-matrix'), ev);
 }
 

@@ -164,7 +164,17 @@ export interface BaselineScores {
 export interface FileResult {
   name: string;
   scored_from: number;
-  scores: { name: string; samples: number; mse: number; nmse: number; pearson_r: number; targets: Scores[]; baselines: BaselineScores };
+  scores: {
+    name: string;
+    samples: number;
+    mse: number;
+    nmse: number;
+    pearson_r: number;
+    targets: Scores[];
+    baselines: BaselineScores;
+    /** What makes these scores less than they seem (a constant target, …), a sentence each. */
+    warnings: string[];
+  };
   terrain_accuracy: number | null;
   /** The terrain baselines' accuracy over the same windows. */
   terrain_baselines: TerrainBaselines;
