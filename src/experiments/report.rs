@@ -325,6 +325,23 @@ fn share_of_fr<'a>(legs: impl Iterator<Item = (&'a str, f64)>) -> f64 {
     }
 }
 
+/// One sentence: the cases where the ESN's `measure` is below the FIR's, and the rest.
+fn versus_fir(s: &mut String, measure: &str, wins: &[String], losses: &[String]) {
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join("; ")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "\nThe ESN's {measure} (ESN vs FIR) is below the FIR's when {}; not when {}.",
+        list(wins),
+        list(losses)
+    );
+}
+
 /// The baselines' names with their windows, in the order the report lists them.
 fn baseline_models(b: &BaselineFaults) -> Vec<(String, usize)> {
     let mut out: Vec<(String, usize)> = Vec::new();
@@ -622,19 +639,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
                 }
             }
         }
-        let list = |v: &[String]| {
-            if v.is_empty() {
-                "none".to_string()
-            } else {
-                v.join("; ")
-            }
-        };
-        let _ = writeln!(
-            s,
-            "\nThe ESN's MSE (ESN vs FIR) is lower than the FIR's when {}, and not when {}.",
-            list(&wins),
-            list(&losses)
-        );
+        versus_fir(&mut s, "MSE", &wins, &losses);
     }
     let _ = writeln!(s, "\n![FR GRF under the fault](results-fig4-5.svg)\n");
 
@@ -865,19 +870,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
                 }
             }
         }
-        let list = |v: &[String]| {
-            if v.is_empty() {
-                "never".to_string()
-            } else {
-                v.join("; ")
-            }
-        };
-        let _ = writeln!(
-            s,
-            "\nThe ESN's NMSE (ESN vs FIR) is below the FIR's when {}; not when {}.",
-            list(&wins),
-            list(&losses)
-        );
+        versus_fir(&mut s, "NMSE", &wins, &losses);
     }
     let _ = writeln!(s, "\n![NMSE by fault](results-fig7.svg)\n");
     fault_kinds_section(&mut s, r);
