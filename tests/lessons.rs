@@ -338,16 +338,5 @@ fn lesson_numbers_match_the_pinned_fixture() {
     // tests/web.rs checks the browser's numbers against the same fixture. Regenerate after a
     // deliberate change of the algorithm with ECHOLEG_BLESS=1.
     let v = common::lesson_numbers(&mut common::trained());
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/lessons.json");
-    if std::env::var("ECHOLEG_BLESS").is_ok() {
-        std::fs::write(path, serde_json::to_string(&v).unwrap()).unwrap();
-    }
-    let pinned: Vec<f64> = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    assert_eq!(v.len(), pinned.len());
-    for (i, (a, b)) in v.iter().zip(&pinned).enumerate() {
-        assert!(
-            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
-            "value {i}: {a} vs pinned {b}"
-        );
-    }
+    common::assert_pinned("lessons.json", &v);
 }

@@ -38,13 +38,7 @@ fn the_lessons_numbers_are_the_natives() {
     // session, against the fixture tests/lessons.rs pins natively.
     let pinned: Vec<f64> = serde_json::from_str(include_str!("fixtures/lessons.json")).unwrap();
     let v = common::lesson_numbers(&mut common::trained());
-    assert_eq!(v.len(), pinned.len());
-    for (i, (a, b)) in v.iter().zip(&pinned).enumerate() {
-        assert!(
-            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
-            "value {i}: wasm {a} vs native {b}"
-        );
-    }
+    common::assert_close(&v, &pinned);
 }
 
 /// The bench's clock is the browser's: each timed run is a finite, non-negative time.

@@ -57,3 +57,29 @@ pub fn lesson_numbers(s: &mut echoleg::experiments::session::Session) -> Vec<f64
     );
     v
 }
+
+/// Checks `v` against the pinned values in `tests/fixtures/<name>` to 1e-12 (relative,
+/// absolute below 1); `ECHOLEG_BLESS=1` rewrites the fixture first. `tests/web.rs` checks
+/// the browser's values against the same files.
+#[cfg(not(target_arch = "wasm32"))]
+#[allow(dead_code)]
+pub fn assert_pinned(name: &str, v: &[f64]) {
+    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
+    if std::env::var("ECHOLEG_BLESS").is_ok() {
+        std::fs::write(&path, serde_json::to_string(v).unwrap()).unwrap();
+    }
+    let pinned: Vec<f64> = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_close(v, &pinned);
+}
+
+/// `v` equals `pinned` value by value to 1e-12 (relative, absolute below 1).
+#[allow(dead_code)]
+pub fn assert_close(v: &[f64], pinned: &[f64]) {
+    assert_eq!(v.len(), pinned.len());
+    for (i, (a, b)) in v.iter().zip(pinned).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "value {i}: {a} vs pinned {b}"
+        );
+    }
+}
