@@ -803,6 +803,11 @@ pub fn score_baseline_runs(
     out
 }
 
+/// Owned scored runs (run, from, to) borrowed as [`pool`] and [`pooled_scores`] take them.
+pub fn as_parts(runs: &[(Run, usize, usize)]) -> Vec<(&Run, usize, usize)> {
+    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect()
+}
+
 /// Rows `from .. to` of several runs' predictions and truth (`targets` wide), one after
 /// another: one run to score pooled, as [`pooled_scores`] pools the ESN's.
 pub fn pool(parts: &[(&Run, usize, usize)], targets: usize) -> Run {

@@ -24,8 +24,8 @@ use serde::Serialize;
 use super::baselines::{Baseline, BaselineKind};
 use super::choice::{Method, choose};
 use super::pipeline::{
-    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, classify_terrain_from, fit_baselines,
-    fit_terrain_baselines, pooled_scores, score_baselines, split_point,
+    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, as_parts, classify_terrain_from,
+    fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines, split_point,
 };
 use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use crate::data::filter::Sos;
@@ -1148,11 +1148,6 @@ fn baseline_runs(b: &Baseline, runs: &[(Run, usize, usize)]) -> Result<Vec<(Run,
     runs.iter()
         .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
         .collect()
-}
-
-/// Scored runs as [`pooled`] takes them.
-fn as_parts(runs: &[(Run, usize, usize)]) -> Vec<(&Run, usize, usize)> {
-    runs.iter().map(|(r, a, b)| (r, *a, *b)).collect()
 }
 
 /// Table 2, Fig. 6 and Fig. 7 for the baselines under fault kind `kind`: fitted on the

@@ -10,8 +10,8 @@ use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use super::model;
 use super::pipeline::{
     BaselineScores, EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines,
-    TrainConfig, TrainPart, classify_terrain_from, fit_baselines, fit_terrain_baselines, pool,
-    pooled_scores, score_baseline_runs, split_point,
+    TrainConfig, TrainPart, as_parts, classify_terrain_from, fit_baselines, fit_terrain_baselines,
+    pool, pooled_scores, score_baseline_runs, split_point,
 };
 use super::tune::{Grid, OwnedPart, TuneData};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
@@ -785,15 +785,7 @@ impl Session {
         let target_r: Vec<f64> = per.iter().map(|p| p.2).collect();
         let pooled_baselines: Vec<Run> = baseline_runs
             .iter()
-            .map(|parts| {
-                pool(
-                    &parts
-                        .iter()
-                        .map(|(r, a, b)| (r, *a, *b))
-                        .collect::<Vec<_>>(),
-                    nt,
-                )
-            })
+            .map(|parts| pool(&as_parts(parts), nt))
             .collect();
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         Ok(Evaluation {
