@@ -50,13 +50,11 @@ export class LiveView {
   private last: Frame | null = null;
 
   constructor(private readonly el: LiveElements) {
-    const option = [...el.select.options].find((o) => o.value === '3d');
     if (!hasWebGl2()) this.no3d('this browser has no WebGL 2');
     el.select.addEventListener('change', () => {
       if (this.last) void this.show(this.last);
     });
     el.stage.dataset.view = 'side';
-    if (option && !option.disabled) el.select.value = '3d';
   }
 
   /** What the stage shows before the robot walks. */
