@@ -16,6 +16,7 @@
 //! | [`SIM_SAMPLES`] | 720 000 | samples of one simulated log (10 h at 20 Hz, about 190 MB of CSV) |
 //! | [`MAGNITUDE`] | 1e15 | absolute value of any number in a log or a model file |
 //! | [`NAMES_SHOWN`] | 8 | names listed in one error message before "… and N more" |
+//! | [`DATASETS`] | 8 | datasets (robots' column layouts) side by side in one workbench |
 
 /// Largest log accepted, in bytes (a gzip file counts what it unpacks to).
 pub const LOG_BYTES: usize = 256 * 1024 * 1024;
@@ -46,6 +47,8 @@ pub const SIM_SAMPLES: usize = 720_000;
 pub const MAGNITUDE: f64 = 1e15;
 /// How many names an error message lists before it says how many more there are.
 pub const NAMES_SHOWN: usize = 8;
+/// Most datasets one workbench holds: each keeps its logs and model in memory.
+pub const DATASETS: usize = 8;
 
 // A log of LOG_BYTES whose cells average 8 bytes ("0.12345,") has CELLS cells, and Table
 // 1's network on the paper's 25 000 samples keeps a small share of STATES.
@@ -72,6 +75,8 @@ pub struct Limits {
     pub states: usize,
     /// [`MAGNITUDE`].
     pub magnitude: f64,
+    /// [`DATASETS`].
+    pub datasets: usize,
 }
 
 /// The limits in force.
@@ -85,6 +90,7 @@ pub const LIMITS: Limits = Limits {
     units: UNITS,
     states: STATES,
     magnitude: MAGNITUDE,
+    datasets: DATASETS,
 };
 
 /// `names` joined by ", ", at most [`NAMES_SHOWN`] of them, then "… and N more".

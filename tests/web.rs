@@ -92,8 +92,8 @@ fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_worker() {
 #[wasm_bindgen_test]
 fn session_trains_predicts_and_fault_changes_prediction() {
     let mut s = WasmSession::new();
-    let summary = s.load_csv("walk.csv", log(2000, 0.0).as_bytes()).unwrap();
-    assert_eq!(get(&summary, "rows").as_f64(), Some(2000.0));
+    let loaded = s.load_csv("walk.csv", log(2000, 0.0).as_bytes()).unwrap();
+    assert_eq!(get(&get(&loaded, "file"), "rows").as_f64(), Some(2000.0));
     let eval = s.train(None).unwrap();
     let r = get(&eval, "pearson_r").as_f64().unwrap();
     assert!(r > 0.95, "R = {r}");
@@ -113,6 +113,27 @@ fn session_trains_predicts_and_fault_changes_prediction() {
     let r2 = get(&get(&faulted, "target_r"), "0").as_f64().unwrap();
     let r1 = get(&get(&eval, "target_r"), "0").as_f64().unwrap();
     assert!(r2 < r1, "fault on FL knee must hurt FL: {r2} vs {r1}");
+}
+
+#[wasm_bindgen_test]
+fn a_log_of_other_columns_starts_a_dataset_and_the_first_keeps_its_model() {
+    let mut s = WasmSession::new();
+    s.load_csv("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    s.train(None).unwrap();
+    let other = log(1500, 0.0).replace("FL_knee_tau", "front_left_knee_effort");
+    let loaded = s.load_csv("other.csv", other.as_bytes()).unwrap();
+    assert_eq!(get(&loaded, "created").as_bool(), Some(true));
+    assert_eq!(get(&loaded, "dataset").as_f64(), Some(1.0));
+    // The new dataset is active, untrained, and holds only its own file.
+    assert!(s.evaluation().is_err());
+    assert_eq!(js_sys::Array::from(&s.files().unwrap()).length(), 1);
+    s.select_dataset(0).unwrap();
+    let datasets = js_sys::Array::from(&s.datasets().unwrap());
+    assert_eq!(datasets.length(), 2);
+    assert_eq!(get(&datasets.get(0), "trained").as_bool(), Some(true));
+    assert_eq!(get(&datasets.get(0), "active").as_bool(), Some(true));
+    assert!(s.evaluation().is_ok(), "the first dataset's model stays");
+    assert!(s.select_dataset(7).is_err());
 }
 
 #[wasm_bindgen_test]

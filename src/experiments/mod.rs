@@ -10,6 +10,7 @@ pub mod report;
 pub mod reproduce;
 pub mod session;
 pub mod tune;
+pub mod workbench;
 
 pub use choice::{Choice, Method};
 pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate, evaluate_with};

@@ -290,7 +290,13 @@ impl Session {
     /// Parses and adds (or replaces) a log. On error nothing changes. The first file
     /// loaded sets the mapping to the one suggested by its header.
     pub fn load(&mut self, name: &str, bytes: &[u8]) -> Result<FileSummary> {
-        let table = crate::data::log::read_table(name, bytes)?;
+        self.load_table(crate::data::log::read_table(name, bytes)?)
+    }
+
+    /// Adds (or replaces) a parsed log, as [`Session::load`] does.
+    pub fn load_table(&mut self, table: Table) -> Result<FileSummary> {
+        let name = table.name().to_string();
+        let name = name.as_str();
         let role = if self
             .files
             .iter()
@@ -353,6 +359,24 @@ impl Session {
             self.rescore()?;
         }
         Ok(())
+    }
+
+    /// Whether any loaded file has the columns of `header`, in any order: the test by which
+    /// a workbench keeps one robot's logs together.
+    pub fn has_layout(&self, header: &[String]) -> bool {
+        self.files
+            .iter()
+            .any(|f| same_layout(f.table.header(), header))
+    }
+
+    /// How many files are loaded.
+    pub fn file_count(&self) -> usize {
+        self.files.len()
+    }
+
+    /// The name of the first file loaded, if any.
+    pub fn first_file(&self) -> Option<&str> {
+        self.files.first().map(|f| f.table.name())
     }
 
     /// Loaded files.
@@ -1214,6 +1238,12 @@ impl Session {
     pub fn target_names(&self) -> Result<Vec<String>> {
         Ok(self.sensor()?.target_names.clone())
     }
+}
+
+/// Whether two headers name the same columns, in any order.
+fn same_layout(a: &[String], b: &[String]) -> bool {
+    let set = |h: &[String]| h.iter().cloned().collect::<std::collections::BTreeSet<_>>();
+    a.len() == b.len() && set(a) == set(b)
 }
 
 fn summarize(f: &LoadedFile, mapping: &ColumnMapping) -> FileSummary {

@@ -11,7 +11,8 @@ use crate::data::faults::{FaultKind, FaultWindow};
 use crate::data::log::{ColumnMapping, Terrain};
 use crate::experiments::TrainConfig;
 use crate::experiments::baselines::BaselineKind;
-use crate::experiments::session::{Role, Session, TrainOptions};
+use crate::experiments::session::{Role, TrainOptions};
+use crate::experiments::workbench::Workbench;
 
 // The bench's kernels, built only for `make bench-wasm` and the browser tests: the page's
 // module exports none of them.
@@ -44,10 +45,12 @@ fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, 
     serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
 
-/// One ESN session: loaded logs, mapping, parameters, trained readouts, predictions.
+/// The page's workbench (`crate::experiments::workbench::Workbench`): datasets, one per
+/// robot's column layout, each an ESN session of loaded logs, mapping, parameters, trained
+/// readouts and predictions. Every method but the dataset ones acts on the active dataset.
 #[wasm_bindgen(js_name = Session)]
 pub struct WasmSession {
-    inner: Session,
+    inner: Workbench,
 }
 
 impl Default for WasmSession {
@@ -62,14 +65,33 @@ impl WasmSession {
     #[wasm_bindgen(constructor)]
     pub fn new() -> WasmSession {
         WasmSession {
-            inner: Session::new(),
+            inner: Workbench::new(),
         }
     }
 
-    /// Parses a CSV log from bytes and adds it; returns its summary. On error nothing changes.
+    /// Parses a CSV log from bytes and adds it to the dataset of its column layout (a new
+    /// one for a new layout), which becomes the active one; returns where it went
+    /// (`crate::experiments::workbench::Loaded`). On error nothing changes.
     #[wasm_bindgen(js_name = loadCsv)]
     pub fn load_csv(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
         to_js(&self.inner.load(name, bytes).map_err(js_err)?)
+    }
+
+    /// Every dataset (`crate::experiments::workbench::DatasetSummary`).
+    pub fn datasets(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.datasets())
+    }
+
+    /// Makes dataset `id` the active one.
+    #[wasm_bindgen(js_name = selectDataset)]
+    pub fn select_dataset(&mut self, id: u32) -> Result<(), JsError> {
+        self.inner.select(id).map_err(js_err)
+    }
+
+    /// Names dataset `id`; an empty name goes back to its first file's.
+    #[wasm_bindgen(js_name = renameDataset)]
+    pub fn rename_dataset(&mut self, id: u32, name: &str) -> Result<(), JsError> {
+        self.inner.rename(id, name).map_err(js_err)
     }
 
     /// Refuses, with the message `loadCsv` would give, a log of `bytes` bytes that is over
@@ -120,12 +142,12 @@ impl WasmSession {
     /// Removes a loaded file.
     #[wasm_bindgen(js_name = removeFile)]
     pub fn remove_file(&mut self, name: &str) -> Result<(), JsError> {
-        self.inner.remove(name).map_err(js_err)
+        self.inner.session_mut().remove(name).map_err(js_err)
     }
 
     /// Summaries of the loaded files.
     pub fn files(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.files())
+        to_js(&self.inner.session().files())
     }
 
     /// Sets a file's role (`"train"` or `"test"`) and whole-file terrain (or undefined).
@@ -133,24 +155,27 @@ impl WasmSession {
     pub fn set_file(&mut self, name: &str, role: JsValue, terrain: JsValue) -> Result<(), JsError> {
         let role: Role = from_js(role, "role")?;
         let terrain: Option<Terrain> = from_js(terrain, "terrain")?;
-        self.inner.set_file(name, role, terrain).map_err(js_err)
+        self.inner
+            .session_mut()
+            .set_file(name, role, terrain)
+            .map_err(js_err)
     }
 
     /// The current column mapping `{inputs, targets, terrain}`.
     pub fn mapping(&self) -> Result<JsValue, JsError> {
-        to_js(self.inner.mapping())
+        to_js(self.inner.session().mapping())
     }
 
     /// Sets the column mapping; checked against every loaded file.
     #[wasm_bindgen(js_name = setMapping)]
     pub fn set_mapping(&mut self, mapping: JsValue) -> Result<(), JsError> {
         let m: ColumnMapping = from_js(mapping, "mapping")?;
-        self.inner.set_mapping(m).map_err(js_err)
+        self.inner.session_mut().set_mapping(m).map_err(js_err)
     }
 
     /// The configuration `{config: {reservoir, readout, scaling}, options}`.
     pub fn config(&self) -> Result<JsValue, JsError> {
-        let (c, o) = self.inner.config();
+        let (c, o) = self.inner.session().config();
         to_js(&serde_json::json!({ "config": c, "options": o }))
     }
 
@@ -159,7 +184,7 @@ impl WasmSession {
     pub fn set_config(&mut self, config: JsValue, options: JsValue) -> Result<(), JsError> {
         let c: TrainConfig = from_js(config, "config")?;
         let o: TrainOptions = from_js(options, "options")?;
-        self.inner.set_config(c, o).map_err(js_err)
+        self.inner.session_mut().set_config(c, o).map_err(js_err)
     }
 
     /// Trains the readouts. `progress(fraction)` is called along the way; returning
@@ -172,7 +197,7 @@ impl WasmSession {
                 .unwrap_or(true),
             None => true,
         };
-        to_js(&self.inner.train(&mut cb).map_err(js_err)?)
+        to_js(&self.inner.session_mut().train(&mut cb).map_err(js_err)?)
     }
 
     /// Sets test faults `[{channels, start, end, kind?, seed?}]` and re-predicts; returns the
@@ -180,13 +205,16 @@ impl WasmSession {
     #[wasm_bindgen(js_name = setFaults)]
     pub fn set_faults(&mut self, faults: JsValue) -> Result<JsValue, JsError> {
         let f: Vec<FaultWindow> = from_js(faults, "faults")?;
-        to_js(&self.inner.set_faults(f).map_err(js_err)?)
+        to_js(&self.inner.session_mut().set_faults(f).map_err(js_err)?)
     }
 
     /// Starts live estimation for rows named by `columns` (e.g. `Simulation.header()`).
     #[wasm_bindgen(js_name = liveStart)]
     pub fn live_start(&mut self, columns: Vec<String>) -> Result<(), JsError> {
-        self.inner.live_start(&columns).map_err(js_err)
+        self.inner
+            .session_mut()
+            .live_start(&columns)
+            .map_err(js_err)
     }
 
     /// One live row; `faults` = `[[input, kind], …]`, model inputs whose sensors are broken
@@ -195,19 +223,23 @@ impl WasmSession {
     #[wasm_bindgen(js_name = liveStep)]
     pub fn live_step(&mut self, row: &[f64], faults: JsValue) -> Result<Float64Array, JsError> {
         let faults: Vec<(usize, FaultKind)> = from_js(faults, "faults")?;
-        let out = self.inner.live_step(row, &faults).map_err(js_err)?;
+        let out = self
+            .inner
+            .session_mut()
+            .live_step(row, &faults)
+            .map_err(js_err)?;
         Ok(Float64Array::from(out.as_slice()))
     }
 
     /// The baselines' estimates at the last live step: `[[kind, values], …]`, original units.
     #[wasm_bindgen(js_name = liveBaselines)]
     pub fn live_baselines(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.live_baselines().map_err(js_err)?)
+        to_js(&self.inner.session().live_baselines().map_err(js_err)?)
     }
 
     /// The current evaluation.
     pub fn evaluation(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.evaluate().map_err(js_err)?)
+        to_js(&self.inner.session().evaluate().map_err(js_err)?)
     }
 
     /// Predicted or actual values of one target for one file, in original units.
@@ -217,7 +249,11 @@ impl WasmSession {
         target: usize,
         predicted: bool,
     ) -> Result<Float64Array, JsError> {
-        let v = self.inner.series(file, target, predicted).map_err(js_err)?;
+        let v = self
+            .inner
+            .session()
+            .series(file, target, predicted)
+            .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
     }
 
@@ -233,6 +269,7 @@ impl WasmSession {
         let kind: BaselineKind = from_js(kind, "baseline")?;
         let v = self
             .inner
+            .session()
             .baseline_series(file, target, kind)
             .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
@@ -240,14 +277,14 @@ impl WasmSession {
 
     /// The baselines fitted for the model: `[[kind, samples read], …]`.
     pub fn baselines(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.baselines())
+        to_js(&self.inner.session().baselines())
     }
 
     /// Terrain output of a file: `kind` 0 = raw, 1 = filtered, 2 = true target,
     /// 3 = window decisions (see the core's `Session::terrain_series`).
     #[wasm_bindgen(js_name = terrainSeries)]
     pub fn terrain_series(&self, file: &str, kind: usize) -> Result<Float64Array, JsError> {
-        let s = self.inner.terrain_series(file).map_err(js_err)?;
+        let s = self.inner.session().terrain_series(file).map_err(js_err)?;
         let v = s
             .get(kind)
             .ok_or_else(|| JsError::new("kind must be 0, 1, 2 or 3"))?;
@@ -256,7 +293,11 @@ impl WasmSession {
 
     /// Reservoir states of a file, rows `from .. from + count`, row-major.
     pub fn states(&self, file: &str, from: usize, count: usize) -> Result<Float64Array, JsError> {
-        let v = self.inner.states(file, from, count).map_err(js_err)?;
+        let v = self
+            .inner
+            .session()
+            .states(file, from, count)
+            .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
     }
 
@@ -278,6 +319,7 @@ impl WasmSession {
     ) -> Result<Float64Array, JsError> {
         let v = self
             .inner
+            .session()
             .states_at_leak(file, leak_rate, from, count)
             .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
@@ -287,12 +329,18 @@ impl WasmSession {
     /// `deviation`, `scale`).
     #[wasm_bindgen(js_name = rhythmView)]
     pub fn rhythm_view(&self, file: &str, from: usize, count: usize) -> Result<JsValue, JsError> {
-        to_js(&self.inner.rhythm_view(file, from, count).map_err(js_err)?)
+        to_js(
+            &self
+                .inner
+                .session()
+                .rhythm_view(file, from, count)
+                .map_err(js_err)?,
+        )
     }
 
     /// Eigenvalues of W, interleaved `[re0, im0, re1, im1, …]`.
     pub fn eigenvalues(&self) -> Result<Float64Array, JsError> {
-        let ev = self.inner.eigenvalues().map_err(js_err)?;
+        let ev = self.inner.session().eigenvalues().map_err(js_err)?;
         let flat: Vec<f64> = ev.iter().flat_map(|&(r, i)| [r, i]).collect();
         Ok(Float64Array::from(flat.as_slice()))
     }
@@ -300,27 +348,35 @@ impl WasmSession {
     /// Normalised inputs of a file after the current faults, rows `from .. from + count`,
     /// row-major.
     pub fn inputs(&self, file: &str, from: usize, count: usize) -> Result<Float64Array, JsError> {
-        let v = self.inner.inputs(file, from, count).map_err(js_err)?;
+        let v = self
+            .inner
+            .session()
+            .inputs(file, from, count)
+            .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
     }
 
     /// Train and test NMSE of a ridge readout at each β (`BetaCurve`).
     #[wasm_bindgen(js_name = betaCurve)]
     pub fn beta_curve(&mut self, betas: &[f64]) -> Result<JsValue, JsError> {
-        to_js(&self.inner.beta_curve(betas).map_err(js_err)?)
+        to_js(&self.inner.session_mut().beta_curve(betas).map_err(js_err)?)
     }
 
     /// The ridge readout's weights at β, targets × features row-major.
     #[wasm_bindgen(js_name = betaWeights)]
     pub fn beta_weights(&mut self, beta: f64) -> Result<Float64Array, JsError> {
-        let v = self.inner.beta_weights(beta).map_err(js_err)?;
+        let v = self
+            .inner
+            .session_mut()
+            .beta_weights(beta)
+            .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
     }
 
     /// The largest |weight| of the β lesson's readout over the slider's range: the bars' scale.
     #[wasm_bindgen(js_name = betaWeightScale)]
     pub fn beta_weight_scale(&mut self) -> Result<f64, JsError> {
-        self.inner.beta_weight_scale().map_err(js_err)
+        self.inner.session_mut().beta_weight_scale().map_err(js_err)
     }
 
     /// The distance between two copies of a reservoir like the model's at each step.
@@ -335,6 +391,7 @@ impl WasmSession {
     ) -> Result<Float64Array, JsError> {
         let v = self
             .inner
+            .session()
             .echo_distance(file, spectral_radius, leak_rate, steps, seed.into())
             .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
@@ -353,6 +410,7 @@ impl WasmSession {
     ) -> Result<Float64Array, JsError> {
         let v = self
             .inner
+            .session()
             .impulse_response(file, spectral_radius, leak_rate, channel, at, steps)
             .map_err(js_err)?;
         Ok(Float64Array::from(v.as_slice()))
@@ -373,6 +431,7 @@ impl WasmSession {
         to_js(
             &self
                 .inner
+                .session()
                 .memory_capacity(
                     spectral_radius,
                     leak_rate,
@@ -394,7 +453,7 @@ impl WasmSession {
         } else {
             crate::experiments::tune::Grid::parse(spec).map_err(js_err)?
         };
-        to_js(&self.inner.tune_data(&grid).map_err(js_err)?)
+        to_js(&self.inner.session().tune_data(&grid).map_err(js_err)?)
     }
 
     /// How many trials `grid` (`Grid`) holds: its cells times its seeds.
@@ -430,6 +489,7 @@ impl WasmSession {
         to_js(
             &self
                 .inner
+                .session_mut()
                 .fault_pair(file, &channels, target, start, end)
                 .map_err(js_err)?,
         )
@@ -444,25 +504,31 @@ impl WasmSession {
     /// Input names of the trained model.
     #[wasm_bindgen(js_name = inputNames)]
     pub fn input_names(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.input_names().map_err(js_err)?)
+        to_js(&self.inner.session().input_names().map_err(js_err)?)
     }
 
     /// Target names of the trained model.
     #[wasm_bindgen(js_name = targetNames)]
     pub fn target_names(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.target_names().map_err(js_err)?)
+        to_js(&self.inner.session().target_names().map_err(js_err)?)
     }
 
     /// The trained model as a versioned JSON text.
     #[wasm_bindgen(js_name = exportModel)]
     pub fn export_model(&self) -> Result<String, JsError> {
-        self.inner.export_model().map_err(js_err)
+        self.inner.session().export_model().map_err(js_err)
     }
 
     /// Loads a model file; on error the current model stays.
     #[wasm_bindgen(js_name = importModel)]
     pub fn import_model(&mut self, name: &str, text: &str) -> Result<JsValue, JsError> {
-        to_js(&self.inner.import_model(name, text).map_err(js_err)?)
+        to_js(
+            &self
+                .inner
+                .session_mut()
+                .import_model(name, text)
+                .map_err(js_err)?,
+        )
     }
 }
 
