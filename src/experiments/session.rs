@@ -112,6 +112,11 @@ pub struct FileResult {
     pub scored_from: usize,
     /// Scores over the scored rows.
     pub scores: EvalEntry,
+    /// The terrain readout is scored from this row on; the rows before it are its
+    /// training part (training fits it there), whatever the file's role: a labelled test
+    /// file lends it its first `split`. 0 without a terrain readout.
+    #[serde(default)]
+    pub terrain_scored_from: usize,
     /// Terrain accuracy over the file's terrain test windows, if any.
     pub terrain_accuracy: Option<f64>,
     /// The terrain baselines' accuracy over the same windows.
@@ -782,6 +787,11 @@ impl Session {
             scored.push((&h.run, rows.0, rows.1));
             let mut terrain_accuracy = None;
             let mut terrain_baselines = TerrainBaselines::default();
+            let terrain_scored_from = if sensor.terrain.is_some() {
+                h.terrain_end
+            } else {
+                0
+            };
             if let (Some(_), Some(labels)) = (&sensor.terrain, &h.data.terrain) {
                 let out = sensor.terrain_output(&h.run)?;
                 let tr = self.classify(h, &out, labels)?;
@@ -801,6 +811,7 @@ impl Session {
                 name: h.data.name.clone(),
                 scored_from: from,
                 scores,
+                terrain_scored_from,
                 terrain_accuracy,
                 terrain_baselines,
             });

@@ -468,7 +468,7 @@ export class Learn {
     const fig = el('lesson-terrain');
     if (v.terrain) {
       const [raw, filtered, truth, decided] = v.terrain;
-      this.terrain.set(v.time, raw ?? new Float64Array(0), filtered ?? new Float64Array(0), truth ?? new Float64Array(0), decided ?? new Float64Array(0), v.terrainRange);
+      this.terrain.set(v.time, raw ?? new Float64Array(0), filtered ?? new Float64Array(0), truth ?? new Float64Array(0), decided ?? new Float64Array(0), v.terrainRange, v.terrainTrained);
       fig.dataset.state = 'ready';
     } else {
       this.terrain.clear('No terrain readout: the training data need terrain labels of at least two classes.');

@@ -345,7 +345,7 @@ function renderFiles(s: Snapshot): void {
     const role = document.createElement('select');
     role.setAttribute('aria-label', `Role of ${f.name}`);
     // Short labels, so that the select shows them whole in the narrow column.
-    role.title = 'train: the readouts learn its first part (Train split) and its tail is scored as held-out data; test: scored only; not used: ignored';
+    role.title = "train: the GRF readout learns its first part (Train split) and its tail is scored as held-out data; test: the GRF readout only scores it, but a file with a terrain label also lends its first part (Train split) to the terrain readout, shaded on the terrain plot; not used: ignored";
     for (const [v, t] of [
       ['train', 'train'],
       ['test', 'test'],
@@ -869,7 +869,7 @@ async function refreshView(): Promise<void> {
   );
   if (v.terrain) {
     const [raw, filt, truth, dec] = v.terrain;
-    terrainPlot.set(v.time, raw!, filt!, truth!, dec!, v.terrainRange);
+    terrainPlot.set(v.time, raw!, filt!, truth!, dec!, v.terrainRange, v.terrainTrained);
   } else {
     terrainPlot.clear('No terrain readout: the training data need terrain labels (a terrain column, or a terrain per file) of at least two classes.');
   }

@@ -175,6 +175,8 @@ export interface FileResult {
     /** What makes these scores less than they seem (a constant target, …), a sentence each. */
     warnings: string[];
   };
+  /** The terrain readout is scored from this row; the rows before it trained it, whatever the file's role (0: no terrain readout). */
+  terrain_scored_from: number;
   terrain_accuracy: number | null;
   /** The terrain baselines' accuracy over the same windows. */
   terrain_baselines: TerrainBaselines;
@@ -236,6 +238,8 @@ export interface ViewData {
   /** The terrain plot's y-range: at least −0.3 … 1.3, and all of the raw and filtered output. */
   terrainRange: [number, number];
   scoredFrom: number;
+  /** The time span (s) whose samples trained the terrain readout, whatever the file's role; null: none did. */
+  terrainTrained: [number, number] | null;
 }
 
 /** Teaching data: eigenvalues of W and a slice of reservoir states. */

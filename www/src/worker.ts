@@ -138,7 +138,10 @@ function view(s: Session, file: string, ev: Evaluation | null): ViewData {
   } catch {
     terrain = null; // no terrain readout
   }
-  const scoredFrom = ev?.files.find((f) => f.name === file)?.scored_from ?? 0;
+  const result = ev?.files.find((f) => f.name === file);
+  const scoredFrom = result?.scored_from ?? 0;
+  const terrainFrom = terrain ? Math.min(n, result?.terrain_scored_from ?? 0) : 0;
+  const terrainTrained: [number, number] | null = terrainFrom > 0 ? [0, terrainFrom / options.sample_rate] : null;
   // The y-range the terrain plot needs: the class targets with a margin, and all of the
   // raw and filtered output after the washout (a fault drives it far past the targets; the
   // start-up from a zero state before the washout is not output worth scaling to).
@@ -151,7 +154,7 @@ function view(s: Session, file: string, ev: Evaluation | null): ViewData {
         lo = Math.min(lo, v);
         hi = Math.max(hi, v);
       }
-  return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom };
+  return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom, terrainTrained };
 }
 
 function teach(s: Session, file: string, count: number): TeachData {

@@ -1,6 +1,7 @@
 /** The terrain readout over time: raw and filtered output, the truth and the window decisions. */
 import uPlot from 'uplot';
 import { COLORS, axisInk } from './palette';
+import { marks, type Span } from './marks';
 
 /** One uPlot chart of the four terrain series. */
 export class TerrainPlot {
@@ -11,12 +12,21 @@ export class TerrainPlot {
   /** The y-range of the data last set (computed by the worker). */
   private yRange: [number, number] = [-0.3, 1.3];
 
-  /** Draws the series (each a column as long as `time`) over the y-range `range`. */
-  set(time: Float64Array, raw: Float64Array, filtered: Float64Array, truth: Float64Array, decision: Float64Array, range: [number, number]): void {
+  /** The shaded spans of the data last set: the rows the terrain readout trains on. */
+  private spans: Span[] = [];
+
+  /**
+   * Draws the series (each a column as long as `time`) over the y-range `range`; `trained`
+   * shades the time span the readout learned on (null: none), so it is not read as a test.
+   */
+  set(time: Float64Array, raw: Float64Array, filtered: Float64Array, truth: Float64Array, decision: Float64Array, range: [number, number], trained: [number, number] | null): void {
     this.yRange = range;
+    this.spans = trained ? [{ from: trained[0], to: trained[1], color: COLORS.train }] : [];
+    this.root.dataset.trainedTo = trained ? String(trained[1]) : '0';
     this.root.dataset.ymax = String(range[1]);
     const data: uPlot.AlignedData = [time, raw, filtered, truth, decision];
     if (!this.plot) {
+      this.root.replaceChildren(); // the message of clear(), if any
       const fmt = (_u: uPlot, v: number | null) => (v === null || !Number.isFinite(v) ? '—' : v.toFixed(2));
       this.plot = new uPlot(
         {
@@ -24,6 +34,7 @@ export class TerrainPlot {
           height: 220,
           // The worker's range: a fixed −0.3 … 1.3 clipped the output a fault drives further.
           scales: { x: { time: false }, y: { range: () => this.yRange } },
+          plugins: [marks(() => this.spans, () => null)],
           axes: [
             { ...axisInk(), label: 'time (s)', labelSize: 18, size: 36 },
             {
@@ -55,6 +66,7 @@ export class TerrainPlot {
       new ResizeObserver(() => this.plot?.setSize({ width: Math.max(320, this.root.clientWidth - 8), height: 220 })).observe(this.root);
     } else {
       this.plot.setData(data);
+      this.plot.redraw(false, false);
     }
   }
 
