@@ -307,11 +307,65 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   await page.close();
 });
 
+test('two robots side by side: a log of other columns starts its own dataset, and neither disables the other', async () => {
+  const { page, errors } = await open(browser, server.url);
+  await train(page);
+  const demoR = await allR(page);
+  const select = page.getByTestId('dataset-select');
+  assert.equal(await select.locator('option').count(), 1);
+  const file = join(tmp, 'second_robot.csv');
+  writeFileSync(file, foreignCsv(4000));
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await page.waitForFunction(() => /starts dataset 'second_robot'/.test(document.getElementById('status')?.textContent ?? ''));
+  // Two datasets; the new one is shown with only its own file, untrained, and its own mapping.
+  assert.deepEqual(await select.locator('option').allTextContents(), ['Simulated quadruped (demo) (3 files, trained)', 'second_robot (1 file)']);
+  assert.deepEqual(await page.locator('#file-list td:first-child').allTextContents(), ['second_robot.csv']);
+  assert.match(await page.locator('#map-inputs').inputValue(), /front_left_thigh_effort/);
+  assert.match(await page.locator('#overall').textContent(), /Not trained yet/);
+  assert.equal(await page.getByTestId('metric-r-FR').textContent(), '—');
+  await train(page);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `second robot ${l}: R = ${r[l]}`);
+  assert.match(await page.locator('#file-metrics').textContent(), /second_robot\.csv/);
+  assert.doesNotMatch(await page.locator('#file-metrics').textContent(), /flat\.csv/);
+  // Back to the demo: its files keep their roles, its model and scores are as they were.
+  await andRedraw(page, () => select.selectOption({ label: 'Simulated quadruped (demo) (3 files, trained)' }));
+  await page.waitForFunction(() => /Dataset 'Simulated quadruped \(demo\)'/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.deepEqual(await page.locator('#file-list td:first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv']);
+  const roles = await page.locator('#file-list select[aria-label^="Role of"]').evaluateAll((els) => els.map((e) => e.value));
+  assert.deepEqual(roles, ['train', 'test', 'test']);
+  assert.deepEqual(await allR(page), demoR);
+  assert.match(await page.locator('#file-metrics').textContent(), /uphill\.csv/);
+  assert.doesNotMatch(await page.locator('#file-metrics').textContent(), /second_robot/);
+  assert.match(await page.locator('#map-inputs').inputValue(), /FL_knee_tau/);
+  assert.equal(await page.getByTestId('live-button').isDisabled(), false, 'the demo model walks again');
+  // The terrain plot is the demo's again, and a test file's first part is shaded as what
+  // the terrain readout learned on, as the Role tooltip says.
+  assert.doesNotMatch(await page.getByTestId('terrain-plot').textContent(), /No terrain readout/);
+  await page.locator('#view-file').selectOption('uphill.csv');
+  await page.waitForFunction(() => document.querySelector('[data-testid=terrain-plot]')?.getAttribute('data-trained-to') === '200');
+  assert.match(await page.locator('#file-list select[aria-label="Role of uphill.csv"]').getAttribute('title'), /test: the GRF readout only scores it, but a file with a terrain label also lends its first part/);
+  // A log of the demo's columns goes home to the demo dataset, whichever is shown.
+  await andRedraw(page, () => select.selectOption({ index: 1 }));
+  const again = join(tmp, 'more_flat.csv');
+  writeFileSync(again, flatLines().slice(0, 2001).join('\n') + '\n');
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(again));
+  await page.waitForFunction(() => /more_flat\.csv has the columns of dataset 'Simulated quadruped \(demo\)'/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.equal(await select.inputValue(), '0');
+  assert.deepEqual(await page.locator('#file-list td:first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv', 'more_flat.csv']);
+  assert.deepEqual(errors, []);
+  await page.screenshot({ path: join(shots, 'datasets.png'), fullPage: true });
+  await page.close();
+});
+
 test('a score that means nothing says so: a target constant over the scored rows', async () => {
   // FR's force reads 0 over the held-out tail (a dead load cell): its NMSE and R there are
   // undefined, and the page says why next to the "—".
   const { page, errors } = await open(browser, server.url);
-  const lines = flatLines().slice(0, 4001);
+  // Without the base_* columns: another layout, so a dataset of its own, trained on its head.
+  const lines = flatLines()
+    .slice(0, 4001)
+    .map((l) => l.split(',').slice(0, -2).join(','));
   const fr = lines[0].split(',').indexOf('FR_grf');
   const csv = lines.map((l, i) => (i > 3200 ? l.split(',').map((v, c) => (c === fr ? '0' : v)).join(',') : l)).join('\n') + '\n';
   const file = join(tmp, 'dead_load_cell.csv');

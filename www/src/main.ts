@@ -48,12 +48,31 @@ const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   return el as T;
 };
 
-/** Everything the page keeps, so a fresh worker can be rebuilt after Cancel. */
-const kept = {
-  bytes: new Map<string, ArrayBuffer>(),
-  defaults: new Set<string>(),
-  model: null as string | null,
-};
+/** What the page keeps of one dataset, so a fresh worker can rebuild it after Cancel. */
+interface KeptDataset {
+  bytes: Map<string, ArrayBuffer>;
+  model: string | null;
+  /** The name the page gave it, if any. */
+  name: string | null;
+  /** Its files' roles and terrains, mapping and parameters, as its last snapshot said. */
+  state: Pick<Snapshot, 'files' | 'mapping' | 'config' | 'options'> | null;
+}
+
+/** Everything the page keeps, by dataset id. */
+const kept = new Map<number, KeptDataset>();
+
+/** The page's record of dataset `id`, made on first use. */
+function keptOf(id: number): KeptDataset {
+  let k = kept.get(id);
+  if (!k) {
+    k = { bytes: new Map(), model: null, name: null, state: null };
+    kept.set(id, k);
+  }
+  return k;
+}
+
+/** The demo dataset's name: the simulated robot's logs the page loads at start. */
+const DEMO_NAME = 'Simulated quadruped (demo)';
 let snap: Snapshot | null = null;
 let view: ViewData | null = null;
 let toggles: FaultToggles = {};
@@ -70,7 +89,6 @@ let ready = false;
 /** A Train asked for while busy or before ready: run once, with the fields as they are then. */
 let trainQueued = false;
 
-let userFilesSeen = false;
 const client = new EsnClient(makeWorker, wasmUrls, replay);
 const grf = new GrfPlots($('grf-plots'), LEGS);
 const terrainPlot = new TerrainPlot($('terrain-plot'));
@@ -110,6 +128,8 @@ function channelOf(name: string): Channel {
 async function send<K extends Kind>(r: RequestOf<K>, progress?: (f: number) => void): Promise<Replies[K]> {
   const { snapshot, value } = await client.send<K>(r, progress);
   snap = snapshot;
+  const { files, mapping, config, options } = snapshot;
+  keptOf(snapshot.dataset).state = { files, mapping, config, options };
   return value;
 }
 
@@ -331,6 +351,61 @@ async function restoreShared(): Promise<boolean> {
   return Object.keys(shared.fields).length > 0 || shared.inputs !== null || shared.method !== null || shared.directInputs !== null || shared.trainFaults !== null || Object.keys(shared.faults).length > 0;
 }
 
+// ---------- datasets ----------
+
+/** The name dataset `id` goes by in the snapshot. */
+function datasetName(id: number): string {
+  return snap?.datasets.find((d) => d.id === id)?.name ?? `dataset ${id + 1}`;
+}
+
+function renderDatasets(s: Snapshot): void {
+  const sel = $<HTMLSelectElement>('dataset-select');
+  sel.replaceChildren(
+    ...s.datasets.map((d) => {
+      const files = `${d.files} file${d.files === 1 ? '' : 's'}`;
+      return new Option(`${d.name} (${files}${d.trained ? ', trained' : ''})`, String(d.id), false, d.active);
+    }),
+  );
+  sel.value = String(s.dataset);
+  sel.disabled = s.datasets.length < 2;
+  sel.title = sel.disabled ? 'Load a log of another robot (other columns) to start a second dataset' : '';
+}
+
+/** What the page shows of the active dataset, redrawn after it changed: its fields, plots and scores; no leg is broken. */
+async function datasetChanged(): Promise<void> {
+  stopLive();
+  toggles = {};
+  pendingMapping = null;
+  if (snap) fillParams(snap);
+  await refreshView();
+  render();
+  learn?.modelChanged();
+  updateUrl();
+}
+
+async function switchDataset(id: number): Promise<void> {
+  if (!snap || id === snap.dataset) return;
+  if (busy) {
+    // Never a silent drop: the select goes back to what the page shows.
+    renderDatasets(snap);
+    status('Switching datasets waits for the current step: try again when it finishes.');
+    return;
+  }
+  setBusy(true);
+  const ok = await run('Dataset', async () => {
+    // The broken sensors belong to the dataset left behind: it keeps none.
+    if (Object.keys(toggles).length > 0 && snap?.inputNames) await send({ kind: 'setFaults', faults: [] });
+    await send({ kind: 'selectDataset', id });
+    return true;
+  });
+  setBusy(false);
+  if (!ok) return;
+  await datasetChanged();
+  const d = snap?.datasets.find((x) => x.id === id);
+  status(d ? `Dataset '${d.name}': ${d.files} file${d.files === 1 ? '' : 's'}, ${d.trained ? 'its model and scores as you left them.' : 'not trained yet: press Train.'}` : 'Dataset switched.');
+  runQueued();
+}
+
 // ---------- files and mapping ----------
 
 function renderFiles(s: Snapshot): void {
@@ -379,7 +454,7 @@ function renderFiles(s: Snapshot): void {
     rm.onclick = () =>
       run('Remove', async () => {
         await send({ kind: 'remove', name: f.name });
-        kept.bytes.delete(f.name);
+        keptOf(s.dataset).bytes.delete(f.name);
         // The removed file's plots and scores go with it.
         if (view?.file === f.name) view = null;
         await refreshView();
@@ -444,33 +519,37 @@ async function loadEach(files: File[]): Promise<void> {
       return;
     }
     status(`Loading ${file.name}…`);
-    const bytes = await run('Could not load the file', async () => {
+    const before = snap?.dataset;
+    const loaded = await run('Could not load the file', async () => {
       // The core's size limit, asked before the file is read into memory.
       await send({ kind: 'checkSize', name: file.name, size: file.size });
       const b = await file.arrayBuffer();
-      await send({ kind: 'load', name: file.name, bytes: b.slice(0) });
-      return b;
+      const where = await send({ kind: 'load', name: file.name, bytes: b.slice(0) });
+      return { bytes: b, where };
     });
-    if (!bytes || !snap) {
+    if (!loaded || !snap) {
       status(`${file.name} was not loaded; what you had stays loaded.`);
       continue;
     }
-    kept.bytes.set(file.name, bytes);
+    const { bytes, where } = loaded;
+    keptOf(where.dataset).bytes.set(file.name, bytes);
     showError(null);
     const summary = snap.files.find((f) => f.name === file.name);
-    // Own logs replace the demo data for training; the demo files stay loaded, unused.
-    if (!userFilesSeen) {
-      userFilesSeen = true;
-      for (const d of kept.defaults) await run('File settings', () => send({ kind: 'setFile', name: d, role: 'off', terrain: null }));
-      await run('File settings', () => send({ kind: 'setFile', name: file.name, role: 'train', terrain: null }));
-    }
-    if (summary && !summary.fits_mapping) {
+    const dataset = `'${datasetName(where.dataset)}'`;
+    if (where.dataset !== before) await datasetChanged();
+    if (where.created) {
+      // A robot of its own: a new dataset, its mapping suggested from its header.
+      status(`${file.name} has its own column names: it starts dataset ${dataset}, and the other datasets stay as they were (switch with Dataset). Check the mapping (pre-filled from its header) and press Apply mapping, or Train.`);
+      $('mapping').scrollIntoView({ block: 'nearest' });
+    } else if (where.dataset !== before) {
+      status(`${file.name} has the columns of dataset ${dataset}: it joins it (${summary?.rows ?? 0} rows) as a ${summary?.role ?? 'test'} file, and Dataset now shows it.`);
+    } else if (summary && !summary.fits_mapping) {
       // Pre-fill the mapping from this file's header; the user checks it and applies.
       pendingMapping = summary.suggested;
       status(`${file.name} has its own column names: check the mapping (pre-filled from its header) and press Apply mapping.`);
       ($('mapping') as HTMLFieldSetElement).scrollIntoView({ block: 'nearest' });
     } else {
-      status(`${file.name} loaded (${summary?.rows ?? 0} rows).`);
+      status(`${file.name} loaded (${summary?.rows ?? 0} rows) as a ${summary?.role ?? 'test'} file of dataset ${dataset}.`);
     }
   }
 }
@@ -511,7 +590,8 @@ async function train(): Promise<void> {
   const ok = await run('Training', async () => {
     await send({ kind: 'setConfig', config: params.config, options: params.options });
     const v = await send({ kind: 'train' }, (f) => (progress.value = f));
-    kept.model = await send({ kind: 'exportModel' });
+    const model = await send({ kind: 'exportModel' });
+    if (snap) keptOf(snap.dataset).model = model;
     return v;
   });
   clearTimeout(showCancel);
@@ -543,18 +623,26 @@ async function train(): Promise<void> {
   runQueued();
 }
 
+/** The requests that rebuild every dataset in a fresh worker: each one's files load into it (the core groups them by columns again), then its settings and model; the active one last. */
 function replay(): Request[] {
   const out: Request[] = [];
   if (!snap) return out;
-  for (const f of snap.files) {
-    const b = kept.bytes.get(f.name);
-    if (!b) continue;
-    out.push({ kind: 'load', name: f.name, bytes: b.slice(0) });
-    out.push({ kind: 'setFile', name: f.name, role: f.role, terrain: f.terrain });
+  for (const d of snap.datasets) {
+    const k = kept.get(d.id);
+    const state = k?.state;
+    if (!k || !state || state.files.length === 0) continue;
+    for (const f of state.files) {
+      const b = k.bytes.get(f.name);
+      if (!b) continue;
+      out.push({ kind: 'load', name: f.name, bytes: b.slice(0) });
+      out.push({ kind: 'setFile', name: f.name, role: f.role, terrain: f.terrain });
+    }
+    if (k.name) out.push({ kind: 'renameDataset', id: d.id, name: k.name });
+    out.push({ kind: 'setMapping', mapping: state.mapping });
+    out.push({ kind: 'setConfig', config: state.config, options: state.options });
+    if (k.model) out.push({ kind: 'importModel', name: 'previous model', text: k.model });
   }
-  out.push({ kind: 'setMapping', mapping: snap.mapping });
-  out.push({ kind: 'setConfig', config: snap.config, options: snap.options });
-  if (kept.model) out.push({ kind: 'importModel', name: 'previous model', text: kept.model });
+  out.push({ kind: 'selectDataset', id: snap.dataset });
   return out;
 }
 
@@ -849,7 +937,12 @@ function spans(): Span[][] {
 }
 
 async function refreshView(): Promise<void> {
-  if (!snap?.evaluation) return;
+  if (!snap?.evaluation) {
+    view = null;
+    grf.clear(snap && snap.files.length > 0 ? 'Not trained yet: press Train to plot the estimates of this dataset.' : 'No files in this dataset.');
+    terrainPlot.clear('No terrain readout yet.');
+    return;
+  }
   const sel = $('view-file') as HTMLSelectElement;
   const names = snap.evaluation.files.map((f) => f.name);
   const file = names.includes(sel.value) ? sel.value : (names[0] ?? '');
@@ -992,6 +1085,7 @@ function render(): void {
   if (!snap) return;
   // Tests (and screen readers via #status) can tell when a new state is drawn.
   document.body.dataset.revision = String(++revision);
+  renderDatasets(snap);
   renderFiles(snap);
   renderMapping(snap);
   renderMetrics(snap.evaluation, snap.targetNames);
@@ -1102,8 +1196,7 @@ async function start(): Promise<void> {
       const bytes = await gunzip(await (await fetch(url)).arrayBuffer());
       await send({ kind: 'load', name, bytes: bytes.slice(0) });
       await send({ kind: 'setFile', name, role: terrain === 'flat' ? 'train' : 'test', terrain: null });
-      kept.bytes.set(name, bytes);
-      kept.defaults.add(name);
+      if (snap) keptOf(snap.dataset).bytes.set(name, bytes);
       return true;
     });
     if (!ok) break;
@@ -1114,6 +1207,11 @@ async function start(): Promise<void> {
     await run('Mapping', () => send({ kind: 'setMapping', mapping }));
   }
   defaultInputs = snap?.mapping.inputs ?? [];
+  if (snap) {
+    const demo = snap.dataset;
+    keptOf(demo).name = DEMO_NAME;
+    await run('Dataset', () => send({ kind: 'renameDataset', id: demo, name: DEMO_NAME }));
+  }
   // A new session holds the core's defaults, Table 1.
   table1 = { config: init.snapshot.config, options: init.snapshot.options };
   learn = new Learn({ send, run, snapshot: () => snap, sizes: value.lessonSizes, table1: table1.config, train: () => train(), makeSweepWorker, wasmUrls, showError });
@@ -1138,6 +1236,9 @@ $('learn').addEventListener('input', updateUrl);
 $('learn').addEventListener('change', updateUrl);
 window.addEventListener('hashchange', updateUrl);
 $('train-button').onclick = () => void train();
+$<HTMLSelectElement>('dataset-select').onchange = (e) => {
+  if (e.target instanceof HTMLSelectElement) void switchDataset(Number(e.target.value));
+};
 $('error-close').onclick = () => showError(null);
 $('cancel-button').onclick = () => void cancelTraining();
 $('play-button').onclick = togglePlay;
@@ -1203,7 +1304,7 @@ $('import-model').onchange = (e) => {
     const text = await file.text();
     stopLive();
     await send({ kind: 'importModel', name: file.name, text });
-    kept.model = text;
+    if (snap) keptOf(snap.dataset).model = text;
     toggles = {};
     showError(null);
     fillParams(snap as Snapshot);

@@ -405,6 +405,7 @@ export interface Limits {
   units: number;
   states: number;
   magnitude: number;
+  datasets: number;
 }
 
 /** The value of the `init` reply: the Wasm build that runs, the core's limits and fault kinds. */
@@ -423,6 +424,8 @@ export interface Requests {
   checkSize: { name: string; size: number };
   checkModelSize: { name: string; size: number };
   load: { name: string; bytes: ArrayBuffer };
+  selectDataset: { id: number };
+  renameDataset: { id: number; name: string };
   remove: { name: string };
   setFile: { name: string; role: Role; terrain: Terrain | null };
   setMapping: { mapping: ColumnMapping };
@@ -458,7 +461,9 @@ export interface Replies {
   init: InitValue;
   checkSize: undefined;
   checkModelSize: undefined;
-  load: FileSummary;
+  load: Loaded;
+  selectDataset: undefined;
+  renameDataset: undefined;
   remove: undefined;
   setFile: undefined;
   setMapping: undefined;
@@ -519,8 +524,29 @@ export interface LiveFrame {
   baselines: { kind: BaselineKind; estimate: Float64Array }[];
 }
 
-/** The state the page mirrors after every request. */
+/** A dataset: the logs of one robot (one column layout), with their own mapping and model (the core's `DatasetSummary`). */
+export interface DatasetSummary {
+  id: number;
+  /** The user's name for it, or its first file's name without the extension. */
+  name: string;
+  files: number;
+  trained: boolean;
+  active: boolean;
+}
+
+/** Where a loaded log went (the core's `Loaded`): its dataset, now the active one. */
+export interface Loaded {
+  file: FileSummary;
+  dataset: number;
+  /** Whether its column layout started a new dataset. */
+  created: boolean;
+}
+
+/** The state the page mirrors after every request: the datasets, and the active one's files, mapping, parameters and model. */
 export interface Snapshot {
+  datasets: DatasetSummary[];
+  /** The active dataset's id. */
+  dataset: number;
   files: FileSummary[];
   mapping: ColumnMapping;
   config: TrainConfig;

@@ -18,6 +18,8 @@ import type {
   UpdateData,
   Channel,
   ColumnMapping,
+  DatasetSummary,
+  Loaded,
   Envelope,
   Evaluation,
   FaultKindInfo,
@@ -108,7 +110,10 @@ function snapshot(s: Session): Snapshot {
   names.forEach((n, i) => (channels[n] = classified[i] ?? { leg: null, joint: null }));
   const tick = Simulation.tickColumns() as string[];
   const liveMissing = inputNames?.find((n) => !tick.includes(n)) ?? null;
+  const datasets = s.datasets() as DatasetSummary[];
   return {
+    datasets,
+    dataset: datasets.find((d) => d.active)?.id ?? 0,
     liveMissing,
     files,
     mapping: s.mapping() as ColumnMapping,
@@ -342,7 +347,14 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         snap = lastSnapshot;
         break;
       case 'load':
-        value = reply(r.kind, s.loadCsv(r.name, new Uint8Array(r.bytes)) as FileSummary);
+        value = reply(r.kind, s.loadCsv(r.name, new Uint8Array(r.bytes)) as Loaded);
+        break;
+      case 'selectDataset':
+        liveStop(); // the live robot runs the model of the dataset it started with
+        s.selectDataset(r.id);
+        break;
+      case 'renameDataset':
+        s.renameDataset(r.id, r.name);
         break;
       case 'remove':
         s.removeFile(r.name);

@@ -55,6 +55,16 @@ export class GrfPlots {
     for (const p of this.plots) p.redraw(false, false);
   }
 
+  /** Takes the plots away and says why, e.g. a dataset without a model. */
+  clear(message: string): void {
+    for (const p of this.plots) p.destroy();
+    this.plots = [];
+    const note = document.createElement('p');
+    note.className = 'empty';
+    note.textContent = message;
+    this.root.replaceChildren(note);
+  }
+
   /** The plots' canvases, for PNG export. */
   canvases(): HTMLCanvasElement[] {
     return this.plots.map((p) => p.ctx.canvas);
