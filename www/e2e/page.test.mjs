@@ -60,7 +60,7 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   for (let i = 1; i < 4; i++) {
     assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}/);
     // echoleg's default method beats the linear filter of equal memory on every file.
-    const cells = rows.nth(i).locator('td');
+    const cells = rows.nth(i).locator('td, th');
     const esn = Number(await cells.nth(3).textContent());
     const fir = Number((await cells.nth(5).textContent()).match(/FIR (0\.\d+)/)[1]);
     assert.ok(esn < fir, `row ${i}: ESN NMSE ${esn} vs FIR ${fir}`);
@@ -319,7 +319,7 @@ test('two robots side by side: a log of other columns starts its own dataset, an
   await page.waitForFunction(() => /starts dataset 'second_robot'/.test(document.getElementById('status')?.textContent ?? ''));
   // Two datasets; the new one is shown with only its own file, untrained, and its own mapping.
   assert.deepEqual(await select.locator('option').allTextContents(), ['Simulated quadruped (demo) (3 files, trained)', 'second_robot (1 file)']);
-  assert.deepEqual(await page.locator('#file-list td:first-child').allTextContents(), ['second_robot.csv']);
+  assert.deepEqual(await page.locator('#file-list tr > :first-child').allTextContents(), ['second_robot.csv']);
   assert.match(await page.locator('#map-inputs').inputValue(), /front_left_thigh_effort/);
   assert.match(await page.locator('#overall').textContent(), /Not trained yet/);
   assert.equal(await page.getByTestId('metric-r-FR').textContent(), '—');
@@ -331,7 +331,7 @@ test('two robots side by side: a log of other columns starts its own dataset, an
   // Back to the demo: its files keep their roles, its model and scores are as they were.
   await andRedraw(page, () => select.selectOption({ label: 'Simulated quadruped (demo) (3 files, trained)' }));
   await page.waitForFunction(() => /Dataset 'Simulated quadruped \(demo\)'/.test(document.getElementById('status')?.textContent ?? ''));
-  assert.deepEqual(await page.locator('#file-list td:first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv']);
+  assert.deepEqual(await page.locator('#file-list tr > :first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv']);
   const roles = await page.locator('#file-list select[aria-label^="Role of"]').evaluateAll((els) => els.map((e) => e.value));
   assert.deepEqual(roles, ['train', 'test', 'test']);
   assert.deepEqual(await allR(page), demoR);
@@ -352,7 +352,7 @@ test('two robots side by side: a log of other columns starts its own dataset, an
   await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(again));
   await page.waitForFunction(() => /more_flat\.csv has the columns of dataset 'Simulated quadruped \(demo\)'/.test(document.getElementById('status')?.textContent ?? ''));
   assert.equal(await select.inputValue(), '0');
-  assert.deepEqual(await page.locator('#file-list td:first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv', 'more_flat.csv']);
+  assert.deepEqual(await page.locator('#file-list tr > :first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv', 'more_flat.csv']);
   assert.deepEqual(errors, []);
   await page.screenshot({ path: join(shots, 'datasets.png'), fullPage: true });
   await page.close();

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, Role, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -11,6 +11,9 @@ export type { Joint, Leg };
 export const LEGS: readonly Leg[] = ['FL', 'FR', 'HL', 'HR'];
 /** The three joints of a leg. */
 export const JOINTS: readonly Joint[] = ['hip1', 'hip2', 'knee'];
+/** The core's file roles (`session::Role`) and terrain classes (`Terrain::LABELS`), to read a select's value without a cast. */
+export const ROLES: readonly Role[] = ['train', 'test', 'off'];
+export const TERRAINS: readonly Terrain[] = ['downhill', 'flat', 'uphill'];
 
 /** The leg and joint of a column name, as the core classifies it (`Snapshot.channels`). */
 export type ChannelOf = (name: string) => Channel;

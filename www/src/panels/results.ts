@@ -1,0 +1,172 @@
+/** The results: the GRF and terrain plots of the shown file, the scores with their baselines, and the PNG export. */
+import { renderConfusion } from '../confusion';
+import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary } from '../logic';
+import { GrfPlots, type Span } from '../plots/grf';
+import { COLORS } from '../plots/palette';
+import { TerrainPlot } from '../plots/terrain';
+import type { Evaluation, Scores, Snapshot } from '../protocol';
+import { refreshTeach } from './reservoir';
+import { app, channelOf, run, send } from '../state';
+import { $, type CellLike, download, table } from '../ui';
+
+export const grf = new GrfPlots($('grf-plots'), LEGS);
+
+export const terrainPlot = new TerrainPlot($('terrain-plot'));
+
+/** The GRF plots' time window: its length from the select, its start from the slider. */
+export function windowRange(at?: number): [number, number] {
+  if (!app.view) return [0, 1];
+  const t = app.view.time;
+  const t0 = t[app.view.scoredFrom] ?? 0;
+  const t1 = t[t.length - 1] ?? 1;
+  const len = Number($('grf-window', HTMLSelectElement).value);
+  if (!(len > 0) || len >= t1 - t0) return [t0, t1];
+  const pos = $('grf-pos', HTMLInputElement);
+  if (at !== undefined) pos.value = String(Math.min(1, Math.max(0, (at - t0 - len / 2) / (t1 - t0 - len))));
+  const start = t0 + Number(pos.value) * (t1 - t0 - len);
+  return [start, start + len];
+}
+
+export function spans(): Span[][] {
+  if (!app.view) return [];
+  const t = app.view.time;
+  const end = t[t.length - 1] ?? 0;
+  const trained: Span[] = app.view.scoredFrom > 0 ? [{ from: 0, to: t[app.view.scoredFrom] ?? 0, color: COLORS.train }] : [];
+  return LEGS.map((leg) => {
+    const out = [...trained];
+    if (app.toggles[leg]) out.push({ from: t[Math.max(app.faultStart, app.view?.scoredFrom ?? 0)] ?? 0, to: end, color: COLORS.fault });
+    return out;
+  });
+}
+
+export async function refreshView(): Promise<void> {
+  if (!app.snap?.evaluation) {
+    app.view = null;
+    grf.clear(app.snap && app.snap.files.length > 0 ? 'Not trained yet: press Train to plot the estimates of this dataset.' : 'No files in this dataset.');
+    terrainPlot.clear('No terrain readout yet.');
+    return;
+  }
+  const sel = $('view-file', HTMLSelectElement);
+  const names = app.snap.evaluation.files.map((f) => f.name);
+  const file = names.includes(sel.value) ? sel.value : (names[0] ?? '');
+  const v = await run('Plot', () => send({ kind: 'view', file }));
+  if (!v) return;
+  app.view = v;
+  const idx = legTargets(v.targetNames, channelOf);
+  const order = LEGS.map((l) => idx[l]);
+  grf.set(
+    v.time,
+    order.map((i) => v.actual[i] ?? new Float64Array(v.time.length)),
+    order.map((i) => v.predicted[i] ?? new Float64Array(v.time.length)),
+    v.fir ? order.map((i) => v.fir?.[i] ?? new Float64Array(v.time.length).fill(NaN)) : null,
+    LEGS.map((l, k) => `${l} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${app.toggles[l] ? ` (sensors read ${app.toggles[l]?.kind})` : ''}`),
+    spans(),
+    windowRange(),
+  );
+  if (v.terrain) {
+    const [raw, filt, truth, dec] = v.terrain;
+    terrainPlot.set(v.time, raw!, filt!, truth!, dec!, v.terrainRange, v.terrainTrained);
+  } else {
+    terrainPlot.clear('No terrain readout: the training data need terrain labels (a terrain column, or a terrain per file) of at least two classes.');
+  }
+  await refreshTeach(file);
+}
+
+/** The largest of `pick(target i's scores)` over the files that have it, or null. */
+export function worstOverFiles(ev: Evaluation | null, i: number, pick: (t: Scores) => number | null): number | null {
+  const values = (ev?.files ?? []).map((f) => f.scores.targets[i]).flatMap((t) => (t ? [pick(t)] : [])).filter((v): v is number => v !== null);
+  return values.length > 0 ? Math.max(...values) : null;
+}
+
+/** The worst file's share of estimates below 0 N for target `i`, flagged from 10 % (a healthy model has a few per cent, feet in the air estimated just below 0); "—" when the target may be negative. */
+export function belowZero(ev: Evaluation | null, i: number): string {
+  const worst = worstOverFiles(ev, i, (t) => t.below_zero);
+  if (worst === null) return '—';
+  return `${(100 * worst).toFixed(1)} %${worst >= 0.1 ? ' ⚠' : ''}`;
+}
+
+export function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): void {
+  const below = "Share of the ESN's estimates below 0 N by more than 5 % of the measured peak, in the worst file (⚠ from 10 %): a foot cannot pull on the ground";
+  const head: CellLike[] = ['Leg', 'R (all test data)', ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), { text: 'below 0 N', title: below }];
+  const idx = legTargets(targetNames ?? [], channelOf);
+  const legRows = LEGS.map((leg): CellLike[] => {
+    const i = idx[leg];
+    return [
+      { text: leg + (app.toggles[leg] ? ` ⚠ ${app.toggles[leg]?.kind}` : ''), scope: 'row' },
+      { text: fmt(ev ? ev.target_r[i] : null), testid: `metric-r-${leg}` },
+      ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.pearson_r)) ?? []),
+      // Each file's NMSE with the FIR baseline's for the same leg beside it.
+      ...(ev?.files.map((f) => {
+        const fir = f.scores.baselines.fir?.targets[i];
+        return `${fmt(f.scores.targets[i]?.nmse, 4)}${fir ? `\nFIR ${fmt(fir.nmse, 4)}` : ''}`;
+      }) ?? []),
+      { text: belowZero(ev, i), testid: `metric-below-zero-${leg}` },
+    ];
+  });
+  table($('leg-metrics'), head, legRows);
+  const without = ev ? baselineSummary(ev.baselines).replaceAll('\n', ', ') : '—';
+  $('overall').textContent = ev
+    ? `All legs: R ${fmt(ev.pearson_r)} · MSE ${fmt(ev.mse, 4)} · NMSE ${fmt(ev.nmse, 4)} (normalised units)${without === '—' ? '' : ` · without a reservoir, NMSE: ${without}`}`
+    : 'Not trained yet: press Train.';
+
+  const terrainTip = "The terrain readout's accuracy over the file's test windows, then the same windows decided by models without a reservoir fitted as the readout is (FIR: the inputs' last samples; linear: the inputs now).";
+  const baselineTip = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque. Lower NMSE is better.";
+  const fileRows = (ev?.files ?? []).map((f): CellLike[] => [
+    { text: f.name + (f.scored_from > 0 && app.snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), scope: 'row' },
+    String(f.scores.samples),
+    fmt(f.scores.mse, 4),
+    fmt(f.scores.nmse, 4),
+    fmt(f.scores.pearson_r),
+    // One line per baseline, each kept whole.
+    { text: baselineSummary(f.scores.baselines), className: 'lines' },
+    { text: f.terrain_accuracy === null ? '—' : [`${(f.terrain_accuracy * 100).toFixed(1)} %`, terrainBaselineSummary(f.terrain_baselines, '\n')].filter((x) => x !== '').join('\n'), className: 'lines' },
+  ]);
+  table($('file-metrics'), ['File', 'Scored samples', 'MSE', 'NMSE', 'R', { text: 'vs baselines (NMSE)', title: baselineTip }, { text: 'Terrain accuracy', title: terrainTip }], fileRows);
+
+  // The core's caveats on the scores (an undefined NMSE of a constant target, …), said
+  // beside them rather than left as a silent "—".
+  const warnings = $('score-warnings');
+  const lines = ev?.files.flatMap((f) => f.scores.warnings) ?? [];
+  warnings.replaceChildren(...lines.map((w) => Object.assign(document.createElement('li'), { textContent: `⚠ ${w}` })));
+  warnings.hidden = lines.length === 0;
+
+  renderConfusion($('confusion-matrix'), ev);
+}
+
+export function exportPng(): void {
+  const terrain = terrainPlot.canvas();
+  const canvases = [...grf.canvases(), ...(terrain ? [terrain] : [])];
+  if (canvases.length === 0) return;
+  const w = Math.max(...canvases.map((c) => c.width));
+  const h = canvases.reduce((a, c) => a + c.height, 0);
+  const out = document.createElement('canvas');
+  out.width = w;
+  out.height = h;
+  const ctx = out.getContext('2d');
+  if (!ctx) return;
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, w, h);
+  let y = 0;
+  for (const c of canvases) {
+    ctx.drawImage(c, 0, y);
+    y += c.height;
+  }
+  out.toBlob((b) => b && download('echoleg-plots.png', b));
+}
+
+/** Connects the panel's controls. */
+export function wireResults(): void {
+  $('view-file', HTMLSelectElement).onchange = () => void refreshView();
+  $('grf-window').onchange = () => grf.range(windowRange());
+  $('grf-pos').oninput = () => grf.range(windowRange());
+}
+
+/** The results: the scores, and the files the plots can show. */
+export function renderResults(s: Snapshot): void {
+  renderMetrics(s.evaluation, s.targetNames);
+  const sel = $('view-file', HTMLSelectElement);
+  const cur = sel.value;
+  sel.replaceChildren();
+  for (const f of s.evaluation?.files ?? []) sel.append(new Option(f.name, f.name));
+  if (cur && [...sel.options].some((o) => o.value === cur)) sel.value = cur;
+}

@@ -1,0 +1,159 @@
+/**
+ * The page's one state: what every panel reads and changes (`app`), what the page keeps so
+ * that a fresh worker can be rebuilt (`kept`), and the one channel to the worker (`send`,
+ * `run`). Panels are modules of their own (`panels/`); none keeps a copy of the model.
+ */
+import { Cancelled, EsnClient, WorkerRestarted } from './client';
+import type { Channel, ColumnMapping, FaultKindInfo, Kind, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Snapshot, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { FaultToggles } from './logic';
+import type { Learn } from './learn';
+import { makeWorker, wasmUrls } from 'virtual:echoleg-assets';
+import { stopLive } from './panels/live';
+import { $ } from './ui';
+
+/** Everything the panels share. */
+export interface AppState {
+  /** The worker's state after the last request: the datasets, and the active one's files, mapping, parameters and model. */
+  snap: Snapshot | null;
+  /** The series of the file shown in the GRF and terrain plots. */
+  view: ViewData | null;
+  /** The legs whose sensors are broken, and how. */
+  toggles: FaultToggles;
+  /** The sample from which the broken sensors read wrong. */
+  faultStart: number;
+  /** A request is running. */
+  busy: boolean;
+  /** Set once the default data are loaded: until then Train is queued, not dropped. */
+  ready: boolean;
+  /** A Train asked for while busy or before ready: run once, with the fields as they are then. */
+  trainQueued: boolean;
+  /** A mapping suggested for a newly loaded file, shown until the user applies one. */
+  pendingMapping: ColumnMapping | null;
+  /** Set by Cancel while files load: the files not yet loaded are skipped. */
+  loadCancelled: boolean;
+  /** The core's fault kinds (`Session.faultKinds`), the default first; filled at start. */
+  faultKinds: FaultKindInfo[];
+  /** The core's readout of each rule at its defaults (`Session.readoutDefaults`), filled at start. */
+  readoutDefaults: [RlsReadout, RidgeReadout] | null;
+  /** The core's defaults (Table 1), from the fresh session's first snapshot. */
+  table1: { config: TrainConfig; options: TrainOptions } | null;
+  /** The inputs the page maps by default (the 8 Hip2 + Knee torques of the default data). */
+  defaultInputs: string[];
+  /** The Learn view, made once the core has said its lessons' sizes. */
+  learn: Learn | null;
+}
+
+/** The page's state; see `AppState`. */
+export const app: AppState = {
+  snap: null,
+  view: null,
+  toggles: {},
+  faultStart: 0,
+  busy: false,
+  ready: false,
+  trainQueued: false,
+  pendingMapping: null,
+  loadCancelled: false,
+  faultKinds: [],
+  readoutDefaults: null,
+  table1: null,
+  defaultInputs: [],
+  learn: null,
+};
+
+/** What the page keeps of one dataset, so a fresh worker can rebuild it after Cancel. */
+export interface KeptDataset {
+  bytes: Map<string, ArrayBuffer>;
+  model: string | null;
+  /** The name the page gave it, if any. */
+  name: string | null;
+  /** Its files' roles and terrains, mapping and parameters, as its last snapshot said. */
+  state: Pick<Snapshot, 'files' | 'mapping' | 'config' | 'options'> | null;
+}
+
+/** Everything the page keeps, by dataset id. */
+export const kept = new Map<number, KeptDataset>();
+
+/** The page's record of dataset `id`, made on first use. */
+export function keptOf(id: number): KeptDataset {
+  let k = kept.get(id);
+  if (!k) {
+    k = { bytes: new Map(), model: null, name: null, state: null };
+    kept.set(id, k);
+  }
+  return k;
+}
+
+/** Marks the page busy or idle; `data-busy` on the body says whether work is running or queued. */
+export function setBusy(b: boolean): void {
+  app.busy = b;
+  document.body.dataset.busy = String(app.busy || app.trainQueued);
+}
+
+/** The worker's handle; after a Cancel or a trap it replays `replay()` into a fresh worker. */
+export const client = new EsnClient(makeWorker, wasmUrls, replay);
+
+/** Says `text` in the status line (a polite live region). */
+export function status(text: string): void {
+  $('status').textContent = text;
+}
+
+/** Shows `message` in the error bar, or hides it (null). */
+export function showError(message: string | null): void {
+  $('error-text').textContent = message ?? '';
+  $('error-message').hidden = message === null;
+}
+
+/** Runs `f`; an error is shown under `what` and gives undefined, a Cancel gives undefined silently. */
+export async function run<T>(what: string, f: () => Promise<T>): Promise<T | undefined> {
+  try {
+    const v = await f();
+    return v;
+  } catch (e) {
+    if (e instanceof Cancelled) return undefined;
+    if (e instanceof WorkerRestarted) {
+      // The new worker has no live robot; the rest of the state was replayed.
+      stopLive();
+      status('The ESN worker was restarted; your files, parameters and model are restored.');
+    }
+    showError(`${what}: ${e instanceof Error ? e.message : String(e)}`);
+    return undefined;
+  }
+}
+
+/** The leg and joint of a name, from the core's classifier (carried by the snapshot). */
+export function channelOf(name: string): Channel {
+  return app.snap?.channels[name] ?? { leg: null, joint: null };
+}
+
+/** Sends a request; its snapshot becomes `app.snap` and the active dataset's kept state. */
+export async function send<K extends Kind>(r: RequestOf<K>, progress?: (f: number) => void): Promise<Replies[K]> {
+  const { snapshot, value } = await client.send<K>(r, progress);
+  app.snap = snapshot;
+  const { files, mapping, config, options } = snapshot;
+  keptOf(snapshot.dataset).state = { files, mapping, config, options };
+  return value;
+}
+
+/** The requests that rebuild every dataset in a fresh worker: each one's files load into it (the core groups them by columns again), then its settings and model; the active one last. */
+export function replay(): Request[] {
+  const out: Request[] = [];
+  if (!app.snap) return out;
+  for (const d of app.snap.datasets) {
+    const k = kept.get(d.id);
+    const state = k?.state;
+    if (!k || !state || state.files.length === 0) continue;
+    for (const f of state.files) {
+      const b = k.bytes.get(f.name);
+      if (!b) continue;
+      out.push({ kind: 'load', name: f.name, bytes: b.slice(0) });
+      out.push({ kind: 'setFile', name: f.name, role: f.role, terrain: f.terrain });
+    }
+    if (k.name) out.push({ kind: 'renameDataset', id: d.id, name: k.name });
+    out.push({ kind: 'setMapping', mapping: state.mapping });
+    out.push({ kind: 'setConfig', config: state.config, options: state.options });
+    if (k.model) out.push({ kind: 'importModel', name: 'previous model', text: k.model });
+  }
+  out.push({ kind: 'selectDataset', id: app.snap.dataset });
+  return out;
+}
