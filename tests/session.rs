@@ -552,3 +552,43 @@ fn the_pooled_baseline_scores_weigh_each_file_by_its_scored_rows() {
         assert!(b.nmse.is_finite() && b.pearson_r.is_finite());
     }
 }
+
+/// walk.csv trains, other.csv tests, and (when `val`) val.csv validates, under `method`.
+fn with_validation(val: bool, method: echoleg::experiments::Method) -> Session {
+    use echoleg::experiments::session::Role;
+    let mut s = Session::new();
+    s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
+    s.set_file("other.csv", Role::Test, None).unwrap();
+    if val {
+        s.load("val.csv", log(600, 2.0).as_bytes()).unwrap();
+        s.set_file("val.csv", Role::Validation, None).unwrap();
+    }
+    let (config, mut options) = {
+        let (c, o) = s.config();
+        (c.clone(), o.clone())
+    };
+    options.method = method;
+    s.set_config(config, options).unwrap();
+    s.train(&mut |_| true).unwrap();
+    s
+}
+
+#[test]
+fn a_validation_file_chooses_the_leak_rate_and_stays_out_of_the_test_scores() {
+    use echoleg::experiments::Method;
+    // Chosen on the validation file's rows after the washout, not on walk.csv's tail.
+    let s = with_validation(true, Method::Validated);
+    let ev = s.evaluate().unwrap();
+    let washout = s.config().0.reservoir.washout;
+    assert_eq!(ev.choice.as_ref().unwrap().rows, 600 - washout);
+    assert_eq!(ev.files.len(), 3, "it is scored, per file");
+    // With the parameters as given it changes nothing: no readout learns on it, and the
+    // pooled scores are of the test data (walk.csv's tail and other.csv) only.
+    let with = with_validation(true, Method::AsGiven).evaluate().unwrap();
+    let without = with_validation(false, Method::AsGiven).evaluate().unwrap();
+    assert_eq!(with.target_r, without.target_r);
+    assert_eq!((with.mse, with.nmse), (without.mse, without.nmse));
+    assert_eq!(with.files[1], without.files[1]);
+    assert!(with.files.iter().any(|f| f.name == "val.csv"));
+}

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::pipeline::{SoftSensor, TrainConfig, TrainPart, pooled_scores, split_point};
+use crate::data::log::Dataset;
 use crate::error::{Error, Result};
 use crate::paper;
 
@@ -66,6 +67,8 @@ impl Choice {
 
 /// The training parts cut for validation: each part's rows `washout .. train_end` split
 /// [`paper::TRAIN_SPLIT`] / rest; parts too short to split train on whole and are not scored.
+/// Or, with files of their own for validation ([`ValidationSplit::on_files`]), the parts
+/// train whole and those files' rows after the washout are the validation rows.
 #[derive(Debug, Clone)]
 pub struct ValidationSplit<'a> {
     /// The parts as given.
@@ -74,8 +77,12 @@ pub struct ValidationSplit<'a> {
     pub short: Vec<TrainPart<'a>>,
     /// Where each part's validation rows start (its `train_end` when it has none).
     pub cuts: Vec<usize>,
-    /// Validation rows over all parts.
+    /// Validation rows over all parts (or files).
     pub rows: usize,
+    /// Files that only validate: scored after `washout`, never trained on.
+    pub held: Vec<&'a Dataset>,
+    /// The washout before a held file's scored rows.
+    pub washout: usize,
 }
 
 impl<'a> ValidationSplit<'a> {
@@ -112,6 +119,28 @@ impl<'a> ValidationSplit<'a> {
             short,
             cuts,
             rows,
+            held: Vec::new(),
+            washout,
+        })
+    }
+
+    /// The parts train whole; `held`'s rows after `washout` validate (a file the user set
+    /// aside for it). No validation rows at all is an error.
+    pub fn on_files(parts: &[TrainPart<'a>], held: &[&'a Dataset], washout: usize) -> Result<Self> {
+        let rows: usize = held.iter().map(|d| d.len().saturating_sub(washout)).sum();
+        if rows == 0 {
+            return Err(Error::NotEnoughData(format!(
+                "choosing on validation files needs rows after the washout of {washout}; the {} validation file(s) have none",
+                held.len()
+            )));
+        }
+        Ok(Self {
+            parts: parts.to_vec(),
+            short: parts.to_vec(),
+            cuts: parts.iter().map(|p| p.train_end).collect(),
+            rows,
+            held: held.to_vec(),
+            washout,
         })
     }
 
@@ -121,6 +150,9 @@ impl<'a> ValidationSplit<'a> {
     pub fn nmse(&self, config: &TrainConfig) -> Result<f64> {
         let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
         let mut scored = Vec::new();
+        for d in &self.held {
+            scored.push((sensor.run(d, &[])?, self.washout.min(d.len()), d.len()));
+        }
         for ((p, run), &cut) in self.parts.iter().zip(runs).zip(&self.cuts) {
             if cut == p.train_end {
                 continue;
@@ -159,7 +191,20 @@ pub fn choose(
     config: &TrainConfig,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Choice> {
-    let split = ValidationSplit::new(parts, config.reservoir.washout)?;
+    choose_on(
+        &ValidationSplit::new(parts, config.reservoir.washout)?,
+        config,
+        progress,
+    )
+}
+
+/// Tries each candidate on `split`: [`choose`] on a split made by the caller, e.g. with
+/// validation files ([`ValidationSplit::on_files`]).
+pub fn choose_on(
+    split: &ValidationSplit<'_>,
+    config: &TrainConfig,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Choice> {
     let rows = split.rows;
     let total = CHOICE_LEAKS.len() * 2;
     let mut candidates = Vec::with_capacity(total);

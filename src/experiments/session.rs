@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::baselines::{Baseline, BaselineKind};
-use super::choice::{Choice, Method, choose};
+use super::choice::{Choice, Method, ValidationSplit, choose_on};
 use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use super::model;
 use super::pipeline::{
@@ -30,6 +30,9 @@ pub enum Role {
     Train,
     /// Only scored (from a zero state, after washout).
     Test,
+    /// Chooses the leak rate and direct inputs (when training chooses them) in place of
+    /// the training files' held-out tails: never learned, scored apart from the test data.
+    Validation,
     /// Kept loaded but not used (and not checked against the mapping).
     Off,
 }
@@ -124,12 +127,13 @@ pub struct FileResult {
     pub terrain_baselines: TerrainBaselines,
 }
 
-/// Summary of the last evaluation.
+/// Summary of the last evaluation. The pooled scores are of the test data: every scored
+/// row of every file but the validation files (which chose the model), scored per file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     /// One entry per file.
     pub files: Vec<FileResult>,
-    /// Mean Pearson R per target over all scored rows of all files.
+    /// Mean Pearson R per target over all scored rows of the test data.
     pub target_r: Vec<f64>,
     /// Mean MSE / NMSE / R over targets and files (weighted by samples).
     pub mse: f64,
@@ -137,15 +141,15 @@ pub struct Evaluation {
     pub nmse: f64,
     /// See `mse`.
     pub pearson_r: f64,
-    /// Terrain confusion over the terrain test windows of all files.
+    /// Terrain confusion over the terrain test windows of the test data.
     pub terrain: Option<Confusion>,
     /// How the last training chose the leak rate and direct inputs, if it did.
     #[serde(default)]
     pub choice: Option<Choice>,
-    /// The terrain baselines' accuracy over the terrain test windows of all files.
+    /// The terrain baselines' accuracy over the terrain test windows of the test data.
     #[serde(default)]
     pub terrain_baselines: TerrainBaselines,
-    /// The baselines' scores over all scored rows of all files, pooled as `mse`, `nmse`
+    /// The baselines' scores over all scored rows of the test data, pooled as `mse`, `nmse`
     /// and `pearson_r` are.
     #[serde(default)]
     pub baselines: BaselineScores,
@@ -160,6 +164,8 @@ struct Harvested {
     train_end: usize,
     /// Rows of this file the terrain readout learned.
     terrain_end: usize,
+    /// Its role when it was harvested: validation files stay out of the pooled scores.
+    role: Role,
 }
 
 /// The baselines of an imported model, GRF and terrain: fitted on the rows training would
@@ -481,7 +487,7 @@ impl Session {
     fn held_out(&self, d: &Dataset, role: Role) -> Result<(usize, usize)> {
         let train_end = match role {
             Role::Train => split_point(d.len(), self.options.split)?,
-            Role::Test | Role::Off => 0,
+            Role::Test | Role::Validation | Role::Off => 0,
         };
         let terrain_end = if d.terrain.is_some() {
             split_point(d.len(), self.options.split)?
@@ -601,7 +607,18 @@ impl Session {
         }
         let (choice, config) = match self.options.method {
             Method::Validated => {
-                let c = choose(&parts, &self.config, &mut |f| progress(0.05 + 0.75 * f))?;
+                let held: Vec<&Dataset> = data
+                    .iter()
+                    .filter(|(_, r)| *r == Role::Validation)
+                    .map(|(d, _)| d)
+                    .collect();
+                let washout = self.config.reservoir.washout;
+                let split = if held.is_empty() {
+                    ValidationSplit::new(&parts, washout)?
+                } else {
+                    ValidationSplit::on_files(&parts, &held, washout)?
+                };
+                let c = choose_on(&split, &self.config, &mut |f| progress(0.05 + 0.75 * f))?;
                 let config = c.apply(&self.config);
                 (Some(c), config)
             }
@@ -615,7 +632,7 @@ impl Session {
         }
         let mut harvested = Vec::with_capacity(data.len());
         let mut train_runs = train_runs.into_iter();
-        for ((d, _), &(end, terrain_end)) in data.iter().zip(&ends) {
+        for ((d, role), &(end, terrain_end)) in data.iter().zip(&ends) {
             let run = if end > 0 {
                 train_runs
                     .next()
@@ -628,6 +645,7 @@ impl Session {
                 run,
                 train_end: end,
                 terrain_end,
+                role: *role,
             });
         }
         let washout = self.config.reservoir.washout;
@@ -781,10 +799,14 @@ impl Session {
             scores.baselines =
                 score_baseline_runs(sensor, &self.baselines, &runs, from, h.data.len());
             let rows = (from.min(h.data.len()), h.data.len());
-            for (all, run) in baseline_runs.iter_mut().zip(runs) {
-                all.push((run, rows.0, rows.1));
+            // Validation rows chose the model: they are scored per file, not as test data.
+            let test = h.role != Role::Validation;
+            if test {
+                for (all, run) in baseline_runs.iter_mut().zip(runs) {
+                    all.push((run, rows.0, rows.1));
+                }
+                scored.push((&h.run, rows.0, rows.1));
             }
-            scored.push((&h.run, rows.0, rows.1));
             let mut terrain_accuracy = None;
             let mut terrain_baselines = TerrainBaselines::default();
             let terrain_scored_from = if sensor.terrain.is_some() {
@@ -798,13 +820,17 @@ impl Session {
                 if tr.windows > 0 {
                     terrain_accuracy = Some(tr.accuracy);
                 }
-                pairs.extend(tr.confusion.pairs());
+                if test {
+                    pairs.extend(tr.confusion.pairs());
+                }
                 for (b, all) in self.terrain_baselines.iter().zip(&mut baseline_pairs) {
                     let tb = self.classify(h, &b.predict(&h.run)?, labels)?;
                     if tb.windows > 0 {
                         terrain_baselines.set(b.kind, tb.accuracy);
                     }
-                    all.extend(tb.confusion.pairs());
+                    if test {
+                        all.extend(tb.confusion.pairs());
+                    }
                 }
             }
             files.push(FileResult {
@@ -1202,6 +1228,7 @@ impl Session {
                 run,
                 train_end,
                 terrain_end,
+                role: f.role,
             });
         }
         // Fitted before anything changes: on error the session stays as it was.

@@ -634,6 +634,21 @@ test('training chooses the leak rate on validation rows and the fields show the 
   await page.close();
 });
 
+test('a validation file chooses the leak rate, and its scores stay apart from the test data', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const pooled = await page.locator('#overall').textContent();
+  await andRedraw(page, () => page.locator('#file-list select[aria-label="Role of downhill.csv"]').selectOption('validation'));
+  await train(page);
+  // downhill.csv's 5 000 rows after the 100-sample washout chose the model.
+  assert.match(await page.getByTestId('choice-summary').textContent(), /^Chosen on 4900 validation rows: /);
+  const row = page.locator('#file-metrics tr').filter({ hasText: 'downhill.csv' });
+  assert.match(await row.textContent(), /downhill\.csv \(validation: chose the model, not in the pooled scores\)/);
+  assert.notEqual(await page.locator('#overall').textContent(), pooled, 'the pooled scores are of the test data only');
+  assert.match(await page.locator('#file-list select[aria-label="Role of downhill.csv"]').getAttribute('title'), /validation: chooses the leak rate/);
+  await page.close();
+});
+
 test('Remove takes the file\'s plots and scores away', async () => {
   const { page } = await open(browser, server.url);
   await train(page);

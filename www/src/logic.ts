@@ -12,7 +12,7 @@ export const LEGS: readonly Leg[] = ['FL', 'FR', 'HL', 'HR'];
 /** The three joints of a leg. */
 export const JOINTS: readonly Joint[] = ['hip1', 'hip2', 'knee'];
 /** The core's file roles (`session::Role`) and terrain classes (`Terrain::LABELS`), to read a select's value without a cast. */
-export const ROLES: readonly Role[] = ['train', 'test', 'off'];
+export const ROLES: readonly Role[] = ['train', 'test', 'validation', 'off'];
 export const TERRAINS: readonly Terrain[] = ['downhill', 'flat', 'uphill'];
 
 /** The leg and joint of a column name, as the core classifies it (`Snapshot.channels`). */

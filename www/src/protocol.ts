@@ -23,8 +23,8 @@ export interface ColumnMapping {
   terrain: string | null;
 }
 
-/** What a file is used for: `train` (first `split` trains, tail held out), `test`, or `off` (kept, unused). */
-export type Role = 'train' | 'test' | 'off';
+/** What a file is used for: `train` (first `split` trains, tail held out), `test`, `validation` (chooses the leak rate; scored apart from the test data) or `off` (kept, unused). */
+export type Role = 'train' | 'test' | 'validation' | 'off';
 
 /** The core's summary of a loaded log. */
 export interface FileSummary {

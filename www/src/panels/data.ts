@@ -70,10 +70,11 @@ export function renderFiles(s: Snapshot): void {
     const role = document.createElement('select');
     role.setAttribute('aria-label', `Role of ${f.name}`);
     // Short labels, so that the select shows them whole in the narrow column.
-    role.title = "train: the GRF readout learns its first part (Train split) and its tail is scored as held-out data; test: the GRF readout only scores it, but a file with a terrain label also lends its first part (Train split) to the terrain readout, shaded on the terrain plot; not used: ignored";
+    role.title = "train: the GRF readout learns its first part (Train split) and its tail is scored as held-out data; test: the GRF readout only scores it, but a file with a terrain label also lends its first part (Train split) to the terrain readout, shaded on the terrain plot; validation: chooses the leak rate and direct inputs in place of the training files' tails (when training chooses them), is never learned, and is scored apart from the test data; not used: ignored";
     for (const [v, t] of [
       ['train', 'train'],
       ['test', 'test'],
+      ['validation', 'validation'],
       ['off', 'not used'],
     ])
       role.append(new Option(t, v));

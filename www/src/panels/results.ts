@@ -4,7 +4,7 @@ import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary } from '
 import { GrfPlots, type Span } from '../plots/grf';
 import { COLORS } from '../plots/palette';
 import { TerrainPlot } from '../plots/terrain';
-import type { Evaluation, Scores, Snapshot } from '../protocol';
+import type { Evaluation, Role, Scores, Snapshot } from '../protocol';
 import { refreshTeach } from './reservoir';
 import { app, channelOf, run, send } from '../state';
 import { $, type CellLike, download, table } from '../ui';
@@ -85,9 +85,15 @@ export function belowZero(ev: Evaluation | null, i: number): string {
   return `${(100 * worst).toFixed(1)} %${worst >= 0.1 ? ' ⚠' : ''}`;
 }
 
+/** What a file's row in the scores says of its rows: a training file's held-out tail, a validation file. */
+function fileNote(role: Role | undefined, scoredFrom: number): string {
+  if (role === 'validation') return ' (validation: chose the model, not in the pooled scores)';
+  return role === 'train' && scoredFrom > 0 ? ' (held-out tail)' : '';
+}
+
 export function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): void {
   const below = "Share of the ESN's estimates below 0 N by more than 5 % of the measured peak, in the worst file (⚠ from 10 %): a foot cannot pull on the ground";
-  const head: CellLike[] = ['Leg', 'R (all test data)', ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), { text: 'below 0 N', title: below }];
+  const head: CellLike[] = ['Leg', { text: 'R (all test data)', title: 'Pooled over the scored rows of every file but the validation files, which chose the model' }, ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), { text: 'below 0 N', title: below }];
   const idx = legTargets(targetNames ?? [], channelOf);
   const legRows = LEGS.map((leg): CellLike[] => {
     const i = idx[leg];
@@ -112,7 +118,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
   const terrainTip = "The terrain readout's accuracy over the file's test windows, then the same windows decided by models without a reservoir fitted as the readout is (FIR: the inputs' last samples; linear: the inputs now).";
   const baselineTip = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque. Lower NMSE is better.";
   const fileRows = (ev?.files ?? []).map((f): CellLike[] => [
-    { text: f.name + (f.scored_from > 0 && app.snap?.files.find((x) => x.name === f.name)?.role === 'train' ? ' (held-out tail)' : ''), scope: 'row' },
+    { text: f.name + fileNote(app.snap?.files.find((x) => x.name === f.name)?.role, f.scored_from), scope: 'row' },
     String(f.scores.samples),
     fmt(f.scores.mse, 4),
     fmt(f.scores.nmse, 4),
