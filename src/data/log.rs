@@ -520,7 +520,7 @@ impl Table {
                 return Err(Error::Mapping {
                     file: self.name.clone(),
                     message: format!(
-                        "{role} column '{p}' is not in the header (columns: {})",
+                        "{role} column '{p}' is not in the header (columns: {}): map one of its columns by name, or a glob such as '*_tau'",
                         list_names(&self.header)
                     ),
                 });

@@ -358,6 +358,25 @@ test('two robots side by side: a log of other columns starts its own dataset, an
   await page.close();
 });
 
+test('a log of 5 000 unknown columns gets a dataset of its own, and a mapping error names a few columns and what to do', async () => {
+  const { page } = await open(browser, server.url);
+  const cols = Array.from({ length: 5000 }, (_, i) => `x${i}`);
+  const file = join(tmp, 'wide5000.csv');
+  writeFileSync(file, [cols.join(','), ...Array.from({ length: 30 }, (_, r) => cols.map((_, c) => String((r + c) % 7)).join(','))].join('\n') + '\n');
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await page.waitForFunction(() => /starts dataset 'wide5000'/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.equal(await page.getByTestId('dataset-select').locator('option').count(), 2, 'the demo data stay one click away');
+  await page.locator('#map-inputs').fill('FL_knee_tau');
+  await page.locator('#map-targets').fill('x1');
+  await page.locator('#apply-mapping').click();
+  const said = await errorText(page, /wide5000/);
+  assert.match(said, /input column 'FL_knee_tau' is not in the header \(columns: x0, x1, x2, x3, x4, x5, x6, x7 … and 4992 more\): map one of its columns by name, or a glob such as '\*_tau'/);
+  assert.ok(said.length < 300, `${said.length} characters`);
+  await page.getByRole('button', { name: 'Dismiss this message' }).click();
+  assert.equal(await page.getByTestId('error-message').isVisible(), false);
+  await page.close();
+});
+
 test('a score that means nothing says so: a target constant over the scored rows', async () => {
   // FR's force reads 0 over the held-out tail (a dead load cell): its NMSE and R there are
   // undefined, and the page says why next to the "—".
