@@ -332,8 +332,23 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     }
     // The first terrain variant is the paper's readout: it gives the fault-trained result.
     let variants = v["terrain_variants"].as_array().unwrap();
-    assert_eq!(variants.len(), 6);
-    assert_eq!(variants[0]["name"], "paper");
+    let names: Vec<&str> = variants
+        .iter()
+        .map(|x| x["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "paper",
+            "ridge",
+            "one_hot",
+            "class_balanced",
+            "direct_inputs",
+            "majority_vote",
+            "fault_weighted",
+            "ridge_validated"
+        ]
+    );
     assert_eq!(variants[0]["accuracy"], v["terrain"][2]["accuracy"]);
     assert_eq!(variants[0]["confusion"], v["terrain"][2]["confusion"]);
     // The top-level fault tables are the default kind's.

@@ -33,7 +33,7 @@ use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
-use crate::esn::{ReadoutKind, Rule};
+use crate::esn::{LinearMap, ReadoutKind, ReadoutParams, Rule};
 use crate::paper;
 
 /// Mean and standard deviation over seeds.
@@ -746,16 +746,30 @@ enum TerrainVariant {
     /// As the paper's, but each window takes the class most of its filtered samples are
     /// nearest to, instead of the class nearest to its mean.
     MajorityVote,
+    /// As the paper's, with the rows under a training fault learned [`FAULT_WEIGHT`] times:
+    /// a quarter of the fault slots silence FR, so the readout rarely sees the test's fault.
+    FaultWeighted,
+    /// As the paper's but by ridge, its β chosen from [`TERRAIN_BETAS`] on the last 20 % of
+    /// each log's training rows (never the test rows).
+    RidgeValidated,
 }
 
+/// How many times [`TerrainVariant::FaultWeighted`] learns a row under a training fault.
+const FAULT_WEIGHT: usize = 4;
+
+/// The β values [`TerrainVariant::RidgeValidated`] chooses from.
+const TERRAIN_BETAS: [f64; 5] = [1e-8, 1e-6, 1e-4, 1e-2, 1.0];
+
 impl TerrainVariant {
-    const ALL: [TerrainVariant; 6] = [
+    const ALL: [TerrainVariant; 8] = [
         TerrainVariant::Paper,
         TerrainVariant::Ridge,
         TerrainVariant::OneHot,
         TerrainVariant::Balanced,
         TerrainVariant::DirectInputs,
         TerrainVariant::MajorityVote,
+        TerrainVariant::FaultWeighted,
+        TerrainVariant::RidgeValidated,
     ];
 
     fn name(self) -> &'static str {
@@ -766,6 +780,8 @@ impl TerrainVariant {
             TerrainVariant::Balanced => "class_balanced",
             TerrainVariant::DirectInputs => "direct_inputs",
             TerrainVariant::MajorityVote => "majority_vote",
+            TerrainVariant::FaultWeighted => "fault_weighted",
+            TerrainVariant::RidgeValidated => "ridge_validated",
         }
     }
 
@@ -787,6 +803,12 @@ impl TerrainVariant {
             TerrainVariant::MajorityVote => {
                 "each window decided by the majority of its samples' nearest levels instead of the level nearest its mean"
             }
+            TerrainVariant::FaultWeighted => {
+                "training rows under a fault learned 4 times: a quarter of the fault slots silence FR, so the readout rarely sees the fault it is tested with"
+            }
+            TerrainVariant::RidgeValidated => {
+                "ridge with β chosen from 1e-8…1 on the last 20 % of each log's training rows (the test rows never choose)"
+            }
         }
     }
 }
@@ -800,6 +822,8 @@ struct TerrainHarvest {
     inputs: usize,
     /// (run with training faults, labels, training rows) per log.
     train: Vec<(Run, Vec<Terrain>, std::ops::Range<usize>)>,
+    /// Per log of `train`, whether each row is under a training fault.
+    faulty: Vec<Vec<bool>>,
     /// (run with the FR fault over the slope test rows, labels, first test row) per log.
     test: Vec<(Run, Vec<Terrain>, usize)>,
 }
@@ -815,14 +839,21 @@ fn terrain_harvest(
         features: t.sensor.feature_count(),
         inputs: t.sensor.input_names.len(),
         train: Vec::new(),
+        faulty: Vec::new(),
         test: Vec::new(),
     };
     // The order the paper's readout learns them in (`train`): RLS depends on it.
     for d in [&logs.flat, &logs.uphill, &logs.downhill] {
         let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
         let labels = d.terrain.clone().unwrap_or_default();
-        let run = t.sensor.run(d, &schedule(d, end, Some(kind))?)?;
+        let windows = schedule(d, end, Some(kind))?;
+        let mut faulty = vec![false; d.len()];
+        for w in &windows {
+            faulty[w.start.min(d.len())..w.end.min(d.len())].fill(true);
+        }
+        let run = t.sensor.run(d, &windows)?;
         h.train.push((run, labels.clone(), washout.min(end)..end));
+        h.faulty.push(faulty);
         let windows = slope_test_fault(d, logs, fault, kind, end);
         h.test.push((t.sensor.run(d, &windows)?, labels, end));
     }
@@ -841,30 +872,29 @@ fn variant_row(run: &Run, i: usize, f: usize, ni: usize, direct: bool, out: &mut
     }
 }
 
-/// Trains the terrain readout as `variant` says on `h` and decides the test windows.
-fn terrain_variant(
+/// Fits the terrain readout as `variant` says, by `params`, on the rows `rows_of` picks
+/// from each log's training rows.
+fn fit_terrain(
     h: &TerrainHarvest,
-    config: &TrainConfig,
+    params: &ReadoutParams,
     variant: TerrainVariant,
-) -> Result<Confusion> {
+    rows_of: &dyn Fn(&std::ops::Range<usize>) -> std::ops::Range<usize>,
+) -> Result<LinearMap> {
     let (f, ni) = (h.features, h.inputs);
     let direct = variant == TerrainVariant::DirectInputs;
     let one_hot = variant == TerrainVariant::OneHot;
     let outputs = if one_hot { 3 } else { 1 };
-    let mut params = config.readout.clone();
-    if variant == TerrainVariant::Ridge {
-        params.rule = Rule::of(ReadoutKind::Ridge);
-    }
     let width = f + if direct { ni } else { 0 };
-    let mut readout = crate::esn::Readout::new(&params, width, outputs)?;
+    let mut readout = crate::esn::Readout::new(params, width, outputs)?;
     let slope_rows = h
         .train
         .iter()
         .filter(|(_, l, r)| l.get(r.start) != Some(&Terrain::Flat))
-        .map(|(_, _, r)| r.len())
+        .map(|(_, _, r)| rows_of(r).len())
         .max()
         .unwrap_or(1);
-    for (run, labels, rows) in &h.train {
+    for ((run, labels, all), faulty) in h.train.iter().zip(&h.faulty) {
+        let rows = rows_of(all);
         let stride = if variant == TerrainVariant::Balanced
             && labels.get(rows.start) == Some(&Terrain::Flat)
         {
@@ -873,17 +903,83 @@ fn terrain_variant(
             1
         };
         let (mut x, mut y) = (Vec::new(), Vec::new());
-        for i in rows.clone().step_by(stride) {
-            variant_row(run, i, f, ni, direct, &mut x);
-            if one_hot {
-                y.extend(Terrain::ALL.map(|c| f64::from(u8::from(c == labels[i]))));
+        for i in rows.step_by(stride) {
+            let times = if variant == TerrainVariant::FaultWeighted && faulty[i] {
+                FAULT_WEIGHT
             } else {
-                y.push(labels[i].target());
+                1
+            };
+            for _ in 0..times {
+                variant_row(run, i, f, ni, direct, &mut x);
+                if one_hot {
+                    y.extend(Terrain::ALL.map(|c| f64::from(u8::from(c == labels[i]))));
+                } else {
+                    y.push(labels[i].target());
+                }
             }
         }
         readout.partial_fit(&x, &y)?;
     }
-    let map = readout.finish()?;
+    readout.finish()
+}
+
+/// The β of [`TERRAIN_BETAS`] whose ridge readout, fitted on the first 80 % of each log's
+/// training rows, is nearest the levels (MSE) on the last 20 %.
+fn validated_beta(h: &TerrainHarvest) -> Result<f64> {
+    let cut = |r: &std::ops::Range<usize>| r.start + (r.len() * 4) / 5;
+    let mut best = (f64::INFINITY, TERRAIN_BETAS[0]);
+    for beta in TERRAIN_BETAS {
+        let map = fit_terrain(
+            h,
+            &ReadoutParams::ridge(beta),
+            TerrainVariant::Paper,
+            &|r| r.start..cut(r),
+        )?;
+        let (mut sum, mut count) = (0.0, 0usize);
+        for (run, labels, rows) in &h.train {
+            let mut x = Vec::new();
+            for i in cut(rows)..rows.end {
+                variant_row(run, i, h.features, h.inputs, false, &mut x);
+            }
+            let y = map.predict(&x)?;
+            for (p, i) in y.iter().zip(cut(rows)..rows.end) {
+                sum += (p - labels[i].target()).powi(2);
+                count += 1;
+            }
+        }
+        let mse = sum / count.max(1) as f64;
+        if mse < best.0 {
+            best = (mse, beta);
+        }
+    }
+    Ok(best.1)
+}
+
+/// Trains the terrain readout as `variant` says on `h` and decides the test windows.
+fn terrain_variant(
+    h: &TerrainHarvest,
+    config: &TrainConfig,
+    variant: TerrainVariant,
+) -> Result<Confusion> {
+    let (f, ni) = (h.features, h.inputs);
+    let direct = variant == TerrainVariant::DirectInputs;
+    let outputs = if variant == TerrainVariant::OneHot {
+        3
+    } else {
+        1
+    };
+    let width = f + if direct { ni } else { 0 };
+    let mut params = config.readout.clone();
+    match variant {
+        TerrainVariant::Ridge => params.rule = Rule::of(ReadoutKind::Ridge),
+        TerrainVariant::RidgeValidated => {
+            params.rule = Rule::Ridge {
+                beta: validated_beta(h)?,
+            }
+        }
+        _ => {}
+    }
+    let map = fit_terrain(h, &params, variant, &|r| r.clone())?;
     let sos = paper::terrain_filter(FS)?;
     let mut pairs = Vec::new();
     for (run, labels, from) in &h.test {
@@ -1717,5 +1813,79 @@ mod tests {
         let s = Stat::of(&[1.0, 2.0, 3.0]);
         assert!((s.mean - 2.0).abs() < 1e-15 && (s.std - 1.0).abs() < 1e-15);
         assert_eq!(Stat::of(&[4.0]).std, 0.0);
+    }
+
+    /// A harvest of three logs (flat, uphill, downhill) of `rows` rows and `f` features
+    /// from `row(log, i)`, rows `fault` of each under a training fault.
+    fn harvest(
+        rows: usize,
+        f: usize,
+        fault: std::ops::Range<usize>,
+        row: &dyn Fn(usize, usize) -> Vec<f32>,
+    ) -> TerrainHarvest {
+        let mut h = TerrainHarvest {
+            features: f,
+            inputs: 0,
+            train: Vec::new(),
+            faulty: Vec::new(),
+            test: Vec::new(),
+        };
+        for (k, t) in [Terrain::Flat, Terrain::Uphill, Terrain::Downhill]
+            .into_iter()
+            .enumerate()
+        {
+            let run = Run {
+                states: Vec::new(),
+                features: (0..rows).flat_map(|i| row(k, i)).collect(),
+                inputs: Vec::new(),
+                prediction: Vec::new(),
+                truth: Vec::new(),
+            };
+            h.train.push((run, vec![t; rows], 0..rows));
+            h.faulty
+                .push((0..rows).map(|i| fault.contains(&i)).collect());
+        }
+        h
+    }
+
+    #[test]
+    fn fault_weighting_pulls_the_fit_towards_the_fault_rows() {
+        // One feature x: the level is x on healthy rows and x / 2 under the fault, so the
+        // least-squares slope lies between 1 and 0.5, nearer 0.5 when fault rows weigh more.
+        let level = |k: usize| [0.5, 1.0, 0.0][k];
+        let h = harvest(100, 1, 0..20, &|k, i| {
+            let x = level(k) as f32 * if i < 20 { 2.0 } else { 1.0 };
+            vec![x]
+        });
+        let slope = |v: TerrainVariant| {
+            let map = fit_terrain(&h, &ReadoutParams::ridge(1e-9), v, &|r| r.clone()).unwrap();
+            map.predict(&[1.0f32]).unwrap()[0] - map.predict(&[0.0f32]).unwrap()[0]
+        };
+        let (plain, weighted) = (
+            slope(TerrainVariant::Paper),
+            slope(TerrainVariant::FaultWeighted),
+        );
+        assert!(
+            0.5 < weighted && weighted < plain && plain < 1.0,
+            "{plain} {weighted}"
+        );
+    }
+
+    #[test]
+    fn the_validated_beta_shrinks_a_readout_that_fits_noise() {
+        // 60 noise features over 100 rows a log: an unregularised fit learns the noise of
+        // its 80 rows, which the 20 validation rows punish; a clean feature wants little β.
+        let noise = |k: usize, i: usize, j: usize| {
+            let h = (k * 7919 + i * 104_729 + j * 1_299_709) as u64;
+            let h = h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40;
+            (h as f64 / (1u64 << 24) as f64 - 0.5) as f32
+        };
+        let noisy = harvest(100, 60, 0..0, &|k, i| {
+            (0..60).map(|j| noise(k, i, j)).collect()
+        });
+        assert!(validated_beta(&noisy).unwrap() >= 1e-2);
+        let level = |k: usize| [0.5, 1.0, 0.0][k] as f32;
+        let clean = harvest(100, 1, 0..0, &|k, _| vec![level(k)]);
+        assert!(validated_beta(&clean).unwrap() <= 1e-4);
     }
 }
