@@ -49,6 +49,13 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
   // Each leg's NMSE per file has the FIR's for the same leg beside it.
   for (const l of LEGS) assert.match(await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).textContent(), /0\.\d{4}\nFIR 0\.\d{4}/);
+  // Each leg's R, pooled and per file, has the FIR's beside it too.
+  for (const l of LEGS) {
+    const fir = Number(await page.getByTestId(`metric-fir-r-${l}`).textContent());
+    assert.ok(fir > 0 && fir <= 1, `${l}: FIR R = ${fir}`);
+    const cells = await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).locator('td').allTextContents();
+    assert.ok(cells.filter((c) => /^-?[01]\.\d{3}\nFIR -?[01]\.\d{3}$/.test(c)).length >= 3, cells.join(' | '));
+  }
   // The "All legs" line too, pooled over every scored row, and the ESN beats the FIR there.
   const overall = await page.locator('#overall').textContent();
   const pooled = overall.match(/NMSE (0\.\d{4}) \(normalised units\) · without a reservoir, NMSE: FIR (0\.\d{4}) \(\d+ samples\), linear 0\.\d{4}, static knee 0\.\d{4}$/);

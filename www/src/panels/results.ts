@@ -93,15 +93,20 @@ function fileNote(role: Role | undefined, scoredFrom: number): string {
 
 export function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): void {
   const below = "Share of the ESN's estimates below 0 N by more than 5 % of the measured peak, in the worst file (⚠ from 10 %): a foot cannot pull on the ground";
-  const head: CellLike[] = ['Leg', { text: 'R (all test data)', title: 'Pooled over the scored rows of every file but the validation files, which chose the model' }, ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), { text: 'below 0 N', title: below }];
+  const pooled = 'Pooled over the scored rows of every file but the validation files, which chose the model';
+  const head: CellLike[] = ['Leg', { text: 'R (all test data)', title: pooled }, { text: 'FIR R', title: `The FIR baseline (ridge on the inputs' last samples, no reservoir) on the same rows. ${pooled}` }, ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), { text: 'below 0 N', title: below }];
   const idx = legTargets(targetNames ?? [], channelOf);
   const legRows = LEGS.map((leg): CellLike[] => {
     const i = idx[leg];
     return [
       { text: leg + (app.toggles[leg] ? ` ⚠ ${app.toggles[leg]?.kind}` : ''), scope: 'row' },
       { text: fmt(ev ? ev.target_r[i] : null), testid: `metric-r-${leg}` },
-      ...(ev?.files.map((f) => fmt(f.scores.targets[i]?.pearson_r)) ?? []),
-      // Each file's NMSE with the FIR baseline's for the same leg beside it.
+      { text: fmt(ev?.baselines.fir?.targets[i]?.pearson_r), testid: `metric-fir-r-${leg}` },
+      // Each file's R and NMSE with the FIR baseline's for the same leg beside them.
+      ...(ev?.files.map((f) => {
+        const fir = f.scores.baselines.fir?.targets[i];
+        return `${fmt(f.scores.targets[i]?.pearson_r)}${fir ? `\nFIR ${fmt(fir.pearson_r)}` : ''}`;
+      }) ?? []),
       ...(ev?.files.map((f) => {
         const fir = f.scores.baselines.fir?.targets[i];
         return `${fmt(f.scores.targets[i]?.nmse, 4)}${fir ? `\nFIR ${fmt(fir.nmse, 4)}` : ''}`;
