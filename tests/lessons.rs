@@ -320,8 +320,8 @@ fn the_fault_trained_network_keeps_every_leg_the_plain_one_loses() {
             .collect();
         let p = s.fault_pair("uphill.csv", &channels, t, 800, 1200).unwrap();
         println!(
-            "{leg}: plain {:.3}, fault-trained {:.3}",
-            p.plain_nmse, p.trained_nmse
+            "{leg}: plain {:.3}, fault-trained {:.3}, FIR fault-trained {:.3}, FIR plain {:.3}",
+            p.plain_nmse, p.trained_nmse, p.fir_nmse, p.plain_fir_nmse
         );
         assert!(
             p.trained_nmse < 0.5 * p.plain_nmse,
@@ -330,6 +330,23 @@ fn the_fault_trained_network_keeps_every_leg_the_plain_one_loses() {
             p.plain_nmse
         );
         assert_eq!(p.truth.len(), p.plain.len());
+        // The FIR beside them: its own estimate over the same rows, finite and scored.
+        assert_eq!(p.truth.len(), p.fir.len());
+        assert!(p.fir_nmse.is_finite() && p.plain_fir_nmse.is_finite());
+        // Fault training helps the FIR too (the same schedule, so the comparison is fair).
+        assert!(
+            p.fir_nmse < p.plain_fir_nmse,
+            "{leg}: FIR {} vs {}",
+            p.fir_nmse,
+            p.plain_fir_nmse
+        );
+        // And the reservoir beats the FIR under the same fault: memory in the states helps.
+        assert!(
+            p.trained_nmse < p.fir_nmse,
+            "{leg}: ESN {} vs FIR {}",
+            p.trained_nmse,
+            p.fir_nmse
+        );
     }
 }
 

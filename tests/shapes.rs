@@ -25,7 +25,17 @@ fn full_session() -> Session {
 }
 
 fn shapes() -> Value {
-    let s = full_session();
+    let mut s = full_session();
+    let mut pair = s.fault_pair("walk.csv", &[0, 1], 0, 300, 600).unwrap();
+    // Its series span the file; a shape needs only their first values.
+    for v in [
+        &mut pair.truth,
+        &mut pair.plain,
+        &mut pair.trained,
+        &mut pair.fir,
+    ] {
+        v.truncate(2);
+    }
     let ev = s.evaluate().unwrap();
     assert!(
         ev.terrain.is_some() && ev.choice.is_some(),
@@ -64,6 +74,7 @@ fn shapes() -> Value {
         "Channel": echoleg::data::legs::classify("FL_knee_tau"),
         "FaultWindow": FaultWindow { channels: vec![0], start: 1, end: 2, kind: FaultKind::Noisy, seed: 3 },
         "Grid": echoleg::experiments::tune::Grid::default(),
+        "FaultPair": pair,
     })
 }
 

@@ -146,8 +146,15 @@ pub struct FaultPair {
     pub plain: Vec<f64>,
     /// The estimate of the network trained with the paper's fault schedule.
     pub trained: Vec<f64>,
+    /// The FIR baseline's estimate, fitted on the fault-trained network's rows (with its
+    /// training faults): the fair comparison for `trained`.
+    pub fir: Vec<f64>,
     /// NMSE of each over the fault window.
     pub plain_nmse: f64,
     /// See `plain_nmse`.
     pub trained_nmse: f64,
+    /// See `plain_nmse`.
+    pub fir_nmse: f64,
+    /// NMSE over the fault window of the FIR fitted without training faults.
+    pub plain_fir_nmse: f64,
 }

@@ -155,6 +155,15 @@ pub struct Evaluation {
     pub baselines: BaselineScores,
 }
 
+/// The fault lesson's two networks and the FIR baseline fitted beside each.
+#[derive(Debug, Clone)]
+struct FaultNetworks {
+    plain: SoftSensor,
+    trained: SoftSensor,
+    plain_fir: Baseline,
+    trained_fir: Baseline,
+}
+
 /// Per-file cached state after training.
 #[derive(Debug, Clone)]
 struct Harvested {
@@ -289,7 +298,7 @@ pub struct Session {
     beta_path: Option<BetaPath>,
     /// The fault lesson's two networks (trained without and with the paper's faults on the
     /// lab's configuration), built when first asked for and cleared by a new model.
-    fault_pair: Option<Box<(SoftSensor, SoftSensor)>>,
+    fault_pair: Option<Box<FaultNetworks>>,
 }
 
 impl Session {
@@ -1136,8 +1145,10 @@ impl Session {
     /// The fault lesson: the lab model's configuration trained on the same rows without
     /// faults and with the paper's schedule (sensors reading zero), both run over file
     /// `name` with model inputs `channels` reading zero over rows `start .. end`; target
-    /// `target` in original units, and each network's NMSE over the window. The two
-    /// networks are trained on first use and kept until the next model.
+    /// `target` in original units, and each network's NMSE over the window. Beside them, the
+    /// FIR baseline fitted on each network's training rows (with its faults), so the lesson
+    /// shows what the reservoir adds over a linear filter with memory. The networks are
+    /// trained on first use and kept until the next model.
     pub fn fault_pair(
         &mut self,
         name: &str,
@@ -1170,9 +1181,27 @@ impl Session {
                     .collect()
             };
             let config = &self.sensor()?.config;
-            let (plain, _) = SoftSensor::train_parts(&parts(false), config)?;
-            let (trained, _) = SoftSensor::train_parts(&parts(true), config)?;
-            self.fault_pair = Some(Box::new((plain, trained)));
+            let washout = config.reservoir.washout;
+            // The FIR on the rows its network learned, after the same training faults.
+            let fir = |sensor: &SoftSensor, runs: &[Run]| -> Result<Baseline> {
+                let rows: Vec<(&Run, std::ops::Range<usize>)> = runs
+                    .iter()
+                    .zip(&datasets)
+                    .map(|(r, (_, end))| (r, washout.min(*end)..*end))
+                    .collect();
+                fit_baselines(sensor, &rows)?
+                    .into_iter()
+                    .find(|b| b.kind == BaselineKind::Fir)
+                    .ok_or_else(|| Error::Internal("no FIR baseline was fitted".into()))
+            };
+            let (plain, plain_runs) = SoftSensor::train_parts(&parts(false), config)?;
+            let (trained, trained_runs) = SoftSensor::train_parts(&parts(true), config)?;
+            self.fault_pair = Some(Box::new(FaultNetworks {
+                plain_fir: fir(&plain, &plain_runs)?,
+                trained_fir: fir(&trained, &trained_runs)?,
+                plain,
+                trained,
+            }));
         }
         let data = self.harvested(name)?.data.clone();
         let pair = self
@@ -1186,18 +1215,28 @@ impl Session {
             kind: FaultKind::Zero,
             seed: 0,
         }];
-        let plain_run = pair.0.run(&data, &window)?;
-        let trained_run = pair.1.run(&data, &window)?;
-        let plain = original_units(&pair.0, &plain_run.prediction, target);
-        let trained = original_units(&pair.1, &trained_run.prediction, target);
-        let truth = original_units(&pair.0, &plain_run.truth, target);
+        let plain_run = pair.plain.run(&data, &window)?;
+        let trained_run = pair.trained.run(&data, &window)?;
+        let plain = original_units(&pair.plain, &plain_run.prediction, target);
+        let trained = original_units(&pair.trained, &trained_run.prediction, target);
+        let fir = original_units(
+            &pair.trained,
+            &pair.trained_fir.predict(&trained_run)?,
+            target,
+        );
+        let plain_fir = original_units(&pair.plain, &pair.plain_fir.predict(&plain_run)?, target);
+        let truth = original_units(&pair.plain, &plain_run.truth, target);
         let (a, b) = (start.min(truth.len()), end.min(truth.len()));
+        let nmse = |x: &[f64]| crate::data::metrics::nmse(&x[a..b], &truth[a..b]);
         Ok(FaultPair {
-            plain_nmse: crate::data::metrics::nmse(&plain[a..b], &truth[a..b]),
-            trained_nmse: crate::data::metrics::nmse(&trained[a..b], &truth[a..b]),
+            plain_nmse: nmse(&plain),
+            trained_nmse: nmse(&trained),
+            fir_nmse: nmse(&fir),
+            plain_fir_nmse: nmse(&plain_fir),
             truth,
             plain,
             trained,
+            fir,
         })
     }
 

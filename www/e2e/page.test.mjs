@@ -904,6 +904,11 @@ test('the lessons open from a link and their figures show what their text says',
     const f = page.getByTestId('lesson-faults');
     const [plain, faulted] = [Number(await f.getAttribute('data-plain-nmse')), Number(await f.getAttribute('data-trained-nmse'))];
     assert.ok(faulted < 0.5 * plain, `FR under a fault: NMSE ${faulted} fault-trained, ${plain} plain`);
+    // Beside them the FIR trained with the same faults: drawn, scored and said.
+    const firFault = Number(await f.getAttribute('data-fir-nmse'));
+    assert.ok(Number.isFinite(firFault) && faulted < firFault, `FR under a fault: ESN ${faulted}, FIR ${firFault}`);
+    assert.match(await f.locator('.u-legend').textContent(), /FIR, trained with faults/);
+    assert.match(await page.locator('#fault-summary-lesson').textContent(), /the FIR baseline .* trained with the same faults: 0\.\d{3}; without them: \d\.\d{3}\./);
     await page.screenshot({ path: join(shots, `lesson-faults-${viewport.width}.png`), fullPage: true });
     // Terrain: the second readout, filtered and decided, with its confusion matrix.
     await page.locator('#lesson-nav a[href="#lesson=terrain"]').click();

@@ -181,6 +181,7 @@ export class Learn {
         { label: 'measured', stroke: COLORS.actual, width: 3 },
         { label: 'trained without faults', stroke: COLORS.filtered },
         { label: 'trained with faults', stroke: COLORS.predicted },
+        { label: 'FIR, trained with faults', stroke: COLORS.baseline, width: 1.5, dash: [6, 4] },
       ],
       height: 260,
     });
@@ -452,12 +453,13 @@ export class Learn {
     el('fault-summary-lesson').textContent = 'Training the two networks (once per model)…';
     const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonFaults', file, leg, start, end }));
     if (!d) return;
-    this.faults.set(d.time, [d.truth, d.plain, d.trained], null, null, d.fault);
+    this.faults.set(d.time, [d.truth, d.plain, d.trained, d.fir], null, null, d.fault);
     const fig = el('lesson-faults');
     fig.dataset.plainNmse = String(d.plainNmse);
     fig.dataset.trainedNmse = String(d.trainedNmse);
+    fig.dataset.firNmse = String(d.firNmse);
     fig.dataset.state = 'ready';
-    el('fault-summary-lesson').textContent = `${d.target} while ${d.broken.join(' and ')} read 0 N·m (shaded, ${d.fault[0]}–${d.fault[1]} s): NMSE over the fault ${d.plainNmse.toFixed(3)} for the network trained without faults, ${d.trainedNmse.toFixed(3)} for the one trained with them.`;
+    el('fault-summary-lesson').textContent = `${d.target} while ${d.broken.join(' and ')} read 0 N·m (shaded, ${d.fault[0]}–${d.fault[1]} s): NMSE over the fault ${d.plainNmse.toFixed(3)} for the network trained without faults, ${d.trainedNmse.toFixed(3)} for the one trained with them. Without a reservoir, the FIR baseline (ridge on the inputs' last samples) trained with the same faults: ${d.firNmse.toFixed(3)}; without them: ${d.plainFirNmse.toFixed(3)}.`;
   });
 
   private readonly drawTerrain = latest(async () => {

@@ -332,14 +332,33 @@ export interface FaultLessonData {
   truth: Float64Array;
   plain: Float64Array;
   trained: Float64Array;
+  /** The FIR baseline trained with the same faults as `trained`. */
+  fir: Float64Array;
   /** NMSE of each over the fault window. */
   plainNmse: number;
   trainedNmse: number;
+  firNmse: number;
+  /** The FIR trained without faults, over the same window. */
+  plainFirNmse: number;
   /** The fault window, in seconds. */
   fault: [number, number];
   /** The model inputs that read zero, and the target shown. */
   broken: string[];
   target: string;
+}
+
+/** The fault lesson's series as the core returns them (the core's `FaultPair`), original units over the whole file. */
+export interface FaultPair {
+  truth: number[];
+  plain: number[];
+  trained: number[];
+  /** The FIR baseline fitted on the fault-trained network's rows. */
+  fir: number[];
+  plain_nmse: number;
+  trained_nmse: number;
+  fir_nmse: number;
+  /** The FIR fitted without training faults. */
+  plain_fir_nmse: number;
 }
 
 /** The hyperparameter grid (the core's `Grid`). */

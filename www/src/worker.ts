@@ -9,6 +9,7 @@ import type {
   BetaWeightsData,
   EchoData,
   FaultLessonData,
+  FaultPair,
   Grid,
   Leg,
   Kind,
@@ -277,7 +278,7 @@ function lessonFaults(s: Session, file: string, leg: Leg, start: number, end: nu
   const channels = inputs.flatMap((_, i) => (inCh[i]?.leg === leg && (inCh[i]?.joint === 'hip2' || inCh[i]?.joint === 'knee') ? [i] : []));
   const target = tCh.findIndex((c) => c.leg === leg);
   if (channels.length === 0 || target < 0) throw new Error(`the model has no ${leg} Hip2/Knee inputs or no ${leg} target`);
-  const p = s.faultPair(file, Uint32Array.from(channels), target, start, end) as { truth: number[]; plain: number[]; trained: number[]; plain_nmse: number; trained_nmse: number };
+  const p = s.faultPair(file, Uint32Array.from(channels), target, start, end) as FaultPair;
   const { options } = s.config() as { options: TrainOptions };
   const rate = options.sample_rate;
   // The fault and as long again on each side.
@@ -289,8 +290,11 @@ function lessonFaults(s: Session, file: string, leg: Leg, start: number, end: nu
     truth: Float64Array.from(p.truth.slice(a, b)),
     plain: Float64Array.from(p.plain.slice(a, b)),
     trained: Float64Array.from(p.trained.slice(a, b)),
+    fir: Float64Array.from(p.fir.slice(a, b)),
     plainNmse: p.plain_nmse,
     trainedNmse: p.trained_nmse,
+    firNmse: p.fir_nmse,
+    plainFirNmse: p.plain_fir_nmse,
     fault: [start / rate, end / rate],
     broken: channels.map((c) => inputs[c] ?? ''),
     target: targets[target] ?? '',
