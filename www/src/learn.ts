@@ -10,6 +10,7 @@ import { TerrainPlot } from './plots/terrain';
 import { renderConfusion } from './confusion';
 import { BarPlot, LinePlot } from './plots/lessons';
 import { COLORS, ink } from './plots/palette';
+import { $ } from './ui';
 
 /** The lessons, in teaching order. */
 export const LESSONS = ['update', 'esp', 'memory', 'readout', 'sweep', 'faults', 'terrain'] as const;
@@ -47,23 +48,17 @@ export function lessonOf(hash: string): Lesson | null {
   return LESSONS.find((l) => l === v) ?? null;
 }
 
-function el<T extends HTMLElement = HTMLElement>(id: string): T {
-  const e = document.getElementById(id);
-  if (!e) throw new Error(`missing #${id}`);
-  // Each id below names the element type the page's HTML gives it.
-  return e as T;
-}
 
 function slider(id: string): HTMLInputElement {
-  return el<HTMLInputElement>(id);
+  return $(id, HTMLInputElement);
 }
 
 /** A lesson's ρ and leak sliders, their values shown beside them. */
 function readSliders(which: 'esp' | 'memory'): { spectralRadius: number; leakRate: number } {
   const spectralRadius = Number(slider(`${which}-sr`).value);
   const leakRate = Number(slider(`${which}-leak`).value);
-  el(`${which}-sr-out`).textContent = spectralRadius.toFixed(2);
-  el(`${which}-leak-out`).textContent = leakRate.toFixed(2);
+  $(`${which}-sr-out`).textContent = spectralRadius.toFixed(2);
+  $(`${which}-leak-out`).textContent = leakRate.toFixed(2);
   return { spectralRadius, leakRate };
 }
 
@@ -158,12 +153,12 @@ export class Learn {
 
   constructor(private readonly ctx: LearnContext) {
     const inputs = [0, 1].map((i) => ({ label: `input ${i + 1}`, stroke: colourOf(EIGHT[i] ?? COLORS.predicted), width: 2 }));
-    this.updateInputs = new LinePlot(el('update-inputs'), { xLabel: 'time (s)', yLabel: 'torque (normalised)', lines: inputs, height: 200 });
-    this.updateUnits = new LinePlot(el('update-units'), { xLabel: 'time (s)', yLabel: 'state x(n)', lines: EIGHT.map((c, i) => ({ label: `unit ${i}`, stroke: colourOf(c), width: 1.5 })), height: 220 });
-    this.echo = new LinePlot(el('echo-plot'), { xLabel: 'time (s)', yLabel: '‖x_a − x_b‖', logY: true, yRange: [1e-8, 1e2], lines: [{ label: 'distance', stroke: COLORS.predicted }] });
-    this.impulse = new LinePlot(el('impulse-plot'), { xLabel: 'time after the impulse (s)', yLabel: '‖x′ − x‖', logY: true, yRange: [1e-8, 10], lines: [{ label: 'distance', stroke: COLORS.predicted }], height: 200 });
-    this.memory = new LinePlot(el('memory-plot'), { xLabel: 'delay k (samples)', yLabel: 'MC(k)', yRange: [0, 1.05], lines: [{ label: 'MC(k)', stroke: COLORS.decision }], height: 200 });
-    this.betaCurve = new LinePlot(el('beta-curve'), {
+    this.updateInputs = new LinePlot($('update-inputs'), { xLabel: 'time (s)', yLabel: 'torque (normalised)', lines: inputs, height: 200 });
+    this.updateUnits = new LinePlot($('update-units'), { xLabel: 'time (s)', yLabel: 'state x(n)', lines: EIGHT.map((c, i) => ({ label: `unit ${i}`, stroke: colourOf(c), width: 1.5 })), height: 220 });
+    this.echo = new LinePlot($('echo-plot'), { xLabel: 'time (s)', yLabel: '‖x_a − x_b‖', logY: true, yRange: [1e-8, 1e2], lines: [{ label: 'distance', stroke: COLORS.predicted }] });
+    this.impulse = new LinePlot($('impulse-plot'), { xLabel: 'time after the impulse (s)', yLabel: '‖x′ − x‖', logY: true, yRange: [1e-8, 10], lines: [{ label: 'distance', stroke: COLORS.predicted }], height: 200 });
+    this.memory = new LinePlot($('memory-plot'), { xLabel: 'delay k (samples)', yLabel: 'MC(k)', yRange: [0, 1.05], lines: [{ label: 'MC(k)', stroke: COLORS.decision }], height: 200 });
+    this.betaCurve = new LinePlot($('beta-curve'), {
       xLabel: 'ridge β',
       yLabel: 'NMSE (mean over legs)',
       logX: true,
@@ -173,8 +168,8 @@ export class Learn {
         { label: 'test rows', stroke: COLORS.predicted },
       ],
     });
-    this.terrain = new TerrainPlot(el('lesson-terrain'));
-    this.faults = new LinePlot(el('fault-plot'), {
+    this.terrain = new TerrainPlot($('lesson-terrain'));
+    this.faults = new LinePlot($('fault-plot'), {
       xLabel: 'time (s)',
       yLabel: 'GRF (N)',
       lines: [
@@ -185,7 +180,7 @@ export class Learn {
       ],
       height: 260,
     });
-    this.fir = new LinePlot(el('lesson-fir'), {
+    this.fir = new LinePlot($('lesson-fir'), {
       xLabel: 'time (s)',
       yLabel: 'GRF (N)',
       lines: [
@@ -195,23 +190,23 @@ export class Learn {
       ],
       height: 240,
     });
-    el<HTMLSelectElement>('fir-leg').onchange = () => void this.drawFir();
-    el<HTMLSelectElement>('fir-file').onchange = () => void this.drawFir();
-    el<HTMLSelectElement>('fault-leg').onchange = () => void this.drawFaults();
-    el<HTMLSelectElement>('fault-file').onchange = () => void this.drawFaults();
-    el<HTMLSelectElement>('terrain-file').onchange = () => void this.drawTerrain();
+    $('fir-leg', HTMLSelectElement).onchange = () => void this.drawFir();
+    $('fir-file', HTMLSelectElement).onchange = () => void this.drawFir();
+    $('fault-leg', HTMLSelectElement).onchange = () => void this.drawFaults();
+    $('fault-file', HTMLSelectElement).onchange = () => void this.drawFaults();
+    $('terrain-file', HTMLSelectElement).onchange = () => void this.drawTerrain();
     slider('update-leak').addEventListener('input', () => void this.drawUpdate());
-    el<HTMLButtonElement>('update-model').onclick = () => this.resetSliders('update', 'model');
+    $('update-model', HTMLButtonElement).onclick = () => this.resetSliders('update', 'model');
     for (const id of ['esp-sr', 'esp-leak']) slider(id).addEventListener('input', () => void this.drawEcho());
     for (const id of ['memory-sr', 'memory-leak']) slider(id).addEventListener('input', () => void this.drawMemory());
     slider('beta-slider').addEventListener('input', () => void this.drawWeights());
     for (const which of ['esp', 'memory'] as const) {
-      el<HTMLButtonElement>(`${which}-model`).onclick = () => this.resetSliders(which, 'model');
-      el<HTMLButtonElement>(`${which}-table1`).onclick = () => this.resetSliders(which, 'table1');
+      $(`${which}-model`, HTMLButtonElement).onclick = () => this.resetSliders(which, 'model');
+      $(`${which}-table1`, HTMLButtonElement).onclick = () => this.resetSliders(which, 'table1');
     }
     for (const b of document.querySelectorAll<HTMLButtonElement>('[data-lesson-train]')) b.onclick = () => void this.ctx.train();
-    el<HTMLButtonElement>('sweep-run').onclick = () => void this.runSweep();
-    el<HTMLButtonElement>('sweep-cancel').onclick = () => this.sweep?.cancel();
+    $('sweep-run', HTMLButtonElement).onclick = () => void this.runSweep();
+    $('sweep-cancel', HTMLButtonElement).onclick = () => this.sweep?.cancel();
     window.addEventListener('hashchange', () => this.show(lessonOf(location.hash)));
     // The nav changes the lesson only: the rest of the link (fields, faults) stays.
     for (const a of document.querySelectorAll<HTMLAnchorElement>('#lesson-nav a')) {
@@ -244,9 +239,9 @@ export class Learn {
 
   private show(lesson: Lesson | null): void {
     this.open = lesson;
-    el('learn').hidden = lesson === null;
-    el('lab').hidden = lesson !== null;
-    for (const l of LESSONS) el(`lesson-${l}-panel`).hidden = l !== lesson;
+    $('learn').hidden = lesson === null;
+    $('lab').hidden = lesson !== null;
+    for (const l of LESSONS) $(`lesson-${l}-panel`).hidden = l !== lesson;
     for (const a of document.querySelectorAll<HTMLAnchorElement>('#lesson-nav a')) {
       const current = lessonOf(a.hash) === lesson;
       if (current) a.setAttribute('aria-current', 'page');
@@ -290,7 +285,7 @@ export class Learn {
     else if (this.open === 'esp') await this.drawEcho();
     else if (this.open === 'memory') await this.drawMemory();
     else if (this.open === 'readout') await this.drawReadout();
-    else if (this.open === 'sweep') el<HTMLButtonElement>('sweep-run').disabled = this.sweep !== null;
+    else if (this.open === 'sweep') $('sweep-run', HTMLButtonElement).disabled = this.sweep !== null;
     else if (this.open === 'faults') await this.drawFaults();
     else if (this.open === 'terrain') await this.drawTerrain();
   }
@@ -311,16 +306,16 @@ export class Learn {
     const n = snap.config.reservoir.units;
     const units = [...new Set(EIGHT.map((_, i) => Math.round((i * (n - 1)) / (EIGHT.length - 1))))];
     const leakRate = Number(slider('update-leak').value);
-    el('update-leak-out').textContent = leakRate.toFixed(2);
+    $('update-leak-out').textContent = leakRate.toFixed(2);
     const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonUpdate', file, count: 120, units, leakRate }));
     if (!d) return;
     // The first leg's two torques: all eight at once hide the rhythm in their tangle.
     this.updateInputs.set(d.time, d.inputs.slice(0, 2), null, d.inputNames.slice(0, 2));
     this.updateUnits.set(d.time, d.traces, null, d.units.map((u) => `unit ${u}`));
-    el('update-legend').textContent = `The reservoir reads all ${d.inputNames.length} inputs (${d.inputNames.join(', ')}); the top plot shows the first two.`;
-    el('update-speed').textContent = `now, at a = ${leakRate.toFixed(2)}, a unit moves ${d.stepChange.toFixed(4)} a sample on average (all ${n} units, these 6 s).`;
-    el('update-inputs').dataset.stepChange = String(d.stepChange);
-    el('update-inputs').dataset.state = 'ready';
+    $('update-legend').textContent = `The reservoir reads all ${d.inputNames.length} inputs (${d.inputNames.join(', ')}); the top plot shows the first two.`;
+    $('update-speed').textContent = `now, at a = ${leakRate.toFixed(2)}, a unit moves ${d.stepChange.toFixed(4)} a sample on average (all ${n} units, these 6 s).`;
+    $('update-inputs').dataset.stepChange = String(d.stepChange);
+    $('update-inputs').dataset.state = 'ready';
   });
 
   private readonly drawEcho = latest(async () => {
@@ -330,13 +325,13 @@ export class Learn {
     const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonEcho', file, spectralRadius, leakRate, seed: 1 }));
     if (!d) return;
     this.echo.set(d.time, [d.distance]);
-    const fig = el('lesson-esp');
+    const fig = $('lesson-esp');
     const last = d.distance[d.distance.length - 1] ?? NaN;
     fig.dataset.last = String(last);
     fig.dataset.spectralRadius = String(spectralRadius);
     fig.dataset.state = 'ready';
     const seconds = d.time[d.time.length - 1] ?? 0;
-    el('esp-verdict').textContent =
+    $('esp-verdict').textContent =
       last < 1e-4
         ? `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}: after ${seconds.toFixed(0)} s the copies are ${last.toExponential(1)} apart — they met: the state forgot where it started.`
         : `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}: after ${seconds.toFixed(0)} s the copies are still ${last.toPrecision(2)} apart — no echo state property here.`;
@@ -350,10 +345,10 @@ export class Learn {
     if (!d) return;
     this.impulse.set(d.impulseTime, [d.impulse]);
     this.memory.set(d.delay, [d.capacity]);
-    const fig = el('lesson-memory');
+    const fig = $('lesson-memory');
     fig.dataset.total = String(d.total);
     fig.dataset.state = 'ready';
-    el('memory-total').textContent = `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}, input ${d.inputName}: memory capacity Σ MC(k) = ${d.total.toFixed(1)} of at most ${d.units} (one per unit); MC(1) = ${(d.capacity[0] ?? 0).toFixed(2)}.`;
+    $('memory-total').textContent = `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}, input ${d.inputName}: memory capacity Σ MC(k) = ${d.total.toFixed(1)} of at most ${d.units} (one per unit); MC(1) = ${(d.capacity[0] ?? 0).toFixed(2)}.`;
   });
 
   private async drawReadout(): Promise<void> {
@@ -363,7 +358,7 @@ export class Learn {
       const c = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'betaCurve', betas }));
       if (!c) return;
       this.curve = c;
-      el('beta-curve').dataset.points = String(c.beta.length);
+      $('beta-curve').dataset.points = String(c.beta.length);
     }
     await this.drawWeights();
     await this.drawFir();
@@ -371,20 +366,20 @@ export class Learn {
 
   /** Lesson 4's last figure: the ESN and the FIR baseline on the same 10 s of scored rows. */
   private readonly drawFir = latest(async () => {
-    const file = this.fillFiles(el<HTMLSelectElement>('fir-file'));
+    const file = this.fillFiles($('fir-file', HTMLSelectElement));
     const snap = this.ctx.snapshot();
     const result = snap?.evaluation?.files.find((f) => f.name === file);
     if (!file || !snap || !result) return;
-    const leg = el<HTMLSelectElement>('fir-leg').value;
+    const leg = $('fir-leg', HTMLSelectElement).value;
     const v = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'view', file }));
     if (!v) return;
     const k = v.targetNames.findIndex((n) => snap.channels[n]?.leg === leg);
-    const fig = el('lesson-fir');
+    const fig = $('lesson-fir');
     const fir = v.fir?.[k];
     const esnScore = result.scores.targets[k];
     const firScore = result.scores.baselines.fir?.targets[k];
     if (k < 0 || !fir || !esnScore || !firScore) {
-      el('fir-summary').textContent = k < 0 ? `The model has no ${leg} target.` : 'No FIR baseline was fitted for this model.';
+      $('fir-summary').textContent = k < 0 ? `The model has no ${leg} target.` : 'No FIR baseline was fitted for this model.';
       fig.dataset.state = 'none';
       return;
     }
@@ -395,7 +390,7 @@ export class Learn {
     const [e, f] = [esnScore.nmse, firScore.nmse];
     const window = `${v.firLags} samples (${(v.firLags / rate).toFixed(2)} s)`;
     const verdict = e < f ? `the reservoir's states fit ${((1 - e / f) * 100).toFixed(0)} % less error than the torques' last ${window}` : `here the last ${window} of torques do as well as the reservoir or better: its memory buys nothing on this leg`;
-    el('fir-summary').textContent = `${v.targetNames[k]} on ${file}'s scored rows (${result.scores.samples} samples): NMSE ${e.toFixed(4)} for the ESN, ${f.toFixed(4)} for the FIR — ${verdict}.`;
+    $('fir-summary').textContent = `${v.targetNames[k]} on ${file}'s scored rows (${result.scores.samples} samples): NMSE ${e.toFixed(4)} for the ESN, ${f.toFixed(4)} for the FIR — ${verdict}.`;
     fig.dataset.esnNmse = String(e);
     fig.dataset.firNmse = String(f);
     fig.dataset.state = 'ready';
@@ -404,10 +399,10 @@ export class Learn {
   private readonly drawWeights = latest(async () => {
     if (!this.trained()) return;
     const beta = 10 ** Number(slider('beta-slider').value);
-    el('beta-out').textContent = beta.toExponential(0);
+    $('beta-out').textContent = beta.toExponential(0);
     const w = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'betaWeights', beta }));
     if (!w) return;
-    const root = el('beta-weights');
+    const root = $('beta-weights');
     if (this.weights.length !== w.targetNames.length) {
       root.replaceChildren();
       this.weights = w.targetNames.map((name) => {
@@ -422,10 +417,10 @@ export class Learn {
       this.betaCurve.set(this.curve.beta, [this.curve.train, this.curve.test], beta);
       const i = this.nearest(this.curve.beta, beta);
       const best = this.nearest(this.curve.test, Math.min(...this.curve.test));
-      el('beta-summary').textContent = `β = ${beta.toExponential(0)}: NMSE ${(this.curve.train[i] ?? NaN).toFixed(4)} on the training rows, ${(this.curve.test[i] ?? NaN).toFixed(4)} on the test rows. The test rows' least: ${(this.curve.test[best] ?? NaN).toFixed(4)} at β = ${(this.curve.beta[best] ?? NaN).toExponential(0)}.`;
+      $('beta-summary').textContent = `β = ${beta.toExponential(0)}: NMSE ${(this.curve.train[i] ?? NaN).toFixed(4)} on the training rows, ${(this.curve.test[i] ?? NaN).toFixed(4)} on the test rows. The test rows' least: ${(this.curve.test[best] ?? NaN).toFixed(4)} at β = ${(this.curve.beta[best] ?? NaN).toExponential(0)}.`;
     }
-    el('beta-curve').dataset.beta = String(beta);
-    el('beta-curve').dataset.state = 'ready';
+    $('beta-curve').dataset.beta = String(beta);
+    $('beta-curve').dataset.state = 'ready';
   });
 
   /** Fills a file select with the evaluated files, keeping its choice, else the first test file. */
@@ -443,31 +438,31 @@ export class Learn {
   }
 
   private readonly drawFaults = latest(async () => {
-    const file = this.fillFiles(el<HTMLSelectElement>('fault-file'));
-    const legValue = el<HTMLSelectElement>('fault-leg').value;
+    const file = this.fillFiles($('fault-file', HTMLSelectElement));
+    const legValue = $('fault-leg', HTMLSelectElement).value;
     const leg = (['FL', 'FR', 'HL', 'HR'] as const).find((l) => l === legValue) ?? 'FR';
     if (!file) return;
     const rate = this.ctx.snapshot()?.options.sample_rate ?? 20;
     // 20 s of fault from 40 s on: well after the washout, long enough to see the estimate settle.
     const [start, end] = [Math.round(40 * rate), Math.round(60 * rate)];
-    el('fault-summary-lesson').textContent = 'Training the two networks (once per model)…';
+    $('fault-summary-lesson').textContent = 'Training the two networks (once per model)…';
     const d = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'lessonFaults', file, leg, start, end }));
     if (!d) return;
     this.faults.set(d.time, [d.truth, d.plain, d.trained, d.fir], null, null, d.fault);
-    const fig = el('lesson-faults');
+    const fig = $('lesson-faults');
     fig.dataset.plainNmse = String(d.plainNmse);
     fig.dataset.trainedNmse = String(d.trainedNmse);
     fig.dataset.firNmse = String(d.firNmse);
     fig.dataset.state = 'ready';
-    el('fault-summary-lesson').textContent = `${d.target} while ${d.broken.join(' and ')} read 0 N·m (shaded, ${d.fault[0]}–${d.fault[1]} s): NMSE over the fault ${d.plainNmse.toFixed(3)} for the network trained without faults, ${d.trainedNmse.toFixed(3)} for the one trained with them. Without a reservoir, the FIR baseline (ridge on the inputs' last samples) trained with the same faults: ${d.firNmse.toFixed(3)}; without them: ${d.plainFirNmse.toFixed(3)}.`;
+    $('fault-summary-lesson').textContent = `${d.target} while ${d.broken.join(' and ')} read 0 N·m (shaded, ${d.fault[0]}–${d.fault[1]} s): NMSE over the fault ${d.plainNmse.toFixed(3)} for the network trained without faults, ${d.trainedNmse.toFixed(3)} for the one trained with them. Without a reservoir, the FIR baseline (ridge on the inputs' last samples) trained with the same faults: ${d.firNmse.toFixed(3)}; without them: ${d.plainFirNmse.toFixed(3)}.`;
   });
 
   private readonly drawTerrain = latest(async () => {
-    const file = this.fillFiles(el<HTMLSelectElement>('terrain-file'));
+    const file = this.fillFiles($('terrain-file', HTMLSelectElement));
     if (!file) return;
     const v = await this.ctx.run('Lesson', () => this.ctx.send({ kind: 'view', file }));
     if (!v) return;
-    const fig = el('lesson-terrain');
+    const fig = $('lesson-terrain');
     if (v.terrain) {
       const [raw, filtered, truth, decided] = v.terrain;
       this.terrain.set(v.time, raw ?? new Float64Array(0), filtered ?? new Float64Array(0), truth ?? new Float64Array(0), decided ?? new Float64Array(0), v.terrainRange, v.terrainTrained);
@@ -476,7 +471,7 @@ export class Learn {
       this.terrain.clear('No terrain readout: the training data need terrain labels of at least two classes.');
       fig.dataset.state = 'none';
     }
-    renderConfusion(el('lesson-confusion'), this.ctx.snapshot()?.evaluation ?? null);
+    renderConfusion($('lesson-confusion'), this.ctx.snapshot()?.evaluation ?? null);
     fig.dataset.file = file;
   });
 
@@ -484,9 +479,9 @@ export class Learn {
 
   /** Scores the grid on every core, filling the heat map cell by cell. */
   private async runSweep(): Promise<void> {
-    const fig = el('sweep-heatmap');
-    const run = el<HTMLButtonElement>('sweep-run');
-    const cancel = el<HTMLButtonElement>('sweep-cancel');
+    const fig = $('sweep-heatmap');
+    const run = $('sweep-run', HTMLButtonElement);
+    const cancel = $('sweep-cancel', HTMLButtonElement);
     const data = await this.ctx.run('Sweep', () => this.ctx.send({ kind: 'tuneData', grid: '' }));
     if (!data) return;
     const workers = Math.max(1, navigator.hardwareConcurrency || 2);
@@ -496,14 +491,14 @@ export class Learn {
     fig.dataset.state = 'running';
     delete fig.dataset.ms;
     const scores: TrialScore[] = [];
-    const progress = el<HTMLProgressElement>('sweep-progress');
+    const progress = $('sweep-progress', HTMLProgressElement);
     progress.max = data.trials;
     progress.value = 0;
     run.disabled = true;
     cancel.disabled = false;
     const t0 = performance.now();
     this.sweep = new Sweep(this.ctx.makeSweepWorker, this.ctx.wasmUrls);
-    el('sweep-summary').textContent = `Scoring ${data.trials} trials (${cells} cells × ${data.grid.seeds} reservoir seeds) on ${workers} workers…`;
+    $('sweep-summary').textContent = `Scoring ${data.trials} trials (${cells} cells × ${data.grid.seeds} reservoir seeds) on ${workers} workers…`;
     try {
       await this.sweep.run(data, workers, (_i, score) => {
         scores.push(score);
@@ -515,10 +510,10 @@ export class Learn {
       fig.dataset.ms = String(ms);
       fig.dataset.state = 'done';
       const best = scores.reduce((a, b) => (b.validation_nmse < a.validation_nmse ? b : a));
-      el('sweep-summary').textContent = `${data.trials} trials in ${(ms / 1000).toFixed(1)} s on ${workers} workers. Best trial: ρ ${best.spectral_radius}, leak ${best.leak_rate}, seed ${best.seed} (validation NMSE ${best.validation_nmse.toFixed(4)}). Set those in the lab and train to use it.`;
+      $('sweep-summary').textContent = `${data.trials} trials in ${(ms / 1000).toFixed(1)} s on ${workers} workers. Best trial: ρ ${best.spectral_radius}, leak ${best.leak_rate}, seed ${best.seed} (validation NMSE ${best.validation_nmse.toFixed(4)}). Set those in the lab and train to use it.`;
     } catch (e) {
       fig.dataset.state = 'stopped';
-      if (e instanceof SweepCancelled) el('sweep-summary').textContent = `Cancelled after ${scores.length} of ${data.trials} trials.`;
+      if (e instanceof SweepCancelled) $('sweep-summary').textContent = `Cancelled after ${scores.length} of ${data.trials} trials.`;
       else this.ctx.showError(`Sweep: ${e instanceof Error ? e.message : String(e)}`);
     } finally {
       run.disabled = false;
@@ -531,7 +526,7 @@ export class Learn {
     const c = await this.ctx.run('Sweep', () => this.ctx.send({ kind: 'sweepCells', grid, scores: [...scores] }));
     if (!c) return;
     const t1 = this.ctx.table1.reservoir;
-    drawSweep(el<HTMLCanvasElement>('sweep-canvas'), {
+    drawSweep($('sweep-canvas', HTMLCanvasElement), {
       spectralRadius: grid.spectral_radius,
       leakRate: grid.leak_rate,
       cells: c.cells,
@@ -540,7 +535,7 @@ export class Learn {
       mark: { spectralRadius: t1.spectral_radius, leakRate: t1.leak_rate },
     });
     // Only ever up: a late reply of fewer scores must not lower the count.
-    const fig = el('sweep-heatmap');
+    const fig = $('sweep-heatmap');
     fig.dataset.filled = String(Math.max(Number(fig.dataset.filled ?? 0), c.filled));
   });
 
