@@ -169,7 +169,10 @@ test('fault training keeps FR usable when its sensors fail; the model file says 
 
 test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sensors off', async () => {
   const { page, errors } = await open(browser, server.url);
+  // The stage says what to do next: train first, then walk.
+  assert.match(await page.getByTestId('live-stage').getAttribute('data-hint'), /^Train a model, then press Walk/);
   await train(page);
+  assert.match(await page.getByTestId('live-stage').getAttribute('data-hint'), /^Press Walk/);
   await page.locator('#live-terrain').selectOption('5');
   await page.getByTestId('live-button').click();
   const liveT = () => page.evaluate(() => Number(document.body.dataset.liveT ?? 0));

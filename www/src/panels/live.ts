@@ -104,6 +104,14 @@ export function renderLive(s: Snapshot): void {
   // Walk needs every model input among the simulator's columns; say why when it cannot run.
   walk.disabled = !trained || s.liveMissing !== null;
   walk.title = !trained ? 'Train a model first' : s.liveMissing !== null ? `The model needs '${s.liveMissing}', which the simulated robot does not have` : '';
+  if (!liveState.running)
+    liveView.hint(
+      !trained
+        ? 'Train a model, then press Walk: the robot walks here and the ESN estimates its GRFs.'
+        : s.liveMissing === null
+          ? 'Press Walk: the robot walks here and the ESN estimates its GRFs.'
+          : 'Walk is off for this model: it reads a column the simulated robot does not have.',
+    );
   if (trained && !liveState.running)
     $('live-status').textContent =
       s.liveMissing === null

@@ -57,11 +57,21 @@ export class LiveView {
     el.stage.dataset.view = 'side';
   }
 
+  private hinted = '';
+
   /** What the stage shows before the robot walks. */
   placeholder(text: string): void {
     this.last = null;
+    this.hinted = text;
+    // The canvas text, for tests and assistive checks.
+    this.el.stage.dataset.hint = text;
     this.showSide();
     drawRobotPlaceholder(this.el.canvas, text);
+  }
+
+  /** The placeholder's text, redrawn only while no robot has been drawn and when it changes. */
+  hint(text: string): void {
+    if (this.last === null && text !== this.hinted) this.placeholder(text);
   }
 
   /** A new walk of a robot of `body`'s sizes. */
