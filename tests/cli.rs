@@ -351,6 +351,23 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     );
     assert_eq!(variants[0]["accuracy"], v["terrain"][2]["accuracy"]);
     assert_eq!(variants[0]["confusion"], v["terrain"][2]["confusion"]);
+    // The fault-robustness study: each network at each β, then the FIR; a fault it never
+    // saw costs every one of them, most on the faulty leg.
+    let robust = v["fault_robustness"].as_array().unwrap();
+    let nets: Vec<&str> = robust
+        .iter()
+        .map(|e| e["network"].as_str().unwrap())
+        .collect();
+    assert_eq!(nets.iter().filter(|&&n| n == "table1").count(), 3);
+    assert_eq!(nets.iter().filter(|&&n| n == "default").count(), 3);
+    assert_eq!(nets.last(), Some(&"fir"));
+    for e in robust {
+        let f = |k: &str| e[k].as_f64().unwrap();
+        assert!(
+            f("fault_mse_fr") > f("fault_mse_others") && f("fault_mse_others") > f("healthy_mse"),
+            "{e}"
+        );
+    }
     // The top-level fault tables are the default kind's.
     assert_eq!(v["table2"], v["by_fault_kind"][0]["table2"]);
     assert_eq!(v["terrain"], v["by_fault_kind"][0]["terrain"]);

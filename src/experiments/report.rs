@@ -4,7 +4,7 @@
 use crate::paper;
 use std::fmt::Write;
 
-use super::reproduce::{BaselineFaults, FaultKindReport, Report};
+use super::reproduce::{BaselineFaults, FaultKindReport, FaultRobustnessEntry, Report};
 use crate::data::faults::FaultKind;
 use crate::data::log::Terrain;
 
@@ -812,6 +812,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     }
     esn_variants_section(&mut s, r);
     validated_section(&mut s, r);
+    fault_robustness_section(&mut s, r);
 
     let _ = writeln!(
         s,
@@ -1224,6 +1225,73 @@ fn validated_section(s: &mut String, r: &Report) {
             pct(b.accuracy)
         );
     }
+}
+
+/// Why a network trained without faults fails harder than the FIR under an untrained
+/// fault: the same networks with a ridge readout at several β, beside the FIR.
+fn fault_robustness_section(s: &mut String, r: &Report) {
+    if r.fault_robustness.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "### Why the FIR holds up better under a fault it never saw\n\nEach network is trained without faults, with a ridge readout at the β shown, and scored over the FR fault windows of Table 2 (default kind): without the fault, then with it, FR's own MSE and the other legs' mean. The FIR (20 samples at most, its window chosen on validation rows) is the same for every seed. Normalised units, mean over seeds.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| network | β | MSE without the fault | FR's MSE under it | other legs' MSE under it |\n|---|---|---|---|---|"
+    );
+    for e in &r.fault_robustness {
+        let _ = writeln!(
+            s,
+            "| `{}` | {:e} | {:.4} | {:.4} | {:.4} |",
+            e.network, e.beta, e.healthy_mse, e.fault_mse_fr, e.fault_mse_others
+        );
+    }
+    let of = |net: &str| -> Vec<&FaultRobustnessEntry> {
+        r.fault_robustness
+            .iter()
+            .filter(|e| e.network == net)
+            .collect()
+    };
+    let (Some(fir), default) = (of("fir").first().copied(), of("default")) else {
+        return;
+    };
+    let (Some(lo), Some(hi)) = (default.first(), default.last()) else {
+        return;
+    };
+    let _ = writeln!(s);
+    // How near the most regularised network comes to the FIR under the fault, on FR.
+    let gap = hi.fault_mse_fr / fir.fault_mse_fr - 1.0;
+    let verdict = if gap <= 0.1 {
+        format!(
+            "So most of the gap is regularisation: a readout with little β leans on small differences between states, and zeroed inputs shift every state; at β = {:e} the network is within {:.0} % of the FIR on FR under the fault, at the cost of {:.0} % more error without it. No β chosen on healthy validation rows would pick that (they cannot see a fault); training with faults closes the gap instead, without the cost (the table above).",
+            hi.beta,
+            100.0 * gap,
+            100.0 * (hi.healthy_mse / lo.healthy_mse - 1.0)
+        )
+    } else {
+        format!(
+            "Regularisation closes only part of the gap (at β = {:e} FR's error under the fault is still {:.0} % above the FIR's): the reservoir spreads the zeroed inputs over every state, which a linear filter does not. Training with faults closes it (the table above).",
+            hi.beta,
+            100.0 * gap
+        )
+    };
+    let _ = writeln!(
+        s,
+        "Raising the default network's β from {:e} to {:e} moves its MSE without the fault from {:.4} to {:.4}, FR's under the fault from {:.4} to {:.4} and the other legs' from {:.4} to {:.4}; the FIR's are {:.4}, {:.4} and {:.4}. {verdict}\n",
+        lo.beta,
+        hi.beta,
+        lo.healthy_mse,
+        hi.healthy_mse,
+        lo.fault_mse_fr,
+        hi.fault_mse_fr,
+        lo.fault_mse_others,
+        hi.fault_mse_others,
+        fir.healthy_mse,
+        fir.fault_mse_fr,
+        fir.fault_mse_others,
+    );
 }
 
 /// Where the 8-joint ESN beats the FIR baseline on NMSE and where it does not, test set

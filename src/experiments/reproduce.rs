@@ -192,6 +192,22 @@ pub struct EsnVariantEntry {
     pub chosen: Vec<String>,
 }
 
+/// One network trained without faults, scored healthy and under the FR fault (default
+/// kind): how far an untrained fault throws it, on the faulty leg and on the others.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultRobustnessEntry {
+    /// `table1`, `default` (the validated choice) or `fir`.
+    pub network: String,
+    /// The ridge readout's β (the FIR's own β for `fir`).
+    pub beta: f64,
+    /// MSE over the fault windows' rows without the fault, mean over seeds and legs.
+    pub healthy_mse: f64,
+    /// FR's MSE over the FR fault windows.
+    pub fault_mse_fr: f64,
+    /// The other legs' mean MSE over the same windows.
+    pub fault_mse_others: f64,
+}
+
 /// A model scored on the no-fault GRF test sets.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelEntry {
@@ -350,6 +366,9 @@ pub struct Report {
     /// Changes to the ESN against the FIR baseline (no faults, 8 joints); the first is
     /// Table 1's network (Fig. 3's 8-joint row).
     pub esn_variants: Vec<EsnVariantEntry>,
+    /// Networks trained without faults under the FR fault, by the readout's β, beside the
+    /// FIR: why an untrained fault hurts the ESN more than the FIR.
+    pub fault_robustness: Vec<FaultRobustnessEntry>,
     /// RLS against ridge (accuracy; the CLI adds training times).
     pub readouts: Vec<ModelEntry>,
     /// (g) §3.2's small network.
@@ -1240,6 +1259,48 @@ fn baselines_healthy(
 }
 
 /// The baseline's predictions of the ESN's scored runs, over the same rows.
+/// The ridge readout's β values of the fault-robustness study.
+const ROBUSTNESS_BETAS: [f64; 3] = [1e-6, 1e-3, 1.0];
+
+/// (healthy MSE, FR's MSE under the FR fault, the other legs' mean MSE under it) of runs
+/// `healthy` and `faulty`, or of a baseline's predictions from them.
+fn robustness(
+    healthy: &[(Run, usize, usize)],
+    faulty: &[(Run, usize, usize)],
+    nt: usize,
+    fr: usize,
+) -> [f64; 3] {
+    let (mse, _, _) = pooled(&as_parts(healthy), nt);
+    let per = pooled_scores(&as_parts(faulty), nt);
+    let others: Vec<f64> = (0..nt).filter(|&c| c != fr).map(|c| per[c].0).collect();
+    [
+        mse,
+        per.get(fr).map_or(f64::NAN, |p| p.0),
+        others.iter().sum::<f64>() / others.len().max(1) as f64,
+    ]
+}
+
+/// [`robustness`] of `config` with a ridge readout at each of [`ROBUSTNESS_BETAS`],
+/// trained without faults.
+fn robustness_seed(logs: &Logs, config: &TrainConfig, fr: &FrontRight) -> Result<Vec<[f64; 3]>> {
+    let washout = config.reservoir.washout;
+    let target = fr
+        .target
+        .ok_or_else(|| Error::Internal("no FR target".into()))?;
+    ROBUSTNESS_BETAS
+        .iter()
+        .map(|&beta| {
+            let mut c = config.clone();
+            c.readout.rule = Rule::Ridge { beta };
+            let mut t = train(logs, &c, None, false)?;
+            let nt = t.sensor.target_names.len();
+            let healthy = fault_runs(&mut t, logs, washout, &[], FaultKind::default())?;
+            let faulty = fault_runs(&mut t, logs, washout, &fr.both, FaultKind::default())?;
+            Ok(robustness(&healthy, &faulty, nt, target))
+        })
+        .collect()
+}
+
 fn baseline_runs(b: &Baseline, runs: &[(Run, usize, usize)]) -> Result<Vec<(Run, usize, usize)>> {
     runs.iter()
         .map(|(r, from, to)| Ok((b.run(r)?, *from, *to)))
@@ -1562,6 +1623,8 @@ pub fn reproduce(
     let mut chosen: Vec<String> = Vec::new();
     let mut validated_seeds: Vec<FaultSeed> = Vec::new();
     let mut chosen_with_faults: Vec<String> = Vec::new();
+    // [table1, default][seed][β]: healthy, FR and the other legs' MSE under the FR fault.
+    let mut robust: [Vec<Vec<[f64; 3]>>; 2] = [Vec::new(), Vec::new()];
     let eight = joint_sets
         .iter()
         .position(|&(joints, _)| joints == 8)
@@ -1606,6 +1669,8 @@ pub fn reproduce(
         // faults it is trained with.
         let plain_c = validated_plain
             .ok_or_else(|| Error::Internal("no validated configuration for this seed".into()))?;
+        robust[0].push(robustness_seed(&l8, &config, &fr)?);
+        robust[1].push(robustness_seed(&l8, &plain_c, &fr)?);
         let (fault_c, fault_name) = validated_config(&l8, &config, Some(FaultKind::default()))?;
         let mut plain_v = train(&l8, &plain_c, None, true)?;
         let (v_seed, _) = fault_seed(&l8, &fault_c, &mut plain_v, FaultKind::default(), &fr)?;
@@ -1651,6 +1716,47 @@ pub fn reproduce(
     let mut faulty = default_faulty
         .ok_or_else(|| Error::Internal("no baseline network of the default fault kind".into()))?;
     let baselines_terrain = baselines_terrain(&l8, &config, &fr, [&mut plain, &mut faulty])?;
+    let fault_robustness = {
+        let washout = config.reservoir.washout;
+        let target = fr
+            .target
+            .ok_or_else(|| Error::Internal("no FR target".into()))?;
+        let nt = plain.sensor.target_names.len();
+        let healthy = fault_runs(&mut plain, &l8, washout, &[], FaultKind::default())?;
+        let faulty = fault_runs(&mut plain, &l8, washout, &fr.both, FaultKind::default())?;
+        let fir = plain_fits
+            .iter()
+            .find(|b| b.kind == BaselineKind::Fir)
+            .ok_or_else(|| Error::Internal("no FIR baseline".into()))?;
+        let [h, f, o] = robustness(
+            &baseline_runs(fir, &healthy)?,
+            &baseline_runs(fir, &faulty)?,
+            nt,
+            target,
+        );
+        let mut out = Vec::new();
+        for (name, seeds) in [("table1", &robust[0]), ("default", &robust[1])] {
+            for (bi, &beta) in ROBUSTNESS_BETAS.iter().enumerate() {
+                let mean =
+                    |j: usize| Stat::of(&seeds.iter().map(|s| s[bi][j]).collect::<Vec<_>>()).mean;
+                out.push(FaultRobustnessEntry {
+                    network: name.into(),
+                    beta,
+                    healthy_mse: mean(0),
+                    fault_mse_fr: mean(1),
+                    fault_mse_others: mean(2),
+                });
+            }
+        }
+        out.push(FaultRobustnessEntry {
+            network: "fir".into(),
+            beta: super::baselines::BETA,
+            healthy_mse: h,
+            fault_mse_fr: f,
+            fault_mse_others: o,
+        });
+        out
+    };
     let baseline_entry = |kind: BaselineKind| {
         baselines
             .iter()
@@ -1727,6 +1833,7 @@ pub fn reproduce(
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(Report {
+        fault_robustness,
         terrain_variants,
         seeds: seed_list,
         samples: PerTerrainCount {
