@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs only what is missing: the wasm32 target, wasm-pack, wasm-bindgen-cli at the
-# Cargo.lock version, Debian chromium + chromium-driver, and the page's npm packages.
+# Cargo.lock version, Debian chromium + chromium-driver, a C compiler (the C export's
+# test builds it), and the page's npm packages.
 # Quick (a few seconds) when everything is there. What is missing installs in parallel:
 # the two `cargo install`s compete for the CPU, apt and npm wait on the network.
 set -euo pipefail
@@ -49,12 +50,20 @@ if [ "$want" != "$have" ]; then
   start wasm-bindgen-cli cheap_install wasm-bindgen-cli --version "$want" --force --no-default-features
 fi
 
+# Debian's packages this needs and lacks, in one apt run.
+debs=()
 if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
+  debs+=(chromium chromium-driver)
+fi
+if ! command -v cc >/dev/null 2>&1; then
+  debs+=(gcc libc6-dev)
+fi
+if [ "${#debs[@]}" -gt 0 ]; then
   apt_install() {
     export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq && apt-get install -y -qq chromium chromium-driver
+    apt-get update -qq && apt-get install -y -qq "${debs[@]}"
   }
-  start chromium apt_install
+  start apt apt_install
 fi
 
 if [ -f www/package-lock.json ]; then

@@ -18,6 +18,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod data;
+pub mod deploy;
 pub mod error;
 pub mod esn;
 pub mod experiments;

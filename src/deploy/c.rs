@@ -1,0 +1,656 @@
+//! A trained model as C99 for a robot's controller: `echoleg_model.h` / `echoleg_model.c`
+//! (no malloc, no libm, every weight a `static const float`) and `echoleg_demo.c`, which
+//! runs the model over a CSV on stdin as `echoleg predict` does.
+//!
+//! One call of `echoleg_step` per sample does what [`super::predict`] does: normalise the
+//! inputs, advance the reservoir (its sparse rows of [W | W_in], the core's own rational
+//! tanh, so that the states match the core's to rounding), both readouts, the targets back
+//! to original units, and the terrain output's causal Butterworth low-pass. The reservoir
+//! and the weights are single precision as in the core; the readouts' sums, the
+//! normalisation and the filter are double, as in the core (docs/deploy.md measures the
+//! agreement, and the float alternatives).
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::esn::LinearMap;
+use crate::esn::reservoir::Weights;
+use crate::experiments::pipeline::SoftSensor;
+
+/// The three files and what the model costs on the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CExport {
+    /// `echoleg_model.h`.
+    pub header: String,
+    /// `echoleg_model.c`.
+    pub source: String,
+    /// `echoleg_demo.c`.
+    pub demo: String,
+    /// What it costs.
+    pub cost: CCost,
+}
+
+/// One file of an export.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CFile {
+    /// Its name.
+    pub name: &'static str,
+    /// Its text.
+    pub text: String,
+}
+
+/// The export as the page downloads it: the files and what the model costs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CDownload {
+    /// `echoleg_model.h`, `echoleg_model.c`, `echoleg_demo.c`.
+    pub files: Vec<CFile>,
+    /// [`CCost::summary`].
+    pub summary: String,
+}
+
+impl CExport {
+    /// The three files by name (the names are the C code's: the demo includes the header).
+    pub fn files(&self) -> Vec<CFile> {
+        [
+            ("echoleg_model.h", &self.header),
+            ("echoleg_model.c", &self.source),
+            ("echoleg_demo.c", &self.demo),
+        ]
+        .into_iter()
+        .map(|(name, text)| CFile {
+            name,
+            text: text.clone(),
+        })
+        .collect()
+    }
+
+    /// The files and the cost, for a download.
+    pub fn download(&self) -> CDownload {
+        CDownload {
+            files: self.files(),
+            summary: self.cost.summary(),
+        }
+    }
+}
+
+/// The exported model's memory and arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CCost {
+    /// Bytes of constant tables (weights, indices, scalings, filter): flash on a
+    /// microcontroller.
+    pub table_bytes: usize,
+    /// Bytes of `echoleg_state`: RAM that lives between samples.
+    pub state_bytes: usize,
+    /// Bytes `echoleg_step` keeps on the stack.
+    pub stack_bytes: usize,
+    /// Multiply-adds per sample (reservoir, readouts, filter).
+    pub macs_per_step: usize,
+    /// Stored weights of [W | W_in].
+    pub reservoir_weights: usize,
+}
+
+impl CCost {
+    /// One line for a person: the memory and the cost of a sample.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} B of tables (flash), {} B of state (RAM), {} B of stack; {} multiply-adds per sample ({} reservoir weights)",
+            self.table_bytes,
+            self.state_bytes,
+            self.stack_bytes,
+            self.macs_per_step,
+            self.reservoir_weights
+        )
+    }
+}
+
+/// An f32 as a C literal that reads back to the same bits (Rust prints the shortest
+/// digits that round-trip; C's strtof rounds them to the nearest float, the same one).
+fn float(v: f32) -> String {
+    if v == 0.0 {
+        return "0.0f".into();
+    }
+    format!("{v:e}f")
+}
+
+/// An f64 as a C literal that reads back to the same bits.
+fn double(v: f64) -> String {
+    if v == 0.0 {
+        return "0.0".into();
+    }
+    format!("{v:e}")
+}
+
+/// A C string literal of a column name: quotes, backslashes and control characters
+/// escaped, so that any header a log has makes valid C.
+fn string(s: &str) -> String {
+    let mut out = String::from('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
+                let _ = write!(out, "\\{:03o}", c as u32);
+            }
+            // Non-ASCII as UTF-8 bytes in octal: valid in every C99 compiler's charset.
+            c if !c.is_ascii() => {
+                let mut b = [0u8; 4];
+                for byte in c.encode_utf8(&mut b).bytes() {
+                    let _ = write!(out, "\\{byte:03o}");
+                }
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// `values` as the body of a C array initialiser, eight to a line.
+fn list<T>(values: &[T], fmt: impl Fn(&T) -> String) -> String {
+    let mut s = String::new();
+    for (i, v) in values.iter().enumerate() {
+        s.push_str(if i % 8 == 0 { "\n    " } else { " " });
+        s.push_str(&fmt(v));
+        s.push(',');
+    }
+    s.push('\n');
+    s
+}
+
+/// The rows of [W | W_in] over z = [x; u] as CSR, the weights in f32 as the core computes
+/// with them: (row starts, columns, values).
+fn rows(sensor: &SoftSensor) -> (Vec<usize>, Vec<usize>, Vec<f32>) {
+    let r = &sensor.reservoir;
+    let (n, m) = (r.units(), r.inputs());
+    let (mut indptr, mut cols, mut vals) = (vec![0], Vec::new(), Vec::new());
+    let w_in = r.w_in();
+    for i in 0..n {
+        let mut push = |c: usize, v: f64| {
+            let v = v as f32;
+            if v != 0.0 {
+                cols.push(c);
+                vals.push(v);
+            }
+        };
+        match r.weights() {
+            Weights::Dense(w) => (0..n).for_each(|j| push(j, w[i * n + j])),
+            Weights::Csr {
+                indptr: p,
+                indices,
+                values,
+            } => (p[i] as usize..p[i + 1] as usize)
+                .for_each(|k| push(indices[k] as usize, values[k])),
+        }
+        (0..m).for_each(|j| push(n + j, w_in[i * m + j]));
+        indptr.push(cols.len());
+    }
+    (indptr, cols, vals)
+}
+
+/// Writes `map`'s weights as `static const float <name>_w[outputs][features]` and its
+/// biases as `<name>_b[outputs]` (f32 tables for a controller's flash; the sums are double).
+fn readout(s: &mut String, name: &str, map: &LinearMap) {
+    let (m, f) = (map.outputs, map.features);
+    let _ = writeln!(s, "static const float {name}_w[{m}][{f}] = {{");
+    for o in 0..m {
+        let row: Vec<f32> = map.weights[o * f..(o + 1) * f]
+            .iter()
+            .map(|&v| v as f32)
+            .collect();
+        let _ = writeln!(s, "  {{{}  }},", list(&row, |&v| float(v)));
+    }
+    let _ = writeln!(s, "}};");
+    let b: Vec<f32> = map.bias.iter().map(|&v| v as f32).collect();
+    let _ = writeln!(
+        s,
+        "static const float {name}_b[{m}] = {{{}}};\n",
+        list(&b, |&v| float(v))
+    );
+}
+
+/// The core's tanh ([`crate::esn::kernel::tanh`]) in C, constant for constant.
+const TANH: &str = r#"/* The core's tanh: Eigen's rational approximation, +, x and / only, so that the
+   states match echoleg's to rounding. */
+static float echoleg_tanh(float x) {
+  const float clamp = 7.905311f;
+  float x2, p, q;
+  if (x > clamp) x = clamp;
+  if (x < -clamp) x = -clamp;
+  x2 = x * x;
+  p = x2 * -2.7607685e-16f + 2.000188e-13f;
+  p = x2 * p + -8.604672e-11f;
+  p = x2 * p + 5.122297e-8f;
+  p = x2 * p + 1.4857224e-5f;
+  p = x2 * p + 6.3726193e-4f;
+  p = x2 * p + 4.8935246e-3f;
+  p = p * x;
+  q = x2 * 1.1982584e-6f + 1.1853471e-4f;
+  q = x2 * q + 2.2684347e-3f;
+  q = x2 * q + 4.893525e-3f;
+  return p / q;
+}
+"#;
+
+/// The model as C99 for a controller sampling at `sample_rate` Hz (the terrain filter's
+/// rate). `model` names the model in the files' first line.
+pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExport> {
+    let r = &sensor.reservoir;
+    let (n, ni) = (r.units(), r.inputs());
+    let nt = sensor.target_names.len();
+    let direct = sensor.config.readout.direct_inputs;
+    let features = n + if direct { ni } else { 0 };
+    if sensor.readout.features != features || sensor.readout.outputs != nt {
+        return Err(Error::Shape(format!(
+            "readout of {} × {} for {nt} targets of {features} features",
+            sensor.readout.outputs, sensor.readout.features
+        )));
+    }
+    if r.params().state_noise > 0.0 {
+        return Err(Error::param(
+            "state_noise",
+            r.params().state_noise,
+            "the exported step is deterministic; train with state_noise = 0 to export",
+        ));
+    }
+    let sos = match &sensor.terrain {
+        Some(_) => Some(super::terrain_filter(sample_rate)?),
+        None => None,
+    };
+    let sections = sos.as_ref().map_or(0, |s| s.sections.len());
+    let names = super::output_names(sensor);
+    let nout = names.len();
+    let (indptr, cols, vals) = rows(sensor);
+    let nnz = vals.len();
+    let index_type = if n + ni <= usize::from(u16::MAX) {
+        ("unsigned short", 2)
+    } else {
+        ("unsigned int", 4)
+    };
+    let first = format!(
+        "/* Generated by echoleg {} from {model}: {n} units, {ni} inputs, {nt} targets{}. Do not edit. */",
+        env!("CARGO_PKG_VERSION"),
+        if sos.is_some() { ", terrain" } else { "" }
+    );
+
+    let mut h = String::new();
+    let _ = writeln!(h, "{first}");
+    let _ = write!(
+        h,
+        r#"#ifndef ECHOLEG_MODEL_H
+#define ECHOLEG_MODEL_H
+
+/* Inputs, in this order, in the units of the training log. */
+#define ECHOLEG_N_IN {ni}
+/* Outputs: each target in its training units{terrain_note}. */
+#define ECHOLEG_N_OUT {nout}
+#define ECHOLEG_N_TARGETS {nt}
+#define ECHOLEG_UNITS {n}
+#define ECHOLEG_HAS_TERRAIN {has_terrain}
+/* The rate echoleg_step must be called at (the terrain filter's design rate). */
+#define ECHOLEG_SAMPLE_RATE_HZ {rate}
+
+/* Everything that lives between samples. Set it with echoleg_reset before the first. */
+typedef struct {{
+  float x[ECHOLEG_UNITS];
+  double terrain_z[{zlen}][2];
+  int started;
+}} echoleg_state;
+
+extern const char *const echoleg_input_names[ECHOLEG_N_IN];
+extern const char *const echoleg_output_names[ECHOLEG_N_OUT];
+
+/* A zero reservoir state and a filter that starts at its first input. */
+void echoleg_reset(echoleg_state *s);
+/* One sample: in[] the raw inputs, out[] the outputs (see echoleg_output_names). */
+void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]);
+
+#endif
+"#,
+        terrain_note = if sos.is_some() {
+            ", then the terrain output (0 downhill, 0.5 flat, 1 uphill) raw and low-passed"
+        } else {
+            ""
+        },
+        has_terrain = u8::from(sos.is_some()),
+        rate = double(sample_rate),
+        zlen = sections.max(1),
+    );
+
+    let mut c = String::new();
+    let _ = writeln!(c, "{first}");
+    let _ = writeln!(c, "#include \"echoleg_model.h\"\n");
+    let _ = writeln!(
+        c,
+        "const char *const echoleg_input_names[ECHOLEG_N_IN] = {{{}}};",
+        list(&sensor.input_names, |s| string(s))
+    );
+    let _ = writeln!(
+        c,
+        "const char *const echoleg_output_names[ECHOLEG_N_OUT] = {{{}}};\n",
+        list(&names, |s| string(s))
+    );
+    let _ = writeln!(
+        c,
+        "/* Normalisation fitted on the training rows: u = (in - offset) / scale. */"
+    );
+    let _ = writeln!(
+        c,
+        "static const double in_offset[{ni}] = {{{}}};",
+        list(&sensor.input_norm.offset, |&v| double(v))
+    );
+    let _ = writeln!(
+        c,
+        "static const double in_scale[{ni}] = {{{}}};",
+        list(&sensor.input_norm.scale, |&v| double(v))
+    );
+    let _ = writeln!(
+        c,
+        "static const double out_offset[{nt}] = {{{}}};",
+        list(&sensor.target_norm.offset, |&v| double(v))
+    );
+    let _ = writeln!(
+        c,
+        "static const double out_scale[{nt}] = {{{}}};\n",
+        list(&sensor.target_norm.scale, |&v| double(v))
+    );
+    let _ = writeln!(
+        c,
+        "/* The reservoir: rows of [W | W_in] over z = [x; u], compressed (CSR). */\n#define NNZ {}",
+        nnz.max(1)
+    );
+    let _ = writeln!(
+        c,
+        "static const unsigned int w_row[{}] = {{{}}};",
+        n + 1,
+        list(&indptr, |v| v.to_string())
+    );
+    let pad = |v: Vec<String>| if v.is_empty() { vec!["0".into()] } else { v };
+    let _ = writeln!(
+        c,
+        "static const {} w_col[NNZ] = {{{}}};",
+        index_type.0,
+        list(&pad(cols.iter().map(|v| v.to_string()).collect()), |s| s
+            .clone())
+    );
+    let _ = writeln!(
+        c,
+        "static const float w_val[NNZ] = {{{}}};",
+        list(&pad(vals.iter().map(|&v| float(v)).collect()), |s| s
+            .clone())
+    );
+    let bias: Vec<f32> = r.bias().iter().map(|&v| v as f32).collect();
+    let _ = writeln!(
+        c,
+        "static const float bias[{n}] = {{{}}};",
+        list(&bias, |&v| float(v))
+    );
+    let leak = r.params().leak_rate as f32;
+    let _ = writeln!(c, "static const float leak = {};\n", float(leak));
+    readout(&mut c, "grf", &sensor.readout);
+    if let Some(t) = &sensor.terrain {
+        readout(&mut c, "terrain", t);
+    }
+    if let Some(sos) = &sos {
+        let rows = |v: Vec<Vec<f64>>| {
+            v.iter()
+                .map(|r| {
+                    format!(
+                        "{{{}}}",
+                        r.iter().map(|&x| double(x)).collect::<Vec<_>>().join(", ")
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+        let b = rows(sos.sections.iter().map(|s| s.b.to_vec()).collect());
+        let a = rows(sos.sections.iter().map(|s| s.a.to_vec()).collect());
+        let _ = writeln!(
+            c,
+            "/* The terrain output's Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
+        );
+        let _ = writeln!(
+            c,
+            "static const double sos_b[{sections}][3] = {{{}}};",
+            list(&b, |s| s.clone())
+        );
+        let _ = writeln!(
+            c,
+            "static const double sos_a[{sections}][2] = {{{}}};\n",
+            list(&a, |s| s.clone())
+        );
+    }
+    c.push_str(TANH);
+    let zlen = sections.max(1);
+    let direct_feature = if direct {
+        "f < ECHOLEG_UNITS ? (double)s->x[f] : (double)z[f]"
+    } else {
+        "(double)s->x[f]"
+    };
+    let _ = write!(
+        c,
+        r#"
+void echoleg_reset(echoleg_state *s) {{
+  int i;
+  for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = 0.0f;
+  for (i = 0; i < {zlen}; i++) s->terrain_z[i][0] = s->terrain_z[i][1] = 0.0;
+  s->started = 0;
+}}
+
+/* Row o of a readout over the features [x; u] (u only when the model reads its inputs
+   directly), summed in double as the core does. */
+#define FEATURES {features}
+#define READOUT(w, b, o, acc) do {{ int f; acc = (double)(b)[o]; \
+  for (f = 0; f < FEATURES; f++) acc += (double)(w)[o][f] * ({direct_feature}); }} while (0)
+
+void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]) {{
+  float z[ECHOLEG_UNITS + ECHOLEG_N_IN];
+  float pre[ECHOLEG_UNITS];
+  const float keep = 1.0f - leak;
+  double acc;
+  int i, k;
+  for (i = 0; i < ECHOLEG_UNITS; i++) z[i] = s->x[i];
+  for (i = 0; i < ECHOLEG_N_IN; i++)
+    z[ECHOLEG_UNITS + i] = (float)(((double)in[i] - in_offset[i]) / in_scale[i]);
+  for (i = 0; i < ECHOLEG_UNITS; i++) {{
+    float sum = 0.0f;
+    for (k = (int)w_row[i]; k < (int)w_row[i + 1]; k++) sum += w_val[k] * z[w_col[k]];
+    pre[i] = sum;
+  }}
+  for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = leak * echoleg_tanh(pre[i] + bias[i]) + keep * s->x[i];
+  for (i = 0; i < ECHOLEG_N_TARGETS; i++) {{
+    READOUT(grf_w, grf_b, i, acc);
+    out[i] = (float)(acc * out_scale[i] + out_offset[i]);
+  }}
+"#
+    );
+    if sos.is_some() {
+        let _ = write!(
+            c,
+            r#"#if ECHOLEG_HAS_TERRAIN
+  {{
+    double v;
+    READOUT(terrain_w, terrain_b, 0, acc);
+    out[ECHOLEG_N_TARGETS] = (float)acc;
+    v = acc;
+    if (!s->started) {{
+      /* Start at the steady state of the first output: each section has unit DC gain. */
+      for (i = 0; i < {sections}; i++) {{
+        s->terrain_z[i][1] = sos_b[i][2] * v - sos_a[i][1] * v;
+        s->terrain_z[i][0] = v - sos_b[i][0] * v;
+      }}
+    }}
+    for (i = 0; i < {sections}; i++) {{
+      double y = sos_b[i][0] * v + s->terrain_z[i][0];
+      s->terrain_z[i][0] = sos_b[i][1] * v - sos_a[i][0] * y + s->terrain_z[i][1];
+      s->terrain_z[i][1] = sos_b[i][2] * v - sos_a[i][1] * y;
+      v = y;
+    }}
+    out[ECHOLEG_N_TARGETS + 1] = (float)v;
+  }}
+#endif
+"#
+        );
+    }
+    c.push_str("  s->started = 1;\n}\n");
+
+    let stack = 4 * (n + ni) + 4 * n + 8 * 3 + 4 * 2;
+    let readout_bytes = |m: &LinearMap| 4 * m.outputs * (m.features + 1);
+    let table_bytes = index_type.1 * nnz
+        + 4 * nnz
+        + 4 * (n + 1)
+        + 4 * n
+        + 4
+        + 8 * 2 * (ni + nt)
+        + readout_bytes(&sensor.readout)
+        + sensor.terrain.as_ref().map_or(0, readout_bytes)
+        + 8 * 5 * sections;
+    let cost = CCost {
+        table_bytes,
+        state_bytes: 4 * n + 16 * sections.max(1) + 4,
+        stack_bytes: stack,
+        macs_per_step: nnz + features * (nt + usize::from(sensor.terrain.is_some())) + 5 * sections,
+        reservoir_weights: nnz,
+    };
+    Ok(CExport {
+        header: h,
+        source: c,
+        demo: DEMO.into(),
+        cost,
+    })
+}
+
+/// The demo program: a CSV with a header on stdin, the model's inputs taken by name, the
+/// outputs as CSV on stdout (`t,<output 1>,…`, as `echoleg predict` writes them).
+const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on stdin, one row per sample
+   at ECHOLEG_SAMPLE_RATE_HZ, and writes t,<outputs> as CSV on stdout, as
+   `echoleg predict` does. Build: cc -std=c99 -O2 echoleg_*.c -o echoleg_demo -lm */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "echoleg_model.h"
+
+#define MAX_LINE (1 << 20)
+#define MAX_COLS 8192
+
+static char line[MAX_LINE];
+static char *cell[MAX_COLS];
+
+/* Splits line in place at commas; trims spaces, a trailing CR and double quotes. */
+static int split(char *s) {
+  int n = 0;
+  char *p = s;
+  for (;;) {
+    char *end = strchr(p, ',');
+    char *q;
+    if (end) *end = '\0';
+    while (*p == ' ' || *p == '"') p++;
+    q = p + strlen(p);
+    while (q > p && (q[-1] == ' ' || q[-1] == '"' || q[-1] == '\r' || q[-1] == '\n')) *--q = '\0';
+    if (n == MAX_COLS) return -1;
+    cell[n++] = p;
+    if (!end) return n;
+    p = end + 1;
+  }
+}
+
+int main(void) {
+  int col[ECHOLEG_N_IN];
+  int i, j, width;
+  long row = 0;
+  echoleg_state s;
+  float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
+  if (!fgets(line, sizeof line, stdin)) {
+    fprintf(stderr, "echoleg_demo: stdin: no header line\n");
+    return 2;
+  }
+  width = split(line);
+  if (width < 0) {
+    fprintf(stderr, "echoleg_demo: stdin: more than %d columns\n", MAX_COLS);
+    return 2;
+  }
+  for (i = 0; i < ECHOLEG_N_IN; i++) {
+    col[i] = -1;
+    for (j = 0; j < width; j++)
+      if (strcmp(cell[j], echoleg_input_names[i]) == 0) col[i] = j;
+    if (col[i] < 0) {
+      fprintf(stderr, "echoleg_demo: stdin has no column '%s', an input of the model\n", echoleg_input_names[i]);
+      return 2;
+    }
+  }
+  printf("t");
+  for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%s", echoleg_output_names[i]);
+  printf("\n");
+  echoleg_reset(&s);
+  while (fgets(line, sizeof line, stdin)) {
+    int n = split(line);
+    if (n == 1 && cell[0][0] == '\0') continue;
+    row++;
+    for (i = 0; i < ECHOLEG_N_IN; i++) {
+      char *end;
+      double v;
+      if (col[i] >= n) {
+        fprintf(stderr, "echoleg_demo: stdin: row %ld has no column '%s'\n", row + 1, echoleg_input_names[i]);
+        return 1;
+      }
+      v = strtod(cell[col[i]], &end);
+      if (end == cell[col[i]] || *end != '\0' || v != v) {
+        fprintf(stderr, "echoleg_demo: stdin: row %ld, column '%s': '%s' is not a number\n", row + 1, echoleg_input_names[i], cell[col[i]]);
+        return 1;
+      }
+      in[i] = (float)v;
+    }
+    echoleg_step(&s, in, out);
+    printf("%.4f", (double)(row - 1) / ECHOLEG_SAMPLE_RATE_HZ);
+    for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%.9g", (double)out[i]);
+    printf("\n");
+  }
+  return 0;
+}
+"#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn literals_read_back_to_the_same_bits() {
+        for v in [1.0f32 / 3.0, -7.905_311, 1e-38, 3.4e38, 0.1, -0.0] {
+            let s = float(v);
+            let back: f32 = s.trim_end_matches('f').parse().unwrap();
+            assert_eq!(
+                back.to_bits(),
+                if v == 0.0 { 0 } else { v.to_bits() },
+                "{s}"
+            );
+        }
+        for v in [1.0 / 3.0, 1e-300, -2.5e17] {
+            let back: f64 = double(v).parse().unwrap();
+            assert_eq!(back.to_bits(), v.to_bits());
+        }
+    }
+
+    #[test]
+    fn a_column_name_of_any_text_is_a_valid_c_string() {
+        assert_eq!(string("FL_knee_tau"), "\"FL_knee_tau\"");
+        assert_eq!(string("a\"b\\c\nd"), "\"a\\\"b\\\\c\\012d\"");
+        // "N·m": the middle dot as its two UTF-8 bytes.
+        assert_eq!(string("N·m"), "\"N\\302\\267m\"");
+    }
+
+    #[test]
+    fn the_tanh_in_c_has_the_cores_constants() {
+        // The C text is written by hand beside the core's; a changed constant would make
+        // the states differ, which tests/export_c.rs measures. Here: the same digits.
+        for c in [
+            "7.905311f",
+            "4.8935246e-3f",
+            "-2.7607685e-16f",
+            "1.1982584e-6f",
+        ] {
+            assert!(TANH.contains(c), "{c}");
+        }
+        let x = 0.7f32;
+        assert!((crate::esn::kernel::tanh(x) - x.tanh()).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,107 @@
+//! The trained soft sensor away from echoleg: applied to a log sample by sample, as it
+//! runs on a robot ([`predict`]), and written out as C99 source for the robot's controller
+//! ([`c::export`]). Both take the model and return values; the CLI writes the files.
+
+pub mod c;
+
+use crate::data::filter::Sos;
+use crate::data::log::Table;
+use crate::error::{Error, Result};
+use crate::experiments::pipeline::{LiveSensor, SoftSensor};
+use crate::paper;
+
+/// The names of a model's outputs, one per sample: each target (original units), then,
+/// when the model has a terrain readout, its raw output and the output after the paper's
+/// causal Butterworth low-pass (both on the 0 downhill / 0.5 flat / 1 uphill scale).
+pub fn output_names(sensor: &SoftSensor) -> Vec<String> {
+    let mut names = sensor.target_names.clone();
+    if sensor.terrain.is_some() {
+        names.extend(["terrain".to_string(), "terrain_filtered".to_string()]);
+    }
+    names
+}
+
+/// A model's outputs over a log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    /// [`output_names`].
+    pub names: Vec<String>,
+    /// Seconds from the first sample, one per row.
+    pub time: Vec<f64>,
+    /// T × names, row-major.
+    pub values: Vec<f64>,
+}
+
+impl Prediction {
+    /// As CSV: `t,<output 1>,…`, one row per sample.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("t");
+        for n in &self.names {
+            s.push(',');
+            s.push_str(n);
+        }
+        s.push('\n');
+        let width = self.names.len().max(1);
+        for (t, row) in self.time.iter().zip(self.values.chunks_exact(width)) {
+            s.push_str(&format!("{t:.4}"));
+            for v in row {
+                s.push_str(&format!(",{v}"));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// The terrain filter of a model sampled at `sample_rate` Hz.
+pub fn terrain_filter(sample_rate: f64) -> Result<Sos> {
+    if !(sample_rate.is_finite() && sample_rate > 4.0 * paper::TERRAIN_FILTER_HZ) {
+        return Err(Error::param(
+            "sample rate",
+            sample_rate,
+            format!(
+                "must be above {} Hz for the terrain filter at {} Hz",
+                4.0 * paper::TERRAIN_FILTER_HZ,
+                paper::TERRAIN_FILTER_HZ
+            ),
+        ));
+    }
+    paper::terrain_filter(sample_rate)
+}
+
+/// Runs the model over every row of `table` from a zero state, one sample at a time as a
+/// robot would (the model's inputs are taken from the table's columns by name); the log
+/// is sampled at `sample_rate` Hz. The error names the first input the table lacks, or
+/// the row and column of a value that is not a number.
+pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<Prediction> {
+    let cols = sensor
+        .input_names
+        .iter()
+        .map(|n| table.column(n, "input of the model"))
+        .collect::<Result<Vec<_>>>()?;
+    let inputs = table.matrix(&cols)?;
+    let sos = match sensor.terrain {
+        Some(_) => Some(terrain_filter(sample_rate)?),
+        None => None,
+    };
+    let mut live = LiveSensor::new(sensor, &sensor.input_names)?;
+    let names = output_names(sensor);
+    let nt = sensor.target_names.len();
+    let mut values = Vec::with_capacity(table.rows() * names.len());
+    let mut state = None;
+    for row in inputs.chunks_exact(cols.len().max(1)) {
+        let y = live.step(row, &[])?;
+        values.extend_from_slice(&y[..nt]);
+        if let (Some(sos), Some(&raw)) = (&sos, y.get(nt)) {
+            let st = state.get_or_insert_with(|| sos.filter_state(raw));
+            let filtered = st.step(sos, raw);
+            values.extend([raw, filtered]);
+        }
+    }
+    let rows = values.len() / names.len().max(1);
+    Ok(Prediction {
+        names,
+        time: (0..rows).map(|i| i as f64 / sample_rate).collect(),
+        values,
+    })
+}

@@ -1,0 +1,248 @@
+//! The C export, compiled with the system's C compiler and run on the shipped logs, agrees
+//! with the core's per-sample prediction to 1e-4 in normalised units on every sample: at
+//! the page's default network (with the terrain readout and direct inputs), at the paper's
+//! real-robot size (15 units) and at 400 units.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use echoleg::data::log::Table;
+use echoleg::deploy::{self, c};
+use echoleg::experiments::session::{Role, Session};
+use echoleg::experiments::{Method, SoftSensor, model};
+
+fn gunzip(name: &str) -> Vec<u8> {
+    let path = format!("{}/www/data/{name}.csv.gz", env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    flate2::read::GzDecoder::new(std::fs::File::open(path).unwrap())
+        .read_to_end(&mut out)
+        .unwrap();
+    out
+}
+
+/// The page's default session (flat trains, the slopes test, the 8 Hip2 + Knee inputs)
+/// with `units` units, trained by `method`; its model as the page exports it.
+fn exported_model(units: usize, method: Method) -> SoftSensor {
+    let mut s = Session::new();
+    for name in ["flat", "uphill", "downhill"] {
+        s.load(&format!("{name}.csv"), &gunzip(name)).unwrap();
+    }
+    let mut mapping = s.mapping().clone();
+    mapping.inputs = ["FL", "FR", "HL", "HR"]
+        .iter()
+        .flat_map(|leg| [format!("{leg}_hip2_tau"), format!("{leg}_knee_tau")])
+        .collect();
+    s.set_mapping(mapping).unwrap();
+    s.set_file("uphill.csv", Role::Test, None).unwrap();
+    s.set_file("downhill.csv", Role::Test, None).unwrap();
+    let (config, options) = s.config();
+    let (mut config, mut options) = (config.clone(), options.clone());
+    config.reservoir.units = units;
+    options.method = method;
+    s.set_config(config, options).unwrap();
+    s.train(&mut |_| true).unwrap();
+    model::load("model.json", &s.export_model().unwrap())
+        .unwrap()
+        .0
+}
+
+/// Writes the export into a fresh folder and builds its demo with warnings as errors.
+fn build(export: &c::CExport, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("echoleg-c-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (file, text) in [
+        ("echoleg_model.h", &export.header),
+        ("echoleg_model.c", &export.source),
+        ("echoleg_demo.c", &export.demo),
+    ] {
+        std::fs::write(dir.join(file), text).unwrap();
+    }
+    let exe = dir.join("echoleg_demo");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = Command::new(&cc)
+        .args([
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Werror",
+        ])
+        .arg(dir.join("echoleg_model.c"))
+        .arg(dir.join("echoleg_demo.c"))
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("the C compiler '{cc}' did not run ({e}): make setup installs gcc")
+        });
+    assert!(
+        out.status.success(),
+        "{cc} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    exe
+}
+
+/// The demo's stdout on `input`.
+fn run(exe: &Path, input: &[u8]) -> (bool, String, String) {
+    let mut child = Command::new(exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// CSV text as its header and rows of numbers.
+fn parse(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// The largest difference between the C outputs and the core's over every sample of every
+/// shipped log, in normalised units (targets divided by their training scale).
+fn worst_difference(sensor: &SoftSensor, exe: &Path) -> f64 {
+    let nt = sensor.target_names.len();
+    let mut worst = 0.0f64;
+    for name in ["flat", "uphill", "downhill"] {
+        let bytes = gunzip(name);
+        let (ok, out, err) = run(exe, &bytes);
+        assert!(ok, "{name}: {err}");
+        let (header, rows) = parse(&out);
+        let table = Table::parse(&format!("{name}.csv"), &bytes).unwrap();
+        let core = deploy::predict(sensor, &table, 20.0).unwrap();
+        let mut names = vec!["t".to_string()];
+        names.extend(core.names.iter().cloned());
+        assert_eq!(header, names, "{name}");
+        assert_eq!(rows.len(), table.rows(), "{name}");
+        let width = core.names.len();
+        for (i, (row, want)) in rows.iter().zip(core.values.chunks_exact(width)).enumerate() {
+            assert!((row[0] - core.time[i]).abs() < 1e-4, "{name} row {i}: t");
+            for (k, (got, want)) in row[1..].iter().zip(want).enumerate() {
+                let scale = if k < nt {
+                    sensor.target_norm.scale[k]
+                } else {
+                    1.0
+                };
+                worst = worst.max((got - want).abs() / scale);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_default_model_in_c_agrees_with_the_core_on_every_sample() {
+    // The page's default: leak rate and direct inputs chosen, a terrain readout.
+    let sensor = exported_model(100, Method::Validated);
+    assert!(sensor.terrain.is_some());
+    let export = c::export(&sensor, "model.json", 20.0).unwrap();
+    // No allocation and no libm in the model itself.
+    for banned in ["malloc", "free(", "tanhf", "expf", "#include <math.h>"] {
+        assert!(!export.source.contains(banned), "{banned}");
+    }
+    let exe = build(&export, "default");
+    let worst = worst_difference(&sensor, &exe);
+    println!(
+        "N = 100: worst difference {worst:.2e}; {}",
+        export.cost.summary()
+    );
+    assert!(worst < 1e-4, "{worst}");
+}
+
+#[test]
+fn the_real_robot_size_and_a_large_reservoir_agree_too() {
+    // The paper's real-robot network (15 units) and a large one, as the paper trains them.
+    for units in [15, 400] {
+        let sensor = exported_model(units, Method::AsGiven);
+        let export = c::export(&sensor, "model.json", 20.0).unwrap();
+        let exe = build(&export, &units.to_string());
+        let worst = worst_difference(&sensor, &exe);
+        println!(
+            "N = {units}: worst difference {worst:.2e}; {}",
+            export.cost.summary()
+        );
+        assert!(worst < 1e-4, "N = {units}: {worst}");
+        // The cost grows with the stored weights: about N × N × 50 % + the inputs' 20 %.
+        let expected = units * units / 2 + units * 8 / 5;
+        let w = export.cost.reservoir_weights as f64;
+        assert!(
+            (0.8 * expected as f64..1.2 * expected as f64).contains(&w),
+            "N = {units}: {w} weights, about {expected} expected"
+        );
+    }
+}
+
+#[test]
+fn the_demo_names_a_missing_column_and_a_bad_cell() {
+    let sensor = exported_model(15, Method::AsGiven);
+    let exe = build(&c::export(&sensor, "model.json", 20.0).unwrap(), "errors");
+    let (ok, _, err) = run(&exe, b"t,FL_hip2_tau\n0,1\n");
+    assert!(!ok);
+    assert!(err.contains("no column 'FL_knee_tau'"), "{err}");
+    // Row 3 of the file (the header is row 1): FL_hip2_tau reads "oops".
+    let text = String::from_utf8(gunzip("flat")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let col = lines[0]
+        .split(',')
+        .position(|c| c == "FL_hip2_tau")
+        .unwrap();
+    let mut cells: Vec<&str> = lines[2].split(',').collect();
+    cells[col] = "oops";
+    lines[2] = cells.join(",");
+    let csv = lines.join("\n") + "\n";
+    let table = Table::parse("flat.csv", csv.as_bytes());
+    let (ok, _, err) = run(&exe, csv.as_bytes());
+    assert!(!ok);
+    assert!(
+        err.contains("row 3") && err.contains("is not a number"),
+        "{err}"
+    );
+    // The core refuses the same cell, naming its row too.
+    assert!(table.is_err() || deploy::predict(&sensor, &table.unwrap(), 20.0).is_err());
+}
+
+#[test]
+fn predict_matches_the_batch_run_of_the_same_model() {
+    // `predict` steps one sample at a time, as the robot and the C code do; the page
+    // scores a whole run at once. They are the same model.
+    let sensor = exported_model(100, Method::Validated);
+    let bytes = gunzip("uphill");
+    let table = Table::parse("uphill.csv", &bytes).unwrap();
+    let p = deploy::predict(&sensor, &table, 20.0).unwrap();
+    let d = table
+        .dataset_named(&sensor.input_names, &sensor.target_names, None)
+        .unwrap();
+    let mut sensor = sensor;
+    let run = sensor.run(&d, &[]).unwrap();
+    let nt = sensor.target_names.len();
+    let width = p.names.len();
+    for (i, row) in p.values.chunks_exact(width).enumerate() {
+        for (k, got) in row[..nt].iter().enumerate() {
+            let batch = run.prediction[i * nt + k] * sensor.target_norm.scale[k]
+                + sensor.target_norm.offset[k];
+            assert!((got - batch).abs() < 1e-9, "row {i}, target {k}");
+        }
+    }
+}
