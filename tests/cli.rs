@@ -414,3 +414,75 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     );
     assert!(v["validated"]["faults"].get("baselines").is_none());
 }
+
+#[test]
+fn a_saved_model_predicts_and_its_c_export_builds_and_agrees() {
+    // The deploy contract: evaluate --save-model, predict, export-c, then the documented
+    // `cc -std=c99 -O2 DIR/*.c -lm` and the demo on the same log as predict.
+    let d = dir("deploy");
+    let data = format!("{}/www/data", env!("CARGO_MANIFEST_DIR"));
+    let (model, c) = (d.join("m.json"), d.join("c"));
+    let (ok, _, err) = echoleg(&[
+        "evaluate",
+        "--train",
+        &format!("{data}/flat.csv.gz"),
+        "--inputs",
+        "*_hip2_tau,*_knee_tau",
+        "--targets",
+        "*_grf",
+        "--save-model",
+        p(&model),
+    ]);
+    assert!(ok, "{err}");
+    let uphill = format!("{data}/uphill.csv.gz");
+    let (ok, predicted, err) = echoleg(&["predict", "--model", p(&model), "--data", &uphill]);
+    assert!(ok, "{err}");
+    assert!(
+        predicted.starts_with("t,FL_grf,FR_grf,HL_grf,HR_grf\n"),
+        "{predicted:.80}"
+    );
+    assert_eq!(predicted.lines().count(), 5001);
+    let (ok, _, err) = echoleg(&["export-c", "--model", p(&model), "--out", p(&c)]);
+    assert!(ok, "{err}");
+    assert!(err.contains("multiply-adds per sample"), "{err}");
+    let exe = d.join("demo");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = Command::new(&cc)
+        .args(["-std=c99", "-O2"])
+        .args(["echoleg_model.c", "echoleg_demo.c"].map(|f| c.join(f)))
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .unwrap();
+    assert!(
+        built.status.success(),
+        "{}",
+        String::from_utf8_lossy(&built.stderr)
+    );
+    let mut csv = Vec::new();
+    std::io::Read::read_to_end(
+        &mut flate2::read::GzDecoder::new(std::fs::File::open(&uphill).unwrap()),
+        &mut csv,
+    )
+    .unwrap();
+    let mut child = Command::new(&exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(&csv));
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    assert!(out.status.success());
+    let from_c = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(from_c.lines().next(), predicted.lines().next());
+    for (a, b) in from_c.lines().zip(predicted.lines()).skip(1) {
+        for (x, y) in a.split(',').zip(b.split(',')) {
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            // Newtons: the GRFs' scale is several N, so this is well inside 1e-4 normalised.
+            assert!((x - y).abs() < 1e-3, "{a} vs {b}");
+        }
+    }
+}

@@ -840,15 +840,15 @@ pub fn evaluate(
 }
 
 /// `echoleg evaluate`: [`evaluate`], with the leak rate and direct inputs set by `method`
-/// (chosen on the training rows' validation tail, which the test logs never see), and the
-/// choice made, if any.
+/// (chosen on the training rows' validation tail, which the test logs never see), the
+/// choice made, if any, and the trained sensor (for a model file).
 pub fn evaluate_with(
     train: &Dataset,
     split: f64,
     tests: &[Dataset],
     config: &TrainConfig,
     method: Method,
-) -> Result<(Vec<EvalEntry>, Option<Choice>)> {
+) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
     let end = split_point(train.len(), split)?;
     if end >= train.len() && tests.is_empty() {
         return Err(Error::NotEnoughData(format!(
@@ -896,7 +896,8 @@ pub fn evaluate_with(
         }
         out.push(e);
     }
-    Ok((out, choice))
+    sensor.choice = choice.clone();
+    Ok((out, choice, sensor))
 }
 
 #[cfg(test)]

@@ -117,6 +117,38 @@ enum Command {
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
+        /// Write the trained model file (the page's format) here.
+        #[arg(long)]
+        save_model: Option<PathBuf>,
+    },
+    /// Apply a model file to a log, one sample at a time as on the robot, and write CSV
+    /// `t,<target 1>,…` (original units; then the terrain output, raw and low-passed).
+    Predict {
+        /// Model file (`evaluate --save-model`, or the page's export).
+        #[arg(long)]
+        model: PathBuf,
+        /// Log with the model's input columns (CSV, or .csv.gz).
+        #[arg(long)]
+        data: PathBuf,
+        /// Output CSV (stdout when absent).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The log's sample rate in Hz.
+        #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
+        rate: f64,
+    },
+    /// Write a model file as C99 for a robot's controller: echoleg_model.h, echoleg_model.c
+    /// and echoleg_demo.c (`cc -std=c99 -O2 DIR/*.c -lm` builds the demo).
+    ExportC {
+        /// Model file.
+        #[arg(long)]
+        model: PathBuf,
+        /// Folder to write the three files in (made if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// The rate the controller calls echoleg_step at, in Hz.
+        #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
+        rate: f64,
     },
     /// Search spectral radius × leak rate × units (several reservoir seeds each) on a
     /// validation split of the training part, every core at once; the test logs choose
@@ -255,6 +287,21 @@ fn read_file(path: &Path) -> Result<Vec<u8>> {
     } else {
         read_limited(path, LOG_BYTES, check_size)
     }
+}
+
+/// A model file, checked as the page checks an import.
+fn read_model(path: &Path) -> Result<echoleg::experiments::SoftSensor> {
+    let bytes = read_limited(
+        path,
+        echoleg::limits::MODEL_BYTES,
+        echoleg::experiments::model::check_size,
+    )?;
+    let name = path.display().to_string();
+    let text = std::str::from_utf8(&bytes).map_err(|e| Error::Model {
+        file: name.clone(),
+        message: format!("is not UTF-8 text ({e})"),
+    })?;
+    Ok(echoleg::experiments::model::load(&name, text)?.0)
 }
 
 fn write_file(path: &Path, text: &str) -> Result<()> {
@@ -523,7 +570,7 @@ fn test_nmse(
     tests: &[Dataset],
     config: &TrainConfig,
 ) -> Result<Vec<(String, f64)>> {
-    let (results, _) = evaluate_with(train, split, tests, config, Method::AsGiven)?;
+    let (results, _, _) = evaluate_with(train, split, tests, config, Method::AsGiven)?;
     Ok(results.into_iter().map(|r| (r.name, r.nmse)).collect())
 }
 
@@ -612,6 +659,7 @@ fn run(cli: Cli) -> Result<()> {
             tune,
             grid,
             json,
+            save_model,
         } => {
             let split = logs.split;
             let (train_set, tests) = logs.read()?;
@@ -643,7 +691,13 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 (None, config, method.into())
             };
-            let (results, choice) = evaluate_with(&train_set, split, &tests, &config, method)?;
+            let (results, choice, sensor) =
+                evaluate_with(&train_set, split, &tests, &config, method)?;
+            if let Some(path) = &save_model {
+                let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
+                write_file(path, &echoleg::experiments::model::save(&sensor, &mapping)?)?;
+                eprintln!("wrote the model to {}", path.display());
+            }
             let warnings: Vec<&String> = results.iter().flat_map(|r| &r.warnings).collect();
             if json {
                 outln!(
@@ -676,6 +730,45 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             json,
         } => tune(&logs, &grid, seed, json),
+        Command::Predict {
+            model,
+            data,
+            out,
+            rate,
+        } => {
+            let sensor = read_model(&model)?;
+            let table = read_table(&data.display().to_string(), &read_file(&data)?)?;
+            let csv = echoleg::deploy::predict(&sensor, &table, rate)?.to_csv();
+            match out {
+                Some(path) => {
+                    write_file(&path, &csv)?;
+                    eprintln!("wrote {} rows to {}", table.rows(), path.display());
+                }
+                None => {
+                    use std::io::Write;
+                    // A closed stdout (`| head`) ends the program quietly.
+                    let _ = std::io::stdout().lock().write_all(csv.as_bytes());
+                }
+            }
+            Ok(())
+        }
+        Command::ExportC { model, out, rate } => {
+            let sensor = read_model(&model)?;
+            let name = model
+                .file_name()
+                .map_or_else(|| "a model".into(), |n| n.to_string_lossy().into_owned());
+            let export = echoleg::deploy::c::export(&sensor, &name, rate)?;
+            std::fs::create_dir_all(&out).map_err(|e| io_error(&out, "made", e))?;
+            for f in export.files() {
+                write_file(&out.join(f.name), &f.text)?;
+            }
+            eprintln!(
+                "wrote echoleg_model.h, echoleg_model.c and echoleg_demo.c to {}: {}",
+                out.display(),
+                export.cost.summary()
+            );
+            Ok(())
+        }
         Command::Bench { units, steps, json } => bench(units, steps, json),
         Command::Reproduce {
             seeds,
