@@ -26,6 +26,11 @@ fn full_session() -> Session {
 
 fn shapes() -> Value {
     let mut s = full_session();
+    let mut c_download = s.export_c().unwrap();
+    // A shape needs the files' names, not their weights.
+    for f in &mut c_download.files {
+        f.text.truncate(20);
+    }
     let mut pair = s.fault_pair("walk.csv", &[0, 1], 0, 300, 600).unwrap();
     // Its series span the file; a shape needs only their first values.
     for v in [
@@ -75,6 +80,7 @@ fn shapes() -> Value {
         "FaultWindow": FaultWindow { channels: vec![0], start: 1, end: 2, kind: FaultKind::Noisy, seed: 3 },
         "Grid": echoleg::experiments::tune::Grid::default(),
         "FaultPair": pair,
+        "CDownload": c_download,
     })
 }
 

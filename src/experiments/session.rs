@@ -1245,6 +1245,14 @@ impl Session {
         model::save(self.sensor()?, &self.mapping)
     }
 
+    /// The trained model as C99 for a robot's controller ([`crate::deploy::c::export`]),
+    /// at the session's sample rate.
+    pub fn export_c(&self) -> Result<crate::deploy::c::CDownload> {
+        let export =
+            crate::deploy::c::export(self.sensor()?, "the page's model", self.options.sample_rate)?;
+        Ok(export.download())
+    }
+
     /// Loads a model file and re-runs every loaded file with it. On error nothing changes.
     pub fn import_model(&mut self, name: &str, text: &str) -> Result<Evaluation> {
         let (mut sensor, mapping) = model::load(name, text)?;

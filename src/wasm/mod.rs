@@ -519,6 +519,12 @@ impl WasmSession {
         self.inner.session().export_model().map_err(js_err)
     }
 
+    /// The trained model as C99 for a robot's controller: its files and what it costs.
+    #[wasm_bindgen(js_name = exportC)]
+    pub fn export_c(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.session().export_c().map_err(js_err)?)
+    }
+
     /// Loads a model file; on error the current model stays.
     #[wasm_bindgen(js_name = importModel)]
     pub fn import_model(&mut self, name: &str, text: &str) -> Result<JsValue, JsError> {

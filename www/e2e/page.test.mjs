@@ -4,7 +4,9 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { basename, join } from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { unzipSync } from 'fflate';
 import { gunzipSync } from 'node:zlib';
 import { pathToFileURL } from 'node:url';
 import { createRequire } from 'node:module';
@@ -951,6 +953,40 @@ async function download(page, click) {
   await d.saveAs(path);
   return readFileSync(path, 'utf8');
 }
+
+test('Export C downloads C99 that the system compiler builds and that predicts what the page does', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  await page.locator('summary', { hasText: 'Keep' }).click();
+  const [d] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-c').click()]);
+  assert.equal(d.suggestedFilename(), 'echoleg_c.zip');
+  const zipPath = join(tmp, 'echoleg_c.zip');
+  await d.saveAs(zipPath);
+  const files = unzipSync(readFileSync(zipPath));
+  assert.deepEqual(Object.keys(files).sort(), ['echoleg_c/echoleg_demo.c', 'echoleg_c/echoleg_model.c', 'echoleg_c/echoleg_model.h']);
+  const dir = mkdtempSync(join(tmp, 'c-'));
+  for (const [name, bytes] of Object.entries(files)) writeFileSync(join(dir, basename(name)), bytes);
+  execFileSync(process.env.CC ?? 'cc', ['-std=c99', '-O2', join(dir, 'echoleg_model.c'), join(dir, 'echoleg_demo.c'), '-o', join(dir, 'demo'), '-lm']);
+  await page.waitForFunction(() => /multiply-adds per sample/.test(document.getElementById('status')?.textContent ?? ''));
+  // The page's own predictions of uphill.csv against the compiled model's, row by row.
+  await page.locator('#view-file').selectOption('uphill.csv');
+  await page.waitForSelector('body[data-view-file="uphill.csv"]');
+  const rows = (text) => text.trim().split('\n').map((l) => l.split(','));
+  const [head, ...pageRows] = rows(await download(page, () => page.locator('#export-csv').click()));
+  const [cHead, ...cRows] = rows(execFileSync(join(dir, 'demo'), { input: gunzipSync(readFileSync(join(root, 'data/uphill.csv.gz'))) }).toString());
+  assert.deepEqual(cHead, ['t', 'FL_grf', 'FR_grf', 'HL_grf', 'HR_grf', 'terrain', 'terrain_filtered']);
+  assert.equal(cRows.length, pageRows.length);
+  const pairs = [...cHead.slice(1, 5).map((n) => [n, `${n}_predicted`]), ['terrain', 'terrain_raw'], ['terrain_filtered', 'terrain_filtered']];
+  let worst = 0;
+  for (const [c, p] of pairs) {
+    const [ci, pi] = [cHead.indexOf(c), head.indexOf(p)];
+    assert.ok(pi > 0, p);
+    for (let i = 0; i < cRows.length; i++) worst = Math.max(worst, Math.abs(Number(cRows[i][ci]) - Number(pageRows[i][pi])));
+  }
+  // Newtons and terrain levels: within rounding of float weights.
+  assert.ok(worst < 1e-3, `worst difference ${worst}`);
+  await page.close();
+});
 
 test('an exported model imports into a fresh page with the same predictions', async () => {
   const { page } = await open(browser, server.url);

@@ -361,6 +361,14 @@ export interface FaultPair {
   plain_fir_nmse: number;
 }
 
+/** The model as C99 for a robot's controller (the core's `CDownload`). */
+export interface CDownload {
+  /** `echoleg_model.h`, `echoleg_model.c`, `echoleg_demo.c`. */
+  files: { name: string; text: string }[];
+  /** Its memory and multiply-adds per sample, in a sentence. */
+  summary: string;
+}
+
 /** The hyperparameter grid (the core's `Grid`). */
 export interface Grid {
   spectral_radius: number[];
@@ -454,6 +462,7 @@ export interface Requests {
   view: { file: string };
   teach: { file: string; count: number };
   exportModel: {};
+  exportC: {};
   importModel: { name: string; text: string };
   liveStart: { slope: number; seed: number };
   /** `faults`: [model input, what it reads] for every broken sensor. */
@@ -492,6 +501,7 @@ export interface Replies {
   view: ViewData;
   teach: TeachData;
   exportModel: string;
+  exportC: CDownload;
   importModel: undefined;
   liveStart: RobotBody;
   liveTick: LiveFrame;

@@ -10,6 +10,7 @@ import type {
   EchoData,
   FaultLessonData,
   FaultPair,
+  CDownload,
   Grid,
   Leg,
   Kind,
@@ -393,6 +394,9 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'exportModel':
         value = reply(r.kind, s.exportModel());
+        break;
+      case 'exportC':
+        value = reply(r.kind, s.exportC() as CDownload);
         break;
       case 'importModel':
         s.importModel(r.name, r.text);

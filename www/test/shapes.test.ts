@@ -7,7 +7,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import shapes from '../../tests/fixtures/shapes.json';
-import type { BaselineScore, BaselineScores, Candidate, Channel, Choice, ColumnMapping, Confusion, DatasetSummary, Evaluation, FaultKindInfo, FaultPair, FaultWindow, FileResult, FileSummary, Grid, LessonSizes, Limits, Loaded, ReservoirParams, RidgeReadout, RlsReadout, Scores, TerrainBaselines, TrainConfig, TrainOptions } from '../src/protocol';
+import type { BaselineScore, CDownload, BaselineScores, Candidate, Channel, Choice, ColumnMapping, Confusion, DatasetSummary, Evaluation, FaultKindInfo, FaultPair, FaultWindow, FileResult, FileSummary, Grid, LessonSizes, Limits, Loaded, ReservoirParams, RidgeReadout, RlsReadout, Scores, TerrainBaselines, TrainConfig, TrainOptions } from '../src/protocol';
 
 /** The keys of `T`, listed as an object of 1s: every key, and no other, or tsc fails. */
 function keysOf<T>() {
@@ -40,6 +40,7 @@ const PAGE: Record<string, string[]> = {
   Channel: keysOf<Channel>()({ leg: 1, joint: 1 }),
   FaultWindow: keysOf<FaultWindow>()({ channels: 1, start: 1, end: 1, kind: 1, seed: 1 }),
   Grid: keysOf<Grid>()({ spectral_radius: 1, leak_rate: 1, units: 1, seeds: 1 }),
+  CDownload: keysOf<CDownload>()({ files: 1, summary: 1 }),
   FaultPair: keysOf<FaultPair>()({ truth: 1, plain: 1, trained: 1, fir: 1, plain_nmse: 1, trained_nmse: 1, fir_nmse: 1, plain_fir_nmse: 1 }),
 };
 

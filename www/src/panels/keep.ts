@@ -5,6 +5,7 @@ import { exportPng, refreshView } from './results';
 import { fillParams } from './train';
 import { render } from '../render';
 import { app, keptOf, run, send, showError, status } from '../state';
+import { zipSync, strToU8 } from 'fflate';
 import { $, download } from '../ui';
 
 /** Connects the panel's controls. */
@@ -13,6 +14,14 @@ export function wireKeep(): void {
     void run('Export', async () => {
       const text = await send({ kind: 'exportModel' });
       download('echoleg-model.json', new Blob([text], { type: 'application/json' }));
+    });
+  $('export-c').onclick = () =>
+    void run('Export C', async () => {
+      const c = await send({ kind: 'exportC' });
+      // One download: the three files the C code names, in a folder of their own.
+      const zip = zipSync(Object.fromEntries(c.files.map((f) => [`echoleg_c/${f.name}`, strToU8(f.text)])));
+      download('echoleg_c.zip', new Blob([zip], { type: 'application/zip' }));
+      status(`C export: ${c.summary}. Build the demo with cc -std=c99 -O2 echoleg_c/*.c -lm (docs/deploy.md).`);
     });
   const input = $('import-model', HTMLInputElement);
   input.onchange = () => {

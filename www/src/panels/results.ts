@@ -52,6 +52,8 @@ export async function refreshView(): Promise<void> {
   const v = await run('Plot', () => send({ kind: 'view', file }));
   if (!v) return;
   app.view = v;
+  // Which file the plots and the CSV export show, for tests.
+  document.body.dataset.viewFile = v.file;
   const idx = legTargets(v.targetNames, channelOf);
   const order = LEGS.map((l) => idx[l]);
   grf.set(
