@@ -252,6 +252,12 @@ fn tune_prints_its_contract_and_evaluate_tune_trains_the_best() {
         .fold(f64::INFINITY, f64::min);
     assert_eq!(v["validation_nmse"].as_f64().unwrap(), least);
     assert!(v["elapsed_ms"].as_f64().unwrap() > 0.0);
+    // The FIR baseline on the same validation rows, and beside each test log's scores.
+    let fir = v["fir_validation_nmse"].as_f64().unwrap();
+    assert!(fir.is_finite() && fir > 0.0, "{v}");
+    for t in v["tests"].as_array().unwrap() {
+        assert!(t["fir_nmse"].as_f64().unwrap() > 0.0, "{t}");
+    }
     // The same search, the same best: the trials run on several threads, in any order.
     let (_, again, _) = echoleg(&args);
     let w: serde_json::Value = serde_json::from_str(&again).unwrap();

@@ -300,6 +300,20 @@ fn the_sweep_on_the_page_model_says_what_the_lesson_says() {
         );
         assert!((0.038..0.047).contains(&v), "ρ {r}, leak 0.3: {v}");
     }
+    // The FIR baseline on the same validation rows: about 0.050, above Table 1's point
+    // and far above the best cell (the caption compares them after a run).
+    let fir = sweeper.fir_nmse().unwrap();
+    assert!((0.045..0.055).contains(&fir), "FIR {fir}");
+    assert_eq!(fir, s.tune_fir_nmse().unwrap());
+    let table1 = at(
+        grid.spectral_radius.iter().position(|&x| x == 1.0).unwrap(),
+        leak(0.3),
+    );
+    assert!(
+        table1 < fir && cells[best] < 0.8 * fir,
+        "{table1} {} {fir}",
+        cells[best]
+    );
 }
 
 #[test]

@@ -6,7 +6,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::pipeline::{SoftSensor, TrainConfig, TrainPart, pooled_scores, split_point};
+use super::baselines::BaselineKind;
+use super::pipeline::{
+    Run, SoftSensor, TrainConfig, TrainPart, fit_baselines, pooled_scores, split_point,
+};
 use crate::data::log::Dataset;
 use crate::error::{Error, Result};
 use crate::paper;
@@ -149,6 +152,41 @@ impl<'a> ValidationSplit<'a> {
     /// no target varies there).
     pub fn nmse(&self, config: &TrainConfig) -> Result<f64> {
         let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
+        let scored = self.validation_runs(&mut sensor, runs)?;
+        Ok(mean_nmse(&scored, sensor.target_names.len()))
+    }
+
+    /// The FIR baseline's mean NMSE over targets on the same validation rows: fitted, as
+    /// the baselines beside every score are, on the rows `config` would learn (its
+    /// normalisation and training faults), its window chosen inside them. What a cell of a
+    /// search must beat to be worth a reservoir.
+    pub fn fir_nmse(&self, config: &TrainConfig) -> Result<f64> {
+        let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
+        let washout = config.reservoir.washout;
+        let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
+            .iter()
+            .zip(&self.short)
+            .map(|(r, p)| (r, washout.min(p.train_end)..p.train_end))
+            .collect();
+        let fir = fit_baselines(&sensor, &learned)?
+            .into_iter()
+            .find(|b| b.kind == BaselineKind::Fir)
+            .ok_or_else(|| Error::Internal("no FIR baseline was fitted".into()))?;
+        let scored = self
+            .validation_runs(&mut sensor, runs)?
+            .into_iter()
+            .map(|(run, a, b)| Ok((fir.run(&run)?, a, b)))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(mean_nmse(&scored, sensor.target_names.len()))
+    }
+
+    /// The runs and rows scored on: each held file after the washout, each part's rows
+    /// from its cut (with the training faults that fall there).
+    fn validation_runs(
+        &self,
+        sensor: &mut SoftSensor,
+        runs: Vec<Run>,
+    ) -> Result<Vec<(Run, usize, usize)>> {
         let mut scored = Vec::new();
         for d in &self.held {
             scored.push((sensor.run(d, &[])?, self.washout.min(d.len()), d.len()));
@@ -169,18 +207,22 @@ impl<'a> ValidationSplit<'a> {
             };
             scored.push((run, cut, p.train_end));
         }
-        let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-        let per_target = pooled_scores(&pooled, sensor.target_names.len());
-        let finite: Vec<f64> = per_target
-            .iter()
-            .map(|s| s.1)
-            .filter(|v| v.is_finite())
-            .collect();
-        Ok(if finite.is_empty() {
-            f64::INFINITY
-        } else {
-            finite.iter().sum::<f64>() / finite.len() as f64
-        })
+        Ok(scored)
+    }
+}
+
+/// Mean NMSE over the targets that vary on the scored rows (infinite when none does).
+fn mean_nmse(scored: &[(Run, usize, usize)], nt: usize) -> f64 {
+    let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+    let finite: Vec<f64> = pooled_scores(&pooled, nt)
+        .iter()
+        .map(|s| s.1)
+        .filter(|v| v.is_finite())
+        .collect();
+    if finite.is_empty() {
+        f64::INFINITY
+    } else {
+        finite.iter().sum::<f64>() / finite.len() as f64
     }
 }
 

@@ -569,6 +569,12 @@ impl Session {
         })
     }
 
+    /// The FIR baseline's NMSE on the validation rows a search of this session scores
+    /// ([`crate::experiments::tune::Sweeper::fir_nmse`]).
+    pub fn tune_fir_nmse(&self) -> Result<f64> {
+        super::tune::Sweeper::new(self.tune_data(&super::tune::Grid::default())?)?.fir_nmse()
+    }
+
     /// Trains the GRF readout (and the terrain readout when labels exist) and harvests
     /// every file once. On error the previous model stays.
     pub fn train(&mut self, progress: &mut dyn FnMut(f64) -> bool) -> Result<Evaluation> {

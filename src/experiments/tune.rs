@@ -445,8 +445,24 @@ impl Sweeper {
                 format!("the grid has {} trials", self.trials.len()),
             )
         })?;
-        let parts: Vec<TrainPart<'_>> = self
-            .datasets
+        let parts = self.parts();
+        let split = ValidationSplit::new(&parts, self.data.config.reservoir.washout)?;
+        Ok(TrialScore {
+            trial,
+            validation_nmse: trial.score(&split, &self.data.config)?,
+        })
+    }
+
+    /// The FIR baseline's NMSE on the trials' validation rows
+    /// ([`ValidationSplit::fir_nmse`]): what a cell must beat to be worth a reservoir.
+    pub fn fir_nmse(&self) -> Result<f64> {
+        let parts = self.parts();
+        ValidationSplit::new(&parts, self.data.config.reservoir.washout)?
+            .fir_nmse(&self.data.config)
+    }
+
+    fn parts(&self) -> Vec<TrainPart<'_>> {
+        self.datasets
             .iter()
             .zip(&self.data.parts)
             .map(|(d, p)| TrainPart {
@@ -454,12 +470,7 @@ impl Sweeper {
                 train_end: p.train_end,
                 faults: &p.faults,
             })
-            .collect();
-        let split = ValidationSplit::new(&parts, self.data.config.reservoir.washout)?;
-        Ok(TrialScore {
-            trial,
-            validation_nmse: trial.score(&split, &self.data.config)?,
-        })
+            .collect()
     }
 }
 

@@ -444,6 +444,12 @@ impl WasmSession {
         )
     }
 
+    /// The FIR baseline's NMSE on the validation rows the sweep scores.
+    #[wasm_bindgen(js_name = tuneFirNmse)]
+    pub fn tune_fir_nmse(&self) -> Result<f64, JsError> {
+        self.inner.session().tune_fir_nmse().map_err(js_err)
+    }
+
     /// What the sweep workers need to search the grid `spec` (`Grid::parse`; empty: the
     /// default grid) on the training rows (`TuneData`).
     #[wasm_bindgen(js_name = tuneData)]

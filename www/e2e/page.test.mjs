@@ -831,6 +831,9 @@ test('the sweep fills its heat map on every core, and Cancel stops it', async ()
   assert.equal(await map.getAttribute('data-total'), '25');
   assert.equal(await map.getAttribute('data-filled'), '25');
   console.log(`# sweep: ${await page.locator('#sweep-summary').textContent()}`);
+  // The FIR baseline on the same validation rows, beside the best cell.
+  assert.match(await page.locator('#sweep-summary').textContent(), /the FIR baseline scores 0\.\d{4} on the same rows: the best cell beats it by \d+ %/);
+  assert.ok(Number(await map.getAttribute('data-fir-nmse')) > 0);
   await page.screenshot({ path: join(shots, 'lesson-sweep.png'), fullPage: true });
   // Again, cancelled once the first cells are in: the count stops where it was.
   await page.getByTestId('sweep-run').click();

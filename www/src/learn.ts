@@ -499,6 +499,8 @@ export class Learn {
     const t0 = performance.now();
     this.sweep = new Sweep(this.ctx.makeSweepWorker, this.ctx.wasmUrls);
     $('sweep-summary').textContent = `Scoring ${data.trials} trials (${cells} cells × ${data.grid.seeds} reservoir seeds) on ${workers} workers…`;
+    // The FIR baseline on the same validation rows, fitted meanwhile by the lab's worker.
+    const firNmse = this.ctx.send({ kind: 'sweepBaseline' }).catch(() => null);
     try {
       await this.sweep.run(data, workers, (_i, score) => {
         scores.push(score);
@@ -510,7 +512,10 @@ export class Learn {
       fig.dataset.ms = String(ms);
       fig.dataset.state = 'done';
       const best = scores.reduce((a, b) => (b.validation_nmse < a.validation_nmse ? b : a));
-      $('sweep-summary').textContent = `${data.trials} trials in ${(ms / 1000).toFixed(1)} s on ${workers} workers. Best trial: ρ ${best.spectral_radius}, leak ${best.leak_rate}, seed ${best.seed} (validation NMSE ${best.validation_nmse.toFixed(4)}). Set those in the lab and train to use it.`;
+      const fir = await firNmse;
+      if (fir !== null) fig.dataset.firNmse = String(fir);
+      const versus = fir === null ? '' : ` Without a reservoir, the FIR baseline scores ${fir.toFixed(4)} on the same rows: ${best.validation_nmse < fir ? `the best cell beats it by ${Math.round(100 * (1 - best.validation_nmse / fir))} %` : 'no cell beats it'}.`;
+      $('sweep-summary').textContent = `${data.trials} trials in ${(ms / 1000).toFixed(1)} s on ${workers} workers. Best trial: ρ ${best.spectral_radius}, leak ${best.leak_rate}, seed ${best.seed} (validation NMSE ${best.validation_nmse.toFixed(4)}).${versus} Set those in the lab and train to use it.`;
     } catch (e) {
       fig.dataset.state = 'stopped';
       if (e instanceof SweepCancelled) $('sweep-summary').textContent = `Cancelled after ${scores.length} of ${data.trials} trials.`;

@@ -476,6 +476,7 @@ export interface Requests {
   betaWeights: { beta: number };
   /** The training parts and grid for the sweep workers; `grid` as `echoleg tune --grid` ("" = default). */
   tuneData: { grid: string };
+  sweepBaseline: {};
   sweepCells: { grid: Grid; scores: TrialScore[] };
   /** Samples `start .. end` of `file`: `leg`'s Hip2 and Knee read zero. */
   lessonFaults: { file: string; leg: Leg; start: number; end: number };
@@ -512,6 +513,8 @@ export interface Replies {
   betaCurve: BetaCurveData;
   betaWeights: BetaWeightsData;
   tuneData: TuneDataValue;
+  /** The FIR baseline's NMSE on the sweep's validation rows. */
+  sweepBaseline: number;
   sweepCells: SweepCells;
   lessonFaults: FaultLessonData;
 }

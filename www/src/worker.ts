@@ -442,6 +442,9 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         snap = lastSnapshot;
         break;
       }
+      case 'sweepBaseline':
+        value = reply(r.kind, s.tuneFirNmse());
+        break;
       case 'sweepCells': {
         const cells = Session.sweepCells(r.grid, r.scores);
         let best = -1;

@@ -539,7 +539,9 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
 
 /// Searches `grid` on the training part `0 .. split` of `train` (its last 20 % validates),
 /// every trial on a core of its own (rayon).
-fn search(train: &Dataset, split: f64, config: &TrainConfig, grid: &Grid) -> Result<Tuned> {
+/// The grid searched on the training part's validation rows, and the FIR baseline's NMSE
+/// on the same rows (what a cell must beat to be worth a reservoir).
+fn search(train: &Dataset, split: f64, config: &TrainConfig, grid: &Grid) -> Result<(Tuned, f64)> {
     use echoleg::experiments::choice::ValidationSplit;
     use echoleg::experiments::pipeline::{TrainPart, split_point};
     use rayon::prelude::*;
@@ -560,18 +562,25 @@ fn search(train: &Dataset, split: f64, config: &TrainConfig, grid: &Grid) -> Res
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    Tuned::from_scores(scores)
+    Ok((Tuned::from_scores(scores)?, validation.fir_nmse(config)?))
 }
 
-/// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given.
+/// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given,
+/// and the FIR baseline's on the same rows.
 fn test_nmse(
     train: &Dataset,
     split: f64,
     tests: &[Dataset],
     config: &TrainConfig,
-) -> Result<Vec<(String, f64)>> {
+) -> Result<Vec<(String, f64, Option<f64>)>> {
     let (results, _, _) = evaluate_with(train, split, tests, config, Method::AsGiven)?;
-    Ok(results.into_iter().map(|r| (r.name, r.nmse)).collect())
+    Ok(results
+        .into_iter()
+        .map(|r| {
+            let fir = r.baselines.fir.as_ref().map(|b| b.nmse);
+            (r.name, r.nmse, fir)
+        })
+        .collect())
 }
 
 fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
@@ -581,7 +590,7 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     let mut config = TrainConfig::default();
     config.reservoir.seed = seed;
     let t0 = Instant::now();
-    let tuned = search(&train_set, split, &config, &grid)?;
+    let (tuned, fir_nmse) = search(&train_set, split, &config, &grid)?;
     let elapsed_ms = t0.elapsed().as_secs_f64() * 1e3;
     // The test logs, with Table 1's network and the best one (both as given, RLS).
     let table1 = test_nmse(&train_set, split, &tests, &config)?;
@@ -589,7 +598,7 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     let compared: Vec<serde_json::Value> = table1
         .iter()
         .zip(&best)
-        .map(|((name, a), (_, b))| serde_json::json!({ "name": name, "table1_nmse": a, "tuned_nmse": b }))
+        .map(|((name, a, fir), (_, b, _))| serde_json::json!({ "name": name, "table1_nmse": a, "tuned_nmse": b, "fir_nmse": fir }))
         .collect();
     if json {
         outln!(
@@ -597,6 +606,7 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
             serde_json::json!({
                 "best": tuned.best,
                 "validation_nmse": tuned.validation_nmse,
+                "fir_validation_nmse": fir_nmse,
                 "trials": tuned.trials,
                 "elapsed_ms": elapsed_ms,
                 "tests": compared,
@@ -641,8 +651,19 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
         tuned.best.seed,
         tuned.validation_nmse
     );
-    for ((name, a), (_, b)) in table1.iter().zip(&best) {
-        outln!("{name}: NMSE {a:.4} with Table 1, {b:.4} with the best (both RLS, as given)");
+    outln!(
+        "baseline fir on the same validation rows: NMSE {fir_nmse:.5} (the best trial {} it)",
+        if tuned.validation_nmse < fir_nmse {
+            "beats"
+        } else {
+            "does not beat"
+        }
+    );
+    for ((name, a, fir), (_, b, _)) in table1.iter().zip(&best) {
+        let fir = fir.map_or("—".to_string(), |v| format!("{v:.4}"));
+        outln!(
+            "{name}: NMSE {a:.4} with Table 1, {b:.4} with the best (both RLS, as given), {fir} for the FIR baseline"
+        );
     }
     Ok(())
 }
@@ -685,7 +706,7 @@ fn run(cli: Cli) -> Result<()> {
                 ..Default::default()
             };
             let (tuned, config, method) = if tune {
-                let t = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
+                let (t, _) = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
                 let c = t.apply(&config);
                 (Some(t.best), c, Method::AsGiven)
             } else {
