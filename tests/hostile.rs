@@ -256,8 +256,10 @@ fn a_header_over_the_column_limit_is_refused_and_a_wide_one_maps_by_name() {
         .resolve(&["nope".to_string()], "input")
         .unwrap_err()
         .to_string();
-    assert!(e.ends_with("c7_tau … and 9992 more)"), "{e}");
-    assert!(e.len() < 200, "{} characters", e.len());
+    assert!(e.contains("c7_tau … and 9992 more)"), "{e}");
+    // And what to do next, in a line a person reads.
+    assert!(e.ends_with("or a glob such as '*_tau'"), "{e}");
+    assert!(e.len() < 300, "{} characters", e.len());
 }
 
 // ---------- 4. one huge value must not turn the rest into NaN ----------
