@@ -492,3 +492,24 @@ fn a_saved_model_predicts_and_its_c_export_builds_and_agrees() {
         }
     }
 }
+
+#[test]
+fn comment_lines_and_a_units_row_are_skipped_and_said() {
+    let d = dir("comments");
+    let log = d.join("recorded.csv");
+    let mut text = common::log(1500, 0.0);
+    text = text.replacen(
+        "t,FL_knee_tau,FR_knee_tau,FL_grf,FR_grf,terrain\n",
+        "# bench run 3\nt,FL_knee_tau,FR_knee_tau,FL_grf,FR_grf,terrain\ns,N·m,N·m,N,N,\n",
+        1,
+    );
+    std::fs::write(&log, text).unwrap();
+    let (ok, _, err) = echoleg(&[&["evaluate", "--train", p(&log)][..], &MAP].concat());
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("note:")
+            && err.contains("skipped 1 comment line")
+            && err.contains("skipped row 3 as a units row (s, N·m, N·m, N, …)"),
+        "{err}"
+    );
+}

@@ -110,10 +110,36 @@ pub struct Table {
     lines: Vec<u32>,
     /// Column indices by lower-cased name, for exact-name lookups in linear time.
     by_name: HashMap<String, Vec<usize>>,
+    /// What the reader skipped and why (comment lines, a units row), a sentence each.
+    notes: Vec<String>,
+}
+
+/// The byte that starts a comment line, before or among the records.
+const COMMENT: u8 = b'#';
+
+/// The offset of the first line at or after byte `b` that is neither blank nor a comment:
+/// where the csv crate says a record starts, it may still have line ends and comment
+/// lines to skip.
+fn past_comments(text: &str, mut b: usize) -> usize {
+    let bytes = text.as_bytes();
+    loop {
+        match bytes.get(b) {
+            // The rest of a CRLF, or blank lines, which the csv crate skips too.
+            Some(b'\r' | b'\n') => b += 1,
+            Some(&COMMENT) => match bytes[b..].iter().position(|&c| c == b'\n') {
+                Some(n) => b += n + 1,
+                None => return text.len(),
+            },
+            _ => return b,
+        }
+    }
 }
 
 fn sniff_delimiter(text: &str) -> u8 {
-    let first = text.lines().next().unwrap_or("");
+    let first = text
+        .lines()
+        .find(|l| !l.as_bytes().starts_with(&[COMMENT]))
+        .unwrap_or("");
     let mut best = (b',', 0usize);
     for d in [b',', b';', b'\t'] {
         let mut n = 0;
@@ -144,7 +170,11 @@ fn shown(cell: &str) -> String {
 }
 
 fn csv_error(file: &str, text: &str, e: &csv::Error) -> Error {
-    let row = e.position().map(|p| p.line() as usize);
+    // The line from the byte offset: the csv crate's count leaves out comment lines.
+    let row = e.position().map(|p| {
+        let b = past_comments(text, (p.byte() as usize).min(text.len()));
+        bytecount(&text.as_bytes()[..b], b'\n') + 1
+    });
     let message = match e.kind() {
         csv::ErrorKind::UnequalLengths {
             expected_len, len, ..
@@ -406,6 +436,7 @@ impl TableBuilder {
             columns,
             lines: self.lines,
             by_name,
+            notes: Vec::new(),
         })
     }
 }
@@ -440,6 +471,7 @@ impl Table {
             .delimiter(sniff_delimiter(text))
             .has_headers(true)
             .flexible(false)
+            .comment(Some(COMMENT))
             .from_reader(text.as_bytes());
         let raw = rdr.headers().map_err(|e| csv_error(name, text, &e))?;
         if raw.len() > COLUMNS {
@@ -453,7 +485,24 @@ impl Table {
             bytecount(text.as_bytes(), b'\n'),
         )?;
         let width = table.width();
+        let mut notes = Vec::new();
+        let comments = text
+            .lines()
+            .filter(|l| l.as_bytes().starts_with(&[COMMENT]))
+            .count();
+        if comments > 0 {
+            notes.push(format!(
+                "skipped {comments} comment line{} (starting with '#')",
+                if comments == 1 { "" } else { "s" }
+            ));
+        }
         let mut record = csv::StringRecord::new();
+        // The first record waits for the second when none of its cells is a number: it may
+        // be a units row (`s,N·m,…`) under the header.
+        let mut first: Option<(Option<u32>, csv::StringRecord)> = None;
+        let mut records = 0usize;
+        // (byte, 1-based line) of the last record's start.
+        let mut at = (0usize, 1u32);
         loop {
             match rdr.read_record(&mut record) {
                 Ok(false) => break,
@@ -464,10 +513,53 @@ impl Table {
             if record.len() == 1 && record[0].trim().is_empty() && width > 1 {
                 continue;
             }
-            let line = record.position().map(|p| p.line() as u32);
+            // The record's line in the file, counted from its byte offset: the csv crate's
+            // own line count leaves out comment lines among the records.
+            let line = record.position().map(|p| {
+                let b = past_comments(text, (p.byte() as usize).min(text.len()));
+                at.1 += bytecount(&text.as_bytes()[at.0.min(b)..b], b'\n') as u32;
+                at.0 = b;
+                at.1
+            });
+            records += 1;
+            let numeric = |c: &str| c.trim().parse::<f64>().is_ok();
+            if records == 1 && !record.iter().any(numeric) {
+                first = Some((line, record.clone()));
+                continue;
+            }
+            if let Some((at, units)) = first.take() {
+                // A units row: text where the next row has numbers.
+                if record.len() == units.len()
+                    && units
+                        .iter()
+                        .zip(record.iter())
+                        .any(|(u, v)| !u.trim().is_empty() && numeric(v))
+                {
+                    let shown_units: Vec<String> =
+                        units.iter().take(4).map(|u| shown(u.trim())).collect();
+                    notes.push(format!(
+                        "skipped row {} as a units row ({}{})",
+                        at.unwrap_or(2),
+                        shown_units.join(", "),
+                        if units.len() > 4 { ", …" } else { "" }
+                    ));
+                } else {
+                    table.push_cells(at, units.iter())?;
+                }
+            }
             table.push_cells(line, record.iter())?;
         }
-        table.finish()
+        if let Some((at, only)) = first {
+            table.push_cells(at, only.iter())?;
+        }
+        let mut t = table.finish()?;
+        t.notes = notes;
+        Ok(t)
+    }
+
+    /// What the reader skipped and why (comment lines, a units row), a sentence each.
+    pub fn notes(&self) -> &[String] {
+        &self.notes
     }
 
     /// The file name.
@@ -1008,6 +1100,49 @@ mod tests {
             e.starts_with("a.csv: row 3, column 'terrain': 'hilly'"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn comment_lines_and_a_units_row_are_skipped_and_said() {
+        let text = "# robot: go1\n# rate: 20 Hz\nt,FL_knee_tau,terrain\ns,N·m,\n0.05,1.5,flat\n# a pause\n0.10,2.5,flat\n";
+        let t = Table::parse("real.csv", text.as_bytes()).unwrap();
+        assert_eq!(t.header(), ["t", "FL_knee_tau", "terrain"]);
+        assert_eq!(t.rows(), 2);
+        assert_eq!(t.matrix(&[1]).unwrap(), [1.5, 2.5]);
+        assert_eq!(
+            t.notes(),
+            [
+                "skipped 3 comment lines (starting with '#')",
+                "skipped row 4 as a units row (s, N·m, )"
+            ]
+        );
+        // Rows keep their lines in the file: an error names the line a person sees.
+        let bad = text.replace("0.10,2.5", "0.10,x");
+        let e = Table::parse("real.csv", bad.as_bytes())
+            .unwrap()
+            .matrix(&[1])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("row 7"), "{e}");
+        // The same with CRLF line ends.
+        let crlf = text.replace('\n', "\r\n");
+        let t = Table::parse("real.csv", crlf.as_bytes()).unwrap();
+        assert_eq!(t.notes()[1], "skipped row 4 as a units row (s, N·m, )");
+        // And a malformed row after a comment line.
+        let short = text.replace("0.10,2.5,flat", "0.10,2.5");
+        let e = Table::parse("real.csv", short.as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("row 7 has 2 fields"), "{e}");
+    }
+
+    #[test]
+    fn a_first_row_of_text_is_data_when_the_next_is_text_too() {
+        let t = Table::parse("labels.csv", b"terrain\nflat\nuphill\n").unwrap();
+        assert_eq!(t.rows(), 2);
+        assert!(t.notes().is_empty());
+        // And a one-row file of text stays one row.
+        assert_eq!(Table::parse("one.csv", b"a,b\nx,y\n").unwrap().rows(), 1);
     }
 
     #[test]

@@ -65,6 +65,8 @@ pub struct FileSummary {
     pub suggested: ColumnMapping,
     /// Whether the session's mapping finds all its input and target columns here.
     pub fits_mapping: bool,
+    /// What the reader skipped and why (comment lines, a units row), a sentence each.
+    pub notes: Vec<String>,
 }
 
 /// Training options beyond the hyperparameters.
@@ -1349,5 +1351,6 @@ fn summarize(f: &LoadedFile, mapping: &ColumnMapping) -> FileSummary {
         role: f.role,
         terrain: f.terrain,
         suggested: suggest_mapping(t.header()),
+        notes: t.notes().to_vec(),
     }
 }

@@ -319,6 +319,25 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   await page.close();
 });
 
+test('a real log with comment lines and a units row loads, says what it skipped, and trains', async () => {
+  const { page } = await open(browser, server.url);
+  const file = join(tmp, 'recorded.csv');
+  // The foreign robot's log (';' and CRLF), as a recorder writes it: notes on top, units under the header.
+  const [head, ...rows] = foreignCsv(4000).trimEnd().split('\r\n');
+  const units = head.split(';').map((c) => (c === 'stamp' ? 's' : c === 'ground' ? '' : /effort/.test(c) ? 'N·m' : /fz/.test(c) ? 'N' : 'rad'));
+  writeFileSync(file, ['# recorded on the bench, 20 Hz', '# firmware 1.2', head, units.join(';'), ...rows.slice(0, 2000), '# operator pause', ...rows.slice(2000)].join('\r\n') + '\r\n');
+  await page.getByTestId('file-input').setInputFiles(file);
+  await page.waitForFunction(() => /own column names/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.match(await page.locator('#status').textContent(), /skipped 3 comment lines \(starting with '#'\); skipped row 4 as a units row \(s, /);
+  assert.match(await page.locator('#file-list').textContent(), /4000/);
+  await page.getByRole('button', { name: '8 (Hip2 + Knee)' }).click();
+  await page.waitForFunction(() => /Mapping applied/.test(document.getElementById('status')?.textContent ?? ''));
+  await train(page);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
+  await page.close();
+});
+
 test('two robots side by side: a log of other columns starts its own dataset, and neither disables the other', async () => {
   const { page, errors } = await open(browser, server.url);
   await train(page);

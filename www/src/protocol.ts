@@ -36,6 +36,8 @@ export interface FileSummary {
   terrain: Terrain | null;
   suggested: ColumnMapping;
   fits_mapping: boolean;
+  /** What the reader skipped and why (comment lines, a units row), a sentence each. */
+  notes: string[];
 }
 
 /** Reservoir hyperparameters (the core's `ReservoirParams`). */

@@ -309,7 +309,17 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 }
 
 fn read_dataset(path: &Path, mapping: &ColumnMapping) -> Result<Dataset> {
-    read_table(&path.display().to_string(), &read_file(path)?)?.dataset(mapping)
+    read_log_file(path)?.dataset(mapping)
+}
+
+/// A log's table, with what the reader skipped said on stderr.
+fn read_log_file(path: &Path) -> Result<Table> {
+    let name = path.display().to_string();
+    let table = read_table(&name, &read_file(path)?)?;
+    for note in table.notes() {
+        eprintln!("echoleg: note: {name}: {note}");
+    }
+    Ok(table)
 }
 
 /// Reads `dir/{name}.csv`, or `dir/{name}.csv.gz` decompressed.
@@ -758,7 +768,7 @@ fn run(cli: Cli) -> Result<()> {
             rate,
         } => {
             let sensor = read_model(&model)?;
-            let table = read_table(&data.display().to_string(), &read_file(&data)?)?;
+            let table = read_log_file(&data)?;
             let csv = echoleg::deploy::predict(&sensor, &table, rate)?.to_csv();
             match out {
                 Some(path) => {

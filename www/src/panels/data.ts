@@ -111,7 +111,7 @@ export function renderFiles(s: Snapshot): void {
         await refreshView();
         render();
       });
-    return [{ text: f.name, scope: 'row' }, String(f.rows), { node: role }, { node: terr }, { node: rm }];
+    return [{ text: f.name, scope: 'row' }, { text: String(f.rows), title: f.notes.length ? `The reader ${f.notes.join('; ')}` : '' }, { node: role }, { node: terr }, { node: rm }];
   });
   table($('file-list'), null, rows);
 }
@@ -175,19 +175,21 @@ export async function loadEach(files: File[]): Promise<void> {
     const summary = app.snap.files.find((f) => f.name === file.name);
     const dataset = `'${datasetName(where.dataset)}'`;
     if (where.dataset !== before) await datasetChanged();
+    // What the reader skipped (comment lines, a units row), said once on load.
+    const skipped = summary?.notes.length ? ` The reader ${summary.notes.join('; ')}.` : '';
     if (where.created) {
       // A robot of its own: a new dataset, its mapping suggested from its header.
-      status(`${file.name} has its own column names: it starts dataset ${dataset}, and the other datasets stay as they were (switch with Dataset). Check the mapping (pre-filled from its header) and press Apply mapping, or Train.`);
+      status(`${file.name} has its own column names: it starts dataset ${dataset}, and the other datasets stay as they were (switch with Dataset). Check the mapping (pre-filled from its header) and press Apply mapping, or Train.${skipped}`);
       $('mapping').scrollIntoView({ block: 'nearest' });
     } else if (where.dataset !== before) {
-      status(`${file.name} has the columns of dataset ${dataset}: it joins it (${summary?.rows ?? 0} rows) as a ${summary?.role ?? 'test'} file, and Dataset now shows it.`);
+      status(`${file.name} has the columns of dataset ${dataset}: it joins it (${summary?.rows ?? 0} rows) as a ${summary?.role ?? 'test'} file, and Dataset now shows it.${skipped}`);
     } else if (summary && !summary.fits_mapping) {
       // Pre-fill the mapping from this file's header; the user checks it and applies.
       app.pendingMapping = summary.suggested;
-      status(`${file.name} has its own column names: check the mapping (pre-filled from its header) and press Apply mapping.`);
+      status(`${file.name} has its own column names: check the mapping (pre-filled from its header) and press Apply mapping.${skipped}`);
       $('mapping', HTMLFieldSetElement).scrollIntoView({ block: 'nearest' });
     } else {
-      status(`${file.name} loaded (${summary?.rows ?? 0} rows) as a ${summary?.role ?? 'test'} file of dataset ${dataset}.`);
+      status(`${file.name} loaded (${summary?.rows ?? 0} rows) as a ${summary?.role ?? 'test'} file of dataset ${dataset}.${skipped}`);
     }
   }
 }
