@@ -513,3 +513,35 @@ fn comment_lines_and_a_units_row_are_skipped_and_said() {
         "{err}"
     );
 }
+
+#[test]
+fn a_training_log_of_several_runs_is_scored_run_by_run() {
+    let d = dir("runs");
+    let log = d.join("two.csv");
+    let (first, second) = (common::log(1500, 0.0), common::log(1000, 1.0));
+    std::fs::write(
+        &log,
+        format!("{first}{}", second.split_once('\n').unwrap().1),
+    )
+    .unwrap();
+    let (ok, out, err) = echoleg(&[&["evaluate", "--train", p(&log), "--json"][..], &MAP].concat());
+    assert!(ok, "{err}");
+    assert!(err.contains("2 runs"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let names: Vec<&str> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.len(), 2);
+    assert!(
+        names[0].ends_with("two.csv · run 1 (held-out tail)"),
+        "{names:?}"
+    );
+    assert!(
+        names[1].ends_with("two.csv · run 2 (held-out tail)"),
+        "{names:?}"
+    );
+    assert_eq!(v["results"][1]["samples"], 200);
+}

@@ -592,3 +592,41 @@ fn a_validation_file_chooses_the_leak_rate_and_stays_out_of_the_test_scores() {
     assert_eq!(with.files[1], without.files[1]);
     assert!(with.files.iter().any(|f| f.name == "val.csv"));
 }
+
+#[test]
+fn a_log_of_several_runs_trains_each_from_zero_with_its_own_washout() {
+    // Two recordings in one file: the time restarts at the second.
+    let first = log(1500, 0.0);
+    let second = log(1000, 1.0);
+    let text = format!("{first}{}", second.split_once('\n').unwrap().1);
+    let mut s = Session::new();
+    let summary = s.load("two_runs.csv", text.as_bytes()).unwrap();
+    assert_eq!(summary.name, "two_runs.csv · run 1");
+    assert_eq!(summary.rows, 1500);
+    let files = s.files();
+    let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["two_runs.csv · run 1", "two_runs.csv · run 2"]);
+    // Both runs train (each its first part), as the file would have.
+    assert!(
+        files
+            .iter()
+            .all(|f| f.role == echoleg::experiments::session::Role::Train)
+    );
+    s.train(&mut |_| true).unwrap();
+    let ev = s.evaluate().unwrap();
+    assert_eq!(ev.files.len(), 2);
+    // Each run's held-out tail is scored on its own and pooled; the second run's 1000
+    // samples split 800 / 200, its washout inside its own rows.
+    assert_eq!(ev.files[1].scores.samples, 200);
+    assert!(ev.pearson_r > 0.9 && ev.files.iter().all(|f| f.scores.pearson_r > 0.9));
+    // The same rows as two files give the same model: the runs are files in all but name.
+    let mut apart = Session::new();
+    apart.load("a.csv", first.as_bytes()).unwrap();
+    apart.load("b.csv", second.as_bytes()).unwrap();
+    apart
+        .set_file("b.csv", echoleg::experiments::session::Role::Train, None)
+        .unwrap();
+    apart.train(&mut |_| true).unwrap();
+    let (a, b) = (apart.evaluate().unwrap(), ev);
+    assert_eq!(a.files[1].scores.nmse, b.files[1].scores.nmse);
+}

@@ -112,10 +112,25 @@ pub struct Table {
     by_name: HashMap<String, Vec<usize>>,
     /// What the reader skipped and why (comment lines, a units row), a sentence each.
     notes: Vec<String>,
+    /// The log file a run was cut from ([`Table::split_runs`]); `None` for a whole file.
+    source: Option<String>,
 }
 
 /// The byte that starts a comment line, before or among the records.
 const COMMENT: u8 = b'#';
+
+/// Column names (any case) whose change of value starts a new run of a log.
+pub const RUN_COLUMNS: &[&str] = &[
+    "run",
+    "trial",
+    "episode",
+    "run_id",
+    "trial_id",
+    "episode_id",
+];
+
+/// Column names (any case) of a log's time: where it jumps back, a new run starts.
+pub const TIME_COLUMNS: &[&str] = &["t", "time", "timestamp", "stamp", "time_s", "seconds"];
 
 /// The offset of the first line at or after byte `b` that is neither blank nor a comment:
 /// where the csv crate says a record starts, it may still have line ends and comment
@@ -437,6 +452,7 @@ impl TableBuilder {
             lines: self.lines,
             by_name,
             notes: Vec::new(),
+            source: None,
         })
     }
 }
@@ -560,6 +576,120 @@ impl Table {
     /// What the reader skipped and why (comment lines, a units row), a sentence each.
     pub fn notes(&self) -> &[String] {
         &self.notes
+    }
+
+    /// The log file the rows came from: its own name, or for a run the file it was cut
+    /// from (what a page must load again to get it back).
+    pub fn source(&self) -> &str {
+        self.source.as_deref().unwrap_or(&self.name)
+    }
+
+    /// Where each run of the log starts and ends, when it holds several: a run column
+    /// ([`RUN_COLUMNS`]) starts a run at each change of its value; without one, a time
+    /// column ([`TIME_COLUMNS`]) that jumps back starts one. One range (all rows) otherwise.
+    pub fn runs(&self) -> Vec<std::ops::Range<usize>> {
+        let n = self.rows();
+        let find = |names: &[&str]| {
+            self.header
+                .iter()
+                .position(|h| names.iter().any(|n| h.eq_ignore_ascii_case(n)))
+        };
+        let starts: Vec<usize> = if let Some(c) = find(RUN_COLUMNS) {
+            let cell = |r: usize| -> String {
+                match &self.columns[c] {
+                    Column::Numeric { values, .. } => {
+                        values.get(r).map_or(String::new(), |v| v.to_string())
+                    }
+                    Column::Text { text, ends } => Column::text_cell(text, ends, r).to_string(),
+                }
+            };
+            (1..n).filter(|&r| cell(r) != cell(r - 1)).collect()
+        } else if let Some(Column::Numeric { values, .. }) =
+            find(TIME_COLUMNS).map(|c| &self.columns[c])
+        {
+            (1..values.len().min(n))
+                .filter(|&r| values[r] < values[r - 1])
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut out = Vec::with_capacity(starts.len() + 1);
+        let mut from = 0;
+        for s in starts {
+            out.push(from..s);
+            from = s;
+        }
+        out.push(from..n);
+        out
+    }
+
+    /// The log cut into its [`Table::runs`], each a table named `<name> · run k` (k counted
+    /// from one) with the rows of its run and the notes of the file; the log itself when it
+    /// holds a single run.
+    pub fn split_runs(self) -> Vec<Table> {
+        let runs = self.runs();
+        if runs.len() < 2 {
+            return vec![self];
+        }
+        let count = runs.len();
+        runs.into_iter()
+            .enumerate()
+            .map(|(k, rows)| {
+                let mut t = self.rows_of(rows.clone(), &format!("{} · run {}", self.name, k + 1));
+                t.notes.push(format!(
+                    "run {} of {count} in {} (rows {} to {} of the file's data)",
+                    k + 1,
+                    self.name,
+                    rows.start + 1,
+                    rows.end
+                ));
+                t
+            })
+            .collect()
+    }
+
+    /// Rows `rows` of the table as a table named `name`.
+    fn rows_of(&self, rows: std::ops::Range<usize>, name: &str) -> Table {
+        let columns = self
+            .columns
+            .iter()
+            .map(|c| match c {
+                Column::Numeric { values, bad } => {
+                    let part = values
+                        .get(rows.clone())
+                        .map_or_else(Vec::new, <[f64]>::to_vec);
+                    // The file's first bad cell, or this run's (a bad cell reads NaN).
+                    let bad = bad
+                        .as_ref()
+                        .filter(|(r, _)| rows.contains(r))
+                        .map(|(r, m)| (r - rows.start, m.clone()))
+                        .or_else(|| {
+                            part.iter()
+                                .position(|v| !v.is_finite())
+                                .map(|r| (r, "is not a finite number".to_string()))
+                        });
+                    Column::Numeric { values: part, bad }
+                }
+                Column::Text { text, ends } => {
+                    let mut t = String::new();
+                    let mut e = Vec::with_capacity(rows.len());
+                    for r in rows.clone() {
+                        t.push_str(Column::text_cell(text, ends, r));
+                        e.push(t.len() as u32);
+                    }
+                    Column::Text { text: t, ends: e }
+                }
+            })
+            .collect();
+        Table {
+            name: name.to_string(),
+            header: self.header.clone(),
+            columns,
+            lines: self.lines.get(rows).map_or_else(Vec::new, <[u32]>::to_vec),
+            by_name: self.by_name.clone(),
+            notes: self.notes.clone(),
+            source: Some(self.name.clone()),
+        }
     }
 
     /// The file name.
@@ -1134,6 +1264,31 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("row 7 has 2 fields"), "{e}");
+    }
+
+    #[test]
+    fn runs_start_where_the_run_column_changes_or_time_jumps_back() {
+        let by_column = Table::parse(
+            "trials.csv",
+            b"trial,t,tau\na,0.0,1\na,0.05,2\nb,0.0,3\nb,0.05,4\nb,0.10,5\n",
+        )
+        .unwrap();
+        assert_eq!(by_column.runs(), [0..2, 2..5]);
+        let by_time =
+            Table::parse("t.csv", b"time,tau\n0.0,1\n0.05,2\n0.10,3\n0.0,4\n0.05,x\n").unwrap();
+        assert_eq!(by_time.runs(), [0..3, 3..5]);
+        let runs = by_time.split_runs();
+        assert_eq!(runs.len(), 2);
+        assert_eq!(runs[1].name(), "t.csv · run 2");
+        assert_eq!(runs[1].rows(), 2);
+        assert_eq!(runs[0].matrix(&[1]).unwrap(), [1.0, 2.0, 3.0]);
+        assert!(runs[1].notes()[0].starts_with("run 2 of 2 in t.csv (rows 4 to 5"));
+        // A bad cell of run 2 is still an error there, naming its line in the file.
+        let e = runs[1].matrix(&[1]).unwrap_err().to_string();
+        assert!(e.contains("row 6") && e.contains("'x'"), "{e}");
+        // One run: the table as it was.
+        let one = Table::parse("one.csv", b"t,tau\n0,1\n0.05,2\n").unwrap();
+        assert_eq!(one.split_runs()[0].name(), "one.csv");
     }
 
     #[test]

@@ -13,4 +13,4 @@ pub mod tune;
 pub mod workbench;
 
 pub use choice::{Choice, Method};
-pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate, evaluate_with};
+pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate, evaluate_runs, evaluate_with};

@@ -849,49 +849,79 @@ pub fn evaluate_with(
     config: &TrainConfig,
     method: Method,
 ) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
-    let end = split_point(train.len(), split)?;
-    if end >= train.len() && tests.is_empty() {
+    evaluate_runs(std::slice::from_ref(train), split, tests, config, method)
+}
+
+/// [`evaluate_with`] on a training log of several runs (or several training logs): each
+/// run from a zero state, its first `split` learned after its washout, its tail scored
+/// with the state continuing from training; then each test log (or run) from a zero state.
+pub fn evaluate_runs(
+    train: &[Dataset],
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+    method: Method,
+) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
+    let first = train
+        .first()
+        .ok_or_else(|| Error::NotEnoughData("no training log".into()))?;
+    let ends = train
+        .iter()
+        .map(|d| split_point(d.len(), split))
+        .collect::<Result<Vec<_>>>()?;
+    if ends.iter().zip(train).all(|(e, d)| *e >= d.len()) && tests.is_empty() {
         return Err(Error::NotEnoughData(format!(
             "{}: nothing to score: split {split} leaves no held-out tail and no test logs are given",
-            train.name
+            first.name
         )));
     }
+    let parts: Vec<TrainPart<'_>> = train
+        .iter()
+        .zip(&ends)
+        .map(|(data, &train_end)| TrainPart {
+            data,
+            train_end,
+            faults: &[],
+        })
+        .collect();
     let (choice, config) = match method {
         Method::Validated => {
-            let part = TrainPart {
-                data: train,
-                train_end: end,
-                faults: &[],
-            };
-            let c = choose(&[part], config, &mut |_| true)?;
+            let c = choose(&parts, config, &mut |_| true)?;
             let config = c.apply(config);
             (Some(c), config)
         }
         Method::AsGiven => (None, config.clone()),
     };
     let config = &config;
-    let (mut sensor, run) = SoftSensor::train(train, end, config, &[])?;
+    let (mut sensor, runs) = SoftSensor::train_parts(&parts, config)?;
     let washout = config.reservoir.washout;
-    let fitted = fit_baselines(&sensor, &[(&run, washout.min(end)..end)])?;
+    let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
+        .iter()
+        .zip(&ends)
+        .map(|(r, &end)| (r, washout.min(end)..end))
+        .collect();
+    let fitted = fit_baselines(&sensor, &learned)?;
     let mut out = Vec::new();
-    if end < train.len() {
-        let mut e = sensor.score(
-            &format!("{} (held-out tail)", train.name),
-            &run,
-            end,
-            train.len(),
-        );
-        e.baselines = score_baselines(&sensor, &fitted, &run, end, train.len())?;
-        out.push(e);
+    for ((d, run), &end) in train.iter().zip(&runs).zip(&ends) {
+        if end < d.len() {
+            let mut e = sensor.score(&format!("{} (held-out tail)", d.name), run, end, d.len());
+            e.baselines = score_baselines(&sensor, &fitted, run, end, d.len())?;
+            out.push(e);
+        }
     }
     for t in tests {
         let r = sensor.run(t, &[])?;
         let mut e = sensor.score(&t.name, &r, washout, t.len());
         e.baselines = score_baselines(&sensor, &fitted, &r, washout, t.len())?;
-        if t.name == train.name || (t.inputs == train.inputs && t.targets == train.targets) {
+        if let Some((d, end)) = train
+            .iter()
+            .zip(&ends)
+            .find(|(d, _)| t.name == d.name || (t.inputs == d.inputs && t.targets == d.targets))
+        {
             e.warnings.push(format!(
-                "{}: is also the training log: its first {end} samples were learned, so its scores are not held out",
-                t.name
+                "{}: is also the training log{}: its first {end} samples were learned, so its scores are not held out",
+                t.name,
+                if d.name == t.name { String::new() } else { format!(" {}", d.name) }
             ));
         }
         out.push(e);

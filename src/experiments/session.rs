@@ -67,6 +67,9 @@ pub struct FileSummary {
     pub fits_mapping: bool,
     /// What the reader skipped and why (comment lines, a units row), a sentence each.
     pub notes: Vec<String>,
+    /// The log file it came from: its own name, or for one run of a log of several the
+    /// log's ([`Table::source`]).
+    pub source: String,
 }
 
 /// Training options beyond the hyperparameters.
@@ -315,8 +318,38 @@ impl Session {
         self.load_table(crate::data::log::read_table(name, bytes)?)
     }
 
-    /// Adds (or replaces) a parsed log, as [`Session::load`] does.
+    /// Adds (or replaces) a parsed log, as [`Session::load`] does. A log of several runs
+    /// ([`Table::runs`]) becomes one file per run, all in the role its first run takes: the
+    /// reservoir starts from zero and the washout applies in each, and each is scored on its
+    /// own and pooled. The first run's summary is returned; on error nothing changes.
     pub fn load_table(&mut self, table: Table) -> Result<FileSummary> {
+        let mut runs = table.split_runs().into_iter();
+        let first = runs
+            .next()
+            .ok_or_else(|| Error::Internal("a table of no runs".into()))?;
+        let rest: Vec<Table> = runs.collect();
+        if rest.is_empty() {
+            return self.load_one(first);
+        }
+        let (files, mapping) = (self.files.clone(), self.mapping.clone());
+        let result = (|| {
+            let summary = self.load_one(first)?;
+            let role = self.files[self.index(&summary.name)?].role;
+            for t in rest {
+                let name = t.name().to_string();
+                self.load_one(t)?;
+                let i = self.index(&name)?;
+                self.files[i].role = role;
+            }
+            Ok(summary)
+        })();
+        if result.is_err() {
+            (self.files, self.mapping) = (files, mapping);
+        }
+        result
+    }
+
+    fn load_one(&mut self, table: Table) -> Result<FileSummary> {
         let name = table.name().to_string();
         let name = name.as_str();
         let role = if self
@@ -1352,5 +1385,6 @@ fn summarize(f: &LoadedFile, mapping: &ColumnMapping) -> FileSummary {
         terrain: f.terrain,
         suggested: suggest_mapping(t.header()),
         notes: t.notes().to_vec(),
+        source: t.source().to_string(),
     }
 }

@@ -11,7 +11,7 @@ use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size, read_table};
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::experiments::bench::BenchCase;
 use echoleg::experiments::tune::{Grid, TrialScore, Tuned};
-use echoleg::experiments::{Choice, EvalEntry, Method, TrainConfig, evaluate_with};
+use echoleg::experiments::{Choice, EvalEntry, Method, TrainConfig, evaluate_runs};
 use echoleg::limits::LOG_BYTES;
 use echoleg::sim::{SimParams, Simulator};
 use echoleg::{Error, Result};
@@ -74,14 +74,14 @@ struct Logs {
 
 impl Logs {
     /// The training log and the test logs, mapped.
-    fn read(&self) -> Result<(Dataset, Vec<Dataset>)> {
+    /// The training log's runs (one, unless it holds several) and every test log's.
+    fn read(&self) -> Result<(Vec<Dataset>, Vec<Dataset>)> {
         let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
-        let train = read_dataset(&self.train, &mapping)?;
-        let tests = self
-            .test
-            .iter()
-            .map(|p| read_dataset(p, &mapping))
-            .collect::<Result<Vec<_>>>()?;
+        let train = read_datasets(&self.train, &mapping)?;
+        let mut tests = Vec::new();
+        for p in &self.test {
+            tests.extend(read_datasets(p, &mapping)?);
+        }
         Ok((train, tests))
     }
 }
@@ -308,8 +308,17 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| io_error(path, "written", e))
 }
 
-fn read_dataset(path: &Path, mapping: &ColumnMapping) -> Result<Dataset> {
-    read_log_file(path)?.dataset(mapping)
+/// A log's runs ([`Table::runs`]) as datasets: one, unless it holds several.
+fn read_datasets(path: &Path, mapping: &ColumnMapping) -> Result<Vec<Dataset>> {
+    let runs = read_log_file(path)?.split_runs();
+    if runs.len() > 1 {
+        eprintln!(
+            "echoleg: note: {}: {} runs (a run column, or a time that jumps back): each starts from a zero state with its own washout",
+            path.display(),
+            runs.len()
+        );
+    }
+    runs.iter().map(|t| t.dataset(mapping)).collect()
 }
 
 /// A log's table, with what the reader skipped said on stderr.
@@ -551,16 +560,25 @@ fn bench(units: usize, steps: usize, json: bool) -> Result<()> {
 /// every trial on a core of its own (rayon).
 /// The grid searched on the training part's validation rows, and the FIR baseline's NMSE
 /// on the same rows (what a cell must beat to be worth a reservoir).
-fn search(train: &Dataset, split: f64, config: &TrainConfig, grid: &Grid) -> Result<(Tuned, f64)> {
+fn search(
+    train: &[Dataset],
+    split: f64,
+    config: &TrainConfig,
+    grid: &Grid,
+) -> Result<(Tuned, f64)> {
     use echoleg::experiments::choice::ValidationSplit;
     use echoleg::experiments::pipeline::{TrainPart, split_point};
     use rayon::prelude::*;
-    let part = TrainPart {
-        data: train,
-        train_end: split_point(train.len(), split)?,
-        faults: &[],
-    };
-    let parts = [part];
+    let parts = train
+        .iter()
+        .map(|data| {
+            Ok(TrainPart {
+                data,
+                train_end: split_point(data.len(), split)?,
+                faults: &[],
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
     let validation = ValidationSplit::new(&parts, config.reservoir.washout)?;
     let scores = grid
         .trials(config.reservoir.seed)
@@ -578,12 +596,12 @@ fn search(train: &Dataset, split: f64, config: &TrainConfig, grid: &Grid) -> Res
 /// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given,
 /// and the FIR baseline's on the same rows.
 fn test_nmse(
-    train: &Dataset,
+    train: &[Dataset],
     split: f64,
     tests: &[Dataset],
     config: &TrainConfig,
 ) -> Result<Vec<(String, f64, Option<f64>)>> {
-    let (results, _, _) = evaluate_with(train, split, tests, config, Method::AsGiven)?;
+    let (results, _, _) = evaluate_runs(train, split, tests, config, Method::AsGiven)?;
     Ok(results
         .into_iter()
         .map(|r| {
@@ -723,7 +741,7 @@ fn run(cli: Cli) -> Result<()> {
                 (None, config, method.into())
             };
             let (results, choice, sensor) =
-                evaluate_with(&train_set, split, &tests, &config, method)?;
+                evaluate_runs(&train_set, split, &tests, &config, method)?;
             if let Some(path) = &save_model {
                 let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
                 write_file(path, &echoleg::experiments::model::save(&sensor, &mapping)?)?;
