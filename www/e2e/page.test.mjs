@@ -338,6 +338,37 @@ test('a real log with comment lines and a units row loads, says what it skipped,
   await page.close();
 });
 
+test('a log of two runs loads as two files, each scored from its own zero state', async () => {
+  const { page } = await open(browser, server.url);
+  await train(page);
+  const lines = flatLines();
+  const file = join(tmp, 'two_walks.csv');
+  // The time restarts at the second walk.
+  writeFileSync(file, [lines[0], ...lines.slice(3001, 4201), ...lines.slice(1, 1201)].join('\n') + '\n');
+  await page.getByTestId('file-input').setInputFiles(file);
+  await page.waitForFunction(() => /run 1 of 2 in two_walks\.csv/.test(document.getElementById('status')?.textContent ?? ''));
+  const list = await page.locator('#file-list').textContent();
+  assert.match(list, /two_walks\.csv · run 1/);
+  assert.match(list, /two_walks\.csv · run 2/);
+  await train(page);
+  const metrics = await page.locator('#file-metrics').textContent();
+  assert.match(metrics, /two_walks\.csv · run 1/);
+  assert.match(metrics, /two_walks\.csv · run 2/);
+  // Remove run 2, then make the page replace its worker (a cancelled training): the
+  // replay loads the log again, and run 2 stays removed.
+  await page.getByRole('button', { name: 'Remove two_walks.csv · run 2' }).click();
+  await page.waitForFunction(() => !/run 2/.test(document.getElementById('file-list')?.textContent ?? ''));
+  await page.locator('#param-units').fill('900');
+  await page.getByTestId('train-button').click();
+  await page.locator('#cancel-button').waitFor({ state: 'visible' });
+  await page.locator('#cancel-button').click();
+  await page.waitForFunction(() => /cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
+  const after = await page.locator('#file-list').textContent();
+  assert.match(after, /two_walks\.csv · run 1/);
+  assert.doesNotMatch(after, /run 2/);
+  await page.close();
+});
+
 test('two robots side by side: a log of other columns starts its own dataset, and neither disables the other', async () => {
   const { page, errors } = await open(browser, server.url);
   await train(page);

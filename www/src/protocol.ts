@@ -38,6 +38,8 @@ export interface FileSummary {
   fits_mapping: boolean;
   /** What the reader skipped and why (comment lines, a units row), a sentence each. */
   notes: string[];
+  /** The log file it came from: its own name, or for one run of a log of several the log's. */
+  source: string;
 }
 
 /** Reservoir hyperparameters (the core's `ReservoirParams`). */

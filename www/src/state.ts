@@ -63,7 +63,10 @@ export const app: AppState = {
 
 /** What the page keeps of one dataset, so a fresh worker can rebuild it after Cancel. */
 export interface KeptDataset {
+  /** Each loaded log's bytes, by the name it was loaded under (a file's `source`). */
   bytes: Map<string, ArrayBuffer>;
+  /** Runs removed from a log of several runs, by name, with their log: loading the log again brings them back. */
+  removed: Map<string, string>;
   model: string | null;
   /** The name the page gave it, if any. */
   name: string | null;
@@ -78,7 +81,7 @@ export const kept = new Map<number, KeptDataset>();
 export function keptOf(id: number): KeptDataset {
   let k = kept.get(id);
   if (!k) {
-    k = { bytes: new Map(), model: null, name: null, state: null };
+    k = { bytes: new Map(), removed: new Map(), model: null, name: null, state: null };
     kept.set(id, k);
   }
   return k;
@@ -143,12 +146,17 @@ export function replay(): Request[] {
     const k = kept.get(d.id);
     const state = k?.state;
     if (!k || !state || state.files.length === 0) continue;
+    // A log of several runs is loaded once; it gives back every run, so the removed ones
+    // are removed again.
+    const loaded = new Set<string>();
     for (const f of state.files) {
-      const b = k.bytes.get(f.name);
+      const b = k.bytes.get(f.source);
       if (!b) continue;
-      out.push({ kind: 'load', name: f.name, bytes: b.slice(0) });
+      if (!loaded.has(f.source)) out.push({ kind: 'load', name: f.source, bytes: b.slice(0) });
+      loaded.add(f.source);
       out.push({ kind: 'setFile', name: f.name, role: f.role, terrain: f.terrain });
     }
+    for (const [name, source] of k.removed) if (loaded.has(source)) out.push({ kind: 'remove', name });
     if (k.name) out.push({ kind: 'renameDataset', id: d.id, name: k.name });
     out.push({ kind: 'setMapping', mapping: state.mapping });
     out.push({ kind: 'setConfig', config: state.config, options: state.options });

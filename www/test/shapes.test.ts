@@ -15,7 +15,7 @@ function keysOf<T>() {
 }
 
 const PAGE: Record<string, string[]> = {
-  FileSummary: keysOf<FileSummary>()({ name: 1, rows: 1, columns: 1, numeric: 1, role: 1, terrain: 1, suggested: 1, fits_mapping: 1, notes: 1 }),
+  FileSummary: keysOf<FileSummary>()({ name: 1, rows: 1, columns: 1, numeric: 1, role: 1, terrain: 1, suggested: 1, fits_mapping: 1, notes: 1, source: 1 }),
   ColumnMapping: keysOf<ColumnMapping>()({ inputs: 1, targets: 1, terrain: 1 }),
   TrainConfig: keysOf<TrainConfig>()({ reservoir: 1, readout: 1, scaling: 1 }),
   ReservoirParams: keysOf<ReservoirParams>()({ units: 1, leak_rate: 1, spectral_radius: 1, input_scaling: 1, input_connectivity: 1, recurrent_connectivity: 1, sparsity_convention: 1, bias_range: 1, state_noise: 1, washout: 1, seed: 1 }),

@@ -105,7 +105,13 @@ export function renderFiles(s: Snapshot): void {
     rm.onclick = () =>
       run('Remove', async () => {
         await send({ kind: 'remove', name: f.name });
-        keptOf(s.dataset).bytes.delete(f.name);
+        const k = keptOf(s.dataset);
+        // A run's log stays kept while another of its runs is loaded.
+        if (f.source !== f.name) k.removed.set(f.name, f.source);
+        if (!app.snap?.files.some((g) => g.source === f.source && g.name !== f.name)) {
+          k.bytes.delete(f.source);
+          for (const [r, source] of [...k.removed]) if (source === f.source) k.removed.delete(r);
+        }
         // The removed file's plots and scores go with it.
         if (app.view?.file === f.name) app.view = null;
         await refreshView();
@@ -171,8 +177,11 @@ export async function loadEach(files: File[]): Promise<void> {
     }
     const { bytes, where } = loaded;
     keptOf(where.dataset).bytes.set(file.name, bytes);
+    // Loaded again: every run of it is back.
+    for (const [r, source] of [...keptOf(where.dataset).removed]) if (source === file.name) keptOf(where.dataset).removed.delete(r);
     showError(null);
-    const summary = app.snap.files.find((f) => f.name === file.name);
+    // The core's name: a log of several runs is loaded as '<name> · run k', one file a run.
+    const summary = app.snap.files.find((f) => f.name === where.file.name) ?? where.file;
     const dataset = `'${datasetName(where.dataset)}'`;
     if (where.dataset !== before) await datasetChanged();
     // What the reader skipped (comment lines, a units row), said once on load.
