@@ -586,7 +586,8 @@ impl Table {
 
     /// Where each run of the log starts and ends, when it holds several: a run column
     /// ([`RUN_COLUMNS`]) starts a run at each change of its value; without one, a time
-    /// column ([`TIME_COLUMNS`]) that jumps back starts one. One range (all rows) otherwise.
+    /// column ([`TIME_COLUMNS`]) that jumps back by more than half the run so far starts
+    /// one (a stamp a hair out of order does not). One range (all rows) otherwise.
     pub fn runs(&self) -> Vec<std::ops::Range<usize>> {
         let n = self.rows();
         let find = |names: &[&str]| {
@@ -607,9 +608,17 @@ impl Table {
         } else if let Some(Column::Numeric { values, .. }) =
             find(TIME_COLUMNS).map(|c| &self.columns[c])
         {
-            (1..values.len().min(n))
-                .filter(|&r| values[r] < values[r - 1])
-                .collect()
+            // A restart goes back more than half the run so far; a stamp's jitter does not.
+            let mut starts = Vec::new();
+            let mut run_start = 0;
+            for r in 1..values.len().min(n) {
+                let back = values[r - 1] - values[r];
+                if back > 0.0 && back > 0.5 * (values[r - 1] - values[run_start]) {
+                    starts.push(r);
+                    run_start = r;
+                }
+            }
+            starts
         } else {
             Vec::new()
         };
@@ -1277,6 +1286,13 @@ mod tests {
         let by_time =
             Table::parse("t.csv", b"time,tau\n0.0,1\n0.05,2\n0.10,3\n0.0,4\n0.05,x\n").unwrap();
         assert_eq!(by_time.runs(), [0..3, 3..5]);
+        // Jitter in the stamps is no restart.
+        let jitter = Table::parse(
+            "j.csv",
+            b"t,tau\n0.0,1\n0.05,2\n0.0999,3\n0.0998,4\n0.15,5\n",
+        )
+        .unwrap();
+        assert_eq!(jitter.runs().len(), 1);
         let runs = by_time.split_runs();
         assert_eq!(runs.len(), 2);
         assert_eq!(runs[1].name(), "t.csv · run 2");

@@ -206,8 +206,9 @@ mod tests {
     fn csv(cols: &[&str], rows: usize) -> String {
         let mut s = cols.join(",") + "\n";
         for r in 0..rows {
+            // The time counts up: one that jumped back would start a new run.
             let row: Vec<String> = (0..cols.len())
-                .map(|c| format!("{}", (r * (c + 1)) % 7))
+                .map(|c| format!("{}", if cols[c] == "t" { r } else { (r * (c + 1)) % 7 }))
                 .collect();
             s += &(row.join(",") + "\n");
         }
