@@ -4,45 +4,24 @@
 //! real-robot size (15 units) and at 400 units.
 #![cfg(not(target_arch = "wasm32"))]
 
-use std::io::{Read, Write};
+mod common;
+
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use echoleg::data::log::Table;
 use echoleg::deploy::{self, c};
-use echoleg::experiments::session::{Role, Session};
 use echoleg::experiments::{Method, SoftSensor, model};
 
 fn gunzip(name: &str) -> Vec<u8> {
-    let path = format!("{}/www/data/{name}.csv.gz", env!("CARGO_MANIFEST_DIR"));
-    let mut out = Vec::new();
-    flate2::read::GzDecoder::new(std::fs::File::open(path).unwrap())
-        .read_to_end(&mut out)
-        .unwrap();
-    out
+    common::shipped(name)
 }
 
-/// The page's default session (flat trains, the slopes test, the 8 Hip2 + Knee inputs)
-/// with `units` units, trained by `method`; its model as the page exports it.
+/// The page's default session with `units` units, trained by `method`; its model as the
+/// page exports it.
 fn exported_model(units: usize, method: Method) -> SoftSensor {
-    let mut s = Session::new();
-    for name in ["flat", "uphill", "downhill"] {
-        s.load(&format!("{name}.csv"), &gunzip(name)).unwrap();
-    }
-    let mut mapping = s.mapping().clone();
-    mapping.inputs = ["FL", "FR", "HL", "HR"]
-        .iter()
-        .flat_map(|leg| [format!("{leg}_hip2_tau"), format!("{leg}_knee_tau")])
-        .collect();
-    s.set_mapping(mapping).unwrap();
-    s.set_file("uphill.csv", Role::Test, None).unwrap();
-    s.set_file("downhill.csv", Role::Test, None).unwrap();
-    let (config, options) = s.config();
-    let (mut config, mut options) = (config.clone(), options.clone());
-    config.reservoir.units = units;
-    options.method = method;
-    s.set_config(config, options).unwrap();
-    s.train(&mut |_| true).unwrap();
+    let s = common::page_session(units, method);
     model::load("model.json", &s.export_model().unwrap())
         .unwrap()
         .0

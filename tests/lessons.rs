@@ -3,20 +3,9 @@
 
 mod common;
 
-use std::io::Read;
-
 use echoleg::esn::probe::mean_step_change;
 use echoleg::experiments::Method;
-use echoleg::experiments::session::{Role, Session};
-
-fn gunzip(path: &str) -> Vec<u8> {
-    let f = std::fs::File::open(path).unwrap();
-    let mut out = Vec::new();
-    flate2::read::GzDecoder::new(f)
-        .read_to_end(&mut out)
-        .unwrap();
-    out
-}
+use echoleg::experiments::session::Session;
 
 /// The page's default session: the three simulated logs, flat trains, the slopes test,
 /// the 8 Hip2 + Knee inputs, the paper's network as given (Table 1).
@@ -26,29 +15,7 @@ fn default_session() -> Session {
 
 /// The default session trained by `method`.
 fn session_with(method: Method) -> Session {
-    let mut s = Session::new();
-    for name in ["flat", "uphill", "downhill"] {
-        let bytes = gunzip(&format!(
-            "{}/www/data/{name}.csv.gz",
-            env!("CARGO_MANIFEST_DIR")
-        ));
-        s.load(&format!("{name}.csv"), &bytes).unwrap();
-    }
-    // The page's default inputs: the 8 Hip2 + Knee torques, in the files' column order.
-    let mut mapping = s.mapping().clone();
-    mapping.inputs = ["FL", "FR", "HL", "HR"]
-        .iter()
-        .flat_map(|leg| [format!("{leg}_hip2_tau"), format!("{leg}_knee_tau")])
-        .collect();
-    s.set_mapping(mapping).unwrap();
-    s.set_file("uphill.csv", Role::Test, None).unwrap();
-    s.set_file("downhill.csv", Role::Test, None).unwrap();
-    let (config, options) = s.config();
-    let (config, mut options) = (config.clone(), options.clone());
-    options.method = method;
-    s.set_config(config, options).unwrap();
-    s.train(&mut |_| true).unwrap();
-    s
+    common::page_session(100, method)
 }
 
 /// `echo_distance` on the flat log over 100 s, the lesson's figure.

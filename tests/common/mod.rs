@@ -83,3 +83,46 @@ pub fn assert_close(v: &[f64], pinned: &[f64]) {
         );
     }
 }
+
+/// A shipped log (`www/data/<name>.csv.gz`), unpacked.
+#[cfg(not(target_arch = "wasm32"))]
+#[allow(dead_code)]
+pub fn shipped(name: &str) -> Vec<u8> {
+    use std::io::Read;
+    let path = format!("{}/www/data/{name}.csv.gz", env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    flate2::read::GzDecoder::new(std::fs::File::open(path).unwrap())
+        .read_to_end(&mut out)
+        .unwrap();
+    out
+}
+
+/// The page's default session: the three shipped logs (flat trains, the slopes test), the
+/// 8 Hip2 + Knee inputs in the files' column order, `units` units, trained by `method`.
+#[cfg(not(target_arch = "wasm32"))]
+#[allow(dead_code)]
+pub fn page_session(
+    units: usize,
+    method: echoleg::experiments::Method,
+) -> echoleg::experiments::session::Session {
+    use echoleg::experiments::session::{Role, Session};
+    let mut s = Session::new();
+    for name in ["flat", "uphill", "downhill"] {
+        s.load(&format!("{name}.csv"), &shipped(name)).unwrap();
+    }
+    let mut mapping = s.mapping().clone();
+    mapping.inputs = ["FL", "FR", "HL", "HR"]
+        .iter()
+        .flat_map(|leg| [format!("{leg}_hip2_tau"), format!("{leg}_knee_tau")])
+        .collect();
+    s.set_mapping(mapping).unwrap();
+    s.set_file("uphill.csv", Role::Test, None).unwrap();
+    s.set_file("downhill.csv", Role::Test, None).unwrap();
+    let (config, options) = s.config();
+    let (mut config, mut options) = (config.clone(), options.clone());
+    config.reservoir.units = units;
+    options.method = method;
+    s.set_config(config, options).unwrap();
+    s.train(&mut |_| true).unwrap();
+    s
+}
