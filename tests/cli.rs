@@ -211,6 +211,9 @@ fn evaluate_chooses_the_leak_rate_unless_told_to_train_as_given() {
     let (ok, table, _) = echoleg(&plain);
     assert!(ok);
     assert_eq!(table.matches("chosen leak ").count(), 1, "{table}");
+    // The FIR baseline on the same validation rows, beside the candidates.
+    assert!(c["fir_nmse"].as_f64().unwrap() > 0.0, "{c}");
+    assert!(table.contains("baseline fir"), "{table}");
     let (ok, out, err) = echoleg(&[&args[..], &["--method", "as-given"]].concat());
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();

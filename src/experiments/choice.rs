@@ -49,6 +49,10 @@ pub struct Choice {
     pub chosen: usize,
     /// Validation rows scored, over all parts.
     pub rows: usize,
+    /// The FIR baseline's NMSE on the same rows ([`ValidationSplit::fir_nmse`]), what the
+    /// candidates are worth against; absent in model files before it was recorded.
+    #[serde(default)]
+    pub fir_nmse: Option<f64>,
 }
 
 impl Choice {
@@ -276,11 +280,13 @@ pub fn choose_on(
             "choosing the leak rate on validation: every target is constant over the {rows} validation rows, so no candidate can be scored: train with the leak rate as given"
         )));
     }
+    let fir_nmse = Some(split.fir_nmse(config)?).filter(|v| v.is_finite());
     progress(1.0);
     Ok(Choice {
         candidates,
         chosen,
         rows,
+        fir_nmse,
     })
 }
 

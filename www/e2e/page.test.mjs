@@ -691,8 +691,10 @@ test('training chooses the leak rate on validation rows and the fields show the 
   assert.equal(await page.locator('#leak-slider').isDisabled(), true);
   await train(page);
   const said = await page.getByTestId('choice-summary').textContent();
-  const m = said.match(/Chosen on \d+ validation rows: leak ([\d.]+)( \+ direct inputs)? \(NMSE (0\.\d+)\)\. Tried: (.*)\.$/);
+  const m = said.match(/Chosen on \d+ validation rows: leak ([\d.]+)( \+ direct inputs)? \(NMSE (0\.\d+)\)\. Tried: (.*)\. Without a reservoir \(FIR baseline\): (0\.\d{4})\.$/);
   assert.ok(m, said);
+  // The kept candidate beats the FIR on the same validation rows, on the default data.
+  assert.ok(Number(m[3]) < Number(m[5]), said);
   // Six candidates, the kept one the least NMSE of them.
   const tried = [...m[4].matchAll(/(0\.\d{4})/g)].map((x) => Number(x[1]));
   assert.equal(tried.length, 6, said);

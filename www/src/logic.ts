@@ -125,7 +125,8 @@ export function choiceSummary(c: Choice | null | undefined): string {
   if (!c || !best) return '';
   const name = (x: Candidate) => `leak ${x.leak_rate}${x.direct_inputs ? ' + direct inputs' : ''}`;
   const tried = c.candidates.map((x) => `${name(x)} ${fmt(x.nmse, 4)}`).join(', ');
-  return `Chosen on ${c.rows} validation rows: ${name(best)} (NMSE ${fmt(best.nmse, 4)}). Tried: ${tried}.`;
+  const fir = c.fir_nmse === null ? '' : ` Without a reservoir (FIR baseline): ${fmt(c.fir_nmse, 4)}.`;
+  return `Chosen on ${c.rows} validation rows: ${name(best)} (NMSE ${fmt(best.nmse, 4)}). Tried: ${tried}.${fir}`;
 }
 
 /**

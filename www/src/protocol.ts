@@ -129,6 +129,8 @@ export interface Choice {
   chosen: number;
   /** Validation rows scored. */
   rows: number;
+  /** The FIR baseline's NMSE on the same rows (null in older model files). */
+  fir_nmse: number | null;
 }
 
 /** Scores of one channel. */

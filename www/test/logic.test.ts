@@ -123,8 +123,10 @@ describe('choiceSummary', () => {
       ],
       chosen: 1,
       rows: 2380,
+      fir_nmse: 0.045,
     };
-    expect(choiceSummary(c)).toBe('Chosen on 2380 validation rows: leak 0.6 + direct inputs (NMSE 0.0400). Tried: leak 0.3 0.0500, leak 0.6 + direct inputs 0.0400.');
+    expect(choiceSummary(c)).toBe('Chosen on 2380 validation rows: leak 0.6 + direct inputs (NMSE 0.0400). Tried: leak 0.3 0.0500, leak 0.6 + direct inputs 0.0400. Without a reservoir (FIR baseline): 0.0450.');
+    expect(choiceSummary({ ...c, fir_nmse: null })).toMatch(/0\.0400\.$/);
     expect(choiceSummary(null)).toBe('');
     expect(choiceSummary({ ...c, chosen: 5 })).toBe('');
   });

@@ -444,6 +444,9 @@ fn print_choice(c: &Choice) {
             x.nmse
         );
     }
+    if let Some(fir) = c.fir_nmse {
+        outln!("baseline fir                    validation nmse {fir:.5}");
+    }
     outln!(
         "(on {} validation rows of the training log; --method as-given trains Table 1's network)\n",
         c.rows
