@@ -463,15 +463,20 @@ test('a score that means nothing says so: a target constant over the scored rows
 });
 
 test('a 100 MB log loads and trains', async () => {
-  // The shipped flat walk, repeated to 100 MB: 405 000 rows, 5.6 h at 20 Hz.
+  // The shipped flat walk, repeated to 100 MB: 405 000 rows, 5.6 h at 20 Hz. Its time
+  // runs on from copy to copy (a time that jumped back would start a new run).
   const lines = flatLines();
-  const body = lines.slice(1).join('\n') + '\n';
+  const span = Number(lines.at(-1).split(',')[0]);
   const file = join(tmp, 'five_hours.csv');
   const fd = openSync(file, 'w');
   writeSync(fd, lines[0] + '\n');
   let bytes = Buffer.byteLength(lines[0]) + 1;
   let rows = 0;
-  while (bytes < 100 * 1024 * 1024) {
+  for (let k = 0; bytes < 100 * 1024 * 1024; k++) {
+    const body = lines.slice(1).map((l) => {
+      const cut = l.indexOf(',');
+      return (Number(l.slice(0, cut)) + k * span).toFixed(3) + l.slice(cut);
+    }).join('\n') + '\n';
     writeSync(fd, body);
     bytes += Buffer.byteLength(body);
     rows += lines.length - 1;
