@@ -180,6 +180,13 @@ fn the_demo_names_a_missing_column_and_a_bad_cell() {
     let (ok, _, err) = run(&exe, b"t,FL_hip2_tau\n0,1\n");
     assert!(!ok);
     assert!(err.contains("no column 'FL_knee_tau'"), "{err}");
+    // The core names the same column, and the file.
+    let t = Table::parse("short.csv", b"t,FL_hip2_tau\n0,1\n").unwrap();
+    let e = deploy::predict(&sensor, &t, 20.0).unwrap_err().to_string();
+    assert!(
+        e.contains("short.csv") && e.contains("no model input column 'FL_knee_tau'"),
+        "{e}"
+    );
     // Row 3 of the file (the header is row 1): FL_hip2_tau reads "oops".
     let text = String::from_utf8(gunzip("flat")).unwrap();
     let mut lines: Vec<String> = text.lines().map(String::from).collect();

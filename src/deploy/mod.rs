@@ -77,7 +77,7 @@ pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<P
     let cols = sensor
         .input_names
         .iter()
-        .map(|n| table.column(n, "input of the model"))
+        .map(|n| table.column(n, "model input"))
         .collect::<Result<Vec<_>>>()?;
     let inputs = table.matrix(&cols)?;
     let sos = match sensor.terrain {
