@@ -1001,7 +1001,8 @@ test('the lessons open from a link and their figures show what their text says',
     }
     // Back to the lab: its plots are there as they were.
     await page.locator('#lesson-nav a[href="#"]').click();
-    assert.ok(await page.locator('#lab').isVisible());
+    // The hash changes on the click; the view follows on the hashchange event, after it.
+    await page.locator('#lab').waitFor({ state: 'visible', timeout: 5000 });
     assert.deepEqual(errors, []);
     await page.close();
   }
