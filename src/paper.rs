@@ -40,7 +40,22 @@ pub const REAL_ROBOT_FILTER_HZ: f64 = 1.5;
 /// §3.2: units of the real robot's network.
 pub const REAL_ROBOT_UNITS: usize = 15;
 
-/// The terrain output's low-pass for data sampled at `fs` Hz.
+/// Refuses a sample rate the terrain filter cannot be designed for: at most four times
+/// its cutoff, or not a finite number.
+pub fn check_sample_rate(fs: f64) -> Result<()> {
+    let floor = 4.0 * TERRAIN_FILTER_HZ;
+    if fs.is_finite() && fs > floor {
+        return Ok(());
+    }
+    Err(crate::error::Error::param(
+        "sample_rate",
+        fs,
+        format!("must be above {floor} Hz (the terrain filter cuts at {TERRAIN_FILTER_HZ} Hz)"),
+    ))
+}
+
+/// The terrain output's low-pass for data sampled at `fs` Hz ([`check_sample_rate`]).
 pub fn terrain_filter(fs: f64) -> Result<Sos> {
+    check_sample_rate(fs)?;
     Sos::butterworth_lowpass(TERRAIN_FILTER_ORDER, TERRAIN_FILTER_HZ, fs)
 }

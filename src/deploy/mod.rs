@@ -4,9 +4,8 @@
 
 pub mod c;
 
-use crate::data::filter::Sos;
 use crate::data::log::Table;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::experiments::pipeline::{LiveSensor, SoftSensor};
 use crate::paper;
 
@@ -53,22 +52,6 @@ impl Prediction {
     }
 }
 
-/// The terrain filter of a model sampled at `sample_rate` Hz.
-pub fn terrain_filter(sample_rate: f64) -> Result<Sos> {
-    if !(sample_rate.is_finite() && sample_rate > 4.0 * paper::TERRAIN_FILTER_HZ) {
-        return Err(Error::param(
-            "sample rate",
-            sample_rate,
-            format!(
-                "must be above {} Hz for the terrain filter at {} Hz",
-                4.0 * paper::TERRAIN_FILTER_HZ,
-                paper::TERRAIN_FILTER_HZ
-            ),
-        ));
-    }
-    paper::terrain_filter(sample_rate)
-}
-
 /// Runs the model over every row of `table` from a zero state, one sample at a time as a
 /// robot would (the model's inputs are taken from the table's columns by name); the log
 /// is sampled at `sample_rate` Hz. The error names the first input the table lacks, or
@@ -81,7 +64,7 @@ pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<P
         .collect::<Result<Vec<_>>>()?;
     let inputs = table.matrix(&cols)?;
     let sos = match sensor.terrain {
-        Some(_) => Some(terrain_filter(sample_rate)?),
+        Some(_) => Some(paper::terrain_filter(sample_rate)?),
         None => None,
     };
     let mut live = LiveSensor::new(sensor, &sensor.input_names)?;

@@ -488,17 +488,7 @@ impl Session {
         if options.terrain_window == 0 {
             return Err(Error::param("terrain_window", 0, "must be at least 1"));
         }
-        let nyquist_floor = 4.0 * paper::TERRAIN_FILTER_HZ;
-        if !(options.sample_rate.is_finite() && options.sample_rate > nyquist_floor) {
-            return Err(Error::param(
-                "sample_rate",
-                options.sample_rate,
-                format!(
-                    "must be above {nyquist_floor} Hz (the terrain filter cuts at {} Hz)",
-                    paper::TERRAIN_FILTER_HZ
-                ),
-            ));
-        }
+        paper::check_sample_rate(options.sample_rate)?;
         self.config = config;
         self.options = options;
         // Washout and terrain window decide the scores of the runs already made.
