@@ -6,9 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::baselines::BaselineKind;
 use super::pipeline::{
-    Run, SoftSensor, TrainConfig, TrainPart, fit_baselines, pooled_scores, split_point,
+    Run, SoftSensor, TrainConfig, TrainPart, fit_fir, pooled_scores, split_point,
 };
 use crate::data::log::Dataset;
 use crate::error::{Error, Result};
@@ -155,9 +154,7 @@ impl<'a> ValidationSplit<'a> {
     /// validation rows (scored with the training faults that fall there; infinite when
     /// no target varies there).
     pub fn nmse(&self, config: &TrainConfig) -> Result<f64> {
-        let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
-        let scored = self.validation_runs(&mut sensor, runs)?;
-        Ok(mean_nmse(&scored, sensor.target_names.len()))
+        Ok(self.scores(config, false)?.0)
     }
 
     /// The FIR baseline's mean NMSE over targets on the same validation rows: fitted, as
@@ -165,23 +162,43 @@ impl<'a> ValidationSplit<'a> {
     /// normalisation and training faults), its window chosen inside them. What a cell of a
     /// search must beat to be worth a reservoir.
     pub fn fir_nmse(&self, config: &TrainConfig) -> Result<f64> {
+        self.nmse_and_fir(config).map(|(_, fir)| fir)
+    }
+
+    /// [`ValidationSplit::nmse`] and [`ValidationSplit::fir_nmse`] from one training.
+    pub fn nmse_and_fir(&self, config: &TrainConfig) -> Result<(f64, f64)> {
+        let (nmse, fir) = self.scores(config, true)?;
+        Ok((nmse, fir.unwrap_or(f64::INFINITY)))
+    }
+
+    /// The mean NMSE of `config` trained on the first rows, and the FIR's on the same rows
+    /// when `with_fir` (fitted on the rows the network learned).
+    fn scores(&self, config: &TrainConfig, with_fir: bool) -> Result<(f64, Option<f64>)> {
         let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
-        let washout = config.reservoir.washout;
-        let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
-            .iter()
-            .zip(&self.short)
-            .map(|(r, p)| (r, washout.min(p.train_end)..p.train_end))
-            .collect();
-        let fir = fit_baselines(&sensor, &learned)?
-            .into_iter()
-            .find(|b| b.kind == BaselineKind::Fir)
-            .ok_or_else(|| Error::Internal("no FIR baseline was fitted".into()))?;
-        let scored = self
-            .validation_runs(&mut sensor, runs)?
-            .into_iter()
-            .map(|(run, a, b)| Ok((fir.run(&run)?, a, b)))
-            .collect::<Result<Vec<_>>>()?;
-        Ok(mean_nmse(&scored, sensor.target_names.len()))
+        let fir = if with_fir {
+            let washout = config.reservoir.washout;
+            let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
+                .iter()
+                .zip(&self.short)
+                .map(|(r, p)| (r, washout.min(p.train_end)..p.train_end))
+                .collect();
+            Some(fit_fir(&sensor, &learned)?)
+        } else {
+            None
+        };
+        let scored = self.validation_runs(&mut sensor, runs)?;
+        let nt = sensor.target_names.len();
+        let fir_nmse = match fir {
+            Some(fir) => {
+                let own = scored
+                    .iter()
+                    .map(|(run, a, b)| Ok((fir.run(run)?, *a, *b)))
+                    .collect::<Result<Vec<_>>>()?;
+                Some(mean_nmse(&own, nt))
+            }
+            None => None,
+        };
+        Ok((mean_nmse(&scored, nt), fir_nmse))
     }
 
     /// The runs and rows scored on: each held file after the washout, each part's rows
@@ -254,6 +271,7 @@ pub fn choose_on(
     let rows = split.rows;
     let total = CHOICE_LEAKS.len() * 2;
     let mut candidates = Vec::with_capacity(total);
+    let mut fir_nmse = None;
     for leak_rate in CHOICE_LEAKS {
         for direct_inputs in [false, true] {
             if !progress(candidates.len() as f64 / total as f64) {
@@ -262,10 +280,19 @@ pub fn choose_on(
             let mut c = config.clone();
             c.reservoir.leak_rate = leak_rate;
             c.readout.direct_inputs = direct_inputs;
+            // The FIR reads only the inputs and their scaling, which no candidate changes:
+            // fitted once, beside the first.
+            let nmse = if fir_nmse.is_none() {
+                let (nmse, fir) = split.nmse_and_fir(&c)?;
+                fir_nmse = Some(fir);
+                nmse
+            } else {
+                split.nmse(&c)?
+            };
             candidates.push(Candidate {
                 leak_rate,
                 direct_inputs,
-                nmse: split.nmse(&c)?,
+                nmse,
             });
         }
     }
@@ -280,7 +307,7 @@ pub fn choose_on(
             "choosing the leak rate on validation: every target is constant over the {rows} validation rows, so no candidate can be scored: train with the leak rate as given"
         )));
     }
-    let fir_nmse = Some(split.fir_nmse(config)?).filter(|v| v.is_finite());
+    let fir_nmse = fir_nmse.filter(|v| v.is_finite());
     progress(1.0);
     Ok(Choice {
         candidates,
@@ -340,6 +367,13 @@ mod tests {
         let applied = choice.apply(&TrainConfig::default());
         assert_eq!(applied.reservoir.leak_rate, best.leak_rate);
         assert!(applied.readout.direct_inputs);
+        // The FIR fitted beside the first candidate is the FIR of any configuration: it
+        // reads only the inputs and their scaling.
+        let split = ValidationSplit::new(&parts, TrainConfig::default().reservoir.washout).unwrap();
+        let mut other = TrainConfig::default();
+        other.reservoir.leak_rate = 0.9;
+        other.reservoir.units = 30;
+        assert_eq!(choice.fir_nmse, Some(split.fir_nmse(&other).unwrap()));
     }
 
     #[test]

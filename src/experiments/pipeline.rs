@@ -710,6 +710,14 @@ pub fn fit_baselines(
     Baseline::fit_all(parts, &sensor.input_names, &sensor.target_names)
 }
 
+/// The FIR baseline of [`fit_baselines`] alone, for a score that compares with it only.
+pub fn fit_fir(sensor: &SoftSensor, parts: &[(&Run, std::ops::Range<usize>)]) -> Result<Baseline> {
+    fit_baselines(sensor, parts)?
+        .into_iter()
+        .find(|b| b.kind == BaselineKind::Fir)
+        .ok_or_else(|| Error::Internal("no FIR baseline was fitted".into()))
+}
+
 /// The baselines of the terrain readout: fitted, as it is, on rows of runs (their inputs,
 /// with the training faults they hold) to the class targets 0 / 0.5 / 1. A baseline's
 /// output is then filtered and decided as the readout's is ([`classify_terrain_from`]).

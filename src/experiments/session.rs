@@ -10,8 +10,8 @@ use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use super::model;
 use super::pipeline::{
     BaselineScores, EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines,
-    TrainConfig, TrainPart, as_parts, classify_terrain_from, fit_baselines, fit_terrain_baselines,
-    pool, pooled_scores, score_baseline_runs, split_point,
+    TrainConfig, TrainPart, as_parts, classify_terrain_from, fit_baselines, fit_fir,
+    fit_terrain_baselines, pool, pooled_scores, score_baseline_runs, split_point,
 };
 use super::tune::{Grid, OwnedPart, TuneData};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
@@ -1220,10 +1220,7 @@ impl Session {
                     .zip(&datasets)
                     .map(|(r, (_, end))| (r, washout.min(*end)..*end))
                     .collect();
-                fit_baselines(sensor, &rows)?
-                    .into_iter()
-                    .find(|b| b.kind == BaselineKind::Fir)
-                    .ok_or_else(|| Error::Internal("no FIR baseline was fitted".into()))
+                fit_fir(sensor, &rows)
             };
             let (plain, plain_runs) = SoftSensor::train_parts(&parts(false), config)?;
             let (trained, trained_runs) = SoftSensor::train_parts(&parts(true), config)?;
