@@ -147,16 +147,32 @@ fn string(s: &str) -> String {
     out
 }
 
-/// `values` as the body of a C array initialiser, eight to a line.
-fn list<T>(values: &[T], fmt: impl Fn(&T) -> String) -> String {
+/// C literals as the body of an array initialiser, eight to a line; `{0}` when there are
+/// none (C has no empty initialiser, and a zero-length table still needs one element).
+fn list(items: impl IntoIterator<Item = String>) -> String {
     let mut s = String::new();
-    for (i, v) in values.iter().enumerate() {
+    let mut any = false;
+    for (i, v) in items.into_iter().enumerate() {
         s.push_str(if i % 8 == 0 { "\n    " } else { " " });
-        s.push_str(&fmt(v));
+        s.push_str(&v);
         s.push(',');
+        any = true;
+    }
+    if !any {
+        s.push_str("\n    0,");
     }
     s.push('\n');
     s
+}
+
+/// Writes `static const <declaration> = { <items> };` and a blank line after it when `gap`.
+fn table(c: &mut String, declaration: &str, items: impl IntoIterator<Item = String>, gap: bool) {
+    let _ = writeln!(
+        c,
+        "static const {declaration} = {{{}}};{}",
+        list(items),
+        if gap { "\n" } else { "" }
+    );
 }
 
 /// The rows of [W | W_in] over z = [x; u] as CSR, the weights in f32 as the core computes
@@ -193,21 +209,13 @@ fn rows(sensor: &SoftSensor) -> (Vec<usize>, Vec<usize>, Vec<f32>) {
 /// biases as `<name>_b[outputs]` (f32 tables for a controller's flash; the sums are double).
 fn readout(s: &mut String, name: &str, map: &LinearMap) {
     let (m, f) = (map.outputs, map.features);
-    let _ = writeln!(s, "static const float {name}_w[{m}][{f}] = {{");
-    for o in 0..m {
-        let row: Vec<f32> = map.weights[o * f..(o + 1) * f]
-            .iter()
-            .map(|&v| v as f32)
-            .collect();
-        let _ = writeln!(s, "  {{{}  }},", list(&row, |&v| float(v)));
-    }
-    let _ = writeln!(s, "}};");
-    let b: Vec<f32> = map.bias.iter().map(|&v| v as f32).collect();
-    let _ = writeln!(
-        s,
-        "static const float {name}_b[{m}] = {{{}}};\n",
-        list(&b, |&v| float(v))
-    );
+    let rows = map
+        .weights
+        .chunks_exact(f.max(1))
+        .map(|row| format!("{{{}  }}", list(row.iter().map(|&v| float(v as f32)))));
+    table(s, &format!("float {name}_w[{m}][{f}]"), rows, false);
+    let bias = map.bias.iter().map(|&v| float(v as f32));
+    table(s, &format!("float {name}_b[{m}]"), bias, true);
 }
 
 /// The core's tanh ([`crate::esn::kernel::tanh`]) in C, constant for constant.
@@ -324,67 +332,70 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     let _ = writeln!(
         c,
         "const char *const echoleg_input_names[ECHOLEG_N_IN] = {{{}}};",
-        list(&sensor.input_names, |s| string(s))
+        list(sensor.input_names.iter().map(|s| string(s)))
     );
     let _ = writeln!(
         c,
         "const char *const echoleg_output_names[ECHOLEG_N_OUT] = {{{}}};\n",
-        list(&names, |s| string(s))
+        list(names.iter().map(|s| string(s)))
     );
     let _ = writeln!(
         c,
         "/* Normalisation fitted on the training rows: u = (in - offset) / scale. */"
     );
-    let _ = writeln!(
-        c,
-        "static const double in_offset[{ni}] = {{{}}};",
-        list(&sensor.input_norm.offset, |&v| double(v))
+    let doubles = |v: &[f64]| v.iter().map(|&x| double(x)).collect::<Vec<_>>();
+    table(
+        &mut c,
+        &format!("double in_offset[{ni}]"),
+        doubles(&sensor.input_norm.offset),
+        false,
     );
-    let _ = writeln!(
-        c,
-        "static const double in_scale[{ni}] = {{{}}};",
-        list(&sensor.input_norm.scale, |&v| double(v))
+    table(
+        &mut c,
+        &format!("double in_scale[{ni}]"),
+        doubles(&sensor.input_norm.scale),
+        false,
     );
-    let _ = writeln!(
-        c,
-        "static const double out_offset[{nt}] = {{{}}};",
-        list(&sensor.target_norm.offset, |&v| double(v))
+    table(
+        &mut c,
+        &format!("double out_offset[{nt}]"),
+        doubles(&sensor.target_norm.offset),
+        false,
     );
-    let _ = writeln!(
-        c,
-        "static const double out_scale[{nt}] = {{{}}};\n",
-        list(&sensor.target_norm.scale, |&v| double(v))
+    table(
+        &mut c,
+        &format!("double out_scale[{nt}]"),
+        doubles(&sensor.target_norm.scale),
+        true,
     );
     let _ = writeln!(
         c,
         "/* The reservoir: rows of [W | W_in] over z = [x; u], compressed (CSR). */\n#define NNZ {}",
         nnz.max(1)
     );
-    let _ = writeln!(
-        c,
-        "static const unsigned int w_row[{}] = {{{}}};",
-        n + 1,
-        list(&indptr, |v| v.to_string())
+    table(
+        &mut c,
+        &format!("unsigned int w_row[{}]", n + 1),
+        indptr.iter().map(|v| v.to_string()),
+        false,
     );
-    let pad = |v: Vec<String>| if v.is_empty() { vec!["0".into()] } else { v };
-    let _ = writeln!(
-        c,
-        "static const {} w_col[NNZ] = {{{}}};",
-        index_type.0,
-        list(&pad(cols.iter().map(|v| v.to_string()).collect()), |s| s
-            .clone())
+    table(
+        &mut c,
+        &format!("{} w_col[NNZ]", index_type.0),
+        cols.iter().map(|v| v.to_string()),
+        false,
     );
-    let _ = writeln!(
-        c,
-        "static const float w_val[NNZ] = {{{}}};",
-        list(&pad(vals.iter().map(|&v| float(v)).collect()), |s| s
-            .clone())
+    table(
+        &mut c,
+        "float w_val[NNZ]",
+        vals.iter().map(|&v| float(v)),
+        false,
     );
-    let bias: Vec<f32> = r.bias().iter().map(|&v| v as f32).collect();
-    let _ = writeln!(
-        c,
-        "static const float bias[{n}] = {{{}}};",
-        list(&bias, |&v| float(v))
+    table(
+        &mut c,
+        &format!("float bias[{n}]"),
+        r.bias().iter().map(|&v| float(v as f32)),
+        false,
     );
     let leak = r.params().leak_rate as f32;
     let _ = writeln!(c, "static const float leak = {};\n", float(leak));
@@ -393,31 +404,22 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         readout(&mut c, "terrain", t);
     }
     if let Some(sos) = &sos {
-        let rows = |v: Vec<Vec<f64>>| {
-            v.iter()
-                .map(|r| {
-                    format!(
-                        "{{{}}}",
-                        r.iter().map(|&x| double(x)).collect::<Vec<_>>().join(", ")
-                    )
-                })
-                .collect::<Vec<_>>()
-        };
-        let b = rows(sos.sections.iter().map(|s| s.b.to_vec()).collect());
-        let a = rows(sos.sections.iter().map(|s| s.a.to_vec()).collect());
         let _ = writeln!(
             c,
             "/* The terrain output's Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
         );
-        let _ = writeln!(
-            c,
-            "static const double sos_b[{sections}][3] = {{{}}};",
-            list(&b, |s| s.clone())
+        let section = |v: &[f64]| format!("{{{}}}", doubles(v).join(", "));
+        table(
+            &mut c,
+            &format!("double sos_b[{sections}][3]"),
+            sos.sections.iter().map(|s| section(&s.b)),
+            false,
         );
-        let _ = writeln!(
-            c,
-            "static const double sos_a[{sections}][2] = {{{}}};\n",
-            list(&a, |s| s.clone())
+        table(
+            &mut c,
+            &format!("double sos_a[{sections}][2]"),
+            sos.sections.iter().map(|s| section(&s.a)),
+            true,
         );
     }
     c.push_str(TANH);
