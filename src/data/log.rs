@@ -596,15 +596,16 @@ impl Table {
                 .position(|h| names.iter().any(|n| h.eq_ignore_ascii_case(n)))
         };
         let starts: Vec<usize> = if let Some(c) = find(RUN_COLUMNS) {
-            let cell = |r: usize| -> String {
-                match &self.columns[c] {
-                    Column::Numeric { values, .. } => {
-                        values.get(r).map_or(String::new(), |v| v.to_string())
-                    }
-                    Column::Text { text, ends } => Column::text_cell(text, ends, r).to_string(),
+            // Compared in place: a run column of a long log costs no string per row.
+            let same = |a: usize, b: usize| match &self.columns[c] {
+                Column::Numeric { values, .. } => {
+                    values.get(a).map(|v| v.to_bits()) == values.get(b).map(|v| v.to_bits())
+                }
+                Column::Text { text, ends } => {
+                    Column::text_cell(text, ends, a) == Column::text_cell(text, ends, b)
                 }
             };
-            (1..n).filter(|&r| cell(r) != cell(r - 1)).collect()
+            (1..n).filter(|&r| !same(r, r - 1)).collect()
         } else if let Some(Column::Numeric { values, .. }) =
             find(TIME_COLUMNS).map(|c| &self.columns[c])
         {
@@ -1283,6 +1284,8 @@ mod tests {
         )
         .unwrap();
         assert_eq!(by_column.runs(), [0..2, 2..5]);
+        let numbered = Table::parse("runs.csv", b"run_id,tau\n1,1\n1,2\n2,3\n3,4\n3,5\n").unwrap();
+        assert_eq!(numbered.runs(), [0..2, 2..3, 3..5]);
         let by_time =
             Table::parse("t.csv", b"time,tau\n0.0,1\n0.05,2\n0.10,3\n0.0,4\n0.05,x\n").unwrap();
         assert_eq!(by_time.runs(), [0..3, 3..5]);
