@@ -17,6 +17,7 @@
 //! | [`MAGNITUDE`] | 1e15 | absolute value of any number in a log or a model file |
 //! | [`NAMES_SHOWN`] | 8 | names listed in one error message before "… and N more" |
 //! | [`DATASETS`] | 8 | datasets (robots' column layouts) side by side in one workbench |
+//! | [`SAMPLE_RATE_MAX`] | 10 000 | Hz a ROS 2 bag may be resampled to |
 
 /// Largest log accepted, in bytes (a gzip file counts what it unpacks to).
 pub const LOG_BYTES: usize = 256 * 1024 * 1024;
@@ -49,6 +50,9 @@ pub const MAGNITUDE: f64 = 1e15;
 pub const NAMES_SHOWN: usize = 8;
 /// Most datasets one workbench holds: each keeps its logs and model in memory.
 pub const DATASETS: usize = 8;
+/// Highest rate a ROS 2 bag is resampled to, in Hz: above a robot's fastest bus, and the
+/// cell budget bounds the rows anyway.
+pub const SAMPLE_RATE_MAX: f64 = 10_000.0;
 
 // A log of LOG_BYTES whose cells average 8 bytes ("0.12345,") has CELLS cells, and Table
 // 1's network on the paper's 25 000 samples keeps a small share of STATES.

@@ -217,11 +217,16 @@ fn csv_error(file: &str, text: &str, e: &csv::Error) -> Error {
     }
 }
 
-/// The table of a log in a format echoleg reads, the reader chosen from the name and the
-/// bytes (CSV is the only format today, so every file is read as CSV): the one entry point
-/// of the session and the CLI, so that a new format is added here once.
-pub fn read_table(name: &str, bytes: &[u8]) -> Result<Table> {
-    Table::parse(name, bytes)
+/// The table of a log in a format echoleg reads, the reader chosen from the bytes: a ROS 2
+/// bag in MCAP ([`crate::data::bag`], resampled at `rate` Hz), else CSV (read as it is;
+/// `rate` is not used). The one entry point of the session and the CLI, so that a new
+/// format is added here once.
+pub fn read_table(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
+    if crate::data::bag::is_mcap(bytes) {
+        crate::data::bag::read(name, bytes, rate)
+    } else {
+        Table::parse(name, bytes)
+    }
 }
 
 /// Refuses a log of more than [`LOG_BYTES`] by name, before it is read: the page and the
@@ -571,6 +576,12 @@ impl Table {
         let mut t = table.finish()?;
         t.notes = notes;
         Ok(t)
+    }
+
+    /// The table with `notes` as what its reader says (a bag's resampling, say).
+    pub(crate) fn with_notes(mut self, notes: Vec<String>) -> Table {
+        self.notes = notes;
+        self
     }
 
     /// What the reader skipped and why (comment lines, a units row), a sentence each.

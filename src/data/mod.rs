@@ -1,5 +1,6 @@
 //! What turns logs into matrices and matrices into numbers.
 
+pub mod bag;
 pub mod faults;
 pub mod filter;
 pub mod legs;

@@ -315,7 +315,8 @@ impl Session {
     /// Parses and adds (or replaces) a log. On error nothing changes. The first file
     /// loaded sets the mapping to the one suggested by its header.
     pub fn load(&mut self, name: &str, bytes: &[u8]) -> Result<FileSummary> {
-        self.load_table(crate::data::log::read_table(name, bytes)?)
+        let rate = self.options.sample_rate;
+        self.load_table(crate::data::log::read_table(name, bytes, rate)?)
     }
 
     /// Adds (or replaces) a parsed log, as [`Session::load`] does. A log of several runs

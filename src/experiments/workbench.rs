@@ -87,7 +87,8 @@ impl Workbench {
     /// active one's parameters. That dataset becomes the active one. On error nothing
     /// changes.
     pub fn load(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded> {
-        let table = read_table(name, bytes)?;
+        // A bag is resampled at the active dataset's rate: a new dataset copies its options.
+        let table = read_table(name, bytes, self.session().config().1.sample_rate)?;
         let home = self
             .datasets
             .iter()

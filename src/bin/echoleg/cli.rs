@@ -54,7 +54,7 @@ impl From<MethodArg> for Method {
 /// The logs of `evaluate` and `tune` and how their columns are read.
 #[derive(clap::Args)]
 struct Logs {
-    /// Training log (CSV, or .csv.gz).
+    /// Training log (CSV, .csv.gz, or a ROS 2 bag in MCAP).
     #[arg(long)]
     train: PathBuf,
     /// Fraction of the training log used for training (the rest is held out; `tune` and
@@ -70,6 +70,9 @@ struct Logs {
     /// Target columns: names or globs, comma-separated.
     #[arg(long)]
     targets: String,
+    /// The rate a ROS 2 bag is resampled to, in Hz (CSV logs are read as they are).
+    #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
+    rate: f64,
 }
 
 impl Logs {
@@ -77,10 +80,10 @@ impl Logs {
     /// The training log's runs (one, unless it holds several) and every test log's.
     fn read(&self) -> Result<(Vec<Dataset>, Vec<Dataset>)> {
         let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
-        let train = read_datasets(&self.train, &mapping)?;
+        let train = read_datasets(&self.train, &mapping, self.rate)?;
         let mut tests = Vec::new();
         for p in &self.test {
-            tests.extend(read_datasets(p, &mapping)?);
+            tests.extend(read_datasets(p, &mapping, self.rate)?);
         }
         Ok((train, tests))
     }
@@ -127,13 +130,13 @@ enum Command {
         /// Model file (`evaluate --save-model`, or the page's export).
         #[arg(long)]
         model: PathBuf,
-        /// Log with the model's input columns (CSV, or .csv.gz).
+        /// Log with the model's input columns (CSV, .csv.gz, or a ROS 2 bag in MCAP).
         #[arg(long)]
         data: PathBuf,
         /// Output CSV (stdout when absent).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// The log's sample rate in Hz.
+        /// The log's sample rate in Hz (a ROS 2 bag is resampled to it).
         #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
         rate: f64,
     },
@@ -309,8 +312,8 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 }
 
 /// A log's runs ([`Table::runs`]) as datasets: one, unless it holds several.
-fn read_datasets(path: &Path, mapping: &ColumnMapping) -> Result<Vec<Dataset>> {
-    let runs = read_log_file(path)?.split_runs();
+fn read_datasets(path: &Path, mapping: &ColumnMapping, rate: f64) -> Result<Vec<Dataset>> {
+    let runs = read_log_file(path, rate)?.split_runs();
     if runs.len() > 1 {
         eprintln!(
             "echoleg: note: {}: {} runs (a run column, or a time that jumps back): each starts from a zero state with its own washout",
@@ -321,10 +324,11 @@ fn read_datasets(path: &Path, mapping: &ColumnMapping) -> Result<Vec<Dataset>> {
     runs.iter().map(|t| t.dataset(mapping)).collect()
 }
 
-/// A log's table, with what the reader skipped said on stderr.
-fn read_log_file(path: &Path) -> Result<Table> {
+/// A log's table (a bag resampled at `rate` Hz), with what the reader skipped or did
+/// said on stderr.
+fn read_log_file(path: &Path, rate: f64) -> Result<Table> {
     let name = path.display().to_string();
-    let table = read_table(&name, &read_file(path)?)?;
+    let table = read_table(&name, &read_file(path)?, rate)?;
     for note in table.notes() {
         eprintln!("echoleg: note: {name}: {note}");
     }
@@ -336,7 +340,11 @@ fn read_log(dir: &Path, name: &str) -> Result<Table> {
     let plain = dir.join(format!("{name}.csv"));
     let gz = dir.join(format!("{name}.csv.gz"));
     let path = if plain.exists() { plain } else { gz };
-    read_table(&path.display().to_string(), &read_file(&path)?)
+    read_table(
+        &path.display().to_string(),
+        &read_file(&path)?,
+        echoleg::paper::SAMPLE_RATE,
+    )
 }
 
 fn reproduce(
@@ -789,7 +797,7 @@ fn run(cli: Cli) -> Result<()> {
             rate,
         } => {
             let sensor = read_model(&model)?;
-            let table = read_log_file(&data)?;
+            let table = read_log_file(&data, rate)?;
             let csv = echoleg::deploy::predict(&sensor, &table, rate)?.to_csv();
             match out {
                 Some(path) => {

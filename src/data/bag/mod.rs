@@ -1,0 +1,727 @@
+//! ROS 2 bags in MCAP (rosbag2's default storage since Iron) as a [`Table`], so that a bag
+//! is mapped, checked and trained on exactly as a CSV log is.
+//!
+//! - The container is read by the `mcap` crate's sans-I/O reader, every chunk, message and
+//!   summary CRC checked; compressed chunks (zstd, lz4) are decoded by pure-Rust crates, so
+//!   the page reads the same bags as the CLI.
+//! - Payloads are CDR, decoded by each channel's own `ros2msg` schema ([`cdr`]).
+//! - The message types below become columns ([`COLUMN_NAMES`]); other topics are skipped
+//!   and named in the notes.
+//! - Topics come at their own rates and clocks, so every column is resampled onto one time
+//!   base at the rate asked for: linear interpolation, or zero-order hold for a column
+//!   whose name says `contact`. A message's header stamp is its time where the channel's
+//!   first message has one, its log time otherwise. `t` counts seconds from the bag's
+//!   first message; the rows span the time every column has data.
+//!
+//! Errors name the file, the topic and the message's index in its topic (1-based); the
+//! notes say what was read, at which rate each topic came, the gaps, and what was skipped.
+
+pub mod cdr;
+
+use std::collections::HashMap;
+
+use mcap::McapError;
+use mcap::records::Record;
+use mcap::sans_io::decompressor::{DecompressResult, Decompressor};
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
+
+use crate::data::log::{Table, TableBuilder, check_size};
+use crate::error::{Error, Result};
+use crate::limits::{self, CELLS, LOG_BYTES, MAGNITUDE};
+use cdr::{Decoder, Value};
+
+/// The message types read, and the columns each gives: the import's contract.
+pub const COLUMN_NAMES: &[(&str, &str)] = &[
+    (
+        "sensor_msgs/msg/JointState",
+        "<joint name>_q, <joint name>_dq, <joint name>_tau (position, velocity, effort)",
+    ),
+    (
+        "geometry_msgs/msg/WrenchStamped",
+        "<topic>_fx, _fy, _fz, _tx, _ty, _tz (topic without its leading /, / as _)",
+    ),
+    ("geometry_msgs/msg/Vector3Stamped", "<topic>_x, _y, _z"),
+    ("std_msgs/msg/Float64MultiArray", "<topic>_0, <topic>_1, …"),
+    (
+        "unitree_go/msg/LowState",
+        "FR/FL/RR/RL_foot_force (raw counts), FR_hip_q … RL_calf_tau from motor_state[0..12]",
+    ),
+];
+
+/// Unitree's leg order in `foot_force` and in `motor_state` (three motors a leg).
+const UNITREE_LEGS: [&str; 4] = ["FR", "FL", "RR", "RL"];
+const UNITREE_JOINTS: [&str; 3] = ["hip", "thigh", "calf"];
+
+/// Whether `bytes` start as an MCAP file does.
+pub fn is_mcap(bytes: &[u8]) -> bool {
+    bytes.starts_with(mcap::MAGIC)
+}
+
+/// The message types echoleg reads from a bag, as a list for messages.
+fn readable() -> String {
+    let names: Vec<&str> = COLUMN_NAMES.iter().map(|(t, _)| *t).collect();
+    names.join(", ")
+}
+
+/// One column's samples as they came, before resampling.
+#[derive(Debug)]
+struct Series {
+    name: String,
+    channel: u16,
+    times: Vec<f64>,
+    values: Vec<f64>,
+}
+
+/// What a channel is and how far its messages have been read.
+#[derive(Debug)]
+struct Topic {
+    topic: String,
+    schema: String,
+    /// `None`: a type echoleg does not read (said in the notes).
+    decoder: Option<Decoder>,
+    kind: Kind,
+    messages: usize,
+    /// Header stamps (decided at the first message) or log time.
+    stamped: Option<bool>,
+    first: f64,
+    last: f64,
+    /// The longest interval between two messages, and where it starts.
+    gap: (f64, f64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    JointState,
+    Wrench,
+    Vector3,
+    MultiArray,
+    UnitreeLowState,
+    Skipped,
+}
+
+fn kind_of(schema: &str) -> Kind {
+    let name = schema.replace("/msg/", "/");
+    match name.as_str() {
+        "sensor_msgs/JointState" => Kind::JointState,
+        "geometry_msgs/WrenchStamped" => Kind::Wrench,
+        "geometry_msgs/Vector3Stamped" => Kind::Vector3,
+        "std_msgs/Float64MultiArray" => Kind::MultiArray,
+        "unitree_go/LowState" => Kind::UnitreeLowState,
+        _ => Kind::Skipped,
+    }
+}
+
+/// `/a/b` → `a_b`.
+fn topic_prefix(topic: &str) -> String {
+    topic.trim_start_matches('/').replace('/', "_")
+}
+
+/// Decoded bag: the columns' samples and what was read.
+#[derive(Debug, Default)]
+struct Bag {
+    series: Vec<Series>,
+    by_name: HashMap<String, usize>,
+    topics: HashMap<u16, Topic>,
+    /// Channel ids in the order their first message came.
+    order: Vec<u16>,
+    schemas: HashMap<u16, (String, String, Vec<u8>)>,
+    channels: HashMap<u16, mcap::records::Channel>,
+    /// The last message read, for container errors: (topic, index).
+    last: Option<(String, usize)>,
+    messages: usize,
+    /// The first message's time (ns): times are kept as seconds after it, since f64
+    /// seconds since 1970 resolve only about 0.2 µs.
+    origin: Option<i64>,
+}
+
+/// A bag's table, resampled at `rate` Hz. `name` is used in every error message.
+pub fn read(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
+    check_size(name, bytes.len() as u64)?;
+    if !(rate.is_finite() && rate > 0.0 && rate <= limits::SAMPLE_RATE_MAX) {
+        return Err(Error::InvalidParam {
+            name: "rate",
+            value: crate::error::number(rate),
+            reason: format!(
+                "the rate a bag is resampled to must be above 0 and at most {} Hz",
+                limits::SAMPLE_RATE_MAX
+            ),
+        });
+    }
+    let file = |message: String| Error::File {
+        file: name.to_string(),
+        message,
+    };
+    let mut bag = Bag::default();
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_prevalidate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_validate_summary_section_crc(true)
+            .with_record_length_limit(LOG_BYTES),
+    );
+    for d in [WholeChunk::zstd(), WholeChunk::lz4()] {
+        reader
+            .add_decompressor(d)
+            .map_err(|e| file(e.to_string()))?;
+    }
+    let mut fed = 0;
+    while let Some(event) = reader.next_event() {
+        match event.map_err(|e| file(bag.container_error(&e)))? {
+            LinearReadEvent::ReadRequest(n) => {
+                let n = n.min(bytes.len() - fed);
+                reader.insert(n).copy_from_slice(&bytes[fed..fed + n]);
+                reader.notify_read(n);
+                fed += n;
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                let record =
+                    mcap::parse_record(opcode, data).map_err(|e| file(bag.container_error(&e)))?;
+                bag.record(record).map_err(file)?;
+            }
+        }
+    }
+    bag.table(name, rate)
+}
+
+impl Bag {
+    fn container_error(&self, e: &McapError) -> String {
+        let what = match e {
+            McapError::BadChunkCrc { .. } | McapError::BadDataCrc { .. } => {
+                format!("is damaged: a checksum does not match ({e})")
+            }
+            McapError::UnexpectedEof | McapError::UnexpectedEoc => {
+                "ends in the middle of a record (truncated?)".to_string()
+            }
+            McapError::BadMagic => "does not start as an MCAP file does".to_string(),
+            McapError::UnsupportedCompression(c) => {
+                format!("has chunks compressed with '{c}'; echoleg reads zstd, lz4 and none")
+            }
+            e => format!("cannot be read as MCAP: {e}"),
+        };
+        match &self.last {
+            Some((topic, k)) => format!(
+                "{what}, after message {k} of topic {topic} ({} messages read)",
+                self.messages
+            ),
+            None => format!("{what}, before its first message"),
+        }
+    }
+
+    fn record(&mut self, record: Record<'_>) -> std::result::Result<(), String> {
+        match record {
+            Record::Schema { header, data } => {
+                self.schemas
+                    .insert(header.id, (header.name, header.encoding, data.into_owned()));
+            }
+            Record::Channel(channel) => {
+                self.channels.insert(channel.id, channel);
+            }
+            Record::Message { header, data } => {
+                self.message(header.channel_id, header.log_time, &data)?;
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// The topic of a channel's first message: its schema compiled, or marked skipped.
+    fn topic(&self, id: u16) -> std::result::Result<Topic, String> {
+        let channel = self.channels.get(&id).ok_or_else(|| {
+            format!(
+                "has a message on channel {id}, which the bag never declares (message {} of the bag)",
+                self.messages + 1
+            )
+        })?;
+        let mut topic = Topic {
+            topic: channel.topic.clone(),
+            schema: String::new(),
+            decoder: None,
+            kind: Kind::Skipped,
+            messages: 0,
+            stamped: None,
+            first: f64::INFINITY,
+            last: f64::NEG_INFINITY,
+            gap: (0.0, 0.0),
+        };
+        if channel.schema_id == 0 {
+            topic.schema = "no schema".into();
+            return Ok(topic);
+        }
+        let (schema, encoding, data) = self.schemas.get(&channel.schema_id).ok_or_else(|| {
+            format!(
+                "topic {}: its schema (id {}) is not in the bag",
+                channel.topic, channel.schema_id
+            )
+        })?;
+        topic.schema = schema.clone();
+        topic.kind = kind_of(schema);
+        if topic.kind == Kind::Skipped {
+            return Ok(topic);
+        }
+        if encoding != "ros2msg" || channel.message_encoding != "cdr" {
+            return Err(format!(
+                "topic {} ({schema}) is encoded as {} with a '{encoding}' schema; echoleg reads ROS 2 bags (cdr messages, ros2msg schemas)",
+                channel.topic, channel.message_encoding
+            ));
+        }
+        let text = std::str::from_utf8(data).map_err(|_| {
+            format!(
+                "topic {}: its schema {schema} is not UTF-8 text",
+                channel.topic
+            )
+        })?;
+        let decoder = Decoder::new(schema, text).map_err(|e| {
+            format!(
+                "topic {}: its schema {schema} cannot be parsed: {e}",
+                channel.topic
+            )
+        })?;
+        topic.decoder = Some(decoder);
+        Ok(topic)
+    }
+
+    fn message(&mut self, id: u16, log_time: u64, data: &[u8]) -> std::result::Result<(), String> {
+        if !self.topics.contains_key(&id) {
+            let topic = self.topic(id)?;
+            self.topics.insert(id, topic);
+            self.order.push(id);
+        }
+        self.messages += 1;
+        let Some(topic) = self.topics.get_mut(&id) else {
+            return Ok(());
+        };
+        topic.messages += 1;
+        let k = topic.messages;
+        self.last = Some((topic.topic.clone(), k));
+        let Some(decoder) = &topic.decoder else {
+            return Ok(());
+        };
+        let at = |e: String| {
+            format!(
+                "message {k} of topic {} ({}) {e}",
+                topic.topic, topic.schema
+            )
+        };
+        let value = decoder.decode(data).map_err(at)?;
+        let stamp = match (
+            value.num("header.stamp.sec"),
+            value.num("header.stamp.nanosec"),
+        ) {
+            (Some(s), Some(ns)) if s != 0.0 || ns != 0.0 => {
+                Some(s as i64 * 1_000_000_000 + ns as i64)
+            }
+            _ => None,
+        };
+        let stamped = *topic.stamped.get_or_insert(stamp.is_some());
+        let t = match (stamped, stamp) {
+            (true, Some(t)) => t,
+            (true, None) => {
+                return Err(at(
+                    "has no header stamp, though the topic's first message had one".into(),
+                ));
+            }
+            (false, _) => i64::try_from(log_time).unwrap_or(i64::MAX),
+        };
+        let origin = *self.origin.get_or_insert(t);
+        let t = t.saturating_sub(origin) as f64 * 1e-9;
+        if t > topic.last && topic.last.is_finite() && t - topic.last > topic.gap.0 {
+            topic.gap = (t - topic.last, topic.last);
+        }
+        topic.first = topic.first.min(t);
+        topic.last = topic.last.max(t);
+        let prefix = topic_prefix(&topic.topic);
+        let columns = columns(topic.kind, &prefix, &value).map_err(at)?;
+        if let Some((column, v)) = columns
+            .iter()
+            .find(|(_, v)| !(v.is_finite() && v.abs() <= MAGNITUDE))
+        {
+            return Err(at(format!(
+                "has {column} = {}, not a finite number within ±{MAGNITUDE:e}",
+                crate::error::number(*v)
+            )));
+        }
+        for (column, v) in columns {
+            self.push(id, &prefix, column, t, v);
+        }
+        Ok(())
+    }
+
+    fn push(&mut self, channel: u16, prefix: &str, column: String, t: f64, v: f64) {
+        let i = match self.by_name.get(&column) {
+            Some(&i) if self.series[i].channel == channel => i,
+            // The same name from another topic (two JointState topics): the topic says which.
+            Some(_) => {
+                let named = format!("{prefix}_{column}");
+                match self.by_name.get(&named) {
+                    Some(&i) => i,
+                    None => self.add(channel, named),
+                }
+            }
+            None => self.add(channel, column),
+        };
+        self.series[i].times.push(t);
+        self.series[i].values.push(v);
+    }
+
+    fn add(&mut self, channel: u16, name: String) -> usize {
+        self.by_name.insert(name.clone(), self.series.len());
+        self.series.push(Series {
+            name,
+            channel,
+            times: Vec::new(),
+            values: Vec::new(),
+        });
+        self.series.len() - 1
+    }
+
+    fn notes(&self, rate: f64) -> (Vec<String>, Vec<String>) {
+        let mut read = Vec::new();
+        let mut skipped = Vec::new();
+        for id in &self.order {
+            let t = &self.topics[id];
+            if t.decoder.is_none() {
+                skipped.push(format!("{} ({})", t.topic, t.schema));
+                continue;
+            }
+            let span = t.last - t.first;
+            let hz = if span > 0.0 {
+                format!("{:.1} Hz", (t.messages - 1) as f64 / span)
+            } else {
+                "one instant".to_string()
+            };
+            let clock = if t.stamped == Some(true) {
+                "header stamps"
+            } else {
+                "log time"
+            };
+            let mut s = format!(
+                "{} ({}): {} messages at {hz}, {clock}",
+                t.topic, t.schema, t.messages
+            );
+            let typical = if t.messages > 1 {
+                span / (t.messages - 1) as f64
+            } else {
+                0.0
+            };
+            if t.gap.0 > (3.0 * typical).max(1.0 / rate) {
+                s.push_str(&format!(
+                    "; longest gap {:.3} s at {:.3} s, interpolated across",
+                    t.gap.0,
+                    t.gap.1 - self.start()
+                ));
+            }
+            read.push(s);
+        }
+        (read, skipped)
+    }
+
+    /// The bag's first message time among the columns read.
+    fn start(&self) -> f64 {
+        self.series
+            .iter()
+            .filter_map(|s| s.times.iter().copied().reduce(f64::min))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn table(mut self, name: &str, rate: f64) -> Result<Table> {
+        let file = |message: String| Error::File {
+            file: name.to_string(),
+            message,
+        };
+        let (read, skipped) = self.notes(rate);
+        if self.series.is_empty() {
+            let found = if skipped.is_empty() {
+                "no messages".to_string()
+            } else {
+                format!("only {}", skipped.join(", "))
+            };
+            return Err(file(format!(
+                "is a bag with {found}; echoleg reads the topics of {}",
+                readable()
+            )));
+        }
+        for s in &mut self.series {
+            sort_by_time(s);
+        }
+        let t0 = self.start();
+        let from = self
+            .series
+            .iter()
+            .map(|s| s.times[0])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let to = self
+            .series
+            .iter()
+            .map(|s| s.times[s.times.len() - 1])
+            .fold(f64::INFINITY, f64::min);
+        if to < from {
+            let late = self
+                .series
+                .iter()
+                .max_by(|a, b| a.times[0].total_cmp(&b.times[0]));
+            let early = self
+                .series
+                .iter()
+                .min_by(|a, b| a.times[a.times.len() - 1].total_cmp(&b.times[b.times.len() - 1]));
+            return Err(file(match (early, late) {
+                (Some(e), Some(l)) => format!(
+                    "has no time when every column has data: {} ends at {:.3} s, before {} starts at {:.3} s",
+                    e.name,
+                    e.times[e.times.len() - 1] - t0,
+                    l.name,
+                    l.times[0] - t0
+                ),
+                _ => "has no time when every column has data".into(),
+            }));
+        }
+        let width = self.series.len() + 1;
+        let rows = ((to - from) * rate + 1e-9).floor() + 1.0;
+        let max_rows = (CELLS / width) as f64;
+        if rows > max_rows {
+            return Err(file(format!(
+                "spans {:.1} s: at {rate} Hz that is {rows:.0} rows of {width} columns, more than the {CELLS} cells a log may have (resample at a lower rate, or cut the bag)",
+                to - from
+            )));
+        }
+        let rows = rows as usize;
+        let mut header = vec!["t".to_string()];
+        header.extend(self.series.iter().map(|s| s.name.clone()));
+        if self.by_name.contains_key("t") {
+            return Err(file(
+                "has a column named 't', the name of the resampled time".into(),
+            ));
+        }
+        let mut builder = TableBuilder::new(name, header, rows)?;
+        let mut cursors = vec![0usize; self.series.len()];
+        let mut row = vec![0.0; width];
+        for k in 0..rows {
+            let t = from + k as f64 / rate;
+            row[0] = t - t0;
+            for ((s, j), cell) in self.series.iter().zip(&mut cursors).zip(&mut row[1..]) {
+                *cell = sample(s, j, t);
+            }
+            builder.push_values(None, &row)?;
+        }
+        // Verb phrases, as the CSV reader's notes are ("skipped 2 comment lines").
+        let mut notes = vec![format!(
+            "resampled {} columns of a ROS 2 bag's {} to {rate} Hz ({}): {rows} rows from {:.3} s to {:.3} s after its first message",
+            self.series.len(),
+            if read.len() == 1 {
+                "topic".to_string()
+            } else {
+                format!("{} topics", read.len())
+            },
+            if self.series.iter().any(|s| holds(&s.name)) {
+                "linear; zero-order hold for contact columns"
+            } else {
+                "linear interpolation"
+            },
+            from - t0,
+            from - t0 + (rows - 1) as f64 / rate
+        )];
+        notes.extend(read.into_iter().map(|r| format!("took {r}")));
+        if !skipped.is_empty() {
+            notes.push(format!(
+                "left out {}: echoleg reads {}",
+                skipped.join(", "),
+                readable()
+            ));
+        }
+        Ok(builder.finish()?.with_notes(notes))
+    }
+}
+
+/// A contact flag is held, not interpolated: 0.5 contact is no state a foot is in.
+fn holds(column: &str) -> bool {
+    column.to_ascii_lowercase().contains("contact")
+}
+
+fn sort_by_time(s: &mut Series) {
+    if s.times.is_sorted() {
+        return;
+    }
+    let mut order: Vec<usize> = (0..s.times.len()).collect();
+    order.sort_by(|&a, &b| s.times[a].total_cmp(&s.times[b]));
+    s.times = order.iter().map(|&i| s.times[i]).collect();
+    s.values = order.iter().map(|&i| s.values[i]).collect();
+}
+
+/// The series' value at time `t`, for `t` non-decreasing over calls (`j` is the cursor).
+fn sample(s: &Series, j: &mut usize, t: f64) -> f64 {
+    let n = s.times.len();
+    while *j + 1 < n && s.times[*j + 1] <= t {
+        *j += 1;
+    }
+    let (t0, v0) = (s.times[*j], s.values[*j]);
+    if *j + 1 >= n || holds(&s.name) {
+        return v0;
+    }
+    let (t1, v1) = (s.times[*j + 1], s.values[*j + 1]);
+    if t1 <= t0 {
+        return v1;
+    }
+    v0 + (v1 - v0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+}
+
+/// The columns one decoded message gives, by its kind.
+fn columns(kind: Kind, prefix: &str, v: &Value) -> std::result::Result<Vec<(String, f64)>, String> {
+    let num = |path: &str| {
+        v.num(path)
+            .ok_or_else(|| format!("has no number at {path}: its schema is not the standard one"))
+    };
+    let nums = |path: &str| match v.path(path) {
+        Some(Value::Nums(x)) => Ok(x.as_slice()),
+        _ => Err(format!(
+            "has no number array at {path}: its schema is not the standard one"
+        )),
+    };
+    let mut out = Vec::new();
+    match kind {
+        Kind::JointState => {
+            let Some(Value::Texts(names)) = v.get("name") else {
+                return Err("has no name[] of strings: its schema is not the standard one".into());
+            };
+            for (field, suffix) in [("position", "q"), ("velocity", "dq"), ("effort", "tau")] {
+                let x = nums(field)?;
+                if x.is_empty() {
+                    continue;
+                }
+                if x.len() != names.len() {
+                    return Err(format!(
+                        "has {} names but {} values in {field}[]",
+                        names.len(),
+                        x.len()
+                    ));
+                }
+                for (n, &x) in names.iter().zip(x) {
+                    out.push((format!("{n}_{suffix}"), x));
+                }
+            }
+        }
+        Kind::Wrench => {
+            for (part, axis, suffix) in [
+                ("force", "x", "fx"),
+                ("force", "y", "fy"),
+                ("force", "z", "fz"),
+                ("torque", "x", "tx"),
+                ("torque", "y", "ty"),
+                ("torque", "z", "tz"),
+            ] {
+                out.push((
+                    format!("{prefix}_{suffix}"),
+                    num(&format!("wrench.{part}.{axis}"))?,
+                ));
+            }
+        }
+        Kind::Vector3 => {
+            for axis in ["x", "y", "z"] {
+                out.push((format!("{prefix}_{axis}"), num(&format!("vector.{axis}"))?));
+            }
+        }
+        Kind::MultiArray => {
+            for (i, &x) in nums("data")?.iter().enumerate() {
+                out.push((format!("{prefix}_{i}"), x));
+            }
+        }
+        Kind::UnitreeLowState => {
+            let force = nums("foot_force")?;
+            if force.len() != 4 {
+                return Err(format!("has {} foot_force values, not 4", force.len()));
+            }
+            for (leg, &f) in UNITREE_LEGS.iter().zip(force) {
+                out.push((format!("{leg}_foot_force"), f));
+            }
+            if let Some(Value::List(motors)) = v.get("motor_state") {
+                let names = UNITREE_LEGS
+                    .iter()
+                    .flat_map(|l| UNITREE_JOINTS.iter().map(move |j| format!("{l}_{j}")));
+                for (m, joint) in motors.iter().zip(names) {
+                    for (field, suffix) in [("q", "q"), ("dq", "dq"), ("tau_est", "tau")] {
+                        if let Some(x) = m.num(field) {
+                            out.push((format!("{joint}_{suffix}"), x));
+                        }
+                    }
+                }
+            }
+        }
+        Kind::Skipped => {}
+    }
+    Ok(out)
+}
+
+/// A chunk decompressor that asks for the whole compressed chunk (the reader buffers at
+/// most the chunk's size), decodes it at once with a pure-Rust decoder, and hands the
+/// output out as the reader asks: the streaming decoders of ruzstd and lz4_flex pull from
+/// a reader, which the sans-I/O reader's push interface does not offer.
+struct WholeChunk {
+    name: &'static str,
+    decode: fn(&[u8], &mut Vec<u8>) -> std::io::Result<()>,
+    output: Vec<u8>,
+    at: usize,
+    decoded: bool,
+}
+
+impl WholeChunk {
+    fn zstd() -> WholeChunk {
+        WholeChunk::new("zstd", |mut src, out| {
+            use std::io::Read;
+            while !src.is_empty() {
+                let decoder = ruzstd::decoding::StreamingDecoder::new(&mut src)
+                    .map_err(std::io::Error::other)?;
+                decoder.take(LOG_BYTES as u64).read_to_end(out)?;
+            }
+            Ok(())
+        })
+    }
+
+    fn lz4() -> WholeChunk {
+        WholeChunk::new("lz4", |src, out| {
+            use std::io::Read;
+            lz4_flex::frame::FrameDecoder::new(src)
+                .take(LOG_BYTES as u64)
+                .read_to_end(out)
+                .map(|_| ())
+        })
+    }
+
+    fn new(name: &'static str, decode: fn(&[u8], &mut Vec<u8>) -> std::io::Result<()>) -> Self {
+        WholeChunk {
+            name,
+            decode,
+            output: Vec::new(),
+            at: 0,
+            decoded: false,
+        }
+    }
+}
+
+impl Decompressor for WholeChunk {
+    fn next_read_size(&self) -> usize {
+        if self.decoded { 0 } else { usize::MAX }
+    }
+
+    fn decompress(&mut self, src: &[u8], dst: &mut [u8]) -> mcap::McapResult<DecompressResult> {
+        let mut consumed = 0;
+        if !self.decoded {
+            (self.decode)(src, &mut self.output)
+                .map_err(|e| McapError::DecompressionError(format!("{} chunk: {e}", self.name)))?;
+            self.decoded = true;
+            consumed = src.len();
+        }
+        let n = dst.len().min(self.output.len() - self.at);
+        dst[..n].copy_from_slice(&self.output[self.at..self.at + n]);
+        self.at += n;
+        Ok(DecompressResult { consumed, wrote: n })
+    }
+
+    fn reset(&mut self) -> mcap::McapResult<()> {
+        self.output.clear();
+        self.at = 0;
+        self.decoded = false;
+        Ok(())
+    }
+
+    fn name(&self) -> &'static str {
+        self.name
+    }
+}

@@ -1,0 +1,675 @@
+//! ROS 2 bags in MCAP: written with the `mcap` crate's own writer (chunked and not,
+//! zstd / lz4 / no compression) and CDR payloads, read back as a table, trained on by the
+//! CLI as the CSV they came from is, and refused by topic and message when damaged.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+use std::path::Path;
+use std::process::Command;
+
+use echoleg::data::log::{Table, read_table};
+use echoleg::experiments::session::Session;
+use mcap::records::MessageHeader;
+use mcap::{WriteOptions, Writer};
+use proptest::prelude::*;
+use re_cdr::{CdrWriter, LittleEndian};
+
+const SEP: &str =
+    "\n================================================================================\n";
+
+fn header_deps(with_time: bool) -> String {
+    let mut s =
+        format!("{SEP}MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id");
+    if with_time {
+        s += &format!("{SEP}MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec");
+    }
+    s
+}
+
+fn joint_state_schema() -> String {
+    "std_msgs/Header header\nstring[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort"
+        .to_string()
+        + &header_deps(true)
+}
+
+fn wrench_schema() -> String {
+    "std_msgs/Header header\ngeometry_msgs/Wrench wrench".to_string()
+        + &header_deps(false)
+        + &format!("{SEP}MSG: geometry_msgs/Wrench\nVector3  force\nVector3  torque")
+        + &format!("{SEP}MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z")
+}
+
+/// One topic of a bag to write: its messages as (log time ns, CDR payload).
+struct Topic {
+    topic: String,
+    schema: (&'static str, String),
+    messages: Vec<(u64, Vec<u8>)>,
+}
+
+fn cdr(write: impl FnOnce(&mut CdrWriter<'_, LittleEndian>)) -> Vec<u8> {
+    let mut body = Vec::new();
+    write(&mut CdrWriter::new(&mut body));
+    let mut p = vec![0, 1, 0, 0];
+    p.extend(body);
+    p
+}
+
+fn stamp(w: &mut CdrWriter<'_, LittleEndian>, ns: u64) {
+    w.write_i32((ns / 1_000_000_000) as i32);
+    w.write_u32((ns % 1_000_000_000) as u32);
+    w.write_string("base_link");
+}
+
+fn joint_state(ns: u64, names: &[String], q: &[f64], tau: &[f64]) -> Vec<u8> {
+    cdr(|w| {
+        stamp(w, ns);
+        w.write_sequence_length(names.len());
+        for n in names {
+            w.write_string(n);
+        }
+        for x in [q, &[], tau] {
+            w.write_sequence_length(x.len());
+            for &v in x {
+                w.write_f64(v);
+            }
+        }
+    })
+}
+
+fn wrench(ns: u64, f: [f64; 3]) -> Vec<u8> {
+    cdr(|w| {
+        stamp(w, ns);
+        for v in f.into_iter().chain([0.0, 0.0, 0.0]) {
+            w.write_f64(v);
+        }
+    })
+}
+
+/// Writes `topics` as one bag, messages in log-time order across topics.
+fn write_bag(options: WriteOptions, topics: &[Topic]) -> Vec<u8> {
+    let mut w: Writer<Cursor<Vec<u8>>> = options.create(Cursor::new(Vec::new())).unwrap();
+    let mut all = Vec::new();
+    for t in topics {
+        let schema = w
+            .add_schema(t.schema.0, "ros2msg", t.schema.1.as_bytes())
+            .unwrap();
+        let channel = w
+            .add_channel(schema, &t.topic, "cdr", &BTreeMap::new())
+            .unwrap();
+        all.extend(t.messages.iter().map(|(ns, p)| (*ns, channel, p)));
+    }
+    all.sort_by_key(|(ns, c, _)| (*ns, *c));
+    for (i, (ns, channel, p)) in all.into_iter().enumerate() {
+        let header = MessageHeader {
+            channel_id: channel,
+            sequence: i as u32,
+            log_time: ns,
+            publish_time: ns,
+        };
+        w.write_to_known_channel(&header, p).unwrap();
+    }
+    w.finish().unwrap();
+    w.into_inner().into_inner()
+}
+
+const LEGS: [&str; 4] = ["FL", "FR", "HL", "HR"];
+const JOINTS: [&str; 3] = ["hip1", "hip2", "knee"];
+/// The shipped logs' first sample, as a robot's clock would stamp it.
+const T0_NS: u64 = 1_734_000_000_000_000_000;
+
+/// The shipped log as a robot would record it: one JointState topic of 12 joints at 200 Hz
+/// and four WrenchStamped topics at 40 Hz, foreign names, each upsampled linearly from
+/// the 20 Hz log, so that resampling at 20 Hz gives the log back.
+fn robot_bag(csv: &Table, options: WriteOptions) -> Vec<u8> {
+    let col = |name: &str| {
+        let i = csv.column(name, "test").unwrap();
+        csv.matrix(&[i]).unwrap()
+    };
+    let names: Vec<String> = LEGS
+        .iter()
+        .flat_map(|l| {
+            JOINTS
+                .iter()
+                .map(move |j| format!("{}_{j}_joint", l.to_lowercase()))
+        })
+        .collect();
+    let tau: Vec<Vec<f64>> = LEGS
+        .iter()
+        .flat_map(|l| JOINTS.iter().map(move |j| format!("{l}_{j}_tau")))
+        .map(|n| col(&n))
+        .collect();
+    let q: Vec<Vec<f64>> = LEGS
+        .iter()
+        .flat_map(|l| JOINTS.iter().map(move |j| format!("{l}_{j}_q")))
+        .map(|n| col(&n))
+        .collect();
+    let grf: Vec<Vec<f64>> = LEGS.iter().map(|l| col(&format!("{l}_grf"))).collect();
+    let rows = csv.rows();
+    // The log's value at fractional sample s, linear between samples.
+    let at = |x: &[f64], s: f64| {
+        let i = (s.floor() as usize).min(rows - 2);
+        x[i] + (x[i + 1] - x[i]) * (s - i as f64)
+    };
+    let mut topics = vec![Topic {
+        topic: "/lowlevel/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", joint_state_schema()),
+        messages: (0..=(rows - 1) * 10)
+            .map(|k| {
+                let ns = T0_NS + k as u64 * 5_000_000;
+                let s = k as f64 / 10.0;
+                let q: Vec<f64> = q.iter().map(|x| at(x, s)).collect();
+                let tau: Vec<f64> = tau.iter().map(|x| at(x, s)).collect();
+                // Logged a little after it was stamped, as a bus delivers it.
+                (
+                    ns + 700_000 + (k as u64 % 3) * 100_000,
+                    joint_state(ns, &names, &q, &tau),
+                )
+            })
+            .collect(),
+    }];
+    for (l, g) in LEGS.iter().zip(&grf) {
+        topics.push(Topic {
+            topic: format!("/feet/{}/wrench", l.to_lowercase()),
+            schema: ("geometry_msgs/msg/WrenchStamped", wrench_schema()),
+            messages: (0..=(rows - 1) * 2)
+                .map(|k| {
+                    let ns = T0_NS + k as u64 * 25_000_000;
+                    let fz = at(g, k as f64 / 2.0);
+                    (ns + 1_000_000, wrench(ns, [0.1 * fz, -0.05 * fz, fz]))
+                })
+                .collect(),
+        });
+    }
+    write_bag(options, &topics)
+}
+
+fn uphill() -> Table {
+    Table::parse("uphill.csv", &common::shipped("uphill")).unwrap()
+}
+
+fn values(t: &Table, name: &str) -> Vec<f64> {
+    t.matrix(&[t.column(name, "test").unwrap()]).unwrap()
+}
+
+fn options() -> [(&'static str, WriteOptions); 4] {
+    [
+        (
+            "chunked, zstd",
+            WriteOptions::new().compression(Some(mcap::Compression::Zstd)),
+        ),
+        (
+            "chunked, lz4",
+            WriteOptions::new().compression(Some(mcap::Compression::Lz4)),
+        ),
+        (
+            "chunked, uncompressed",
+            WriteOptions::new().compression(None),
+        ),
+        (
+            "unchunked",
+            WriteOptions::new().compression(None).use_chunks(false),
+        ),
+    ]
+}
+
+#[test]
+fn a_robots_bag_reads_back_as_the_log_it_was_recorded_from() {
+    let csv = uphill();
+    for (what, options) in options() {
+        let bytes = robot_bag(&csv, options);
+        let bag = read_table("walk.mcap", &bytes, 20.0).unwrap();
+        assert_eq!(bag.rows(), csv.rows(), "{what}");
+        let t = values(&bag, "t");
+        assert!(
+            (t[1] - t[0] - 0.05).abs() < 1e-9 && t[0].abs() < 1e-9,
+            "{what}: {:?}",
+            &t[..2]
+        );
+        for l in LEGS {
+            for j in JOINTS {
+                let name = format!("{}_{j}_joint", l.to_lowercase());
+                for (suffix, log) in [("tau", "tau"), ("q", "q")] {
+                    let got = values(&bag, &format!("{name}_{suffix}"));
+                    let want = values(&csv, &format!("{l}_{j}_{log}"));
+                    let worst = got
+                        .iter()
+                        .zip(&want)
+                        .map(|(a, b)| (a - b).abs())
+                        .fold(0.0, f64::max);
+                    assert!(worst < 1e-6, "{what}: {name}_{suffix} differs by {worst}");
+                }
+            }
+            let got = values(&bag, &format!("feet_{}_wrench_fz", l.to_lowercase()));
+            let want = values(&csv, &format!("{l}_grf"));
+            let worst = got
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-6, "{what}: {l} fz differs by {worst}");
+        }
+        let notes = bag.notes().join("\n");
+        for said in [
+            "resampled 48 columns of a ROS 2 bag's 5 topics to 20 Hz (linear interpolation): 5000 rows from 0.000 s to 249.950 s",
+            "/lowlevel/joint_states (sensor_msgs/msg/JointState): 49991 messages at 200.0 Hz, header stamps",
+            "/feet/hr/wrench (geometry_msgs/msg/WrenchStamped): 9999 messages at 40.0 Hz, header stamps",
+        ] {
+            assert!(notes.contains(said), "{what}: {notes}");
+        }
+    }
+}
+
+#[test]
+fn a_bag_is_resampled_at_the_rate_asked_for_with_contact_flags_held() {
+    let contact = Topic {
+        topic: "/foot_contact".into(),
+        schema: ("std_msgs/msg/Float64MultiArray", multi_array_schema()),
+        // 0 then 1 at 10 Hz: held, never 0.5.
+        messages: (0..20u64)
+            .map(|k| (T0_NS + k * 100_000_000, multi_array(&[(k % 2) as f64])))
+            .collect(),
+    };
+    let ramp = Topic {
+        topic: "/ramp".into(),
+        schema: ("std_msgs/msg/Float64MultiArray", multi_array_schema()),
+        messages: (0..20u64)
+            .map(|k| (T0_NS + k * 100_000_000, multi_array(&[k as f64])))
+            .collect(),
+    };
+    let bag = read_table(
+        "c.mcap",
+        &write_bag(WriteOptions::new(), &[contact, ramp]),
+        40.0,
+    )
+    .unwrap();
+    assert_eq!(bag.rows(), 77);
+    let held = values(&bag, "foot_contact_0");
+    assert!(held.iter().all(|&v| v == 0.0 || v == 1.0), "{held:?}");
+    assert_eq!(&held[..6], &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0]);
+    let ramp = values(&bag, "ramp_0");
+    assert!(
+        (ramp[1] - 0.25).abs() < 1e-9 && (ramp[76] - 19.0).abs() < 1e-9,
+        "{ramp:?}"
+    );
+    // Log time, as these messages have no header.
+    assert!(
+        bag.notes().join(" ").contains("log time"),
+        "{:?}",
+        bag.notes()
+    );
+}
+
+fn multi_array_schema() -> String {
+    format!(
+        "MultiArrayLayout layout\nfloat64[] data{SEP}MSG: std_msgs/MultiArrayLayout\nMultiArrayDimension[] dim\nuint32 data_offset{SEP}MSG: std_msgs/MultiArrayDimension\nstring label\nuint32 size\nuint32 stride"
+    )
+}
+
+fn multi_array(data: &[f64]) -> Vec<u8> {
+    cdr(|w| {
+        w.write_sequence_length(0);
+        w.write_u32(0);
+        w.write_sequence_length(data.len());
+        for &v in data {
+            w.write_f64(v);
+        }
+    })
+}
+
+#[test]
+fn unitree_foot_force_and_motor_torques_get_leg_names() {
+    // Abridged LowState: the fields echoleg reads, with others around them.
+    let schema = format!(
+        "uint8[2] head\nuint32 tick\nMotorState[20] motor_state\nint16[4] foot_force\nint16[4] foot_force_est{SEP}MSG: unitree_go/MotorState\nuint8 mode\nfloat32 q\nfloat32 dq\nfloat32 ddq\nfloat32 tau_est\nint8 temperature"
+    );
+    let low_state = |k: u64| {
+        cdr(|w| {
+            w.write_u8(0xFE);
+            w.write_u8(0xEF);
+            w.write_u32(k as u32);
+            for m in 0..20 {
+                w.write_u8(1);
+                w.write_f32(m as f32);
+                w.write_f32(0.0);
+                w.write_f32(0.0);
+                w.write_f32(0.5 * m as f32);
+                w.write_i8(30);
+            }
+            for f in [10, 20, 30, 40] {
+                w.write_i16(f + k as i16);
+            }
+            for _ in 0..4 {
+                w.write_i16(0);
+            }
+        })
+    };
+    let topic = Topic {
+        topic: "/lowstate".into(),
+        schema: ("unitree_go/msg/LowState", schema),
+        messages: (0..50u64)
+            .map(|k| (T0_NS + k * 2_000_000, low_state(k)))
+            .collect(),
+    };
+    let bag = read_table("go2.mcap", &write_bag(WriteOptions::new(), &[topic]), 500.0).unwrap();
+    assert_eq!(values(&bag, "RL_foot_force")[0], 40.0);
+    assert_eq!(values(&bag, "FR_foot_force")[3], 13.0);
+    assert_eq!(values(&bag, "FL_calf_tau")[0], 2.5);
+    assert_eq!(values(&bag, "RL_hip_q")[0], 9.0);
+    // The suggested mapping takes the torques as inputs and the foot forces as targets.
+    let m = echoleg::data::log::suggest_mapping(bag.header());
+    assert_eq!(m.inputs.len(), 12, "{m:?}");
+    assert_eq!(
+        m.targets,
+        [
+            "FR_foot_force",
+            "FL_foot_force",
+            "RR_foot_force",
+            "RL_foot_force"
+        ]
+    );
+}
+
+fn small_bag(options: WriteOptions) -> Vec<u8> {
+    let csv = Table::parse("u.csv", common::log(200, 0.0).as_bytes()).unwrap();
+    let names = vec!["FL_knee".to_string(), "FR_knee".to_string()];
+    let a = values(&csv, "FL_knee_tau");
+    let b = values(&csv, "FR_knee_tau");
+    let topic = Topic {
+        topic: "/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", joint_state_schema()),
+        messages: (0..200)
+            .map(|k| {
+                let ns = T0_NS + k as u64 * 50_000_000;
+                (ns, joint_state(ns, &names, &[0.0, 0.0], &[a[k], b[k]]))
+            })
+            .collect(),
+    };
+    write_bag(options, &[topic])
+}
+
+fn error(bytes: &[u8]) -> String {
+    read_table("bad.mcap", bytes, 20.0).unwrap_err().to_string()
+}
+
+#[test]
+fn a_damaged_bag_is_refused_by_topic_and_message_and_the_session_keeps_its_files() {
+    let mut s = Session::new();
+    s.load("walk.csv", common::log(300, 0.0).as_bytes())
+        .unwrap();
+    let before = s.file_count();
+
+    // Truncated in the middle of a chunk.
+    let whole = small_bag(WriteOptions::new().compression(Some(mcap::Compression::Zstd)));
+    let cut = &whole[..whole.len() / 2];
+    let e = error(cut);
+    assert!(
+        e.starts_with("bad.mcap: ") && e.contains("truncated"),
+        "{e}"
+    );
+    assert!(s.load("bad.mcap", cut).is_err());
+
+    // A flipped byte inside an uncompressed chunk: its CRC no longer matches.
+    let mut flipped = small_bag(WriteOptions::new().compression(None));
+    let at = flipped.len() / 3;
+    flipped[at] ^= 0x40;
+    let e = error(&flipped);
+    assert!(e.contains("checksum does not match"), "{e}");
+
+    // Unchunked, a payload cut short: the message is named by topic and index.
+    let names = vec!["FL_knee".to_string()];
+    let mut messages: Vec<(u64, Vec<u8>)> = (0..10u64)
+        .map(|k| {
+            (
+                T0_NS + k * 50_000_000,
+                joint_state(T0_NS + k * 50_000_000, &names, &[0.0], &[1.0]),
+            )
+        })
+        .collect();
+    messages[6].1.truncate(30);
+    let bad = Topic {
+        topic: "/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", joint_state_schema()),
+        messages,
+    };
+    let e = error(&write_bag(WriteOptions::new().use_chunks(false), &[bad]));
+    assert!(
+        e.contains("message 7 of topic /joint_states (sensor_msgs/msg/JointState)")
+            && e.contains("ends before"),
+        "{e}"
+    );
+
+    // A message whose layout is not JointState's: more efforts than names.
+    let wrong = Topic {
+        topic: "/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", joint_state_schema()),
+        messages: vec![(T0_NS, joint_state(T0_NS, &names, &[], &[1.0, 2.0]))],
+    };
+    let e = error(&write_bag(WriteOptions::new(), &[wrong]));
+    assert!(
+        e.contains("message 1 of topic /joint_states")
+            && e.contains("1 names but 2 values in effort[]"),
+        "{e}"
+    );
+
+    // A schema that cannot be parsed.
+    let garbled = Topic {
+        topic: "/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", "float64[x] position".into()),
+        messages: vec![(T0_NS, vec![0, 1, 0, 0])],
+    };
+    let e = error(&write_bag(WriteOptions::new(), &[garbled]));
+    assert!(
+        e.contains("topic /joint_states: its schema sensor_msgs/msg/JointState cannot be parsed"),
+        "{e}"
+    );
+
+    // Only topics echoleg does not read.
+    let tf = Topic {
+        topic: "/tf".into(),
+        schema: (
+            "tf2_msgs/msg/TFMessage",
+            "geometry_msgs/TransformStamped[] transforms".into(),
+        ),
+        messages: vec![(T0_NS, vec![0, 1, 0, 0, 0, 0, 0, 0])],
+    };
+    let e = error(&write_bag(WriteOptions::new(), &[tf]));
+    assert!(
+        e.contains("only /tf (tf2_msgs/msg/TFMessage)") && e.contains("sensor_msgs/msg/JointState"),
+        "{e}"
+    );
+
+    // Not a bag at all past its magic.
+    let mut junk = mcap::MAGIC.to_vec();
+    junk.extend([0xAB; 64]);
+    assert!(error(&junk).starts_with("bad.mcap: "));
+
+    assert_eq!(s.file_count(), before);
+    // A good bag then loads beside the CSV (its own columns: a second layout's session).
+    let good = small_bag(WriteOptions::new().compression(Some(mcap::Compression::Lz4)));
+    let mut wb = echoleg::experiments::workbench::Workbench::new();
+    wb.load("walk.csv", common::log(300, 0.0).as_bytes())
+        .unwrap();
+    wb.load("walk.mcap", &good).unwrap();
+    assert_eq!(wb.datasets().len(), 2);
+}
+
+#[test]
+fn topics_that_never_overlap_in_time_are_an_error_naming_both() {
+    let early = Topic {
+        topic: "/a".into(),
+        schema: ("std_msgs/msg/Float64MultiArray", multi_array_schema()),
+        messages: (0..10u64)
+            .map(|k| (T0_NS + k * 100_000_000, multi_array(&[1.0])))
+            .collect(),
+    };
+    let late = Topic {
+        topic: "/b".into(),
+        schema: ("std_msgs/msg/Float64MultiArray", multi_array_schema()),
+        messages: (0..10u64)
+            .map(|k| (T0_NS + 5_000_000_000 + k * 100_000_000, multi_array(&[2.0])))
+            .collect(),
+    };
+    let e = error(&write_bag(WriteOptions::new(), &[early, late]));
+    assert!(
+        e.contains("a_0 ends at 0.900 s, before b_0 starts at 5.000 s"),
+        "{e}"
+    );
+}
+
+fn echoleg(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_echoleg"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn the_cli_trains_on_a_bag_as_on_the_csv_it_was_recorded_from() {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bag_cli");
+    std::fs::create_dir_all(&d).unwrap();
+    let bag = d.join("walk.mcap");
+    let csv = d.join("walk.csv");
+    std::fs::write(&bag, robot_bag(&uphill(), WriteOptions::new())).unwrap();
+    std::fs::write(&csv, common::shipped("uphill")).unwrap();
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let run = |train: &Path, inputs: &str, targets: &str, model: &Path| {
+        let (ok, out, err) = echoleg(&[
+            "evaluate",
+            "--train",
+            &p(train),
+            "--inputs",
+            inputs,
+            "--targets",
+            targets,
+            "--units",
+            "50",
+            "--json",
+            "--save-model",
+            &p(model),
+        ]);
+        assert!(ok, "{err}");
+        (
+            serde_json::from_str::<serde_json::Value>(&out).unwrap(),
+            err,
+        )
+    };
+    let (from_bag, said) = run(
+        &bag,
+        "*_hip2_joint_tau,*_knee_joint_tau",
+        "feet_*_wrench_fz",
+        &d.join("bag.json"),
+    );
+    let (from_csv, _) = run(&csv, "*_hip2_tau,*_knee_tau", "*_grf", &d.join("csv.json"));
+    assert!(
+        said.contains("echoleg: note:") && said.contains("topics to 20 Hz"),
+        "{said}"
+    );
+    let nmse = |v: &serde_json::Value| -> Vec<f64> {
+        v["results"][0]["targets"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{v}"))
+            .iter()
+            .map(|x| x["nmse"].as_f64().unwrap())
+            .collect()
+    };
+    let (a, b) = (nmse(&from_bag), nmse(&from_csv));
+    assert_eq!(a.len(), 4);
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-4, "bag {a:?} vs csv {b:?}");
+    }
+    // The bag's model applies to the bag, one sample at a time.
+    let (ok, out, err) = echoleg(&[
+        "predict",
+        "--model",
+        &p(&d.join("bag.json")),
+        "--data",
+        &p(&bag),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        out.starts_with("t,feet_fl_wrench_fz,"),
+        "{}",
+        &out[..80.min(out.len())]
+    );
+    assert_eq!(out.lines().count(), uphill().rows() + 1);
+}
+
+/// Small bags of every layout and compression these tests write: the fuzz target's seeds
+/// (`fuzz/seeds/read_bag`, rewritten with ECHOLEG_BLESS=1) and the mutation test's inputs.
+fn seeds() -> &'static [(String, Vec<u8>)] {
+    static SEEDS: std::sync::OnceLock<Vec<(String, Vec<u8>)>> = std::sync::OnceLock::new();
+    SEEDS.get_or_init(|| {
+        let text = String::from_utf8(common::shipped("uphill")).unwrap();
+        let head: Vec<&str> = text.lines().take(9).collect();
+        let short = Table::parse("short.csv", head.join("\n").as_bytes()).unwrap();
+        let mut seeds: Vec<(String, Vec<u8>)> = options()
+            .into_iter()
+            .map(|(what, o)| (format!("robot, {what}"), robot_bag(&short, o)))
+            .collect();
+        seeds.push((
+            "joint states".into(),
+            small_bag(WriteOptions::new().use_chunks(false)),
+        ));
+        seeds
+    })
+}
+
+#[test]
+fn the_fuzz_seeds_are_the_bags_these_tests_write() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/read_bag");
+    for (what, bytes) in seeds() {
+        let file = dir.join(format!(
+            "{}.mcap",
+            what.replace([',', ' '], "_").replace("__", "_")
+        ));
+        read_table("seed.mcap", bytes, 20.0).unwrap();
+        if std::env::var_os("ECHOLEG_BLESS").is_some() {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&file, bytes).unwrap();
+        }
+        assert!(
+            file.exists(),
+            "{} is missing: run with ECHOLEG_BLESS=1",
+            file.display()
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+    /// A flipped byte, a cut, a length field overwritten or bytes spliced in anywhere in a
+    /// good bag: a table or an error naming the file, never a panic.
+    #[test]
+    fn a_mutated_bag_is_read_or_refused_by_name(
+        seed in 0usize..5,
+        at in any::<prop::sample::Index>(),
+        kind in 0u8..4,
+        x in any::<u32>(),
+    ) {
+        let mut bytes = seeds()[seed].1.clone();
+        let i = at.index(bytes.len());
+        match kind {
+            0 => bytes[i] ^= (x as u8) | 1,
+            1 => bytes.truncate(i),
+            2 => {
+                let end = (i + 4).min(bytes.len());
+                bytes[i..end].copy_from_slice(&x.to_le_bytes()[..end - i]);
+            }
+            _ => {
+                let splice = x.to_le_bytes();
+                bytes.splice(i..i, splice);
+            }
+        }
+        if let Err(e) = read_table("m.mcap", &bytes, 20.0) {
+            prop_assert!(e.to_string().starts_with("m.mcap: "), "{}", e);
+        }
+    }
+}
