@@ -21,6 +21,20 @@ pub fn parse_log(data: &[u8]) {
     }
 }
 
+/// Any bytes as a ROS 2 bag (the MCAP magic put in front when they lack it, so that the
+/// fuzzer explores the bag reader rather than the CSV one), then the suggested mapping.
+pub fn read_bag(data: &[u8]) {
+    let bytes = if crate::data::bag::is_mcap(data) {
+        std::borrow::Cow::Borrowed(data)
+    } else {
+        std::borrow::Cow::Owned([mcap::MAGIC, data].concat())
+    };
+    if let Ok(t) = crate::data::bag::read("fuzz.mcap", &bytes, crate::paper::SAMPLE_RATE) {
+        let m = suggest_mapping(t.header());
+        let _ = t.dataset(&m);
+    }
+}
+
 /// Any bytes as a model file, imported into a session with a file loaded (the page's path).
 pub fn import_model(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {

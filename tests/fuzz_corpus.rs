@@ -27,3 +27,8 @@ fn the_log_parser_seeds_run_without_a_panic() {
 fn the_model_import_seeds_run_without_a_panic() {
     assert!(replay("model_load", echoleg::fuzz::import_model) >= 5);
 }
+
+#[test]
+fn the_bag_reader_seeds_run_without_a_panic() {
+    assert!(replay("read_bag", echoleg::fuzz::read_bag) >= 5);
+}
