@@ -10,6 +10,8 @@ import { unzipSync } from 'fflate';
 import { gunzipSync } from 'node:zlib';
 import { pathToFileURL } from 'node:url';
 import { createRequire } from 'node:module';
+import { McapWriter, TempBuffer } from '@mcap/core';
+import { CdrWriter } from '@foxglove/cdr';
 import { serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
 
 const LEGS = ['FL', 'FR', 'HL', 'HR'];
@@ -316,6 +318,109 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   assert.equal(await page.getByTestId('live-button').isDisabled(), true);
   assert.match(await page.locator('#live-status').textContent(), /Walk is off: this model reads 'front_left_thigh_effort'/);
   await page.screenshot({ path: join(shots, 'foreign.png'), fullPage: true });
+  await page.close();
+});
+
+const ROS_SEP = '\n' + '='.repeat(80) + '\n';
+const HEADER_MSG = `${ROS_SEP}MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id${ROS_SEP}MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec`;
+
+/**
+ * The first `rows` rows of the default flat log as a robot records them, written with
+ * MCAP's and Foxglove's own TypeScript writers (not echoleg's): one JointState topic of 12
+ * joints at 100 Hz and a WrenchStamped topic a foot at 40 Hz, linear between the log's
+ * 20 Hz samples, header stamps from a robot clock.
+ */
+async function robotBag(rows) {
+  const lines = flatLines();
+  const head = lines[0].split(',');
+  const data = lines.slice(1, rows + 1).map((l) => l.split(','));
+  const col = (name) => data.map((r) => Number(r[head.indexOf(name)]));
+  const legs = ['FL', 'FR', 'HL', 'HR'];
+  const joints = legs.flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => [l, j]));
+  const tau = joints.map(([l, j]) => col(`${l}_${j}_tau`));
+  const q = joints.map(([l, j]) => col(`${l}_${j}_q`));
+  const grf = legs.map((l) => col(`${l}_grf`));
+  const at = (x, s) => {
+    const i = Math.min(Math.floor(s), x.length - 2);
+    return x[i] + (x[i + 1] - x[i]) * (s - i);
+  };
+  const t0 = 1_734_000_000_000_000_000n;
+  const stamp = (w, ns) => {
+    w.int32(Number(ns / 1_000_000_000n));
+    w.uint32(Number(ns % 1_000_000_000n));
+    w.string('base_link');
+  };
+  const buffer = new TempBuffer();
+  const writer = new McapWriter({ writable: buffer, useChunks: true });
+  await writer.start({ profile: 'ros2', library: 'echoleg e2e' });
+  const enc = new TextEncoder();
+  const js = await writer.registerSchema({ name: 'sensor_msgs/msg/JointState', encoding: 'ros2msg', data: enc.encode(`std_msgs/Header header\nstring[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort${HEADER_MSG}`) });
+  const ws = await writer.registerSchema({ name: 'geometry_msgs/msg/WrenchStamped', encoding: 'ros2msg', data: enc.encode(`std_msgs/Header header\ngeometry_msgs/Wrench wrench${HEADER_MSG}${ROS_SEP}MSG: geometry_msgs/Wrench\nVector3 force\nVector3 torque${ROS_SEP}MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z`) });
+  const jc = await writer.registerChannel({ topic: '/robot/joint_states', schemaId: js, messageEncoding: 'cdr', metadata: new Map() });
+  const fc = [];
+  for (const l of legs) fc.push(await writer.registerChannel({ topic: `/robot/${l.toLowerCase()}_foot/wrench`, schemaId: ws, messageEncoding: 'cdr', metadata: new Map() }));
+  const messages = [];
+  const names = joints.map(([l, j]) => `${l.toLowerCase()}_${j}_joint`);
+  for (let k = 0; k <= (rows - 1) * 5; k++) {
+    const ns = t0 + BigInt(k) * 10_000_000n;
+    const w = new CdrWriter();
+    stamp(w, ns);
+    w.sequenceLength(names.length);
+    for (const n of names) w.string(n);
+    w.float64Array(q.map((x) => at(x, k / 5)), true);
+    w.float64Array([], true);
+    w.float64Array(tau.map((x) => at(x, k / 5)), true);
+    messages.push({ channelId: jc, logTime: ns + 300_000n, data: w.data });
+  }
+  for (let k = 0; k <= (rows - 1) * 2; k++) {
+    const ns = t0 + BigInt(k) * 25_000_000n;
+    legs.forEach((_, i) => {
+      const w = new CdrWriter();
+      stamp(w, ns);
+      for (const v of [0, 0, at(grf[i], k / 2), 0, 0, 0]) w.float64(v);
+      messages.push({ channelId: fc[i], logTime: ns + 900_000n, data: w.data });
+    });
+  }
+  messages.sort((a, b) => (a.logTime < b.logTime ? -1 : a.logTime > b.logTime ? 1 : 0));
+  let sequence = 0;
+  for (const m of messages) await writer.addMessage({ ...m, sequence: sequence++, publishTime: m.logTime });
+  await writer.end();
+  return buffer.get();
+}
+
+test('a ROS 2 bag of foreign topics and rates imports, maps from its header and trains; a cut one is refused', async () => {
+  const { page, errors } = await open(browser, server.url);
+  await train(page);
+  const bag = await robotBag(4000);
+  const file = join(tmp, 'robot_walk.mcap');
+  writeFileSync(file, bag);
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await page.waitForFunction(() => /starts dataset 'robot_walk'/.test(document.getElementById('status')?.textContent ?? ''));
+  const said = await page.locator('#status').textContent();
+  assert.match(said, /resampled 48 columns of a ROS 2 bag's 5 topics to 20 Hz/);
+  assert.match(said, /\/robot\/joint_states \(sensor_msgs\/msg\/JointState\): 19996 messages at 100\.0 Hz, header stamps/);
+  assert.match(said, /\/robot\/hr_foot\/wrench \(geometry_msgs\/msg\/WrenchStamped\): 7999 messages at 40\.0 Hz/);
+  assert.deepEqual(await page.locator('#file-list tr > :first-child').allTextContents(), ['robot_walk.mcap']);
+  assert.equal(await page.locator('#file-list tr > :nth-child(2)').first().textContent(), '4000');
+  const inputs = await page.locator('#map-inputs').inputValue();
+  assert.match(inputs, /fl_knee_joint_tau/);
+  assert.doesNotMatch(inputs, /_q\b/);
+  assert.equal(await page.locator('#map-targets').inputValue(), 'robot_fl_foot_wrench_fz, robot_fr_foot_wrench_fz, robot_hl_foot_wrench_fz, robot_hr_foot_wrench_fz');
+  await page.getByRole('button', { name: '8 (Hip2 + Knee)' }).click();
+  await page.waitForFunction(() => /Mapping applied/.test(document.getElementById('status')?.textContent ?? ''));
+  await train(page);
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.9, `bag ${l}: R = ${r[l]}`);
+  // A bag cut short is refused by name and where it broke; what was loaded stays.
+  const cut = join(tmp, 'cut_walk.mcap');
+  writeFileSync(cut, bag.subarray(0, Math.floor(bag.length * 0.6)));
+  await page.getByTestId('file-input').setInputFiles(cut);
+  await page.waitForFunction(() => /cut_walk\.mcap was not loaded/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.match(await page.locator('#error-text').textContent(), /cut_walk\.mcap: ends in the middle of a record \(truncated\?\), after message \d+ of topic \/robot\//);
+  assert.deepEqual(await page.locator('#file-list tr > :first-child').allTextContents(), ['robot_walk.mcap']);
+  assert.deepEqual(await allR(page), r);
+  assert.deepEqual(errors, []);
+  await page.screenshot({ path: join(shots, 'bag.png'), fullPage: true });
   await page.close();
 });
 
