@@ -232,3 +232,60 @@ fn predict_matches_the_batch_run_of_the_same_model() {
         }
     }
 }
+
+/// The first `rows` data lines of a shipped log, with a `run` column of `run` in front.
+fn run_lines(name: &str, rows: usize, run: &str) -> Vec<String> {
+    let text = String::from_utf8(gunzip(name)).unwrap();
+    let mut lines = text.lines();
+    let header = format!("run,{}", lines.next().unwrap());
+    std::iter::once(header)
+        .chain(lines.take(rows).map(|l| format!("{run},{l}")))
+        .collect()
+}
+
+#[test]
+fn predict_and_the_c_demo_restart_at_each_run_of_a_log() {
+    let sensor = exported_model(100, Method::Validated);
+    let exe = build(&c::export(&sensor, "runs", 20.0).unwrap(), "runs");
+    // Two runs by a run column, then the same two by a time that starts again.
+    let first = run_lines("uphill", 600, "a");
+    let second = run_lines("downhill", 500, "b");
+    let by_column = [first.clone(), second[1..].to_vec()].concat().join("\n") + "\n";
+    let strip = |l: &String| l.split_once(',').unwrap().1.to_string();
+    let by_time = [
+        first.iter().map(strip).collect::<Vec<_>>(),
+        second[1..].iter().map(strip).collect(),
+    ]
+    .concat()
+    .join("\n")
+        + "\n";
+    let alone = second.iter().map(strip).collect::<Vec<_>>().join("\n") + "\n";
+    let alone = deploy::predict(
+        &sensor,
+        &Table::parse("b.csv", alone.as_bytes()).unwrap(),
+        20.0,
+    )
+    .unwrap();
+    let width = alone.names.len();
+    for (what, csv) in [("run column", by_column), ("time going back", by_time)] {
+        let table = Table::parse("runs.csv", csv.as_bytes()).unwrap();
+        assert_eq!(table.runs().len(), 2, "{what}");
+        let core = deploy::predict(&sensor, &table, 20.0).unwrap();
+        // The second run from a zero state: as if it were a log of its own.
+        assert_eq!(core.values[600 * width..], alone.values[..], "{what}");
+        assert_eq!(core.time[600], 0.0, "{what}");
+        let (ok, out, err) = run(&exe, csv.as_bytes());
+        assert!(ok, "{what}: {err}");
+        let (_, rows) = parse(&out);
+        assert_eq!(rows.len(), 1100, "{what}");
+        assert_eq!(rows[600][0], 0.0, "{what}: t restarts");
+        let mut worst = 0.0f64;
+        for (row, want) in rows.iter().zip(core.values.chunks_exact(width)) {
+            for (k, (got, want)) in row[1..].iter().zip(want).enumerate() {
+                let scale = sensor.target_norm.scale.get(k).copied().unwrap_or(1.0);
+                worst = worst.max((got - want).abs() / scale);
+            }
+        }
+        assert!(worst < 1e-4, "{what}: C and core differ by {worst}");
+    }
+}

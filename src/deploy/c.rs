@@ -517,16 +517,34 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     Ok(CExport {
         header: h,
         source: c,
-        demo: DEMO.into(),
+        demo: demo(),
         cost,
     })
 }
 
+/// The demo program with the core's names of run and time columns, so that it cuts a log
+/// into runs as [`crate::data::log::Table::runs`] does.
+fn demo() -> String {
+    use crate::data::log::{RUN_COLUMNS, TIME_COLUMNS};
+    let names = |v: &[&str]| list(v.iter().map(|s| string(s)).chain(["0".to_string()]));
+    DEMO.replace(
+        "/* RUN AND TIME COLUMNS */",
+        &format!(
+            "static const char *const run_columns[] = {{{}}};\nstatic const char *const time_columns[] = {{{}}};",
+            names(RUN_COLUMNS),
+            names(TIME_COLUMNS)
+        ),
+    )
+}
+
 /// The demo program: a CSV with a header on stdin, the model's inputs taken by name, the
-/// outputs as CSV on stdout (`t,<output 1>,…`, as `echoleg predict` writes them).
+/// outputs as CSV on stdout (`t,<output 1>,…`, as `echoleg predict` writes them), the
+/// model restarted where a new run starts.
 const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on stdin, one row per sample
    at ECHOLEG_SAMPLE_RATE_HZ, and writes t,<outputs> as CSV on stdout, as
-   `echoleg predict` does. Build: cc -std=c99 -O2 echoleg_*.c -o echoleg_demo -lm */
+   `echoleg predict` does. A log of several runs (a run column, or a time column that
+   jumps back by more than half the run so far) restarts the model at each: zero state,
+   terrain filter started again, t from 0. Build: cc -std=c99 -O2 echoleg_*.c -o echoleg_demo -lm */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -537,6 +555,29 @@ const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on
 
 static char line[MAX_LINE];
 static char *cell[MAX_COLS];
+static char last_run[256];
+
+/* RUN AND TIME COLUMNS */
+
+/* The first header column named (in any case) as one of names, or -1. */
+static int find(int width, const char *const *names) {
+  int j, k;
+  for (j = 0; j < width; j++)
+    for (k = 0; names[k]; k++) {
+      const char *a = cell[j], *b = names[k];
+      while (*a && *b && (*a | 32) == (*b | 32)) a++, b++;
+      if (!*a && !*b) return j;
+    }
+  return -1;
+}
+
+/* Whether two run cells differ: as numbers when both are, else as text. */
+static int differ(const char *a, const char *b) {
+  char *ea, *eb;
+  double x = strtod(a, &ea), y = strtod(b, &eb);
+  if (ea != a && !*ea && eb != b && !*eb) return x != y;
+  return strncmp(a, b, sizeof last_run - 1) != 0;
+}
 
 /* Splits line in place at commas; trims spaces, a trailing CR and double quotes. */
 static int split(char *s) {
@@ -558,8 +599,9 @@ static int split(char *s) {
 
 int main(void) {
   int col[ECHOLEG_N_IN];
-  int i, j, width;
-  long row = 0;
+  int i, j, width, run_col, time_col, have_run = 0;
+  long row = 0, in_run = 0;
+  double t_prev = 0, t_start = 0;
   echoleg_state s;
   float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
   if (!fgets(line, sizeof line, stdin)) {
@@ -580,14 +622,32 @@ int main(void) {
       return 2;
     }
   }
+  run_col = find(width, run_columns);
+  time_col = run_col < 0 ? find(width, time_columns) : -1;
   printf("t");
   for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%s", echoleg_output_names[i]);
   printf("\n");
-  echoleg_reset(&s);
   while (fgets(line, sizeof line, stdin)) {
     int n = split(line);
     if (n == 1 && cell[0][0] == '\0') continue;
     row++;
+    if (run_col >= 0 && run_col < n) {
+      if (have_run && differ(cell[run_col], last_run)) in_run = 0;
+      strncpy(last_run, cell[run_col], sizeof last_run - 1);
+      have_run = 1;
+    } else if (time_col >= 0 && time_col < n) {
+      char *end;
+      double t = strtod(cell[time_col], &end);
+      if (end != cell[time_col] && !*end) {
+        if (in_run == 0) t_start = t;
+        else if (t_prev - t > 0 && t_prev - t > 0.5 * (t_prev - t_start)) {
+          in_run = 0;
+          t_start = t;
+        }
+        t_prev = t;
+      }
+    }
+    if (in_run == 0) echoleg_reset(&s);
     for (i = 0; i < ECHOLEG_N_IN; i++) {
       char *end;
       double v;
@@ -603,7 +663,7 @@ int main(void) {
       in[i] = (float)v;
     }
     echoleg_step(&s, in, out);
-    printf("%.4f", (double)(row - 1) / ECHOLEG_SAMPLE_RATE_HZ);
+    printf("%.4f", (double)in_run++ / ECHOLEG_SAMPLE_RATE_HZ);
     for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%.9g", (double)out[i]);
     printf("\n");
   }

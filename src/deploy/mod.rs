@@ -25,7 +25,7 @@ pub fn output_names(sensor: &SoftSensor) -> Vec<String> {
 pub struct Prediction {
     /// [`output_names`].
     pub names: Vec<String>,
-    /// Seconds from the first sample, one per row.
+    /// Seconds from the first sample of the row's run, one per row.
     pub time: Vec<f64>,
     /// T × names, row-major.
     pub values: Vec<f64>,
@@ -54,8 +54,10 @@ impl Prediction {
 
 /// Runs the model over every row of `table` from a zero state, one sample at a time as a
 /// robot would (the model's inputs are taken from the table's columns by name); the log
-/// is sampled at `sample_rate` Hz. The error names the first input the table lacks, or
-/// the row and column of a value that is not a number.
+/// is sampled at `sample_rate` Hz. A log of several runs ([`Table::runs`]: a run column,
+/// or a time that jumps back) restarts at each: zero state, the terrain filter started
+/// again, and `t` from 0. The error names the first input the table lacks, or the row and
+/// column of a value that is not a number.
 pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<Prediction> {
     let cols = sensor
         .input_names
@@ -67,24 +69,31 @@ pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<P
         Some(_) => Some(paper::terrain_filter(sample_rate)?),
         None => None,
     };
-    let mut live = LiveSensor::new(sensor, &sensor.input_names)?;
     let names = output_names(sensor);
     let nt = sensor.target_names.len();
+    let width = cols.len().max(1);
     let mut values = Vec::with_capacity(table.rows() * names.len());
-    let mut state = None;
-    for row in inputs.chunks_exact(cols.len().max(1)) {
-        let y = live.step(row, &[])?;
-        values.extend_from_slice(&y[..nt]);
-        if let (Some(sos), Some(&raw)) = (&sos, y.get(nt)) {
-            let st = state.get_or_insert_with(|| sos.filter_state(raw));
-            let filtered = st.step(sos, raw);
-            values.extend([raw, filtered]);
+    let mut time = Vec::with_capacity(table.rows());
+    for run in table.runs() {
+        let mut live = LiveSensor::new(sensor, &sensor.input_names)?;
+        let mut state = None;
+        for (i, row) in inputs[run.start * width..run.end * width]
+            .chunks_exact(width)
+            .enumerate()
+        {
+            let y = live.step(row, &[])?;
+            values.extend_from_slice(&y[..nt]);
+            if let (Some(sos), Some(&raw)) = (&sos, y.get(nt)) {
+                let st = state.get_or_insert_with(|| sos.filter_state(raw));
+                let filtered = st.step(sos, raw);
+                values.extend([raw, filtered]);
+            }
+            time.push(i as f64 / sample_rate);
         }
     }
-    let rows = values.len() / names.len().max(1);
     Ok(Prediction {
         names,
-        time: (0..rows).map(|i| i as f64 / sample_rate).collect(),
+        time,
         values,
     })
 }
