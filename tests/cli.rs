@@ -548,3 +548,48 @@ fn a_training_log_of_several_runs_is_scored_run_by_run() {
     );
     assert_eq!(v["results"][1]["samples"], 200);
 }
+
+#[test]
+fn an_input_low_pass_is_asked_for_by_order_and_cutoff_and_kept_in_the_model() {
+    let d = dir("lowpass");
+    let data = format!("{}/www/data/uphill.csv.gz", env!("CARGO_MANIFEST_DIR"));
+    let model = d.join("m.json");
+    let train = |spec: &str| {
+        echoleg(&[
+            "evaluate",
+            "--train",
+            &data,
+            "--inputs",
+            "*_knee_tau",
+            "--targets",
+            "*_grf",
+            "--units",
+            "30",
+            "--input-lowpass",
+            spec,
+            "--save-model",
+            p(&model),
+        ])
+    };
+    let (ok, _, err) = train("5:1.5");
+    assert!(ok, "{err}");
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(
+        saved["config"]["input_filter"],
+        serde_json::json!({ "order": 5, "cutoff_hz": 1.5, "sample_rate_hz": 20.0 })
+    );
+    assert_eq!(saved["version"], 5);
+    for (spec, says) in [
+        ("5", "invalid --input-lowpass = 5: must be ORDER:HZ"),
+        ("five:1", "invalid --input-lowpass = five:1"),
+        (
+            "5:12",
+            "invalid input_filter.cutoff_hz = 12: must be above 0 and below half the sample rate (10 Hz)",
+        ),
+        ("0:1", "invalid input_filter.order = 0"),
+    ] {
+        let (ok, _, err) = train(spec);
+        assert!(!ok && err.contains(says), "{spec}: {err}");
+    }
+}

@@ -289,3 +289,57 @@ fn predict_and_the_c_demo_restart_at_each_run_of_a_log() {
         assert!(worst < 1e-4, "{what}: C and core differ by {worst}");
     }
 }
+
+#[test]
+fn an_input_low_pass_is_in_the_model_file_the_live_step_and_the_c_code() {
+    use echoleg::data::filter::InputFilter;
+    let filter = InputFilter::default();
+    let s = common::page_session_with(100, Method::Validated, |c| c.input_filter = Some(filter));
+    let text = s.export_model().unwrap();
+    assert!(
+        text.contains("\"input_filter\""),
+        "the model file records the filter"
+    );
+    let sensor = model::load("model.json", &text).unwrap().0;
+    assert_eq!(sensor.config.input_filter, Some(filter));
+    // One sample at a time (the live step) is the batch run of the filtered inputs.
+    let table = Table::parse("uphill.csv", &gunzip("uphill")).unwrap();
+    let p = deploy::predict(&sensor, &table, 20.0).unwrap();
+    let d = table
+        .dataset_named(&sensor.input_names, &sensor.target_names, None)
+        .unwrap();
+    let mut batch_sensor = sensor.clone();
+    let run = batch_sensor.run(&d, &[]).unwrap();
+    let nt = sensor.target_names.len();
+    let width = p.names.len();
+    for (i, row) in p.values.chunks_exact(width).enumerate() {
+        for (k, got) in row[..nt].iter().enumerate() {
+            let batch = run.prediction[i * nt + k] * sensor.target_norm.scale[k]
+                + sensor.target_norm.offset[k];
+            assert!((got - batch).abs() < 1e-9, "row {i}, target {k}");
+        }
+    }
+    // Filtering changes what the reservoir reads: not the unfiltered model's estimates.
+    let plain = exported_model(100, Method::Validated);
+    let q = deploy::predict(&plain, &table, 20.0).unwrap();
+    assert!(
+        p.values
+            .iter()
+            .zip(&q.values)
+            .any(|(a, b)| (a - b).abs() > 1e-3)
+    );
+    // The C code filters as the core does.
+    let export = c::export(&sensor, "filtered", 20.0).unwrap();
+    assert!(
+        export
+            .header
+            .contains("#define ECHOLEG_INPUT_FILTER_SECTIONS 3")
+    );
+    let exe = build(&export, "filtered");
+    let worst = worst_difference(&sensor, &exe);
+    eprintln!(
+        "input low-pass: largest difference {worst:.1e}; {:?}",
+        export.cost
+    );
+    assert!(worst < 1e-4, "C and core differ by {worst}");
+}

@@ -219,14 +219,14 @@ fn a_corrupted_model_file_is_refused_by_name_and_the_model_stays() {
             "is not an echoleg model (no \"format\": \"echoleg-model\")",
         ),
         (
-            Box::new(|v| v["version"] = 5.into()),
-            "has version 5; this echoleg reads versions 1 to 4",
+            Box::new(|v| v["version"] = 6.into()),
+            "has version 6; this echoleg reads versions 1 to 5",
         ),
         (
             Box::new(|v| {
                 v.as_object_mut().unwrap().remove("version");
             }),
-            "has no version; this echoleg reads versions 1 to 4",
+            "has no version; this echoleg reads versions 1 to 5",
         ),
         (
             Box::new(|v| v["config"]["reservoir"]["units"] = 0.into()),
@@ -304,7 +304,7 @@ fn a_version_1_model_file_loads_and_predicts_as_before() {
     let s = trained();
     let healthy = s.evaluate().unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
-    assert_eq!(v["version"], 4);
+    assert_eq!(v["version"], 5);
     assert_eq!(v["training_faults"]["schedule"], "none");
     // What a version-1 file holds: no training statistics, no training-fault record, and
     // every readout parameter whatever the rule.

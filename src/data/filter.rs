@@ -158,12 +158,163 @@ impl SosState {
     }
 }
 
+/// A causal Butterworth low-pass applied to every input of a model before it is
+/// normalised: in training, testing, the live robot, `echoleg predict` and the exported C
+/// alike, each run's filter starting at the steady state of its first sample. The paper's
+/// real robot filters its motor currents so (§3.2: 5th order, 1.5 Hz). Recorded in the
+/// model file (`config.input_filter`); absent, the inputs are used as logged.
+///
+/// | Name | Default | Meaning | Range |
+/// |---|---|---|---|
+/// | `order` | 5 | filter order (§3.2) | 1 ..= 8 |
+/// | `cutoff_hz` | 1.5 | −3 dB frequency, Hz (§3.2) | above 0, below half the sample rate |
+/// | `sample_rate_hz` | 20 | the rate the inputs are sampled at, Hz (the logs', the controller's) | above 0, at most [`crate::limits::SAMPLE_RATE_MAX`] |
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InputFilter {
+    /// Filter order.
+    pub order: usize,
+    /// Cutoff (−3 dB), Hz.
+    pub cutoff_hz: f64,
+    /// Sample rate of the inputs, Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl Default for InputFilter {
+    fn default() -> Self {
+        Self {
+            order: crate::paper::REAL_ROBOT_FILTER_ORDER,
+            cutoff_hz: crate::paper::REAL_ROBOT_FILTER_HZ,
+            sample_rate_hz: crate::paper::SAMPLE_RATE,
+        }
+    }
+}
+
+impl InputFilter {
+    /// Refuses values the filter cannot be designed for, naming the value.
+    pub fn check(&self) -> Result<()> {
+        if !(1..=8).contains(&self.order) {
+            return Err(Error::param(
+                "input_filter.order",
+                self.order,
+                "must be between 1 and 8",
+            ));
+        }
+        let fs = self.sample_rate_hz;
+        if !(fs.is_finite() && fs > 0.0 && fs <= crate::limits::SAMPLE_RATE_MAX) {
+            return Err(Error::param(
+                "input_filter.sample_rate_hz",
+                fs,
+                format!(
+                    "must be above 0 and at most {} Hz",
+                    crate::limits::SAMPLE_RATE_MAX
+                ),
+            ));
+        }
+        let fc = self.cutoff_hz;
+        if !(fc.is_finite() && fc > 0.0 && fc < fs / 2.0) {
+            return Err(Error::param(
+                "input_filter.cutoff_hz",
+                fc,
+                format!(
+                    "must be above 0 and below half the sample rate ({} Hz)",
+                    fs / 2.0
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The filter's sections.
+    pub fn sos(&self) -> Result<Sos> {
+        self.check()?;
+        Sos::butterworth_lowpass(self.order, self.cutoff_hz, self.sample_rate_hz)
+    }
+
+    /// Filters `t × channels` row-major values column by column, causally from the first
+    /// row (where each channel's filter starts at its steady state).
+    pub fn apply(&self, values: &[f64], channels: usize) -> Result<Vec<f64>> {
+        let mut live = InputFilterState::new(self)?;
+        let mut out = values.to_vec();
+        for row in out.chunks_exact_mut(channels.max(1)) {
+            live.step(row);
+        }
+        Ok(out)
+    }
+}
+
+/// An [`InputFilter`] sample by sample, one state per channel, started at the first row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputFilterState {
+    sos: Sos,
+    states: Vec<SosState>,
+}
+
+impl InputFilterState {
+    /// A filter that starts at the first row it is given.
+    pub fn new(filter: &InputFilter) -> Result<Self> {
+        Ok(Self {
+            sos: filter.sos()?,
+            states: Vec::new(),
+        })
+    }
+
+    /// Filters one row in place.
+    pub fn step(&mut self, row: &mut [f64]) {
+        if self.states.len() != row.len() {
+            self.states = row.iter().map(|&x| self.sos.filter_state(x)).collect();
+        }
+        for (x, st) in row.iter_mut().zip(&mut self.states) {
+            *x = st.step(&self.sos, *x);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn db(v: f64) -> f64 {
         20.0 * v.log10()
+    }
+
+    #[test]
+    fn the_input_filter_runs_alike_in_a_batch_and_row_by_row() {
+        let f = InputFilter::default();
+        let x: Vec<f64> = (0..400)
+            .flat_map(|i| [(i as f64 * 0.9).sin() + 3.0, (i as f64 * 0.05).cos()])
+            .collect();
+        let batch = f.apply(&x, 2).unwrap();
+        let sos = f.sos().unwrap();
+        let col = |v: &[f64], c: usize| v.iter().skip(c).step_by(2).copied().collect::<Vec<_>>();
+        for c in 0..2 {
+            assert_eq!(col(&batch, c), sos.filter(&col(&x, c)));
+        }
+        // 0.9 rad a sample at 20 Hz is 2.9 Hz, above the 1.5 Hz cutoff: strongly damped.
+        let tail = &col(&batch, 0)[200..];
+        let swing = tail.iter().fold(f64::MIN, |a, &b| a.max(b))
+            - tail.iter().fold(f64::MAX, |a, &b| a.min(b));
+        assert!(swing < 0.5, "{swing}");
+    }
+
+    #[test]
+    fn an_input_filter_it_cannot_design_is_refused_by_name() {
+        let bad = |f: InputFilter| f.check().unwrap_err().to_string();
+        let d = InputFilter::default();
+        assert!(bad(InputFilter { order: 0, ..d }).contains("input_filter.order"));
+        assert!(
+            bad(InputFilter {
+                cutoff_hz: 10.0,
+                ..d
+            })
+            .contains("input_filter.cutoff_hz = 10")
+        );
+        assert!(
+            bad(InputFilter {
+                sample_rate_hz: f64::NAN,
+                ..d
+            })
+            .contains("input_filter.sample_rate_hz")
+        );
     }
 
     #[test]

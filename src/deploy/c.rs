@@ -267,6 +267,11 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
         None => None,
     };
     let sections = sos.as_ref().map_or(0, |s| s.sections.len());
+    let input_sos = match &sensor.config.input_filter {
+        Some(f) => Some(f.sos()?),
+        None => None,
+    };
+    let in_sections = input_sos.as_ref().map_or(0, |s| s.sections.len());
     let names = super::output_names(sensor);
     let nout = names.len();
     let (indptr, cols, vals) = rows(sensor);
@@ -300,9 +305,13 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
 #define ECHOLEG_SAMPLE_RATE_HZ {rate}
 
 /* Everything that lives between samples. Set it with echoleg_reset before the first. */
+/* The inputs' low-pass before normalisation (order {in_order}, {in_cutoff} Hz; 0: none). */
+#define ECHOLEG_INPUT_FILTER_SECTIONS {in_sections}
+
 typedef struct {{
   float x[ECHOLEG_UNITS];
   double terrain_z[{zlen}][2];
+  double input_z[ECHOLEG_N_IN][{in_zlen}][2];
   int started;
 }} echoleg_state;
 
@@ -324,6 +333,12 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         has_terrain = u8::from(sos.is_some()),
         rate = double(sample_rate),
         zlen = sections.max(1),
+        in_zlen = in_sections.max(1),
+        in_order = sensor.config.input_filter.map_or(0, |f| f.order),
+        in_cutoff = sensor
+            .config
+            .input_filter
+            .map_or("0".to_string(), |f| double(f.cutoff_hz)),
     );
 
     let mut c = String::new();
@@ -368,6 +383,25 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         doubles(&sensor.target_norm.scale),
         true,
     );
+    let section = |v: &[f64]| format!("{{{}}}", doubles(v).join(", "));
+    if let Some(sos) = &input_sos {
+        let _ = writeln!(
+            c,
+            "/* The inputs' Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
+        );
+        table(
+            &mut c,
+            &format!("double in_sos_b[{in_sections}][3]"),
+            sos.sections.iter().map(|s| section(&s.b)),
+            false,
+        );
+        table(
+            &mut c,
+            &format!("double in_sos_a[{in_sections}][2]"),
+            sos.sections.iter().map(|s| section(&s.a)),
+            true,
+        );
+    }
     let _ = writeln!(
         c,
         "/* The reservoir: rows of [W | W_in] over z = [x; u], compressed (CSR). */\n#define NNZ {}",
@@ -408,7 +442,6 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
             c,
             "/* The terrain output's Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
         );
-        let section = |v: &[f64]| format!("{{{}}}", doubles(v).join(", "));
         table(
             &mut c,
             &format!("double sos_b[{sections}][3]"),
@@ -429,6 +462,30 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     } else {
         "(double)s->x[f]"
     };
+    let input_filter = if input_sos.is_some() {
+        format!(
+            r#"/* Input i's low-pass, started at the steady state of its first sample. */
+static double echoleg_input(echoleg_state *s, int i, double v) {{
+  int j;
+  if (!s->started)
+    for (j = 0; j < {in_sections}; j++) {{
+      s->input_z[i][j][1] = in_sos_b[j][2] * v - in_sos_a[j][1] * v;
+      s->input_z[i][j][0] = v - in_sos_b[j][0] * v;
+    }}
+  for (j = 0; j < {in_sections}; j++) {{
+    double y = in_sos_b[j][0] * v + s->input_z[i][j][0];
+    s->input_z[i][j][0] = in_sos_b[j][1] * v - in_sos_a[j][0] * y + s->input_z[i][j][1];
+    s->input_z[i][j][1] = in_sos_b[j][2] * v - in_sos_a[j][1] * y;
+    v = y;
+  }}
+  return v;
+}}
+"#
+        )
+    } else {
+        "/* No input filter: the inputs as they come. */\nstatic double echoleg_input(echoleg_state *s, int i, double v) {\n  (void)s;\n  (void)i;\n  return v;\n}\n".to_string()
+    };
+    let in_zlen = in_sections.max(1);
     let _ = write!(
         c,
         r#"
@@ -436,6 +493,10 @@ void echoleg_reset(echoleg_state *s) {{
   int i;
   for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = 0.0f;
   for (i = 0; i < {zlen}; i++) s->terrain_z[i][0] = s->terrain_z[i][1] = 0.0;
+  for (i = 0; i < ECHOLEG_N_IN; i++) {{
+    int j;
+    for (j = 0; j < {in_zlen}; j++) s->input_z[i][j][0] = s->input_z[i][j][1] = 0.0;
+  }}
   s->started = 0;
 }}
 
@@ -445,6 +506,7 @@ void echoleg_reset(echoleg_state *s) {{
 #define READOUT(w, b, o, acc) do {{ int f; acc = (double)(b)[o]; \
   for (f = 0; f < FEATURES; f++) acc += (double)(w)[o][f] * ({direct_feature}); }} while (0)
 
+{input_filter}
 void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]) {{
   float z[ECHOLEG_UNITS + ECHOLEG_N_IN];
   float pre[ECHOLEG_UNITS];
@@ -453,7 +515,7 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
   int i, k;
   for (i = 0; i < ECHOLEG_UNITS; i++) z[i] = s->x[i];
   for (i = 0; i < ECHOLEG_N_IN; i++)
-    z[ECHOLEG_UNITS + i] = (float)(((double)in[i] - in_offset[i]) / in_scale[i]);
+    z[ECHOLEG_UNITS + i] = (float)((echoleg_input(s, i, (double)in[i]) - in_offset[i]) / in_scale[i]);
   for (i = 0; i < ECHOLEG_UNITS; i++) {{
     float sum = 0.0f;
     for (k = (int)w_row[i]; k < (int)w_row[i + 1]; k++) sum += w_val[k] * z[w_col[k]];
@@ -506,12 +568,16 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         + 8 * 2 * (ni + nt)
         + readout_bytes(&sensor.readout)
         + sensor.terrain.as_ref().map_or(0, readout_bytes)
-        + 8 * 5 * sections;
+        + 8 * 5 * sections
+        + 8 * 5 * in_sections;
     let cost = CCost {
         table_bytes,
-        state_bytes: 4 * n + 16 * sections.max(1) + 4,
+        state_bytes: 4 * n + 16 * sections.max(1) + 16 * ni * in_sections.max(1) + 4,
         stack_bytes: stack,
-        macs_per_step: nnz + features * (nt + usize::from(sensor.terrain.is_some())) + 5 * sections,
+        macs_per_step: nnz
+            + features * (nt + usize::from(sensor.terrain.is_some()))
+            + 5 * sections
+            + 5 * ni * in_sections,
         reservoir_weights: nnz,
     };
     Ok(CExport {

@@ -19,9 +19,10 @@ pub const FORMAT: &str = "echoleg-model";
 /// The current file version. Version 2 added the input scaling's training statistics
 /// (for the fault levels) and `training_faults`; version 3 writes only the readout rule's
 /// own parameters (`ridge` for ridge, `forgetting` and `delta` for RLS); version 4 adds
-/// `choice`, how training chose the leak rate and direct inputs. Versions 1 to 3 still
-/// load.
-pub const VERSION: u32 = 4;
+/// `choice`, how training chose the leak rate and direct inputs; version 5 adds
+/// `config.input_filter`, the inputs' low-pass (written only when there is one). Versions
+/// 1 to 4 still load.
+pub const VERSION: u32 = 5;
 /// The oldest version read.
 pub const OLDEST_VERSION: u32 = 1;
 
@@ -162,6 +163,9 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
     };
     f.config.reservoir.check().map_err(|e| err(e.to_string()))?;
     f.config.readout.check().map_err(|e| err(e.to_string()))?;
+    if let Some(filter) = &f.config.input_filter {
+        filter.check().map_err(|e| err(e.to_string()))?;
+    }
     let (ni, nt) = (f.input_names.len(), f.target_names.len());
     if ni == 0 || nt == 0 {
         return Err(err("names no inputs or no targets".into()));

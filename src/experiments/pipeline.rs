@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::baselines::{Baseline, BaselineKind, LiveBaseline};
 use super::choice::{Choice, Method, choose};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
+use crate::data::filter::{InputFilter, InputFilterState};
 use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
 use crate::data::normalize::{Normalizer, Scaling};
@@ -22,6 +23,9 @@ pub struct TrainConfig {
     pub readout: ReadoutParams,
     /// Input and target scaling (min–max to [0, 1] as in the paper).
     pub scaling: Scaling,
+    /// A causal low-pass on every input before it is scaled (none: the inputs as logged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub input_filter: Option<InputFilter>,
 }
 
 /// A trained soft sensor: reservoir, scalings and the GRF readout (and optionally the
@@ -194,6 +198,19 @@ fn faulted(
     Ok(v)
 }
 
+/// `data` with its inputs low-passed by `filter` (causal, from its first row), or as it is.
+fn filtered<'a>(
+    filter: Option<&InputFilter>,
+    data: std::borrow::Cow<'a, Dataset>,
+) -> Result<std::borrow::Cow<'a, Dataset>> {
+    let Some(f) = filter else {
+        return Ok(data);
+    };
+    let mut d = data.into_owned();
+    d.inputs = f.apply(&d.inputs, d.input_names.len())?;
+    Ok(std::borrow::Cow::Owned(d))
+}
+
 impl SoftSensor {
     /// Trains on rows `washout .. train_end` of `data` (the scalings are fitted on
     /// `0 .. train_end`), with `train_faults` applied to the training inputs.
@@ -226,6 +243,9 @@ impl SoftSensor {
     ) -> Result<(SoftSensor, Vec<Run>)> {
         config.reservoir.check()?;
         config.readout.check()?;
+        if let Some(f) = &config.input_filter {
+            f.check()?;
+        }
         let washout = config.reservoir.washout;
         let first = parts
             .first()
@@ -233,9 +253,14 @@ impl SoftSensor {
             .data;
         let ni = first.input_names.len();
         let nt = first.target_names.len();
+        // Aligned, and low-passed when asked: the scalings are fitted on what the reservoir
+        // will be fed.
         let parts: Vec<(TrainPart<'_>, std::borrow::Cow<'_, Dataset>)> = parts
             .iter()
-            .map(|p| Ok((*p, p.data.aligned(&first.input_names, &first.target_names)?)))
+            .map(|p| {
+                let aligned = p.data.aligned(&first.input_names, &first.target_names)?;
+                Ok((*p, filtered(config.input_filter.as_ref(), aligned)?))
+            })
             .collect::<Result<_>>()?;
         let mut learned = 0;
         for (p, _) in &parts {
@@ -300,8 +325,8 @@ impl SoftSensor {
         let mut before = 0;
         for (p, d) in &parts {
             let windows = p.faults_before(p.train_end);
-            // The aligned copy: harvest then borrows it instead of aligning again.
-            let run = sensor.harvest(d, &windows)?;
+            // The aligned, filtered copy: harvested as it is.
+            let run = sensor.harvest_prepared(d, &windows)?;
             readout
                 .partial_fit(
                     &run.features[washout * f..p.train_end * f],
@@ -339,10 +364,17 @@ impl SoftSensor {
             }
     }
 
-    /// Resets the reservoir and runs it over `data` with `windows` applied to the
-    /// normalised inputs; fills everything but the prediction.
+    /// Resets the reservoir and runs it over `data` (its inputs low-passed first when the
+    /// model has an input filter) with `windows` applied to the normalised inputs; fills
+    /// everything but the prediction.
     pub fn harvest(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
-        let data = &*data.aligned(&self.input_names, &self.target_names)?;
+        let aligned = data.aligned(&self.input_names, &self.target_names)?;
+        let data = filtered(self.config.input_filter.as_ref(), aligned)?;
+        self.harvest_prepared(&data, windows)
+    }
+
+    /// [`SoftSensor::harvest`] of data already aligned and filtered.
+    fn harvest_prepared(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
         let ni = self.input_names.len();
         let levels = self.input_norm.fault_levels();
         let inputs = faulted(
@@ -479,6 +511,8 @@ pub struct LiveSensor {
     reader: FaultReader,
     /// Models without a reservoir fed the same inputs, and their last estimates (original units).
     baselines: Vec<(LiveBaseline, Vec<f64>)>,
+    /// The model's input low-pass, started at the first row.
+    filter: Option<InputFilterState>,
 }
 
 impl LiveSensor {
@@ -502,7 +536,12 @@ impl LiveSensor {
         sensor.reservoir.reset();
         let ni = input_cols.len();
         let levels = sensor.input_norm.fault_levels();
+        let filter = match &sensor.config.input_filter {
+            Some(f) => Some(InputFilterState::new(f)?),
+            None => None,
+        };
         Ok(Self {
+            filter,
             features: vec![0.0; sensor.feature_count()],
             u: vec![0.0; ni],
             held: levels.mean.clone(),
@@ -558,6 +597,9 @@ impl LiveSensor {
                 crate::error::number(*v),
                 crate::limits::MAGNITUDE
             )));
+        }
+        if let Some(f) = &mut self.filter {
+            f.step(&mut self.u);
         }
         self.sensor.input_norm.apply(&mut self.u);
         if let Some(&(c, _)) = faults.iter().find(|(c, _)| *c >= self.u.len()) {

@@ -28,7 +28,6 @@ use super::pipeline::{
     fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines, split_point,
 };
 use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
-use crate::data::filter::Sos;
 use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
 use crate::data::metrics::Confusion;
@@ -1487,20 +1486,19 @@ fn small_network(flat: &Table, seed: u64) -> Result<[Score; 2]> {
     let n = d.len().min(SMALL_SAMPLES);
     d = d.slice(0, n);
     let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed ^ 0x5EED);
-    let sos = Sos::butterworth_lowpass(
-        paper::REAL_ROBOT_FILTER_ORDER,
-        paper::REAL_ROBOT_FILTER_HZ,
-        FS,
-    )?;
     for c in 0..2 {
-        let noisy: Vec<f64> = (0..n)
-            .map(|i| d.inputs[i * 2 + c] + crate::sim::sensor_noise(&mut rng, SMALL_NOISE))
-            .collect();
-        for (i, v) in sos.filter(&noisy).into_iter().enumerate() {
-            d.inputs[i * 2 + c] = v;
+        for i in 0..n {
+            d.inputs[i * 2 + c] += crate::sim::sensor_noise(&mut rng, SMALL_NOISE);
         }
     }
-    let mut config = TrainConfig::default();
+    // The model's own input low-pass: what the real robot's network reads (§3.2).
+    let mut config = TrainConfig {
+        input_filter: Some(crate::data::filter::InputFilter {
+            sample_rate_hz: FS,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
     config.reservoir.units = SMALL_UNITS;
     config.reservoir.seed = seed;
     config.scaling = crate::data::normalize::Scaling::ZScore;

@@ -490,6 +490,19 @@ impl Session {
             return Err(Error::param("terrain_window", 0, "must be at least 1"));
         }
         paper::check_sample_rate(options.sample_rate)?;
+        if let Some(f) = &config.input_filter {
+            f.check()?;
+            if f.sample_rate_hz != options.sample_rate {
+                return Err(Error::param(
+                    "input_filter.sample_rate_hz",
+                    f.sample_rate_hz,
+                    format!(
+                        "must be the logs' sample rate, {} Hz: the filter is designed for it",
+                        options.sample_rate
+                    ),
+                ));
+            }
+        }
         self.config = config;
         self.options = options;
         // Washout and terrain window decide the scores of the runs already made.

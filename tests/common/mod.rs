@@ -105,6 +105,17 @@ pub fn page_session(
     units: usize,
     method: echoleg::experiments::Method,
 ) -> echoleg::experiments::session::Session {
+    page_session_with(units, method, |_| {})
+}
+
+/// [`page_session`] with `change` applied to its configuration before training.
+#[cfg(not(target_arch = "wasm32"))]
+#[allow(dead_code)]
+pub fn page_session_with(
+    units: usize,
+    method: echoleg::experiments::Method,
+    change: impl FnOnce(&mut echoleg::experiments::pipeline::TrainConfig),
+) -> echoleg::experiments::session::Session {
     use echoleg::experiments::session::{Role, Session};
     let mut s = Session::new();
     for name in ["flat", "uphill", "downhill"] {
@@ -121,6 +132,7 @@ pub fn page_session(
     let (config, options) = s.config();
     let (mut config, mut options) = (config.clone(), options.clone());
     config.reservoir.units = units;
+    change(&mut config);
     options.method = method;
     s.set_config(config, options).unwrap();
     s.train(&mut |_| true).unwrap();

@@ -110,6 +110,11 @@ enum Command {
         /// How the leak rate and direct inputs are set.
         #[arg(long, value_enum, default_value_t = MethodArg::Validated)]
         method: MethodArg,
+        /// Low-pass every input before it is scaled: a causal Butterworth of this order and
+        /// cutoff (`5:1.5` is the paper's real robot, §3.2), at the logs' `--rate`. Kept in
+        /// the model file, so predict, the page and the exported C filter alike.
+        #[arg(long, value_name = "ORDER:HZ")]
+        input_lowpass: Option<String>,
         /// Search the grid (`echoleg tune`) on the training part first and train the best
         /// reservoir; the grid then sets the leak rate, so `--method` is as-given.
         #[arg(long)]
@@ -707,6 +712,25 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// `ORDER:HZ` as an input low-pass at `rate` Hz.
+fn input_filter(spec: &str, rate: f64) -> Result<echoleg::data::filter::InputFilter> {
+    let bad = || {
+        Error::param(
+            "--input-lowpass",
+            spec,
+            "must be ORDER:HZ, a filter order and a cutoff in Hz (5:1.5 is the paper's real robot)",
+        )
+    };
+    let (order, hz) = spec.split_once(':').ok_or_else(bad)?;
+    let filter = echoleg::data::filter::InputFilter {
+        order: order.trim().parse().map_err(|_| bad())?,
+        cutoff_hz: hz.trim().parse().map_err(|_| bad())?,
+        sample_rate_hz: rate,
+    };
+    filter.check()?;
+    Ok(filter)
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Evaluate {
@@ -716,12 +740,16 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             ridge,
             method,
+            input_lowpass,
             tune,
             grid,
             json,
             save_model,
         } => {
             let split = logs.split;
+            let input_filter = input_lowpass
+                .map(|spec| input_filter(&spec, logs.rate))
+                .transpose()?;
             let (train_set, tests) = logs.read()?;
             let config = TrainConfig {
                 reservoir: ReservoirParams {
@@ -742,6 +770,7 @@ fn run(cli: Cli) -> Result<()> {
                         ));
                     }
                 },
+                input_filter,
                 ..Default::default()
             };
             let (tuned, config, method) = if tune {
