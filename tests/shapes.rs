@@ -56,7 +56,12 @@ fn shapes() -> Value {
     json!({
         "FileSummary": s.files()[0],
         "ColumnMapping": s.mapping(),
-        "TrainConfig": config,
+        // With its optional input filter, so that the page's type names that key too.
+        "TrainConfig": echoleg::experiments::TrainConfig {
+            input_filter: Some(echoleg::data::filter::InputFilter::default()),
+            ..config.clone()
+        },
+        "InputFilter": echoleg::data::filter::InputFilter::default(),
         "ReservoirParams": config.reservoir,
         "RlsReadout": echoleg::esn::ReadoutParams::of(echoleg::esn::ReadoutKind::Rls),
         "RidgeReadout": echoleg::esn::ReadoutParams::of(echoleg::esn::ReadoutKind::Ridge),

@@ -1120,6 +1120,42 @@ async function download(page, click) {
   return readFileSync(path, 'utf8');
 }
 
+test('an input low-pass trains, is kept in the model file and the link, and a cutoff it cannot have is refused', async () => {
+  const { page, errors } = await open(browser, server.url);
+  await train(page);
+  const plain = await allR(page);
+  assert.equal(await page.getByTestId('input-filter-hz').isDisabled(), true, 'off: its fields cannot be set');
+  await page.getByTestId('input-filter').check();
+  await page.getByTestId('input-filter-hz').fill('3');
+  await train(page);
+  const filtered = await allR(page);
+  assert.notDeepEqual(filtered, plain);
+  for (const l of LEGS) assert.ok(filtered[l] > 0.5, `${l}: R = ${filtered[l]}`);
+  assert.match(page.url(), /lp=5%3A3/);
+  await page.locator('summary', { hasText: 'Keep' }).click();
+  const model = JSON.parse(await download(page, () => page.getByTestId('export-model').click()));
+  assert.deepEqual(model.config.input_filter, { order: 5, cutoff_hz: 3, sample_rate_hz: 20 });
+  assert.equal(model.version, 5);
+  // Above half the sample rate: refused by name, and the model trained with 3 Hz stays.
+  await page.getByTestId('input-filter-hz').fill('12');
+  await page.getByTestId('train-button').click();
+  await page.getByTestId('error-message').waitFor({ state: 'visible' });
+  assert.match(await page.getByTestId('error-message').textContent(), /input_filter\.cutoff_hz = 12: must be above 0 and below half the sample rate \(10 Hz\)/);
+  assert.deepEqual(await allR(page), filtered);
+  // The link restores the filter's boxes.
+  const shared = page.url().replace(/lp=5%3A12/, 'lp=5%3A3');
+  const again = (await open(browser, shared)).page;
+  await again.waitForFunction(() => document.querySelector('[data-testid=input-filter]')?.checked === true);
+  assert.equal(await again.getByTestId('input-filter-hz').inputValue(), '3');
+  assert.equal(await again.getByTestId('input-filter-order').inputValue(), '5');
+  // Table 1 has no input filter.
+  await again.getByTestId('reset-table1').click();
+  await again.waitForFunction(() => document.querySelector('[data-testid=input-filter]')?.checked === false);
+  assert.deepEqual(errors, []);
+  await again.close();
+  await page.close();
+});
+
 test('Export C downloads C99 that the system compiler builds and that predicts what the page does', async () => {
   const { page } = await open(browser, server.url);
   await train(page);

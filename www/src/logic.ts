@@ -207,6 +207,8 @@ export interface ShareState {
   directInputs: boolean | null;
   trainFaults: boolean | null;
   trainFaultKind: FaultKindName | null;
+  /** The input low-pass as `order:cutoff_hz`, or `off`. */
+  inputFilter: string | null;
   /** The model's input columns, or null for the page's default (8: Hip2 + Knee). */
   inputs: string[] | null;
   /** The broken sensors. */
@@ -228,6 +230,7 @@ export function encodeShare(s: ShareState): string {
   if (s.directInputs !== null) q.set('direct', s.directInputs ? '1' : '0');
   if (s.trainFaults !== null) q.set('tf', s.trainFaults ? '1' : '0');
   if (s.trainFaultKind) q.set('tfk', s.trainFaultKind);
+  if (s.inputFilter) q.set('lp', s.inputFilter);
   if (s.inputs) q.set('inputs', s.inputs.join(','));
   for (const leg of LEG_NAMES) {
     const f = s.faults[leg];
@@ -257,6 +260,7 @@ export function decodeShare(hash: string, fieldKeys: readonly string[]): ShareSt
     if (js.length > 0 && k) faults[leg] = { joints: js, kind: k };
   }
   const inputs = q.get('inputs');
+  const lp = q.get('lp');
   const lessonParams: Record<string, string> = {};
   for (const [k, v] of q) if (k.startsWith('l.') && /^[a-z_]+$/.test(k.slice(2))) lessonParams[k.slice(2)] = v;
   return {
@@ -266,6 +270,7 @@ export function decodeShare(hash: string, fieldKeys: readonly string[]): ShareSt
     directInputs: flag('direct'),
     trainFaults: flag('tf'),
     trainFaultKind: FAULT_KINDS.find((x) => x === q.get('tfk')) ?? null,
+    inputFilter: lp === 'off' || (lp !== null && /^\d{1,2}:\d+(\.\d+)?$/.test(lp)) ? lp : null,
     inputs: inputs ? inputs.split(',').filter((x) => x !== '') : null,
     faults,
     lessonParams,

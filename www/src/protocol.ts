@@ -84,6 +84,15 @@ export interface TrainConfig {
   reservoir: ReservoirParams;
   readout: ReadoutParams;
   scaling: 'min_max' | 'z_score';
+  /** A causal low-pass on every input before it is scaled; absent or null: none. */
+  input_filter?: InputFilter | null;
+}
+
+/** The core's `InputFilter`: a Butterworth low-pass of this order and cutoff at the inputs' rate. */
+export interface InputFilter {
+  order: number;
+  cutoff_hz: number;
+  sample_rate_hz: number;
 }
 
 /** What a broken sensor reads (the core's `FaultKind`). */

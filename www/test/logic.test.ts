@@ -151,6 +151,7 @@ describe('encodeShare and decodeShare', () => {
       directInputs: true,
       trainFaults: false,
       trainFaultKind: 'frozen',
+      inputFilter: '5:1.5',
       inputs: ['FL_hip2_tau', 'FL_knee_tau'],
       faults: { FR: { joints: ['hip2', 'knee'], kind: 'zero' }, HL: { joints: ['knee'], kind: 'noisy' } },
       lessonParams: { esp_sr: '2', beta: '-3' },
@@ -165,7 +166,9 @@ describe('encodeShare and decodeShare', () => {
     expect(d.method).toBeNull();
     expect(d.trainFaultKind).toBeNull();
     expect(d.faults).toEqual({ HR: { joints: ['knee'], kind: 'frozen' } });
-    expect(decodeShare('', keys)).toEqual({ lesson: null, fields: {}, method: null, directInputs: null, trainFaults: null, trainFaultKind: null, inputs: null, faults: {}, lessonParams: {} });
+    expect(decodeShare('', keys)).toEqual({ lesson: null, fields: {}, method: null, directInputs: null, trainFaults: null, trainFaultKind: null, inputFilter: null, inputs: null, faults: {}, lessonParams: {} });
+    expect(decodeShare('#lp=off', keys).inputFilter).toBe('off');
+    expect(decodeShare('#lp=5:<script>', keys).inputFilter).toBeNull();
     expect(decodeShare('#l.esp_sr=2&l.Bad-Key=1', keys).lessonParams).toEqual({ esp_sr: '2' });
   });
 });

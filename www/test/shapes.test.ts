@@ -7,7 +7,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import shapes from '../../tests/fixtures/shapes.json';
-import type { BaselineScore, CDownload, BaselineScores, Candidate, Channel, Choice, ColumnMapping, Confusion, DatasetSummary, Evaluation, FaultKindInfo, FaultPair, FaultWindow, FileResult, FileSummary, Grid, LessonSizes, Limits, Loaded, ReservoirParams, RidgeReadout, RlsReadout, Scores, TerrainBaselines, TrainConfig, TrainOptions } from '../src/protocol';
+import type { BaselineScore, CDownload, BaselineScores, Candidate, Channel, Choice, ColumnMapping, Confusion, DatasetSummary, Evaluation, FaultKindInfo, FaultPair, FaultWindow, FileResult, FileSummary, Grid, InputFilter, LessonSizes, Limits, Loaded, ReservoirParams, RidgeReadout, RlsReadout, Scores, TerrainBaselines, TrainConfig, TrainOptions } from '../src/protocol';
 
 /** The keys of `T`, listed as an object of 1s: every key, and no other, or tsc fails. */
 function keysOf<T>() {
@@ -17,7 +17,8 @@ function keysOf<T>() {
 const PAGE: Record<string, string[]> = {
   FileSummary: keysOf<FileSummary>()({ name: 1, rows: 1, columns: 1, numeric: 1, role: 1, terrain: 1, suggested: 1, fits_mapping: 1, notes: 1, source: 1 }),
   ColumnMapping: keysOf<ColumnMapping>()({ inputs: 1, targets: 1, terrain: 1 }),
-  TrainConfig: keysOf<TrainConfig>()({ reservoir: 1, readout: 1, scaling: 1 }),
+  TrainConfig: keysOf<TrainConfig>()({ reservoir: 1, readout: 1, scaling: 1, input_filter: 1 }),
+  InputFilter: keysOf<InputFilter>()({ order: 1, cutoff_hz: 1, sample_rate_hz: 1 }),
   ReservoirParams: keysOf<ReservoirParams>()({ units: 1, leak_rate: 1, spectral_radius: 1, input_scaling: 1, input_connectivity: 1, recurrent_connectivity: 1, sparsity_convention: 1, bias_range: 1, state_noise: 1, washout: 1, seed: 1 }),
   RlsReadout: keysOf<RlsReadout>()({ kind: 1, forgetting: 1, delta: 1, bias: 1, direct_inputs: 1 }),
   RidgeReadout: keysOf<RidgeReadout>()({ kind: 1, ridge: 1, bias: 1, direct_inputs: 1 }),

@@ -2,7 +2,7 @@
 import { lessonOf } from '../learn';
 import { JOINTS, type ShareState, decodeShare, encodeShare } from '../logic';
 import { kindNamed } from './faults';
-import { FIELDS, fieldTexts, syncChosenFields, syncRuleFields } from './train';
+import { FIELDS, fieldTexts, syncChosenFields, syncFilterFields, syncRuleFields } from './train';
 import { app, run, send } from '../state';
 import { $, control } from '../ui';
 
@@ -19,6 +19,7 @@ export function shareState(): ShareState {
   const tf = $('train-faults', HTMLInputElement).checked;
   const tfk = kindNamed($('train-fault-kind', HTMLSelectElement).value);
   const inputs = app.snap?.mapping.inputs ?? [];
+  const lp = $('input-filter', HTMLInputElement).checked ? `${$('input-filter-order', HTMLInputElement).value}:${$('input-filter-hz', HTMLInputElement).value}` : 'off';
   return {
     lesson: lessonOf(location.hash),
     fields,
@@ -26,6 +27,8 @@ export function shareState(): ShareState {
     directInputs: direct !== app.table1?.config.readout.direct_inputs ? direct : null,
     trainFaults: tf !== app.table1?.options.train_with_faults ? tf : null,
     trainFaultKind: tfk !== app.table1?.options.fault_kind ? tfk : null,
+    // Table 1 has no input filter.
+    inputFilter: lp !== 'off' ? lp : null,
     inputs: inputs.join(',') !== app.defaultInputs.join(',') ? inputs : null,
     faults: app.toggles,
     lessonParams: app.learn?.shareParams() ?? {},
@@ -51,6 +54,15 @@ export async function restoreShared(): Promise<boolean> {
   if (shared.directInputs !== null) $('direct-inputs', HTMLInputElement).checked = shared.directInputs;
   if (shared.trainFaults !== null) $('train-faults', HTMLInputElement).checked = shared.trainFaults;
   if (shared.trainFaultKind) $('train-fault-kind', HTMLSelectElement).value = shared.trainFaultKind;
+  if (shared.inputFilter) {
+    const [order = '', hz = ''] = shared.inputFilter.split(':');
+    $('input-filter', HTMLInputElement).checked = shared.inputFilter !== 'off';
+    if (shared.inputFilter !== 'off') {
+      $('input-filter-order', HTMLInputElement).value = order;
+      $('input-filter-hz', HTMLInputElement).value = hz;
+    }
+    syncFilterFields();
+  }
   syncRuleFields();
   syncChosenFields();
   // The broken sensors, applied after the first training (as a toggle before training would be).
@@ -59,7 +71,7 @@ export async function restoreShared(): Promise<boolean> {
     $(`fault-kind-${leg}`, HTMLSelectElement).value = f.kind;
   }
   app.toggles = shared.faults;
-  return Object.keys(shared.fields).length > 0 || shared.inputs !== null || shared.method !== null || shared.directInputs !== null || shared.trainFaults !== null || Object.keys(shared.faults).length > 0;
+  return Object.keys(shared.fields).length > 0 || shared.inputs !== null || shared.method !== null || shared.directInputs !== null || shared.trainFaults !== null || shared.inputFilter !== null || Object.keys(shared.faults).length > 0;
 }
 
 /** Connects the panel's controls. */

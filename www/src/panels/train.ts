@@ -1,6 +1,6 @@
 /** The Train panel: the parameter fields (read from and written to the model's config), Train, Cancel and the presets. */
 import { CONFIG_PRESETS, CONFIG_PRESET_NAMES, type ConfigPreset, choiceSummary, presetConfig } from '../logic';
-import type { ReadoutParams, Snapshot, TrainConfig, TrainOptions } from '../protocol';
+import type { InputFilter, ReadoutParams, Snapshot, TrainConfig, TrainOptions } from '../protocol';
 import { applyFaults, kindNamed } from './faults';
 import { stopLive } from './live';
 import { syncSliders } from './reservoir';
@@ -121,9 +121,34 @@ export function fillParams(s: Snapshot): void {
   $('train-fault-kind', HTMLSelectElement).value = s.options.fault_kind;
   $('choose-leak', HTMLInputElement).checked = s.options.method === 'validated';
   $('direct-inputs', HTMLInputElement).checked = s.config.readout.direct_inputs;
+  const filter = s.config.input_filter;
+  $('input-filter', HTMLInputElement).checked = !!filter;
+  if (filter) {
+    $('input-filter-order', HTMLInputElement).value = String(filter.order);
+    $('input-filter-hz', HTMLInputElement).value = String(filter.cutoff_hz);
+  }
+  syncFilterFields();
   syncRuleFields();
   syncSliders(s.config);
   syncChosenFields();
+}
+
+/** The filter's order and cutoff can be set only while the filter is on. */
+export function syncFilterFields(): void {
+  const on = $('input-filter', HTMLInputElement).checked;
+  for (const id of ['input-filter-order', 'input-filter-hz']) $(id, HTMLInputElement).disabled = !on;
+}
+
+/** The input low-pass the boxes ask for at `rate` Hz, or null; an empty or non-numeric box is refused by name (the core checks the ranges). */
+export function readFilter(rate: number): InputFilter | null {
+  if (!$('input-filter', HTMLInputElement).checked) return null;
+  const num = (id: string, label: string): number => {
+    const raw = $(id, HTMLInputElement).value.trim();
+    const v = Number(raw);
+    if (raw === '' || !Number.isFinite(v)) throw new Error(`Input low-pass ${label}: '${raw}' is not a number`);
+    return v;
+  };
+  return { order: num('input-filter-order', 'order'), cutoff_hz: num('input-filter-hz', 'cutoff'), sample_rate_hz: rate };
 }
 
 /** While training chooses them, the leak rate and direct-inputs controls show the model's values and cannot be set. */
@@ -160,6 +185,7 @@ export function readParams(): { config: TrainConfig; options: TrainOptions } {
   options.train_with_faults = $('train-faults', HTMLInputElement).checked;
   options.fault_kind = kindNamed($('train-fault-kind', HTMLSelectElement).value);
   options.method = $('choose-leak', HTMLInputElement).checked ? 'validated' : 'as_given';
+  config.input_filter = readFilter(options.sample_rate);
   return { config, options };
 }
 
@@ -270,6 +296,7 @@ export function wireTrain(): void {
     };
   }
   $('choose-leak').addEventListener('change', syncChosenFields);
+  $('input-filter').addEventListener('change', syncFilterFields);
 }
 
 /** The Train panel's report of what training chose. */
