@@ -9,6 +9,7 @@ use std::collections::{HashMap, HashSet};
 use serde::{Deserialize, Serialize};
 use wildmatch::WildMatch;
 
+use crate::data::resample;
 use crate::error::{Error, Result};
 use crate::limits::{self, CELLS, COLUMNS, LOG_BYTES, MAGNITUDE, list_names};
 
@@ -642,6 +643,134 @@ impl Table {
         }
         out.push(from..n);
         out
+    }
+
+    /// The numeric time column ([`TIME_COLUMNS`]), if the log has one.
+    fn time_column(&self) -> Option<(usize, &[f64])> {
+        self.header.iter().enumerate().find_map(|(c, h)| {
+            if !TIME_COLUMNS.iter().any(|n| h.eq_ignore_ascii_case(n)) {
+                return None;
+            }
+            match &self.columns[c] {
+                Column::Numeric { values, bad: None } => Some((c, values.as_slice())),
+                _ => None,
+            }
+        })
+    }
+
+    /// The rate its time column says it was sampled at (one over the median interval
+    /// within its runs, Hz), if it has a time column of increasing seconds.
+    pub fn time_rate(&self) -> Option<f64> {
+        let (_, t) = self.time_column()?;
+        let mut dt: Vec<f64> = self
+            .runs()
+            .into_iter()
+            .flat_map(|r| t[r].windows(2).map(|w| w[1] - w[0]).collect::<Vec<_>>())
+            .filter(|d| *d > 0.0)
+            .collect();
+        if dt.is_empty() {
+            return None;
+        }
+        let mid = dt.len() / 2;
+        let (_, median, _) = dt.select_nth_unstable_by(mid, f64::total_cmp);
+        Some(1.0 / *median)
+    }
+
+    /// The log at `rate` Hz by its time column: each run ([`Table::runs`]) on a grid from
+    /// its first time, every numeric column linear between the samples around each grid
+    /// time (a column named `contact` held), a text column held. The time column then
+    /// holds the grid times; rows are numbered from 2 as a file's would be.
+    pub fn resampled(&self, rate: f64) -> Result<Table> {
+        let file = |message: String| Error::File {
+            file: self.name.clone(),
+            message,
+        };
+        if !(rate.is_finite() && rate > 0.0 && rate <= limits::SAMPLE_RATE_MAX) {
+            return Err(Error::param(
+                "rate",
+                rate,
+                format!("must be above 0 and at most {} Hz", limits::SAMPLE_RATE_MAX),
+            ));
+        }
+        let Some((tc, t)) = self.time_column() else {
+            return Err(file(format!(
+                "has no time column ({}) of numbers to resample by",
+                TIME_COLUMNS.join(", ")
+            )));
+        };
+        // Each run's rows in time order, and its grid.
+        let runs: Vec<(Vec<usize>, usize)> = self
+            .runs()
+            .into_iter()
+            .filter(|r| !r.is_empty())
+            .map(|r| {
+                let mut rows: Vec<usize> = r.collect();
+                rows.sort_by(|&a, &b| t[a].total_cmp(&t[b]));
+                let (first, last) = (t[rows[0]], t[rows[rows.len() - 1]]);
+                (
+                    rows,
+                    resample::grid_len(first, last, rate).max(1.0) as usize,
+                )
+            })
+            .collect();
+        let total: usize = runs.iter().map(|(_, n)| n).sum();
+        let width = self.header.len();
+        if total.saturating_mul(width) > CELLS {
+            return Err(file(format!(
+                "at {rate} Hz by its {} column would have {total} rows of {width} columns, more than the {CELLS} cells a log may have (is '{}' in seconds?)",
+                self.header[tc], self.header[tc]
+            )));
+        }
+        let mut b = TableBuilder::new(&self.name, self.header.clone(), total)?;
+        let mut cells: Vec<String> = vec![String::new(); width];
+        for (rows, n) in &runs {
+            let times: Vec<f64> = rows.iter().map(|&r| t[r]).collect();
+            let series: Vec<Option<Vec<f64>>> = self
+                .columns
+                .iter()
+                .map(|c| match c {
+                    Column::Numeric { values, .. } => {
+                        Some(rows.iter().map(|&r| values[r]).collect())
+                    }
+                    Column::Text { .. } => None,
+                })
+                .collect();
+            let mut cursors = vec![0usize; width];
+            let mut held = 0usize;
+            for k in 0..*n {
+                let at = times[0] + k as f64 / rate;
+                while held + 1 < times.len() && times[held + 1] <= at {
+                    held += 1;
+                }
+                for (c, cell) in cells.iter_mut().enumerate() {
+                    cell.clear();
+                    match (&series[c], &self.columns[c]) {
+                        (_, _) if c == tc => cell.push_str(&at.to_string()),
+                        (Some(v), _) => {
+                            let hold = resample::holds(&self.header[c]);
+                            let x = resample::at(&times, v, &mut cursors[c], at, hold);
+                            if x.is_finite() {
+                                cell.push_str(&x.to_string());
+                            } else {
+                                cell.push_str("NaN");
+                            }
+                        }
+                        (None, Column::Text { text, ends }) => {
+                            cell.push_str(Column::text_cell(text, ends, rows[held]));
+                        }
+                        (None, Column::Numeric { .. }) => {}
+                    }
+                }
+                b.push_cells(None, cells.iter().map(String::as_str))?;
+            }
+        }
+        let mut notes = self.notes.clone();
+        notes.push(format!(
+            "resampled from {:.1} Hz (its {} column) to {rate} Hz: {total} rows",
+            self.time_rate().unwrap_or(f64::NAN),
+            self.header[tc]
+        ));
+        Ok(b.finish()?.with_notes(notes))
     }
 
     /// The log cut into its [`Table::runs`], each a table named `<name> · run k` (k counted
@@ -1285,6 +1414,54 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("row 7 has 2 fields"), "{e}");
+    }
+
+    #[test]
+    fn a_log_at_another_rate_is_resampled_by_its_time_column_run_by_run() {
+        // 100 Hz, linear between 20 Hz knots; two runs by a trial column; a text column and
+        // a contact flag that must be held.
+        let mut csv = String::from("trial,t,tau,FL_contact,ground\n");
+        for (trial, n) in [("a", 41), ("b", 21)] {
+            for k in 0..n {
+                let t = k as f64 * 0.01;
+                let knot = (k / 5) as f64;
+                let tau = knot + (k % 5) as f64 / 5.0;
+                let contact = u8::from((k / 10) % 2 == 1);
+                let ground = if k < 20 { "flat" } else { "uphill" };
+                csv += &format!("{trial},{t:.2},{tau},{contact},{ground}\n");
+            }
+        }
+        let t = Table::parse("fast.csv", csv.as_bytes()).unwrap();
+        assert!((t.time_rate().unwrap() - 100.0).abs() < 1e-6);
+        let r = t.resampled(20.0).unwrap();
+        assert_eq!(r.rows(), 9 + 5);
+        assert_eq!(r.runs(), [0..9, 9..14]);
+        assert!((r.time_rate().unwrap() - 20.0).abs() < 1e-6);
+        let tau = r.matrix(&[2]).unwrap();
+        for (k, v) in tau[..9].iter().enumerate() {
+            assert!((v - k as f64).abs() < 1e-9, "row {k}: {v}");
+        }
+        let contact = r.matrix(&[3]).unwrap();
+        assert_eq!(&contact[..5], &[0.0, 0.0, 1.0, 1.0, 0.0]);
+        assert_eq!(r.terrain(4).unwrap()[3], Terrain::Flat);
+        assert_eq!(r.terrain(4).unwrap()[4], Terrain::Uphill);
+        assert!(
+            r.notes()
+                .last()
+                .unwrap()
+                .contains("resampled from 100.0 Hz (its t column) to 20 Hz: 14 rows")
+        );
+        // No time column, or one that would give more rows than a log may have.
+        let bare = Table::parse("bare.csv", b"tau\n1\n2\n").unwrap();
+        assert!(
+            bare.resampled(20.0)
+                .unwrap_err()
+                .to_string()
+                .contains("has no time column")
+        );
+        let ms = Table::parse("ms.csv", b"t,tau\n0,1\n50000000,2\n").unwrap();
+        let e = ms.resampled(20.0).unwrap_err().to_string();
+        assert!(e.contains("is 't' in seconds?"), "{e}");
     }
 
     #[test]

@@ -7,5 +7,6 @@ pub mod legs;
 pub mod log;
 pub mod metrics;
 pub mod normalize;
+pub mod resample;
 
 pub use log::{ColumnMapping, Dataset, Table, Terrain};

@@ -26,6 +26,7 @@ use mcap::sans_io::decompressor::{DecompressResult, Decompressor};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use crate::data::log::{Table, TableBuilder, check_size};
+use crate::data::resample::{self, holds};
 use crate::error::{Error, Result};
 use crate::limits::{self, CELLS, LOG_BYTES, MAGNITUDE};
 use cdr::{Decoder, Value};
@@ -475,7 +476,7 @@ impl Bag {
             }));
         }
         let width = self.series.len() + 1;
-        let rows = ((to - from) * rate + 1e-9).floor() + 1.0;
+        let rows = resample::grid_len(from, to, rate);
         let max_rows = (CELLS / width) as f64;
         if rows > max_rows {
             return Err(file(format!(
@@ -498,7 +499,7 @@ impl Bag {
             let t = from + k as f64 / rate;
             row[0] = t - t0;
             for ((s, j), cell) in self.series.iter().zip(&mut cursors).zip(&mut row[1..]) {
-                *cell = sample(s, j, t);
+                *cell = resample::at(&s.times, &s.values, j, t, holds(&s.name));
             }
             builder.push_values(None, &row)?;
         }
@@ -531,11 +532,6 @@ impl Bag {
     }
 }
 
-/// A contact flag is held, not interpolated: 0.5 contact is no state a foot is in.
-fn holds(column: &str) -> bool {
-    column.to_ascii_lowercase().contains("contact")
-}
-
 fn sort_by_time(s: &mut Series) {
     if s.times.is_sorted() {
         return;
@@ -544,23 +540,6 @@ fn sort_by_time(s: &mut Series) {
     order.sort_by(|&a, &b| s.times[a].total_cmp(&s.times[b]));
     s.times = order.iter().map(|&i| s.times[i]).collect();
     s.values = order.iter().map(|&i| s.values[i]).collect();
-}
-
-/// The series' value at time `t`, for `t` non-decreasing over calls (`j` is the cursor).
-fn sample(s: &Series, j: &mut usize, t: f64) -> f64 {
-    let n = s.times.len();
-    while *j + 1 < n && s.times[*j + 1] <= t {
-        *j += 1;
-    }
-    let (t0, v0) = (s.times[*j], s.values[*j]);
-    if *j + 1 >= n || holds(&s.name) {
-        return v0;
-    }
-    let (t1, v1) = (s.times[*j + 1], s.values[*j + 1]);
-    if t1 <= t0 {
-        return v1;
-    }
-    v0 + (v1 - v0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
 }
 
 /// The columns one decoded message gives, by its kind.
