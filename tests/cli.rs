@@ -593,3 +593,73 @@ fn an_input_low_pass_is_asked_for_by_order_and_cutoff_and_kept_in_the_model() {
         assert!(!ok && err.contains(says), "{spec}: {err}");
     }
 }
+
+#[test]
+fn predict_resamples_a_log_at_another_rate_to_the_models() {
+    let d = dir("rates");
+    let data = format!("{}/www/data", env!("CARGO_MANIFEST_DIR"));
+    let model = d.join("m.json");
+    let (ok, _, err) = echoleg(&[
+        "evaluate",
+        "--train",
+        &format!("{data}/flat.csv.gz"),
+        "--inputs",
+        "*_hip2_tau,*_knee_tau",
+        "--targets",
+        "*_grf",
+        "--units",
+        "40",
+        "--save-model",
+        p(&model),
+    ]);
+    assert!(ok, "{err}");
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(saved["sample_rate_hz"], 20.0);
+    // The first 400 rows of uphill.csv, and the same signal at 100 Hz (linear between them).
+    let text = String::from_utf8(common::shipped("uphill")).unwrap();
+    let lines: Vec<&str> = text.lines().take(401).collect();
+    let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
+    let mut fast = format!("{}\n", lines[0]);
+    for k in 0..(rows.len() - 1) * 5 + 1 {
+        let (i, f) = (k / 5, (k % 5) as f64 / 5.0);
+        let cells: Vec<String> = rows[i]
+            .iter()
+            .enumerate()
+            .map(|(c, v)| match (v.parse::<f64>(), rows.get(i + 1)) {
+                (Ok(a), Some(next)) if c != 1 => {
+                    let b: f64 = next[c].parse().unwrap();
+                    format!("{}", a + (b - a) * f)
+                }
+                _ => v.to_string(),
+            })
+            .collect();
+        fast += &(cells.join(",") + "\n");
+    }
+    let (slow_csv, fast_csv) = (d.join("slow.csv"), d.join("fast.csv"));
+    std::fs::write(&slow_csv, lines.join("\n") + "\n").unwrap();
+    std::fs::write(&fast_csv, fast).unwrap();
+    let (ok, slow_out, err) = echoleg(&["predict", "--model", p(&model), "--data", p(&slow_csv)]);
+    assert!(ok, "{err}");
+    assert!(!err.contains("resampled"), "{err}");
+    let (ok, fast_out, err) = echoleg(&["predict", "--model", p(&model), "--data", p(&fast_csv)]);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("resampled from 100.0 Hz (its t column) to 20 Hz: 400 rows"),
+        "{err}"
+    );
+    let parse = |s: &str| -> Vec<Vec<f64>> {
+        s.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (a, b) = (parse(&slow_out), parse(&fast_out));
+    assert_eq!(a.len(), b.len());
+    let worst = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "the resampled log predicts {worst} N apart");
+}

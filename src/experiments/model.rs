@@ -20,8 +20,8 @@ pub const FORMAT: &str = "echoleg-model";
 /// (for the fault levels) and `training_faults`; version 3 writes only the readout rule's
 /// own parameters (`ridge` for ridge, `forgetting` and `delta` for RLS); version 4 adds
 /// `choice`, how training chose the leak rate and direct inputs; version 5 adds
-/// `config.input_filter`, the inputs' low-pass (written only when there is one). Versions
-/// 1 to 4 still load.
+/// `config.input_filter`, the inputs' low-pass (written only when there is one), and
+/// `sample_rate_hz`, the training logs' rate. Versions 1 to 4 still load.
 pub const VERSION: u32 = 5;
 /// The oldest version read.
 pub const OLDEST_VERSION: u32 = 1;
@@ -83,6 +83,9 @@ pub struct ModelFile {
     /// direct inputs on validation (absent: as given, or before version 4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub choice: Option<Choice>,
+    /// The training logs' sample rate, Hz (absent before version 5: unrecorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate_hz: Option<f64>,
 }
 
 fn unrecorded() -> TrainingFaults {
@@ -105,6 +108,7 @@ pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
         reservoir_fingerprint: Fingerprint::of(&sensor.reservoir),
         training_faults: sensor.training_faults,
         choice: sensor.choice.clone(),
+        sample_rate_hz: sensor.sample_rate,
     };
     serde_json::to_string_pretty(&file).map_err(|e| Error::Serialize(e.to_string()))
 }
@@ -165,6 +169,15 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
     f.config.readout.check().map_err(|e| err(e.to_string()))?;
     if let Some(filter) = &f.config.input_filter {
         filter.check().map_err(|e| err(e.to_string()))?;
+    }
+    if let Some(fs) = f.sample_rate_hz
+        && !(fs.is_finite() && fs > 0.0 && fs <= crate::limits::SAMPLE_RATE_MAX)
+    {
+        return Err(err(format!(
+            "has sample_rate_hz = {}; it must be above 0 and at most {} Hz",
+            crate::error::number(fs),
+            crate::limits::SAMPLE_RATE_MAX
+        )));
     }
     let (ni, nt) = (f.input_names.len(), f.target_names.len());
     if ni == 0 || nt == 0 {
@@ -235,6 +248,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             terrain: f.terrain,
             training_faults: f.training_faults,
             choice: f.choice,
+            sample_rate: f.sample_rate_hz,
         },
         f.mapping,
     ))

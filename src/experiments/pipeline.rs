@@ -54,6 +54,10 @@ pub struct SoftSensor {
     /// How its leak rate and direct inputs were chosen, when they were
     /// ([`SoftSensor::train_parts`] sets `None`).
     pub choice: Option<Choice>,
+    /// The rate its training logs were sampled at, Hz, as the caller records it
+    /// ([`SoftSensor::train_parts`] sets `None`; model files before version 5 have none).
+    /// What `predict` resamples a log to.
+    pub sample_rate: Option<f64>,
 }
 
 /// One training sequence: rows `washout .. train_end` of `data` are learned.
@@ -318,6 +322,7 @@ impl SoftSensor {
             terrain: None,
             training_faults: TrainingFaults::None,
             choice: None,
+            sample_rate: None,
         };
         let f = sensor.feature_count();
         let mut readout = Readout::checked(&config.readout, f, nt);

@@ -681,6 +681,7 @@ impl Session {
         let (mut sensor, train_runs) = SoftSensor::train_parts(&parts, &config)?;
         sensor.training_faults = training_faults;
         sensor.choice = choice;
+        sensor.sample_rate = Some(self.options.sample_rate);
         if !progress(0.9) {
             return Err(Error::Cancelled);
         }

@@ -141,9 +141,11 @@ enum Command {
         /// Output CSV (stdout when absent).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// The log's sample rate in Hz (a ROS 2 bag is resampled to it).
-        #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
-        rate: f64,
+        /// The rate to run the model at, Hz: the model's own (its training logs') when
+        /// absent, else 20. A bag is resampled to it on reading, and a CSV whose time
+        /// column says another rate is resampled to it.
+        #[arg(long)]
+        rate: Option<f64>,
     },
     /// Write a model file as C99 for a robot's controller: echoleg_model.h, echoleg_model.c
     /// and echoleg_demo.c (`cc -std=c99 -O2 DIR/*.c -lm` builds the demo).
@@ -154,9 +156,10 @@ enum Command {
         /// Folder to write the three files in (made if missing).
         #[arg(long)]
         out: PathBuf,
-        /// The rate the controller calls echoleg_step at, in Hz.
-        #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
-        rate: f64,
+        /// The rate the controller calls echoleg_step at, in Hz (the model's own when
+        /// absent, else 20).
+        #[arg(long)]
+        rate: Option<f64>,
     },
     /// Search spectral radius × leak rate × units (several reservoir seeds each) on a
     /// validation split of the training part, every core at once; the test logs choose
@@ -712,6 +715,37 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// The rate asked for, else the model's own, else the paper's.
+fn model_rate(asked: Option<f64>, sensor: &echoleg::experiments::SoftSensor) -> f64 {
+    asked
+        .or(sensor.sample_rate)
+        .unwrap_or(echoleg::paper::SAMPLE_RATE)
+}
+
+/// A log whose time column says it was sampled at another rate, resampled to `rate` (said on
+/// stderr); a log without one, or at `rate` within 1 %, as it is. A time column 50 times
+/// off is more likely in other units than seconds: it is said and the log read as it is.
+fn at_rate(table: Table, rate: f64) -> Result<Table> {
+    let Some(found) = table.time_rate() else {
+        return Ok(table);
+    };
+    if (found - rate).abs() <= 0.01 * rate {
+        return Ok(table);
+    }
+    if !(rate / 50.0..=rate * 50.0).contains(&found) {
+        eprintln!(
+            "echoleg: note: {}: its time column says {found:.3} Hz, far from {rate} Hz; read one row a sample (is the time in seconds?)",
+            table.name()
+        );
+        return Ok(table);
+    }
+    let table = table.resampled(rate)?;
+    if let Some(note) = table.notes().last() {
+        eprintln!("echoleg: note: {}: {note}", table.name());
+    }
+    Ok(table)
+}
+
 /// `ORDER:HZ` as an input low-pass at `rate` Hz.
 fn input_filter(spec: &str, rate: f64) -> Result<echoleg::data::filter::InputFilter> {
     let bad = || {
@@ -780,8 +814,9 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 (None, config, method.into())
             };
-            let (results, choice, sensor) =
+            let (results, choice, mut sensor) =
                 evaluate_runs(&train_set, split, &tests, &config, method)?;
+            sensor.sample_rate = Some(logs.rate);
             if let Some(path) = &save_model {
                 let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
                 write_file(path, &echoleg::experiments::model::save(&sensor, &mapping)?)?;
@@ -826,7 +861,8 @@ fn run(cli: Cli) -> Result<()> {
             rate,
         } => {
             let sensor = read_model(&model)?;
-            let table = read_log_file(&data, rate)?;
+            let rate = model_rate(rate, &sensor);
+            let table = at_rate(read_log_file(&data, rate)?, rate)?;
             let csv = echoleg::deploy::predict(&sensor, &table, rate)?.to_csv();
             match out {
                 Some(path) => {
@@ -846,7 +882,7 @@ fn run(cli: Cli) -> Result<()> {
             let name = model
                 .file_name()
                 .map_or_else(|| "a model".into(), |n| n.to_string_lossy().into_owned());
-            let export = echoleg::deploy::c::export(&sensor, &name, rate)?;
+            let export = echoleg::deploy::c::export(&sensor, &name, model_rate(rate, &sensor))?;
             std::fs::create_dir_all(&out).map_err(|e| io_error(&out, "made", e))?;
             for f in export.files() {
                 write_file(&out.join(f.name), &f.text)?;
