@@ -355,7 +355,10 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
             "direct_inputs",
             "majority_vote",
             "fault_weighted",
-            "ridge_validated"
+            "ridge_validated",
+            "mask",
+            "missing",
+            "missing_mask"
         ]
     );
     assert_eq!(variants[0]["accuracy"], v["terrain"][2]["accuracy"]);

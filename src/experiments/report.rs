@@ -4,7 +4,9 @@
 use crate::paper;
 use std::fmt::Write;
 
-use super::reproduce::{BaselineFaults, FaultKindReport, FaultRobustnessEntry, Report};
+use super::reproduce::{
+    BaselineFaults, FaultKindReport, FaultRobustnessEntry, Report, TerrainVariantEntry,
+};
 use crate::data::faults::FaultKind;
 use crate::data::log::Terrain;
 
@@ -710,7 +712,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     let _ = writeln!(s, "\n![Terrain output](results-fig11.svg)\n");
     let _ = writeln!(
         s,
-        "### The terrain readout under faults: variants tried\n\nEach variant retrains only the terrain readout, on the same fault-trained reservoir states (default kind, the paper's schedule) of every seed, and is tested as above under the FR fault over the slopes' test rows. The first row is the paper's method and equals the last row of the table above.\n"
+        "### The terrain readout under faults: variants tried\n\nEach variant retrains only the terrain readout, on the same fault-trained reservoir states (default kind, the paper's schedule) of every seed, and is tested as above under the FR fault over the slopes' test rows; `missing` and `missing_mask` read instead the states of the network trained and tested with the `missing` kind. The first row is the paper's method and equals the last row of the table above.\n"
     );
     let _ = writeln!(
         s,
@@ -773,6 +775,35 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
             s,
             "\n{verdict}.{lost} Under the FR fault the slope is read from the other legs alone, and the FR-fault rows are 1 in 20 of the rows the readout learns (one leg in four fault slots, each 100 of 500 samples).\n"
         );
+        // Whether telling the readout which sensors are out serves (issue 20: decide the
+        // `missing` kind's mask by measurement).
+        let by = |n: &str| r.terrain_variants.iter().find(|v| v.name == n);
+        if let (Some(mask), Some(missing), Some(both)) =
+            (by("mask"), by("missing"), by("missing_mask"))
+        {
+            let moved = |a: &TerrainVariantEntry, b: &TerrainVariantEntry| {
+                let d = a.accuracy - b.accuracy;
+                let within = d.abs() <= a.accuracy_std.max(b.accuracy_std);
+                format!(
+                    "{}{} ({} vs {}{})",
+                    if d >= 0.0 { "+" } else { "−" },
+                    pct(d.abs()),
+                    pct(a.accuracy),
+                    pct(b.accuracy),
+                    if within {
+                        ", within one sd over seeds"
+                    } else {
+                        ""
+                    }
+                )
+            };
+            let _ = writeln!(
+                s,
+                "A mask of which sensors are out, beside the states, changes the accuracy by {} against the paper's readout, and by {} against `missing` without it. A weight on the mask can only shift the output while a sensor is out, so what the fault costs the terrain readout is not a shift such a weight could undo; the mask is not kept, for the `missing` kind either.\n",
+                moved(mask, r.terrain_variants.first().unwrap_or(mask)),
+                moved(both, missing)
+            );
+        }
     }
     let _ = writeln!(s, "## Fig. 3: which joints to feed (NMSE, no faults)\n");
     let _ = writeln!(

@@ -770,6 +770,15 @@ enum TerrainVariant {
     /// As the paper's but by ridge, its β chosen from [`TERRAIN_BETAS`] on the last 20 % of
     /// each log's training rows (never the test rows).
     RidgeValidated,
+    /// As the paper's, with a mask per input beside the states (1 while the channel reads
+    /// nothing): the readout is told which sensors are out, as a fault detector would.
+    Mask,
+    /// The network fault-trained with the `missing` kind (a channel out reads its training
+    /// mean), its terrain readout as the paper's.
+    Missing,
+    /// [`TerrainVariant::Missing`] with the mask of [`TerrainVariant::Mask`]: the input is
+    /// absent and the readout knows it.
+    MissingMask,
 }
 
 /// How many times [`TerrainVariant::FaultWeighted`] learns a row under a training fault.
@@ -779,7 +788,7 @@ const FAULT_WEIGHT: usize = 4;
 const TERRAIN_BETAS: [f64; 5] = [1e-8, 1e-6, 1e-4, 1e-2, 1.0];
 
 impl TerrainVariant {
-    const ALL: [TerrainVariant; 8] = [
+    const ALL: [TerrainVariant; 11] = [
         TerrainVariant::Paper,
         TerrainVariant::Ridge,
         TerrainVariant::OneHot,
@@ -788,7 +797,23 @@ impl TerrainVariant {
         TerrainVariant::MajorityVote,
         TerrainVariant::FaultWeighted,
         TerrainVariant::RidgeValidated,
+        TerrainVariant::Mask,
+        TerrainVariant::Missing,
+        TerrainVariant::MissingMask,
     ];
+
+    /// The fault kind of the network whose states it reads (trained and tested with).
+    fn kind(self) -> FaultKind {
+        match self {
+            TerrainVariant::Missing | TerrainVariant::MissingMask => FaultKind::Missing,
+            _ => FaultKind::default(),
+        }
+    }
+
+    /// Whether its readout reads the fault mask beside the states.
+    fn masked(self) -> bool {
+        matches!(self, TerrainVariant::Mask | TerrainVariant::MissingMask)
+    }
 
     fn name(self) -> &'static str {
         match self {
@@ -800,6 +825,9 @@ impl TerrainVariant {
             TerrainVariant::MajorityVote => "majority_vote",
             TerrainVariant::FaultWeighted => "fault_weighted",
             TerrainVariant::RidgeValidated => "ridge_validated",
+            TerrainVariant::Mask => "mask",
+            TerrainVariant::Missing => "missing",
+            TerrainVariant::MissingMask => "missing_mask",
         }
     }
 
@@ -827,6 +855,15 @@ impl TerrainVariant {
             TerrainVariant::RidgeValidated => {
                 "ridge with β chosen from 1e-8…1 on the last 20 % of each log's training rows (the test rows never choose)"
             }
+            TerrainVariant::Mask => {
+                "a mask per input beside the states (1 while that sensor reads nothing), as a fault detector would give the readout"
+            }
+            TerrainVariant::Missing => {
+                "the network trained and tested with the `missing` kind (a sensor out reads its training mean) instead of `zero`, the paper's readout"
+            }
+            TerrainVariant::MissingMask => {
+                "`missing` with the mask: the input is absent and the readout is told so"
+            }
         }
     }
 }
@@ -844,6 +881,22 @@ struct TerrainHarvest {
     faulty: Vec<Vec<bool>>,
     /// (run with the FR fault over the slope test rows, labels, first test row) per log.
     test: Vec<(Run, Vec<Terrain>, usize)>,
+    /// Per log of `train` and of `test`: rows × inputs, 1 where the channel is faulted.
+    train_masks: Vec<Vec<f64>>,
+    test_masks: Vec<Vec<f64>>,
+}
+
+/// Rows × `ni` of 1 where `windows` fault a channel, 0 elsewhere.
+fn fault_mask(rows: usize, ni: usize, windows: &[FaultWindow]) -> Vec<f64> {
+    let mut m = vec![0.0; rows * ni];
+    for w in windows {
+        for r in w.start.min(rows)..w.end.min(rows) {
+            for &c in w.channels.iter().filter(|&&c| c < ni) {
+                m[r * ni + c] = 1.0;
+            }
+        }
+    }
+    m
 }
 
 fn terrain_harvest(
@@ -859,6 +912,8 @@ fn terrain_harvest(
         train: Vec::new(),
         faulty: Vec::new(),
         test: Vec::new(),
+        train_masks: Vec::new(),
+        test_masks: Vec::new(),
     };
     // The order the paper's readout learns them in (`train`): RLS depends on it.
     for d in [&logs.flat, &logs.uphill, &logs.downhill] {
@@ -872,14 +927,25 @@ fn terrain_harvest(
         let run = t.sensor.run(d, &windows)?;
         h.train.push((run, labels.clone(), washout.min(end)..end));
         h.faulty.push(faulty);
+        h.train_masks.push(fault_mask(d.len(), h.inputs, &windows));
         let windows = slope_test_fault(d, logs, fault, kind, end);
         h.test.push((t.sensor.run(d, &windows)?, labels, end));
+        h.test_masks.push(fault_mask(d.len(), h.inputs, &windows));
     }
     Ok(h)
 }
 
-/// Row `i` of a run's features for a variant (states and bias, plus the inputs).
-fn variant_row(run: &Run, i: usize, f: usize, ni: usize, direct: bool, out: &mut Vec<f64>) {
+/// Row `i` of a run's features for a variant (states and bias, plus the inputs, plus the
+/// fault mask's row).
+fn variant_row(
+    run: &Run,
+    i: usize,
+    f: usize,
+    ni: usize,
+    direct: bool,
+    mask: Option<&[f64]>,
+    out: &mut Vec<f64>,
+) {
     out.extend(
         run.features[i * f..(i + 1) * f]
             .iter()
@@ -887,6 +953,9 @@ fn variant_row(run: &Run, i: usize, f: usize, ni: usize, direct: bool, out: &mut
     );
     if direct {
         out.extend_from_slice(&run.inputs[i * ni..(i + 1) * ni]);
+    }
+    if let Some(m) = mask {
+        out.extend_from_slice(&m[i * ni..(i + 1) * ni]);
     }
 }
 
@@ -902,7 +971,7 @@ fn fit_terrain(
     let direct = variant == TerrainVariant::DirectInputs;
     let one_hot = variant == TerrainVariant::OneHot;
     let outputs = if one_hot { 3 } else { 1 };
-    let width = f + if direct { ni } else { 0 };
+    let width = f + if direct { ni } else { 0 } + if variant.masked() { ni } else { 0 };
     let mut readout = crate::esn::Readout::new(params, width, outputs)?;
     let slope_rows = h
         .train
@@ -911,7 +980,8 @@ fn fit_terrain(
         .map(|(_, _, r)| rows_of(r).len())
         .max()
         .unwrap_or(1);
-    for ((run, labels, all), faulty) in h.train.iter().zip(&h.faulty) {
+    for (((run, labels, all), faulty), mask) in h.train.iter().zip(&h.faulty).zip(&h.train_masks) {
+        let mask = variant.masked().then_some(mask.as_slice());
         let rows = rows_of(all);
         let stride = if variant == TerrainVariant::Balanced
             && labels.get(rows.start) == Some(&Terrain::Flat)
@@ -928,7 +998,7 @@ fn fit_terrain(
                 1
             };
             for _ in 0..times {
-                variant_row(run, i, f, ni, direct, &mut x);
+                variant_row(run, i, f, ni, direct, mask, &mut x);
                 if one_hot {
                     y.extend(Terrain::ALL.map(|c| f64::from(u8::from(c == labels[i]))));
                 } else {
@@ -957,7 +1027,7 @@ fn validated_beta(h: &TerrainHarvest) -> Result<f64> {
         for (run, labels, rows) in &h.train {
             let mut x = Vec::new();
             for i in cut(rows)..rows.end {
-                variant_row(run, i, h.features, h.inputs, false, &mut x);
+                variant_row(run, i, h.features, h.inputs, false, None, &mut x);
             }
             let y = map.predict(&x)?;
             for (p, i) in y.iter().zip(cut(rows)..rows.end) {
@@ -986,7 +1056,7 @@ fn terrain_variant(
     } else {
         1
     };
-    let width = f + if direct { ni } else { 0 };
+    let width = f + if direct { ni } else { 0 } + if variant.masked() { ni } else { 0 };
     let mut params = config.readout.clone();
     match variant {
         TerrainVariant::Ridge => params.rule = Rule::of(ReadoutKind::Ridge),
@@ -1000,11 +1070,12 @@ fn terrain_variant(
     let map = fit_terrain(h, &params, variant, &|r| r.clone())?;
     let sos = paper::terrain_filter(FS)?;
     let mut pairs = Vec::new();
-    for (run, labels, from) in &h.test {
+    for ((run, labels, from), mask) in h.test.iter().zip(&h.test_masks) {
+        let mask = variant.masked().then_some(mask.as_slice());
         let n = labels.len();
         let mut x = Vec::with_capacity(n * width);
         for i in 0..n {
-            variant_row(run, i, f, ni, direct, &mut x);
+            variant_row(run, i, f, ni, direct, mask, &mut x);
         }
         let y = map.predict(&x)?;
         // Each output filtered over the whole run (as live), windows over the test rows.
@@ -1656,11 +1727,14 @@ pub fn reproduce(
         // Table 2, Fig. 6, Fig. 7, terrain: 8 joints, for every fault kind.
         let mut plain = train(&l8, &config, None, true)?;
         let mut default_trained = None;
+        let mut missing_trained = None;
         for (kind, seeds) in FaultKind::ALL.into_iter().zip(by_kind.iter_mut()) {
             let (seed, trained) = fault_seed(&l8, &config, &mut plain, kind, &fr)?;
             seeds.push(seed);
             if kind == FaultKind::default() {
                 default_trained = Some(trained);
+            } else if kind == FaultKind::Missing {
+                missing_trained = Some(trained);
             }
         }
         // echoleg's default method under the default kind: each network is chosen with the
@@ -1678,8 +1752,16 @@ pub fn reproduce(
         let mut faulty = default_trained
             .ok_or_else(|| Error::Internal("no network of the default fault kind".into()))?;
         let h = terrain_harvest(&mut faulty, &l8, FaultKind::default(), &fr.both, washout)?;
+        let mut missing = missing_trained
+            .ok_or_else(|| Error::Internal("no network of the missing fault kind".into()))?;
+        let hm = terrain_harvest(&mut missing, &l8, FaultKind::Missing, &fr.both, washout)?;
         for (v, out) in TerrainVariant::ALL.into_iter().zip(variants.iter_mut()) {
-            out.push(terrain_variant(&h, &config, v)?);
+            let harvest = if v.kind() == FaultKind::Missing {
+                &hm
+            } else {
+                &h
+            };
+            out.push(terrain_variant(harvest, &config, v)?);
         }
         // (e) the ESN entry, (f) RLS vs ridge, the small network: no faults.
         models.push(models_seed(&l8, flat, &config, &mut plain)?);
@@ -1930,10 +2012,12 @@ mod tests {
     ) -> TerrainHarvest {
         let mut h = TerrainHarvest {
             features: f,
-            inputs: 0,
+            inputs: 1,
             train: Vec::new(),
             faulty: Vec::new(),
             test: Vec::new(),
+            train_masks: Vec::new(),
+            test_masks: Vec::new(),
         };
         for (k, t) in [Terrain::Flat, Terrain::Uphill, Terrain::Downhill]
             .into_iter()
@@ -1949,8 +2033,39 @@ mod tests {
             h.train.push((run, vec![t; rows], 0..rows));
             h.faulty
                 .push((0..rows).map(|i| fault.contains(&i)).collect());
+            h.train_masks.push(
+                (0..rows)
+                    .map(|i| f64::from(u8::from(fault.contains(&i))))
+                    .collect(),
+            );
         }
         h
+    }
+
+    #[test]
+    fn a_mask_lets_the_readout_undo_what_a_fault_shifts() {
+        // The feature is the level, shifted by 0.3 under the fault: one weight and a bias
+        // cannot fit both, a weight on the mask can.
+        let level = |k: usize| [0.5, 1.0, 0.0][k];
+        let h = harvest(100, 1, 0..20, &|k, i| {
+            vec![(level(k) + if i < 20 { 0.3 } else { 0.0 }) as f32]
+        });
+        let worst = |v: TerrainVariant| {
+            let map = fit_terrain(&h, &ReadoutParams::ridge(1e-9), v, &|r| r.clone()).unwrap();
+            let mut worst = 0.0f64;
+            for ((run, labels, rows), mask) in h.train.iter().zip(&h.train_masks) {
+                let mut x = Vec::new();
+                for i in rows.clone() {
+                    variant_row(run, i, 1, 1, false, v.masked().then_some(mask), &mut x);
+                }
+                for (y, l) in map.predict(&x).unwrap().iter().zip(labels) {
+                    worst = worst.max((y - l.target()).abs());
+                }
+            }
+            worst
+        };
+        assert!(worst(TerrainVariant::Mask) < 1e-6);
+        assert!(worst(TerrainVariant::Paper) > 0.05);
     }
 
     #[test]
