@@ -270,3 +270,54 @@ fn the_pose_is_the_rigid_robot_on_the_ground() {
         }
     }
 }
+
+#[test]
+fn other_robots_walk_and_carry_their_own_weight() {
+    use echoleg::sim::RobotVariant;
+    // The robots of docs/robots.md: heavier, longer-legged, faster, softer.
+    for v in [
+        RobotVariant {
+            trunk_mass: 2.6,
+            ..Default::default()
+        },
+        RobotVariant {
+            leg_scale: 1.3,
+            ..Default::default()
+        },
+        RobotVariant {
+            gait_hz: 1.4,
+            ..Default::default()
+        },
+        RobotVariant {
+            gain_scale: 0.6,
+            ..Default::default()
+        },
+    ] {
+        let p = v
+            .apply(SimParams {
+                seed: 5,
+                ..Default::default()
+            })
+            .unwrap();
+        let mass = p.robot.total_mass();
+        let s = Simulator::new(p).unwrap().run(20.0).unwrap();
+        let total: f64 = s.iter().map(|x| x.grf.iter().sum::<f64>()).sum::<f64>() / s.len() as f64;
+        let ratio = total / (mass * G);
+        assert!(
+            (ratio - 1.0).abs() < 0.06,
+            "{v:?}: mean ΣGRF / m g = {ratio:.3}"
+        );
+        let walked = s[s.len() - 1].base_x - s[0].base_x;
+        assert!(walked > 1.0, "{v:?}: walked {walked:.2} m in 20 s");
+    }
+    let bad = RobotVariant {
+        leg_scale: 3.0,
+        ..Default::default()
+    };
+    assert!(
+        bad.check()
+            .unwrap_err()
+            .to_string()
+            .contains("leg_scale = 3")
+    );
+}

@@ -129,6 +129,79 @@ impl SimParams {
     }
 }
 
+/// A robot other than the default one, for studies on robots the default data do not
+/// contain (`echoleg simulate --trunk-mass … --leg-scale … --gait-hz … --gain-scale …`).
+///
+/// | Name | Default | Meaning | Range |
+/// |---|---|---|---|
+/// | `trunk_mass` | 1.78 kg | the trunk's mass (the default robot's) | 0.5 ..= 10 kg |
+/// | `leg_scale` | 1 | thigh and shank lengths, and the gait's standing height, stride and lift, × this | 0.5 ..= 2 |
+/// | `gait_hz` | 1 Hz | the gait oscillators' frequency | (0.1, 5) Hz |
+/// | `gain_scale` | 1 | the servos' PD gains kp and kd × this | 0.25 ..= 4 |
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RobotVariant {
+    /// Trunk mass (kg).
+    pub trunk_mass: f64,
+    /// Leg length scale.
+    pub leg_scale: f64,
+    /// Gait frequency (Hz).
+    pub gait_hz: f64,
+    /// Servo gain scale.
+    pub gain_scale: f64,
+}
+
+impl Default for RobotVariant {
+    fn default() -> Self {
+        Self {
+            trunk_mass: RobotParams::default().trunk_mass,
+            leg_scale: 1.0,
+            gait_hz: GaitParams::default().frequency,
+            gain_scale: 1.0,
+        }
+    }
+}
+
+impl RobotVariant {
+    /// Rejects values out of range, naming the value.
+    pub fn check(&self) -> Result<()> {
+        let within = |name: &'static str, v: f64, lo: f64, hi: f64| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(Error::param(name, v, format!("must be in [{lo}, {hi}]")))
+            }
+        };
+        within("trunk_mass", self.trunk_mass, 0.5, 10.0)?;
+        within("leg_scale", self.leg_scale, 0.5, 2.0)?;
+        within("gain_scale", self.gain_scale, 0.25, 4.0)?;
+        if !(self.gait_hz > 0.1 && self.gait_hz < 5.0) {
+            return Err(Error::param(
+                "gait_hz",
+                self.gait_hz,
+                "must be in (0.1, 5) Hz",
+            ));
+        }
+        Ok(())
+    }
+
+    /// `params` with this robot.
+    pub fn apply(&self, mut params: SimParams) -> Result<SimParams> {
+        self.check()?;
+        let (r, g) = (&mut params.robot, &mut params.gait);
+        r.trunk_mass = self.trunk_mass;
+        r.thigh_length *= self.leg_scale;
+        r.shank_length *= self.leg_scale;
+        g.height *= self.leg_scale;
+        g.stride *= self.leg_scale;
+        g.lift *= self.leg_scale;
+        g.frequency = self.gait_hz;
+        r.kp *= self.gain_scale;
+        r.kd *= self.gain_scale;
+        Ok(params)
+    }
+}
+
 /// One logged sample (means over its physics steps).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sample {

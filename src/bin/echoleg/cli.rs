@@ -198,6 +198,18 @@ enum Command {
         /// more accurate; docs/simulator.md measures both).
         #[arg(long, default_value_t = 2)]
         substeps: usize,
+        /// Another robot: the trunk's mass in kg (default robot's: 1.78).
+        #[arg(long)]
+        trunk_mass: Option<f64>,
+        /// Another robot: leg lengths (and standing height, stride, lift) × this.
+        #[arg(long)]
+        leg_scale: Option<f64>,
+        /// Another robot: the gait's frequency in Hz (default 1).
+        #[arg(long)]
+        gait_hz: Option<f64>,
+        /// Another robot: the servos' PD gains × this.
+        #[arg(long)]
+        gain_scale: Option<f64>,
     },
     /// Reproduce the paper's experiments on the default simulated dataset.
     Reproduce {
@@ -909,7 +921,18 @@ fn run(cli: Cli) -> Result<()> {
             out,
             torque_noise,
             substeps,
+            trunk_mass,
+            leg_scale,
+            gait_hz,
+            gain_scale,
         } => {
+            let d = echoleg::sim::RobotVariant::default();
+            let variant = echoleg::sim::RobotVariant {
+                trunk_mass: trunk_mass.unwrap_or(d.trunk_mass),
+                leg_scale: leg_scale.unwrap_or(d.leg_scale),
+                gait_hz: gait_hz.unwrap_or(d.gait_hz),
+                gain_scale: gain_scale.unwrap_or(d.gain_scale),
+            };
             let slope = match terrain.as_str() {
                 "flat" => 0.0,
                 "uphill" => 5.0,
@@ -922,13 +945,13 @@ fn run(cli: Cli) -> Result<()> {
                     )
                 })?,
             };
-            let params = SimParams {
+            let params = variant.apply(SimParams {
                 slope_deg: slope,
                 seed,
                 torque_noise,
                 substeps,
                 ..Default::default()
-            };
+            })?;
             let mut sim = Simulator::new(params)?;
             let samples = sim.run(seconds)?;
             let text = echoleg::sim::to_csv(&samples, echoleg::sim::terrain_label(slope));
