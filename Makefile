@@ -1,5 +1,5 @@
 # The README's two commands: `make demo` and `make test`.
-.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce screenshots fuzz
+.PHONY: setup demo test lint test-rust test-wasm test-www build-www bench bench-wasm bench-ab dataset reproduce robots screenshots fuzz
 
 HOST ?= 127.0.0.1
 PORT ?= 8080
@@ -59,6 +59,11 @@ screenshots: setup build-www
 reproduce:
 	cargo build --release --bin echoleg
 	./target/release/echoleg reproduce --seeds 10 --out docs/RESULTS.md
+
+## Slopes from flat-only training on five simulated robots (docs/robots.md, ~5 min).
+robots:
+	cargo build --release --bin echoleg
+	python3 scripts/robots.py --out docs/robots.md
 
 ## Regenerates the default dataset shipped with the page (www/data/*.csv.gz), seed 2.
 dataset:
