@@ -5,10 +5,11 @@
 
 mod common;
 
+use common::echoleg;
+
 use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::path::Path;
-use std::process::Command;
 
 use echoleg::data::log::{Table, read_table};
 use echoleg::experiments::session::Session;
@@ -517,18 +518,6 @@ fn topics_that_never_overlap_in_time_are_an_error_naming_both() {
         e.contains("a_0 ends at 0.900 s, before b_0 starts at 5.000 s"),
         "{e}"
     );
-}
-
-fn echoleg(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_echoleg"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

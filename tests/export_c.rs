@@ -214,14 +214,20 @@ fn predict_matches_the_batch_run_of_the_same_model() {
     // `predict` steps one sample at a time, as the robot and the C code do; the page
     // scores a whole run at once. They are the same model.
     let sensor = exported_model(100, Method::Validated);
-    let bytes = gunzip("uphill");
-    let table = Table::parse("uphill.csv", &bytes).unwrap();
-    let p = deploy::predict(&sensor, &table, 20.0).unwrap();
+    assert_predict_is_the_batch_run(
+        &sensor,
+        &Table::parse("uphill.csv", &gunzip("uphill")).unwrap(),
+    );
+}
+
+/// `predict` over `table` (one sample at a time) equals the batch run of the same model, in
+/// original units, to 1e-9; returns the prediction.
+fn assert_predict_is_the_batch_run(sensor: &SoftSensor, table: &Table) -> deploy::Prediction {
+    let p = deploy::predict(sensor, table, 20.0).unwrap();
     let d = table
         .dataset_named(&sensor.input_names, &sensor.target_names, None)
         .unwrap();
-    let mut sensor = sensor;
-    let run = sensor.run(&d, &[]).unwrap();
+    let run = sensor.clone().run(&d, &[]).unwrap();
     let nt = sensor.target_names.len();
     let width = p.names.len();
     for (i, row) in p.values.chunks_exact(width).enumerate() {
@@ -231,6 +237,7 @@ fn predict_matches_the_batch_run_of_the_same_model() {
             assert!((got - batch).abs() < 1e-9, "row {i}, target {k}");
         }
     }
+    p
 }
 
 /// The first `rows` data lines of a shipped log, with a `run` column of `run` in front.
@@ -304,21 +311,7 @@ fn an_input_low_pass_is_in_the_model_file_the_live_step_and_the_c_code() {
     assert_eq!(sensor.config.input_filter, Some(filter));
     // One sample at a time (the live step) is the batch run of the filtered inputs.
     let table = Table::parse("uphill.csv", &gunzip("uphill")).unwrap();
-    let p = deploy::predict(&sensor, &table, 20.0).unwrap();
-    let d = table
-        .dataset_named(&sensor.input_names, &sensor.target_names, None)
-        .unwrap();
-    let mut batch_sensor = sensor.clone();
-    let run = batch_sensor.run(&d, &[]).unwrap();
-    let nt = sensor.target_names.len();
-    let width = p.names.len();
-    for (i, row) in p.values.chunks_exact(width).enumerate() {
-        for (k, got) in row[..nt].iter().enumerate() {
-            let batch = run.prediction[i * nt + k] * sensor.target_norm.scale[k]
-                + sensor.target_norm.offset[k];
-            assert!((got - batch).abs() < 1e-9, "row {i}, target {k}");
-        }
-    }
+    let p = assert_predict_is_the_batch_run(&sensor, &table);
     // Filtering changes what the reservoir reads: not the unfiltered model's estimates.
     let plain = exported_model(100, Method::Validated);
     let q = deploy::predict(&plain, &table, 20.0).unwrap();

@@ -138,3 +138,18 @@ pub fn page_session_with(
     s.train(&mut |_| true).unwrap();
     s
 }
+
+/// Runs the echoleg binary: (success, stdout, stderr).
+#[cfg(not(target_arch = "wasm32"))]
+#[allow(dead_code)]
+pub fn echoleg(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_echoleg"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
