@@ -424,6 +424,29 @@ test('a ROS 2 bag of foreign topics and rates imports, maps from its header and 
   await page.close();
 });
 
+test('a log at 100 Hz is resampled to the 20 Hz the model runs at, and the page says so', async () => {
+  const { page, errors } = await open(browser, server.url);
+  await train(page);
+  // The first 2 000 rows of the flat walk, linear between them at 100 Hz.
+  const lines = flatLines().slice(0, 2001);
+  const rows = lines.slice(1).map((l) => l.split(','));
+  const out = [lines[0]];
+  for (let k = 0; k <= (rows.length - 1) * 5; k++) {
+    const [i, f] = [Math.floor(k / 5), (k % 5) / 5];
+    const next = rows[Math.min(i + 1, rows.length - 1)];
+    out.push(rows[i].map((v, c) => (c === 1 ? v : String(Number(v) + (Number(next[c]) - Number(v)) * f))).join(','));
+  }
+  const file = join(tmp, 'fast_walk.csv');
+  writeFileSync(file, out.join('\n') + '\n');
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await page.waitForFunction(() => /fast_walk\.csv loaded \(2000 rows\)/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.match(await page.locator('#status').textContent(), /The reader resampled from 100\.0 Hz \(its t column\) to 20 Hz: 2000 rows/);
+  const row = page.locator('#file-list tr', { hasText: 'fast_walk.csv' });
+  assert.equal(await row.locator('td').first().textContent(), '2000');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a real log with comment lines and a units row loads, says what it skipped, and trains', async () => {
   const { page } = await open(browser, server.url);
   const file = join(tmp, 'recorded.csv');

@@ -70,7 +70,8 @@ struct Logs {
     /// Target columns: names or globs, comma-separated.
     #[arg(long)]
     targets: String,
-    /// The rate a ROS 2 bag is resampled to, in Hz (CSV logs are read as they are).
+    /// The rate the model runs at, in Hz: a ROS 2 bag is resampled to it, and a CSV log
+    /// whose time column says it is faster (up to 50 times).
     #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
     rate: f64,
 }
@@ -142,8 +143,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// The rate to run the model at, Hz: the model's own (its training logs') when
-        /// absent, else 20. A bag is resampled to it on reading, and a CSV whose time
-        /// column says another rate is resampled to it.
+        /// absent, else 20. A bag is resampled to it on reading, and so is a CSV whose time
+        /// column says it is faster (up to 50 times).
         #[arg(long)]
         rate: Option<f64>,
     },
@@ -734,30 +735,6 @@ fn model_rate(asked: Option<f64>, sensor: &echoleg::experiments::SoftSensor) -> 
         .unwrap_or(echoleg::paper::SAMPLE_RATE)
 }
 
-/// A log whose time column says it was sampled at another rate, resampled to `rate` (said on
-/// stderr); a log without one, or at `rate` within 1 %, as it is. A time column 50 times
-/// off is more likely in other units than seconds: it is said and the log read as it is.
-fn at_rate(table: Table, rate: f64) -> Result<Table> {
-    let Some(found) = table.time_rate() else {
-        return Ok(table);
-    };
-    if (found - rate).abs() <= 0.01 * rate {
-        return Ok(table);
-    }
-    if !(rate / 50.0..=rate * 50.0).contains(&found) {
-        eprintln!(
-            "echoleg: note: {}: its time column says {found:.3} Hz, far from {rate} Hz; read one row a sample (is the time in seconds?)",
-            table.name()
-        );
-        return Ok(table);
-    }
-    let table = table.resampled(rate)?;
-    if let Some(note) = table.notes().last() {
-        eprintln!("echoleg: note: {}: {note}", table.name());
-    }
-    Ok(table)
-}
-
 /// `ORDER:HZ` as an input low-pass at `rate` Hz.
 fn input_filter(spec: &str, rate: f64) -> Result<echoleg::data::filter::InputFilter> {
     let bad = || {
@@ -874,7 +851,7 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let sensor = read_model(&model)?;
             let rate = model_rate(rate, &sensor);
-            let table = at_rate(read_log_file(&data, rate)?, rate)?;
+            let table = read_log_file(&data, rate)?;
             let csv = echoleg::deploy::predict(&sensor, &table, rate)?.to_csv();
             match out {
                 Some(path) => {
