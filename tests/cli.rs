@@ -655,4 +655,19 @@ fn predict_resamples_a_log_at_another_rate_to_the_models() {
         .flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs()))
         .fold(0.0, f64::max);
     assert!(worst < 1e-6, "the resampled log predicts {worst} N apart");
+    // Asked to run at another rate than it was trained at, predict says what that changes.
+    let (ok, _, err) = echoleg(&[
+        "predict",
+        "--model",
+        p(&model),
+        "--data",
+        p(&slow_csv),
+        "--rate",
+        "50",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("the model was trained at 20 Hz and runs at 50 Hz"),
+        "{err}"
+    );
 }

@@ -728,11 +728,21 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     Ok(())
 }
 
-/// The rate asked for, else the model's own, else the paper's.
+/// The rate asked for, else the model's own, else the paper's. A rate other than the one
+/// the model was trained at is said: its leak rate, washout and filters count samples.
 fn model_rate(asked: Option<f64>, sensor: &echoleg::experiments::SoftSensor) -> f64 {
-    asked
+    let rate = asked
         .or(sensor.sample_rate)
-        .unwrap_or(echoleg::paper::SAMPLE_RATE)
+        .unwrap_or(echoleg::paper::SAMPLE_RATE);
+    if let Some(trained) = sensor.sample_rate
+        && (rate - trained).abs() > 0.01 * trained
+    {
+        eprintln!(
+            "echoleg: note: the model was trained at {trained} Hz and runs at {rate} Hz: its leak rate, washout and filters count samples, so its time scales change by {:.2}×",
+            trained / rate
+        );
+    }
+    rate
 }
 
 /// `ORDER:HZ` as an input low-pass at `rate` Hz.
