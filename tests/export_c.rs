@@ -336,3 +336,57 @@ fn an_input_low_pass_is_in_the_model_file_the_live_step_and_the_c_code() {
     );
     assert!(worst < 1e-4, "C and core differ by {worst}");
 }
+
+#[test]
+fn the_demo_reads_a_real_log_as_the_core_does_comments_and_units_row_skipped() {
+    let sensor = exported_model(15, Method::AsGiven);
+    let exe = build(&c::export(&sensor, "model.json", 20.0).unwrap(), "real");
+    let text = String::from_utf8(gunzip("uphill")).unwrap();
+    let lines: Vec<&str> = text.lines().take(301).collect();
+    let width = lines[0].split(',').count();
+    let units = vec!["-"; width].join(",");
+    // A BOM, a recorder's comments before the header, a units row, an operator's pause.
+    let mut log = format!(
+        "\u{feff}# recorded 2026-12-21\n# robot: sim\n{}\n{units}\n",
+        lines[0]
+    );
+    for (i, l) in lines[1..].iter().enumerate() {
+        if i == 150 {
+            log += "# paused for 2 s\n";
+        }
+        log += l;
+        log += "\n";
+    }
+    let table = Table::parse("real.csv", log.as_bytes()).unwrap();
+    assert_eq!(table.rows(), 300);
+    let core = deploy::predict(&sensor, &table, 20.0).unwrap();
+    let (ok, out, err) = run(&exe, log.as_bytes());
+    assert!(ok, "{err}");
+    let (_, rows) = parse(&out);
+    assert_eq!(rows.len(), 300);
+    let nt = sensor.target_names.len();
+    for (row, want) in rows.iter().zip(core.values.chunks_exact(core.names.len())) {
+        for (k, (got, want)) in row[1..].iter().zip(want).enumerate().take(nt) {
+            assert!(
+                (got - want).abs() / sensor.target_norm.scale[k] < 1e-4,
+                "{got} vs {want}"
+            );
+        }
+    }
+    // A bad cell after the comments is named by its line in the file, as the core names it.
+    let col = lines[0]
+        .split(',')
+        .position(|c| c == sensor.input_names[0])
+        .unwrap();
+    let bad_line = log.lines().nth(200).unwrap().to_string();
+    let mut cells: Vec<&str> = bad_line.split(',').collect();
+    cells[col] = "oops";
+    let bad = log.replacen(&bad_line, &cells.join(","), 1);
+    let (ok, _, err) = run(&exe, bad.as_bytes());
+    assert!(!ok && err.contains("row 201,"), "{err}");
+    let core_err = Table::parse("real.csv", bad.as_bytes())
+        .and_then(|t| deploy::predict(&sensor, &t, 20.0).map(|_| ()))
+        .unwrap_err()
+        .to_string();
+    assert!(core_err.contains("row 201"), "{core_err}");
+}

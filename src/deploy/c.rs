@@ -608,7 +608,8 @@ fn demo() -> String {
 /// model restarted where a new run starts.
 const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on stdin, one row per sample
    at ECHOLEG_SAMPLE_RATE_HZ, and writes t,<outputs> as CSV on stdout, as
-   `echoleg predict` does. A log of several runs (a run column, or a time column that
+   `echoleg predict` does. Comment lines (#), blank lines and a units row under the header
+   are skipped, as the core skips them; errors name the row as a line of the input. A log of several runs (a run column, or a time column that
    jumps back by more than half the run so far) restarts the model at each: zero state,
    terrain filter started again, t from 0. Build: cc -std=c99 -O2 echoleg_*.c -o echoleg_demo -lm */
 #include <stdio.h>
@@ -666,14 +667,22 @@ static int split(char *s) {
 int main(void) {
   int col[ECHOLEG_N_IN];
   int i, j, width, run_col, time_col, have_run = 0;
-  long row = 0, in_run = 0;
+  long row = 0, rows = 0, in_run = 0;
   double t_prev = 0, t_start = 0;
   echoleg_state s;
   float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
-  if (!fgets(line, sizeof line, stdin)) {
-    fprintf(stderr, "echoleg_demo: stdin: no header line\n");
-    return 2;
-  }
+  char *head;
+  /* The header: the first line that is neither blank nor a comment, a UTF-8 BOM dropped.
+     Rows are counted as lines of the file, comments included, as the core counts them. */
+  do {
+    if (!fgets(line, sizeof line, stdin)) {
+      fprintf(stderr, "echoleg_demo: stdin: no header line\n");
+      return 2;
+    }
+    row++;
+    head = strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line;
+  } while (head[0] == '#' || head[0] == '\n' || head[0] == '\r');
+  memmove(line, head, strlen(head) + 1);
   width = split(line);
   if (width < 0) {
     fprintf(stderr, "echoleg_demo: stdin: more than %d columns\n", MAX_COLS);
@@ -694,9 +703,23 @@ int main(void) {
   for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%s", echoleg_output_names[i]);
   printf("\n");
   while (fgets(line, sizeof line, stdin)) {
-    int n = split(line);
-    if (n == 1 && cell[0][0] == '\0') continue;
+    int n;
     row++;
+    if (line[0] == '#') continue;
+    n = split(line);
+    if (n == 1 && cell[0][0] == '\0') continue;
+    /* A units row right under the header (s,N·m,…): no input cell is a number. */
+    if (rows++ == 0) {
+      int numbers = 0;
+      for (i = 0; i < ECHOLEG_N_IN; i++) {
+        char *end;
+        if (col[i] < n) {
+          (void)strtod(cell[col[i]], &end);
+          numbers += end != cell[col[i]] && *end == '\0';
+        }
+      }
+      if (numbers == 0) continue;
+    }
     if (run_col >= 0 && run_col < n) {
       if (have_run && differ(cell[run_col], last_run)) in_run = 0;
       strncpy(last_run, cell[run_col], sizeof last_run - 1);
@@ -718,12 +741,12 @@ int main(void) {
       char *end;
       double v;
       if (col[i] >= n) {
-        fprintf(stderr, "echoleg_demo: stdin: row %ld has no column '%s'\n", row + 1, echoleg_input_names[i]);
+        fprintf(stderr, "echoleg_demo: stdin: row %ld has no column '%s'\n", row, echoleg_input_names[i]);
         return 1;
       }
       v = strtod(cell[col[i]], &end);
       if (end == cell[col[i]] || *end != '\0' || v != v) {
-        fprintf(stderr, "echoleg_demo: stdin: row %ld, column '%s': '%s' is not a number\n", row + 1, echoleg_input_names[i], cell[col[i]]);
+        fprintf(stderr, "echoleg_demo: stdin: row %ld, column '%s': '%s' is not a number\n", row, echoleg_input_names[i], cell[col[i]]);
         return 1;
       }
       in[i] = (float)v;
