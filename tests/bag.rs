@@ -662,3 +662,21 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_message_of_more_joints_than_a_log_may_have_columns_is_refused_by_topic() {
+    // 6 000 joints with a position and an effort each: 12 000 columns.
+    let names: Vec<String> = (0..6000).map(|i| format!("j{i}")).collect();
+    let q = vec![0.0; names.len()];
+    let wide = Topic {
+        topic: "/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", joint_state_schema()),
+        messages: vec![(T0_NS, joint_state(T0_NS, &names, &q, &q))],
+    };
+    let e = error(&write_bag(WriteOptions::new(), &[wide]));
+    assert!(
+        e.contains("message 1 of topic /joint_states")
+            && e.contains("past the 10000 columns a log may have"),
+        "{e}"
+    );
+}

@@ -28,7 +28,7 @@ use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOp
 use crate::data::log::{Table, TableBuilder, check_size};
 use crate::data::resample::{self, holds};
 use crate::error::{Error, Result};
-use crate::limits::{self, CELLS, LOG_BYTES, MAGNITUDE};
+use crate::limits::{self, CELLS, COLUMNS, LOG_BYTES, MAGNITUDE};
 use cdr::{Decoder, Value};
 
 /// The message types read, and the columns each gives: the import's contract.
@@ -297,12 +297,9 @@ impl Bag {
         let Some(decoder) = &topic.decoder else {
             return Ok(());
         };
-        let at = |e: String| {
-            format!(
-                "message {k} of topic {} ({}) {e}",
-                topic.topic, topic.schema
-            )
-        };
+        // Owned, so that the error path does not hold the topic borrowed.
+        let label = format!("message {k} of topic {} ({})", topic.topic, topic.schema);
+        let at = |e: String| format!("{label} {e}");
         let value = decoder.decode(data).map_err(at)?;
         let stamp = match (
             value.num("header.stamp.sec"),
@@ -342,12 +339,19 @@ impl Bag {
             )));
         }
         for (column, v) in columns {
-            self.push(id, &prefix, column, t, v);
+            self.push(id, &prefix, column, t, v).map_err(at)?;
         }
         Ok(())
     }
 
-    fn push(&mut self, channel: u16, prefix: &str, column: String, t: f64, v: f64) {
+    fn push(
+        &mut self,
+        channel: u16,
+        prefix: &str,
+        column: String,
+        t: f64,
+        v: f64,
+    ) -> std::result::Result<(), String> {
         let i = match self.by_name.get(&column) {
             Some(&i) if self.series[i].channel == channel => i,
             // The same name from another topic (two JointState topics): the topic says which.
@@ -355,16 +359,23 @@ impl Bag {
                 let named = format!("{prefix}_{column}");
                 match self.by_name.get(&named) {
                     Some(&i) => i,
-                    None => self.add(channel, named),
+                    None => self.add(channel, named)?,
                 }
             }
-            None => self.add(channel, column),
+            None => self.add(channel, column)?,
         };
         self.series[i].times.push(t);
         self.series[i].values.push(v);
+        Ok(())
     }
 
-    fn add(&mut self, channel: u16, name: String) -> usize {
+    /// A new column; refused past [`COLUMNS`] (less the time), before its samples cost memory.
+    fn add(&mut self, channel: u16, name: String) -> std::result::Result<usize, String> {
+        if self.series.len() + 1 >= COLUMNS {
+            return Err(format!(
+                "gives column '{name}', past the {COLUMNS} columns a log may have"
+            ));
+        }
         self.by_name.insert(name.clone(), self.series.len());
         self.series.push(Series {
             name,
@@ -372,7 +383,7 @@ impl Bag {
             times: Vec::new(),
             values: Vec::new(),
         });
-        self.series.len() - 1
+        Ok(self.series.len() - 1)
     }
 
     fn notes(&self, rate: f64) -> (Vec<String>, Vec<String>) {
