@@ -680,3 +680,88 @@ fn a_message_of_more_joints_than_a_log_may_have_columns_is_refused_by_topic() {
         "{e}"
     );
 }
+
+#[test]
+fn scalars_flags_other_arrays_and_unstamped_wrenches_read_too() {
+    let at = |k: u64| T0_NS + k * 50_000_000;
+    let topics = [
+        Topic {
+            topic: "/fl_contact".into(),
+            schema: ("std_msgs/msg/Bool", "bool data".into()),
+            messages: (0..20)
+                .map(|k| (at(k), cdr(|w| w.write_bool(k % 4 >= 2))))
+                .collect(),
+        },
+        Topic {
+            topic: "/battery/current".into(),
+            schema: ("std_msgs/msg/Float32", "float32 data".into()),
+            messages: (0..20)
+                .map(|k| (at(k), cdr(|w| w.write_f32(k as f32 * 0.5))))
+                .collect(),
+        },
+        Topic {
+            topic: "/motor_currents".into(),
+            schema: (
+                "std_msgs/msg/Int16MultiArray",
+                format!(
+                    "MultiArrayLayout layout\nint16[] data{SEP}MSG: std_msgs/MultiArrayLayout\nMultiArrayDimension[] dim\nuint32 data_offset{SEP}MSG: std_msgs/MultiArrayDimension\nstring label\nuint32 size\nuint32 stride"
+                ),
+            ),
+            messages: (0..20)
+                .map(|k| {
+                    (
+                        at(k),
+                        cdr(|w| {
+                            w.write_sequence_length(0);
+                            w.write_u32(0);
+                            w.write_sequence_length(2);
+                            w.write_i16(k as i16);
+                            w.write_i16(-(k as i16));
+                        }),
+                    )
+                })
+                .collect(),
+        },
+        Topic {
+            topic: "/fl_foot/force".into(),
+            schema: (
+                "geometry_msgs/msg/Wrench",
+                format!(
+                    "Vector3 force\nVector3 torque{SEP}MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z"
+                ),
+            ),
+            messages: (0..20)
+                .map(|k| {
+                    (
+                        at(k),
+                        cdr(|w| {
+                            for v in [0.0, 0.0, k as f64, 0.0, 0.0, 0.0] {
+                                w.write_f64(v);
+                            }
+                        }),
+                    )
+                })
+                .collect(),
+        },
+    ];
+    let bag = read_table("misc.mcap", &write_bag(WriteOptions::new(), &topics), 20.0).unwrap();
+    assert_eq!(values(&bag, "fl_contact")[..5], [0.0, 0.0, 1.0, 1.0, 0.0]);
+    let near = |name: &str, i: usize, want: f64| {
+        let got = values(&bag, name)[i];
+        assert!((got - want).abs() < 1e-9, "{name}[{i}] = {got}, not {want}");
+    };
+    near("battery_current", 3, 1.5);
+    near("motor_currents_1", 4, -4.0);
+    near("fl_foot_force_fz", 7, 7.0);
+    let notes = bag.notes().join("\n");
+    assert!(
+        notes.contains("zero-order hold for contact columns"),
+        "{notes}"
+    );
+    assert!(
+        notes.contains(
+            "/fl_foot/force (geometry_msgs/msg/Wrench): 20 messages at 20.0 Hz, log time"
+        ),
+        "{notes}"
+    );
+}

@@ -39,10 +39,20 @@ pub const COLUMN_NAMES: &[(&str, &str)] = &[
     ),
     (
         "geometry_msgs/msg/WrenchStamped",
-        "<topic>_fx, _fy, _fz, _tx, _ty, _tz (topic without its leading /, / as _)",
+        "<topic>_fx, _fy, _fz, _tx, _ty, _tz (topic without its leading /, / as _); Wrench too",
     ),
-    ("geometry_msgs/msg/Vector3Stamped", "<topic>_x, _y, _z"),
-    ("std_msgs/msg/Float64MultiArray", "<topic>_0, <topic>_1, …"),
+    (
+        "geometry_msgs/msg/Vector3Stamped",
+        "<topic>_x, _y, _z; Vector3 too",
+    ),
+    (
+        "std_msgs/msg/Float64MultiArray",
+        "<topic>_0, <topic>_1, …; every numeric std_msgs MultiArray too",
+    ),
+    (
+        "std_msgs/msg/Float64",
+        "<topic>; Float32, Int8 … UInt64 and Bool too (a contact flag: 0 or 1)",
+    ),
     (
         "unitree_go/msg/LowState",
         "FR/FL/RR/RL_foot_force (raw counts), FR_hip_q … RL_calf_tau from motor_state[0..12]",
@@ -96,18 +106,31 @@ enum Kind {
     Wrench,
     Vector3,
     MultiArray,
+    Scalar,
     UnitreeLowState,
     Skipped,
 }
 
+/// std_msgs' numeric element types, as their messages name them.
+const STD_NUMBERS: &[&str] = &[
+    "Float32", "Float64", "Int8", "Int16", "Int32", "Int64", "UInt8", "UInt16", "UInt32", "UInt64",
+];
+
 fn kind_of(schema: &str) -> Kind {
     let name = schema.replace("/msg/", "/");
+    let std = name.strip_prefix("std_msgs/");
     match name.as_str() {
         "sensor_msgs/JointState" => Kind::JointState,
-        "geometry_msgs/WrenchStamped" => Kind::Wrench,
-        "geometry_msgs/Vector3Stamped" => Kind::Vector3,
-        "std_msgs/Float64MultiArray" => Kind::MultiArray,
+        "geometry_msgs/WrenchStamped" | "geometry_msgs/Wrench" => Kind::Wrench,
+        "geometry_msgs/Vector3Stamped" | "geometry_msgs/Vector3" => Kind::Vector3,
         "unitree_go/LowState" => Kind::UnitreeLowState,
+        _ if std
+            .and_then(|t| t.strip_suffix("MultiArray"))
+            .is_some_and(|t| STD_NUMBERS.contains(&t)) =>
+        {
+            Kind::MultiArray
+        }
+        _ if std.is_some_and(|t| t == "Bool" || STD_NUMBERS.contains(&t)) => Kind::Scalar,
         _ => Kind::Skipped,
     }
 }
@@ -589,6 +612,12 @@ fn columns(kind: Kind, prefix: &str, v: &Value) -> std::result::Result<Vec<(Stri
             }
         }
         Kind::Wrench => {
+            // Stamped, the wrench is a field; unstamped, the message.
+            let base = if v.get("wrench").is_some() {
+                "wrench."
+            } else {
+                ""
+            };
             for (part, axis, suffix) in [
                 ("force", "x", "fx"),
                 ("force", "y", "fy"),
@@ -599,15 +628,21 @@ fn columns(kind: Kind, prefix: &str, v: &Value) -> std::result::Result<Vec<(Stri
             ] {
                 out.push((
                     format!("{prefix}_{suffix}"),
-                    num(&format!("wrench.{part}.{axis}"))?,
+                    num(&format!("{base}{part}.{axis}"))?,
                 ));
             }
         }
         Kind::Vector3 => {
+            let base = if v.get("vector").is_some() {
+                "vector."
+            } else {
+                ""
+            };
             for axis in ["x", "y", "z"] {
-                out.push((format!("{prefix}_{axis}"), num(&format!("vector.{axis}"))?));
+                out.push((format!("{prefix}_{axis}"), num(&format!("{base}{axis}"))?));
             }
         }
+        Kind::Scalar => out.push((prefix.to_string(), num("data")?)),
         Kind::MultiArray => {
             for (i, &x) in nums("data")?.iter().enumerate() {
                 out.push((format!("{prefix}_{i}"), x));
