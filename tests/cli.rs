@@ -417,6 +417,26 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     assert!(v["validated"]["faults"].get("baselines").is_none());
 }
 
+/// Trains on the shipped flat log (8 Hip2 + Knee inputs to the four GRFs) with `extra`
+/// arguments and saves the model to `model`.
+fn save_flat_model(model: &Path, extra: &[&str]) {
+    let flat = format!("{}/www/data/flat.csv.gz", env!("CARGO_MANIFEST_DIR"));
+    let mut args = vec![
+        "evaluate",
+        "--train",
+        &flat,
+        "--inputs",
+        "*_hip2_tau,*_knee_tau",
+        "--targets",
+        "*_grf",
+        "--save-model",
+        p(model),
+    ];
+    args.extend_from_slice(extra);
+    let (ok, _, err) = echoleg(&args);
+    assert!(ok, "{err}");
+}
+
 #[test]
 fn a_saved_model_predicts_and_its_c_export_builds_and_agrees() {
     // The deploy contract: evaluate --save-model, predict, export-c, then the documented
@@ -424,18 +444,7 @@ fn a_saved_model_predicts_and_its_c_export_builds_and_agrees() {
     let d = dir("deploy");
     let data = format!("{}/www/data", env!("CARGO_MANIFEST_DIR"));
     let (model, c) = (d.join("m.json"), d.join("c"));
-    let (ok, _, err) = echoleg(&[
-        "evaluate",
-        "--train",
-        &format!("{data}/flat.csv.gz"),
-        "--inputs",
-        "*_hip2_tau,*_knee_tau",
-        "--targets",
-        "*_grf",
-        "--save-model",
-        p(&model),
-    ]);
-    assert!(ok, "{err}");
+    save_flat_model(&model, &[]);
     let uphill = format!("{data}/uphill.csv.gz");
     let (ok, predicted, err) = echoleg(&["predict", "--model", p(&model), "--data", &uphill]);
     assert!(ok, "{err}");
@@ -590,22 +599,8 @@ fn an_input_low_pass_is_asked_for_by_order_and_cutoff_and_kept_in_the_model() {
 #[test]
 fn predict_resamples_a_log_at_another_rate_to_the_models() {
     let d = dir("rates");
-    let data = format!("{}/www/data", env!("CARGO_MANIFEST_DIR"));
     let model = d.join("m.json");
-    let (ok, _, err) = echoleg(&[
-        "evaluate",
-        "--train",
-        &format!("{data}/flat.csv.gz"),
-        "--inputs",
-        "*_hip2_tau,*_knee_tau",
-        "--targets",
-        "*_grf",
-        "--units",
-        "40",
-        "--save-model",
-        p(&model),
-    ]);
-    assert!(ok, "{err}");
+    save_flat_model(&model, &["--units", "40"]);
     let saved: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
     assert_eq!(saved["sample_rate_hz"], 20.0);
