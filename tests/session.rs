@@ -300,6 +300,27 @@ fn a_training_stopped_by_its_progress_callback_is_cancelled_and_the_model_stays(
 }
 
 #[test]
+fn a_model_trained_at_another_rate_is_refused_by_name_and_the_session_keeps_its_model() {
+    let mut s = trained();
+    let before = s.evaluate().unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&s.export_model().unwrap()).unwrap();
+    assert_eq!(v["sample_rate_hz"], 20.0);
+    v["sample_rate_hz"] = 100.0.into();
+    let e = s
+        .import_model("fast.json", &v.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("fast.json")
+            && e.contains(
+                "was trained on logs at 100 Hz, and this session reads its logs at 20 Hz"
+            ),
+        "{e}"
+    );
+    assert_eq!(s.evaluate().unwrap(), before);
+}
+
+#[test]
 fn a_version_1_model_file_loads_and_predicts_as_before() {
     let s = trained();
     let healthy = s.evaluate().unwrap();

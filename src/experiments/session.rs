@@ -1299,6 +1299,19 @@ impl Session {
     /// Loads a model file and re-runs every loaded file with it. On error nothing changes.
     pub fn import_model(&mut self, name: &str, text: &str) -> Result<Evaluation> {
         let (mut sensor, mapping) = model::load(name, text)?;
+        // Its leak rate, washout and filters count samples: at another rate they mean
+        // other times, and the session's logs are read at its own.
+        if let Some(trained) = sensor.sample_rate
+            && (trained - self.options.sample_rate).abs() > 0.01 * self.options.sample_rate
+        {
+            return Err(Error::Model {
+                file: name.to_string(),
+                message: format!(
+                    "was trained on logs at {trained} Hz, and this session reads its logs at {} Hz; train it again here, or run it with `echoleg predict --model {name}`",
+                    self.options.sample_rate
+                ),
+            });
+        }
         let mut harvested = Vec::new();
         for f in self.files.iter().filter(|f| f.role != Role::Off) {
             // The columns the model was trained on, by name, whatever order a file has.
