@@ -14,6 +14,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::data::filter::Sos;
 use crate::error::{Error, Result};
 use crate::esn::LinearMap;
 use crate::esn::reservoir::Weights;
@@ -311,8 +312,7 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
 typedef struct {{
   float x[ECHOLEG_UNITS];
   double terrain_z[{zlen}][2];
-  double input_z[ECHOLEG_N_IN][{in_zlen}][2];
-  int started;
+{input_state}  int started;
 }} echoleg_state;
 
 extern const char *const echoleg_input_names[ECHOLEG_N_IN];
@@ -333,7 +333,11 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         has_terrain = u8::from(sos.is_some()),
         rate = double(sample_rate),
         zlen = sections.max(1),
-        in_zlen = in_sections.max(1),
+        input_state = if in_sections > 0 {
+            format!("  double input_z[ECHOLEG_N_IN][{in_sections}][2];\n")
+        } else {
+            String::new()
+        },
         in_order = sensor.config.input_filter.map_or(0, |f| f.order),
         in_cutoff = sensor
             .config
@@ -383,24 +387,29 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         doubles(&sensor.target_norm.scale),
         true,
     );
-    let section = |v: &[f64]| format!("{{{}}}", doubles(v).join(", "));
-    if let Some(sos) = &input_sos {
+    // One pair of section tables per low-pass: `{name}_b`, `{name}_a`.
+    let sos_tables = |c: &mut String, name: &str, what: &str, sos: &Sos| {
+        let section = |v: &[f64]| format!("{{{}}}", doubles(v).join(", "));
+        let n = sos.sections.len();
         let _ = writeln!(
             c,
-            "/* The inputs' Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
+            "/* {what}'s Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
         );
         table(
-            &mut c,
-            &format!("double in_sos_b[{in_sections}][3]"),
+            c,
+            &format!("double {name}_b[{n}][3]"),
             sos.sections.iter().map(|s| section(&s.b)),
             false,
         );
         table(
-            &mut c,
-            &format!("double in_sos_a[{in_sections}][2]"),
+            c,
+            &format!("double {name}_a[{n}][2]"),
             sos.sections.iter().map(|s| section(&s.a)),
             true,
         );
+    };
+    if let Some(sos) = &input_sos {
+        sos_tables(&mut c, "in_sos", "The inputs", sos);
     }
     let _ = writeln!(
         c,
@@ -438,22 +447,7 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         readout(&mut c, "terrain", t);
     }
     if let Some(sos) = &sos {
-        let _ = writeln!(
-            c,
-            "/* The terrain output's Butterworth low-pass, second-order sections (b0 b1 b2, a1 a2). */"
-        );
-        table(
-            &mut c,
-            &format!("double sos_b[{sections}][3]"),
-            sos.sections.iter().map(|s| section(&s.b)),
-            false,
-        );
-        table(
-            &mut c,
-            &format!("double sos_a[{sections}][2]"),
-            sos.sections.iter().map(|s| section(&s.a)),
-            true,
-        );
+        sos_tables(&mut c, "sos", "The terrain output", sos);
     }
     c.push_str(TANH);
     let zlen = sections.max(1);
@@ -462,30 +456,52 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     } else {
         "(double)s->x[f]"
     };
+    // One cascade routine for both low-passes, written only when one is used (-Wall would
+    // refuse an unused static function).
+    let cascade = if input_sos.is_some() || sos.is_some() {
+        r#"/* One sample v through n second-order sections (DF-II transposed) with state z,
+   started at the steady state of v when start is set: each section has unit DC gain. */
+static double echoleg_sos(int n, const double b[][3], const double a[][2], double z[][2],
+                          double v, int start) {
+  int j;
+  if (start)
+    for (j = 0; j < n; j++) {
+      z[j][1] = b[j][2] * v - a[j][1] * v;
+      z[j][0] = v - b[j][0] * v;
+    }
+  for (j = 0; j < n; j++) {
+    double y = b[j][0] * v + z[j][0];
+    z[j][0] = b[j][1] * v - a[j][0] * y + z[j][1];
+    z[j][1] = b[j][2] * v - a[j][1] * y;
+    v = y;
+  }
+  return v;
+}
+"#
+    } else {
+        ""
+    };
     let input_filter = if input_sos.is_some() {
         format!(
-            r#"/* Input i's low-pass, started at the steady state of its first sample. */
+            r#"{cascade}
+/* Input i's low-pass, started at the steady state of its first sample. */
 static double echoleg_input(echoleg_state *s, int i, double v) {{
-  int j;
-  if (!s->started)
-    for (j = 0; j < {in_sections}; j++) {{
-      s->input_z[i][j][1] = in_sos_b[j][2] * v - in_sos_a[j][1] * v;
-      s->input_z[i][j][0] = v - in_sos_b[j][0] * v;
-    }}
-  for (j = 0; j < {in_sections}; j++) {{
-    double y = in_sos_b[j][0] * v + s->input_z[i][j][0];
-    s->input_z[i][j][0] = in_sos_b[j][1] * v - in_sos_a[j][0] * y + s->input_z[i][j][1];
-    s->input_z[i][j][1] = in_sos_b[j][2] * v - in_sos_a[j][1] * y;
-    v = y;
-  }}
-  return v;
+  return echoleg_sos({in_sections}, in_sos_b, in_sos_a, s->input_z[i], v, !s->started);
 }}
 "#
         )
     } else {
-        "/* No input filter: the inputs as they come. */\nstatic double echoleg_input(echoleg_state *s, int i, double v) {\n  (void)s;\n  (void)i;\n  return v;\n}\n".to_string()
+        format!(
+            "{cascade}/* No input filter: the inputs as they come. */\nstatic double echoleg_input(echoleg_state *s, int i, double v) {{\n  (void)s;\n  (void)i;\n  return v;\n}}\n"
+        )
     };
-    let in_zlen = in_sections.max(1);
+    let input_reset = if in_sections > 0 {
+        format!(
+            "  for (i = 0; i < ECHOLEG_N_IN; i++) {{\n    int j;\n    for (j = 0; j < {in_sections}; j++) s->input_z[i][j][0] = s->input_z[i][j][1] = 0.0;\n  }}\n"
+        )
+    } else {
+        String::new()
+    };
     let _ = write!(
         c,
         r#"
@@ -493,11 +509,7 @@ void echoleg_reset(echoleg_state *s) {{
   int i;
   for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = 0.0f;
   for (i = 0; i < {zlen}; i++) s->terrain_z[i][0] = s->terrain_z[i][1] = 0.0;
-  for (i = 0; i < ECHOLEG_N_IN; i++) {{
-    int j;
-    for (j = 0; j < {in_zlen}; j++) s->input_z[i][j][0] = s->input_z[i][j][1] = 0.0;
-  }}
-  s->started = 0;
+{input_reset}  s->started = 0;
 }}
 
 /* Row o of a readout over the features [x; u] (u only when the model reads its inputs
@@ -533,24 +545,11 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
             c,
             r#"#if ECHOLEG_HAS_TERRAIN
   {{
-    double v;
     READOUT(terrain_w, terrain_b, 0, acc);
     out[ECHOLEG_N_TARGETS] = (float)acc;
-    v = acc;
-    if (!s->started) {{
-      /* Start at the steady state of the first output: each section has unit DC gain. */
-      for (i = 0; i < {sections}; i++) {{
-        s->terrain_z[i][1] = sos_b[i][2] * v - sos_a[i][1] * v;
-        s->terrain_z[i][0] = v - sos_b[i][0] * v;
-      }}
-    }}
-    for (i = 0; i < {sections}; i++) {{
-      double y = sos_b[i][0] * v + s->terrain_z[i][0];
-      s->terrain_z[i][0] = sos_b[i][1] * v - sos_a[i][0] * y + s->terrain_z[i][1];
-      s->terrain_z[i][1] = sos_b[i][2] * v - sos_a[i][1] * y;
-      v = y;
-    }}
-    out[ECHOLEG_N_TARGETS + 1] = (float)v;
+    /* Started at the steady state of the first output. */
+    out[ECHOLEG_N_TARGETS + 1] =
+        (float)echoleg_sos({sections}, sos_b, sos_a, s->terrain_z, acc, !s->started);
   }}
 #endif
 "#
@@ -572,7 +571,7 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         + 8 * 5 * in_sections;
     let cost = CCost {
         table_bytes,
-        state_bytes: 4 * n + 16 * sections.max(1) + 16 * ni * in_sections.max(1) + 4,
+        state_bytes: 4 * n + 16 * sections.max(1) + 16 * ni * in_sections + 4,
         stack_bytes: stack,
         macs_per_step: nnz
             + features * (nt + usize::from(sensor.terrain.is_some()))
