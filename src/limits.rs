@@ -107,6 +107,19 @@ pub fn list_names<S: AsRef<str>>(names: &[S]) -> String {
     s
 }
 
+/// Refuses a sample rate (Hz) that is not above 0 and at most [`SAMPLE_RATE_MAX`], naming
+/// it as `name`: the one check of every rate a log is read, resampled or filtered at.
+pub fn check_rate(name: &'static str, hz: f64) -> crate::error::Result<()> {
+    if hz.is_finite() && hz > 0.0 && hz <= SAMPLE_RATE_MAX {
+        return Ok(());
+    }
+    Err(crate::error::Error::InvalidParam {
+        name,
+        value: crate::error::number(hz),
+        reason: format!("must be above 0 and at most {SAMPLE_RATE_MAX} Hz"),
+    })
+}
+
 /// What a refusal of `bytes` says when `limit` is exceeded: "is larger than the 256 MB a
 /// log may have (N bytes)", `what` naming the kind of file; `None` within the limit.
 pub fn too_large(what: &str, bytes: u64, limit: usize) -> Option<String> {

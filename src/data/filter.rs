@@ -200,16 +200,7 @@ impl InputFilter {
             ));
         }
         let fs = self.sample_rate_hz;
-        if !(fs.is_finite() && fs > 0.0 && fs <= crate::limits::SAMPLE_RATE_MAX) {
-            return Err(Error::param(
-                "input_filter.sample_rate_hz",
-                fs,
-                format!(
-                    "must be above 0 and at most {} Hz",
-                    crate::limits::SAMPLE_RATE_MAX
-                ),
-            ));
-        }
+        crate::limits::check_rate("input_filter.sample_rate_hz", fs)?;
         let fc = self.cutoff_hz;
         if !(fc.is_finite() && fc > 0.0 && fc < fs / 2.0) {
             return Err(Error::param(

@@ -719,13 +719,7 @@ impl Table {
             file: self.name.clone(),
             message,
         };
-        if !(rate.is_finite() && rate > 0.0 && rate <= limits::SAMPLE_RATE_MAX) {
-            return Err(Error::param(
-                "rate",
-                rate,
-                format!("must be above 0 and at most {} Hz", limits::SAMPLE_RATE_MAX),
-            ));
-        }
+        limits::check_rate("rate", rate)?;
         let Some((tc, t)) = self.time_column() else {
             return Err(file(format!(
                 "has no time column ({}) of numbers to resample by",

@@ -170,14 +170,8 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
     if let Some(filter) = &f.config.input_filter {
         filter.check().map_err(|e| err(e.to_string()))?;
     }
-    if let Some(fs) = f.sample_rate_hz
-        && !(fs.is_finite() && fs > 0.0 && fs <= crate::limits::SAMPLE_RATE_MAX)
-    {
-        return Err(err(format!(
-            "has sample_rate_hz = {}; it must be above 0 and at most {} Hz",
-            crate::error::number(fs),
-            crate::limits::SAMPLE_RATE_MAX
-        )));
+    if let Some(fs) = f.sample_rate_hz {
+        crate::limits::check_rate("sample_rate_hz", fs).map_err(|e| err(e.to_string()))?;
     }
     let (ni, nt) = (f.input_names.len(), f.target_names.len());
     if ni == 0 || nt == 0 {

@@ -161,16 +161,7 @@ struct Bag {
 /// A bag's table, resampled at `rate` Hz. `name` is used in every error message.
 pub fn read(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
     check_size(name, bytes.len() as u64)?;
-    if !(rate.is_finite() && rate > 0.0 && rate <= limits::SAMPLE_RATE_MAX) {
-        return Err(Error::InvalidParam {
-            name: "rate",
-            value: crate::error::number(rate),
-            reason: format!(
-                "the rate a bag is resampled to must be above 0 and at most {} Hz",
-                limits::SAMPLE_RATE_MAX
-            ),
-        });
-    }
+    limits::check_rate("rate", rate)?;
     let file = |message: String| Error::File {
         file: name.to_string(),
         message,
