@@ -652,9 +652,7 @@ impl Table {
                 }
             };
             (1..n).filter(|&r| !same(r, r - 1)).collect()
-        } else if let Some(Column::Numeric { values, .. }) =
-            find(TIME_COLUMNS).map(|c| &self.columns[c])
-        {
+        } else if let Some((_, values, _)) = self.time_column() {
             // A restart goes back more than half the run so far; a stamp's jitter does not.
             let mut starts = Vec::new();
             let mut run_start = 0;
@@ -679,23 +677,30 @@ impl Table {
         out
     }
 
-    /// The numeric time column ([`TIME_COLUMNS`]), if the log has one.
-    fn time_column(&self) -> Option<(usize, &[f64])> {
-        self.header.iter().enumerate().find_map(|(c, h)| {
-            if !TIME_COLUMNS.iter().any(|n| h.eq_ignore_ascii_case(n)) {
-                return None;
-            }
-            match &self.columns[c] {
-                Column::Numeric { values, bad: None } => Some((c, values.as_slice())),
-                _ => None,
-            }
-        })
+    /// The log's time column: the first column named as one ([`TIME_COLUMNS`], any case),
+    /// when it holds numbers: its index, its values, and whether every cell was a number
+    /// (a bad cell reads NaN). Runs are cut by it; resampling needs it clean.
+    fn time_column(&self) -> Option<(usize, &[f64], bool)> {
+        let c = self
+            .header
+            .iter()
+            .position(|h| TIME_COLUMNS.iter().any(|n| h.eq_ignore_ascii_case(n)))?;
+        match &self.columns[c] {
+            Column::Numeric { values, bad } => Some((c, values.as_slice(), bad.is_none())),
+            Column::Text { .. } => None,
+        }
+    }
+
+    /// [`Table::time_column`] when every cell of it is a number.
+    fn clean_time_column(&self) -> Option<(usize, &[f64])> {
+        self.time_column()
+            .and_then(|(c, t, clean)| clean.then_some((c, t)))
     }
 
     /// The rate its time column says it was sampled at (one over the median interval
     /// within its runs, Hz), if it has a time column of increasing seconds.
     pub fn time_rate(&self) -> Option<f64> {
-        let (_, t) = self.time_column()?;
+        let (_, t) = self.clean_time_column()?;
         let mut dt: Vec<f64> = self
             .runs()
             .into_iter()
@@ -720,7 +725,7 @@ impl Table {
             message,
         };
         limits::check_rate("rate", rate)?;
-        let Some((tc, t)) = self.time_column() else {
+        let Some((tc, t)) = self.clean_time_column() else {
             return Err(file(format!(
                 "has no time column ({}) of numbers to resample by",
                 TIME_COLUMNS.join(", ")
