@@ -756,6 +756,7 @@ impl Table {
         }
         let mut b = TableBuilder::new(&self.name, self.header.clone(), total)?;
         let mut cells: Vec<String> = vec![String::new(); width];
+        let holds: Vec<bool> = self.header.iter().map(|h| resample::holds(h)).collect();
         for (rows, n) in &runs {
             let times: Vec<f64> = rows.iter().map(|&r| t[r]).collect();
             let series: Vec<Option<Vec<f64>>> = self
@@ -780,8 +781,7 @@ impl Table {
                     match (&series[c], &self.columns[c]) {
                         (_, _) if c == tc => cell.push_str(&at.to_string()),
                         (Some(v), _) => {
-                            let hold = resample::holds(&self.header[c]);
-                            let x = resample::at(&times, v, &mut cursors[c], at, hold);
+                            let x = resample::at(&times, v, &mut cursors[c], at, holds[c]);
                             if x.is_finite() {
                                 cell.push_str(&x.to_string());
                             } else {

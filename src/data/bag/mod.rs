@@ -400,7 +400,9 @@ impl Bag {
         Ok(self.series.len() - 1)
     }
 
-    fn notes(&self, rate: f64) -> (Vec<String>, Vec<String>) {
+    /// What was read and what was not, a sentence a topic; gaps are placed in seconds
+    /// after `t0`, the first message read.
+    fn notes(&self, rate: f64, t0: f64) -> (Vec<String>, Vec<String>) {
         let mut read = Vec::new();
         let mut skipped = Vec::new();
         for id in &self.order {
@@ -433,7 +435,7 @@ impl Bag {
                 s.push_str(&format!(
                     "; longest gap {:.3} s at {:.3} s, interpolated across",
                     t.gap.0,
-                    t.gap.1 - self.start()
+                    t.gap.1 - t0
                 ));
             }
             read.push(s);
@@ -454,7 +456,8 @@ impl Bag {
             file: name.to_string(),
             message,
         };
-        let (read, skipped) = self.notes(rate);
+        let t0 = self.start();
+        let (read, skipped) = self.notes(rate, t0);
         if self.series.is_empty() {
             let found = if skipped.is_empty() {
                 "no messages".to_string()
@@ -469,7 +472,6 @@ impl Bag {
         for s in &mut self.series {
             sort_by_time(s);
         }
-        let t0 = self.start();
         let from = self
             .series
             .iter()
@@ -519,12 +521,14 @@ impl Bag {
         }
         let mut builder = TableBuilder::new(name, header, rows)?;
         let mut cursors = vec![0usize; self.series.len()];
+        let held: Vec<bool> = self.series.iter().map(|s| holds(&s.name)).collect();
         let mut row = vec![0.0; width];
         for k in 0..rows {
             let t = from + k as f64 / rate;
             row[0] = t - t0;
-            for ((s, j), cell) in self.series.iter().zip(&mut cursors).zip(&mut row[1..]) {
-                *cell = resample::at(&s.times, &s.values, j, t, holds(&s.name));
+            let columns = self.series.iter().zip(&held).zip(&mut cursors);
+            for (((s, &hold), j), cell) in columns.zip(&mut row[1..]) {
+                *cell = resample::at(&s.times, &s.values, j, t, hold);
             }
             builder.push_values(None, &row)?;
         }
@@ -537,7 +541,7 @@ impl Bag {
             } else {
                 format!("{} topics", read.len())
             },
-            if self.series.iter().any(|s| holds(&s.name)) {
+            if held.iter().any(|&h| h) {
                 "linear; zero-order hold for contact columns"
             } else {
                 "linear interpolation"
