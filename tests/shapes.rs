@@ -120,3 +120,63 @@ fn the_fixture_holds_the_shapes_the_core_writes() {
         "a shape the page reads changed: rerun with ECHOLEG_BLESS=1, then make www/src/protocol.ts match (www/test/shapes.test.ts)"
     );
 }
+
+/// Column names that test the CSV field rule: separators, quotes, line breaks, each
+/// formula start, and names that need nothing.
+const CSV_CASES: &[&str] = &[
+    "FL_grf",
+    "a,b",
+    "say \"hi\"",
+    "line\nbreak",
+    "cr\rx",
+    "=SUM(A1)",
+    "+1",
+    "-2+3",
+    "@x",
+    "\tx",
+    "\rx",
+    "=a,b",
+    "'quoted",
+    "",
+    "N·m",
+    "x=1",
+    "2-3",
+];
+
+#[test]
+fn the_csv_field_fixture_holds_the_cores_rule() {
+    // The page's csvField (www/test/logic.test.ts) is held to the same pairs.
+    let path = format!(
+        "{}/tests/fixtures/csv_fields.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fresh: Vec<[String; 2]> = CSV_CASES
+        .iter()
+        .map(|c| [c.to_string(), echoleg::deploy::csv_field(c).into_owned()])
+        .collect();
+    if std::env::var("ECHOLEG_BLESS").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(&fresh).unwrap() + "\n").unwrap();
+    }
+    let pinned: Vec<[String; 2]> =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(
+        fresh, pinned,
+        "rerun with ECHOLEG_BLESS=1, then make csvField match"
+    );
+    // Every field reads back whole, the formula-like ones behind one '.
+    for [name, field] in &fresh {
+        let text = format!("{field}\n");
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(text.as_bytes());
+        let back = r.records().next().map(|r| r.unwrap()[0].to_string());
+        let want = if name.starts_with(['=', '+', '-', '@', '\t', '\r']) {
+            format!("'{name}")
+        } else {
+            name.clone()
+        };
+        if !name.is_empty() {
+            assert_eq!(back.as_deref(), Some(want.as_str()), "{name:?}");
+        }
+    }
+}

@@ -20,6 +20,37 @@ pub fn output_names(sensor: &SoftSensor) -> Vec<String> {
     names
 }
 
+/// A text cell of a CSV that echoleg writes (a column name from a log): quoted, with its
+/// quotes doubled, when it holds a comma, a quote or a line break, so that a CSV reader
+/// gives it back whole; and after a `'` when it starts as a spreadsheet formula does (`=`,
+/// `+`, `-`, `@`, tab, CR; OWASP's advice on CSV injection), so that a spreadsheet shows a
+/// name from a foreign log as text instead of running it. Numbers are written as numbers:
+/// a negative value is not a formula. The page's `csvField` follows the same rule
+/// (`tests/fixtures/csv_fields.json` holds both to it), and so does the C demo.
+pub fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
+    let formula = s.starts_with(['=', '+', '-', '@', '\t', '\r']);
+    let quote = s.contains([',', '"', '\n', '\r']);
+    if !formula && !quote {
+        return s.into();
+    }
+    let mut out = String::with_capacity(s.len() + 3);
+    if quote {
+        out.push('"');
+    }
+    if formula {
+        out.push('\'');
+    }
+    out.push_str(&if quote {
+        s.replace('"', "\"\"")
+    } else {
+        s.to_string()
+    });
+    if quote {
+        out.push('"');
+    }
+    out.into()
+}
+
 /// A model's outputs over a log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
@@ -32,12 +63,13 @@ pub struct Prediction {
 }
 
 impl Prediction {
-    /// As CSV: `t,<output 1>,…`, one row per sample.
+    /// As CSV: `t,<output 1>,…`, one row per sample; the names as [`csv_field`] writes
+    /// them.
     pub fn to_csv(&self) -> String {
         let mut s = String::from("t");
         for n in &self.names {
             s.push(',');
-            s.push_str(n);
+            s.push_str(&csv_field(n));
         }
         s.push('\n');
         let width = self.names.len().max(1);
