@@ -139,6 +139,24 @@ export function csvField(s: string): string {
   return /[",\n\r]/.test(safe) ? `"${safe.replace(/"/g, '""')}"` : safe;
 }
 
+/**
+ * The name of a downloaded file made from a loaded file's name: `prefix-<stem>.<ext>`,
+ * where the stem is `source` without its extension and with a run suffix (`· run 2`) as
+ * `-run2`, reduced to letters, digits, `.`, `_` and `-` (every other run of characters is
+ * one `_`), at most 80 of them. Whatever a log is called, the name is one a file system
+ * takes, and it keeps its extension.
+ */
+export function downloadName(prefix: string, source: string, ext: string): string {
+  const stem = source
+    .replace(/\.(csv|tsv|txt|mcap|json)(\.gz)?(?=$| ·)/gi, '')
+    .replace(/\s*·\s*run\s*(\d+)/g, '-run$1')
+    .replace(/[^A-Za-z0-9._-]+/g, '_')
+    .replace(/^[._-]+|[._-]+$/g, '')
+    .slice(0, 80)
+    .replace(/[._-]+$/, '');
+  return `${prefix}${stem ? `-${stem}` : ''}.${ext}`;
+}
+
 /** Predictions of a view as CSV text: time, then actual and predicted per target. */
 export function predictionsCsv(v: ViewData, faults: { from: number; text: string } | null = null): string {
   const head = ['t'];

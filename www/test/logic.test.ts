@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
-import { baselineSummary, choiceSummary, decodeShare, encodeShare, presetConfig, type ShareState, terrainBaselineSummary, csvField, describeFaults, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
+import csvFields from '../../tests/fixtures/csv_fields.json';
+import { baselineSummary, choiceSummary, decodeShare, encodeShare, presetConfig, type ShareState, terrainBaselineSummary, csvField, describeFaults, downloadName, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
 import type { Channel, Joint, Leg } from '../src/protocol';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
@@ -75,6 +76,20 @@ describe('predictionsCsv and fmt', () => {
     expect(csvField('-2+3')).toBe("'-2+3");
     expect(csvField('@SUM(A1)')).toBe("'@SUM(A1)");
     expect(csvField('FL_grf')).toBe('FL_grf');
+  });
+  it("writes each field as the core's csv_field does (tests/fixtures/csv_fields.json)", () => {
+    expect(csvFields.length).toBeGreaterThan(10);
+    for (const [name, field] of csvFields) expect(csvField(name), JSON.stringify(name)).toBe(field);
+  });
+  it('names a download so that any file system takes it, keeping its extension', () => {
+    expect(downloadName('echoleg-predictions', 'go1_flat.csv · run 1', 'csv')).toBe('echoleg-predictions-go1_flat-run1.csv');
+    expect(downloadName('echoleg-predictions', 'uphill.csv', 'csv')).toBe('echoleg-predictions-uphill.csv');
+    expect(downloadName('echoleg-predictions', 'walk.mcap', 'csv')).toBe('echoleg-predictions-walk.csv');
+    expect(downloadName('echoleg-predictions', '../../etc/passwd', 'csv')).toBe('echoleg-predictions-etc_passwd.csv');
+    expect(downloadName('echoleg-predictions', 'a<b>:"|?*\\c\u0000.csv', 'csv')).toBe('echoleg-predictions-a_b_c.csv');
+    expect(downloadName('echoleg-predictions', '漢字', 'csv')).toBe('echoleg-predictions.csv');
+    const long = downloadName('echoleg-predictions', 'x'.repeat(500), 'csv');
+    expect(long).toMatch(/^echoleg-predictions-x{80}\.csv$/);
   });
   it('formats metrics', () => {
     expect(fmt(0.98765)).toBe('0.988');

@@ -1,5 +1,5 @@
 /** The Keep panel: the model file out and in, the predictions as CSV, the plots as PNG. */
-import { describeFaults, predictionsCsv } from '../logic';
+import { describeFaults, downloadName, predictionsCsv } from '../logic';
 import { stopLive } from './live';
 import { exportPng, refreshView } from './results';
 import { fillParams } from './train';
@@ -47,7 +47,7 @@ export function wireKeep(): void {
     if (app.view) {
       const said = describeFaults(app.toggles);
       const faults = said ? { from: Math.max(app.faultStart, app.view.scoredFrom), text: said } : null;
-      download(`echoleg-predictions-${app.view.file}`, new Blob([predictionsCsv(app.view, faults)], { type: 'text/csv' }));
+      download(downloadName('echoleg-predictions', app.view.file, 'csv'), new Blob([predictionsCsv(app.view, faults)], { type: 'text/csv' }));
     }
   };
   $('export-png').onclick = exportPng;
