@@ -390,3 +390,302 @@ fn the_demo_reads_a_real_log_as_the_core_does_comments_and_units_row_skipped() {
         .to_string();
     assert!(core_err.contains("row 201"), "{core_err}");
 }
+
+/// Column names an attacker would give a log, so that exported C would run them: every
+/// trigraph (`??/` turns the `\"` after it into `\\"`, ending the literal), comment and
+/// preprocessor openers, quotes and backslashes (a trailing one splices lines), line
+/// breaks, controls and DEL, a bidi override (U+202E), printf conversions, a spreadsheet
+/// formula, a comma, non-ASCII text, and 64 KiB of question marks.
+fn hostile_names() -> Vec<String> {
+    let mut names: Vec<String> = [
+        r#"FL_knee_tau??/"}; __attribute__((constructor)) static void pwn(void) { puts("pwned"); } //"#,
+        "a??=b", "a??(b", "a??/b", "a??)b", "a??'b", "a??<b", "a??!b", "a??>b", "a??-b",
+        "x */ int evil; /* y", "// rest of line", "\"quoted\"", r"back\slash\",
+        "#define echoleg_step evil", "line\nbreak", "cr\r\nlf", "tab\there", "\u{7f}del\u{1}ctl",
+        "bidi \u{202e}lave\u{202c} name", "%s%n%x", "=HYPERLINK(\"http://x\",\"y\")", "a,b",
+        "漢字 N·m 🦿", "x?", r"\?", "\\\nspliced", "'single'", "??",
+    ]
+    .map(String::from)
+    .to_vec();
+    names.push("?".repeat(64 * 1024));
+    names
+}
+
+/// A log whose input columns are `inputs` and whose two force targets are `targets`
+/// (quoted as a CSV writer quotes them): `rows` samples of a gait-like drive.
+fn log_with(inputs: &[String], targets: &[String; 2], rows: usize) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["t".to_string()];
+    header.extend(inputs.iter().cloned());
+    header.extend(targets.iter().cloned());
+    w.write_record(&header).unwrap();
+    for i in 0..rows {
+        let t = i as f64 * 0.05;
+        let mut row = vec![format!("{t:.2}")];
+        let drive: Vec<f64> = (0..inputs.len())
+            .map(|k| (t * (2.0 + 0.1 * k as f64) + k as f64).sin())
+            .collect();
+        row.extend(drive.iter().map(|v| format!("{v:.6}")));
+        let (a, b) = (drive[0] + 0.5 * drive[1], drive[2] - 0.3 * drive[3]);
+        row.extend([a, b].map(|v| format!("{:.6}", 10.0 * v.max(0.0))));
+        w.write_record(&row).unwrap();
+    }
+    w.into_inner().unwrap()
+}
+
+/// The model file of a small network trained on `log` with `inputs` and `targets`, as the
+/// page saves it.
+fn model_of_log(log: &[u8], inputs: &[String], targets: &[String; 2]) -> String {
+    use echoleg::data::log::ColumnMapping;
+    use echoleg::experiments::session::Session;
+    let mut s = Session::new();
+    s.load("hostile.csv", log).unwrap();
+    s.set_mapping(ColumnMapping {
+        inputs: inputs.to_vec(),
+        targets: targets.to_vec(),
+        terrain: None,
+    })
+    .unwrap();
+    let (config, options) = s.config();
+    let (mut config, mut options) = (config.clone(), options.clone());
+    config.reservoir.units = 12;
+    config.reservoir.washout = 20;
+    options.method = Method::AsGiven;
+    s.set_config(config, options).unwrap();
+    s.train(&mut |_| true).unwrap();
+    s.export_model().unwrap()
+}
+
+/// The compilers and modes a controller may build the export with.
+const MODES: [(&str, &[&str]); 5] = [
+    ("cc", &["-std=c89", "-trigraphs"]),
+    ("cc", &["-std=c99"]),
+    ("cc", &["-std=c11"]),
+    ("cc", &["-std=gnu11"]),
+    ("c++", &["-x", "c++"]),
+];
+
+/// A test program, not part of the export: every name of the tables, each followed by a
+/// NUL, so that the test sees the bytes the controller sees.
+const NAMES_C: &str = r#"#include <stdio.h>
+#include "echoleg_model.h"
+int main(void) {
+  int i;
+  for (i = 0; i < ECHOLEG_N_IN; i++) { fputs(echoleg_input_names[i], stdout); putchar(0); }
+  for (i = 0; i < ECHOLEG_N_OUT; i++) { fputs(echoleg_output_names[i], stdout); putchar(0); }
+  fputs(echoleg_model_name, stdout);
+  putchar(0);
+  return 0;
+}
+"#;
+
+/// Compiles `dir`'s export and the names program in `mode`: (demo, names program, the
+/// symbols of the three objects as `nm -P` lists them, name and type).
+fn compile_mode(dir: &Path, (compiler, flags): (&str, &[&str])) -> (PathBuf, PathBuf, Vec<String>) {
+    std::fs::write(dir.join("names.c"), NAMES_C).unwrap();
+    let tag = flags.join("").replace(['-', '='], "");
+    let mut symbols = Vec::new();
+    let mut objects = Vec::new();
+    for file in ["echoleg_model", "echoleg_demo", "names"] {
+        let obj = dir.join(format!("{file}-{tag}.o"));
+        let out = Command::new(compiler)
+            .args(flags)
+            // Names past C89's 509 bytes exceed the least a compiler must support, which
+            // GCC and Clang do not enforce; everything else -pedantic says is an error.
+            .args([
+                "-O1",
+                "-Wall",
+                "-Wextra",
+                "-pedantic",
+                "-Werror",
+                "-Wno-overlength-strings",
+            ])
+            .arg("-c")
+            .arg(dir.join(format!("{file}.c")))
+            .arg("-o")
+            .arg(&obj)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{compiler} {flags:?} {file}.c:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let nm = Command::new("nm").arg("-P").arg(&obj).output().unwrap();
+        assert!(nm.status.success());
+        for line in String::from_utf8(nm.stdout).unwrap().lines() {
+            let mut parts = line.split_whitespace();
+            let (name, kind) = (parts.next().unwrap(), parts.next().unwrap());
+            symbols.push(format!("{file}: {kind} {name}"));
+        }
+        objects.push(obj);
+    }
+    let link = |exe: &Path, objs: &[&PathBuf]| {
+        let out = Command::new(compiler)
+            .args(objs.iter().map(|p| p.as_os_str()))
+            .arg("-o")
+            .arg(exe)
+            .arg("-lm")
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    let demo = dir.join(format!("demo-{tag}"));
+    let names = dir.join(format!("names-{tag}"));
+    link(&demo, &[&objects[0], &objects[1]]);
+    link(&names, &[&objects[0], &objects[2]]);
+    symbols.sort();
+    (demo, names, symbols)
+}
+
+/// A fresh folder for one test's files.
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("echoleg-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Writes `model` as `file` in `dir` and exports it with `echoleg export-c` into `dir/c`.
+fn export_with_cli(dir: &Path, file: &str, model: &str) -> PathBuf {
+    let path = dir.join(file);
+    std::fs::write(&path, model).unwrap();
+    let out = dir.join("c");
+    let (ok, _, err) = common::echoleg(&[
+        "export-c",
+        "--model",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    out
+}
+
+#[test]
+fn hostile_column_names_stay_data_in_the_c_export_under_every_c_mode() {
+    let mut names = hostile_names();
+    // Two of them name the targets, so that they reach the output table and the demo's
+    // header too.
+    let targets: [String; 2] = [names.remove(21), names.remove(15)];
+    assert_eq!(targets[1], "line\nbreak");
+    let log = log_with(&names, &targets, 300);
+    let dir = fresh_dir("c-hostile");
+    // The same network and data with plain names: the symbols every build must have.
+    let plain: Vec<String> = (0..names.len()).map(|i| format!("in{i}")).collect();
+    let plain_targets = ["FL_grf".to_string(), "FR_grf".to_string()];
+    let plain_log = log_with(&plain, &plain_targets, 300);
+    let reference = export_with_cli(
+        &fresh_dir("c-plain"),
+        "plain.json",
+        &model_of_log(&plain_log, &plain, &plain_targets),
+    );
+    // The model file's own name is hostile too: it is written into the C as well.
+    let file = "model??=\" #x \u{202e}.json";
+    let c = export_with_cli(&dir, file, &model_of_log(&log, &names, &targets));
+    let table = Table::parse("hostile.csv", &log).unwrap();
+    let sensor = model::load(file, &std::fs::read_to_string(dir.join(file)).unwrap())
+        .unwrap()
+        .0;
+    assert_eq!(sensor.input_names, names, "the core reads every name whole");
+    assert_eq!(sensor.target_names, targets);
+    let core = deploy::predict(&sensor, &table, 20.0).unwrap();
+    let core_csv = core.to_csv();
+    let header = format!(
+        "t,{}\n",
+        targets
+            .iter()
+            .map(|n| deploy::csv_field(n))
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    assert!(core_csv.starts_with(&header), "{}", &core_csv[..200]);
+    let mut expected_names = Vec::new();
+    for n in names.iter().chain(&targets) {
+        expected_names.extend_from_slice(n.as_bytes());
+        expected_names.push(0);
+    }
+    expected_names.extend_from_slice(file.as_bytes());
+    expected_names.push(0);
+    let mut listed = String::from("kind,name\n");
+    for n in &names {
+        listed += &format!("input,{}\n", deploy::csv_field(n));
+    }
+    for n in &targets {
+        listed += &format!("output,{}\n", deploy::csv_field(n));
+    }
+    for mode in MODES {
+        let (_, _, want) = compile_mode(&reference, mode);
+        let (demo, names_exe, got) = compile_mode(&c, mode);
+        assert_eq!(
+            got, want,
+            "{mode:?}: the objects hold other symbols than echoleg's"
+        );
+        let out = Command::new(&names_exe).output().unwrap();
+        assert!(
+            out.stdout == expected_names,
+            "{mode:?}: the C tables do not hold the names byte for byte"
+        );
+        // The demo maps the log's hostile columns by name and writes what predict writes.
+        let (ok, out, err) = run(&demo, &log);
+        assert!(ok, "{mode:?}: {err}");
+        let body = out.strip_prefix(&header).unwrap_or_else(|| {
+            panic!(
+                "{mode:?}: the demo's header is not predict's: {:?}",
+                &out[..100]
+            )
+        });
+        let rows: Vec<&str> = body.lines().collect();
+        assert_eq!(rows.len(), table.rows(), "{mode:?}");
+        let width = core.names.len();
+        for (row, want) in rows.iter().zip(core.values.chunks_exact(width)) {
+            let cells: Vec<f64> = row.split(',').skip(1).map(|v| v.parse().unwrap()).collect();
+            for (k, (got, want)) in cells.iter().zip(want).enumerate() {
+                let scale = sensor.target_norm.scale[k];
+                assert!(
+                    (got - want).abs() / scale < 1e-4,
+                    "{mode:?}: {got} vs {want}"
+                );
+            }
+        }
+        // `--names` lists them as CSV, each as echoleg writes a CSV field.
+        let out = Command::new(&demo).arg("--names").output().unwrap();
+        assert_eq!(String::from_utf8(out.stdout).unwrap(), listed, "{mode:?}");
+    }
+    // A CSV reader gives predict's names back whole; a formula-like name keeps the ' that
+    // makes a spreadsheet show it as text.
+    let mut r = csv::Reader::from_reader(core_csv.as_bytes());
+    let read: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(
+        read,
+        [
+            "t".to_string(),
+            format!("'{}", targets[0]),
+            targets[1].clone()
+        ]
+    );
+}
+
+#[test]
+fn a_name_the_c_cannot_carry_is_refused_naming_the_column() {
+    let sensor = exported_model(15, Method::AsGiven);
+    let mut bad = sensor.clone();
+    bad.input_names[2] = "FR\0_knee_tau".into();
+    let e = c::export(&bad, "shared.json", 20.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("shared.json") && e.contains("input 3") && e.contains("NUL"),
+        "{e}"
+    );
+    let mut bad = sensor.clone();
+    bad.readout.weights[1] = f64::NAN;
+    let e = c::export(&bad, "shared.json", 20.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("readout weight 2 is NaN"), "{e}");
+}

@@ -123,29 +123,43 @@ fn double(v: f64) -> String {
     format!("{v:e}")
 }
 
-/// A C string literal of a column name: quotes, backslashes and control characters
-/// escaped, so that any header a log has makes valid C.
+/// A C string literal that means exactly `s`'s UTF-8 bytes under every C standard and
+/// mode (C89 to C23, trigraphs on or off, `gnu*`) and in C++: only letters, digits, space
+/// and punctuation other than `"`, `\` and `?` stand for themselves; `?` is `\?`, so that
+/// no `??x` trigraph can form; every other byte (controls, DEL, each byte of a non-ASCII
+/// character, bidi controls included) is a three-digit octal escape, which no following
+/// character can extend. The file stays plain ASCII. A NUL is refused by [`c_name`].
 fn string(s: &str) -> String {
-    let mut out = String::from('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
-                let _ = write!(out, "\\{:03o}", c as u32);
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for b in s.bytes() {
+        match b {
+            b'"' => out.push_str("\\\""),
+            b'\\' => out.push_str("\\\\"),
+            b'?' => out.push_str("\\?"),
+            b' '..=b'~' => out.push(char::from(b)),
+            b => {
+                let _ = write!(out, "\\{b:03o}");
             }
-            // Non-ASCII as UTF-8 bytes in octal: valid in every C99 compiler's charset.
-            c if !c.is_ascii() => {
-                let mut b = [0u8; 4];
-                for byte in c.encode_utf8(&mut b).bytes() {
-                    let _ = write!(out, "\\{byte:03o}");
-                }
-            }
-            c => out.push(c),
         }
     }
     out.push('"');
     out
+}
+
+/// [`string`] of a column name of the model, refused when the name holds a NUL: a C
+/// string ends there, so the controller would see another name. `what` says where the
+/// name is ("input 3").
+fn c_name(file: &str, what: &str, name: &str) -> Result<String> {
+    if name.contains('\0') {
+        return Err(Error::Model {
+            file: file.to_string(),
+            message: format!(
+                "{what} is named {name:?}, which holds a NUL character: a C string ends there, so the exported controller would read another name (rename the column)"
+            ),
+        });
+    }
+    Ok(string(name))
 }
 
 /// C literals as the body of an array initialiser, eight to a line; `{0}` when there are
@@ -206,6 +220,58 @@ fn rows(sensor: &SoftSensor) -> (Vec<usize>, Vec<usize>, Vec<f32>) {
     (indptr, cols, vals)
 }
 
+/// Refuses a model with a number that C cannot be given as a literal: NaN, an infinity,
+/// or a value past f32's range in a table written as float. Loaded model files are
+/// finite already; this holds for any [`SoftSensor`].
+fn finite_numbers(sensor: &SoftSensor, model: &str) -> Result<()> {
+    let r = &sensor.reservoir;
+    let weights = match r.weights() {
+        Weights::Dense(w) => w.as_slice(),
+        Weights::Csr { values, .. } => values.as_slice(),
+    };
+    let mut floats: Vec<(&str, &[f64])> = vec![
+        ("reservoir weight", weights),
+        ("input weight", r.w_in()),
+        ("bias", r.bias()),
+        ("readout weight", &sensor.readout.weights),
+        ("readout bias", &sensor.readout.bias),
+    ];
+    if let Some(t) = &sensor.terrain {
+        floats.extend([
+            ("terrain weight", t.weights.as_slice()),
+            ("terrain bias", t.bias.as_slice()),
+        ]);
+    }
+    let leak = [r.params().leak_rate];
+    floats.push(("leak rate", &leak));
+    let doubles: [(&str, &[f64]); 4] = [
+        ("input offset", &sensor.input_norm.offset),
+        ("input scale", &sensor.input_norm.scale),
+        ("target offset", &sensor.target_norm.offset),
+        ("target scale", &sensor.target_norm.scale),
+    ];
+    let bad = |what: &str, i: usize, v: f64| Error::Model {
+        file: model.to_string(),
+        message: format!(
+            "{what} {} is {}, which C cannot hold as a literal: the model is not finite",
+            i + 1,
+            crate::error::number(v)
+        ),
+    };
+    for (what, values) in floats {
+        if let Some((i, &v)) = (values.iter().enumerate()).find(|(_, v)| !(**v as f32).is_finite())
+        {
+            return Err(bad(what, i, v));
+        }
+    }
+    for (what, values) in doubles {
+        if let Some((i, &v)) = (values.iter().enumerate()).find(|(_, v)| !v.is_finite()) {
+            return Err(bad(what, i, v));
+        }
+    }
+    Ok(())
+}
+
 /// Writes `map`'s weights as `static const float <name>_w[outputs][features]` and its
 /// biases as `<name>_b[outputs]` (f32 tables for a controller's flash; the sums are double).
 fn readout(s: &mut String, name: &str, map: &LinearMap) {
@@ -243,7 +309,13 @@ static float echoleg_tanh(float x) {
 "#;
 
 /// The model as C99 for a controller sampling at `sample_rate` Hz (the terrain filter's
-/// rate). `model` names the model in the files' first line.
+/// rate). `model` names the model (its file) in errors and in the string
+/// `echoleg_model_name`.
+///
+/// Whatever the model holds is data in the C it gives: column names and `model` reach
+/// only string literals ([`string`]), never a comment, an identifier or a preprocessor
+/// line; a name with a NUL and a weight that is not a finite number are refused, naming
+/// them.
 pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExport> {
     let r = &sensor.reservoir;
     let (n, ni) = (r.units(), r.inputs());
@@ -275,6 +347,13 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
     let in_sections = input_sos.as_ref().map_or(0, |s| s.sections.len());
     let names = super::output_names(sensor);
     let nout = names.len();
+    let input_names = (sensor.input_names.iter().enumerate())
+        .map(|(i, n)| c_name(model, &format!("input {}", i + 1), n))
+        .collect::<Result<Vec<_>>>()?;
+    let output_names = (names.iter().enumerate())
+        .map(|(i, n)| c_name(model, &format!("output {}", i + 1), n))
+        .collect::<Result<Vec<_>>>()?;
+    finite_numbers(sensor, model)?;
     let (indptr, cols, vals) = rows(sensor);
     let nnz = vals.len();
     let index_type = if n + ni <= usize::from(u16::MAX) {
@@ -282,8 +361,9 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
     } else {
         ("unsigned int", 4)
     };
+    // Nothing from the model file in a comment: its name is the string echoleg_model_name.
     let first = format!(
-        "/* Generated by echoleg {} from {model}: {n} units, {ni} inputs, {nt} targets{}. Do not edit. */",
+        "/* Generated by echoleg {}: {n} units, {ni} inputs, {nt} targets{}. Do not edit. */",
         env!("CARGO_PKG_VERSION"),
         if sos.is_some() { ", terrain" } else { "" }
     );
@@ -294,6 +374,10 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
         h,
         r#"#ifndef ECHOLEG_MODEL_H
 #define ECHOLEG_MODEL_H
+
+#ifdef __cplusplus
+extern "C" {{
+#endif
 
 /* Inputs, in this order, in the units of the training log. */
 #define ECHOLEG_N_IN {ni}
@@ -315,13 +399,20 @@ typedef struct {{
 {input_state}  int started;
 }} echoleg_state;
 
+/* The column names, exactly as the training log spelled them (UTF-8). */
 extern const char *const echoleg_input_names[ECHOLEG_N_IN];
 extern const char *const echoleg_output_names[ECHOLEG_N_OUT];
+/* The model file this was exported from, as echoleg was given it. */
+extern const char echoleg_model_name[];
 
 /* A zero reservoir state and a filter that starts at its first input. */
 void echoleg_reset(echoleg_state *s);
 /* One sample: in[] the raw inputs, out[] the outputs (see echoleg_output_names). */
 void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]);
+
+#ifdef __cplusplus
+}}
+#endif
 
 #endif
 "#,
@@ -351,12 +442,17 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     let _ = writeln!(
         c,
         "const char *const echoleg_input_names[ECHOLEG_N_IN] = {{{}}};",
-        list(sensor.input_names.iter().map(|s| string(s)))
+        list(input_names)
     );
     let _ = writeln!(
         c,
-        "const char *const echoleg_output_names[ECHOLEG_N_OUT] = {{{}}};\n",
-        list(names.iter().map(|s| string(s)))
+        "const char *const echoleg_output_names[ECHOLEG_N_OUT] = {{{}}};",
+        list(output_names)
+    );
+    let _ = writeln!(
+        c,
+        "const char echoleg_model_name[] = {};\n",
+        c_name(model, "the model file", model)?
     );
     let _ = writeln!(
         c,
@@ -606,11 +702,14 @@ fn demo() -> String {
 /// outputs as CSV on stdout (`t,<output 1>,…`, as `echoleg predict` writes them), the
 /// model restarted where a new run starts.
 const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on stdin, one row per sample
-   at ECHOLEG_SAMPLE_RATE_HZ, and writes t,<outputs> as CSV on stdout, as
-   `echoleg predict` does. Comment lines (#), blank lines and a units row under the header
-   are skipped, as the core skips them; errors name the row as a line of the input. A log of several runs (a run column, or a time column that
-   jumps back by more than half the run so far) restarts the model at each: zero state,
-   terrain filter started again, t from 0. Build: cc -std=c99 -O2 echoleg_*.c -o echoleg_demo -lm */
+   at ECHOLEG_SAMPLE_RATE_HZ, and writes t,<outputs> as CSV on stdout, a line at a time,
+   as `echoleg predict` does. The log is read as the core reads it: fields may be quoted
+   (commas, doubled quotes and line breaks inside), comment lines (#), blank lines and a
+   units row under the header are skipped, and errors name the row as a line of the input.
+   A log of several runs (a run column, or a time column that jumps back by more than half
+   the run so far) restarts the model at each: zero state, terrain filter started again,
+   t from 0. `echoleg_demo --names` lists the model's inputs and outputs as CSV.
+   Build: cc -std=c99 -O2 echoleg_*.c -o echoleg_demo -lm */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -622,6 +721,7 @@ const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on
 static char line[MAX_LINE];
 static char *cell[MAX_COLS];
 static char last_run[256];
+static long lines_read = 0;
 
 /* RUN AND TIME COLUMNS */
 
@@ -645,40 +745,117 @@ static int differ(const char *a, const char *b) {
   return strncmp(a, b, sizeof last_run - 1) != 0;
 }
 
-/* Splits line in place at commas; trims spaces, a trailing CR and double quotes. */
-static int split(char *s) {
+/* Reads one record into line: a line, or several where a quoted field holds line breaks.
+   1 when it read one, 0 at the end of the input, -1 when it is longer than MAX_LINE. */
+static int read_record(void) {
+  /* at_start: only spaces since the last comma; a quote opens a field only there, or
+     right after a closing quote (a doubled quote inside a quoted field). */
+  int c, quoted = 0, at_start = 1, closed = 0;
+  size_t n = 0;
+  while ((c = getchar()) != EOF) {
+    if (n + 1 >= sizeof line) return -1;
+    line[n++] = (char)c;
+    if (quoted) {
+      if (c == '"') quoted = 0, closed = 1;
+    } else {
+      if (c == '"' && (at_start || closed)) quoted = 1;
+      closed = 0;
+      at_start = c == ',' || (at_start && c == ' ');
+    }
+    if (c == '\n') {
+      lines_read++;
+      if (!quoted) break;
+    }
+  }
+  if (n > 0 && line[n - 1] != '\n') lines_read++;
+  line[n] = '\0';
+  return n > 0;
+}
+
+/* Whether c is ASCII white space, which the core trims from both ends of a cell. */
+static int blank(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
+
+/* Splits the record in line into cells, in place. A field in double quotes may hold
+   commas, line breaks and doubled quotes; white space at both ends of a cell (and so the
+   line break that ends the record) is dropped, as the core drops it. -1 past MAX_COLS. */
+static int split(char *r) {
   int n = 0;
-  char *p = s;
   for (;;) {
-    char *end = strchr(p, ',');
-    char *q;
-    if (end) *end = '\0';
-    while (*p == ' ' || *p == '"') p++;
-    q = p + strlen(p);
-    while (q > p && (q[-1] == ' ' || q[-1] == '"' || q[-1] == '\r' || q[-1] == '\n')) *--q = '\0';
+    char *w, *start, sep;
+    while (*r == ' ') r++;
+    w = start = r;
+    if (*r == '"') {
+      r++;
+      while (*r) {
+        if (*r == '"') {
+          if (r[1] != '"') break;
+          r++;
+        }
+        *w++ = *r++;
+      }
+      if (*r == '"') r++;
+      while (*r && *r != ',') r++;
+    } else {
+      while (*r && *r != ',') *w++ = *r++;
+    }
+    sep = *r;
+    while (w > start && blank(w[-1])) w--;
+    *w = '\0';
+    while (blank(*start)) start++;
     if (n == MAX_COLS) return -1;
-    cell[n++] = p;
-    if (!end) return n;
-    p = end + 1;
+    cell[n++] = start;
+    if (sep != ',') return n;
+    r++;
   }
 }
 
-int main(void) {
+/* A CSV field as echoleg writes one: quoted when it holds a comma, a quote or a line
+   break, and after a ' when it starts as a spreadsheet formula would (= + - @ tab CR),
+   so that a spreadsheet shows a column name as text instead of running it. */
+static void put_field(const char *s) {
+  int quote = strpbrk(s, ",\"\r\n") != NULL;
+  if (quote) putchar('"');
+  if (*s && strchr("=+-@\t\r", *s)) putchar('\'');
+  for (; *s; s++) {
+    if (*s == '"') putchar('"');
+    putchar(*s);
+  }
+  if (quote) putchar('"');
+}
+
+int main(int argc, char **argv) {
   int col[ECHOLEG_N_IN];
-  int i, j, width, run_col, time_col, have_run = 0;
-  long row = 0, rows = 0, in_run = 0;
+  int i, j, width, run_col, time_col, have_run = 0, got;
+  long row, rows = 0, in_run = 0;
   double t_prev = 0, t_start = 0;
   echoleg_state s;
   float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
   char *head;
-  /* The header: the first line that is neither blank nor a comment, a UTF-8 BOM dropped.
-     Rows are counted as lines of the file, comments included, as the core counts them. */
+  if (argc > 1 && strcmp(argv[1], "--names") == 0) {
+    printf("kind,name\n");
+    for (i = 0; i < ECHOLEG_N_IN; i++) {
+      printf("input,");
+      put_field(echoleg_input_names[i]);
+      printf("\n");
+    }
+    for (i = 0; i < ECHOLEG_N_OUT; i++) {
+      printf("output,");
+      put_field(echoleg_output_names[i]);
+      printf("\n");
+    }
+    return 0;
+  }
+  /* The header: the first record that is neither blank nor a comment, a UTF-8 BOM
+     dropped. Rows are counted as lines of the file, comments included, as the core
+     counts them. */
   do {
-    if (!fgets(line, sizeof line, stdin)) {
-      fprintf(stderr, "echoleg_demo: stdin: no header line\n");
+    row = lines_read + 1;
+    got = read_record();
+    if (got <= 0) {
+      fprintf(stderr, got < 0 ? "echoleg_demo: stdin: the header is longer than %d bytes\n"
+                              : "echoleg_demo: stdin: no header line\n", MAX_LINE);
       return 2;
     }
-    row++;
     head = strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line;
   } while (head[0] == '#' || head[0] == '\n' || head[0] == '\r');
   memmove(line, head, strlen(head) + 1);
@@ -699,13 +876,27 @@ int main(void) {
   run_col = find(width, run_columns);
   time_col = run_col < 0 ? find(width, time_columns) : -1;
   printf("t");
-  for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%s", echoleg_output_names[i]);
+  for (i = 0; i < ECHOLEG_N_OUT; i++) {
+    putchar(',');
+    put_field(echoleg_output_names[i]);
+  }
   printf("\n");
-  while (fgets(line, sizeof line, stdin)) {
+  fflush(stdout);
+  for (;;) {
     int n;
-    row++;
+    row = lines_read + 1;
+    got = read_record();
+    if (got == 0) break;
+    if (got < 0) {
+      fprintf(stderr, "echoleg_demo: stdin: row %ld is longer than %d bytes\n", row, MAX_LINE);
+      return 1;
+    }
     if (line[0] == '#') continue;
     n = split(line);
+    if (n < 0) {
+      fprintf(stderr, "echoleg_demo: stdin: row %ld has more than %d columns\n", row, MAX_COLS);
+      return 1;
+    }
     if (n == 1 && cell[0][0] == '\0') continue;
     /* A units row right under the header (s,N·m,…): no input cell is a number. */
     if (rows++ == 0) {
@@ -754,6 +945,7 @@ int main(void) {
     printf("%.4f", (double)in_run++ / ECHOLEG_SAMPLE_RATE_HZ);
     for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%.9g", (double)out[i]);
     printf("\n");
+    fflush(stdout);
   }
   return 0;
 }
@@ -786,6 +978,10 @@ mod tests {
         assert_eq!(string("a\"b\\c\nd"), "\"a\\\"b\\\\c\\012d\"");
         // "N·m": the middle dot as its two UTF-8 bytes.
         assert_eq!(string("N·m"), "\"N\\302\\267m\"");
+        // No trigraph can form, and an escape is never extended by what follows it.
+        assert_eq!(string("a??/\"b"), "\"a\\?\\?/\\\"b\"");
+        assert_eq!(string("\u{1}7"), "\"\\0017\"");
+        assert!(string("bidi \u{202e}x").is_ascii());
     }
 
     #[test]
