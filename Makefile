@@ -86,7 +86,7 @@ bench-ab: setup
 ## committed: copy the ones worth keeping into fuzz/seeds, which CI replays on stable).
 ## Installs the nightly toolchain and cargo-fuzz when they are missing.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS ?= parse_log model_load read_bag
+FUZZ_TARGETS ?= parse_log model_load read_bag export_c
 fuzz:
 	rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
 	command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked

@@ -32,3 +32,8 @@ fn the_model_import_seeds_run_without_a_panic() {
 fn the_bag_reader_seeds_run_without_a_panic() {
     assert!(replay("read_bag", echoleg::fuzz::read_bag) >= 5);
 }
+
+#[test]
+fn the_c_export_seeds_keep_every_name_inside_its_literal() {
+    assert!(replay("export_c", echoleg::fuzz::export_c) >= 8);
+}
