@@ -41,6 +41,19 @@ fn a_2_gb_file_is_refused_by_its_size_before_it_is_read() {
 }
 
 #[test]
+fn a_log_of_one_row_is_refused_naming_the_file() {
+    let d = dir("one_row");
+    let one = d.join("one_row.csv");
+    std::fs::write(&one, "t,FL_knee_tau,FL_grf\n0,0.5,10\n").unwrap();
+    for method in ["validated", "as-given"] {
+        let args = ["evaluate", "--train", p(&one), "--method", method];
+        let (ok, _, err) = echoleg(&[&args[..], &MAP].concat());
+        assert!(!ok, "{method}");
+        assert!(err.contains("one_row.csv"), "{method}: {err}");
+    }
+}
+
+#[test]
 fn a_gzip_bomb_is_refused_by_what_it_unpacks_to() {
     let d = dir("bomb");
     let gz = d.join("flat.csv.gz");

@@ -107,9 +107,12 @@ impl<'a> ValidationSplit<'a> {
         }
         let rows: usize = parts.iter().zip(&cuts).map(|(p, c)| p.train_end - c).sum();
         if rows == 0 {
+            let files: Vec<String> = (parts.iter())
+                .map(|p| format!("{} ({} rows to train on)", p.data.name, p.train_end))
+                .collect();
             return Err(Error::NotEnoughData(format!(
-                "choosing on validation needs training rows after the washout of {washout} to hold out; none of the {} training file(s) has them: train with the parameters as given",
-                parts.len()
+                "choosing on validation needs training rows after the washout of {washout} to hold out; none of the training files has them: {}. Give a longer training log, or train with the parameters as given",
+                crate::limits::list_names(&files)
             )));
         }
         let short = parts
