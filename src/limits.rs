@@ -18,6 +18,10 @@
 //! | [`NAMES_SHOWN`] | 8 | names listed in one error message before "… and N more" |
 //! | [`DATASETS`] | 8 | datasets (robots' column layouts) side by side in one workbench |
 //! | [`SAMPLE_RATE_MAX`] | 10 000 | Hz a ROS 2 bag may be resampled to |
+//! | [`BAG_RECORD_BYTES`] | 32 MiB | one record of a bag, inflated (any message, a camera image too) |
+//! | [`BAG_MESSAGE_BYTES`] | 1 MiB | one message of a type echoleg reads |
+//! | [`BAG_WINDOW_BYTES`] | 32 MiB | the window of a zstd frame in a bag's chunk |
+//! | [`BAG_SAMPLES`] | 16 Mi | samples a bag's columns hold before resampling, 16 bytes each |
 
 /// Largest log accepted, in bytes (a gzip file counts what it unpacks to).
 pub const LOG_BYTES: usize = 256 * 1024 * 1024;
@@ -53,6 +57,20 @@ pub const DATASETS: usize = 8;
 /// Highest rate a ROS 2 bag is resampled to, in Hz: above a robot's fastest bus, and the
 /// cell budget bounds the rows anyway.
 pub const SAMPLE_RATE_MAX: f64 = 10_000.0;
+
+/// Largest record of a ROS 2 bag, in bytes once inflated: a message of any topic (a 4K
+/// camera image is about 25 MB), a schema, an attachment. Checked against the length a
+/// record declares, before it is inflated or read; a bag with a larger one is refused.
+pub const BAG_RECORD_BYTES: usize = 32 * 1024 * 1024;
+/// Largest message of a type echoleg reads, in bytes: a JointState of 12 joints is under
+/// 1 KB, a Unitree LowState about 1 KB, and a MultiArray of [`COLUMNS`] doubles 80 KB.
+pub const BAG_MESSAGE_BYTES: usize = 1024 * 1024;
+/// Largest window of a zstd frame in a bag's chunk: what the decoder keeps while it
+/// inflates (zstd's levels up to 19 use at most 8 MiB).
+pub const BAG_WINDOW_BYTES: usize = 32 * 1024 * 1024;
+/// Most samples (a time and a value, 16 bytes) a bag's columns hold before they are
+/// resampled: as many bytes as the table they become may have.
+pub const BAG_SAMPLES: usize = CELLS / 2;
 
 // A log of LOG_BYTES whose cells average 8 bytes ("0.12345,") has CELLS cells, and Table
 // 1's network on the paper's 25 000 samples keeps a small share of STATES.

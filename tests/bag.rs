@@ -765,3 +765,245 @@ fn scalars_flags_other_arrays_and_unstamped_wrenches_read_too() {
         "{notes}"
     );
 }
+
+/// MCAP's string and byte-array fields: a u32 length, then the bytes.
+fn mcap_bytes(out: &mut Vec<u8>, b: &[u8]) {
+    out.extend((b.len() as u32).to_le_bytes());
+    out.extend(b);
+}
+
+/// One MCAP record: opcode, u64 length, content.
+fn record(out: &mut Vec<u8>, opcode: u8, content: &[u8]) {
+    out.push(opcode);
+    out.extend((content.len() as u64).to_le_bytes());
+    out.extend(content);
+}
+
+/// A compression bomb, written by hand as an attacker would: a bag whose one chunk holds
+/// one `std_msgs/msg/Float64MultiArray` message of `payload` bytes of zeros on /bomb, the
+/// chunk compressed as `compression` ("zstd": RLE blocks of 128 KiB, 4 bytes each; "lz4":
+/// blocks of 4 MiB of zeros, about 16 KiB each). The chunk's CRC is left unset (0), as the
+/// format allows.
+fn bomb(compression: &str, payload: usize) -> Vec<u8> {
+    let mut message = Vec::new();
+    message.extend(1u16.to_le_bytes()); // channel
+    message.extend(0u32.to_le_bytes()); // sequence
+    message.extend(T0_NS.to_le_bytes()); // log time
+    message.extend(T0_NS.to_le_bytes()); // publish time
+    // The CDR of a MultiArray: encapsulation, no dimensions, offset 0, the data's count.
+    let count = ((payload - 16) / 8) as u32;
+    for v in [0u32, 0, 0, count] {
+        message.extend(v.to_le_bytes());
+    }
+    message[22..26].copy_from_slice(&[0, 1, 0, 0]);
+    let zeros = payload - 16;
+    let mut head = Vec::new();
+    head.push(0x05);
+    head.extend(((message.len() + zeros) as u64).to_le_bytes());
+    head.extend(&message);
+    let uncompressed = head.len() + zeros;
+    let compressed = match compression {
+        "zstd" => {
+            // Frame header: magic, descriptor (no size, no checksum), window 2^17.
+            let mut z = vec![0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x38];
+            let raw = (head.len() as u32) << 3; // a raw block of the record's head
+            z.extend(&raw.to_le_bytes()[..3]);
+            z.extend(&head);
+            let mut left = zeros;
+            while left > 0 {
+                let n = left.min(128 * 1024);
+                left -= n;
+                let word = (n as u32) << 3 | 1 << 1 | u32::from(left == 0);
+                z.extend(&word.to_le_bytes()[..3]);
+                z.push(0);
+            }
+            z
+        }
+        _ => {
+            // Frame header: magic, independent blocks, 4 MiB blocks, its checksum byte.
+            let mut z = vec![0x04, 0x22, 0x4D, 0x18, 0x60, 0x70];
+            z.push(0x73);
+            z.extend(((head.len() as u32) | 1 << 31).to_le_bytes());
+            z.extend(&head);
+            let block = lz4_flex::block::compress(&vec![0u8; 4 * 1024 * 1024]);
+            let mut left = zeros;
+            while left > 0 {
+                let n = left.min(4 * 1024 * 1024);
+                left -= n;
+                let b = if n == 4 * 1024 * 1024 {
+                    block.clone()
+                } else {
+                    lz4_flex::block::compress(&vec![0u8; n])
+                };
+                z.extend((b.len() as u32).to_le_bytes());
+                z.extend(b);
+            }
+            z.extend(0u32.to_le_bytes());
+            z
+        }
+    };
+    let mut bag = mcap::MAGIC.to_vec();
+    let mut c = Vec::new();
+    mcap_bytes(&mut c, b"ros2");
+    mcap_bytes(&mut c, b"bomb");
+    record(&mut bag, 0x01, &c);
+    let mut c = 1u16.to_le_bytes().to_vec();
+    mcap_bytes(&mut c, b"std_msgs/msg/Float64MultiArray");
+    mcap_bytes(&mut c, b"ros2msg");
+    mcap_bytes(&mut c, multi_array_schema().as_bytes());
+    record(&mut bag, 0x03, &c);
+    let mut c = [1u16.to_le_bytes(), 1u16.to_le_bytes()].concat();
+    mcap_bytes(&mut c, b"/bomb");
+    mcap_bytes(&mut c, b"cdr");
+    c.extend(0u32.to_le_bytes()); // no metadata
+    record(&mut bag, 0x04, &c);
+    let mut c = Vec::new();
+    c.extend(T0_NS.to_le_bytes());
+    c.extend(T0_NS.to_le_bytes());
+    c.extend((uncompressed as u64).to_le_bytes());
+    c.extend(0u32.to_le_bytes()); // CRC not set
+    mcap_bytes(&mut c, compression.as_bytes());
+    c.extend((compressed.len() as u64).to_le_bytes());
+    c.extend(&compressed);
+    record(&mut bag, 0x06, &c);
+    record(&mut bag, 0x0F, &0u32.to_le_bytes());
+    record(&mut bag, 0x02, &[0u8; 20]);
+    bag.extend(mcap::MAGIC);
+    bag
+}
+
+/// Counts the bytes this thread has allocated and not freed, and the most it has held
+/// since [`peak_bytes`] began: what a read costs, counted rather than timed. Per thread, so
+/// that the tests running beside it do not count.
+struct Peak;
+
+thread_local! {
+    static LIVE: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
+    static HIGH: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
+}
+
+unsafe impl std::alloc::GlobalAlloc for Peak {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let _ = LIVE.try_with(|live| {
+            live.set(live.get() + layout.size() as isize);
+            let _ = HIGH.try_with(|high| high.set(high.get().max(live.get())));
+        });
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        let _ = LIVE.try_with(|live| live.set(live.get() - layout.size() as isize));
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Peak = Peak;
+
+/// The most bytes this thread held at once while `f` ran, above what it held before.
+fn peak_bytes<T>(f: impl FnOnce() -> T) -> (T, usize) {
+    let before = LIVE.with(std::cell::Cell::get);
+    HIGH.with(|h| h.set(before));
+    let out = f();
+    let high = HIGH.with(std::cell::Cell::get);
+    (out, (high - before).max(0) as usize)
+}
+
+#[test]
+fn a_compression_bomb_is_refused_before_it_is_inflated() {
+    for (compression, payload) in [("zstd", 250_000_000), ("lz4", 40_000_000)] {
+        let bytes = bomb(compression, payload);
+        println!(
+            "{compression} bomb of {payload} bytes: {} bytes",
+            bytes.len()
+        );
+        if compression == "zstd" {
+            assert!(bytes.len() < 10_000, "{}", bytes.len());
+        }
+        let (result, peak) = peak_bytes(|| read_table("bomb.mcap", &bytes, 20.0));
+        println!("{compression}: held at most {peak} bytes");
+        let e = result.unwrap_err().to_string();
+        assert!(
+            e.starts_with("bomb.mcap: holds a record (a message) in chunk 1 of 1")
+                && e.contains(&format!("of {} bytes", payload + 22))
+                && e.contains("refused before it was inflated"),
+            "{e}"
+        );
+        // What the read held at most: the bag's own bytes and the reader's buffers.
+        assert!(peak < 4 << 20, "{compression}: {peak} bytes at most");
+        // The fuzz target starts from both bombs too (replayed in CI).
+        let seed = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("fuzz/seeds/read_bag/bomb_{compression}.mcap"));
+        if std::env::var_os("ECHOLEG_BLESS").is_some() {
+            std::fs::write(&seed, &bytes).unwrap();
+        }
+        assert_eq!(
+            std::fs::read(&seed).ok().as_deref(),
+            Some(&bytes[..]),
+            "{} is not this bomb: run with ECHOLEG_BLESS=1",
+            seed.display()
+        );
+    }
+}
+
+#[test]
+fn a_bomb_within_the_record_limit_inflates_in_pieces_and_is_refused_by_topic() {
+    // 20 MB: within the record limit, so the reader inflates it — in blocks, not as a
+    // chunk — and the message is refused by its topic and size as too large to be read.
+    for compression in ["zstd", "lz4"] {
+        let bytes = bomb(compression, 20_000_000);
+        let (result, peak) = peak_bytes(|| read_table("bomb.mcap", &bytes, 20.0));
+        let e = result.unwrap_err().to_string();
+        assert!(
+            e.contains("message 1 of topic /bomb (std_msgs/msg/Float64MultiArray) is refused: it is 20000000 bytes, more than the 1 MiB"),
+            "{compression}: {e}"
+        );
+        // The record itself and the decoder's block and window; not the chunk twice.
+        assert!(peak < 30 << 20, "{compression}: {peak} bytes at most");
+    }
+}
+
+#[test]
+fn a_chunk_of_camera_images_costs_a_message_not_the_chunk() {
+    // One zstd chunk of 40 MB: 400 messages of a 100 kB type echoleg skips (an image),
+    // between which a force topic comes at 20 Hz.
+    let n = 400;
+    let image = vec![7u8; 100_000];
+    let topics = [
+        Topic {
+            topic: "/camera/image_raw".into(),
+            schema: ("sensor_msgs/msg/Image", "uint8[] data".into()),
+            messages: (0..n)
+                .map(|k| (T0_NS + k * 50_000_000, image.clone()))
+                .collect(),
+        },
+        Topic {
+            topic: "/foot".into(),
+            schema: ("geometry_msgs/msg/WrenchStamped", wrench_schema()),
+            messages: (0..n)
+                .map(|k| {
+                    let ns = T0_NS + k * 50_000_000 + 1_000;
+                    (ns, wrench(ns, [0.0, 0.0, k as f64]))
+                })
+                .collect(),
+        },
+    ];
+    let options = WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .chunk_size(None);
+    let bytes = write_bag(options, &topics);
+    drop(topics);
+    let (table, peak) = peak_bytes(|| read_table("camera.mcap", &bytes, 20.0).unwrap());
+    println!(
+        "a {} byte bag of one 40 MB chunk: held at most {peak} bytes",
+        bytes.len()
+    );
+    assert_eq!(table.rows(), n as usize);
+    assert!(
+        table
+            .notes()
+            .iter()
+            .any(|n| n.contains("/camera/image_raw (sensor_msgs/msg/Image)"))
+    );
+    // An image, the reader's buffers and the table: a few MB, not the 40 MB chunk.
+    assert!(peak < 8 << 20, "{peak} bytes at most");
+}

@@ -17,18 +17,20 @@
 //! notes say what was read, at which rate each topic came, the gaps, and what was skipped.
 
 pub mod cdr;
+pub mod inflate;
 
 use std::collections::HashMap;
 
 use mcap::McapError;
 use mcap::records::Record;
-use mcap::sans_io::decompressor::{DecompressResult, Decompressor};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use crate::data::log::{Table, TableBuilder, check_size};
 use crate::data::resample::{self, holds};
 use crate::error::{Error, Result};
-use crate::limits::{self, CELLS, COLUMNS, LOG_BYTES, MAGNITUDE};
+use crate::limits::{
+    self, BAG_MESSAGE_BYTES, BAG_RECORD_BYTES, BAG_SAMPLES, CELLS, COLUMNS, MAGNITUDE,
+};
 use cdr::{Decoder, Value};
 
 /// The message types read, and the columns each gives: the import's contract.
@@ -156,6 +158,32 @@ struct Bag {
     /// The first message's time (ns): times are kept as seconds after it, since f64
     /// seconds since 1970 resolve only about 0.2 µs.
     origin: Option<i64>,
+    /// Samples held over every column, against [`BAG_SAMPLES`].
+    samples: usize,
+}
+
+/// The byte offsets of the file's chunk records, found by walking its top-level records:
+/// what a container error is placed by (the reader asks for a chunk's bytes as it reads
+/// them, so the bytes fed so far end inside the chunk being read).
+fn chunk_starts(bytes: &[u8]) -> Vec<usize> {
+    let mut starts = Vec::new();
+    let mut at = mcap::MAGIC.len();
+    while let Some(head) = bytes.get(at..at + 9) {
+        let len = u64::from_le_bytes([
+            head[1], head[2], head[3], head[4], head[5], head[6], head[7], head[8],
+        ]);
+        if head[0] == 0x06 {
+            starts.push(at);
+        }
+        match usize::try_from(len)
+            .ok()
+            .and_then(|l| at.checked_add(9 + l))
+        {
+            Some(next) if next <= bytes.len() => at = next,
+            _ => break,
+        }
+    }
+    starts
 }
 
 /// A bag's table, resampled at `rate` Hz. `name` is used in every error message.
@@ -167,21 +195,22 @@ pub fn read(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
         message,
     };
     let mut bag = Bag::default();
+    // Chunks are read record by record, their CRC checked at their end, and no record is
+    // inflated past BAG_RECORD_BYTES: a chunk costs the record being read, not its size.
     let mut reader = LinearReader::new_with_options(
         LinearReaderOptions::default()
-            .with_prevalidate_chunk_crcs(true)
+            .with_validate_chunk_crcs(true)
             .with_validate_data_section_crc(true)
             .with_validate_summary_section_crc(true)
-            .with_record_length_limit(LOG_BYTES),
+            .with_record_length_limit(BAG_RECORD_BYTES),
     );
-    for d in [WholeChunk::zstd(), WholeChunk::lz4()] {
-        reader
-            .add_decompressor(d)
-            .map_err(|e| file(e.to_string()))?;
-    }
+    (reader.add_decompressor(inflate::Zstd::new()))
+        .and_then(|()| reader.add_decompressor(inflate::Lz4::new()))
+        .map_err(|e| file(e.to_string()))?;
+    let chunks = chunk_starts(bytes);
     let mut fed = 0;
     while let Some(event) = reader.next_event() {
-        match event.map_err(|e| file(bag.container_error(&e)))? {
+        match event.map_err(|e| file(bag.container_error(&e, &chunks, fed)))? {
             LinearReadEvent::ReadRequest(n) => {
                 let n = n.min(bytes.len() - fed);
                 reader.insert(n).copy_from_slice(&bytes[fed..fed + n]);
@@ -189,8 +218,8 @@ pub fn read(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
                 fed += n;
             }
             LinearReadEvent::Record { opcode, data } => {
-                let record =
-                    mcap::parse_record(opcode, data).map_err(|e| file(bag.container_error(&e)))?;
+                let record = mcap::parse_record(opcode, data)
+                    .map_err(|e| file(bag.container_error(&e, &chunks, fed)))?;
                 bag.record(record).map_err(file)?;
             }
         }
@@ -199,10 +228,32 @@ pub fn read(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
 }
 
 impl Bag {
-    fn container_error(&self, e: &McapError) -> String {
+    /// What went wrong in the container, placed by the chunk being read (`fed` bytes of
+    /// the file read, `chunks` its chunks' offsets) and the last message read.
+    fn container_error(&self, e: &McapError, chunks: &[usize], fed: usize) -> String {
+        let chunk = chunks
+            .iter()
+            .rposition(|&c| c < fed)
+            .map(|k| (k + 1, chunks[k]));
+        let place = match chunk {
+            Some((k, at)) => format!(" in chunk {k} of {} (at byte {at})", chunks.len()),
+            None => String::new(),
+        };
         let what = match e {
+            McapError::RecordTooLarge { opcode, len } => format!(
+                "holds a record ({}){place} of {len} bytes, more than the {} MiB a record of a bag may have: refused before it was inflated",
+                record_kind(*opcode),
+                BAG_RECORD_BYTES / (1024 * 1024)
+            ),
+            McapError::ChunkTooLarge(len) => format!(
+                "has a chunk{place} whose parts declare {len} bytes, more than the {} MiB a record of a bag may have: refused before it was inflated",
+                BAG_RECORD_BYTES / (1024 * 1024)
+            ),
+            McapError::DecompressionError(m) => {
+                format!("has a chunk{place} that does not inflate ({m})")
+            }
             McapError::BadChunkCrc { .. } | McapError::BadDataCrc { .. } => {
-                format!("is damaged: a checksum does not match ({e})")
+                format!("is damaged{place}: a checksum does not match ({e})")
             }
             McapError::UnexpectedEof | McapError::UnexpectedEoc => {
                 "ends in the middle of a record (truncated?)".to_string()
@@ -218,7 +269,7 @@ impl Bag {
                 "{what}, after message {k} of topic {topic} ({} messages read)",
                 self.messages
             ),
-            None => format!("{what}, before its first message"),
+            None => format!("{what}, before any message was read"),
         }
     }
 
@@ -314,6 +365,13 @@ impl Bag {
         // Owned, so that the error path does not hold the topic borrowed.
         let label = format!("message {k} of topic {} ({})", topic.topic, topic.schema);
         let at = |e: String| format!("{label} {e}");
+        if data.len() > BAG_MESSAGE_BYTES {
+            return Err(at(format!(
+                "is refused: it is {} bytes, more than the {} MiB a message of a type echoleg reads may have",
+                data.len(),
+                BAG_MESSAGE_BYTES / (1024 * 1024)
+            )));
+        }
         let value = decoder.decode(data).map_err(at)?;
         let stamp = match (
             value.num("header.stamp.sec"),
@@ -350,6 +408,13 @@ impl Bag {
             return Err(at(format!(
                 "has {column} = {}, not a finite number within ±{MAGNITUDE:e}",
                 crate::error::number(*v)
+            )));
+        }
+        self.samples += columns.len();
+        if self.samples > BAG_SAMPLES {
+            return Err(at(format!(
+                "is refused: the bag's columns would hold more than {BAG_SAMPLES} samples before resampling ({} MiB); cut the bag, or record fewer topics",
+                BAG_SAMPLES * 16 / (1024 * 1024)
             )));
         }
         for (column, v) in columns {
@@ -669,79 +734,15 @@ fn columns(kind: Kind, prefix: &str, v: &Value) -> std::result::Result<Vec<(Stri
     Ok(out)
 }
 
-/// A chunk decompressor that asks for the whole compressed chunk (the reader buffers at
-/// most the chunk's size), decodes it at once with a pure-Rust decoder, and hands the
-/// output out as the reader asks: the streaming decoders of ruzstd and lz4_flex pull from
-/// a reader, which the sans-I/O reader's push interface does not offer.
-struct WholeChunk {
-    name: &'static str,
-    decode: fn(&[u8], &mut Vec<u8>) -> std::io::Result<()>,
-    output: Vec<u8>,
-    at: usize,
-    decoded: bool,
-}
-
-impl WholeChunk {
-    fn zstd() -> WholeChunk {
-        WholeChunk::new("zstd", |mut src, out| {
-            use std::io::Read;
-            while !src.is_empty() {
-                let decoder = ruzstd::decoding::StreamingDecoder::new(&mut src)
-                    .map_err(std::io::Error::other)?;
-                decoder.take(LOG_BYTES as u64).read_to_end(out)?;
-            }
-            Ok(())
-        })
-    }
-
-    fn lz4() -> WholeChunk {
-        WholeChunk::new("lz4", |src, out| {
-            use std::io::Read;
-            lz4_flex::frame::FrameDecoder::new(src)
-                .take(LOG_BYTES as u64)
-                .read_to_end(out)
-                .map(|_| ())
-        })
-    }
-
-    fn new(name: &'static str, decode: fn(&[u8], &mut Vec<u8>) -> std::io::Result<()>) -> Self {
-        WholeChunk {
-            name,
-            decode,
-            output: Vec::new(),
-            at: 0,
-            decoded: false,
-        }
-    }
-}
-
-impl Decompressor for WholeChunk {
-    fn next_read_size(&self) -> usize {
-        if self.decoded { 0 } else { usize::MAX }
-    }
-
-    fn decompress(&mut self, src: &[u8], dst: &mut [u8]) -> mcap::McapResult<DecompressResult> {
-        let mut consumed = 0;
-        if !self.decoded {
-            (self.decode)(src, &mut self.output)
-                .map_err(|e| McapError::DecompressionError(format!("{} chunk: {e}", self.name)))?;
-            self.decoded = true;
-            consumed = src.len();
-        }
-        let n = dst.len().min(self.output.len() - self.at);
-        dst[..n].copy_from_slice(&self.output[self.at..self.at + n]);
-        self.at += n;
-        Ok(DecompressResult { consumed, wrote: n })
-    }
-
-    fn reset(&mut self) -> mcap::McapResult<()> {
-        self.output.clear();
-        self.at = 0;
-        self.decoded = false;
-        Ok(())
-    }
-
-    fn name(&self) -> &'static str {
-        self.name
+/// A record's kind by its MCAP opcode, for messages.
+fn record_kind(opcode: u8) -> &'static str {
+    match opcode {
+        0x03 => "a schema",
+        0x04 => "a channel",
+        0x05 => "a message",
+        0x07 => "a message index",
+        0x09 => "an attachment",
+        0x0C => "a metadata record",
+        _ => "a record",
     }
 }

@@ -1,0 +1,425 @@
+//! Chunk decompressors for the `mcap` crate's sans-I/O reader that inflate in bounded
+//! pieces: one zstd block (at most 128 KiB of output) or one lz4 block (at most 4 MiB) at a
+//! time, handed out as the reader asks. So reading a bag costs the record being read, the
+//! zstd window (at most [`BAG_WINDOW_BYTES`]) and one block, never the chunk it came in,
+//! however much a chunk inflates to. Pure Rust (ruzstd's frame decoder, lz4_flex's
+//! block decoder), so the page reads what the CLI reads.
+//!
+//! The frame and block headers are parsed here to pass each decoder exactly one block:
+//! given more, ruzstd decodes every whole block it is given before returning, and 4 bytes
+//! of RLE block can stand for 128 KiB.
+
+use mcap::McapError;
+use mcap::sans_io::decompressor::{DecompressResult, Decompressor};
+use ruzstd::decoding::FrameDecoder;
+
+use crate::limits::BAG_WINDOW_BYTES;
+
+fn error(name: &str, message: impl std::fmt::Display) -> McapError {
+    McapError::DecompressionError(format!("{name} chunk: {message}"))
+}
+
+/// Where a decoder is in its stream.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Step {
+    /// Before a frame's header.
+    Header,
+    /// Skipping the rest of a skippable frame.
+    Skip(u64),
+    /// Inside a frame: blocks, then (zstd) the content checksum or (lz4) the end mark.
+    Blocks,
+}
+
+/// A zstd chunk decoder that decodes one block a call.
+pub struct Zstd {
+    decoder: FrameDecoder,
+    step: Step,
+    /// The current frame's header says a content checksum follows its last block.
+    checksum: bool,
+    /// The current frame's last block has been decoded.
+    last: bool,
+    /// Bytes the next step needs, for `next_read_size`.
+    need: usize,
+}
+
+/// The most bytes a zstd frame header has (magic, descriptor, window, dictionary, size).
+const ZSTD_HEADER_MAX: usize = 18;
+const ZSTD_MAGIC: u32 = 0xFD2F_B528;
+
+impl Zstd {
+    /// A decoder that refuses frames whose window is over [`BAG_WINDOW_BYTES`].
+    pub fn new() -> Self {
+        let mut decoder = FrameDecoder::new();
+        decoder.set_max_window_size(BAG_WINDOW_BYTES as u64);
+        Self {
+            decoder,
+            step: Step::Header,
+            checksum: false,
+            last: false,
+            need: ZSTD_HEADER_MAX,
+        }
+    }
+
+    /// The size of the frame header at the start of `src`, once its descriptor is there.
+    fn header_len(src: &[u8]) -> Option<usize> {
+        let fhd = *src.get(4)?;
+        let single = fhd & 0x20 != 0;
+        let fcs = match fhd >> 6 {
+            0 => usize::from(single),
+            1 => 2,
+            2 => 4,
+            _ => 8,
+        };
+        let dict = [0, 1, 2, 4][usize::from(fhd & 3)];
+        Some(5 + usize::from(!single) + dict + fcs)
+    }
+}
+
+impl Default for Zstd {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Decompressor for Zstd {
+    fn name(&self) -> &'static str {
+        "zstd"
+    }
+
+    fn next_read_size(&self) -> usize {
+        self.need
+    }
+
+    fn decompress(&mut self, src: &[u8], dst: &mut [u8]) -> mcap::McapResult<DecompressResult> {
+        let (mut consumed, mut wrote) = (0, 0);
+        loop {
+            let rest = &src[consumed..];
+            match self.step {
+                Step::Header => {
+                    if rest.len() < 8 {
+                        self.need = 8;
+                        break;
+                    }
+                    let magic = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
+                    if magic & 0xFFFF_FFF0 == 0x184D_2A50 {
+                        let len = u32::from_le_bytes([rest[4], rest[5], rest[6], rest[7]]);
+                        self.step = Step::Skip(u64::from(len));
+                        consumed += 8;
+                        continue;
+                    }
+                    if magic != ZSTD_MAGIC {
+                        return Err(error(
+                            "zstd",
+                            format!("a frame starts with {magic:#010x}, not zstd's magic number"),
+                        ));
+                    }
+                    let len = Self::header_len(rest).unwrap_or(ZSTD_HEADER_MAX);
+                    if rest.len() < len {
+                        self.need = len;
+                        break;
+                    }
+                    let mut header = &rest[..len];
+                    self.decoder
+                        .reset(&mut header)
+                        .map_err(|e| error("zstd", e))?;
+                    self.checksum = rest[4] & 0x04 != 0;
+                    self.last = false;
+                    self.step = Step::Blocks;
+                    consumed += len;
+                }
+                Step::Skip(left) => {
+                    let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+                    consumed += n;
+                    let left = left - n as u64;
+                    self.step = if left == 0 {
+                        Step::Header
+                    } else {
+                        Step::Skip(left)
+                    };
+                    if left > 0 {
+                        self.need = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
+                        break;
+                    }
+                }
+                Step::Blocks => {
+                    // The checksum after the last block first: until ruzstd has it, it
+                    // does not count the frame as finished, and drains nothing.
+                    if self.last && self.checksum {
+                        if rest.len() < 4 {
+                            self.need = 4;
+                            break;
+                        }
+                        let (n, _) = self
+                            .decoder
+                            .decode_from_to(&rest[..4], &mut [])
+                            .map_err(|e| error("zstd", e))?;
+                        consumed += n.max(4);
+                        self.checksum = false;
+                        continue;
+                    }
+                    // Decoded output next: a block is decoded only when the last is out.
+                    if wrote < dst.len() {
+                        let (_, n) = self
+                            .decoder
+                            .decode_from_to(&[], &mut dst[wrote..])
+                            .map_err(|e| error("zstd", e))?;
+                        wrote += n;
+                        if n > 0 {
+                            continue;
+                        }
+                    }
+                    if self.decoder.can_collect() > 0 || wrote == dst.len() && !dst.is_empty() {
+                        break;
+                    }
+                    if self.last {
+                        // Every byte of the frame is out: the next frame, if any.
+                        self.step = Step::Header;
+                        self.need = ZSTD_HEADER_MAX;
+                        if rest.is_empty() {
+                            break;
+                        }
+                        continue;
+                    }
+                    if rest.len() < 3 {
+                        self.need = 3;
+                        break;
+                    }
+                    let word =
+                        u32::from(rest[0]) | u32::from(rest[1]) << 8 | u32::from(rest[2]) << 16;
+                    let size = (word >> 3) as usize;
+                    let body = match (word >> 1) & 3 {
+                        0 | 2 => size,
+                        1 => 1,
+                        _ => return Err(error("zstd", "a block of the reserved type")),
+                    };
+                    if size > 128 * 1024 {
+                        return Err(error(
+                            "zstd",
+                            format!("a block of {size} bytes, past zstd's 128 KiB"),
+                        ));
+                    }
+                    if rest.len() < 3 + body {
+                        self.need = 3 + body;
+                        break;
+                    }
+                    let (n, out) = self
+                        .decoder
+                        .decode_from_to(&rest[..3 + body], &mut dst[wrote..])
+                        .map_err(|e| error("zstd", e))?;
+                    if n != 3 + body {
+                        return Err(error("zstd", "a block that does not decode whole"));
+                    }
+                    consumed += n;
+                    wrote += out;
+                    self.last = word & 1 != 0;
+                    self.need = 3;
+                }
+            }
+        }
+        Ok(DecompressResult { consumed, wrote })
+    }
+
+    fn reset(&mut self) -> mcap::McapResult<()> {
+        *self = Self::new();
+        Ok(())
+    }
+}
+
+/// An lz4 frame decoder that decodes one block a call, linked blocks included (each
+/// block may refer to the 64 KiB before it).
+pub struct Lz4 {
+    step: Step,
+    /// The frame's flags: independent blocks, block checksums, content checksum.
+    independent: bool,
+    block_checksum: bool,
+    content_checksum: bool,
+    block_max: usize,
+    /// The current block's decoded bytes and how many are handed out.
+    out: Vec<u8>,
+    at: usize,
+    /// The last 64 KiB of output, which a linked block may copy from.
+    history: Vec<u8>,
+    need: usize,
+}
+
+const LZ4_MAGIC: u32 = 0x184D_2204;
+const LZ4_HISTORY: usize = 64 * 1024;
+
+impl Lz4 {
+    /// A decoder at the start of a chunk.
+    pub fn new() -> Self {
+        Self {
+            step: Step::Header,
+            independent: true,
+            block_checksum: false,
+            content_checksum: false,
+            block_max: 0,
+            out: Vec::new(),
+            at: 0,
+            history: Vec::new(),
+            need: 7,
+        }
+    }
+}
+
+impl Default for Lz4 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Decompressor for Lz4 {
+    fn name(&self) -> &'static str {
+        "lz4"
+    }
+
+    fn next_read_size(&self) -> usize {
+        self.need
+    }
+
+    fn decompress(&mut self, src: &[u8], dst: &mut [u8]) -> mcap::McapResult<DecompressResult> {
+        let (mut consumed, mut wrote) = (0, 0);
+        loop {
+            if self.at < self.out.len() {
+                let n = (self.out.len() - self.at).min(dst.len() - wrote);
+                dst[wrote..wrote + n].copy_from_slice(&self.out[self.at..self.at + n]);
+                self.at += n;
+                wrote += n;
+                if self.at < self.out.len() {
+                    break;
+                }
+            }
+            let rest = &src[consumed..];
+            match self.step {
+                Step::Header => {
+                    if rest.len() < 8 {
+                        self.need = 8;
+                        break;
+                    }
+                    let magic = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
+                    if magic & 0xFFFF_FFF0 == 0x184D_2A50 {
+                        let len = u32::from_le_bytes([rest[4], rest[5], rest[6], rest[7]]);
+                        self.step = Step::Skip(u64::from(len));
+                        consumed += 8;
+                        continue;
+                    }
+                    if magic != LZ4_MAGIC {
+                        return Err(error(
+                            "lz4",
+                            format!("a frame starts with {magic:#010x}, not lz4's magic number"),
+                        ));
+                    }
+                    let (flg, bd) = (rest[4], rest[5]);
+                    if flg >> 6 != 1 {
+                        return Err(error(
+                            "lz4",
+                            format!("a frame of version {}, not 1", flg >> 6),
+                        ));
+                    }
+                    let len = 7
+                        + if flg & 0x08 != 0 { 8 } else { 0 }
+                        + if flg & 0x01 != 0 { 4 } else { 0 };
+                    if rest.len() < len {
+                        self.need = len;
+                        break;
+                    }
+                    self.block_max = match (bd >> 4) & 7 {
+                        4 => 64 * 1024,
+                        5 => 256 * 1024,
+                        6 => 1024 * 1024,
+                        7 => 4 * 1024 * 1024,
+                        b => return Err(error("lz4", format!("a block size code of {b}"))),
+                    };
+                    self.independent = flg & 0x20 != 0;
+                    self.block_checksum = flg & 0x10 != 0;
+                    self.content_checksum = flg & 0x04 != 0;
+                    self.history.clear();
+                    self.step = Step::Blocks;
+                    self.need = 4;
+                    consumed += len;
+                }
+                Step::Skip(left) => {
+                    let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+                    consumed += n;
+                    let left = left - n as u64;
+                    self.step = if left == 0 {
+                        Step::Header
+                    } else {
+                        Step::Skip(left)
+                    };
+                    if left > 0 {
+                        self.need = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
+                        break;
+                    }
+                }
+                Step::Blocks => {
+                    if wrote == dst.len() && !dst.is_empty() {
+                        break;
+                    }
+                    if rest.len() < 4 {
+                        self.need = 4;
+                        break;
+                    }
+                    let word = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
+                    if word == 0 {
+                        // The end mark, then the content checksum where the frame has one
+                        // (the chunk's CRC is what is checked).
+                        let len = 4 + if self.content_checksum { 4 } else { 0 };
+                        if rest.len() < len {
+                            self.need = len;
+                            break;
+                        }
+                        consumed += len;
+                        self.step = Step::Header;
+                        self.need = 7;
+                        continue;
+                    }
+                    let size = (word & 0x7FFF_FFFF) as usize;
+                    if size > self.block_max {
+                        return Err(error(
+                            "lz4",
+                            format!(
+                                "a block of {size} bytes, past the frame's {} bytes",
+                                self.block_max
+                            ),
+                        ));
+                    }
+                    let len = 4 + size + if self.block_checksum { 4 } else { 0 };
+                    if rest.len() < len {
+                        self.need = len;
+                        break;
+                    }
+                    let body = &rest[4..4 + size];
+                    self.out.clear();
+                    self.at = 0;
+                    if word & 0x8000_0000 != 0 {
+                        self.out.extend_from_slice(body);
+                    } else {
+                        self.out.resize(self.block_max, 0);
+                        let dict: &[u8] = if self.independent { &[] } else { &self.history };
+                        let n =
+                            lz4_flex::block::decompress_into_with_dict(body, &mut self.out, dict)
+                                .map_err(|e| error("lz4", e))?;
+                        self.out.truncate(n);
+                    }
+                    if !self.independent {
+                        let keep = LZ4_HISTORY
+                            .saturating_sub(self.out.len())
+                            .min(self.history.len());
+                        self.history.drain(..self.history.len() - keep);
+                        let from = self.out.len().saturating_sub(LZ4_HISTORY);
+                        self.history.extend_from_slice(&self.out[from..]);
+                    }
+                    consumed += len;
+                    self.need = 4;
+                }
+            }
+        }
+        Ok(DecompressResult { consumed, wrote })
+    }
+
+    fn reset(&mut self) -> mcap::McapResult<()> {
+        *self = Self::new();
+        Ok(())
+    }
+}
