@@ -923,9 +923,10 @@ fn a_compression_bomb_is_refused_before_it_is_inflated() {
         println!("{compression}: held at most {peak} bytes");
         let e = result.unwrap_err().to_string();
         assert!(
-            e.starts_with("bomb.mcap: holds a record (a message) in chunk 1 of 1")
-                && e.contains(&format!("of {} bytes", payload + 22))
-                && e.contains("refused before it was inflated"),
+            e.starts_with(&format!(
+                "bomb.mcap: holds a message of {} bytes in chunk 1 of 1 (at byte 475), more than the 32 MiB",
+                payload + 22
+            )) && e.contains("refused before it was inflated"),
             "{e}"
         );
         // What the read held at most: the bag's own bytes and the reader's buffers.
@@ -1006,4 +1007,32 @@ fn a_chunk_of_camera_images_costs_a_message_not_the_chunk() {
     );
     // An image, the reader's buffers and the table: a few MB, not the 40 MB chunk.
     assert!(peak < 8 << 20, "{peak} bytes at most");
+}
+
+/// `cargo test --test bag a_real_sized_bag -- --ignored`: writes `target/robot-1250s.mcap`,
+/// the three shipped logs as one robot's recording (JointState at 200 Hz, four wrenches at
+/// 40 Hz, uncompressed chunks: about 200 MB), for measuring what reading a real-sized bag
+/// costs (docs/log-format.md).
+#[test]
+#[ignore]
+fn a_real_sized_bag() {
+    let mut text = String::new();
+    for (i, name) in ["flat", "uphill", "downhill"].iter().enumerate() {
+        let log = String::from_utf8(common::shipped(name)).unwrap();
+        let mut lines = log.lines();
+        let header = lines.next().unwrap();
+        if i == 0 {
+            text += header;
+            text += "\n";
+        }
+        for l in lines {
+            text += l;
+            text += "\n";
+        }
+    }
+    let table = Table::parse("all.csv", text.as_bytes()).unwrap();
+    let bytes = robot_bag(&table, WriteOptions::new().compression(None));
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/robot-1250s.mcap");
+    std::fs::write(&path, &bytes).unwrap();
+    println!("{}: {} bytes", path.display(), bytes.len());
 }

@@ -423,3 +423,124 @@ impl Decompressor for Lz4 {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Drives `d` over `src` as the mcap reader does: input as `next_read_size` asks (more
+    /// when a call makes no progress), output in pieces of `piece` bytes.
+    fn inflate(d: &mut dyn Decompressor, src: &[u8], piece: usize) -> Result<Vec<u8>, String> {
+        let (mut at, mut out, mut extra) = (0, Vec::new(), 0);
+        let mut dst = vec![0u8; piece];
+        loop {
+            let left = src.len() - at;
+            if left == 0 && extra > 0 {
+                return Ok(out);
+            }
+            let give = d.next_read_size().max(1).saturating_add(extra).min(left);
+            let r = d
+                .decompress(&src[at..at + give], &mut dst)
+                .map_err(|e| e.to_string())?;
+            if r.consumed == 0 && r.wrote == 0 {
+                if give == left {
+                    return Ok(out);
+                }
+                extra = extra.max(1) * 2;
+                continue;
+            }
+            extra = 0;
+            at += r.consumed;
+            out.extend_from_slice(&dst[..r.wrote]);
+        }
+    }
+
+    /// 3 MB that compress, but not to nothing.
+    fn data() -> Vec<u8> {
+        let mut x = 12345u32;
+        (0..3_000_000)
+            .map(|i| {
+                x = x.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                if i % 7 < 4 {
+                    (i / 1000) as u8
+                } else {
+                    (x >> 24) as u8
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn zstd_frames_inflate_in_pieces_to_the_same_bytes() {
+        use ruzstd::encoding::{CompressionLevel, compress_to_vec};
+        let data = data();
+        let one = compress_to_vec(&data[..], CompressionLevel::Fastest);
+        // Two frames back to back, as a writer that flushes may leave them.
+        let two = [
+            one.clone(),
+            compress_to_vec(&data[..1000], CompressionLevel::Fastest),
+        ]
+        .concat();
+        for piece in [9, 4096, 1 << 20] {
+            assert_eq!(
+                inflate(&mut Zstd::new(), &one, piece).unwrap(),
+                data,
+                "{piece}"
+            );
+            let both = inflate(&mut Zstd::new(), &two, piece).unwrap();
+            assert_eq!(both.len(), data.len() + 1000);
+        }
+    }
+
+    #[test]
+    fn lz4_frames_inflate_in_pieces_linked_or_not() {
+        use lz4_flex::frame::{BlockMode, BlockSize, FrameEncoder, FrameInfo};
+        use std::io::Write;
+        let data = data();
+        for mode in [BlockMode::Linked, BlockMode::Independent] {
+            let info = FrameInfo::new()
+                .block_mode(mode)
+                .block_size(BlockSize::Max64KB)
+                .block_checksums(true)
+                .content_checksum(true);
+            let mut e = FrameEncoder::with_frame_info(info, Vec::new());
+            e.write_all(&data).unwrap();
+            let z = e.finish().unwrap();
+            for piece in [9, 70_000] {
+                assert_eq!(
+                    inflate(&mut Lz4::new(), &z, piece).unwrap(),
+                    data,
+                    "{mode:?} {piece}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_zstd_window_past_the_budget_is_refused() {
+        // Magic, descriptor (window byte, no size), window 2^26 = 64 MiB, a raw block.
+        let frame = [0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x80, 0x09, 0x00, 0x00, 0x2A];
+        let e = inflate(&mut Zstd::new(), &frame, 16).unwrap_err();
+        assert!(
+            e.contains("zstd chunk") && e.to_lowercase().contains("window"),
+            "{e}"
+        );
+        // The same frame with a 128 KiB window inflates.
+        let ok = [0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x38, 0x09, 0x00, 0x00, 0x2A];
+        assert_eq!(inflate(&mut Zstd::new(), &ok, 16).unwrap(), [0x2A]);
+    }
+
+    #[test]
+    fn bad_frames_are_errors_not_panics() {
+        for bad in [
+            &b"\x28\xB5\x2F\xFD\x00\x38\xff\xff\xff"[..],
+            b"\x04\x22\x4D\x18\x60\x70\x73\xff\xff\xff\x7f",
+            b"nonsense!",
+        ] {
+            assert!(
+                inflate(&mut Zstd::new(), bad, 64).is_err()
+                    || inflate(&mut Lz4::new(), bad, 64).is_err()
+            );
+        }
+    }
+}

@@ -235,23 +235,26 @@ impl Bag {
             .iter()
             .rposition(|&c| c < fed)
             .map(|k| (k + 1, chunks[k]));
-        let place = match chunk {
-            Some((k, at)) => format!(" in chunk {k} of {} (at byte {at})", chunks.len()),
-            None => String::new(),
+        let name = match chunk {
+            Some((k, at)) => format!("chunk {k} of {} (at byte {at})", chunks.len()),
+            None => "a chunk".to_string(),
+        };
+        let place = if chunk.is_some() {
+            format!(" in {name}")
+        } else {
+            String::new()
         };
         let what = match e {
             McapError::RecordTooLarge { opcode, len } => format!(
-                "holds a record ({}){place} of {len} bytes, more than the {} MiB a record of a bag may have: refused before it was inflated",
+                "holds {} of {len} bytes{place}, more than the {} MiB a record of a bag may have: refused before it was inflated",
                 record_kind(*opcode),
                 BAG_RECORD_BYTES / (1024 * 1024)
             ),
             McapError::ChunkTooLarge(len) => format!(
-                "has a chunk{place} whose parts declare {len} bytes, more than the {} MiB a record of a bag may have: refused before it was inflated",
+                "has {name} that declares a part of {len} bytes, more than the {} MiB a record of a bag may have: refused before it was inflated",
                 BAG_RECORD_BYTES / (1024 * 1024)
             ),
-            McapError::DecompressionError(m) => {
-                format!("has a chunk{place} that does not inflate ({m})")
-            }
+            McapError::DecompressionError(m) => format!("cannot inflate {name}: {m}"),
             McapError::BadChunkCrc { .. } | McapError::BadDataCrc { .. } => {
                 format!("is damaged{place}: a checksum does not match ({e})")
             }
