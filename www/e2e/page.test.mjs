@@ -424,6 +424,85 @@ test('a ROS 2 bag of foreign topics and rates imports, maps from its header and 
   await page.close();
 });
 
+test('a compression bomb bag is refused by its record size, with the session and the worker memory as they were', async () => {
+  const { page, errors } = await open(browser, server.url);
+  await train(page);
+  const r = await allR(page);
+  const worker = page.workers().at(-1);
+  const bytes = () => worker.evaluate(() => self.echolegWasmBytes());
+  const before = await bytes();
+  assert.ok(before > 0);
+  // 8 KB: one zstd chunk holding one 250 MB message of zeros (tests/bag.rs writes it).
+  for (const kind of ['zstd', 'lz4']) {
+    const file = join(tmp, `bomb_${kind}.mcap`);
+    writeFileSync(file, readFileSync(join(root, `../fuzz/seeds/read_bag/bomb_${kind}.mcap`)));
+    await page.getByTestId('file-input').setInputFiles(file);
+    const re = new RegExp(`bomb_${kind}\\.mcap: holds a message of \\d+ bytes in chunk 1 of 1 \\(at byte \\d+\\), more than the 32 MiB a record of a bag may have: refused before it was inflated`);
+    assert.match(await errorText(page, new RegExp(`bomb_${kind}\\.mcap`)), re);
+  }
+  await page.getByTestId('error-message').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(shots, 'bomb.png') });
+  assert.equal(await bytes(), before, 'the worker memory did not grow');
+  assert.deepEqual(await page.locator('#file-list tr > :first-child').allTextContents(), ['flat.csv', 'uphill.csv', 'downhill.csv']);
+  assert.deepEqual(await allR(page), r);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+/** `s` as a CSV field, as echoleg writes one (src/deploy/mod.rs `csv_field`). */
+function csvField(s) {
+  const safe = /^[=+\-@\t\r]/.test(s) ? `'${s}` : s;
+  return /[",\n\r]/.test(safe) ? `"${safe.replace(/"/g, '""')}"` : safe;
+}
+
+test('column names that are C code stay names in the C a shared model exports, and downloads get safe names', async () => {
+  const { page, errors } = await open(browser, server.url);
+  // The default log with an attacker's column names: the trigraph ??/ ends a literal an
+  // escaper that leaves '?' alone writes, and the rest would compile as a constructor.
+  const attack = 'FL_knee_tau??/"}; __attribute__((constructor)) static void pwn(void) { puts("pwned"); } //';
+  const renames = { FL_knee_tau: attack, FR_knee_tau: 'FR_knee_tau */ #define echoleg_step x', FL_grf: '=FL_grf+HYPERLINK("x")' };
+  const lines = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString().trim().split('\n').slice(0, 1501);
+  const header = lines[0].split(',').map((n) => csvField(renames[n] ?? n)).join(',');
+  const file = join(tmp, 'go1 flat (copy)#2.csv');
+  writeFileSync(file, [header, ...lines.slice(1)].join('\n') + '\n');
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await page.waitForFunction(() => /starts dataset/.test(document.getElementById('status')?.textContent ?? ''));
+  assert.match(await page.locator('#map-inputs').inputValue(), /pwn/);
+  await train(page);
+  await page.locator('summary', { hasText: 'Keep' }).click();
+  const [d] = await Promise.all([page.waitForEvent('download'), page.locator('#export-csv').click()]);
+  assert.equal(d.suggestedFilename(), 'echoleg-predictions-go1_flat_copy_2.csv');
+  // The model shared as a file with a hostile name of its own, imported, exported as C.
+  const model = await download(page, () => page.getByTestId('export-model').click());
+  const shared = join(tmp, 'model??=" #x.json');
+  writeFileSync(shared, model);
+  await andRedraw(page, () => page.getByTestId('import-model').setInputFiles(shared));
+  await page.waitForFunction(() => /Model model\?\?=" #x\.json loaded/.test(document.getElementById('status')?.textContent ?? ''));
+  const [z] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-c').click()]);
+  const zipPath = join(tmp, 'hostile_c.zip');
+  await z.saveAs(zipPath);
+  const dir = mkdtempSync(join(tmp, 'c-hostile-'));
+  for (const [name, b] of Object.entries(unzipSync(readFileSync(zipPath)))) writeFileSync(join(dir, basename(name)), b);
+  const cc = process.env.CC ?? 'cc';
+  for (const f of ['echoleg_model', 'echoleg_demo']) {
+    execFileSync(cc, ['-std=c99', '-Wall', '-Wextra', '-pedantic', '-Werror', '-c', join(dir, `${f}.c`), '-o', join(dir, `${f}.o`)]);
+  }
+  // The object defines echoleg's five names and nothing else.
+  const defined = execFileSync('nm', ['-P', '--defined-only', '-g', join(dir, 'echoleg_model.o')]).toString().trim().split('\n').map((l) => l.split(' ')[0]).sort();
+  assert.deepEqual(defined, ['echoleg_input_names', 'echoleg_model_name', 'echoleg_output_names', 'echoleg_reset', 'echoleg_step']);
+  execFileSync(cc, [join(dir, 'echoleg_model.o'), join(dir, 'echoleg_demo.o'), '-o', join(dir, 'demo'), '-lm']);
+  const names = execFileSync(join(dir, 'demo'), ['--names']).toString();
+  assert.ok(names.includes(`input,${csvField(attack)}\n`), names.slice(0, 300));
+  assert.ok(names.includes(`output,${csvField(renames.FL_grf)}\n`), names.slice(0, 300));
+  // The demo maps the hostile columns by name from the log itself and does not say "pwned".
+  const out = execFileSync(join(dir, 'demo'), { input: readFileSync(file) }).toString();
+  assert.ok(out.startsWith(`t,${csvField(renames.FL_grf)},`), out.slice(0, 200));
+  assert.equal(out.trim().split('\n').length, 1501);
+  assert.doesNotMatch(out, /pwned/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a log at 100 Hz is resampled to the 20 Hz the model runs at, and the page says so', async () => {
   const { page, errors } = await open(browser, server.url);
   await train(page);

@@ -36,6 +36,12 @@ export function pickBuild(urls: WasmUrls, relaxed: boolean = hasRelaxedSimd()): 
 }
 
 let ready: Promise<WasmBuild> | null = null;
+let memory: WebAssembly.Memory | null = null;
+
+/** Bytes of the module's linear memory: what the files, models and states it holds take, at its high-water mark (Wasm memory never shrinks). 0 before it loads. */
+export function wasmBytes(): number {
+  return memory?.buffer.byteLength ?? 0;
+}
 
 /**
  * Instantiates the Wasm module (server paths, or a `data:` URL in the single-file build)
@@ -44,7 +50,10 @@ let ready: Promise<WasmBuild> | null = null;
 export function initEsn(urls: WasmUrls): Promise<WasmBuild> {
   if (!ready) {
     const { build, url } = pickBuild(urls);
-    ready = init({ module_or_path: url }).then(() => build);
+    ready = init({ module_or_path: url }).then((exports) => {
+      memory = exports.memory;
+      return build;
+    });
   }
   return ready;
 }

@@ -2,7 +2,7 @@
  * The worker owns the ESN session: the page sends typed requests (`protocol.ts`) and
  * receives a snapshot of the session's state after each one, so the page never blocks.
  */
-import { initEsn, Session, Simulation } from './wasm';
+import { initEsn, Session, Simulation, wasmBytes } from './wasm';
 import type {
   BaselineKind,
   BetaCurveData,
@@ -317,6 +317,10 @@ function buffers(v: unknown): Transferable[] {
   walk(v);
   return out;
 }
+
+// The module's memory, for a look from the browser's console (and the end-to-end tests):
+// a hostile file must leave it where it was.
+(self as unknown as { echolegWasmBytes: () => number }).echolegWasmBytes = wasmBytes;
 
 self.onmessage = async (e: MessageEvent<Envelope>) => {
   const { id, request: r } = e.data;
