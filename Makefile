@@ -35,10 +35,11 @@ test-rust:
 # machine exceeds: the simulator and training tests alone take longer there. --release: the
 # browser tests then run the optimised code the page ships, and the page's build right after
 # reuses the dependencies compiled here instead of compiling them a second time (docs/CI.md).
-# --lib --bins --test '*': the test targets only; cargo test would also build the examples, each a
-# full LTO link for wasm32.
+# --test web: the browser tests only. Every other target is native (the integration tests are
+# one binary, tests/suite, cfg'd out on wasm32), and building them for wasm32 in release took
+# minutes for nothing; cargo test would also build the examples, each a full LTO link.
 test-wasm:
-	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome -- --features bench --lib --bins --test '*'
+	WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --release --headless --chrome -- --features bench --test web
 
 test-www: build-www
 	npm --prefix www test

@@ -35,7 +35,7 @@ fn same_seed_same_model_as_native() {
 #[wasm_bindgen_test]
 fn the_lessons_numbers_are_the_natives() {
     // Echo distances, memory capacity, the β curve and the heatmap's order on the shared
-    // session, against the fixture tests/lessons.rs pins natively.
+    // session, against the fixture tests/suite/lessons.rs pins natively.
     let pinned: Vec<f64> = serde_json::from_str(include_str!("fixtures/lessons.json")).unwrap();
     let v = common::lesson_numbers(&mut common::trained());
     common::assert_close(&v, &pinned);
@@ -220,7 +220,7 @@ fn eigenvalues_lie_within_the_spectral_radius() {
 }
 
 /// The simulator in Wasm gives the same first 200 samples, byte for byte, as natively
-/// (the fixture is written by `tests/sim_physics.rs`).
+/// (the fixture is written by `tests/suite/sim_physics.rs`).
 #[wasm_bindgen_test]
 fn simulator_matches_native_first_200_samples() {
     let mut sim = Simulation::new(0.0, 1).unwrap();

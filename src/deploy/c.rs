@@ -987,7 +987,7 @@ mod tests {
     #[test]
     fn the_tanh_in_c_has_the_cores_constants() {
         // The C text is written by hand beside the core's; a changed constant would make
-        // the states differ, which tests/export_c.rs measures. Here: the same digits.
+        // the states differ, which tests/suite/export_c.rs measures. Here: the same digits.
         for c in [
             "7.905311f",
             "4.8935246e-3f",

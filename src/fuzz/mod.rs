@@ -1,5 +1,5 @@
 //! The entry points of the cargo-fuzz targets (`fuzz/`), here so that the corpus replay
-//! test (`tests/fuzz_corpus.rs`) runs exactly what the fuzzer runs, on stable, in CI.
+//! test (`tests/suite/fuzz_corpus.rs`) runs exactly what the fuzzer runs, on stable, in CI.
 //! Each takes any bytes and must return without panicking; what it returns is not judged.
 
 pub mod c_lex;

@@ -432,7 +432,7 @@ test('a compression bomb bag is refused by its record size, with the session and
   const bytes = () => worker.evaluate(() => self.echolegWasmBytes());
   const before = await bytes();
   assert.ok(before > 0);
-  // 8 KB: one zstd chunk holding one 250 MB message of zeros (tests/bag.rs writes it).
+  // 8 KB: one zstd chunk holding one 250 MB message of zeros (tests/suite/bag.rs writes it).
   for (const kind of ['zstd', 'lz4']) {
     const file = join(tmp, `bomb_${kind}.mcap`);
     writeFileSync(file, readFileSync(join(root, `../fuzz/seeds/read_bag/bomb_${kind}.mcap`)));

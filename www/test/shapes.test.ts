@@ -1,7 +1,7 @@
 /**
  * The page's types of the core's JSON (`src/protocol.ts`) against what the core writes:
  * `tests/fixtures/shapes.json` holds one example of each shape, kept current by
- * `tests/shapes.rs`. Each list below must name exactly the keys of its type (tsc refuses a
+ * `tests/suite/shapes.rs`. Each list below must name exactly the keys of its type (tsc refuses a
  * missing or an extra one), and this test holds the lists to the core's keys; so a field
  * added, renamed or dropped on either side fails here, naming the shape.
  */

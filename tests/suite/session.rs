@@ -1,10 +1,7 @@
 //! The page's session natively: scores are kept between requests and follow the settings;
 //! a corrupted model file is refused and the model stays.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
-
-use common::{log, trained};
+use crate::common::{log, trained};
 use echoleg::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use echoleg::experiments::session::Session;
 

@@ -1,9 +1,8 @@
 //! Logs of 100 MB load, a bad cell near their end is still named by row and column, and
 //! a file over the size limit is refused by name before anything is parsed; the session
 //! keeps what it had loaded through all of it.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use echoleg::data::log::{ColumnMapping, Table, check_size};
 use echoleg::experiments::session::Session;

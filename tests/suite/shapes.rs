@@ -4,9 +4,7 @@
 //! shape's keys change until `ECHOLEG_BLESS=1` rewrites it (then the page's test says which
 //! type to change).
 
-mod common;
-
-use common::log;
+use crate::common::log;
 use echoleg::data::faults::{FaultKind, FaultWindow};
 use echoleg::experiments::session::{Role, Session};
 use echoleg::experiments::workbench::Workbench;

@@ -1,11 +1,10 @@
 //! ROS 2 bags in MCAP: written with the `mcap` crate's own writer (chunked and not,
 //! zstd / lz4 / no compression) and CDR payloads, read back as a table, trained on by the
 //! CLI as the CSV they came from is, and refused by topic and message when damaged.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
-use common::echoleg;
+use crate::common::echoleg;
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -1009,7 +1008,7 @@ fn a_chunk_of_camera_images_costs_a_message_not_the_chunk() {
     assert!(peak < 8 << 20, "{peak} bytes at most");
 }
 
-/// `cargo test --test bag a_real_sized_bag -- --ignored`: writes `target/robot-1250s.mcap`,
+/// `cargo test --test suite a_real_sized_bag -- --ignored`: writes `target/robot-1250s.mcap`,
 /// the three shipped logs as one robot's recording (JointState at 200 Hz, four wrenches at
 /// 40 Hz, uncompressed chunks: about 200 MB), for measuring what reading a real-sized bag
 /// costs (docs/log-format.md).

@@ -2,11 +2,8 @@
 //! is one finding of that issue, and failed on the code before it. Crafted files are
 //! refused by name and limit before what they would cost is allocated, the session keeps
 //! what it had, scores never go silently wrong, and nothing panics.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
-
-use common::{log, trained};
+use crate::common::{log, trained};
 use echoleg::data::log::{ColumnMapping, Dataset, Table};
 use echoleg::data::metrics;
 use echoleg::esn::{LinearMap, ReservoirParams};

@@ -1,7 +1,6 @@
 //! The lessons' figures on the page's default data show what their text says.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use echoleg::esn::probe::mean_step_change;
 use echoleg::experiments::Method;

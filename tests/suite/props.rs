@@ -2,7 +2,6 @@
 //! panic, clean numeric tables read back exactly, errors name the file, and the fitted
 //! scalings do what they promise on any data. Native only: the Wasm test runner runs
 //! `#[wasm_bindgen_test]`s, not these.
-#![cfg(not(target_arch = "wasm32"))]
 use echoleg::data::log::{ColumnMapping, Table};
 use echoleg::data::normalize::{Normalizer, Scaling};
 use proptest::prelude::*;

@@ -1,9 +1,8 @@
 //! The same seed gives the same model natively and in Wasm: this test pins the native
 //! values in `tests/fixtures/determinism.json`; `tests/web.rs` checks Wasm against them.
 //! Regenerate (after a deliberate change of the algorithm) with ECHOLEG_BLESS=1.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use echoleg::experiments::bench::determinism_probe;
 

@@ -3,7 +3,6 @@
 //! servo torque, carries its weight (mean ΣGRF = m g cos θ), trots (diagonals together,
 //! lateral pairs alternating), and shifts its load with the slope. Native only (`#[test]`s);
 //! `tests/web.rs` checks that the Wasm simulator gives the same bytes.
-#![cfg(not(target_arch = "wasm32"))]
 use echoleg::data::metrics::pearson_r;
 use echoleg::sim::{G, SimParams, Simulator, to_csv};
 use std::sync::OnceLock;

@@ -1,10 +1,9 @@
 //! The command line against hostile files and arguments: refused by name and limit before
 //! the file is read, warnings printed and carried by `--json`, no panic on a closed pipe.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
-use common::echoleg;
+use crate::common::echoleg;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -2,9 +2,8 @@
 //! with the core's per-sample prediction to 1e-4 in normalised units on every sample: at
 //! the page's default network (with the terrain readout and direct inputs), at the paper's
 //! real-robot size (15 units) and at 400 units.
-#![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+use crate::common;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

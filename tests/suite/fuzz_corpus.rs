@@ -1,7 +1,6 @@
 //! Replays the fuzzers' seed corpus (`fuzz/seeds/<target>/`) through the same entry points
 //! on stable, so that an input that once broke a parser stays a test. `make fuzz` grows
 //! the corpus on nightly; inputs worth keeping are copied into `fuzz/seeds`.
-#![cfg(not(target_arch = "wasm32"))]
 
 use std::path::Path;
 
