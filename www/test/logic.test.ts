@@ -79,7 +79,7 @@ describe('predictionsCsv and fmt', () => {
   });
   it("writes each field as the core's csv_field does (tests/fixtures/csv_fields.json)", () => {
     expect(csvFields.length).toBeGreaterThan(10);
-    for (const [name, field] of csvFields) expect(csvField(name), JSON.stringify(name)).toBe(field);
+    for (const [name = '', field] of csvFields) expect(csvField(name), JSON.stringify(name)).toBe(field);
   });
   it('names a download so that any file system takes it, keeping its extension', () => {
     expect(downloadName('echoleg-predictions', 'go1_flat.csv · run 1', 'csv')).toBe('echoleg-predictions-go1_flat-run1.csv');
