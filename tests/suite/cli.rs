@@ -301,8 +301,15 @@ fn tune_prints_its_contract_and_evaluate_tune_trains_the_best() {
 
 #[test]
 fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
-    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data");
-    let (ok, out, err) = echoleg(&["reproduce", "--seeds", "1", "--data", data, "--json"]);
+    // The contract, not the figures (make reproduce checks those): the shipped logs cut to
+    // 150 s flat and 50 s of each slope, which is long enough for every part of the report.
+    let d = dir("reproduce_short");
+    for (name, rows) in [("flat", 3000), ("uphill", 1000), ("downhill", 1000)] {
+        let text = String::from_utf8(common::shipped(name)).unwrap();
+        let head: Vec<&str> = text.lines().take(rows + 1).collect();
+        std::fs::write(d.join(format!("{name}.csv")), head.join("\n") + "\n").unwrap();
+    }
+    let (ok, out, err) = echoleg(&["reproduce", "--seeds", "1", "--data", p(&d), "--json"]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for key in ["table2", "terrain", "inputs", "baselines", "fault_kinds"] {
