@@ -24,6 +24,9 @@ HOST_TARGET := $(shell rustc -vV | sed -n 's/^host: //p')
 
 lint:
 	cargo fmt --check
+	# No two modules of src/ import each other (tests/suite/architecture.rs); the suite it
+	# builds is the one test-rust runs.
+	cargo test --target $(HOST_TARGET) --test suite architecture::
 	cargo clippy --all-targets --target $(HOST_TARGET) -- -D warnings
 	cargo clippy --all-targets --target wasm32-unknown-unknown -- -D warnings
 	cargo clippy --all-targets --target wasm32-unknown-unknown --features relaxed-simd,bench -- -D warnings

@@ -14,7 +14,7 @@
 //! | [`REAL_ROBOT_FILTER_ORDER`], [`REAL_ROBOT_FILTER_HZ`] | 5, 1.5 Hz | §3.2: Butterworth on the motor currents |
 //! | [`REAL_ROBOT_UNITS`] | 15 | §3.2: the real robot's network |
 
-use crate::data::filter::Sos;
+// A leaf: constants and their checks, imported by everything that follows the paper.
 use crate::error::Result;
 
 /// Samples per second of the paper's logs (and the simulator's).
@@ -52,10 +52,4 @@ pub fn check_sample_rate(fs: f64) -> Result<()> {
         fs,
         format!("must be above {floor} Hz (the terrain filter cuts at {TERRAIN_FILTER_HZ} Hz)"),
     ))
-}
-
-/// The terrain output's low-pass for data sampled at `fs` Hz ([`check_sample_rate`]).
-pub fn terrain_filter(fs: f64) -> Result<Sos> {
-    check_sample_rate(fs)?;
-    Sos::butterworth_lowpass(TERRAIN_FILTER_ORDER, TERRAIN_FILTER_HZ, fs)
 }

@@ -179,6 +179,18 @@ pub struct InputFilter {
     pub sample_rate_hz: f64,
 }
 
+/// The paper's low-pass of the terrain output ([`crate::paper::TERRAIN_FILTER_ORDER`] at
+/// [`crate::paper::TERRAIN_FILTER_HZ`]) for data sampled at `fs` Hz
+/// ([`crate::paper::check_sample_rate`]).
+pub fn terrain_filter(fs: f64) -> Result<Sos> {
+    crate::paper::check_sample_rate(fs)?;
+    Sos::butterworth_lowpass(
+        crate::paper::TERRAIN_FILTER_ORDER,
+        crate::paper::TERRAIN_FILTER_HZ,
+        fs,
+    )
+}
+
 impl Default for InputFilter {
     fn default() -> Self {
         Self {

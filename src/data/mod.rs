@@ -7,6 +7,8 @@ pub mod legs;
 pub mod log;
 pub mod metrics;
 pub mod normalize;
+pub mod read;
 pub mod resample;
 
 pub use log::{ColumnMapping, Dataset, Table, Terrain};
+pub use read::read_table;

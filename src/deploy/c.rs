@@ -336,7 +336,7 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
         ));
     }
     let sos = match &sensor.terrain {
-        Some(_) => Some(crate::paper::terrain_filter(sample_rate)?),
+        Some(_) => Some(crate::data::filter::terrain_filter(sample_rate)?),
         None => None,
     };
     let sections = sos.as_ref().map_or(0, |s| s.sections.len());

@@ -7,7 +7,6 @@ pub mod c;
 use crate::data::log::Table;
 use crate::error::Result;
 use crate::experiments::pipeline::{LiveSensor, SoftSensor};
-use crate::paper;
 
 /// The names of a model's outputs, one per sample: each target (original units), then,
 /// when the model has a terrain readout, its raw output and the output after the paper's
@@ -98,7 +97,7 @@ pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<P
         .collect::<Result<Vec<_>>>()?;
     let inputs = table.matrix(&cols)?;
     let sos = match sensor.terrain {
-        Some(_) => Some(paper::terrain_filter(sample_rate)?),
+        Some(_) => Some(crate::data::filter::terrain_filter(sample_rate)?),
         None => None,
     };
     let names = output_names(sensor);

@@ -692,7 +692,7 @@ pub enum FilterMode {
     ZeroPhase,
 }
 
-/// The paper's classifier: its Butterworth low-pass ([`crate::paper::terrain_filter`]), then each
+/// The paper's classifier: its Butterworth low-pass ([`crate::data::filter::terrain_filter`]), then each
 /// `window`-sample window gets the class whose target is nearest to its mean output.
 /// Only whole windows whose samples share one true label are scored.
 pub fn classify_terrain(
@@ -718,7 +718,7 @@ pub fn classify_terrain_from(
     if window == 0 {
         return Err(Error::param("window", 0, "must be at least 1 sample"));
     }
-    let sos = crate::paper::terrain_filter(fs)?;
+    let sos = crate::data::filter::terrain_filter(fs)?;
     let filtered = match mode {
         FilterMode::Causal => sos.filter(output),
         FilterMode::ZeroPhase => sos.filtfilt(output),

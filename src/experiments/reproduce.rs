@@ -1068,7 +1068,7 @@ fn terrain_variant(
         _ => {}
     }
     let map = fit_terrain(h, &params, variant, &|r| r.clone())?;
-    let sos = paper::terrain_filter(FS)?;
+    let sos = crate::data::filter::terrain_filter(FS)?;
     let mut pairs = Vec::new();
     for ((run, labels, from), mask) in h.test.iter().zip(&h.test_masks) {
         let mask = variant.masked().then_some(mask.as_slice());

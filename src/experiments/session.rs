@@ -316,7 +316,7 @@ impl Session {
     /// loaded sets the mapping to the one suggested by its header.
     pub fn load(&mut self, name: &str, bytes: &[u8]) -> Result<FileSummary> {
         let rate = self.options.sample_rate;
-        self.load_table(crate::data::log::read_table(name, bytes, rate)?)
+        self.load_table(crate::data::read::read_table(name, bytes, rate)?)
     }
 
     /// Adds (or replaces) a parsed log, as [`Session::load`] does. A log of several runs
@@ -1029,7 +1029,7 @@ impl Session {
                 decided[a..a + w].fill(Terrain::ALL[d].target());
             }
         } else {
-            let sos = paper::terrain_filter(self.options.sample_rate)?;
+            let sos = crate::data::filter::terrain_filter(self.options.sample_rate)?;
             filtered = sos.filter(&raw);
         }
         Ok([raw, filtered, truth, decided])

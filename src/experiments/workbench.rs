@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::session::{FileSummary, Session};
-use crate::data::log::read_table;
+use crate::data::read::read_table;
 use crate::error::{Error, Result};
 use crate::limits::{self, DATASETS};
 

@@ -10,7 +10,8 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::path::Path;
 
-use echoleg::data::log::{Table, read_table};
+use echoleg::data::log::Table;
+use echoleg::data::read::read_table;
 use echoleg::experiments::session::Session;
 use mcap::records::MessageHeader;
 use mcap::{WriteOptions, Writer};

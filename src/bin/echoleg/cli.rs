@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size, read_table};
+use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size};
+use echoleg::data::read::read_table;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::experiments::bench::BenchCase;
 use echoleg::experiments::tune::{Grid, TrialScore, Tuned};
