@@ -13,6 +13,7 @@
 //! | [`TERRAIN_WINDOW`] | 100 samples | each window gets the class nearest its mean output |
 //! | [`REAL_ROBOT_FILTER_ORDER`], [`REAL_ROBOT_FILTER_HZ`] | 5, 1.5 Hz | §3.2: Butterworth on the motor currents |
 //! | [`REAL_ROBOT_UNITS`] | 15 | §3.2: the real robot's network |
+//! | [`SLOPE_DEG`] | 5° | the uphill and downhill logs' slope |
 
 // A leaf: constants and their checks, imported by everything that follows the paper.
 use crate::error::Result;
@@ -39,6 +40,8 @@ pub const REAL_ROBOT_FILTER_ORDER: usize = 5;
 pub const REAL_ROBOT_FILTER_HZ: f64 = 1.5;
 /// §3.2: units of the real robot's network.
 pub const REAL_ROBOT_UNITS: usize = 15;
+/// The slope of the uphill (+) and downhill (−) logs, degrees.
+pub const SLOPE_DEG: f64 = 5.0;
 
 /// Refuses a sample rate the terrain filter cannot be designed for: at most four times
 /// its cutoff, or not a finite number.

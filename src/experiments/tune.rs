@@ -342,6 +342,29 @@ pub fn tune(
     Tuned::from_scores(scores)
 }
 
+/// [`tune`] with every trial on a core of its own (rayon; native only: the page spreads
+/// trials over its workers instead), without progress; and the FIR baseline's NMSE on the
+/// same validation rows, what the best trial must beat to be worth a reservoir.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn tune_on_every_core(
+    parts: &[TrainPart<'_>],
+    config: &TrainConfig,
+    grid: &Grid,
+) -> Result<(Tuned, f64)> {
+    use rayon::prelude::*;
+    grid.check()?;
+    let split = ValidationSplit::new(parts, config.reservoir.washout)?;
+    let scores = (grid.trials(config.reservoir.seed).par_iter())
+        .map(|t| {
+            Ok(TrialScore {
+                trial: *t,
+                validation_nmse: t.score(&split, config)?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((Tuned::from_scores(scores)?, split.fir_nmse(config)?))
+}
+
 /// One training part, owned: what the page's sweep workers receive instead of the logs
 /// (no second parse of any file).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -577,6 +577,24 @@ pub fn terrain_label(slope_deg: f64) -> &'static str {
     }
 }
 
+/// The slope in degrees of a terrain named as [`terrain_label`] names it (`uphill` is the
+/// paper's [`crate::paper::SLOPE_DEG`]), or given in degrees: the inverse of
+/// [`terrain_label`].
+pub fn slope_of(terrain: &str) -> crate::Result<f64> {
+    match terrain {
+        "flat" => Ok(0.0),
+        "uphill" => Ok(crate::paper::SLOPE_DEG),
+        "downhill" => Ok(-crate::paper::SLOPE_DEG),
+        other => other.parse::<f64>().map_err(|_| {
+            crate::Error::param(
+                "terrain",
+                other,
+                "must be flat, uphill, downhill or a slope in degrees",
+            )
+        }),
+    }
+}
+
 /// The canonical header.
 pub fn csv_header() -> String {
     let mut h = vec!["t".to_string(), "terrain".to_string()];

@@ -1,0 +1,74 @@
+//! Arguments more than one subcommand takes, and their conversion to the core's types.
+
+use std::path::PathBuf;
+
+use clap::ValueEnum;
+
+use echoleg::Result;
+use echoleg::data::log::{ColumnMapping, Dataset};
+use echoleg::experiments::Method;
+
+use crate::io::read_datasets;
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ReadoutArg {
+    Ridge,
+    Rls,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MethodArg {
+    /// Choose the leak rate (0.3, 0.6, 1) and direct inputs on the last 20 % of the
+    /// training rows (echoleg's default).
+    Validated,
+    /// Table 1's network as the paper trains it (leak 0.3, the states only).
+    AsGiven,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Validated => Method::Validated,
+            MethodArg::AsGiven => Method::AsGiven,
+        }
+    }
+}
+
+/// The logs of `evaluate` and `tune` and how their columns are read.
+#[derive(clap::Args)]
+pub struct Logs {
+    /// Training log (CSV, .csv.gz, or a ROS 2 bag in MCAP).
+    #[arg(long)]
+    pub train: PathBuf,
+    /// Fraction of the training log used for training (the rest is held out; `tune` and
+    /// the validated method also validate on the last 20 % of that fraction).
+    #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
+    pub split: f64,
+    /// Test logs, each run from a zero state; they choose nothing.
+    #[arg(long)]
+    pub test: Vec<PathBuf>,
+    /// Input columns: names or globs, comma-separated.
+    #[arg(long)]
+    pub inputs: String,
+    /// Target columns: names or globs, comma-separated.
+    #[arg(long)]
+    pub targets: String,
+    /// The rate the model runs at, in Hz: a ROS 2 bag is resampled to it, and a CSV log
+    /// whose time column says it is faster (up to 50 times).
+    #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
+    pub rate: f64,
+}
+
+impl Logs {
+    /// The training log and the test logs, mapped.
+    /// The training log's runs (one, unless it holds several) and every test log's.
+    pub fn read(&self) -> Result<(Vec<Dataset>, Vec<Dataset>)> {
+        let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
+        let train = read_datasets(&self.train, &mapping, self.rate)?;
+        let mut tests = Vec::new();
+        for p in &self.test {
+            tests.extend(read_datasets(p, &mapping, self.rate)?);
+        }
+        Ok((train, tests))
+    }
+}

@@ -1,0 +1,230 @@
+//! `echoleg evaluate`: Train on the first part of a log, score its tail and any test logs.
+
+use std::path::PathBuf;
+
+use echoleg::data::log::ColumnMapping;
+use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
+use echoleg::experiments::tune::Grid;
+use echoleg::experiments::{Choice, EvalEntry, Method, TrainConfig, evaluate_runs};
+use echoleg::{Error, Result};
+
+use crate::args::{Logs, MethodArg, ReadoutArg};
+use crate::io::write_file;
+use crate::outln;
+use crate::tune::search;
+
+/// Train on the first part of a log, score its tail and any test logs.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub logs: Logs,
+    /// Readout learning rule.
+    #[arg(long, value_enum, default_value_t = ReadoutArg::Rls)]
+    pub readout: ReadoutArg,
+    /// Reservoir units.
+    #[arg(long, default_value_t = 100)]
+    pub units: usize,
+    /// Reservoir seed.
+    #[arg(long, default_value_t = 42)]
+    pub seed: u64,
+    /// Ridge β (ridge readout only; default 1e-6).
+    #[arg(long)]
+    pub ridge: Option<f64>,
+    /// How the leak rate and direct inputs are set.
+    #[arg(long, value_enum, default_value_t = MethodArg::Validated)]
+    pub method: MethodArg,
+    /// Low-pass every input before it is scaled: a causal Butterworth of this order and
+    /// cutoff (`5:1.5` is the paper's real robot, §3.2), at the logs' `--rate`. Kept in
+    /// the model file, so predict, the page and the exported C filter alike.
+    #[arg(long, value_name = "ORDER:HZ")]
+    pub input_lowpass: Option<String>,
+    /// Search the grid (`echoleg tune`) on the training part first and train the best
+    /// reservoir; the grid then sets the leak rate, so `--method` is as-given.
+    #[arg(long)]
+    pub tune: bool,
+    /// The grid `--tune` searches.
+    #[arg(long, default_value = Grid::DEFAULT_SPEC)]
+    pub grid: String,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the trained model file (the page's format) here.
+    #[arg(long)]
+    pub save_model: Option<PathBuf>,
+}
+
+/// Trains, scores and prints (or writes) what `args` ask for.
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        logs,
+        readout,
+        units,
+        seed,
+        ridge,
+        method,
+        input_lowpass,
+        tune,
+        grid,
+        json,
+        save_model,
+    } = args;
+    let split = logs.split;
+    let input_filter = input_lowpass
+        .map(|spec| input_filter(&spec, logs.rate))
+        .transpose()?;
+    let (train_set, tests) = logs.read()?;
+    let config = TrainConfig {
+        reservoir: ReservoirParams {
+            units,
+            seed,
+            ..Default::default()
+        },
+        readout: match (readout, ridge) {
+            (ReadoutArg::Ridge, beta) => {
+                ReadoutParams::ridge(beta.unwrap_or(echoleg::esn::params::DEFAULT_BETA))
+            }
+            (ReadoutArg::Rls, None) => ReadoutParams::of(ReadoutKind::Rls),
+            (ReadoutArg::Rls, Some(beta)) => {
+                return Err(echoleg::Error::param(
+                    "--ridge",
+                    beta,
+                    "is the ridge readout's β, and the readout is RLS (add --readout ridge)",
+                ));
+            }
+        },
+        input_filter,
+        ..Default::default()
+    };
+    let (tuned, config, method) = if tune {
+        let (t, _) = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
+        let c = t.apply(&config);
+        (Some(t.best), c, Method::AsGiven)
+    } else {
+        (None, config, method.into())
+    };
+    let (results, choice, mut sensor) = evaluate_runs(&train_set, split, &tests, &config, method)?;
+    sensor.sample_rate = Some(logs.rate);
+    if let Some(path) = &save_model {
+        let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
+        write_file(path, &echoleg::experiments::model::save(&sensor, &mapping)?)?;
+        eprintln!("wrote the model to {}", path.display());
+    }
+    let warnings: Vec<&String> = results.iter().flat_map(|r| &r.warnings).collect();
+    if json {
+        outln!(
+            "{}",
+            serde_json::json!({ "results": results, "warnings": warnings, "choice": choice, "tuned": tuned })
+        );
+    } else {
+        if let Some(t) = &tuned {
+            outln!(
+                "tuned on the training part: spectral_radius {} leak_rate {} units {} seed {}",
+                t.spectral_radius,
+                t.leak_rate,
+                t.units,
+                t.seed
+            );
+        }
+        if let Some(c) = &choice {
+            print_choice(c);
+        }
+        print_table(&results);
+    }
+    for w in &warnings {
+        eprintln!("echoleg: warning: {w}");
+    }
+    Ok(())
+}
+
+/// The leak rate and direct inputs training chose, and what each candidate scored.
+pub fn print_choice(c: &Choice) {
+    for (i, x) in c.candidates.iter().enumerate() {
+        outln!(
+            "{} leak {:<4} direct inputs {:<3}  validation nmse {:.5}",
+            if i == c.chosen { "chosen" } else { "      " },
+            x.leak_rate,
+            if x.direct_inputs { "on" } else { "off" },
+            x.nmse
+        );
+    }
+    if let Some(fir) = c.fir_nmse {
+        outln!("baseline fir                    validation nmse {fir:.5}");
+    }
+    outln!(
+        "(on {} validation rows of the training log; --method as-given trains Table 1's network)\n",
+        c.rows
+    );
+}
+
+pub fn print_table(results: &[EvalEntry]) {
+    outln!(
+        "{:<48} {:>8} {:>10} {:>10} {:>8}",
+        "data",
+        "samples",
+        "mse",
+        "nmse",
+        "R"
+    );
+    for r in results {
+        outln!(
+            "{:<48} {:>8} {:>10.5} {:>10.5} {:>8.4}",
+            r.name,
+            r.samples,
+            r.mse,
+            r.nmse,
+            r.pearson_r
+        );
+        for t in &r.targets {
+            outln!(
+                "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}   rmse {:.4}",
+                t.name,
+                "",
+                t.mse,
+                t.nmse,
+                t.pearson_r,
+                t.rmse
+            );
+        }
+        let b = &r.baselines;
+        for (name, score) in [
+            ("fir", &b.fir),
+            ("linear", &b.linear),
+            ("static_knee", &b.static_knee),
+        ] {
+            if let Some(s) = score {
+                let label = if s.lags > 1 {
+                    format!("baseline {name} ({} samples)", s.lags)
+                } else {
+                    format!("baseline {name}")
+                };
+                outln!(
+                    "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}",
+                    label,
+                    "",
+                    s.mse,
+                    s.nmse,
+                    s.pearson_r
+                );
+            }
+        }
+    }
+}
+
+/// `ORDER:HZ` as an input low-pass at `rate` Hz.
+pub fn input_filter(spec: &str, rate: f64) -> Result<echoleg::data::filter::InputFilter> {
+    let bad = || {
+        Error::param(
+            "--input-lowpass",
+            spec,
+            "must be ORDER:HZ, a filter order and a cutoff in Hz (5:1.5 is the paper's real robot)",
+        )
+    };
+    let (order, hz) = spec.split_once(':').ok_or_else(bad)?;
+    let filter = echoleg::data::filter::InputFilter {
+        order: order.trim().parse().map_err(|_| bad())?,
+        cutoff_hz: hz.trim().parse().map_err(|_| bad())?,
+        sample_rate_hz: rate,
+    };
+    filter.check()?;
+    Ok(filter)
+}

@@ -1,0 +1,164 @@
+//! `echoleg tune`: Search a grid of reservoirs on the training part's validation rows.
+
+use std::time::Instant;
+
+use echoleg::Result;
+use echoleg::data::log::Dataset;
+use echoleg::experiments::tune::{Grid, Tuned};
+use echoleg::experiments::{Method, TrainConfig, evaluate_runs};
+
+use crate::args::Logs;
+use crate::outln;
+
+/// Search spectral radius × leak rate × units (several reservoir seeds each) on a
+/// validation split of the training part, every core at once; the test logs choose
+/// nothing and are scored with Table 1's network and the best one.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub logs: Logs,
+    /// Axes `from:to:count`, `a|b|c` or one value; `seeds=k` reservoirs per point.
+    #[arg(long, default_value = Grid::DEFAULT_SPEC)]
+    pub grid: String,
+    /// First reservoir seed.
+    #[arg(long, default_value_t = 42)]
+    pub seed: u64,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Searches the grid and prints every trial, the best and the test logs' scores.
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        logs,
+        grid,
+        seed,
+        json,
+    } = args;
+    tune(&logs, &grid, seed, json)
+}
+
+/// The grid searched on the training part `0 .. split` of each training log (its last
+/// 20 % validates), on every core, and the FIR baseline's NMSE on the same rows.
+pub fn search(
+    train: &[Dataset],
+    split: f64,
+    config: &TrainConfig,
+    grid: &Grid,
+) -> Result<(Tuned, f64)> {
+    use echoleg::experiments::pipeline::{TrainPart, split_point};
+    let parts = (train.iter())
+        .map(|data| {
+            Ok(TrainPart {
+                data,
+                train_end: split_point(data.len(), split)?,
+                faults: &[],
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    echoleg::experiments::tune::tune_on_every_core(&parts, config, grid)
+}
+
+/// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given,
+/// and the FIR baseline's on the same rows.
+pub fn test_nmse(
+    train: &[Dataset],
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+) -> Result<Vec<(String, f64, Option<f64>)>> {
+    let (results, _, _) = evaluate_runs(train, split, tests, config, Method::AsGiven)?;
+    Ok(results
+        .into_iter()
+        .map(|r| {
+            let fir = r.baselines.fir.as_ref().map(|b| b.nmse);
+            (r.name, r.nmse, fir)
+        })
+        .collect())
+}
+
+pub fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
+    let grid = Grid::parse(grid)?;
+    let split = logs.split;
+    let (train_set, tests) = logs.read()?;
+    let mut config = TrainConfig::default();
+    config.reservoir.seed = seed;
+    let t0 = Instant::now();
+    let (tuned, fir_nmse) = search(&train_set, split, &config, &grid)?;
+    let elapsed_ms = t0.elapsed().as_secs_f64() * 1e3;
+    // The test logs, with Table 1's network and the best one (both as given, RLS).
+    let table1 = test_nmse(&train_set, split, &tests, &config)?;
+    let best = test_nmse(&train_set, split, &tests, &tuned.apply(&config))?;
+    let compared: Vec<serde_json::Value> = table1
+        .iter()
+        .zip(&best)
+        .map(|((name, a, fir), (_, b, _))| serde_json::json!({ "name": name, "table1_nmse": a, "tuned_nmse": b, "fir_nmse": fir }))
+        .collect();
+    if json {
+        outln!(
+            "{}",
+            serde_json::json!({
+                "best": tuned.best,
+                "validation_nmse": tuned.validation_nmse,
+                "fir_validation_nmse": fir_nmse,
+                "trials": tuned.trials,
+                "elapsed_ms": elapsed_ms,
+                "tests": compared,
+            })
+        );
+        return Ok(());
+    }
+    outln!(
+        "{} trials in {:.1} s on {} cores (validation: the last 20 % of the training part)",
+        tuned.trials.len(),
+        elapsed_ms / 1e3,
+        rayon::current_num_threads()
+    );
+    outln!(
+        "{:>15} {:>9} {:>6} {:>6} {:>15}",
+        "spectral_radius",
+        "leak_rate",
+        "units",
+        "seed",
+        "validation_nmse"
+    );
+    for t in &tuned.trials {
+        let mark = if t.trial == tuned.best {
+            "  ← best"
+        } else {
+            ""
+        };
+        outln!(
+            "{:>15.3} {:>9.3} {:>6} {:>6} {:>15.5}{mark}",
+            t.trial.spectral_radius,
+            t.trial.leak_rate,
+            t.trial.units,
+            t.trial.seed,
+            t.validation_nmse
+        );
+    }
+    outln!(
+        "best: spectral_radius {:.4} leak_rate {:.4} units {} seed {} (validation NMSE {:.5})",
+        tuned.best.spectral_radius,
+        tuned.best.leak_rate,
+        tuned.best.units,
+        tuned.best.seed,
+        tuned.validation_nmse
+    );
+    outln!(
+        "baseline fir on the same validation rows: NMSE {fir_nmse:.5} (the best trial {} it)",
+        if tuned.validation_nmse < fir_nmse {
+            "beats"
+        } else {
+            "does not beat"
+        }
+    );
+    for ((name, a, fir), (_, b, _)) in table1.iter().zip(&best) {
+        let fir = fir.map_or("—".to_string(), |v| format!("{v:.4}"));
+        outln!(
+            "{name}: NMSE {a:.4} with Table 1, {b:.4} with the best (both RLS, as given), {fir} for the FIR baseline"
+        );
+    }
+    Ok(())
+}
