@@ -3,7 +3,7 @@
 //! Echo state networks as soft sensors for legged robots: the joint torques of a trotting
 //! quadruped in, each leg's ground reaction force (GRF) and the terrain out, after the
 //! paper "Echo State Networks for Estimating Exteroceptive Conditions From Proprioceptive
-//! States in Quadruped Robots" (in `shared/paper/`). The core is plain Rust that takes slices and
+//! States in Quadruped Robots" (cited by its title). The core is plain Rust that takes slices and
 //! returns values (no I/O, no clocks, no JavaScript); `wasm` is the only module that
 //! knows about the browser.
 //!
