@@ -11,8 +11,8 @@ mod common;
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{BenchmarkId, Criterion};
+    use echoleg::esn::bench::{ridge_two_threads, synthetic};
     use echoleg::esn::{Readout, ReadoutKind, ReadoutParams, Reservoir, ReservoirParams};
-    use echoleg::experiments::bench::{ridge_two_threads, synthetic};
     use nalgebra::{DMatrix, DVector};
     use std::hint::black_box;
 

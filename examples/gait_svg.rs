@@ -1,8 +1,8 @@
 //! Writes `docs/gait.svg`: 4 s of flat trotting (after settling), the four legs' GRFs and
 //! the front right leg's torques, straight from the simulator, drawn with the same
-//! chart as `echoleg reproduce` (`experiments::report::line_svg`), one above the other.
+//! chart as `echoleg reproduce` (`reproduction::report::line_svg`), one above the other.
 //! `cargo run --release --example gait_svg -- [OUT.svg]`
-use echoleg::experiments::report::line_svg;
+use echoleg::reproduction::report::line_svg;
 use echoleg::sim::{SimParams, Simulator};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

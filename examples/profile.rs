@@ -1,7 +1,7 @@
 //! Profiling aid: runs one benchmark kernel (N = 100, 25 000 steps) in a loop, for
 //! `perf record ./target/release/examples/profile harvest|ridge|rls`.
 use echoleg::esn::ReadoutKind;
-use echoleg::experiments::bench::BenchCase;
+use echoleg::esn::bench::BenchCase;
 
 fn main() -> echoleg::Result<()> {
     let kernel = std::env::args().nth(1).unwrap_or_else(|| "harvest".into());

@@ -2,7 +2,7 @@
 """The peer's timings on this machine: ReservoirPy on the data of `echoleg bench`.
 
 The same synthetic signals (8 trot-like torques, 4 rectified targets; `synthetic` in
-src/experiments/bench.rs), a Table 1 reservoir (leak 0.3, spectral radius 0.95,
+src/esn/bench.rs), a Table 1 reservoir (leak 0.3, spectral radius 0.95,
 connectivities 0.2 / 0.5, CSR weights), and three kernels timed as `echoleg bench`
 times them: running the reservoir over every step, a ridge fit and an RLS fit on the
 states. Median of --runs. Prints one JSON line:

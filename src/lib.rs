@@ -9,7 +9,11 @@
 //!
 //! - [`esn`]: [`esn::Reservoir`], spectral radius, [`esn::Readout`] (`Ridge`, `Rls`).
 //! - [`data`]: gait-log import, normalisation, metrics, faults, Butterworth filter.
-//! - [`experiments`]: train/evaluate pipelines used by the CLI, the page and the report.
+//! - [`sensor`]: the soft sensor (training, runs, baselines, the validated choice, the
+//!   grid search, the model file), used by the CLI, the page and the report.
+//! - [`deploy`]: the sensor away from echoleg: `predict` over a log, the C export.
+//! - [`app`]: the page's state (sessions, the workbench of datasets, lessons).
+//! - [`reproduction`]: the paper's experiments and their report.
 //! - [`sim`]: the simulated quadruped on rapier3d that writes gait logs.
 
 #![deny(missing_docs)]
@@ -17,14 +21,16 @@
 // Numeric kernels index several arrays with one loop variable; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
+pub mod app;
 pub mod data;
 pub mod deploy;
 pub mod error;
 pub mod esn;
-pub mod experiments;
 pub mod fuzz;
 pub mod limits;
 pub mod paper;
+pub mod reproduction;
+pub mod sensor;
 pub mod sim;
 
 #[cfg(target_arch = "wasm32")]

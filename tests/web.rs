@@ -308,8 +308,7 @@ fn a_readout_config_from_javascript_holds_only_its_rules_parameters() {
     assert_eq!(get(&defaults.get(1), "ridge").as_f64(), Some(1e-6));
     assert!(get(&defaults.get(1), "forgetting").is_undefined());
     let options =
-        serde_wasm_bindgen::to_value(&echoleg::experiments::session::TrainOptions::default())
-            .unwrap();
+        serde_wasm_bindgen::to_value(&echoleg::app::session::TrainOptions::default()).unwrap();
     let config =
         |readout: &str| js_sys::JSON::parse(&format!(r#"{{"readout": {readout}}}"#)).unwrap();
     let mut s = WasmSession::new();

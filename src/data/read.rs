@@ -23,7 +23,7 @@ pub fn read_table(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
 const RESAMPLE_FROM_AT_MOST: f64 = 50.0;
 
 /// A CSV log brought to the `rate` Hz the model runs at. A log whose time column says it
-/// is faster (up to [`RESAMPLE_FROM_AT_MOST`] times) is resampled ([`Table::resampled`]);
+/// is faster (up to `RESAMPLE_FROM_AT_MOST`, 50, times) is resampled ([`Table::resampled`]);
 /// one at `rate` within 1 %, or without a time column, is read as it is. A slower one, or
 /// one far faster, is read a row a sample, with a note saying so: upsampling would invent
 /// samples, and a time column 50 times off is likelier in milliseconds or sample counts.

@@ -18,7 +18,7 @@ use crate::data::filter::Sos;
 use crate::error::{Error, Result};
 use crate::esn::LinearMap;
 use crate::esn::reservoir::Weights;
-use crate::experiments::pipeline::SoftSensor;
+use crate::sensor::pipeline::SoftSensor;
 
 /// The three files and what the model costs on the robot.
 #[derive(Debug, Clone, PartialEq)]
@@ -313,7 +313,7 @@ static float echoleg_tanh(float x) {
 /// `echoleg_model_name`.
 ///
 /// Whatever the model holds is data in the C it gives: column names and `model` reach
-/// only string literals ([`string`]), never a comment, an identifier or a preprocessor
+/// only string literals, never a comment, an identifier or a preprocessor
 /// line; a name with a NUL and a weight that is not a finite number are refused, naming
 /// them.
 pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExport> {

@@ -6,7 +6,7 @@ pub mod c;
 
 use crate::data::log::Table;
 use crate::error::Result;
-use crate::experiments::pipeline::{LiveSensor, SoftSensor};
+use crate::sensor::pipeline::{LiveSensor, SoftSensor};
 
 /// The names of a model's outputs, one per sample: each target (original units), then,
 /// when the model has a terrain readout, its raw output and the output after the paper's

@@ -1,5 +1,6 @@
 //! The method: reservoir, spectral radius and readouts. Knows nothing of files or robots.
 
+pub mod bench;
 pub mod kernel;
 pub mod params;
 pub mod probe;

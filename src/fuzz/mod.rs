@@ -4,8 +4,8 @@
 
 pub mod c_lex;
 
+use crate::app::session::Session;
 use crate::data::log::{Table, suggest_mapping};
-use crate::experiments::session::Session;
 
 /// A short log in the canonical column names, loaded before a fuzzed model is imported so
 /// that the import also maps and runs a file.
@@ -119,10 +119,10 @@ pub fn export_c(data: &[u8]) {
 /// scalings are its numbers: the first byte chooses the shape (inputs, targets, terrain,
 /// input filter, direct inputs); the rest, split at 0xFF bytes (never in UTF-8), gives
 /// the names, the file name, then the numbers as little-endian f64.
-fn fuzzed_sensor(data: &[u8]) -> Option<(crate::experiments::pipeline::SoftSensor, String)> {
+fn fuzzed_sensor(data: &[u8]) -> Option<(crate::sensor::pipeline::SoftSensor, String)> {
     use crate::data::normalize::{Normalizer, Scaling};
     use crate::esn::{LinearMap, reservoir::Reservoir};
-    use crate::experiments::pipeline::{SoftSensor, TrainConfig};
+    use crate::sensor::pipeline::{SoftSensor, TrainConfig};
     let (&shape, rest) = data.split_first()?;
     let n_in = 1 + usize::from(shape & 3);
     let n_t = 1 + usize::from((shape >> 2) & 1);

@@ -21,7 +21,7 @@ fn performance() -> Result<web_sys::Performance, JsError> {
 /// Benchmark kernels, timed by the caller (the core has no clock).
 #[wasm_bindgen]
 pub struct Bench {
-    inner: crate::experiments::bench::BenchCase,
+    inner: crate::esn::bench::BenchCase,
     /// This worker's half of a two-worker ridge fit, between `ridgeHalf` and `ridgeFinish`.
     half: Option<crate::esn::readout::RidgeSums>,
     /// The β lesson's path on the kept states, from `betaPath`.
@@ -42,8 +42,7 @@ pub fn ridge_sums(
     units: usize,
     first_row: usize,
 ) -> Result<Float64Array, JsError> {
-    let s = crate::experiments::bench::ridge_sums(features, targets, units, first_row)
-        .map_err(js_err)?;
+    let s = crate::esn::bench::ridge_sums(features, targets, units, first_row).map_err(js_err)?;
     Ok(Float64Array::from(s.to_vec().as_slice()))
 }
 
@@ -53,7 +52,7 @@ impl Bench {
     #[wasm_bindgen(constructor)]
     pub fn new(units: usize, steps: usize) -> Result<Bench, JsError> {
         Ok(Bench {
-            inner: crate::experiments::bench::BenchCase::new(units, steps).map_err(js_err)?,
+            inner: crate::esn::bench::BenchCase::new(units, steps).map_err(js_err)?,
             half: None,
             path: None,
         })
@@ -75,7 +74,7 @@ impl Bench {
             .path
             .as_ref()
             .ok_or_else(|| JsError::new("call betaPath first"))?;
-        crate::experiments::bench::BenchCase::beta_point(path, beta).map_err(js_err)
+        crate::esn::bench::BenchCase::beta_point(path, beta).map_err(js_err)
     }
     /// Fits a ridge readout on the kept states.
     pub fn ridge(&self) -> Result<(), JsError> {

@@ -1,5 +1,5 @@
 //! The only module that knows about JavaScript: thin `#[wasm_bindgen]` wrappers over
-//! [`crate::experiments::session::Session`] and the simulator. No logic lives here:
+//! [`crate::app::session::Session`] and the simulator. No logic lives here:
 //! values are converted with serde-wasm-bindgen, errors become `JsError`s carrying the
 //! core's message, series come back as `Float64Array`s.
 
@@ -7,12 +7,12 @@ use js_sys::{Float64Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use crate::app::session::{Role, TrainOptions};
+use crate::app::workbench::Workbench;
 use crate::data::faults::{FaultKind, FaultWindow};
 use crate::data::log::{ColumnMapping, Terrain};
-use crate::experiments::TrainConfig;
-use crate::experiments::baselines::BaselineKind;
-use crate::experiments::session::{Role, TrainOptions};
-use crate::experiments::workbench::Workbench;
+use crate::sensor::TrainConfig;
+use crate::sensor::baselines::BaselineKind;
 
 // The bench's kernels, built only for `make bench-wasm` and the browser tests: the page's
 // module exports none of them.
@@ -45,7 +45,7 @@ fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, 
     serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
 
-/// The page's workbench (`crate::experiments::workbench::Workbench`): datasets, one per
+/// The page's workbench (`crate::app::workbench::Workbench`): datasets, one per
 /// robot's column layout, each an ESN session of loaded logs, mapping, parameters, trained
 /// readouts and predictions. Every method but the dataset ones acts on the active dataset.
 #[wasm_bindgen(js_name = Session)]
@@ -71,13 +71,13 @@ impl WasmSession {
 
     /// Parses a CSV log from bytes and adds it to the dataset of its column layout (a new
     /// one for a new layout), which becomes the active one; returns where it went
-    /// (`crate::experiments::workbench::Loaded`). On error nothing changes.
+    /// (`crate::app::workbench::Loaded`). On error nothing changes.
     #[wasm_bindgen(js_name = loadCsv)]
     pub fn load_csv(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
         to_js(&self.inner.load(name, bytes).map_err(js_err)?)
     }
 
-    /// Every dataset (`crate::experiments::workbench::DatasetSummary`).
+    /// Every dataset (`crate::app::workbench::DatasetSummary`).
     pub fn datasets(&self) -> Result<JsValue, JsError> {
         to_js(&self.inner.datasets())
     }
@@ -105,7 +105,7 @@ impl WasmSession {
     /// that is over the size limit; call it with a file's size before reading the file.
     #[wasm_bindgen(js_name = checkModelSize)]
     pub fn check_model_size(&self, name: &str, bytes: f64) -> Result<(), JsError> {
-        crate::experiments::model::check_size(name, bytes as u64).map_err(js_err)
+        crate::sensor::model::check_size(name, bytes as u64).map_err(js_err)
     }
 
     /// Every budget the core enforces (`crate::limits::Limits`), for the page's fields.
@@ -455,9 +455,9 @@ impl WasmSession {
     #[wasm_bindgen(js_name = tuneData)]
     pub fn tune_data(&self, spec: &str) -> Result<JsValue, JsError> {
         let grid = if spec.is_empty() {
-            crate::experiments::tune::Grid::default()
+            crate::sensor::tune::Grid::default()
         } else {
-            crate::experiments::tune::Grid::parse(spec).map_err(js_err)?
+            crate::sensor::tune::Grid::parse(spec).map_err(js_err)?
         };
         to_js(&self.inner.session().tune_data(&grid).map_err(js_err)?)
     }
@@ -465,7 +465,7 @@ impl WasmSession {
     /// How many trials `grid` (`Grid`) holds: its cells times its seeds.
     #[wasm_bindgen(js_name = trialCount)]
     pub fn trial_count(grid: JsValue) -> Result<usize, JsError> {
-        let grid: crate::experiments::tune::Grid = from_js(grid, "grid")?;
+        let grid: crate::sensor::tune::Grid = from_js(grid, "grid")?;
         Ok(grid.trial_count())
     }
 
@@ -473,9 +473,9 @@ impl WasmSession {
     /// (`TrialScore[]`): the mean over seeds, NaN where none has come.
     #[wasm_bindgen(js_name = sweepCells)]
     pub fn sweep_cells(grid: JsValue, scores: JsValue) -> Result<Float64Array, JsError> {
-        let grid: crate::experiments::tune::Grid = from_js(grid, "grid")?;
-        let scores: Vec<crate::experiments::tune::TrialScore> = from_js(scores, "scores")?;
-        let cells = crate::experiments::tune::Tuned::cells(&grid, &scores);
+        let grid: crate::sensor::tune::Grid = from_js(grid, "grid")?;
+        let scores: Vec<crate::sensor::tune::TrialScore> = from_js(scores, "scores")?;
+        let cells = crate::sensor::tune::Tuned::cells(&grid, &scores);
         Ok(Float64Array::from(cells.as_slice()))
     }
 
@@ -504,7 +504,7 @@ impl WasmSession {
     /// The sizes of the lessons' figures (`LessonSizes`).
     #[wasm_bindgen(js_name = lessonSizes)]
     pub fn lesson_sizes() -> Result<JsValue, JsError> {
-        to_js(&crate::experiments::lessons::LessonSizes::DEFAULT)
+        to_js(&crate::app::lessons::LessonSizes::DEFAULT)
     }
 
     /// Input names of the trained model.
@@ -548,14 +548,14 @@ impl WasmSession {
 /// for the native-vs-Wasm determinism test: `[W (N×N), W_in, readout weights]`.
 #[wasm_bindgen(js_name = determinismProbe)]
 pub fn determinism_probe(seed: u64, steps: usize) -> Result<Float64Array, JsError> {
-    let v = crate::experiments::bench::determinism_probe(seed, steps).map_err(js_err)?;
+    let v = crate::esn::bench::determinism_probe(seed, steps).map_err(js_err)?;
     Ok(Float64Array::from(v.as_slice()))
 }
 
 /// One sweep worker's share of a search: the training parts made once, any trial scored.
 #[wasm_bindgen]
 pub struct Sweeper {
-    inner: crate::experiments::tune::Sweeper,
+    inner: crate::sensor::tune::Sweeper,
 }
 
 #[wasm_bindgen]
@@ -565,7 +565,7 @@ impl Sweeper {
     pub fn new(data: JsValue) -> Result<Sweeper, JsError> {
         let data = from_js(data, "tune data")?;
         Ok(Sweeper {
-            inner: crate::experiments::tune::Sweeper::new(data).map_err(js_err)?,
+            inner: crate::sensor::tune::Sweeper::new(data).map_err(js_err)?,
         })
     }
     /// Trials in the grid.

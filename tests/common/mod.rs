@@ -21,8 +21,8 @@ pub fn log(rows: usize, phase: f64) -> String {
 /// A session trained on `walk.csv` (1 500 rows) with `other.csv` (800 rows) as a test file.
 // Not every test crate that includes this module trains a session.
 #[allow(dead_code)]
-pub fn trained() -> echoleg::experiments::session::Session {
-    use echoleg::experiments::session::{Role, Session};
+pub fn trained() -> echoleg::app::session::Session {
+    use echoleg::app::session::{Role, Session};
     let mut s = Session::new();
     s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
     s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
@@ -35,7 +35,7 @@ pub fn trained() -> echoleg::experiments::session::Session {
 /// echo distances, memory capacity, the β curve and the heatmap's unit order.
 // Not every test crate that includes this module uses it.
 #[allow(dead_code)]
-pub fn lesson_numbers(s: &mut echoleg::experiments::session::Session) -> Vec<f64> {
+pub fn lesson_numbers(s: &mut echoleg::app::session::Session) -> Vec<f64> {
     let mut v: Vec<f64> = s
         .echo_distance("walk.csv", 0.95, 0.3, 300, 1)
         .unwrap()
@@ -103,8 +103,8 @@ pub fn shipped(name: &str) -> Vec<u8> {
 #[allow(dead_code)]
 pub fn page_session(
     units: usize,
-    method: echoleg::experiments::Method,
-) -> echoleg::experiments::session::Session {
+    method: echoleg::sensor::Method,
+) -> echoleg::app::session::Session {
     page_session_with(units, method, |_| {})
 }
 
@@ -113,10 +113,10 @@ pub fn page_session(
 #[allow(dead_code)]
 pub fn page_session_with(
     units: usize,
-    method: echoleg::experiments::Method,
-    change: impl FnOnce(&mut echoleg::experiments::pipeline::TrainConfig),
-) -> echoleg::experiments::session::Session {
-    use echoleg::experiments::session::{Role, Session};
+    method: echoleg::sensor::Method,
+    change: impl FnOnce(&mut echoleg::sensor::pipeline::TrainConfig),
+) -> echoleg::app::session::Session {
+    use echoleg::app::session::{Role, Session};
     let mut s = Session::new();
     for name in ["flat", "uphill", "downhill"] {
         s.load(&format!("{name}.csv"), &shipped(name)).unwrap();

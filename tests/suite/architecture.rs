@@ -146,15 +146,11 @@ fn circles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<BTreeSet<String>> 
 fn no_two_modules_of_src_import_each_other() {
     let edges = graph();
     assert!(edges.len() > 30 && edges["data::bag"].contains("data::log"));
-    // The one circle left, to be cut when experiments/ is split into its layers (issue 33):
+    // The one circle left, to be cut by moving what baselines and choice need of pipeline below it (issue 33):
     // pipeline's Run and split_point are what baselines and choice need of it.
-    let known: BTreeSet<String> = [
-        "experiments::baselines",
-        "experiments::choice",
-        "experiments::pipeline",
-    ]
-    .map(String::from)
-    .into();
+    let known: BTreeSet<String> = ["sensor::baselines", "sensor::choice", "sensor::pipeline"]
+        .map(String::from)
+        .into();
     let found: Vec<_> = circles(&edges)
         .into_iter()
         .filter(|c| *c != known)
@@ -162,6 +158,24 @@ fn no_two_modules_of_src_import_each_other() {
     assert!(
         found.is_empty(),
         "modules that import each other: {found:?}"
+    );
+}
+
+#[test]
+fn the_top_level_modules_are_layers() {
+    // error, limits, paper ← data ← esn ← sensor ← deploy ← app ← wasm; sim, reproduction
+    // and fuzz beside: a folder imports only folders below it.
+    let mut top: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let first = |m: &str| m.split("::").next().unwrap_or("").to_string();
+    for (m, deps) in graph() {
+        let e = top.entry(first(&m)).or_default();
+        e.extend(deps.iter().map(|d| first(d)).filter(|d| *d != first(&m)));
+    }
+    assert!(top["sensor"].contains("esn") && !top["sensor"].contains("app"));
+    let found = circles(&top);
+    assert!(
+        found.is_empty(),
+        "folders of src/ that import each other: {found:?}"
     );
 }
 

@@ -10,9 +10,9 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::path::Path;
 
+use echoleg::app::session::Session;
 use echoleg::data::log::Table;
 use echoleg::data::read::read_table;
-use echoleg::experiments::session::Session;
 use mcap::records::MessageHeader;
 use mcap::{WriteOptions, Writer};
 use proptest::prelude::*;
@@ -490,7 +490,7 @@ fn a_damaged_bag_is_refused_by_topic_and_message_and_the_session_keeps_its_files
     assert_eq!(s.file_count(), before);
     // A good bag then loads beside the CSV (its own columns: a second layout's session).
     let good = small_bag(WriteOptions::new().compression(Some(mcap::Compression::Lz4)));
-    let mut wb = echoleg::experiments::workbench::Workbench::new();
+    let mut wb = echoleg::app::workbench::Workbench::new();
     wb.load("walk.csv", common::log(300, 0.0).as_bytes())
         .unwrap();
     wb.load("walk.mcap", &good).unwrap();

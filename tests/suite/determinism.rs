@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use echoleg::experiments::bench::determinism_probe;
+use echoleg::esn::bench::determinism_probe;
 
 #[test]
 fn native_probe_matches_the_pinned_fixture() {

@@ -11,7 +11,7 @@ use std::process::{Command, Stdio};
 
 use echoleg::data::log::Table;
 use echoleg::deploy::{self, c};
-use echoleg::experiments::{Method, SoftSensor, model};
+use echoleg::sensor::{Method, SoftSensor, model};
 
 fn gunzip(name: &str) -> Vec<u8> {
     common::shipped(name)
@@ -435,8 +435,8 @@ fn log_with(inputs: &[String], targets: &[String; 2], rows: usize) -> Vec<u8> {
 /// The model file of a small network trained on `log` with `inputs` and `targets`, as the
 /// page saves it.
 fn model_of_log(log: &[u8], inputs: &[String], targets: &[String; 2]) -> String {
+    use echoleg::app::session::Session;
     use echoleg::data::log::ColumnMapping;
-    use echoleg::experiments::session::Session;
     let mut s = Session::new();
     s.load("hostile.csv", log).unwrap();
     s.set_mapping(ColumnMapping {

@@ -4,19 +4,19 @@
 //! what it had, scores never go silently wrong, and nothing panics.
 
 use crate::common::{log, trained};
+use echoleg::app::session::Session;
 use echoleg::data::log::{ColumnMapping, Dataset, Table};
 use echoleg::data::metrics;
 use echoleg::esn::{LinearMap, ReservoirParams};
-use echoleg::experiments::session::Session;
-use echoleg::experiments::{SoftSensor, TrainConfig, evaluate};
 use echoleg::limits;
+use echoleg::sensor::{SoftSensor, TrainConfig, evaluate};
 
 fn model_json(s: &Session) -> serde_json::Value {
     serde_json::from_str(&s.export_model().unwrap()).unwrap()
 }
 
 /// The session still has its files and model, scores as before, and trains again.
-fn still_usable(s: &mut Session, before: &echoleg::experiments::session::Evaluation) {
+fn still_usable(s: &mut Session, before: &echoleg::app::session::Evaluation) {
     assert_eq!(&s.evaluate().unwrap(), before);
     assert_eq!(s.files().len(), 2);
     s.train(&mut |_| true).unwrap();
@@ -76,7 +76,7 @@ fn a_model_file_over_its_size_limit_is_refused_by_size() {
             limits::MODEL_BYTES + 1
         )
     );
-    assert!(echoleg::experiments::model::check_size("x.json", limits::MODEL_BYTES as u64).is_ok());
+    assert!(echoleg::sensor::model::check_size("x.json", limits::MODEL_BYTES as u64).is_ok());
     still_usable(&mut s, &before);
 }
 
@@ -489,7 +489,7 @@ fn sizes_that_overflow_are_errors_not_panics() {
     let s = trained();
     let states = s.states("walk.csv", 5, usize::MAX).unwrap();
     assert_eq!(states.len(), (1500 - 5) * 100);
-    let e = echoleg::experiments::bench::BenchCase::new(100, 20_000_000)
+    let e = echoleg::esn::bench::BenchCase::new(100, 20_000_000)
         .err()
         .unwrap()
         .to_string();

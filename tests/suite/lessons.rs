@@ -2,9 +2,9 @@
 
 use crate::common;
 
+use echoleg::app::session::Session;
 use echoleg::esn::probe::mean_step_change;
-use echoleg::experiments::Method;
-use echoleg::experiments::session::Session;
+use echoleg::sensor::Method;
 
 /// The page's default session: the three simulated logs, flat trains, the slopes test,
 /// the 8 Hip2 + Knee inputs, the paper's network as given (Table 1).
@@ -231,7 +231,7 @@ fn beta_trims_unneeded_weight_before_it_costs_error_on_the_page_model() {
 fn the_sweep_on_the_page_model_says_what_the_lesson_says() {
     // Lesson 5 on the page's default model (validated: leak and direct inputs chosen), the
     // default grid, scored as the page's sweep workers score it.
-    use echoleg::experiments::tune::{Grid, Sweeper, Tuned};
+    use echoleg::sensor::tune::{Grid, Sweeper, Tuned};
     let s = session_with(Method::Validated);
     let data = s.tune_data(&Grid::default()).unwrap();
     let grid = data.grid.clone();

@@ -2,8 +2,8 @@
 //! a corrupted model file is refused and the model stays.
 
 use crate::common::{log, trained};
+use echoleg::app::session::Session;
 use echoleg::data::faults::{FaultKind, FaultWindow, TrainingFaults};
-use echoleg::experiments::session::Session;
 
 /// Input 0's sensor reads zero over samples `start .. end`.
 fn zero_on_input_0(start: usize, end: usize) -> FaultWindow {
@@ -34,7 +34,7 @@ fn evaluation_is_kept_and_equals_a_fresh_scoring() {
 fn a_new_washout_rescores_without_retraining() {
     let mut s = trained();
     let before = s.evaluate().unwrap();
-    let other = |e: &echoleg::experiments::session::Evaluation| {
+    let other = |e: &echoleg::app::session::Evaluation| {
         e.files
             .iter()
             .find(|f| f.name == "other.csv")
@@ -117,7 +117,7 @@ fn live_steps_follow_the_trained_model_and_need_a_start() {
 fn live_baselines_estimate_what_their_batch_runs_do_on_the_same_rows() {
     // Run over a whole file live, each baseline gives at every row what the same baseline
     // gives over the file in one batch (the page's plots), from the same inputs.
-    use echoleg::experiments::baselines::BaselineKind;
+    use echoleg::sensor::baselines::BaselineKind;
     let mut s = trained();
     let columns = ["t", "FL_knee_tau", "FR_knee_tau"].map(String::from);
     s.live_start(&columns).unwrap();
@@ -335,7 +335,7 @@ fn a_version_1_model_file_loads_and_predicts_as_before() {
     let old = v.to_string();
     let mut fresh = trained();
     // It predicts as before; it cannot say how its leak rate was chosen.
-    let healthy = echoleg::experiments::session::Evaluation {
+    let healthy = echoleg::app::session::Evaluation {
         choice: None,
         ..healthy
     };
@@ -422,7 +422,7 @@ fn a_model_trained_with_faults_records_them_and_its_import_shows_them() {
     fresh.set_config(config, options).unwrap();
     fresh.train(&mut |_| true).unwrap();
     let (sensor, _) =
-        echoleg::experiments::model::load("again.json", &fresh.export_model().unwrap()).unwrap();
+        echoleg::sensor::model::load("again.json", &fresh.export_model().unwrap()).unwrap();
     assert_eq!(sensor.training_faults, TrainingFaults::None);
 }
 
@@ -439,7 +439,7 @@ fn each_file_is_scored_beside_the_baselines_also_after_an_import() {
     }
     // A broken sensor reaches the baselines too: they read the same faulty inputs.
     let e = s.set_faults(vec![zero_on_input_0(0, 1500)]).unwrap();
-    let nmse = |e: &echoleg::experiments::session::Evaluation| {
+    let nmse = |e: &echoleg::app::session::Evaluation| {
         e.files[1].scores.baselines.linear.as_ref().unwrap().nmse
     };
     assert!(
@@ -457,7 +457,7 @@ fn each_file_is_scored_beside_the_baselines_also_after_an_import() {
 
 #[test]
 fn training_chooses_the_leak_rate_on_validation_and_the_config_shows_it() {
-    use echoleg::experiments::Method;
+    use echoleg::sensor::Method;
     let s = trained();
     let e = s.evaluate().unwrap();
     let choice = e.choice.as_ref().expect("the default method chooses");
@@ -492,7 +492,7 @@ fn training_chooses_the_leak_rate_on_validation_and_the_config_shows_it() {
 
 #[test]
 fn a_baselines_estimate_follows_the_faults_as_the_esns_does() {
-    use echoleg::experiments::baselines::BaselineKind;
+    use echoleg::sensor::baselines::BaselineKind;
     let mut s = trained();
     let fitted = s.baselines();
     assert!(fitted.contains(&(BaselineKind::Linear, 1)), "{fitted:?}");
@@ -535,7 +535,7 @@ fn the_pooled_baseline_scores_weigh_each_file_by_its_scored_rows() {
     // ESN's "All legs" line and for each baseline's beside it.
     let s = trained();
     let e = s.evaluate().unwrap();
-    let weighted = |of: &dyn Fn(&echoleg::experiments::pipeline::EvalEntry) -> f64| {
+    let weighted = |of: &dyn Fn(&echoleg::sensor::pipeline::EvalEntry) -> f64| {
         let n: usize = e.files.iter().map(|f| f.scores.samples).sum();
         e.files
             .iter()
@@ -572,8 +572,8 @@ fn the_pooled_baseline_scores_weigh_each_file_by_its_scored_rows() {
 }
 
 /// walk.csv trains, other.csv tests, and (when `val`) val.csv validates, under `method`.
-fn with_validation(val: bool, method: echoleg::experiments::Method) -> Session {
-    use echoleg::experiments::session::Role;
+fn with_validation(val: bool, method: echoleg::sensor::Method) -> Session {
+    use echoleg::app::session::Role;
     let mut s = Session::new();
     s.load("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
     s.load("other.csv", log(800, 1.0).as_bytes()).unwrap();
@@ -594,7 +594,7 @@ fn with_validation(val: bool, method: echoleg::experiments::Method) -> Session {
 
 #[test]
 fn a_validation_file_chooses_the_leak_rate_and_stays_out_of_the_test_scores() {
-    use echoleg::experiments::Method;
+    use echoleg::sensor::Method;
     // Chosen on the validation file's rows after the washout, not on walk.csv's tail.
     let s = with_validation(true, Method::Validated);
     let ev = s.evaluate().unwrap();
@@ -628,7 +628,7 @@ fn a_log_of_several_runs_trains_each_from_zero_with_its_own_washout() {
     assert!(
         files
             .iter()
-            .all(|f| f.role == echoleg::experiments::session::Role::Train)
+            .all(|f| f.role == echoleg::app::session::Role::Train)
     );
     s.train(&mut |_| true).unwrap();
     let ev = s.evaluate().unwrap();
@@ -642,7 +642,7 @@ fn a_log_of_several_runs_trains_each_from_zero_with_its_own_washout() {
     apart.load("a.csv", first.as_bytes()).unwrap();
     apart.load("b.csv", second.as_bytes()).unwrap();
     apart
-        .set_file("b.csv", echoleg::experiments::session::Role::Train, None)
+        .set_file("b.csv", echoleg::app::session::Role::Train, None)
         .unwrap();
     apart.train(&mut |_| true).unwrap();
     let (a, b) = (apart.evaluate().unwrap(), ev);

@@ -5,9 +5,9 @@
 //! type to change).
 
 use crate::common::log;
+use echoleg::app::session::{Role, Session};
+use echoleg::app::workbench::Workbench;
 use echoleg::data::faults::{FaultKind, FaultWindow};
-use echoleg::experiments::session::{Role, Session};
-use echoleg::experiments::workbench::Workbench;
 use serde_json::{Map, Value, json};
 
 /// A session with every optional part filled: a choice, a terrain readout of two classes
@@ -55,7 +55,7 @@ fn shapes() -> Value {
         "FileSummary": s.files()[0],
         "ColumnMapping": s.mapping(),
         // With its optional input filter, so that the page's type names that key too.
-        "TrainConfig": echoleg::experiments::TrainConfig {
+        "TrainConfig": echoleg::sensor::TrainConfig {
             input_filter: Some(echoleg::data::filter::InputFilter::default()),
             ..config.clone()
         },
@@ -78,10 +78,10 @@ fn shapes() -> Value {
         "Loaded": loaded,
         "Limits": echoleg::limits::LIMITS,
         "FaultKindInfo": FaultKind::catalogue()[0],
-        "LessonSizes": echoleg::experiments::lessons::LessonSizes::DEFAULT,
+        "LessonSizes": echoleg::app::lessons::LessonSizes::DEFAULT,
         "Channel": echoleg::data::legs::classify("FL_knee_tau"),
         "FaultWindow": FaultWindow { channels: vec![0], start: 1, end: 2, kind: FaultKind::Noisy, seed: 3 },
-        "Grid": echoleg::experiments::tune::Grid::default(),
+        "Grid": echoleg::sensor::tune::Grid::default(),
         "FaultPair": pair,
         "CDownload": c_download,
     })

@@ -6,7 +6,7 @@ use clap::ValueEnum;
 
 use echoleg::Result;
 use echoleg::data::log::{ColumnMapping, Dataset};
-use echoleg::experiments::Method;
+use echoleg::sensor::Method;
 
 use crate::io::read_datasets;
 

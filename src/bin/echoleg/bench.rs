@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use echoleg::Result;
 use echoleg::esn::ReadoutKind;
-use echoleg::experiments::bench::BenchCase;
+use echoleg::esn::bench::BenchCase;
 
 use crate::outln;
 

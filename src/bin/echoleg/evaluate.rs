@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use echoleg::data::log::ColumnMapping;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
-use echoleg::experiments::tune::Grid;
-use echoleg::experiments::{Choice, EvalEntry, Method, TrainConfig, evaluate_runs};
+use echoleg::sensor::tune::Grid;
+use echoleg::sensor::{Choice, EvalEntry, Method, TrainConfig, evaluate_runs};
 use echoleg::{Error, Result};
 
 use crate::args::{Logs, MethodArg, ReadoutArg};
@@ -106,7 +106,7 @@ pub fn run(args: Args) -> Result<()> {
     sensor.sample_rate = Some(logs.rate);
     if let Some(path) = &save_model {
         let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
-        write_file(path, &echoleg::experiments::model::save(&sensor, &mapping)?)?;
+        write_file(path, &echoleg::sensor::model::save(&sensor, &mapping)?)?;
         eprintln!("wrote the model to {}", path.display());
     }
     let warnings: Vec<&String> = results.iter().flat_map(|r| &r.warnings).collect();

@@ -84,18 +84,18 @@ pub fn read_file(path: &Path) -> Result<Vec<u8>> {
 }
 
 /// A model file, checked as the page checks an import.
-pub fn read_model(path: &Path) -> Result<echoleg::experiments::SoftSensor> {
+pub fn read_model(path: &Path) -> Result<echoleg::sensor::SoftSensor> {
     let bytes = read_limited(
         path,
         echoleg::limits::MODEL_BYTES,
-        echoleg::experiments::model::check_size,
+        echoleg::sensor::model::check_size,
     )?;
     let name = path.display().to_string();
     let text = std::str::from_utf8(&bytes).map_err(|e| Error::Model {
         file: name.clone(),
         message: format!("is not UTF-8 text ({e})"),
     })?;
-    Ok(echoleg::experiments::model::load(&name, text)?.0)
+    Ok(echoleg::sensor::model::load(&name, text)?.0)
 }
 
 pub fn write_file(path: &Path, text: &str) -> Result<()> {
@@ -140,7 +140,7 @@ pub fn read_log(dir: &Path, name: &str) -> Result<Table> {
 
 /// The rate asked for, else the model's own, else the paper's. A rate other than the one
 /// the model was trained at is said: its leak rate, washout and filters count samples.
-pub fn model_rate(asked: Option<f64>, sensor: &echoleg::experiments::SoftSensor) -> f64 {
+pub fn model_rate(asked: Option<f64>, sensor: &echoleg::sensor::SoftSensor) -> f64 {
     let rate = asked
         .or(sensor.sample_rate)
         .unwrap_or(echoleg::paper::SAMPLE_RATE);

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use echoleg::data::log::ColumnMapping;
 use echoleg::esn::ReadoutKind;
-use echoleg::experiments::TrainConfig;
+use echoleg::sensor::TrainConfig;
 use echoleg::{Error, Result};
 
 use crate::io::{read_log, write_file};
@@ -50,7 +50,7 @@ fn report(
     json: bool,
     out: Option<PathBuf>,
 ) -> Result<()> {
-    use echoleg::experiments::{report, reproduce};
+    use echoleg::reproduction::{report, reproduce};
     let t0 = Instant::now();
     let [flat, up, down] = ["flat", "uphill", "downhill"].map(|n| read_log(&data, n));
     let (flat, up, down) = (flat?, up?, down?);
@@ -60,14 +60,13 @@ fn report(
     // (f) training time: one RLS and one ridge training on the flat training rows.
     let m = ColumnMapping::from_lists("*_hip2_tau,*_knee_tau", "*_grf", None);
     let flat_ds = flat.dataset(&m)?;
-    let end =
-        echoleg::experiments::pipeline::split_point(flat_ds.len(), echoleg::paper::TRAIN_SPLIT)?;
+    let end = echoleg::sensor::pipeline::split_point(flat_ds.len(), echoleg::paper::TRAIN_SPLIT)?;
     let time_kind = |kind| -> Result<f64> {
         let mut c = TrainConfig::default();
         c.reservoir.seed = first_seed;
         c.readout.rule = echoleg::esn::Rule::of(kind);
         let t = Instant::now();
-        echoleg::experiments::SoftSensor::train(&flat_ds, end, &c, &[])?;
+        echoleg::sensor::SoftSensor::train(&flat_ds, end, &c, &[])?;
         Ok(t.elapsed().as_secs_f64() * 1e3)
     };
     let rls_ms = time_kind(ReadoutKind::Rls)?;

@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use echoleg::Result;
 use echoleg::data::log::Dataset;
-use echoleg::experiments::tune::{Grid, Tuned};
-use echoleg::experiments::{Method, TrainConfig, evaluate_runs};
+use echoleg::sensor::tune::{Grid, Tuned};
+use echoleg::sensor::{Method, TrainConfig, evaluate_runs};
 
 use crate::args::Logs;
 use crate::outln;
@@ -47,7 +47,7 @@ pub fn search(
     config: &TrainConfig,
     grid: &Grid,
 ) -> Result<(Tuned, f64)> {
-    use echoleg::experiments::pipeline::{TrainPart, split_point};
+    use echoleg::sensor::pipeline::{TrainPart, split_point};
     let parts = (train.iter())
         .map(|data| {
             Ok(TrainPart {
@@ -57,7 +57,7 @@ pub fn search(
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    echoleg::experiments::tune::tune_on_every_core(&parts, config, grid)
+    echoleg::sensor::tune::tune_on_every_core(&parts, config, grid)
 }
 
 /// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given,

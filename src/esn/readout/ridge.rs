@@ -427,7 +427,7 @@ pub(crate) fn solve(gram: &Gram, cross: &Cross, beta: f64, bias: bool) -> Result
 /// and where the stretch starts (for error messages).
 ///
 /// A caller that splits its rows between workers (the two-worker bench,
-/// [`crate::experiments::bench`]) has each compute [`Ridge::sums`] of its stretch, passes
+/// [`crate::esn::bench`]) has each compute [`Ridge::sums`] of its stretch, passes
 /// them over as [`RidgeSums::to_vec`], and adds them with [`Ridge::add_sums`] in row order:
 /// the same bits wherever each stretch was summed.
 #[derive(Debug, Clone, PartialEq)]

@@ -1034,7 +1034,7 @@ mod tests {
             // The toy's target is the input 3 samples back, rectified: memory beats the
             // instantaneous map (a sinusoid's past is two of its samples, so any window does).
             assert!(
-                crate::experiments::baselines::FIR_WINDOWS.contains(&fir.lags) && fir.mse < lin.mse,
+                crate::sensor::baselines::FIR_WINDOWS.contains(&fir.lags) && fir.mse < lin.mse,
                 "{fir:?} vs {lin:?}"
             );
             // Its columns name no leg's knee: no static knee model.

@@ -21,12 +21,6 @@
 
 use serde::Serialize;
 
-use super::baselines::{Baseline, BaselineKind};
-use super::choice::{Method, choose};
-use super::pipeline::{
-    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, as_parts, classify_terrain_from,
-    fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines, split_point,
-};
 use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use crate::data::legs::{self, Joint, Leg};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
@@ -34,6 +28,12 @@ use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
 use crate::esn::{LinearMap, ReadoutKind, ReadoutParams, Rule};
 use crate::paper;
+use crate::sensor::baselines::{Baseline, BaselineKind};
+use crate::sensor::choice::{Method, choose};
+use crate::sensor::pipeline::{
+    FilterMode, Run, SoftSensor, TrainConfig, TrainPart, as_parts, classify_terrain_from,
+    fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines, split_point,
+};
 
 /// Mean and standard deviation over seeds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -1292,7 +1292,7 @@ struct BaselineResult {
     nmse: PerTerrain,
 }
 
-/// Every baseline ([`super::baselines`]) on the 8-joint logs, without faults: `fitted`, the
+/// Every baseline ([`crate::sensor::baselines`]) on the 8-joint logs, without faults: `fitted`, the
 /// baselines of `t` (a network trained without faults, whose inputs they read). The
 /// normalised inputs do not depend on the reservoir's seed: fitted once.
 fn baselines_healthy(
@@ -1830,7 +1830,7 @@ pub fn reproduce(
         }
         out.push(FaultRobustnessEntry {
             network: "fir".into(),
-            beta: super::baselines::BETA,
+            beta: crate::sensor::baselines::BETA,
             healthy_mse: h,
             fault_mse_fr: f,
             fault_mse_others: o,

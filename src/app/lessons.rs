@@ -7,10 +7,10 @@ use std::ops::Range;
 
 use serde::Serialize;
 
-use super::pipeline::{Run, SoftSensor};
 use crate::error::{Error, Result};
 use crate::esn::readout::path::nmse;
 use crate::esn::{ErrorSums, LinearMap, Reservoir, RidgePath};
+use crate::sensor::pipeline::{Run, SoftSensor};
 
 /// The sizes of the lessons' figures, defined here once and read by the page
 /// ([`LessonSizes::DEFAULT`]).

@@ -4,22 +4,22 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::baselines::{Baseline, BaselineKind};
-use super::choice::{Choice, Method, ValidationSplit, choose_on};
 use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
-use super::model;
-use super::pipeline::{
-    BaselineScores, EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines,
-    TrainConfig, TrainPart, as_parts, classify_terrain_from, fit_baselines, fit_fir,
-    fit_terrain_baselines, pool, pooled_scores, score_baseline_runs, split_point,
-};
-use super::tune::{Grid, OwnedPart, TuneData};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
 use crate::data::metrics::Confusion;
 use crate::error::{Error, Result};
 use crate::esn::{probe, spectral};
 use crate::paper;
+use crate::sensor::baselines::{Baseline, BaselineKind};
+use crate::sensor::choice::{Choice, Method, ValidationSplit, choose_on};
+use crate::sensor::model;
+use crate::sensor::pipeline::{
+    BaselineScores, EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines,
+    TrainConfig, TrainPart, as_parts, classify_terrain_from, fit_baselines, fit_fir,
+    fit_terrain_baselines, pool, pooled_scores, score_baseline_runs, split_point,
+};
+use crate::sensor::tune::{Grid, OwnedPart, TuneData};
 
 /// What a loaded file is used for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -609,9 +609,10 @@ impl Session {
     }
 
     /// The FIR baseline's NMSE on the validation rows a search of this session scores
-    /// ([`crate::experiments::tune::Sweeper::fir_nmse`]).
+    /// ([`crate::sensor::tune::Sweeper::fir_nmse`]).
     pub fn tune_fir_nmse(&self) -> Result<f64> {
-        super::tune::Sweeper::new(self.tune_data(&super::tune::Grid::default())?)?.fir_nmse()
+        crate::sensor::tune::Sweeper::new(self.tune_data(&crate::sensor::tune::Grid::default())?)?
+            .fir_nmse()
     }
 
     /// Trains the GRF readout (and the terrain readout when labels exist) and harvests
@@ -941,7 +942,7 @@ impl Session {
         h: &Harvested,
         out: &[f64],
         labels: &[Terrain],
-    ) -> Result<super::pipeline::TerrainResult> {
+    ) -> Result<crate::sensor::pipeline::TerrainResult> {
         // The filter runs over the whole file, as on the robot (and in `echoleg
         // reproduce`); only the windows after the rows the readout learned are scored.
         classify_terrain_from(
