@@ -30,6 +30,50 @@ enum Step {
     Blocks,
 }
 
+/// What the bytes at a frame's start are.
+enum Start {
+    /// Fewer than the 8 bytes that tell.
+    More,
+    /// A skippable frame (the same magic numbers in zstd and lz4) of this many bytes after
+    /// its 8-byte header.
+    Skip(u64),
+    /// A frame of the decoder's own kind.
+    Frame,
+}
+
+/// Reads the start of a frame of `name`'s `magic` number.
+fn start(name: &str, magic: u32, rest: &[u8]) -> mcap::McapResult<Start> {
+    let Some(head) = rest.get(..8) else {
+        return Ok(Start::More);
+    };
+    let found = u32::from_le_bytes([head[0], head[1], head[2], head[3]]);
+    if found & 0xFFFF_FFF0 == 0x184D_2A50 {
+        return Ok(Start::Skip(u64::from(u32::from_le_bytes([
+            head[4], head[5], head[6], head[7],
+        ]))));
+    }
+    if found != magic {
+        return Err(error(
+            name,
+            format!("a frame starts with {found:#010x}, not {name}'s magic number"),
+        ));
+    }
+    Ok(Start::Frame)
+}
+
+/// Skips up to `left` bytes of `rest`: the bytes consumed, the next step, and the bytes
+/// still wanted when the frame goes on past `rest`.
+fn skip(left: u64, rest: &[u8]) -> (usize, Step, Option<usize>) {
+    let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+    let left = left - n as u64;
+    if left == 0 {
+        (n, Step::Header, None)
+    } else {
+        let want = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
+        (n, Step::Skip(left), Some(want))
+    }
+}
+
 /// A zstd chunk decoder that decodes one block a call.
 pub struct Zstd {
     decoder: FrameDecoder,
@@ -96,22 +140,17 @@ impl Decompressor for Zstd {
             let rest = &src[consumed..];
             match self.step {
                 Step::Header => {
-                    if rest.len() < 8 {
-                        self.need = 8;
-                        break;
-                    }
-                    let magic = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
-                    if magic & 0xFFFF_FFF0 == 0x184D_2A50 {
-                        let len = u32::from_le_bytes([rest[4], rest[5], rest[6], rest[7]]);
-                        self.step = Step::Skip(u64::from(len));
-                        consumed += 8;
-                        continue;
-                    }
-                    if magic != ZSTD_MAGIC {
-                        return Err(error(
-                            "zstd",
-                            format!("a frame starts with {magic:#010x}, not zstd's magic number"),
-                        ));
+                    match start("zstd", ZSTD_MAGIC, rest)? {
+                        Start::More => {
+                            self.need = 8;
+                            break;
+                        }
+                        Start::Skip(len) => {
+                            self.step = Step::Skip(len);
+                            consumed += 8;
+                            continue;
+                        }
+                        Start::Frame => {}
                     }
                     let len = Self::header_len(rest).unwrap_or(ZSTD_HEADER_MAX);
                     if rest.len() < len {
@@ -128,16 +167,11 @@ impl Decompressor for Zstd {
                     consumed += len;
                 }
                 Step::Skip(left) => {
-                    let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+                    let (n, next, want) = skip(left, rest);
                     consumed += n;
-                    let left = left - n as u64;
-                    self.step = if left == 0 {
-                        Step::Header
-                    } else {
-                        Step::Skip(left)
-                    };
-                    if left > 0 {
-                        self.need = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
+                    self.step = next;
+                    if let Some(want) = want {
+                        self.need = want;
                         break;
                     }
                 }
@@ -292,22 +326,17 @@ impl Decompressor for Lz4 {
             let rest = &src[consumed..];
             match self.step {
                 Step::Header => {
-                    if rest.len() < 8 {
-                        self.need = 8;
-                        break;
-                    }
-                    let magic = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
-                    if magic & 0xFFFF_FFF0 == 0x184D_2A50 {
-                        let len = u32::from_le_bytes([rest[4], rest[5], rest[6], rest[7]]);
-                        self.step = Step::Skip(u64::from(len));
-                        consumed += 8;
-                        continue;
-                    }
-                    if magic != LZ4_MAGIC {
-                        return Err(error(
-                            "lz4",
-                            format!("a frame starts with {magic:#010x}, not lz4's magic number"),
-                        ));
+                    match start("lz4", LZ4_MAGIC, rest)? {
+                        Start::More => {
+                            self.need = 8;
+                            break;
+                        }
+                        Start::Skip(len) => {
+                            self.step = Step::Skip(len);
+                            consumed += 8;
+                            continue;
+                        }
+                        Start::Frame => {}
                     }
                     let (flg, bd) = (rest[4], rest[5]);
                     if flg >> 6 != 1 {
@@ -339,16 +368,11 @@ impl Decompressor for Lz4 {
                     consumed += len;
                 }
                 Step::Skip(left) => {
-                    let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+                    let (n, next, want) = skip(left, rest);
                     consumed += n;
-                    let left = left - n as u64;
-                    self.step = if left == 0 {
-                        Step::Header
-                    } else {
-                        Step::Skip(left)
-                    };
-                    if left > 0 {
-                        self.need = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
+                    self.step = next;
+                    if let Some(want) = want {
+                        self.need = want;
                         break;
                     }
                 }
