@@ -119,12 +119,6 @@ impl Zstd {
     }
 }
 
-impl Default for Zstd {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
 impl Decompressor for Zstd {
     fn name(&self) -> &'static str {
         "zstd"
@@ -293,12 +287,6 @@ impl Lz4 {
             history: Vec::new(),
             need: 7,
         }
-    }
-}
-
-impl Default for Lz4 {
-    fn default() -> Self {
-        Self::new()
     }
 }
 

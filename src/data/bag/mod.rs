@@ -17,7 +17,7 @@
 //! notes say what was read, at which rate each topic came, the gaps, and what was skipped.
 
 pub mod cdr;
-pub mod inflate;
+mod inflate;
 
 use std::collections::HashMap;
 
