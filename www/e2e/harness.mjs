@@ -1,5 +1,6 @@
 // Shared set-up of the end-to-end tests: a preview server of www/dist on 127.0.0.1
 // (a free port) and Debian's Chromium driven by playwright-core.
+import { before, after } from 'node:test';
 import { preview } from 'vite';
 import { chromium } from 'playwright-core';
 import { mkdirSync } from 'node:fs';
@@ -55,4 +56,22 @@ export async function andRedraw(page, action) {
   await page.waitForFunction((b) => Number(document.body.dataset.revision ?? '0') > b, before, { timeout: 30000 });
   // A request may answer in more than one redraw (faults, then the plots): settle.
   await page.waitForTimeout(200);
+}
+
+/**
+ * A test file's page environment: a preview server and a Chromium, started before its
+ * first test and closed after its last. Read `env.browser` and `env.url` inside tests.
+ */
+export function pageEnv() {
+  const env = { browser: null, server: null, url: '' };
+  before(async () => {
+    env.server = await serve();
+    env.url = env.server.url;
+    env.browser = await launch();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.close();
+  });
+  return env;
 }
