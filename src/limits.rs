@@ -1,6 +1,6 @@
 //! Every budget echoleg enforces on what it is given, in one place. Each is checked before
 //! the memory it bounds is allocated, and a refusal names the file and the limit. The CLI
-//! and the page read these values (the page through `Session.limits()`), never copies.
+//! and the page read these values (the page through `Workbench.limits()`), never copies.
 //!
 //! | Name | Value | What it bounds |
 //! |---|---|---|

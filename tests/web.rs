@@ -3,7 +3,7 @@
 
 #[cfg(feature = "bench")]
 use echoleg::wasm::{Bench, ridge_sums};
-use echoleg::wasm::{Simulation, WasmSession, determinism_probe};
+use echoleg::wasm::{Simulation, WasmWorkbench, determinism_probe};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
@@ -91,8 +91,8 @@ fn ridge_in_two_halves_through_the_bindings_has_the_bits_of_one_worker() {
 
 #[wasm_bindgen_test]
 fn session_trains_predicts_and_fault_changes_prediction() {
-    let mut s = WasmSession::new();
-    let loaded = s.load_csv("walk.csv", log(2000, 0.0).as_bytes()).unwrap();
+    let mut s = WasmWorkbench::new();
+    let loaded = s.load_log("walk.csv", log(2000, 0.0).as_bytes()).unwrap();
     assert_eq!(get(&get(&loaded, "file"), "rows").as_f64(), Some(2000.0));
     let eval = s.train(None).unwrap();
     let r = get(&eval, "pearson_r").as_f64().unwrap();
@@ -117,11 +117,11 @@ fn session_trains_predicts_and_fault_changes_prediction() {
 
 #[wasm_bindgen_test]
 fn a_log_of_other_columns_starts_a_dataset_and_the_first_keeps_its_model() {
-    let mut s = WasmSession::new();
-    s.load_csv("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    let mut s = WasmWorkbench::new();
+    s.load_log("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
     s.train(None).unwrap();
     let other = log(1500, 0.0).replace("FL_knee_tau", "front_left_knee_effort");
-    let loaded = s.load_csv("other.csv", other.as_bytes()).unwrap();
+    let loaded = s.load_log("other.csv", other.as_bytes()).unwrap();
     assert_eq!(get(&loaded, "created").as_bool(), Some(true));
     assert_eq!(get(&loaded, "dataset").as_f64(), Some(1.0));
     // The new dataset is active, untrained, and holds only its own file.
@@ -138,10 +138,10 @@ fn a_log_of_other_columns_starts_a_dataset_and_the_first_keeps_its_model() {
 
 #[wasm_bindgen_test]
 fn bad_file_is_a_js_error_and_keeps_state() {
-    let mut s = WasmSession::new();
-    s.load_csv("good.csv", log(500, 0.0).as_bytes()).unwrap();
+    let mut s = WasmWorkbench::new();
+    s.load_log("good.csv", log(500, 0.0).as_bytes()).unwrap();
     let bad = "t,FL_knee_tau,FR_knee_tau,FL_grf,FR_grf\n0,1,1,1,1\n1,NaN,1,1,1\n";
-    let e: JsValue = s.load_csv("bad.csv", bad.as_bytes()).unwrap_err().into();
+    let e: JsValue = s.load_log("bad.csv", bad.as_bytes()).unwrap_err().into();
     // The page tells errors apart by their kind, not their text.
     assert_eq!(get(&e, "kind").as_string().as_deref(), Some("cell"));
     let files = s.files().unwrap();
@@ -151,7 +151,7 @@ fn bad_file_is_a_js_error_and_keeps_state() {
         get(&arr.get(0), "name").as_string().as_deref(),
         Some("good.csv")
     );
-    assert!(s.load_csv("empty.csv", b"").is_err());
+    assert!(s.load_log("empty.csv", b"").is_err());
     assert_eq!(
         js_sys::Array::from(&s.files().unwrap()).length(),
         arr.length()
@@ -175,7 +175,7 @@ fn bad_file_is_a_js_error_and_keeps_state() {
     let names: Vec<String> = ["front_left_knee_tau", "RR_calf_joint", "x"]
         .map(String::from)
         .to_vec();
-    let ch = js_sys::Array::from(&WasmSession::classify_columns(names).unwrap());
+    let ch = js_sys::Array::from(&WasmWorkbench::classify_columns(names).unwrap());
     assert_eq!(get(&ch.get(0), "leg").as_string().as_deref(), Some("FL"));
     assert_eq!(
         get(&ch.get(0), "joint").as_string().as_deref(),
@@ -183,7 +183,7 @@ fn bad_file_is_a_js_error_and_keeps_state() {
     );
     assert_eq!(get(&ch.get(1), "leg").as_string().as_deref(), Some("HR"));
     assert!(get(&ch.get(2), "leg").is_null());
-    let limits = WasmSession::limits().unwrap();
+    let limits = WasmWorkbench::limits().unwrap();
     assert_eq!(
         get(&limits, "model_bytes").as_f64(),
         Some(32.0 * 1024.0 * 1024.0)
@@ -193,12 +193,12 @@ fn bad_file_is_a_js_error_and_keeps_state() {
 
 #[wasm_bindgen_test]
 fn model_round_trip_gives_same_predictions() {
-    let mut s = WasmSession::new();
-    s.load_csv("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    let mut s = WasmWorkbench::new();
+    s.load_log("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
     s.train(None).unwrap();
     let text = s.export_model().unwrap();
-    let mut t = WasmSession::new();
-    t.load_csv("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
+    let mut t = WasmWorkbench::new();
+    t.load_log("walk.csv", log(1500, 0.0).as_bytes()).unwrap();
     t.import_model("m.json", &text).unwrap();
     let a = s.series("walk.csv", 1, true).unwrap().to_vec();
     let b = t.series("walk.csv", 1, true).unwrap().to_vec();
@@ -212,7 +212,7 @@ fn model_round_trip_gives_same_predictions() {
 
 #[wasm_bindgen_test]
 fn eigenvalues_lie_within_the_spectral_radius() {
-    let s = WasmSession::new();
+    let s = WasmWorkbench::new();
     let ev = s.eigenvalues().unwrap().to_vec();
     assert_eq!(ev.len(), 200);
     let rmax = ev.chunks(2).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
@@ -257,8 +257,8 @@ fn simulator_ticks_and_poses_for_the_page() {
 fn live_estimates_follow_the_simulated_robot() {
     let mut sim = Simulation::new(0.0, 4).unwrap();
     let csv = sim.csv(600).unwrap();
-    let mut s = WasmSession::new();
-    s.load_csv("sim.csv", csv.as_bytes()).unwrap();
+    let mut s = WasmWorkbench::new();
+    s.load_log("sim.csv", csv.as_bytes()).unwrap();
     s.train(None).unwrap();
     let none = || JsValue::from(js_sys::Array::new());
     assert!(s.live_step(&[0.0; 31], none()).is_err(), "not started yet");
@@ -292,14 +292,14 @@ fn live_estimates_follow_the_simulated_robot() {
     let e: JsValue = s.live_step(&row, fault("broken")).unwrap_err().into();
     let msg = get(&e, "message").as_string().unwrap();
     assert!(msg.contains("broken"), "{msg}");
-    let kinds = WasmSession::fault_kinds().unwrap();
+    let kinds = WasmWorkbench::fault_kinds().unwrap();
     assert_eq!(js_sys::Array::from(&kinds).length(), 5);
 }
 
 #[wasm_bindgen_test]
 fn a_readout_config_from_javascript_holds_only_its_rules_parameters() {
     // What the page sends: each rule's defaults from the core, a rule's own fields only.
-    let defaults = js_sys::Array::from(&WasmSession::readout_defaults().unwrap());
+    let defaults = js_sys::Array::from(&WasmWorkbench::readout_defaults().unwrap());
     let kinds: Vec<_> = defaults
         .iter()
         .map(|d| get(&d, "kind").as_string().unwrap())
@@ -311,7 +311,7 @@ fn a_readout_config_from_javascript_holds_only_its_rules_parameters() {
         serde_wasm_bindgen::to_value(&echoleg::app::session::TrainOptions::default()).unwrap();
     let config =
         |readout: &str| js_sys::JSON::parse(&format!(r#"{{"readout": {readout}}}"#)).unwrap();
-    let mut s = WasmSession::new();
+    let mut s = WasmWorkbench::new();
     s.set_config(
         config(r#"{"kind": "ridge", "ridge": 0.01}"#),
         options.clone(),

@@ -48,23 +48,23 @@ fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, 
 /// The page's workbench (`crate::app::workbench::Workbench`): datasets, one per
 /// robot's column layout, each an ESN session of loaded logs, mapping, parameters, trained
 /// readouts and predictions. Every method but the dataset ones acts on the active dataset.
-#[wasm_bindgen(js_name = Session)]
-pub struct WasmSession {
+#[wasm_bindgen(js_name = Workbench)]
+pub struct WasmWorkbench {
     inner: Workbench,
 }
 
-impl Default for WasmSession {
+impl Default for WasmWorkbench {
     fn default() -> Self {
         Self::new()
     }
 }
 
-#[wasm_bindgen(js_class = Session)]
-impl WasmSession {
+#[wasm_bindgen(js_class = Workbench)]
+impl WasmWorkbench {
     /// An empty session with the paper's Table 1 defaults.
     #[wasm_bindgen(constructor)]
-    pub fn new() -> WasmSession {
-        WasmSession {
+    pub fn new() -> WasmWorkbench {
+        WasmWorkbench {
             inner: Workbench::new(),
         }
     }
@@ -72,8 +72,8 @@ impl WasmSession {
     /// Parses a CSV log from bytes and adds it to the dataset of its column layout (a new
     /// one for a new layout), which becomes the active one; returns where it went
     /// (`crate::app::workbench::Loaded`). On error nothing changes.
-    #[wasm_bindgen(js_name = loadCsv)]
-    pub fn load_csv(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
+    #[wasm_bindgen(js_name = loadLog)]
+    pub fn load_log(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
         to_js(&self.inner.load(name, bytes).map_err(js_err)?)
     }
 
@@ -94,7 +94,7 @@ impl WasmSession {
         self.inner.rename(id, name).map_err(js_err)
     }
 
-    /// Refuses, with the message `loadCsv` would give, a log of `bytes` bytes that is over
+    /// Refuses, with the message `loadLog` would give, a log of `bytes` bytes that is over
     /// the size limit; call it with a file's size before reading the file.
     #[wasm_bindgen(js_name = checkSize)]
     pub fn check_size(&self, name: &str, bytes: f64) -> Result<(), JsError> {

@@ -455,7 +455,7 @@ export interface InitValue {
   build: 'strict' | 'relaxed';
   limits: Limits;
   faultKinds: FaultKindInfo[];
-  /** Each rule at its defaults, RLS first (`Session.readoutDefaults`). */
+  /** Each rule at its defaults, RLS first (`Workbench.readoutDefaults`). */
   readoutDefaults: [RlsReadout, RidgeReadout];
   lessonSizes: LessonSizes;
 }

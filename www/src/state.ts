@@ -31,9 +31,9 @@ export interface AppState {
   pendingMapping: ColumnMapping | null;
   /** Set by Cancel while files load: the files not yet loaded are skipped. */
   loadCancelled: boolean;
-  /** The core's fault kinds (`Session.faultKinds`), the default first; filled at start. */
+  /** The core's fault kinds (`Workbench.faultKinds`), the default first; filled at start. */
   faultKinds: FaultKindInfo[];
-  /** The core's readout of each rule at its defaults (`Session.readoutDefaults`), filled at start. */
+  /** The core's readout of each rule at its defaults (`Workbench.readoutDefaults`), filled at start. */
   readoutDefaults: [RlsReadout, RidgeReadout] | null;
   /** The core's defaults (Table 1), from the fresh session's first snapshot. */
   table1: { config: TrainConfig; options: TrainOptions } | null;

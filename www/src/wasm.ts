@@ -1,12 +1,12 @@
 /**
  * The only module that imports the wasm-pack output (`../pkg`). It loads the module once
- * and hands out the core's `Session`, `Simulation` and `Sweeper`; everything else talks to the
+ * and hands out the core's `Workbench`, `Simulation` and `Sweeper`; everything else talks to the
  * workers.
  */
-import init, { Session, Simulation, Sweeper } from '../../pkg/echoleg.js';
+import init, { Workbench, Simulation, Sweeper } from '../../pkg/echoleg.js';
 import type { WasmUrls } from './protocol';
 
-export { Session, Simulation, Sweeper };
+export { Workbench, Simulation, Sweeper };
 
 /** Which build was instantiated. */
 export type WasmBuild = 'strict' | 'relaxed';

@@ -2,7 +2,7 @@
  * The worker owns the ESN session: the page sends typed requests (`protocol.ts`) and
  * receives a snapshot of the session's state after each one, so the page never blocks.
  */
-import { initEsn, Session, Simulation, wasmBytes } from './wasm';
+import { initEsn, Workbench, Simulation, wasmBytes } from './wasm';
 import type {
   BaselineKind,
   BetaCurveData,
@@ -41,7 +41,7 @@ import type {
   ViewData,
 } from './protocol';
 
-let session: Session | null = null;
+let session: Workbench | null = null;
 /** The lessons' figure sizes, read from the core once. */
 let sizes: LessonSizes | null = null;
 
@@ -55,7 +55,7 @@ let lastSnapshot: Snapshot | null = null;
 /** The live robot: the simulator and where the model's targets are in its rows. */
 let live: { sim: Simulation; slope: number; targetCols: number[]; targetNames: string[] } | null = null;
 
-function liveStart(s: Session, slope: number, seed: number): RobotBody {
+function liveStart(s: Workbench, slope: number, seed: number): RobotBody {
   liveStop();
   const columns = Simulation.tickColumns() as string[];
   const sim = new Simulation(slope, BigInt(seed));
@@ -76,7 +76,7 @@ function liveStop(): void {
   live = null;
 }
 
-function liveTick(s: Session, samples: number, faults: [number, FaultKindName][]): LiveFrame {
+function liveTick(s: Workbench, samples: number, faults: [number, FaultKindName][]): LiveFrame {
   if (!live) throw new Error('the live robot is not running');
   let row: Float64Array = new Float64Array(0);
   let estimate: Float64Array = new Float64Array(0);
@@ -93,7 +93,7 @@ function post(msg: Response, transfer: Transferable[] = []): void {
   (self as unknown as Worker).postMessage(msg, transfer);
 }
 
-function snapshot(s: Session): Snapshot {
+function snapshot(s: Workbench): Snapshot {
   const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
   let inputNames: string[] | null = null;
   let targetNames: string[] | null = null;
@@ -107,7 +107,7 @@ function snapshot(s: Session): Snapshot {
   }
   const files = s.files() as FileSummary[];
   const names = [...new Set([...files.flatMap((f) => f.columns), ...(inputNames ?? []), ...(targetNames ?? [])])];
-  const classified = Session.classifyColumns(names) as Channel[];
+  const classified = Workbench.classifyColumns(names) as Channel[];
   const channels: Record<string, Channel> = {};
   names.forEach((n, i) => (channels[n] = classified[i] ?? { leg: null, joint: null }));
   const tick = Simulation.tickColumns() as string[];
@@ -128,7 +128,7 @@ function snapshot(s: Session): Snapshot {
   };
 }
 
-function view(s: Session, file: string, ev: Evaluation | null): ViewData {
+function view(s: Workbench, file: string, ev: Evaluation | null): ViewData {
   const names = s.targetNames() as string[];
   const predicted = names.map((_, i) => s.series(file, i, true));
   const actual = names.map((_, i) => s.series(file, i, false));
@@ -164,7 +164,7 @@ function view(s: Session, file: string, ev: Evaluation | null): ViewData {
   return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom, terrainTrained };
 }
 
-function teach(s: Session, file: string, count: number): TeachData {
+function teach(s: Workbench, file: string, count: number): TeachData {
   const ev = s.eigenvalues();
   const m = ev.length / 2;
   const eigRe = new Float64Array(m);
@@ -205,7 +205,7 @@ function seconds(n: number, from: number, rate: number): Float64Array {
   return Float64Array.from({ length: n }, (_, i) => (from + i) / rate);
 }
 
-function lessonUpdate(s: Session, file: string, count: number, units: number[], leakRate: number): UpdateData {
+function lessonUpdate(s: Workbench, file: string, count: number, units: number[], leakRate: number): UpdateData {
   const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
   const from = config.reservoir.washout;
   const inputNames = s.inputNames() as string[];
@@ -219,17 +219,17 @@ function lessonUpdate(s: Session, file: string, count: number, units: number[], 
     inputs: inputNames.map((_, c) => column(x, inputNames.length, c)),
     units,
     traces: units.map((u) => column(states, n, u)),
-    stepChange: Session.meanStepChange(states, n),
+    stepChange: Workbench.meanStepChange(states, n),
   };
 }
 
-function lessonEcho(s: Session, file: string, spectralRadius: number, leakRate: number, seed: number): EchoData {
+function lessonEcho(s: Workbench, file: string, spectralRadius: number, leakRate: number, seed: number): EchoData {
   const { options } = s.config() as { options: TrainOptions };
   const distance = s.echoDistance(file, spectralRadius, leakRate, lessonSizes().echo_steps, seed);
   return { time: seconds(distance.length, 0, options.sample_rate), distance };
 }
 
-function lessonMemory(s: Session, file: string, spectralRadius: number, leakRate: number, channel: number): MemoryData {
+function lessonMemory(s: Workbench, file: string, spectralRadius: number, leakRate: number, channel: number): MemoryData {
   const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
   // The impulse comes after the washout, on a reservoir the torques already drive.
   const at = config.reservoir.washout;
@@ -246,12 +246,12 @@ function lessonMemory(s: Session, file: string, spectralRadius: number, leakRate
   };
 }
 
-function betaCurve(s: Session, betas: number[]): BetaCurveData {
+function betaCurve(s: Workbench, betas: number[]): BetaCurveData {
   const c = s.betaCurve(Float64Array.from(betas)) as { beta: number[]; train_nmse: number[]; test_nmse: number[] };
   return { beta: Float64Array.from(c.beta), train: Float64Array.from(c.train_nmse), test: Float64Array.from(c.test_nmse) };
 }
 
-function betaWeights(s: Session, beta: number): BetaWeightsData {
+function betaWeights(s: Workbench, beta: number): BetaWeightsData {
   const targetNames = s.targetNames() as string[];
   const w = s.betaWeights(beta);
   const f = Math.floor(w.length / Math.max(1, targetNames.length));
@@ -270,11 +270,11 @@ function betaWeights(s: Session, beta: number): BetaWeightsData {
   };
 }
 
-function lessonFaults(s: Session, file: string, leg: Leg, start: number, end: number): FaultLessonData {
+function lessonFaults(s: Workbench, file: string, leg: Leg, start: number, end: number): FaultLessonData {
   const inputs = s.inputNames() as string[];
   const targets = s.targetNames() as string[];
-  const inCh = Session.classifyColumns(inputs) as Channel[];
-  const tCh = Session.classifyColumns(targets) as Channel[];
+  const inCh = Workbench.classifyColumns(inputs) as Channel[];
+  const tCh = Workbench.classifyColumns(targets) as Channel[];
   // The paper's faults: the leg's Hip2 and Knee sensors.
   const channels = inputs.flatMap((_, i) => (inCh[i]?.leg === leg && (inCh[i]?.joint === 'hip2' || inCh[i]?.joint === 'knee') ? [i] : []));
   const target = tCh.findIndex((c) => c.leg === leg);
@@ -327,15 +327,15 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
   try {
     if (r.kind === 'init') {
       const build = await initEsn(r.wasmUrls);
-      session = new Session();
+      session = new Workbench();
       lastSnapshot = snapshot(session);
-      const lessons = Session.lessonSizes() as LessonSizes;
+      const lessons = Workbench.lessonSizes() as LessonSizes;
       sizes = lessons;
       const value: InitValue = {
         build,
-        limits: Session.limits() as Limits,
-        faultKinds: Session.faultKinds() as FaultKindInfo[],
-        readoutDefaults: Session.readoutDefaults() as [RlsReadout, RidgeReadout],
+        limits: Workbench.limits() as Limits,
+        faultKinds: Workbench.faultKinds() as FaultKindInfo[],
+        readoutDefaults: Workbench.readoutDefaults() as [RlsReadout, RidgeReadout],
         lessonSizes: lessons,
       };
       post({ kind: 'ok', id, snapshot: lastSnapshot, value });
@@ -356,7 +356,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         snap = lastSnapshot;
         break;
       case 'load':
-        value = reply(r.kind, s.loadCsv(r.name, new Uint8Array(r.bytes)) as Loaded);
+        value = reply(r.kind, s.loadLog(r.name, new Uint8Array(r.bytes)) as Loaded);
         break;
       case 'selectDataset':
         liveStop(); // the live robot runs the model of the dataset it started with
@@ -442,7 +442,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       case 'tuneData': {
         const data = s.tuneData(r.grid) as { grid: Grid };
         const g = data.grid;
-        value = reply(r.kind, { data, grid: g, trials: Session.trialCount(g) });
+        value = reply(r.kind, { data, grid: g, trials: Workbench.trialCount(g) });
         snap = lastSnapshot;
         break;
       }
@@ -450,7 +450,7 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         value = reply(r.kind, s.tuneFirNmse());
         break;
       case 'sweepCells': {
-        const cells = Session.sweepCells(r.grid, r.scores);
+        const cells = Workbench.sweepCells(r.grid, r.scores);
         let best = -1;
         let filled = 0;
         let [lo, hi] = [Infinity, -Infinity];
