@@ -59,7 +59,7 @@ it('the shipped modules export no bench bindings (they are behind the `bench` fe
   // The strict module compiles in this Node; the relaxed one has the same glue (above), so
   // the same exports.
   const names = WebAssembly.Module.exports(new WebAssembly.Module(readFileSync(path('../../pkg/echoleg_bg.wasm')))).map((e) => e.name);
-  expect(names.some((n) => n.startsWith('session_'))).toBe(true);
+  expect(names.some((n) => n.startsWith('workbench_'))).toBe(true);
   expect(names.filter((n) => n.startsWith('bench_') || n === 'ridgeSums')).toEqual([]);
   expect(readFileSync(path('../../pkg/echoleg.d.ts'), 'utf8')).not.toMatch(/class Bench\b/);
 });
