@@ -368,6 +368,9 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
         if sos.is_some() { ", terrain" } else { "" }
     );
 
+    // limits::check_rate bounds the rate to 10 kHz, so its mHz fit an i64 and a C long.
+    crate::limits::check_rate("sample_rate", sample_rate)?;
+    let rate_mhz = (sample_rate * 1000.0).round() as i64;
     let mut h = String::new();
     let _ = writeln!(h, "{first}");
     let _ = write!(
@@ -386,7 +389,9 @@ extern "C" {{
 #define ECHOLEG_N_TARGETS {nt}
 #define ECHOLEG_UNITS {n}
 #define ECHOLEG_HAS_TERRAIN {has_terrain}
-/* The rate echoleg_step must be called at (the terrain filter's design rate). */
+/* The rate echoleg_step must be called at (the terrain filter's design rate): in mHz,
+   rounded, an integer for #if; in Hz, exact (an integer where the rate is one). */
+#define ECHOLEG_SAMPLE_RATE_MHZ {rate_mhz}
 #define ECHOLEG_SAMPLE_RATE_HZ {rate}
 
 /* Everything that lives between samples. Set it with echoleg_reset before the first. */
@@ -422,7 +427,12 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
             ""
         },
         has_terrain = u8::from(sos.is_some()),
-        rate = double(sample_rate),
+        rate_mhz = rate_mhz,
+        rate = if sample_rate.fract() == 0.0 {
+            format!("{sample_rate}")
+        } else {
+            double(sample_rate)
+        },
         zlen = sections.max(1),
         input_state = if in_sections > 0 {
             format!("  double input_z[ECHOLEG_N_IN][{in_sections}][2];\n")

@@ -688,3 +688,56 @@ fn a_name_the_c_cannot_carry_is_refused_naming_the_column() {
         .to_string();
     assert!(e.contains("readout weight 2 is NaN"), "{e}");
 }
+
+#[test]
+fn the_sample_rate_macros_work_in_preprocessor_conditions() {
+    let sensor = exported_model(15, Method::AsGiven);
+    for (rate, hz, mhz) in [(20.0, "20", 20_000), (62.5, "6.25e1", 62_500)] {
+        let export = c::export(&sensor, "model.json", rate).unwrap();
+        assert!(
+            export
+                .header
+                .contains(&format!("#define ECHOLEG_SAMPLE_RATE_HZ {hz}\n"))
+        );
+        let dir = fresh_dir(&format!("c-rate-{mhz}"));
+        std::fs::write(dir.join("echoleg_model.h"), &export.header).unwrap();
+        // A controller choosing its timer by the model's rate, as firmware does.
+        let probe = format!(
+            "#include \"echoleg_model.h\"\n#if ECHOLEG_SAMPLE_RATE_MHZ != {mhz}\n#error wrong rate\n#endif\nint period_us = (int)(1e6 / ECHOLEG_SAMPLE_RATE_HZ);\n"
+        );
+        std::fs::write(dir.join("probe.c"), probe).unwrap();
+        let out = Command::new("cc")
+            .args(["-std=c99", "-Wall", "-Werror", "-c"])
+            .arg(dir.join("probe.c"))
+            .arg("-o")
+            .arg(dir.join("probe.o"))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // An integral rate is an integer in Hz too, so `#if ECHOLEG_SAMPLE_RATE_HZ == 20` works.
+    let h = c::export(&sensor, "model.json", 20.0).unwrap().header;
+    let dir = fresh_dir("c-rate-hz");
+    std::fs::write(dir.join("echoleg_model.h"), h).unwrap();
+    std::fs::write(
+        dir.join("probe.c"),
+        "#include \"echoleg_model.h\"\n#if ECHOLEG_SAMPLE_RATE_HZ != 20\n#error wrong rate\n#endif\nint x;\n",
+    )
+    .unwrap();
+    let out = Command::new("cc")
+        .args(["-std=c99", "-c"])
+        .arg(dir.join("probe.c"))
+        .arg("-o")
+        .arg(dir.join("probe.o"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
