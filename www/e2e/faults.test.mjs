@@ -134,7 +134,11 @@ test('Train and a fault toggle work from the keyboard alone', async () => {
   await page.locator('details:has(summary:has-text("Keep"))').evaluate((d) => (d.open = true));
   await focusBy('import-model');
   await page.keyboard.press('Enter');
-  const opened = await Promise.race([chooser, new Promise((resolve) => setTimeout(() => resolve(null), 30000))]);
+  // The timer is cleared once the chooser opens: left running, it kept the file's process
+  // alive for 30 s after its last test.
+  let timer;
+  const opened = await Promise.race([chooser, new Promise((resolve) => (timer = setTimeout(() => resolve(null), 30000)))]);
+  clearTimeout(timer);
   assert.ok(opened, 'Enter on Import model opened no file chooser');
   await page.close();
 });
