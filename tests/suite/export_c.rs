@@ -689,6 +689,27 @@ fn a_name_the_c_cannot_carry_is_refused_naming_the_column() {
     assert!(e.contains("readout weight 2 is NaN"), "{e}");
 }
 
+/// Whether `probe`, a C file that includes `header` as echoleg_model.h, compiles (C99,
+/// warnings as errors); the compiler's message when not.
+fn compiles(name: &str, header: &str, probe: &str) -> Result<(), String> {
+    let dir = fresh_dir(name);
+    std::fs::write(dir.join("echoleg_model.h"), header).unwrap();
+    std::fs::write(dir.join("probe.c"), probe).unwrap();
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = Command::new(cc)
+        .args(["-std=c99", "-Wall", "-Werror", "-c"])
+        .arg(dir.join("probe.c"))
+        .arg("-o")
+        .arg(dir.join("probe.o"))
+        .output()
+        .unwrap();
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(String::from_utf8_lossy(&out.stderr).into_owned())
+    }
+}
+
 #[test]
 fn the_sample_rate_macros_work_in_preprocessor_conditions() {
     let sensor = exported_model(15, Method::AsGiven);
@@ -699,45 +720,14 @@ fn the_sample_rate_macros_work_in_preprocessor_conditions() {
                 .header
                 .contains(&format!("#define ECHOLEG_SAMPLE_RATE_HZ {hz}\n"))
         );
-        let dir = fresh_dir(&format!("c-rate-{mhz}"));
-        std::fs::write(dir.join("echoleg_model.h"), &export.header).unwrap();
         // A controller choosing its timer by the model's rate, as firmware does.
         let probe = format!(
             "#include \"echoleg_model.h\"\n#if ECHOLEG_SAMPLE_RATE_MHZ != {mhz}\n#error wrong rate\n#endif\nint period_us = (int)(1e6 / ECHOLEG_SAMPLE_RATE_HZ);\n"
         );
-        std::fs::write(dir.join("probe.c"), probe).unwrap();
-        let out = Command::new("cc")
-            .args(["-std=c99", "-Wall", "-Werror", "-c"])
-            .arg(dir.join("probe.c"))
-            .arg("-o")
-            .arg(dir.join("probe.o"))
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        compiles(&format!("c-rate-{mhz}"), &export.header, &probe).unwrap();
     }
     // An integral rate is an integer in Hz too, so `#if ECHOLEG_SAMPLE_RATE_HZ == 20` works.
-    let h = c::export(&sensor, "model.json", 20.0).unwrap().header;
-    let dir = fresh_dir("c-rate-hz");
-    std::fs::write(dir.join("echoleg_model.h"), h).unwrap();
-    std::fs::write(
-        dir.join("probe.c"),
-        "#include \"echoleg_model.h\"\n#if ECHOLEG_SAMPLE_RATE_HZ != 20\n#error wrong rate\n#endif\nint x;\n",
-    )
-    .unwrap();
-    let out = Command::new("cc")
-        .args(["-std=c99", "-c"])
-        .arg(dir.join("probe.c"))
-        .arg("-o")
-        .arg(dir.join("probe.o"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let header = c::export(&sensor, "model.json", 20.0).unwrap().header;
+    let probe = "#include \"echoleg_model.h\"\n#if ECHOLEG_SAMPLE_RATE_HZ != 20\n#error wrong rate\n#endif\nint x;\n";
+    compiles("c-rate-hz", &header, probe).unwrap();
 }

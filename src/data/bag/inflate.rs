@@ -30,27 +30,38 @@ enum Step {
     Blocks,
 }
 
-/// What the bytes at a frame's start are.
+/// What a decode loop does at a frame's start.
 enum Start {
-    /// Fewer than the 8 bytes that tell.
+    /// Wait: fewer than the 8 bytes that tell.
     More,
-    /// A skippable frame (the same magic numbers in zstd and lz4) of this many bytes after
-    /// its 8-byte header.
-    Skip(u64),
-    /// A frame of the decoder's own kind.
+    /// Go on: a skippable frame's header (the same magic numbers in zstd and lz4) was read,
+    /// and the step is now to skip its body.
+    Skipped,
+    /// Read the header of a frame of the decoder's own kind.
     Frame,
 }
 
-/// Reads the start of a frame of `name`'s `magic` number.
-fn start(name: &str, magic: u32, rest: &[u8]) -> mcap::McapResult<Start> {
+/// Reads the start of a frame of `name`'s `magic` number in `rest`: a skippable frame's
+/// 8-byte header is consumed and `step` set to skip its body; too few bytes set `need`.
+fn start(
+    name: &str,
+    magic: u32,
+    rest: &[u8],
+    step: &mut Step,
+    need: &mut usize,
+    consumed: &mut usize,
+) -> mcap::McapResult<Start> {
     let Some(head) = rest.get(..8) else {
+        *need = 8;
         return Ok(Start::More);
     };
     let found = u32::from_le_bytes([head[0], head[1], head[2], head[3]]);
     if found & 0xFFFF_FFF0 == 0x184D_2A50 {
-        return Ok(Start::Skip(u64::from(u32::from_le_bytes([
+        *step = Step::Skip(u64::from(u32::from_le_bytes([
             head[4], head[5], head[6], head[7],
-        ]))));
+        ])));
+        *consumed += 8;
+        return Ok(Start::Skipped);
     }
     if found != magic {
         return Err(error(
@@ -134,16 +145,17 @@ impl Decompressor for Zstd {
             let rest = &src[consumed..];
             match self.step {
                 Step::Header => {
-                    match start("zstd", ZSTD_MAGIC, rest)? {
-                        Start::More => {
-                            self.need = 8;
-                            break;
-                        }
-                        Start::Skip(len) => {
-                            self.step = Step::Skip(len);
-                            consumed += 8;
-                            continue;
-                        }
+                    let at = start(
+                        "zstd",
+                        ZSTD_MAGIC,
+                        rest,
+                        &mut self.step,
+                        &mut self.need,
+                        &mut consumed,
+                    )?;
+                    match at {
+                        Start::More => break,
+                        Start::Skipped => continue,
                         Start::Frame => {}
                     }
                     let len = Self::header_len(rest).unwrap_or(ZSTD_HEADER_MAX);
@@ -314,16 +326,17 @@ impl Decompressor for Lz4 {
             let rest = &src[consumed..];
             match self.step {
                 Step::Header => {
-                    match start("lz4", LZ4_MAGIC, rest)? {
-                        Start::More => {
-                            self.need = 8;
-                            break;
-                        }
-                        Start::Skip(len) => {
-                            self.step = Step::Skip(len);
-                            consumed += 8;
-                            continue;
-                        }
+                    let at = start(
+                        "lz4",
+                        LZ4_MAGIC,
+                        rest,
+                        &mut self.step,
+                        &mut self.need,
+                        &mut consumed,
+                    )?;
+                    match at {
+                        Start::More => break,
+                        Start::Skipped => continue,
                         Start::Frame => {}
                     }
                     let (flg, bd) = (rest[4], rest[5]);
