@@ -41,60 +41,76 @@ enum Start {
     Frame,
 }
 
-/// Reads the start of a frame of `name`'s `magic` number in `rest`: a skippable frame's
-/// 8-byte header is consumed and `step` set to skip its body; too few bytes set `need`.
-fn start(
-    name: &str,
-    magic: u32,
-    rest: &[u8],
-    step: &mut Step,
-    need: &mut usize,
-    consumed: &mut usize,
-) -> mcap::McapResult<Start> {
-    let Some(head) = rest.get(..8) else {
-        *need = 8;
-        return Ok(Start::More);
-    };
-    let found = u32::from_le_bytes([head[0], head[1], head[2], head[3]]);
-    if found & 0xFFFF_FFF0 == 0x184D_2A50 {
-        *step = Step::Skip(u64::from(u32::from_le_bytes([
-            head[4], head[5], head[6], head[7],
-        ])));
-        *consumed += 8;
-        return Ok(Start::Skipped);
-    }
-    if found != magic {
-        return Err(error(
-            name,
-            format!("a frame starts with {found:#010x}, not {name}'s magic number"),
-        ));
-    }
-    Ok(Start::Frame)
+/// Where a decoder is in its stream and what it waits for: the part both decoders share.
+struct Cursor {
+    step: Step,
+    /// Bytes the next step needs, for `next_read_size`.
+    need: usize,
 }
 
-/// Skips up to `left` bytes of `rest`: the bytes consumed, the next step, and the bytes
-/// still wanted when the frame goes on past `rest`.
-fn skip(left: u64, rest: &[u8]) -> (usize, Step, Option<usize>) {
-    let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
-    let left = left - n as u64;
-    if left == 0 {
-        (n, Step::Header, None)
-    } else {
-        let want = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
-        (n, Step::Skip(left), Some(want))
+impl Cursor {
+    /// At the start of a chunk, waiting for `need` bytes.
+    fn new(need: usize) -> Self {
+        Self {
+            step: Step::Header,
+            need,
+        }
+    }
+
+    /// Reads the start of a frame of `name`'s `magic` number in `rest`: a skippable
+    /// frame's 8-byte header is consumed and the step set to skip its body.
+    fn start(
+        &mut self,
+        name: &str,
+        magic: u32,
+        rest: &[u8],
+        consumed: &mut usize,
+    ) -> mcap::McapResult<Start> {
+        let Some(head) = rest.get(..8) else {
+            self.need = 8;
+            return Ok(Start::More);
+        };
+        let found = u32::from_le_bytes([head[0], head[1], head[2], head[3]]);
+        if found & 0xFFFF_FFF0 == 0x184D_2A50 {
+            self.step = Step::Skip(u64::from(u32::from_le_bytes([
+                head[4], head[5], head[6], head[7],
+            ])));
+            *consumed += 8;
+            return Ok(Start::Skipped);
+        }
+        if found != magic {
+            return Err(error(
+                name,
+                format!("a frame starts with {found:#010x}, not {name}'s magic number"),
+            ));
+        }
+        Ok(Start::Frame)
+    }
+
+    /// Skips up to `left` bytes of a skippable frame in `rest`; true when the frame goes on
+    /// past `rest` and the decoder waits for more.
+    fn skip(&mut self, left: u64, rest: &[u8], consumed: &mut usize) -> bool {
+        let n = rest.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+        *consumed += n;
+        let left = left - n as u64;
+        if left == 0 {
+            self.step = Step::Header;
+            return false;
+        }
+        self.step = Step::Skip(left);
+        self.need = usize::try_from(left).unwrap_or(usize::MAX).min(1 << 16);
+        true
     }
 }
 
 /// A zstd chunk decoder that decodes one block a call.
 pub struct Zstd {
     decoder: FrameDecoder,
-    step: Step,
+    pos: Cursor,
     /// The current frame's header says a content checksum follows its last block.
     checksum: bool,
     /// The current frame's last block has been decoded.
     last: bool,
-    /// Bytes the next step needs, for `next_read_size`.
-    need: usize,
 }
 
 /// The most bytes a zstd frame header has (magic, descriptor, window, dictionary, size).
@@ -108,10 +124,9 @@ impl Zstd {
         decoder.set_max_window_size(BAG_WINDOW_BYTES as u64);
         Self {
             decoder,
-            step: Step::Header,
+            pos: Cursor::new(ZSTD_HEADER_MAX),
             checksum: false,
             last: false,
-            need: ZSTD_HEADER_MAX,
         }
     }
 
@@ -136,31 +151,23 @@ impl Decompressor for Zstd {
     }
 
     fn next_read_size(&self) -> usize {
-        self.need
+        self.pos.need
     }
 
     fn decompress(&mut self, src: &[u8], dst: &mut [u8]) -> mcap::McapResult<DecompressResult> {
         let (mut consumed, mut wrote) = (0, 0);
         loop {
             let rest = &src[consumed..];
-            match self.step {
+            match self.pos.step {
                 Step::Header => {
-                    let at = start(
-                        "zstd",
-                        ZSTD_MAGIC,
-                        rest,
-                        &mut self.step,
-                        &mut self.need,
-                        &mut consumed,
-                    )?;
-                    match at {
+                    match self.pos.start("zstd", ZSTD_MAGIC, rest, &mut consumed)? {
                         Start::More => break,
                         Start::Skipped => continue,
                         Start::Frame => {}
                     }
                     let len = Self::header_len(rest).unwrap_or(ZSTD_HEADER_MAX);
                     if rest.len() < len {
-                        self.need = len;
+                        self.pos.need = len;
                         break;
                     }
                     let mut header = &rest[..len];
@@ -169,15 +176,11 @@ impl Decompressor for Zstd {
                         .map_err(|e| error("zstd", e))?;
                     self.checksum = rest[4] & 0x04 != 0;
                     self.last = false;
-                    self.step = Step::Blocks;
+                    self.pos.step = Step::Blocks;
                     consumed += len;
                 }
                 Step::Skip(left) => {
-                    let (n, next, want) = skip(left, rest);
-                    consumed += n;
-                    self.step = next;
-                    if let Some(want) = want {
-                        self.need = want;
+                    if self.pos.skip(left, rest, &mut consumed) {
                         break;
                     }
                 }
@@ -186,7 +189,7 @@ impl Decompressor for Zstd {
                     // does not count the frame as finished, and drains nothing.
                     if self.last && self.checksum {
                         if rest.len() < 4 {
-                            self.need = 4;
+                            self.pos.need = 4;
                             break;
                         }
                         let (n, _) = self
@@ -213,15 +216,15 @@ impl Decompressor for Zstd {
                     }
                     if self.last {
                         // Every byte of the frame is out: the next frame, if any.
-                        self.step = Step::Header;
-                        self.need = ZSTD_HEADER_MAX;
+                        self.pos.step = Step::Header;
+                        self.pos.need = ZSTD_HEADER_MAX;
                         if rest.is_empty() {
                             break;
                         }
                         continue;
                     }
                     if rest.len() < 3 {
-                        self.need = 3;
+                        self.pos.need = 3;
                         break;
                     }
                     let word =
@@ -239,7 +242,7 @@ impl Decompressor for Zstd {
                         ));
                     }
                     if rest.len() < 3 + body {
-                        self.need = 3 + body;
+                        self.pos.need = 3 + body;
                         break;
                     }
                     let (n, out) = self
@@ -252,7 +255,7 @@ impl Decompressor for Zstd {
                     consumed += n;
                     wrote += out;
                     self.last = word & 1 != 0;
-                    self.need = 3;
+                    self.pos.need = 3;
                 }
             }
         }
@@ -268,7 +271,7 @@ impl Decompressor for Zstd {
 /// An lz4 frame decoder that decodes one block a call, linked blocks included (each
 /// block may refer to the 64 KiB before it).
 pub struct Lz4 {
-    step: Step,
+    pos: Cursor,
     /// The frame's flags: independent blocks, block checksums, content checksum.
     independent: bool,
     block_checksum: bool,
@@ -279,7 +282,6 @@ pub struct Lz4 {
     at: usize,
     /// The last 64 KiB of output, which a linked block may copy from.
     history: Vec<u8>,
-    need: usize,
 }
 
 const LZ4_MAGIC: u32 = 0x184D_2204;
@@ -289,7 +291,7 @@ impl Lz4 {
     /// A decoder at the start of a chunk.
     pub fn new() -> Self {
         Self {
-            step: Step::Header,
+            pos: Cursor::new(7),
             independent: true,
             block_checksum: false,
             content_checksum: false,
@@ -297,7 +299,6 @@ impl Lz4 {
             out: Vec::new(),
             at: 0,
             history: Vec::new(),
-            need: 7,
         }
     }
 }
@@ -308,7 +309,7 @@ impl Decompressor for Lz4 {
     }
 
     fn next_read_size(&self) -> usize {
-        self.need
+        self.pos.need
     }
 
     fn decompress(&mut self, src: &[u8], dst: &mut [u8]) -> mcap::McapResult<DecompressResult> {
@@ -324,17 +325,9 @@ impl Decompressor for Lz4 {
                 }
             }
             let rest = &src[consumed..];
-            match self.step {
+            match self.pos.step {
                 Step::Header => {
-                    let at = start(
-                        "lz4",
-                        LZ4_MAGIC,
-                        rest,
-                        &mut self.step,
-                        &mut self.need,
-                        &mut consumed,
-                    )?;
-                    match at {
+                    match self.pos.start("lz4", LZ4_MAGIC, rest, &mut consumed)? {
                         Start::More => break,
                         Start::Skipped => continue,
                         Start::Frame => {}
@@ -350,7 +343,7 @@ impl Decompressor for Lz4 {
                         + if flg & 0x08 != 0 { 8 } else { 0 }
                         + if flg & 0x01 != 0 { 4 } else { 0 };
                     if rest.len() < len {
-                        self.need = len;
+                        self.pos.need = len;
                         break;
                     }
                     self.block_max = match (bd >> 4) & 7 {
@@ -364,16 +357,12 @@ impl Decompressor for Lz4 {
                     self.block_checksum = flg & 0x10 != 0;
                     self.content_checksum = flg & 0x04 != 0;
                     self.history.clear();
-                    self.step = Step::Blocks;
-                    self.need = 4;
+                    self.pos.step = Step::Blocks;
+                    self.pos.need = 4;
                     consumed += len;
                 }
                 Step::Skip(left) => {
-                    let (n, next, want) = skip(left, rest);
-                    consumed += n;
-                    self.step = next;
-                    if let Some(want) = want {
-                        self.need = want;
+                    if self.pos.skip(left, rest, &mut consumed) {
                         break;
                     }
                 }
@@ -382,7 +371,7 @@ impl Decompressor for Lz4 {
                         break;
                     }
                     if rest.len() < 4 {
-                        self.need = 4;
+                        self.pos.need = 4;
                         break;
                     }
                     let word = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
@@ -391,12 +380,12 @@ impl Decompressor for Lz4 {
                         // (the chunk's CRC is what is checked).
                         let len = 4 + if self.content_checksum { 4 } else { 0 };
                         if rest.len() < len {
-                            self.need = len;
+                            self.pos.need = len;
                             break;
                         }
                         consumed += len;
-                        self.step = Step::Header;
-                        self.need = 7;
+                        self.pos.step = Step::Header;
+                        self.pos.need = 7;
                         continue;
                     }
                     let size = (word & 0x7FFF_FFFF) as usize;
@@ -411,7 +400,7 @@ impl Decompressor for Lz4 {
                     }
                     let len = 4 + size + if self.block_checksum { 4 } else { 0 };
                     if rest.len() < len {
-                        self.need = len;
+                        self.pos.need = len;
                         break;
                     }
                     let body = &rest[4..4 + size];
@@ -436,7 +425,7 @@ impl Decompressor for Lz4 {
                         self.history.extend_from_slice(&self.out[from..]);
                     }
                     consumed += len;
-                    self.need = 4;
+                    self.pos.need = 4;
                 }
             }
         }
@@ -553,6 +542,23 @@ mod tests {
         // The same frame with a 128 KiB window inflates.
         let ok = [0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x38, 0x09, 0x00, 0x00, 0x2A];
         assert_eq!(inflate(&mut Zstd::new(), &ok, 16).unwrap(), [0x2A]);
+    }
+
+    #[test]
+    fn a_skippable_frame_is_skipped_in_pieces() {
+        // Magic 0x184D2A50, 300 bytes of user data, then a zstd frame of one raw byte.
+        let mut z = vec![0x50, 0x2A, 0x4D, 0x18];
+        z.extend(300u32.to_le_bytes());
+        z.extend([7u8; 300]);
+        z.extend([0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x38, 0x09, 0x00, 0x00, 0x2A]);
+        assert_eq!(inflate(&mut Zstd::new(), &z, 16).unwrap(), [0x2A]);
+        // The same skippable frame before an lz4 frame.
+        use lz4_flex::frame::FrameEncoder;
+        use std::io::Write;
+        let mut e = FrameEncoder::new(Vec::new());
+        e.write_all(b"hello").unwrap();
+        let lz4 = [&z[..308], &e.finish().unwrap()[..]].concat();
+        assert_eq!(inflate(&mut Lz4::new(), &lz4, 2).unwrap(), b"hello");
     }
 
     #[test]
