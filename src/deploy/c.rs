@@ -229,44 +229,35 @@ fn finite_numbers(sensor: &SoftSensor, model: &str) -> Result<()> {
         Weights::Dense(w) => w.as_slice(),
         Weights::Csr { values, .. } => values.as_slice(),
     };
-    let mut floats: Vec<(&str, &[f64])> = vec![
-        ("reservoir weight", weights),
-        ("input weight", r.w_in()),
-        ("bias", r.bias()),
-        ("readout weight", &sensor.readout.weights),
-        ("readout bias", &sensor.readout.bias),
+    // (what, values, written as float): a float table must also fit f32's range.
+    let leak = [r.params().leak_rate];
+    let mut tables: Vec<(&str, &[f64], bool)> = vec![
+        ("reservoir weight", weights, true),
+        ("input weight", r.w_in(), true),
+        ("bias", r.bias(), true),
+        ("leak rate", &leak, true),
+        ("readout weight", &sensor.readout.weights, true),
+        ("readout bias", &sensor.readout.bias, true),
+        ("input offset", &sensor.input_norm.offset, false),
+        ("input scale", &sensor.input_norm.scale, false),
+        ("target offset", &sensor.target_norm.offset, false),
+        ("target scale", &sensor.target_norm.scale, false),
     ];
     if let Some(t) = &sensor.terrain {
-        floats.extend([
-            ("terrain weight", t.weights.as_slice()),
-            ("terrain bias", t.bias.as_slice()),
-        ]);
+        tables.push(("terrain weight", &t.weights, true));
+        tables.push(("terrain bias", &t.bias, true));
     }
-    let leak = [r.params().leak_rate];
-    floats.push(("leak rate", &leak));
-    let doubles: [(&str, &[f64]); 4] = [
-        ("input offset", &sensor.input_norm.offset),
-        ("input scale", &sensor.input_norm.scale),
-        ("target offset", &sensor.target_norm.offset),
-        ("target scale", &sensor.target_norm.scale),
-    ];
-    let bad = |what: &str, i: usize, v: f64| Error::Model {
-        file: model.to_string(),
-        message: format!(
-            "{what} {} is {}, which C cannot hold as a literal: the model is not finite",
-            i + 1,
-            crate::error::number(v)
-        ),
-    };
-    for (what, values) in floats {
-        if let Some((i, &v)) = (values.iter().enumerate()).find(|(_, v)| !(**v as f32).is_finite())
-        {
-            return Err(bad(what, i, v));
-        }
-    }
-    for (what, values) in doubles {
-        if let Some((i, &v)) = (values.iter().enumerate()).find(|(_, v)| !v.is_finite()) {
-            return Err(bad(what, i, v));
+    for (what, values, float) in tables {
+        let bad = |v: &f64| !v.is_finite() || (float && !(*v as f32).is_finite());
+        if let Some((i, &v)) = values.iter().enumerate().find(|(_, v)| bad(v)) {
+            return Err(Error::Model {
+                file: model.to_string(),
+                message: format!(
+                    "{what} {} is {}, which C cannot hold as a literal: the model is not finite",
+                    i + 1,
+                    crate::error::number(v)
+                ),
+            });
         }
     }
     Ok(())
@@ -317,6 +308,8 @@ static float echoleg_tanh(float x) {
 /// line; a name with a NUL and a weight that is not a finite number are refused, naming
 /// them.
 pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExport> {
+    // Bounded to 10 kHz, so its mHz fit an i64 and a C long.
+    crate::limits::check_rate("sample_rate", sample_rate)?;
     let r = &sensor.reservoir;
     let (n, ni) = (r.units(), r.inputs());
     let nt = sensor.target_names.len();
@@ -368,8 +361,6 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
         if sos.is_some() { ", terrain" } else { "" }
     );
 
-    // limits::check_rate bounds the rate to 10 kHz, so its mHz fit an i64 and a C long.
-    crate::limits::check_rate("sample_rate", sample_rate)?;
     let rate_mhz = (sample_rate * 1000.0).round() as i64;
     let mut h = String::new();
     let _ = writeln!(h, "{first}");

@@ -39,11 +39,12 @@ pub fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
     if formula {
         out.push('\'');
     }
-    out.push_str(&if quote {
-        s.replace('"', "\"\"")
-    } else {
-        s.to_string()
-    });
+    for c in s.chars() {
+        if quote && c == '"' {
+            out.push('"');
+        }
+        out.push(c);
+    }
     if quote {
         out.push('"');
     }
