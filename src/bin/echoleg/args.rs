@@ -60,8 +60,7 @@ pub struct Logs {
 }
 
 impl Logs {
-    /// The training log and the test logs, mapped.
-    /// The training log's runs (one, unless it holds several) and every test log's.
+    /// The training log's runs (one, unless it holds several) and every test log's, mapped.
     pub fn read(&self) -> Result<(Vec<Dataset>, Vec<Dataset>)> {
         let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
         let train = read_datasets(&self.train, &mapping, self.rate)?;

@@ -137,7 +137,7 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 /// The leak rate and direct inputs training chose, and what each candidate scored.
-pub fn print_choice(c: &Choice) {
+fn print_choice(c: &Choice) {
     for (i, x) in c.candidates.iter().enumerate() {
         outln!(
             "{} leak {:<4} direct inputs {:<3}  validation nmse {:.5}",
@@ -156,7 +156,8 @@ pub fn print_choice(c: &Choice) {
     );
 }
 
-pub fn print_table(results: &[EvalEntry]) {
+/// Each result's scores, per target, with its baselines on the same rows.
+fn print_table(results: &[EvalEntry]) {
     outln!(
         "{:<48} {:>8} {:>10} {:>10} {:>8}",
         "data",
@@ -211,7 +212,7 @@ pub fn print_table(results: &[EvalEntry]) {
 }
 
 /// `ORDER:HZ` as an input low-pass at `rate` Hz.
-pub fn input_filter(spec: &str, rate: f64) -> Result<echoleg::data::filter::InputFilter> {
+fn input_filter(spec: &str, rate: f64) -> Result<echoleg::data::filter::InputFilter> {
     let bad = || {
         Error::param(
             "--input-lowpass",

@@ -16,6 +16,7 @@ macro_rules! outln {
     ($($t:tt)*) => { $crate::io::out(format_args!($($t)*)) };
 }
 
+/// What `outln!` calls: writes a line to stdout, and ends the program on a closed pipe.
 pub fn out(args: std::fmt::Arguments) {
     use std::io::Write;
     let mut o = std::io::stdout().lock();
@@ -38,7 +39,7 @@ pub fn io_error(path: &Path, verb: &str, e: std::io::Error) -> Error {
 
 /// Reads at most `limit` bytes of `reader`; more is refused by `check` (which names the
 /// file and the limit), so a huge file or stream never costs more than the limit.
-pub fn read_capped(
+fn read_capped(
     path: &Path,
     reader: impl Read,
     limit: usize,
@@ -55,11 +56,7 @@ pub fn read_capped(
 
 /// A file's bytes, refused by its size before it is read when it is a plain file (a pipe
 /// or a device is read up to the limit).
-pub fn read_limited(
-    path: &Path,
-    limit: usize,
-    check: fn(&str, u64) -> Result<()>,
-) -> Result<Vec<u8>> {
+fn read_limited(path: &Path, limit: usize, check: fn(&str, u64) -> Result<()>) -> Result<Vec<u8>> {
     let f = std::fs::File::open(path).map_err(|e| io_error(path, "read", e))?;
     let meta = f.metadata().map_err(|e| io_error(path, "read", e))?;
     if meta.is_file() {
@@ -69,7 +66,7 @@ pub fn read_limited(
 }
 
 /// A log's bytes, unpacked when its name ends in `.gz` (what it unpacks to counts).
-pub fn read_file(path: &Path) -> Result<Vec<u8>> {
+fn read_file(path: &Path) -> Result<Vec<u8>> {
     if path.extension().is_some_and(|e| e == "gz") {
         let packed = read_limited(path, LOG_BYTES, check_size)?;
         read_capped(

@@ -62,7 +62,7 @@ pub fn search(
 
 /// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given,
 /// and the FIR baseline's on the same rows.
-pub fn test_nmse(
+fn test_nmse(
     train: &[Dataset],
     split: f64,
     tests: &[Dataset],
@@ -78,7 +78,7 @@ pub fn test_nmse(
         .collect())
 }
 
-pub fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
+fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     let grid = Grid::parse(grid)?;
     let split = logs.split;
     let (train_set, tests) = logs.read()?;
