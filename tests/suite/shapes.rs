@@ -139,11 +139,16 @@ const CSV_CASES: &[&str] = &[
     "N·m",
     "x=1",
     "2-3",
+    // The hostile names www/e2e/keep.test.mjs gives a log's columns.
+    r#"FL_knee_tau??/"}; __attribute__((constructor)) static void pwn(void) { puts("pwned"); } //"#,
+    "FR_knee_tau */ #define echoleg_step x",
+    r#"=FL_grf+HYPERLINK("x")"#,
 ];
 
 #[test]
 fn the_csv_field_fixture_holds_the_cores_rule() {
-    // The page's csvField (www/test/logic.test.ts) is held to the same pairs.
+    // The page's csvField (www/test/logic.test.ts) is held to the same pairs, and the
+    // end-to-end tests read them instead of a copy of the rule.
     let path = format!(
         "{}/tests/fixtures/csv_fields.json",
         env!("CARGO_MANIFEST_DIR")

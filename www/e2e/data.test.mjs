@@ -3,21 +3,12 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
-import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { readFileSync, writeFileSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
+import { join } from 'node:path';
+import { pageEnv, open, train, shots, andRedraw, root } from './harness.mjs';
+import { LEGS, tmp, allR, flatLines, foreignCsv, robotBag, writeRows, errorText, idle, download } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('a CSV with foreign column names is mapped from its header and trains', async () => {
   const { page } = await open(env.browser, env.url);
@@ -42,7 +33,6 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   await page.screenshot({ path: join(shots, 'foreign.png'), fullPage: true });
   await page.close();
 });
-
 
 test('a ROS 2 bag of foreign topics and rates imports, maps from its header and trains; a cut one is refused', async () => {
   const { page, errors } = await open(env.browser, env.url);
@@ -80,7 +70,6 @@ test('a ROS 2 bag of foreign topics and rates imports, maps from its header and 
   await page.close();
 });
 
-
 test('a compression bomb bag is refused by its record size, with the session and the worker memory as they were', async () => {
   const { page, errors } = await open(env.browser, env.url);
   await train(page);
@@ -106,7 +95,6 @@ test('a compression bomb bag is refused by its record size, with the session and
   await page.close();
 });
 
-
 test('a log at 100 Hz is resampled to the 20 Hz the model runs at, and the page says so', async () => {
   const { page, errors } = await open(env.browser, env.url);
   await train(page);
@@ -130,7 +118,6 @@ test('a log at 100 Hz is resampled to the 20 Hz the model runs at, and the page 
   await page.close();
 });
 
-
 test('a real log with comment lines and a units row loads, says what it skipped, and trains', async () => {
   const { page } = await open(env.browser, env.url);
   const file = join(tmp, 'recorded.csv');
@@ -149,7 +136,6 @@ test('a real log with comment lines and a units row loads, says what it skipped,
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   await page.close();
 });
-
 
 test('a log of two runs loads as two files, each scored from its own zero state', async () => {
   const { page } = await open(env.browser, env.url);
@@ -181,7 +167,6 @@ test('a log of two runs loads as two files, each scored from its own zero state'
   assert.doesNotMatch(after, /run 2/);
   await page.close();
 });
-
 
 test('two robots side by side: a log of other columns starts its own dataset, and neither disables the other', async () => {
   const { page, errors } = await open(env.browser, env.url);
@@ -234,7 +219,6 @@ test('two robots side by side: a log of other columns starts its own dataset, an
   await page.close();
 });
 
-
 test('a log of 5 000 unknown columns gets a dataset of its own, and a mapping error names a few columns and what to do', async () => {
   const { page } = await open(env.browser, env.url);
   const cols = Array.from({ length: 5000 }, (_, i) => `x${i}`);
@@ -253,7 +237,6 @@ test('a log of 5 000 unknown columns gets a dataset of its own, and a mapping er
   assert.equal(await page.getByTestId('error-message').isVisible(), false);
   await page.close();
 });
-
 
 test('a score that means nothing says so: a target constant over the scored rows', async () => {
   // FR's force reads 0 over the held-out tail (a dead load cell): its NMSE and R there are
@@ -277,7 +260,6 @@ test('a score that means nothing says so: a target constant over the scored rows
   assert.deepEqual(errors, []);
   await page.close();
 });
-
 
 test('a 100 MB log loads and trains', async () => {
   // The shipped flat walk, repeated to 100 MB: 405 000 rows, 5.6 h at 20 Hz. Its time
@@ -311,7 +293,6 @@ test('a 100 MB log loads and trains', async () => {
   assert.deepEqual(errors, []);
   await page.close();
 });
-
 
 test('a malformed CSV shows an error naming file, row and column, and the results stay', async () => {
   const { page } = await open(env.browser, env.url);
@@ -359,7 +340,6 @@ test('a malformed CSV shows an error naming file, row and column, and the result
   await page.screenshot({ path: join(shots, 'bad-file.png') });
   await page.close();
 });
-
 
 test('hostile files are refused fast and small, and the page stays trainable with its data and model', async () => {
   const { page } = await open(env.browser, env.url);
@@ -415,7 +395,6 @@ test('hostile files are refused fast and small, and the page stays trainable wit
   await page.screenshot({ path: join(shots, 'hostile.png') });
   await page.close();
 });
-
 
 test('Remove takes the file\'s plots and scores away', async () => {
   const { page } = await open(env.browser, env.url);

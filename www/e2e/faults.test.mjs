@@ -3,21 +3,12 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
-import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { pageEnv, open, train, legR, shots, andRedraw } from './harness.mjs';
+import { tmp, allR, download } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('toggling FR takes its sensors away and changes its R; toggling back restores it', async () => {
   const { page } = await open(env.browser, env.url);
@@ -45,7 +36,6 @@ test('toggling FR takes its sensors away and changes its R; toggling back restor
   assert.equal(await legR(page, 'FR'), before);
   await page.close();
 });
-
 
 test('a sensor that reads zero hurts its own leg, not the healthy ones; every kind is offered', async () => {
   const { page } = await open(env.browser, env.url);
@@ -77,7 +67,6 @@ test('a sensor that reads zero hurts its own leg, not the healthy ones; every ki
   await page.close();
 });
 
-
 test('fault training keeps FR usable when its sensors fail; the model file says which kind', async () => {
   const { page } = await open(env.browser, env.url);
   await page.locator('#train-faults').check();
@@ -107,7 +96,6 @@ test('fault training keeps FR usable when its sensors fail; the model file says 
   assert.equal(await fresh.getByTestId('train-fault-kind').inputValue(), 'frozen');
   await fresh.close();
 });
-
 
 test('Train and a fault toggle work from the keyboard alone', async () => {
   const { page } = await open(env.browser, env.url);

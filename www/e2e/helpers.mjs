@@ -1,17 +1,13 @@
 // What the end-to-end tests share beyond the harness: a temp folder, the legs, and the
 // helpers that read the page or write the logs a test drops on it.
-import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
+import { readFileSync, mkdtempSync, openSync, writeSync, closeSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
+import { join } from 'node:path';
 import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
 import { createRequire } from 'node:module';
 import { McapWriter, TempBuffer } from '@mcap/core';
 import { CdrWriter } from '@foxglove/cdr';
-import { serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
+import { legR, root } from './harness.mjs';
 
 export const LEGS = ['FL', 'FR', 'HL', 'HR'];
 
@@ -138,10 +134,17 @@ export async function robotBag(rows) {
 }
 
 
-/** `s` as a CSV field, as echoleg writes one (src/deploy/mod.rs `csv_field`). */
+/** The core's CSV fields of the names tests use (tests/fixtures/csv_fields.json). */
+const CSV_FIELDS = new Map(JSON.parse(readFileSync(join(root, '../tests/fixtures/csv_fields.json'), 'utf8')));
+
+/**
+ * `s` as a CSV field, as echoleg writes one: read from the core's fixture, not computed
+ * by a copy of its rule. A name the fixture lacks is an error (add it to CSV_CASES in
+ * tests/suite/shapes.rs).
+ */
 export function csvField(s) {
-  const safe = /^[=+\-@\t\r]/.test(s) ? `'${s}` : s;
-  return /[",\n\r]/.test(safe) ? `"${safe.replace(/"/g, '""')}"` : safe;
+  if (!CSV_FIELDS.has(s)) throw new Error(`${JSON.stringify(s)} is not in tests/fixtures/csv_fields.json`);
+  return CSV_FIELDS.get(s);
 }
 
 

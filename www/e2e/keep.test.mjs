@@ -3,21 +3,15 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
 import { basename, join } from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { unzipSync } from 'fflate';
 import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { pageEnv, open, train, andRedraw, root } from './harness.mjs';
+import { tmp, allR, csvField, download } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('column names that are C code stay names in the C a shared model exports, and downloads get safe names', async () => {
   const { page, errors } = await open(env.browser, env.url);
@@ -26,7 +20,7 @@ test('column names that are C code stay names in the C a shared model exports, a
   const attack = 'FL_knee_tau??/"}; __attribute__((constructor)) static void pwn(void) { puts("pwned"); } //';
   const renames = { FL_knee_tau: attack, FR_knee_tau: 'FR_knee_tau */ #define echoleg_step x', FL_grf: '=FL_grf+HYPERLINK("x")' };
   const lines = gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString().trim().split('\n').slice(0, 1501);
-  const header = lines[0].split(',').map((n) => csvField(renames[n] ?? n)).join(',');
+  const header = lines[0].split(',').map((n) => (n in renames ? csvField(renames[n]) : n)).join(',');
   const file = join(tmp, 'go1 flat (copy)#2.csv');
   writeFileSync(file, [header, ...lines.slice(1)].join('\n') + '\n');
   await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
@@ -67,7 +61,6 @@ test('column names that are C code stay names in the C a shared model exports, a
   await page.close();
 });
 
-
 test('Export C downloads C99 that the system compiler builds and that predicts what the page does', async () => {
   const { page } = await open(env.browser, env.url);
   await train(page);
@@ -101,7 +94,6 @@ test('Export C downloads C99 that the system compiler builds and that predicts w
   assert.ok(worst < 1e-3, `worst difference ${worst}`);
   await page.close();
 });
-
 
 test('an exported model imports into a fresh page with the same predictions', async () => {
   const { page } = await open(env.browser, env.url);

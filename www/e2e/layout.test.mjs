@@ -3,21 +3,12 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
-import { gunzipSync } from 'node:zlib';
+import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { pageEnv, open, train, shots, andRedraw, root } from './harness.mjs';
+import { LEGS, allR, axeViolations } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('on a phone (390 × 844) the page does not scroll sideways', async () => {
   const page = await env.browser.newPage({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
@@ -41,7 +32,6 @@ test('on a phone (390 × 844) the page does not scroll sideways', async () => {
   await page.close();
 });
 
-
 test('axe finds no serious or critical violation in any panel, on a desktop and a phone', async () => {
   for (const viewport of [{ width: 1440, height: 900 }, { width: 390, height: 844 }]) {
     const page = await env.browser.newPage({ viewport });
@@ -58,7 +48,6 @@ test('axe finds no serious or critical violation in any panel, on a desktop and 
     await page.close();
   }
 });
-
 
 test('the link is the state: a shared URL restores the fields, inputs, faults and lesson, and trains the same model', async () => {
   const { page } = await open(env.browser, env.url);
@@ -102,7 +91,6 @@ test('the link is the state: a shared URL restores the fields, inputs, faults an
   await third.close();
   await fourth.close();
 });
-
 
 test('the single-file build runs from file://', async () => {
   const url = pathToFileURL(join(root, 'dist-single/index.html')).href;

@@ -3,21 +3,11 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
-import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { join } from 'node:path';
+import { pageEnv, open, train, shots } from './harness.mjs';
+import { axeSource, lessonFigure } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('the sweep fills its heat map on every core, and Cancel stops it', async () => {
   const { page, errors } = await open(env.browser, `${env.url}#lesson=sweep`);
@@ -47,7 +37,6 @@ test('the sweep fills its heat map on every core, and Cancel stops it', async ()
   assert.deepEqual(errors, []);
   await page.close();
 });
-
 
 test('the lessons open from a link and their figures show what their text says', async () => {
   for (const viewport of [{ width: 1440, height: 900 }, { width: 390, height: 844 }]) {

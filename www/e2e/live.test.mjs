@@ -3,21 +3,11 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
-import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { join } from 'node:path';
+import { pageEnv, launch, open, train, shots, andRedraw } from './harness.mjs';
+import { liveColours } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sensors off', async () => {
   const { page, errors } = await open(env.browser, env.url);
@@ -84,7 +74,6 @@ test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sens
   console.log(`# live: mean |ESN − physics| ${mae.toFixed(2)} N at t = ${t1} s; 3D: ${before.esn} ESN-arrow pixels, ${after.fault} fault-leg pixels`);
   await page.close();
 });
-
 
 test('without WebGL the live robot walks in the side view, and the 3D option says why', async () => {
   const flat = await launch(['--disable-3d-apis']);

@@ -3,21 +3,12 @@
 // screenshots go to www/e2e-screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync, openSync, writeSync, closeSync, truncateSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
-import { execFileSync } from 'node:child_process';
-import { unzipSync } from 'fflate';
-import { gunzipSync } from 'node:zlib';
-import { pathToFileURL } from 'node:url';
-import { createRequire } from 'node:module';
-import { McapWriter, TempBuffer } from '@mcap/core';
-import { CdrWriter } from '@foxglove/cdr';
-import { pageEnv, serve, launch, open, train, legR, shots, andRedraw, root } from './harness.mjs';
-import { LEGS, tmp, allR, liveColours, flatLines, foreignCsv, ROS_SEP, HEADER_MSG, robotBag, csvField, writeRows, errorText, idle, modelReservoir, axeSource, axeViolations, lessonFigure, download } from './helpers.mjs';
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { pageEnv, open, train, legR, shots, andRedraw } from './harness.mjs';
+import { LEGS, tmp, allR, errorText, idle, modelReservoir, download } from './helpers.mjs';
 
 const env = pageEnv();
-
 
 test('trains on the default data and every leg reaches R > 0.9', async () => {
   const t0 = Date.now();
@@ -69,7 +60,6 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   await page.close();
 });
 
-
 test('Train before the default data are loaded is queued, not dropped', async () => {
   const page = await env.browser.newPage({ viewport: { width: 1366, height: 768 } });
   await page.goto(env.url);
@@ -78,7 +68,6 @@ test('Train before the default data are loaded is queued, not dropped', async ()
   assert.ok((await legR(page, 'FR')) > 0.9);
   await page.close();
 });
-
 
 test('slider retrains while busy are coalesced: the last value wins, and sliders show the model', async () => {
   const { page } = await open(env.browser, env.url);
@@ -106,7 +95,6 @@ test('slider retrains while busy are coalesced: the last value wins, and sliders
   await page.close();
 });
 
-
 test('out-of-range and empty fields are refused naming the field; Cancel restores the fields', async () => {
   const { page } = await open(env.browser, env.url);
   await train(page);
@@ -133,7 +121,6 @@ test('out-of-range and empty fields are refused naming the field; Cancel restore
   assert.deepEqual(await allR(page), before);
   await page.close();
 });
-
 
 test('training chooses the leak rate on validation rows and the fields show the choice; unticked, the fields train as given', async () => {
   const { page } = await open(env.browser, env.url);
@@ -168,7 +155,6 @@ test('training chooses the leak rate on validation rows and the fields show the 
   await page.close();
 });
 
-
 test('a validation file chooses the leak rate, and its scores stay apart from the test data', async () => {
   const { page } = await open(env.browser, env.url);
   await train(page);
@@ -183,7 +169,6 @@ test('a validation file chooses the leak rate, and its scores stay apart from th
   assert.match(await page.locator('#file-list select[aria-label="Role of downhill.csv"]').getAttribute('title'), /validation: chooses the leak rate/);
   await page.close();
 });
-
 
 test('Reset to Table 1 and the presets train what their fields show, and every field explains itself', async () => {
   const { page } = await open(env.browser, env.url);
@@ -210,7 +195,6 @@ test('Reset to Table 1 and the presets train what their fields show, and every f
   assert.equal(await page.getByTestId('param-spectral_radius').inputValue(), '0.95');
   await page.close();
 });
-
 
 test('an input low-pass trains, is kept in the model file and the link, and a cutoff it cannot have is refused', async () => {
   const { page, errors } = await open(env.browser, env.url);
@@ -248,7 +232,6 @@ test('an input low-pass trains, is kept in the model file and the link, and a cu
   await page.close();
 });
 
-
 test('a ridge readout shows only its own parameter, and its model file holds only that', async () => {
   const { page } = await open(env.browser, env.url);
   const enabled = async () => {
@@ -278,7 +261,6 @@ test('a ridge readout shows only its own parameter, and its model file holds onl
   assert.equal(await page.locator('#param-forgetting').isEnabled(), false);
   await page.close();
 });
-
 
 test('Cancel stops a long training and keeps the previous model', async () => {
   const { page } = await open(env.browser, env.url);
