@@ -97,6 +97,7 @@ test('Export C downloads C99 that the system compiler builds and that predicts w
 
 test('an exported model imports into a fresh page with the same predictions', async () => {
   const { page } = await open(env.browser, env.url);
+  await page.locator('#param-units').fill('80');
   await train(page);
   await page.locator('summary', { hasText: 'Keep' }).click();
   const predicted = await download(page, () => page.locator('#export-csv').click());
@@ -111,6 +112,9 @@ test('an exported model imports into a fresh page with the same predictions', as
   await andRedraw(fresh, () => fresh.getByTestId('import-model').setInputFiles(join(tmp, 'model.json')));
   await fresh.waitForFunction(() => /Model model\.json loaded/.test(document.getElementById('status')?.textContent ?? ''));
   assert.deepEqual(await allR(fresh), r);
+  // The fields and the link follow the imported model.
+  assert.equal(await fresh.locator('#param-units').inputValue(), '80');
+  assert.match(fresh.url(), /p\.units=80/);
   const again = await download(fresh, () => fresh.locator('#export-csv').click());
   assert.equal(again, predicted);
   // A corrupted model file is refused with its name, and the loaded model stays.

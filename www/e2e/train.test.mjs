@@ -270,7 +270,10 @@ test('Cancel stops a long training and keeps the previous model', async () => {
   await page.getByTestId('train-button').click();
   await page.locator('#cancel-button').waitFor({ state: 'visible' });
   await page.locator('#cancel-button').click();
-  await page.waitForFunction(() => /cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
+  await page.waitForFunction(() => /Request cancelled/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 30000 });
   assert.deepEqual(await allR(page), before);
+  // The fields and the link show the model kept, not the cancelled request's 900 units.
+  assert.equal(await page.locator('#param-units').inputValue(), '100');
+  assert.doesNotMatch(page.url(), /p\.units=/);
   await page.close();
 });

@@ -1,25 +1,34 @@
 /**
- * The page's entry: loads the ESN worker and the default data, then hands the page to its
- * panels (`panels/`), which share one state (`state.ts`) and draw through `render()`.
- * File names and column names are always set as text, never as HTML.
+ * The page's entry: wires the panels (`panels/`) to the store (`store.ts`) in the order
+ * their handlers run, loads the ESN worker and the default data, and restores a shared
+ * link. The only module that imports panels. File names and column names are always set
+ * as text, never as HTML.
  */
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 import { Learn } from './learn';
-import { decodeShare, gunzip, presetInputs } from './logic';
+import { type ShareState, decodeShare, gunzip, presetInputs } from './logic';
+import { FIELDS } from './params';
 import type { Terrain } from './protocol';
 import { dataUrls, makeSweepWorker, wasmUrls } from 'virtual:echoleg-assets';
 import { DEMO_NAME, wireData } from './panels/data';
 import { wireKeep } from './panels/keep';
 import { wireResults } from './panels/results';
-import { buildFaults, wireFaults } from './panels/faults';
+import { buildFaults, showSharedFaults, wireFaults } from './panels/faults';
 import { liveView, wireLive } from './panels/live';
 import { refreshTeach, wireReservoir } from './panels/reservoir';
-import { restoreShared, updateUrl, wireShare } from './panels/share';
-import { FIELDS, buildParams, fillParams, runQueued, train, wireTrain } from './panels/train';
-import { render } from './render';
-import { app, channelOf, client, keptOf, run, send, showError, status } from './state';
+import { updateUrl, wireShare } from './panels/share';
+import { buildParams, fillParams, runQueued, showShared, train, wireTrain } from './panels/train';
+import { app, channelOf, client, keptOf, on, redraw, run, send, showError, status } from './store';
 import { $ } from './ui';
+
+/** The link's state: its inputs become the mapping, its fields and broken sensors are shown; true if it carried any. */
+async function restoreShared(shared: ShareState): Promise<boolean> {
+  if (shared.inputs && app.snap) await run('Mapping', () => send({ kind: 'setMapping', mapping: { ...app.snap!.mapping, inputs: shared.inputs ?? [] } }));
+  showShared(shared);
+  showSharedFaults(shared.faults);
+  return Object.keys(shared.fields).length > 0 || shared.inputs !== null || shared.method !== null || shared.directInputs !== null || shared.trainFaults !== null || shared.inputFilter !== null || Object.keys(shared.faults).length > 0;
+}
 
 
 /** Starts the page: the worker, the core's catalogues, the default dataset, a shared link's state. */
@@ -64,9 +73,10 @@ async function start(): Promise<void> {
   // A new session holds the core's defaults, Table 1.
   app.table1 = { config: init.snapshot.config, options: init.snapshot.options };
   app.learn = new Learn({ send, run, snapshot: () => app.snap, sizes: value.lessonSizes, table1: app.table1.config, train: () => train(), makeSweepWorker, wasmUrls, showError });
-  const shared = await restoreShared();
-  app.learn.restore(decodeShare(location.hash, FIELDS.map((f) => f.key)).lessonParams);
-  render();
+  const link = decodeShare(location.hash, FIELDS.map((f) => f.key));
+  const shared = await restoreShared(link);
+  app.learn.restore(link.lessonParams);
+  redraw();
   app.learn.start();
   await refreshTeach('');
   status(shared ? 'Ready: the shared link set the fields, inputs and faults. Press Train to reproduce its model.' : 'Ready: the default data are loaded. Press Train (the defaults: 8 torques → 4 GRFs).');
@@ -76,13 +86,16 @@ async function start(): Promise<void> {
   runQueued();
 }
 
-wireShare();
+// Handlers run in this order: the broken sensors are applied to a new model before the
+// fields follow it, the plots are drawn from both, then the lessons, and the link last.
 wireData();
-wireTrain();
+wireLive();
 wireFaults();
+wireTrain();
 wireResults();
 wireReservoir();
-wireLive();
 wireKeep();
+on('model', () => app.learn?.modelChanged());
+wireShare();
 $('error-close').onclick = () => showError(null);
 void start();

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, FaultKindName, FaultWindow, Joint, Leg, Role, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scores, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
 
 export type { Joint, Leg };
 
@@ -293,4 +293,10 @@ export function decodeShare(hash: string, fieldKeys: readonly string[]): ShareSt
     faults,
     lessonParams,
   };
+}
+
+/** The largest of `pick(target i's scores)` over the files that have it, or null. */
+export function worstOverFiles(ev: Evaluation | null, i: number, pick: (t: Scores) => number | null): number | null {
+  const values = (ev?.files ?? []).map((f) => f.scores.targets[i]).flatMap((t) => (t ? [pick(t)] : [])).filter((v): v is number => v !== null);
+  return values.length > 0 ? Math.max(...values) : null;
 }

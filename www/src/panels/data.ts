@@ -1,12 +1,7 @@
 /** The Data panel: datasets (one per robot's column layout), their files and roles, the column mapping, and loading logs. */
 import { ROLES, TERRAINS, presetInputs } from '../logic';
 import type { Snapshot } from '../protocol';
-import { stopLive } from './live';
-import { refreshView } from './results';
-import { updateUrl } from './share';
-import { fillParams, runQueued } from './train';
-import { render } from '../render';
-import { app, channelOf, keptOf, run, send, setBusy, showError, status } from '../state';
+import { app, channelOf, keptOf, modelChanged, on, publish, redraw, run, send, setBusy, showError, status } from '../store';
 import { $, type CellLike, table } from '../ui';
 
 /** The demo dataset's name: the simulated robot's logs the page loads at start. */
@@ -32,14 +27,9 @@ export function renderDatasets(s: Snapshot): void {
 
 /** What the page shows of the active dataset, redrawn after it changed: its fields, plots and scores; no leg is broken. */
 export async function datasetChanged(): Promise<void> {
-  stopLive();
-  app.toggles = {};
+  await publish('leaving', undefined);
   app.pendingMapping = null;
-  if (app.snap) fillParams(app.snap);
-  await refreshView();
-  render();
-  app.learn?.modelChanged();
-  updateUrl();
+  await modelChanged('dataset');
 }
 
 export async function switchDataset(id: number): Promise<void> {
@@ -62,7 +52,7 @@ export async function switchDataset(id: number): Promise<void> {
   await datasetChanged();
   const d = app.snap?.datasets.find((x) => x.id === id);
   status(d ? `Dataset '${d.name}': ${d.files} file${d.files === 1 ? '' : 's'}, ${d.trained ? 'its model and scores as you left them.' : 'not trained yet: press Train.'}` : 'Dataset switched.');
-  runQueued();
+  await publish('idle', undefined);
 }
 
 export function renderFiles(s: Snapshot): void {
@@ -93,7 +83,7 @@ export function renderFiles(s: Snapshot): void {
       run('File settings', async () => {
         await send({ kind: 'setFile', name: f.name, role: ROLES.find((r) => r === role.value) ?? f.role, terrain: TERRAINS.find((t) => t === terr.value) ?? null });
         showError(null);
-        render();
+        redraw();
       });
     role.onchange = change;
     terr.onchange = change;
@@ -114,8 +104,7 @@ export function renderFiles(s: Snapshot): void {
         }
         // The removed file's plots and scores go with it.
         if (app.view?.file === f.name) app.view = null;
-        await refreshView();
-        render();
+        await modelChanged('files');
       });
     return [{ text: f.name, scope: 'row' }, { text: String(f.rows), title: f.notes.length ? `The reader ${f.notes.join('; ')}` : '' }, { node: role }, { node: terr }, { node: rm }];
   });
@@ -152,8 +141,8 @@ export async function loadFiles(files: File[]): Promise<void> {
     cancel.hidden = true;
     setBusy(false);
   }
-  render();
-  runQueued();
+  redraw();
+  await publish('idle', undefined);
 }
 
 export async function loadEach(files: File[]): Promise<void> {
@@ -229,7 +218,7 @@ export function wireData(): void {
       app.pendingMapping = null;
       showError(null);
       status('Mapping applied. Press Train.');
-      render();
+      redraw();
     });
   for (const b of document.querySelectorAll<HTMLButtonElement>('[data-preset]')) {
     b.onclick = () => {
@@ -239,6 +228,7 @@ export function wireData(): void {
       $('apply-mapping').click();
     };
   }
+  on('redraw', renderData);
 }
 
 /** The Data panel: datasets, files and the mapping. */

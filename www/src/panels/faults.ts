@@ -1,16 +1,7 @@
 /** The Faults panel: which sensors of which leg are broken and what they read, and playback of the test data. */
 import { type FaultToggles, JOINTS, type Joint, LEGS, type Leg, describeFaults, faultWindows } from '../logic';
-import type { FaultKindName } from '../protocol';
-import { grf, refreshView, spans, windowRange } from './results';
-import { updateUrl } from './share';
-import { render } from '../render';
-import { app, channelOf, run, send, showError } from '../state';
+import { type ModelCause, app, channelOf, kindNamed, modelChanged, on, run, send, showError } from '../store';
 import { $ } from '../ui';
-
-export function kindNamed(name: string): FaultKindName {
-  const k = app.faultKinds.find((f) => f.name === name) ?? app.faultKinds.find((f) => f.default);
-  return k?.name ?? 'zero';
-}
 
 /** Fills a select with the core's fault kinds, each with its meaning as a tooltip. */
 export function fillKinds(sel: HTMLSelectElement, prefix: string): void {
@@ -78,53 +69,40 @@ export async function toggleLeg(leg: Leg, refresh = false): Promise<void> {
   const next: FaultToggles = { ...app.toggles };
   if (on) next[leg] = { joints: chosenJoints(leg), kind: kindNamed($(`fault-kind-${leg}`, HTMLSelectElement).value) };
   else delete next[leg];
-  if (Object.keys(app.toggles).length === 0 && on) app.faultStart = playback.timer !== null ? playback.sample : 0;
+  if (Object.keys(app.toggles).length === 0 && on) app.faultStart = app.playhead ?? 0;
   app.toggles = next;
-  await applyFaults();
-  await refreshView();
-  render();
-  updateUrl();
+  await modelChanged('faults');
 }
 
+/** Sends the toggles' fault windows to the worker: the model sees the sensors the page shows broken. */
 export async function applyFaults(): Promise<void> {
   if (!app.snap?.inputNames) return;
   const windows = faultWindows(app.snap.inputNames, channelOf, app.toggles, app.faultStart, FAULT_END);
   await run('Faults', () => send({ kind: 'setFaults', faults: windows }));
-  app.learn?.modelChanged();
+}
+
+/** The broken sensors after the model changed for `cause`: applied to a new model or a new set of toggles; none on another model, dataset or a rebuilt worker. */
+export async function followModel(cause: ModelCause): Promise<void> {
+  if (cause === 'faults' || (cause === 'trained' && Object.keys(app.toggles).length > 0)) await applyFaults();
+  else if (cause === 'imported' || cause === 'cancelled' || cause === 'dataset') app.toggles = {};
 }
 
 /** "To the end of every file": the largest index a 32-bit Wasm usize holds. */
 export const FAULT_END = 0x7fffffff;
 
-export const playback: { timer: number | null; sample: number } = { timer: null, sample: 0 };
-
-export function togglePlay(): void {
-  const b = $('play-button');
-  if (playback.timer !== null) {
-    clearInterval(playback.timer);
-    playback.timer = null;
-    b.textContent = '▶ Play';
-    grf.cursor(null);
-    return;
+/** Shows the broken sensors a shared link carries; they are applied after the first training, as a toggle before training would be. */
+export function showSharedFaults(faults: FaultToggles): void {
+  for (const [leg, f] of Object.entries(faults)) {
+    for (const j of JOINTS) $(`fault-${leg}-${j}`, HTMLInputElement).checked = f.joints.includes(j);
+    $(`fault-kind-${leg}`, HTMLSelectElement).value = f.kind;
   }
-  if (!app.view) return;
-  playback.sample = app.view.scoredFrom;
-  b.textContent = '■ Stop';
-  const fs = app.snap?.options.sample_rate ?? 20;
-  playback.timer = window.setInterval(() => {
-    if (!app.view) return;
-    const speed = Number($('play-speed', HTMLSelectElement).value);
-    playback.sample += Math.max(1, Math.round((speed * fs) / 20));
-    if (playback.sample >= app.view.time.length) playback.sample = app.view.scoredFrom;
-    const now = app.view.time[playback.sample] ?? 0;
-    grf.range(windowRange(now));
-    grf.cursor(now, spans());
-  }, 50);
+  app.toggles = faults;
 }
 
 /** Connects the panel's controls. */
 export function wireFaults(): void {
-  $('play-button').onclick = togglePlay;
+  on('model', followModel);
+  on('redraw', renderFaults);
 }
 
 /** The Faults panel: which legs are broken, as the toggles say. */

@@ -1,10 +1,6 @@
 /** The Keep panel: the model file out and in, the predictions as CSV, the plots as PNG. */
 import { describeFaults, downloadName, predictionsCsv } from '../logic';
-import { stopLive } from './live';
-import { exportPng, refreshView } from './results';
-import { fillParams } from './train';
-import { render } from '../render';
-import { app, keptOf, run, send, showError, status } from '../state';
+import { app, keptOf, modelChanged, publish, run, send, showError, status } from '../store';
 import { zipSync, strToU8 } from 'fflate';
 import { $, download } from '../ui';
 
@@ -31,16 +27,12 @@ export function wireKeep(): void {
       // The core's size limit, asked before the file is read into memory.
       await send({ kind: 'checkModelSize', name: file.name, size: file.size });
       const text = await file.text();
-      stopLive();
+      await publish('leaving', undefined);
       await send({ kind: 'importModel', name: file.name, text });
       if (app.snap) keptOf(app.snap.dataset).model = text;
-      app.toggles = {};
       showError(null);
-      if (app.snap) fillParams(app.snap);
+      await modelChanged('imported');
       status(`Model ${file.name} loaded.`);
-      app.learn?.modelChanged();
-      await refreshView();
-      render();
     }).then(() => (input.value = ''));
   };
   $('export-csv').onclick = () => {
@@ -50,5 +42,4 @@ export function wireKeep(): void {
       download(downloadName('echoleg-predictions', app.view.file, 'csv'), new Blob([predictionsCsv(app.view, faults)], { type: 'text/csv' }));
     }
   };
-  $('export-png').onclick = exportPng;
 }

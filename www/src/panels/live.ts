@@ -1,10 +1,8 @@
 /** The live robot: the simulator in the worker walks, the trained ESN estimates its GRFs a sample at a time. */
-import { BASELINE_LABELS, LEGS, faultWindows, fmt, legTargets, liveFaults } from '../logic';
+import { BASELINE_LABELS, LEGS, faultWindows, fmt, legTargets, liveFaults, worstOverFiles } from '../logic';
 import { LiveView } from '../plots/live-view';
 import type { FaultKindName, LiveFrame, Snapshot } from '../protocol';
-import { kindNamed } from './faults';
-import { worstOverFiles } from './results';
-import { app, channelOf, client, run, send } from '../state';
+import { app, channelOf, client, kindNamed, on, run, send } from '../store';
 import { $, type CellLike, table } from '../ui';
 
 export const liveState = { running: false, seed: 1 };
@@ -95,6 +93,8 @@ export async function toggleLive(): Promise<void> {
 /** Connects the panel's controls. */
 export function wireLive(): void {
   $('live-button').onclick = () => void toggleLive();
+  on('leaving', stopLive);
+  on('redraw', renderLive);
 }
 
 /** The live robot's Walk button: off, with the reason, until a model the simulator can feed is trained. */

@@ -1,8 +1,7 @@
 /** Inside the reservoir: eigenvalues, the state heatmap and the two teaching sliders that retrain. */
 import { type StatesView, drawEigenvalues, drawStates, stateAt } from '../plots/teach';
-import type { TrainConfig } from '../protocol';
-import { train } from './train';
-import { run, send } from '../state';
+import type { Snapshot } from '../protocol';
+import { on, publish, run, send } from '../store';
 import { $ } from '../ui';
 
 /** The heatmap as last drawn, for its hover read-out. */
@@ -35,9 +34,10 @@ export function setSlider(id: string, out: string, v: number): void {
   $(out).textContent = v.toFixed(2);
 }
 
-export function syncSliders(c: TrainConfig): void {
-  setSlider('leak-slider', 'leak-out', c.reservoir.leak_rate);
-  setSlider('sr-slider', 'sr-out', c.reservoir.spectral_radius);
+/** The teaching sliders show the model's leak rate and spectral radius. */
+export function renderReservoir(s: Snapshot): void {
+  setSlider('leak-slider', 'leak-out', s.config.reservoir.leak_rate);
+  setSlider('sr-slider', 'sr-out', s.config.reservoir.spectral_radius);
 }
 
 export function sliderRetrain(slider: string, param: string, out: string): void {
@@ -45,7 +45,7 @@ export function sliderRetrain(slider: string, param: string, out: string): void 
   el.oninput = () => ($(out).textContent = Number(el.value).toFixed(2));
   el.onchange = () => {
     $(`param-${param}`, HTMLInputElement).value = el.value;
-    void train();
+    void publish('trainRequested', undefined);
   };
 }
 
@@ -54,4 +54,6 @@ export function wireReservoir(): void {
   $('states-canvas').addEventListener('mousemove', hoverStates);
   sliderRetrain('leak-slider', 'leak_rate', 'leak-out');
   sliderRetrain('sr-slider', 'spectral_radius', 'sr-out');
+  on('view', refreshTeach);
+  on('redraw', renderReservoir);
 }

@@ -1,12 +1,11 @@
 /** The results: the GRF and terrain plots of the shown file, the scores with their baselines, and the PNG export. */
 import { renderConfusion } from '../confusion';
-import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary } from '../logic';
+import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary, worstOverFiles } from '../logic';
 import { GrfPlots, type Span } from '../plots/grf';
 import { COLORS } from '../plots/palette';
 import { TerrainPlot } from '../plots/terrain';
-import type { Evaluation, Role, Scores, Snapshot } from '../protocol';
-import { refreshTeach } from './reservoir';
-import { app, channelOf, run, send } from '../state';
+import type { Evaluation, Role, Snapshot } from '../protocol';
+import { app, channelOf, on, publish, run, send } from '../store';
 import { $, type CellLike, download, table } from '../ui';
 
 export const grf = new GrfPlots($('grf-plots'), LEGS);
@@ -71,13 +70,7 @@ export async function refreshView(): Promise<void> {
   } else {
     terrainPlot.clear('No terrain readout: the training data need terrain labels (a terrain column, or a terrain per file) of at least two classes.');
   }
-  await refreshTeach(file);
-}
-
-/** The largest of `pick(target i's scores)` over the files that have it, or null. */
-export function worstOverFiles(ev: Evaluation | null, i: number, pick: (t: Scores) => number | null): number | null {
-  const values = (ev?.files ?? []).map((f) => f.scores.targets[i]).flatMap((t) => (t ? [pick(t)] : [])).filter((v): v is number => v !== null);
-  return values.length > 0 ? Math.max(...values) : null;
+  await publish('view', file);
 }
 
 /** The worst file's share of estimates below 0 N for target `i`, flagged from 10 % (a healthy model has a few per cent, feet in the air estimated just below 0); "—" when the target may be negative. */
@@ -167,11 +160,43 @@ export function exportPng(): void {
   out.toBlob((b) => b && download('echoleg-plots.png', b));
 }
 
-/** Connects the panel's controls. */
+let playTimer: number | null = null;
+
+/** Plays the shown file's test part through the GRF plots (its cursor walks, the window follows), or stops it. */
+export function togglePlay(): void {
+  const b = $('play-button');
+  if (playTimer !== null) {
+    clearInterval(playTimer);
+    playTimer = null;
+    app.playhead = null;
+    b.textContent = '▶ Play';
+    grf.cursor(null);
+    return;
+  }
+  if (!app.view) return;
+  app.playhead = app.view.scoredFrom;
+  b.textContent = '■ Stop';
+  const fs = app.snap?.options.sample_rate ?? 20;
+  playTimer = window.setInterval(() => {
+    if (!app.view || app.playhead === null) return;
+    const speed = Number($('play-speed', HTMLSelectElement).value);
+    app.playhead += Math.max(1, Math.round((speed * fs) / 20));
+    if (app.playhead >= app.view.time.length) app.playhead = app.view.scoredFrom;
+    const now = app.view.time[app.playhead] ?? 0;
+    grf.range(windowRange(now));
+    grf.cursor(now, spans());
+  }, 50);
+}
+
+/** Connects the panel's controls; the plots follow every change of the model. */
 export function wireResults(): void {
   $('view-file', HTMLSelectElement).onchange = () => void refreshView();
   $('grf-window').onchange = () => grf.range(windowRange());
   $('grf-pos').oninput = () => grf.range(windowRange());
+  $('play-button').onclick = togglePlay;
+  $('export-png').onclick = exportPng;
+  on('model', refreshView);
+  on('redraw', renderResults);
 }
 
 /** The results: the scores, and the files the plots can show. */

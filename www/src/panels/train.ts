@@ -1,37 +1,9 @@
 /** The Train panel: the parameter fields (read from and written to the model's config), Train, Cancel and the presets. */
-import { CONFIG_PRESETS, CONFIG_PRESET_NAMES, type ConfigPreset, choiceSummary, presetConfig } from '../logic';
+import { CONFIG_PRESETS, CONFIG_PRESET_NAMES, type ConfigPreset, type ShareState, choiceSummary, presetConfig } from '../logic';
+import { FIELDS, type Field, RULE_FIELDS, fieldTexts } from '../params';
 import type { InputFilter, ReadoutParams, Snapshot, TrainConfig, TrainOptions } from '../protocol';
-import { applyFaults, kindNamed } from './faults';
-import { stopLive } from './live';
-import { syncSliders } from './reservoir';
-import { refreshView } from './results';
-import { updateUrl } from './share';
-import { render } from '../render';
-import { app, client, keptOf, run, send, setBusy, showError, status } from '../state';
+import { type ModelCause, app, client, keptOf, kindNamed, modelChanged, on, publish, redraw, run, send, setBusy, showError, status } from '../store';
 import { $, control } from '../ui';
-
-/** A field of the Train panel; `help` is its tooltip: what it is and what raising it does. */
-export type Field = { key: string; label: string; part: 'reservoir' | 'readout' | 'options' | 'top'; kind: 'number' | 'select'; options?: string[]; step?: string; min?: string; max?: string; help: string };
-
-export const FIELDS: Field[] = [
-  { key: 'units', label: 'Units N', part: 'reservoir', kind: 'number', step: '1', min: '1', help: 'Units N: neurons in the reservoir (Table 1: 100). More units, more features for the readout: a better fit, slower training, and overfitting past some size.' },
-  { key: 'leak_rate', label: 'Leak rate', part: 'reservoir', kind: 'number', step: '0.05', min: '0.01', max: '1', help: "Leak rate a in eq. 1 (Table 1: 0.3): the share of each step's new tanh state; 1 − a of the old state is kept. Lower = slower, smoother memory; 1 = no leak." },
-  { key: 'spectral_radius', label: 'Spectral radius', part: 'reservoir', kind: 'number', step: '0.05', min: '0.01', max: '10', help: 'Spectral radius ρ: W is scaled so its largest |eigenvalue| is ρ (Table 1: 0.95). Higher = longer echoes of past inputs; too high and the state stops depending on the inputs alone (lesson 2).' },
-  { key: 'input_scaling', label: 'Input scaling', part: 'reservoir', kind: 'number', step: '0.1', min: '0.01', help: 'Input scaling: W_in is uniform in ± this. Higher drives the tanh units harder (more nonlinear, less memory); lower keeps them near linear.' },
-  { key: 'input_connectivity', label: 'Input connectivity', part: 'reservoir', kind: 'number', step: '0.05', min: '0', max: '1', help: "Input connectivity: the share of W_in's entries that are non-zero (Table 1: 20 %)." },
-  { key: 'recurrent_connectivity', label: 'Recurrent connectivity', part: 'reservoir', kind: 'number', step: '0.05', min: '0', max: '1', help: "Recurrent connectivity: the share of W's entries that are non-zero (Table 1: 50 %)." },
-  { key: 'sparsity_convention', label: 'Density reads as', part: 'reservoir', kind: 'select', options: ['connectivity', 'sparsity'], help: "Whether the two densities above are read as connectivity (the share of non-zero weights, ReservoirPy's convention) or as sparsity (the share of zeros)." },
-  { key: 'bias_range', label: 'Bias range (noise bias)', part: 'reservoir', kind: 'number', step: '0.001', min: '0', help: "Bias range: each unit's fixed bias b is uniform in ± this (Table 1's noise bias: 0.001). Larger biases shift the units' operating points." },
-  { key: 'state_noise', label: 'State noise', part: 'reservoir', kind: 'number', step: '0.001', min: '0', help: "State noise: uniform noise of this size added to each unit's input every step (a regulariser; 0 by default)." },
-  { key: 'washout', label: 'Washout', part: 'reservoir', kind: 'number', step: '1', min: '0', help: 'Washout: samples at the start of each file the readout neither learns nor is scored on, while the state forgets its zero start (Table 1: 100 = 5 s).' },
-  { key: 'seed', label: 'Seed', part: 'reservoir', kind: 'number', step: '1', min: '0', help: 'Seed of every random draw (W_in, W, bias, noise): the same seed gives the same model, natively and in the browser.' },
-  { key: 'kind', label: 'Readout', part: 'readout', kind: 'select', options: ['rls', 'ridge'], help: "Readout rule: RLS (recursive least squares, the paper's, one pass a sample) or ridge (one solve of the accumulated XᵀX)." },
-  { key: 'ridge', label: 'Ridge β', part: 'readout', kind: 'number', step: 'any', min: '0', help: 'Ridge β: the penalty on the squared size of the readout weights. Higher = smaller weights, smoother estimates, more bias (lesson 4).' },
-  { key: 'forgetting', label: 'RLS forgetting λ', part: 'readout', kind: 'number', step: '0.001', min: '0.9', max: '1', help: "RLS forgetting factor λ: 1 remembers every sample equally (the paper's); below 1, old samples count less — it tracks change but is noisier." },
-  { key: 'delta', label: 'RLS δ (P₀ = δI)', part: 'readout', kind: 'number', step: 'any', min: '0', help: 'RLS δ: the initial inverse-correlation matrix P₀ = δI. Large δ trusts the first samples fully; small δ starts cautious.' },
-  { key: 'scaling', label: 'Normalisation', part: 'top', kind: 'select', options: ['min_max', 'z_score'], help: 'How inputs and targets are normalised on the training rows: min–max to 0 … 1, or z-score (mean 0, s.d. 1).' },
-  { key: 'split', label: 'Train split', part: 'options', kind: 'number', step: '0.05', min: '0.05', max: '0.95', help: "Train split: the share of each training file's rows the readout learns; the rest is held out and scored." },
-];
 
 export function buildParams(): void {
   const root = $('params');
@@ -56,15 +28,6 @@ export function buildParams(): void {
     root.append(label);
   }
   $('param-kind').addEventListener('change', syncRuleFields);
-}
-
-/** The readout fields each rule has; the other rule's fields are disabled. */
-export const RULE_FIELDS: Record<ReadoutParams['kind'], string[]> = { rls: ['forgetting', 'delta'], ridge: ['ridge'] };
-
-/** A readout's parameters with the other rule's fields at the core's defaults, for the form. */
-export function readoutView(r: ReadoutParams): Record<string, unknown> {
-  const [rls, ridge] = app.readoutDefaults ?? [{}, {}];
-  return { ...rls, ...ridge, ...r };
 }
 
 /** Enables the fields of the chosen readout rule only: the model has no value for the others. */
@@ -100,17 +63,6 @@ export function fieldValue(f: Field): string | number {
   return f.kind === 'select' ? el.value : Number(el.value);
 }
 
-/** Each field's text for a configuration, as the form shows it. */
-export function fieldTexts(config: TrainConfig, options: TrainOptions): Record<string, string> {
-  const src: Record<Field['part'], Record<string, unknown>> = {
-    reservoir: { ...config.reservoir },
-    readout: readoutView(config.readout),
-    options: { ...options },
-    top: { ...config },
-  };
-  return Object.fromEntries(FIELDS.map((f) => [f.key, String(src[f.part]?.[f.key] ?? '')]));
-}
-
 export function fillParams(s: Snapshot): void {
   const texts = fieldTexts(s.config, s.options);
   for (const f of FIELDS) {
@@ -129,7 +81,6 @@ export function fillParams(s: Snapshot): void {
   }
   syncFilterFields();
   syncRuleFields();
-  syncSliders(s.config);
   syncChosenFields();
 }
 
@@ -205,7 +156,7 @@ export async function train(): Promise<void> {
     status(app.ready ? 'Training will start when the current step finishes…' : 'Training will start once the default data are loaded…');
     return;
   }
-  stopLive(); // a new model ends the live run
+  await publish('leaving', undefined); // a new model ends the live run
   setBusy(true);
   const params = await run('Parameters', async () => readParams());
   if (!params) {
@@ -235,29 +186,17 @@ export async function train(): Promise<void> {
     progress.value = 1;
     $('train-time').textContent = `trained in ${((performance.now() - t0) / 1000).toFixed(2)} s (ESN ${(ok.ms / 1000).toFixed(2)} s)`;
     showError(null);
-    if (Object.keys(app.toggles).length > 0) await applyFaults();
-    await refreshView();
-    render();
+    await modelChanged('trained');
     status('Trained. Toggle a leg under Faults to take its sensors away.');
-    updateUrl();
-    app.learn?.modelChanged();
-    if (app.snap) {
-      syncSliders(app.snap.config);
-      // What training chose; the other fields may hold edits a queued retrain will read.
-      if (app.snap.evaluation?.choice) {
-        $('param-leak_rate', HTMLInputElement).value = String(app.snap.config.reservoir.leak_rate);
-        $('direct-inputs', HTMLInputElement).checked = app.snap.config.readout.direct_inputs;
-      }
-    }
   } else {
-    render();
+    redraw();
     status('Training failed or was cancelled; the previous model (if any) is kept.');
   }
   runQueued();
 }
 
 export async function cancelTraining(): Promise<void> {
-  stopLive();
+  await publish('leaving', undefined);
   app.loadCancelled = true;
   const s = await run('Cancel', () => client.cancel());
   if (s) app.snap = s;
@@ -265,16 +204,50 @@ export async function cancelTraining(): Promise<void> {
   $('train-button', HTMLButtonElement).disabled = false;
   $('cancel-button').hidden = true;
   $('progress', HTMLProgressElement).value = 0;
-  status('Request cancelled; the files and the model you had (if any) are kept.');
   app.trainQueued = false;
-  // The fields show what the session holds again, not the values of the cancelled request.
-  if (app.snap) fillParams(app.snap);
-  app.toggles = {};
-  await refreshView();
-  render();
+  await modelChanged('cancelled');
+  // Said once every view shows the kept model again.
+  status('Request cancelled; the files and the model you had (if any) are kept.');
 }
 
-/** The kind named `name`, or the core's default (a select only holds the core's names). */
+/** What the fields show after the model changed for `cause`. */
+export function followModel(cause: ModelCause): void {
+  if (!app.snap) return;
+  if (cause === 'trained') {
+    // What training chose; the other fields may hold edits a queued retrain will read.
+    if (app.snap.evaluation?.choice) {
+      $('param-leak_rate', HTMLInputElement).value = String(app.snap.config.reservoir.leak_rate);
+      $('direct-inputs', HTMLInputElement).checked = app.snap.config.readout.direct_inputs;
+    }
+  } else if (cause === 'imported' || cause === 'cancelled' || cause === 'dataset') {
+    // The fields show what the session holds again, not the values of another model or request.
+    fillParams(app.snap);
+  }
+}
+
+/** Shows the fields a shared link carries (the rest keep the defaults); training makes them the model's. */
+export function showShared(shared: ShareState): void {
+  for (const [k, v] of Object.entries(shared.fields)) {
+    const el = document.getElementById(`param-${k}`);
+    if (el instanceof HTMLInputElement || el instanceof HTMLSelectElement) el.value = v;
+  }
+  if (shared.method) $('choose-leak', HTMLInputElement).checked = shared.method === 'validated';
+  if (shared.directInputs !== null) $('direct-inputs', HTMLInputElement).checked = shared.directInputs;
+  if (shared.trainFaults !== null) $('train-faults', HTMLInputElement).checked = shared.trainFaults;
+  if (shared.trainFaultKind) $('train-fault-kind', HTMLSelectElement).value = shared.trainFaultKind;
+  if (shared.inputFilter) {
+    const [order = '', hz = ''] = shared.inputFilter.split(':');
+    $('input-filter', HTMLInputElement).checked = shared.inputFilter !== 'off';
+    if (shared.inputFilter !== 'off') {
+      $('input-filter-order', HTMLInputElement).value = order;
+      $('input-filter-hz', HTMLInputElement).value = hz;
+    }
+    syncFilterFields();
+  }
+  syncRuleFields();
+  syncChosenFields();
+}
+
 /** The preset a button names (the HTML's `data-config-preset`), Table 1 when unknown. */
 export function configPresetNamed(v: string): ConfigPreset {
   return CONFIG_PRESET_NAMES.find((n) => n === v) ?? 'paper';
@@ -297,6 +270,10 @@ export function wireTrain(): void {
   }
   $('choose-leak').addEventListener('change', syncChosenFields);
   $('input-filter').addEventListener('change', syncFilterFields);
+  on('model', followModel);
+  on('redraw', renderTrain);
+  on('trainRequested', train);
+  on('idle', runQueued);
 }
 
 /** The Train panel's report of what training chose. */

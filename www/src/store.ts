@@ -1,15 +1,80 @@
 /**
- * The page's one state: what every panel reads and changes (`app`), what the page keeps so
- * that a fresh worker can be rebuilt (`kept`), and the one channel to the worker (`send`,
- * `run`). Panels are modules of their own (`panels/`); none keeps a copy of the model.
+ * The page's one store: the state every panel reads (`app`), what the page keeps so that a
+ * fresh worker can be rebuilt (`kept`), the one channel to the worker (`send`, `run`), and
+ * the events through which a change reaches every view of it (`on`, `publish`).
+ *
+ * State flows one way: a panel changes the worker's state by a request, then publishes what
+ * changed (`modelChanged`, `redraw`, …); every panel that shows it has subscribed. Panels
+ * import this module and the UI helpers, never each other (`make lint` runs
+ * `madge --circular` on `www/src`).
  */
 import { Cancelled, EsnClient, WorkerRestarted } from './client';
-import type { Channel, ColumnMapping, FaultKindInfo, Kind, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Snapshot, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, FaultKindInfo, FaultKindName, Kind, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Snapshot, TrainConfig, TrainOptions, ViewData } from './protocol';
 import type { FaultToggles } from './logic';
 import type { Learn } from './learn';
 import { makeWorker, wasmUrls } from 'virtual:echoleg-assets';
-import { stopLive } from './panels/live';
+import { EventBus, type Handler } from './events';
 import { $ } from './ui';
+
+/** Why the model's views must follow it. */
+export type ModelCause =
+  /** Training finished: the broken sensors are applied to the new model, the fields keep queued edits. */
+  | 'trained'
+  /** A model file was loaded: no leg is broken, the fields show its parameters. */
+  | 'imported'
+  /** A request was cancelled: the worker was rebuilt from the kept state, with no leg broken. */
+  | 'cancelled'
+  /** Another dataset is active: its model, fields and files, with no leg broken. */
+  | 'dataset'
+  /** The broken sensors changed (`app.toggles`): they are applied, the plots and scores follow. */
+  | 'faults'
+  /** A file was removed: its plots and scores go. */
+  | 'files';
+
+/** The store's events and what each carries. Handlers run one after another, in the order they subscribed (the order `index.ts` wires the panels), each awaited. */
+export interface StoreEvents {
+  /** The model, its faults or its files changed; every view of the model refreshes (the panels' redraw follows). */
+  model: ModelCause;
+  /** The snapshot changed: every panel draws what it holds. */
+  redraw: Snapshot;
+  /** A model is about to be replaced, or the worker was rebuilt: what runs on the old one (the live robot) stops. */
+  leaving: void;
+  /** The file shown in the plots changed (its name; '' before any training). */
+  view: string;
+  /** A control asked for a training with the fields as they are. */
+  trainRequested: void;
+  /** A step that held the page busy finished: a Train queued meanwhile may run. */
+  idle: void;
+}
+
+const bus = new EventBus<StoreEvents>();
+
+/** Subscribes `f` to event `k`; handlers run in the order they subscribed. */
+export function on<K extends keyof StoreEvents>(k: K, f: Handler<StoreEvents, K>): void {
+  bus.on(k, f);
+}
+
+/** Publishes event `k`: each subscriber runs in turn, one that asks the worker awaited before the next. */
+export function publish<K extends keyof StoreEvents>(k: K, payload: StoreEvents[K]): Promise<void> {
+  return bus.publish(k, payload);
+}
+
+let revision = 0;
+
+/** Every panel draws the snapshot; `data-revision` on the body counts the redraws (tests, and screen readers via #status, can tell a new state is drawn). */
+export function redraw(): void {
+  const s = app.snap;
+  if (!s) return;
+  document.body.dataset.revision = String(++revision);
+  // A panel draws what it holds and asks the worker nothing: every one has drawn on return.
+  bus.publishSync('redraw', s);
+}
+
+/** The model (or its faults, or its files) changed for `cause`: every view of it follows, then the panels redraw. */
+export async function modelChanged(cause: ModelCause): Promise<void> {
+  await publish('model', cause);
+  redraw();
+}
 
 /** Everything the panels share. */
 export interface AppState {
@@ -41,6 +106,8 @@ export interface AppState {
   defaultInputs: string[];
   /** The Learn view, made once the core has said its lessons' sizes. */
   learn: Learn | null;
+  /** The sample the playback cursor is at, or null while the playback is stopped. */
+  playhead: number | null;
 }
 
 /** The page's state; see `AppState`. */
@@ -59,6 +126,7 @@ export const app: AppState = {
   table1: null,
   defaultInputs: [],
   learn: null,
+  playhead: null,
 };
 
 /** What the page keeps of one dataset, so a fresh worker can rebuild it after Cancel. */
@@ -116,12 +184,18 @@ export async function run<T>(what: string, f: () => Promise<T>): Promise<T | und
     if (e instanceof Cancelled) return undefined;
     if (e instanceof WorkerRestarted) {
       // The new worker has no live robot; the rest of the state was replayed.
-      stopLive();
+      void publish('leaving', undefined);
       status('The ESN worker was restarted; your files, parameters and model are restored.');
     }
     showError(`${what}: ${e instanceof Error ? e.message : String(e)}`);
     return undefined;
   }
+}
+
+/** The core's fault kind named `name`, or its default (a select only holds the core's names). */
+export function kindNamed(name: string): FaultKindName {
+  const k = app.faultKinds.find((f) => f.name === name) ?? app.faultKinds.find((f) => f.default);
+  return k?.name ?? 'zero';
 }
 
 /** The leg and joint of a name, from the core's classifier (carried by the snapshot). */
