@@ -125,14 +125,29 @@ fn a_log_of_other_columns_starts_a_dataset_and_the_first_keeps_its_model() {
     assert_eq!(get(&loaded, "created").as_bool(), Some(true));
     assert_eq!(get(&loaded, "dataset").as_f64(), Some(1.0));
     // The new dataset is active, untrained, and holds only its own file.
-    assert!(s.evaluation().is_err());
-    assert_eq!(js_sys::Array::from(&s.files().unwrap()).length(), 1);
+    let snap = s.snapshot().unwrap();
+    assert!(get(&snap, "evaluation").is_null());
+    assert!(get(&snap, "inputNames").is_null());
+    assert_eq!(js_sys::Array::from(&get(&snap, "files")).length(), 1);
+    assert_eq!(get(&snap, "dataset").as_f64(), Some(1.0));
     s.select_dataset(0).unwrap();
-    let datasets = js_sys::Array::from(&s.datasets().unwrap());
+    let snap = s.snapshot().unwrap();
+    let datasets = js_sys::Array::from(&get(&snap, "datasets"));
     assert_eq!(datasets.length(), 2);
     assert_eq!(get(&datasets.get(0), "trained").as_bool(), Some(true));
     assert_eq!(get(&datasets.get(0), "active").as_bool(), Some(true));
-    assert!(s.evaluation().is_ok(), "the first dataset's model stays");
+    assert!(
+        get(&snap, "evaluation").is_object(),
+        "the first dataset's model stays"
+    );
+    // Every name the snapshot holds is classified, as the fault schedule reads it.
+    let channels = get(&snap, "channels");
+    assert_eq!(
+        get(&get(&channels, "FL_knee_tau"), "leg")
+            .as_string()
+            .as_deref(),
+        Some("FL")
+    );
     assert!(s.select_dataset(7).is_err());
 }
 
@@ -144,7 +159,7 @@ fn bad_file_is_a_js_error_and_keeps_state() {
     let e: JsValue = s.load_log("bad.csv", bad.as_bytes()).unwrap_err().into();
     // The page tells errors apart by their kind, not their text.
     assert_eq!(get(&e, "kind").as_string().as_deref(), Some("cell"));
-    let files = s.files().unwrap();
+    let files = get(&s.snapshot().unwrap(), "files");
     let arr = js_sys::Array::from(&files);
     assert_eq!(arr.length(), 1);
     assert_eq!(
@@ -153,7 +168,7 @@ fn bad_file_is_a_js_error_and_keeps_state() {
     );
     assert!(s.load_log("empty.csv", b"").is_err());
     assert_eq!(
-        js_sys::Array::from(&s.files().unwrap()).length(),
+        js_sys::Array::from(&get(&s.snapshot().unwrap(), "files")).length(),
         arr.length()
     );
     // The page asks with a file's size before reading it: 5 GB does not fit in a u32.

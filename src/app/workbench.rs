@@ -3,12 +3,17 @@
 //! dataset of its own instead of fighting the mapping of the others, and every dataset
 //! keeps its own files, mapping, roles, parameters and model.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
-use super::session::{FileSummary, Session};
+use super::session::{Evaluation, FileSummary, Session, TrainOptions};
+use crate::data::legs::{self, Channel};
+use crate::data::log::ColumnMapping;
 use crate::data::read::read_table;
 use crate::error::{Error, Result};
 use crate::limits::{self, DATASETS};
+use crate::sensor::TrainConfig;
 
 /// One dataset: its session and the name the user gave it, if any.
 #[derive(Debug, Clone)]
@@ -42,6 +47,39 @@ pub struct Loaded {
     pub dataset: u32,
     /// Whether its layout started a new dataset.
     pub created: bool,
+}
+
+/// What the page mirrors after every request: the datasets, and the active one's files,
+/// mapping, parameters and model. One call, so the page never assembles it from pieces
+/// that could disagree.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Snapshot {
+    /// Every dataset, in the order they were made.
+    pub datasets: Vec<DatasetSummary>,
+    /// The active dataset's id.
+    pub dataset: u32,
+    /// The active dataset's files.
+    pub files: Vec<FileSummary>,
+    /// Its column mapping.
+    pub mapping: ColumnMapping,
+    /// Its hyperparameters.
+    pub config: TrainConfig,
+    /// Its options.
+    pub options: TrainOptions,
+    /// The trained model's inputs, or null before training.
+    #[serde(rename = "inputNames")]
+    pub input_names: Option<Vec<String>>,
+    /// The trained model's targets, or null before training.
+    #[serde(rename = "targetNames")]
+    pub target_names: Option<Vec<String>>,
+    /// The model's scores on every file, or null before training.
+    pub evaluation: Option<Evaluation>,
+    /// The leg and joint of every name above (files' columns, the model's inputs and targets).
+    pub channels: BTreeMap<String, Channel>,
+    /// The first input of the model that the simulated robot does not produce (then the
+    /// live robot cannot run), or null.
+    #[serde(rename = "liveMissing")]
+    pub live_missing: Option<String>,
 }
 
 /// Datasets, one active: the workbench behind the page.
@@ -148,6 +186,48 @@ impl Workbench {
     /// The active dataset's identifier.
     pub fn active(&self) -> u32 {
         self.datasets[self.active].id
+    }
+
+    /// The page's view of the workbench; see [`Snapshot`].
+    pub fn snapshot(&self) -> Snapshot {
+        let s = self.session();
+        let trained = s.is_trained();
+        let input_names = if trained { s.input_names().ok() } else { None };
+        let target_names = if trained { s.target_names().ok() } else { None };
+        // A model that cannot be scored is shown as untrained rather than failing the
+        // request that asked for the snapshot; the request's own error says why.
+        let evaluation = if trained { s.evaluate().ok() } else { None };
+        let files = s.files();
+        let mut channels = BTreeMap::new();
+        let names = files.iter().flat_map(|f| f.columns.iter());
+        for n in names
+            .chain(input_names.iter().flatten())
+            .chain(target_names.iter().flatten())
+        {
+            channels
+                .entry(n.clone())
+                .or_insert_with(|| legs::classify(n));
+        }
+        let live = crate::sim::tick_columns();
+        let live_missing = input_names
+            .iter()
+            .flatten()
+            .find(|n| !live.contains(n))
+            .cloned();
+        let (config, options) = s.config();
+        Snapshot {
+            datasets: self.datasets(),
+            dataset: self.active(),
+            files,
+            mapping: s.mapping().clone(),
+            config: config.clone(),
+            options: options.clone(),
+            input_names,
+            target_names,
+            evaluation,
+            channels,
+            live_missing,
+        }
     }
 
     /// Every dataset, in the order they were made.
@@ -309,5 +389,40 @@ mod tests {
         assert_eq!(w.datasets()[0].name, "Demo robot");
         w.rename(0, "").unwrap();
         assert_eq!(w.datasets()[0].name, "dataset 1");
+    }
+
+    #[test]
+    fn the_snapshot_says_untrained_with_nulls_and_names_what_the_live_robot_lacks() {
+        let mut w = Workbench::new();
+        let cols = ["t", "FL_knee_tau", "gripper_tau", "FL_grf"];
+        w.load("a.csv", csv(&cols, 400).as_bytes()).unwrap();
+        let s = w.snapshot();
+        assert_eq!((s.dataset, s.files.len()), (0, 1));
+        assert!(s.evaluation.is_none() && s.input_names.is_none() && s.live_missing.is_none());
+        assert_eq!(s.channels["FL_knee_tau"], legs::classify("FL_knee_tau"));
+        w.session_mut()
+            .set_mapping(ColumnMapping {
+                inputs: vec!["FL_knee_tau".into(), "gripper_tau".into()],
+                targets: vec!["FL_grf".into()],
+                terrain: None,
+            })
+            .unwrap();
+        w.session_mut().train(&mut |_| true).unwrap();
+        let s = w.snapshot();
+        assert!(s.evaluation.is_some() && s.datasets[0].trained);
+        assert_eq!(s.target_names, Some(vec!["FL_grf".to_string()]));
+        // The simulated robot has a knee torque but no gripper.
+        assert_eq!(s.live_missing.as_deref(), Some("gripper_tau"));
+        // Its JSON names are the page's.
+        let json = serde_json::to_value(&s).unwrap();
+        for key in [
+            "inputNames",
+            "targetNames",
+            "liveMissing",
+            "channels",
+            "evaluation",
+        ] {
+            assert!(json.get(key).is_some(), "{key}");
+        }
     }
 }

@@ -613,6 +613,16 @@ pub fn csv_header() -> String {
     h.join(",")
 }
 
+/// The names of the values a simulated sample gives the live robot: the header without
+/// `terrain`.
+pub fn tick_columns() -> Vec<String> {
+    csv_header()
+        .split(',')
+        .filter(|c| *c != "terrain")
+        .map(str::to_string)
+        .collect()
+}
+
 /// Samples as canonical CSV text (fixed decimals, so the same run gives the same bytes).
 pub fn to_csv(samples: &[Sample], terrain: &str) -> String {
     let mut out = csv_header();

@@ -77,9 +77,10 @@ impl WasmWorkbench {
         to_js(&self.inner.load(name, bytes).map_err(js_err)?)
     }
 
-    /// Every dataset (`crate::app::workbench::DatasetSummary`).
-    pub fn datasets(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.datasets())
+    /// The page's view of the workbench (`crate::app::workbench::Snapshot`): the datasets,
+    /// and the active one's files, mapping, parameters and model.
+    pub fn snapshot(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.snapshot())
     }
 
     /// Makes dataset `id` the active one.
@@ -145,11 +146,6 @@ impl WasmWorkbench {
         self.inner.session_mut().remove(name).map_err(js_err)
     }
 
-    /// Summaries of the loaded files.
-    pub fn files(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.session().files())
-    }
-
     /// Sets a file's role (`"train"` or `"test"`) and whole-file terrain (or undefined).
     #[wasm_bindgen(js_name = setFile)]
     pub fn set_file(&mut self, name: &str, role: JsValue, terrain: JsValue) -> Result<(), JsError> {
@@ -159,11 +155,6 @@ impl WasmWorkbench {
             .session_mut()
             .set_file(name, role, terrain)
             .map_err(js_err)
-    }
-
-    /// The current column mapping `{inputs, targets, terrain}`.
-    pub fn mapping(&self) -> Result<JsValue, JsError> {
-        to_js(self.inner.session().mapping())
     }
 
     /// Sets the column mapping; checked against every loaded file.
@@ -235,11 +226,6 @@ impl WasmWorkbench {
     #[wasm_bindgen(js_name = liveBaselines)]
     pub fn live_baselines(&self) -> Result<JsValue, JsError> {
         to_js(&self.inner.session().live_baselines().map_err(js_err)?)
-    }
-
-    /// The current evaluation.
-    pub fn evaluation(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.session().evaluate().map_err(js_err)?)
     }
 
     /// Predicted or actual values of one target for one file, in original units.
@@ -611,11 +597,7 @@ impl Simulation {
     /// The names of the values `tick` returns: the header without `terrain`.
     #[wasm_bindgen(js_name = tickColumns)]
     pub fn tick_columns() -> Vec<String> {
-        crate::sim::csv_header()
-            .split(',')
-            .filter(|c| *c != "terrain")
-            .map(str::to_string)
-            .collect()
+        crate::sim::tick_columns()
     }
 
     /// Simulates one sample; returns `t`, 12 torques, 12 angles, 4 GRFs, base_x, base_z.

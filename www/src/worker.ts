@@ -19,14 +19,11 @@ import type {
   Replies,
   UpdateData,
   Channel,
-  ColumnMapping,
-  DatasetSummary,
   Loaded,
   Envelope,
   Evaluation,
   FaultKindInfo,
   FaultKindName,
-  FileSummary,
   InitValue,
   Limits,
   LiveFrame,
@@ -93,39 +90,9 @@ function post(msg: Response, transfer: Transferable[] = []): void {
   (self as unknown as Worker).postMessage(msg, transfer);
 }
 
+/** The worker's state as the core reports it (`Workbench::snapshot`). */
 function snapshot(s: Workbench): Snapshot {
-  const { config, options } = s.config() as { config: TrainConfig; options: TrainOptions };
-  let inputNames: string[] | null = null;
-  let targetNames: string[] | null = null;
-  let evaluation: Evaluation | null = null;
-  try {
-    inputNames = s.inputNames() as string[];
-    targetNames = s.targetNames() as string[];
-    evaluation = s.evaluation() as Evaluation;
-  } catch {
-    // Not trained yet: the snapshot says so with nulls.
-  }
-  const files = s.files() as FileSummary[];
-  const names = [...new Set([...files.flatMap((f) => f.columns), ...(inputNames ?? []), ...(targetNames ?? [])])];
-  const classified = Workbench.classifyColumns(names) as Channel[];
-  const channels: Record<string, Channel> = {};
-  names.forEach((n, i) => (channels[n] = classified[i] ?? { leg: null, joint: null }));
-  const tick = Simulation.tickColumns() as string[];
-  const liveMissing = inputNames?.find((n) => !tick.includes(n)) ?? null;
-  const datasets = s.datasets() as DatasetSummary[];
-  return {
-    datasets,
-    dataset: datasets.find((d) => d.active)?.id ?? 0,
-    liveMissing,
-    files,
-    mapping: s.mapping() as ColumnMapping,
-    config,
-    options,
-    inputNames,
-    targetNames,
-    evaluation,
-    channels,
-  };
+  return s.snapshot() as Snapshot;
 }
 
 function view(s: Workbench, file: string, ev: Evaluation | null): ViewData {
