@@ -77,7 +77,7 @@ pub const BAG_SAMPLES: usize = CELLS / 2;
 const _: () = assert!(LOG_BYTES / 8 == CELLS && 25_000 * 100 < STATES / 10);
 
 /// All limits, as the page reads them.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, ts_rs::TS)]
 pub struct Limits {
     /// [`LOG_BYTES`].
     pub log_bytes: usize,

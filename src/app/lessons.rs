@@ -6,6 +6,7 @@
 use std::ops::Range;
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::error::{Error, Result};
 use crate::esn::readout::path::nmse;
@@ -14,7 +15,7 @@ use crate::sensor::pipeline::{Run, SoftSensor};
 
 /// The sizes of the lessons' figures, defined here once and read by the page
 /// ([`LessonSizes::DEFAULT`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct LessonSizes {
     /// The β slider's range, log10 of β.
     pub log10_beta: (f64, f64),
@@ -138,7 +139,7 @@ pub fn like(sensor: &SoftSensor, spectral_radius: f64, leak_rate: f64) -> Result
 
 /// The fault lesson (the paper's Fig. 4 against its Fig. 5): one target of one file under a
 /// sensor fault, estimated by the lab's network trained without faults and with them.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct FaultPair {
     /// The measured target over the file, original units.
     pub truth: Vec<f64>,

@@ -5,4 +5,5 @@
 
 pub mod lessons;
 pub mod session;
+pub mod typescript;
 pub mod workbench;

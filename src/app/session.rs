@@ -3,6 +3,7 @@
 //! [`Session`]; every method either succeeds or leaves the session as it was.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
@@ -22,7 +23,7 @@ use crate::sensor::pipeline::{
 use crate::sensor::tune::{Grid, OwnedPart, TuneData};
 
 /// What a loaded file is used for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Role {
     /// Its first `split` trains the GRF readout; its tail is held out.
@@ -47,7 +48,7 @@ struct LoadedFile {
 }
 
 /// What the page shows of a loaded file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct FileSummary {
     /// File name.
     pub name: String,
@@ -73,7 +74,7 @@ pub struct FileSummary {
 }
 
 /// Training options beyond the hyperparameters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 #[serde(default)]
 pub struct TrainOptions {
     /// Fraction of each training file (and of each labelled file, for the terrain
@@ -112,7 +113,7 @@ impl Default for TrainOptions {
 }
 
 /// Scores and series of one file after prediction.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct FileResult {
     /// File name.
     pub name: String,
@@ -134,7 +135,7 @@ pub struct FileResult {
 
 /// Summary of the last evaluation. The pooled scores are of the test data: every scored
 /// row of every file but the validation files (which chose the model), scored per file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Evaluation {
     /// One entry per file.
     pub files: Vec<FileResult>,

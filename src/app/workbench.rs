@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use super::session::{Evaluation, FileSummary, Session, TrainOptions};
 use crate::data::legs::{self, Channel};
@@ -24,7 +25,7 @@ struct Entry {
 }
 
 /// What the page lists of a dataset.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct DatasetSummary {
     /// Stable identifier (the order of creation, from 0).
     pub id: u32,
@@ -39,7 +40,7 @@ pub struct DatasetSummary {
 }
 
 /// Where a loaded log went.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Loaded {
     /// The file as its dataset's session summarises it.
     pub file: FileSummary,
@@ -52,7 +53,7 @@ pub struct Loaded {
 /// What the page mirrors after every request: the datasets, and the active one's files,
 /// mapping, parameters and model. One call, so the page never assembles it from pieces
 /// that could disagree.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Snapshot {
     /// Every dataset, in the order they were made.
     pub datasets: Vec<DatasetSummary>,

@@ -10,11 +10,12 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha12Rng as StdRng;
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::error::{Error, Result};
 
 /// What a failed channel reads.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum FaultKind {
     /// The physical value 0 (0 N·m, 0 mA): what a disconnected torque or current sensor
@@ -71,7 +72,7 @@ impl FaultKind {
     pub fn catalogue() -> Vec<FaultKindInfo> {
         Self::ALL
             .map(|k| FaultKindInfo {
-                name: k.name(),
+                name: k,
                 meaning: k.meaning(),
                 default: k == Self::default(),
             })
@@ -80,10 +81,10 @@ impl FaultKind {
 }
 
 /// A fault kind as the page and the CLI list it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct FaultKindInfo {
-    /// [`FaultKind::name`].
-    pub name: &'static str,
+    /// The kind; its JSON is [`FaultKind::name`].
+    pub name: FaultKind,
     /// [`FaultKind::meaning`].
     pub meaning: &'static str,
     /// Whether it is the default.
@@ -194,7 +195,7 @@ impl TrainingFaults {
 }
 
 /// Channels `channels` fail over samples `start .. end`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct FaultWindow {
     /// Input column indices.
     pub channels: Vec<usize>,

@@ -6,6 +6,7 @@
 //! response against the closed form |H|² = 1 / (1 + (tan(πf/fs) / tan(πfc/fs))^(2n)).
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::error::{Error, Result};
 
@@ -169,7 +170,7 @@ impl SosState {
 /// | `order` | 5 | filter order (§3.2) | 1 ..= 8 |
 /// | `cutoff_hz` | 1.5 | −3 dB frequency, Hz (§3.2) | above 0, below half the sample rate |
 /// | `sample_rate_hz` | 20 | the rate the inputs are sampled at, Hz (the logs', the controller's) | above 0, at most [`crate::limits::SAMPLE_RATE_MAX`] |
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct InputFilter {
     /// Filter order.
     pub order: usize,

@@ -15,9 +15,10 @@
 //! A bare `hip` is Hip1, as in Unitree's names, where the hip joint is the ab/adduction one.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 /// A leg of a quadruped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 pub enum Leg {
     /// Front left.
     FL,
@@ -35,7 +36,7 @@ impl Leg {
 }
 
 /// A joint of a leg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Joint {
     /// Ab/adduction, about the body's long axis.
@@ -47,7 +48,7 @@ pub enum Joint {
 }
 
 /// The leg and joint a column name refers to, each if recognised.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, TS)]
 pub struct Channel {
     /// The leg, if the name says.
     pub leg: Option<Leg>,

@@ -7,6 +7,7 @@ use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 use wildmatch::WildMatch;
 
 use crate::data::resample;
@@ -14,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::limits::{self, CELLS, COLUMNS, LOG_BYTES, MAGNITUDE, list_names};
 
 /// Terrain classes and their readout targets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Terrain {
     /// Target 0.
@@ -1074,7 +1075,7 @@ fn bytecount(bytes: &[u8], b: u8) -> usize {
 
 /// Which columns are inputs, which are targets, which (if any) holds the terrain label.
 /// Entries are column names or globs (`*_knee_tau`), case-insensitive.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default, TS)]
 pub struct ColumnMapping {
     /// Input columns.
     #[serde(deserialize_with = "crate::limits::bounded::<_, _, COLUMNS>")]

@@ -1,6 +1,7 @@
 //! Regression and classification scores.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 /// Mean squared error.
 pub fn mse(pred: &[f64], truth: &[f64]) -> f64 {
@@ -61,7 +62,7 @@ pub fn pearson_r(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Scores of one output channel.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Scores {
     /// Channel name.
     pub name: String,
@@ -140,7 +141,7 @@ pub fn mean_of(scores: &[Scores], f: impl Fn(&Scores) -> f64) -> f64 {
 }
 
 /// A k × k confusion matrix, rows = true class, columns = predicted class.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Confusion {
     /// Class labels.
     pub labels: Vec<String>,

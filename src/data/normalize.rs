@@ -1,13 +1,14 @@
 //! Per-column scaling fitted on training data and applied to everything else.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::data::faults::FaultLevels;
 use crate::error::{Error, Result};
 use crate::limits::MAGNITUDE;
 
 /// How columns are scaled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Scaling {
     /// (v − min) / (max − min): the training data span [0, 1] (the paper's choice).

@@ -13,6 +13,7 @@
 use std::fmt::Write as _;
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::data::filter::Sos;
 use crate::error::{Error, Result};
@@ -34,7 +35,7 @@ pub struct CExport {
 }
 
 /// One file of an export.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct CFile {
     /// Its name.
     pub name: &'static str,
@@ -43,7 +44,7 @@ pub struct CFile {
 }
 
 /// The export as the page downloads it: the files and what the model costs.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct CDownload {
     /// `echoleg_model.h`, `echoleg_model.c`, `echoleg_demo.c`.
     pub files: Vec<CFile>,

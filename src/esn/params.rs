@@ -1,6 +1,7 @@
 //! Hyperparameters of the reservoir and the readouts, with the paper's Table 1 as defaults.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::error::{Error, Result};
 
@@ -12,7 +13,7 @@ use crate::error::{Error, Result};
 /// readings agree for the recurrent 50 % and differ for the input 20 % (20 % vs 80 % of
 /// input weights present). echoleg's default is [`SparsityConvention::Connectivity`], the
 /// paper's own words.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum SparsityConvention {
     /// The number is the probability that a connection exists (paper's text; default).
@@ -37,7 +38,7 @@ pub enum SparsityConvention {
 /// | `state_noise` | 0.0 | uniform noise in ±state_noise added inside tanh every step | [0, 1] |
 /// | `washout` | 100 | samples at the start of each sequence left out of training and scores | 0 ..= 100 000 |
 /// | `seed` | 42 | seeds W_in, W, the bias and the noise stream | any u64 |
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 #[serde(default)]
 pub struct ReservoirParams {
     /// Reservoir neurons N.
@@ -257,8 +258,9 @@ impl Rule {
 /// `{"kind": "rls", "forgetting": 1, "delta": 1000, "bias": true, "direct_inputs": false}`
 /// or `{"kind": "ridge", "ridge": 1e-6, …}`. A parameter of the other rule is an error (it
 /// would be silently ignored); missing ones take their defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 #[serde(try_from = "ReadoutWire", into = "ReadoutWire")]
+#[ts(as = "ReadoutJson")]
 pub struct ReadoutParams {
     /// Learning rule and its parameters.
     pub rule: Rule,
@@ -313,6 +315,49 @@ struct ReadoutWire {
     #[serde(skip_serializing_if = "Option::is_none")]
     delta: Option<f64>,
     bias: bool,
+    direct_inputs: bool,
+}
+
+/// [`ReadoutParams`]' JSON as TypeScript reads it (the generated `www/src/core.ts`): one
+/// shape per rule, each with only its own parameters. Never built: the wire form above is
+/// what serde writes, and the shapes test holds the two to each other.
+#[derive(TS)]
+#[ts(rename = "ReadoutParams", untagged)]
+#[allow(dead_code)]
+pub enum ReadoutJson {
+    /// An RLS readout.
+    Rls(RlsReadout),
+    /// A ridge readout.
+    Ridge(RidgeReadout),
+}
+
+/// An RLS readout's JSON: forgetting factor λ, initial P = δI.
+#[derive(TS)]
+#[allow(dead_code)]
+pub struct RlsReadout {
+    #[ts(type = "'rls'")]
+    kind: (),
+    /// Forgetting factor λ.
+    forgetting: f64,
+    /// Initial inverse-correlation scale δ.
+    delta: f64,
+    /// Learn a bias term.
+    bias: bool,
+    /// Also use the raw inputs as readout features.
+    direct_inputs: bool,
+}
+
+/// A ridge readout's JSON: β on the weights.
+#[derive(TS)]
+#[allow(dead_code)]
+pub struct RidgeReadout {
+    #[ts(type = "'ridge'")]
+    kind: (),
+    /// Regularisation β.
+    ridge: f64,
+    /// Learn a bias term.
+    bias: bool,
+    /// Also use the raw inputs as readout features.
     direct_inputs: bool,
 }
 

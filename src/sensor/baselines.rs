@@ -20,6 +20,7 @@
 use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use super::pipeline::{Run, split_point};
 use crate::data::legs::{self, Joint};
@@ -36,7 +37,7 @@ pub const BETA: f64 = 1e-9;
 pub const FIR_WINDOWS: [usize; 4] = [2, 5, 10, 20];
 
 /// Which baseline.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum BaselineKind {
     /// Ridge on the inputs and their recent past.

@@ -5,6 +5,7 @@
 //! (docs/RESULTS.md), while the chosen one wins. The test data never choose anything.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use super::pipeline::{
     Run, SoftSensor, TrainConfig, TrainPart, fit_fir, pooled_scores, split_point,
@@ -14,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::paper;
 
 /// How a training run sets the leak rate and the direct inputs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Chosen from [`CHOICE_LEAKS`] × {off, on} on validation rows (echoleg's default).
@@ -29,7 +30,7 @@ pub enum Method {
 pub const CHOICE_LEAKS: [f64; 3] = [0.3, 0.6, 1.0];
 
 /// One configuration tried on the validation rows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Candidate {
     /// Its leak rate.
     pub leak_rate: f64,
@@ -40,7 +41,7 @@ pub struct Candidate {
 }
 
 /// The outcome of [`choose`]: every candidate in the order tried, and the one kept.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Choice {
     /// Candidates in the order tried.
     pub candidates: Vec<Candidate>,

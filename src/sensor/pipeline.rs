@@ -2,6 +2,7 @@
 //! harvest once, train one or more readouts on the same states, predict with faults.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use super::baselines::{Baseline, BaselineKind, LiveBaseline};
 use super::choice::{Choice, Method, choose};
@@ -14,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::esn::{self, Feature, LinearMap, Readout, ReadoutParams, Reservoir, ReservoirParams};
 
 /// Everything that decides a trained model apart from the data.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, TS)]
 #[serde(default)]
 pub struct TrainConfig {
     /// Reservoir hyperparameters.
@@ -101,7 +102,7 @@ pub struct Run {
 }
 
 /// Scores of one evaluated sequence (the CLI's `--json` entry).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct EvalEntry {
     /// Which data.
     pub name: String,
@@ -126,7 +127,7 @@ pub struct EvalEntry {
 }
 
 /// One baseline's scores of an [`EvalEntry`]'s rows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct BaselineScore {
     /// Samples of each input the model reads (1: instantaneous).
     pub lags: usize,
@@ -142,16 +143,19 @@ pub struct BaselineScore {
 
 /// Each baseline's scores; absent where it was not fitted (a static knee model needs a
 /// knee torque of every target's leg).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, TS)]
 pub struct BaselineScores {
     /// Ridge on the inputs and their recent past.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
     pub fir: Option<BaselineScore>,
     /// Ridge on the instantaneous inputs.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
     pub linear: Option<BaselineScore>,
     /// Each leg's target from its own knee torque.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
     pub static_knee: Option<BaselineScore>,
 }
 
@@ -793,13 +797,15 @@ pub fn fit_terrain_baselines(
 }
 
 /// Each baseline's terrain accuracy over some windows; absent where it was not fitted.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, TS)]
 pub struct TerrainBaselines {
     /// Ridge on the inputs and their recent past.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
     pub fir: Option<f64>,
     /// Ridge on the instantaneous inputs.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
     pub linear: Option<f64>,
 }
 

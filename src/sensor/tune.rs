@@ -8,6 +8,7 @@
 //! gather the scores with [`Tuned::from_scores`].
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use super::choice::ValidationSplit;
 use super::pipeline::{TrainConfig, TrainPart};
@@ -18,7 +19,7 @@ use crate::esn::ReadoutParams;
 use crate::esn::params::{DEFAULT_BETA, MAX_UNITS, MIN_LEAK_RATE};
 
 /// The grid searched: every combination of the axes, `seeds` reservoirs each.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Grid {
     /// Spectral radii tried.
     pub spectral_radius: Vec<f64>,
@@ -199,7 +200,7 @@ impl Grid {
 }
 
 /// One point of the grid with one reservoir seed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct Trial {
     /// Spectral radius.
     pub spectral_radius: f64,
@@ -235,7 +236,7 @@ impl Trial {
 }
 
 /// One trial and its score.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct TrialScore {
     /// The trial.
     #[serde(flatten)]

@@ -19,3 +19,4 @@ mod props;
 mod session;
 mod shapes;
 mod sim_physics;
+mod typescript;

@@ -7,13 +7,22 @@ import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluati
 
 export type { Joint, Leg };
 
+/**
+ * Every value of the core's enum `T` (generated in core.ts), listed once in the page's
+ * order: tsc refuses the list when the core gains a value it lacks, or it names one the
+ * core does not have.
+ */
+export function everyValue<T extends string>() {
+  return <const A extends readonly T[]>(values: A & ([T] extends [A[number]] ? unknown : { missing: Exclude<T, A[number]> })): readonly T[] => values;
+}
+
 /** The four legs, in the canonical order. */
-export const LEGS: readonly Leg[] = ['FL', 'FR', 'HL', 'HR'];
+export const LEGS = everyValue<Leg>()(['FL', 'FR', 'HL', 'HR']);
 /** The three joints of a leg. */
-export const JOINTS: readonly Joint[] = ['hip1', 'hip2', 'knee'];
+export const JOINTS = everyValue<Joint>()(['hip1', 'hip2', 'knee']);
 /** The core's file roles (`session::Role`) and terrain classes (`Terrain::LABELS`), to read a select's value without a cast. */
-export const ROLES: readonly Role[] = ['train', 'test', 'validation', 'off'];
-export const TERRAINS: readonly Terrain[] = ['downhill', 'flat', 'uphill'];
+export const ROLES = everyValue<Role>()(['train', 'test', 'validation', 'off']);
+export const TERRAINS = everyValue<Terrain>()(['downhill', 'flat', 'uphill']);
 
 /** The leg and joint of a column name, as the core classifies it (`Snapshot.channels`). */
 export type ChannelOf = (name: string) => Channel;

@@ -1,0 +1,923 @@
+// Generated from the Rust types by `ts-rs` (src/app/typescript.rs); do not edit.
+// `ECHOLEG_BLESS=1 cargo test --test suite typescript` rewrites it.
+
+/**
+ * A leg of a quadruped.
+ */
+export type Leg = "FL" | "FR" | "HL" | "HR";
+
+/**
+ * A joint of a leg.
+ */
+export type Joint = "hip1" | "hip2" | "knee";
+
+/**
+ * The leg and joint a column name refers to, each if recognised.
+ */
+export type Channel = { 
+/**
+ * The leg, if the name says.
+ */
+leg: Leg | null, 
+/**
+ * The joint, if the name says.
+ */
+joint: Joint | null, };
+
+/**
+ * Terrain classes and their readout targets.
+ */
+export type Terrain = "downhill" | "flat" | "uphill";
+
+/**
+ * What a loaded file is used for.
+ */
+export type Role = "train" | "test" | "validation" | "off";
+
+/**
+ * Which columns are inputs, which are targets, which (if any) holds the terrain label.
+ * Entries are column names or globs (`*_knee_tau`), case-insensitive.
+ */
+export type ColumnMapping = { 
+/**
+ * Input columns.
+ */
+inputs: Array<string>, 
+/**
+ * Target columns.
+ */
+targets: Array<string>, 
+/**
+ * Terrain label column.
+ */
+terrain: string | null, };
+
+/**
+ * What the page shows of a loaded file.
+ */
+export type FileSummary = { 
+/**
+ * File name.
+ */
+name: string, 
+/**
+ * Data rows.
+ */
+rows: number, 
+/**
+ * Header.
+ */
+columns: Array<string>, 
+/**
+ * Which columns hold numbers.
+ */
+numeric: Array<boolean>, 
+/**
+ * Role.
+ */
+role: Role, 
+/**
+ * Whole-file terrain, if set.
+ */
+terrain: Terrain | null, 
+/**
+ * A mapping suggested from this file's header.
+ */
+suggested: ColumnMapping, 
+/**
+ * Whether the session's mapping finds all its input and target columns here.
+ */
+fits_mapping: boolean, 
+/**
+ * What the reader skipped and why (comment lines, a units row), a sentence each.
+ */
+notes: Array<string>, 
+/**
+ * The log file it came from: its own name, or for one run of a log of several the
+ * log's ([`Table::source`]).
+ */
+source: string, };
+
+/**
+ * How the two connectivity numbers of [`ReservoirParams`] are read.
+ *
+ * The paper's text calls the 20 % "the probability of connections from the input to the
+ * network"; the authors' `ESNetwork` code treats "sparsity" as the percentage of
+ * connections that are *absent* (`rand() % 100 >= sparsity` keeps a weight). The two
+ * readings agree for the recurrent 50 % and differ for the input 20 % (20 % vs 80 % of
+ * input weights present). echoleg's default is [`SparsityConvention::Connectivity`], the
+ * paper's own words.
+ */
+export type SparsityConvention = "connectivity" | "sparsity";
+
+/**
+ * Hyperparameters of an echo state network reservoir.
+ *
+ * | Name | Default | Meaning | Range |
+ * |---|---|---|---|
+ * | `units` | 100 | reservoir neurons N | 1 ..= 4000 |
+ * | `leak_rate` | 0.3 | λ in x(n) = λ·tanh(·) + (1−λ)·x(n−1) | [1e-6, 1] |
+ * | `spectral_radius` | 0.95 | largest eigenvalue modulus of W after scaling | (0, 10] |
+ * | `input_scaling` | 1.0 | W_in entries uniform in ±input_scaling | (0, 100] |
+ * | `input_connectivity` | 0.2 | input → reservoir density, read per `sparsity_convention` | [0, 1] |
+ * | `recurrent_connectivity` | 0.5 | reservoir → reservoir density, read per `sparsity_convention` | [0, 1] |
+ * | `sparsity_convention` | `connectivity` | how the two densities above are read | `connectivity`, `sparsity` |
+ * | `bias_range` | 0.001 | fixed per-neuron bias uniform in ±bias_range (Table 1's "noise bias") | [0, 10] |
+ * | `state_noise` | 0.0 | uniform noise in ±state_noise added inside tanh every step | [0, 1] |
+ * | `washout` | 100 | samples at the start of each sequence left out of training and scores | 0 ..= 100 000 |
+ * | `seed` | 42 | seeds W_in, W, the bias and the noise stream | any u64 |
+ */
+export type ReservoirParams = { 
+/**
+ * Reservoir neurons N.
+ */
+units: number, 
+/**
+ * Leak rate λ of eq. (1).
+ */
+leak_rate: number, 
+/**
+ * Target spectral radius of W.
+ */
+spectral_radius: number, 
+/**
+ * Scale of the input weights.
+ */
+input_scaling: number, 
+/**
+ * Input density (see [`SparsityConvention`]).
+ */
+input_connectivity: number, 
+/**
+ * Recurrent density (see [`SparsityConvention`]).
+ */
+recurrent_connectivity: number, 
+/**
+ * How the densities are read.
+ */
+sparsity_convention: SparsityConvention, 
+/**
+ * Half-width of the fixed per-neuron bias.
+ */
+bias_range: number, 
+/**
+ * Half-width of the per-step state noise (0 = none).
+ */
+state_noise: number, 
+/**
+ * Samples dropped at the start of each sequence.
+ */
+washout: number, 
+/**
+ * Seed of every random draw of the reservoir.
+ */
+seed: number, };
+
+/**
+ * An RLS readout's JSON: forgetting factor λ, initial P = δI.
+ */
+export type RlsReadout = { kind: 'rls', 
+/**
+ * Forgetting factor λ.
+ */
+forgetting: number, 
+/**
+ * Initial inverse-correlation scale δ.
+ */
+delta: number, 
+/**
+ * Learn a bias term.
+ */
+bias: boolean, 
+/**
+ * Also use the raw inputs as readout features.
+ */
+direct_inputs: boolean, };
+
+/**
+ * A ridge readout's JSON: β on the weights.
+ */
+export type RidgeReadout = { kind: 'ridge', 
+/**
+ * Regularisation β.
+ */
+ridge: number, 
+/**
+ * Learn a bias term.
+ */
+bias: boolean, 
+/**
+ * Also use the raw inputs as readout features.
+ */
+direct_inputs: boolean, };
+
+/**
+ * [`ReadoutParams`]' JSON as TypeScript reads it (the generated `www/src/core.ts`): one
+ * shape per rule, each with only its own parameters. Never built: the wire form above is
+ * what serde writes, and the shapes test holds the two to each other.
+ */
+export type ReadoutParams = RlsReadout | RidgeReadout;
+
+/**
+ * How columns are scaled.
+ */
+export type Scaling = "min_max" | "z_score";
+
+/**
+ * A causal Butterworth low-pass applied to every input of a model before it is
+ * normalised: in training, testing, the live robot, `echoleg predict` and the exported C
+ * alike, each run's filter starting at the steady state of its first sample. The paper's
+ * real robot filters its motor currents so (§3.2: 5th order, 1.5 Hz). Recorded in the
+ * model file (`config.input_filter`); absent, the inputs are used as logged.
+ *
+ * | Name | Default | Meaning | Range |
+ * |---|---|---|---|
+ * | `order` | 5 | filter order (§3.2) | 1 ..= 8 |
+ * | `cutoff_hz` | 1.5 | −3 dB frequency, Hz (§3.2) | above 0, below half the sample rate |
+ * | `sample_rate_hz` | 20 | the rate the inputs are sampled at, Hz (the logs', the controller's) | above 0, at most [`crate::limits::SAMPLE_RATE_MAX`] |
+ */
+export type InputFilter = { 
+/**
+ * Filter order.
+ */
+order: number, 
+/**
+ * Cutoff (−3 dB), Hz.
+ */
+cutoff_hz: number, 
+/**
+ * Sample rate of the inputs, Hz.
+ */
+sample_rate_hz: number, };
+
+/**
+ * Everything that decides a trained model apart from the data.
+ */
+export type TrainConfig = { 
+/**
+ * Reservoir hyperparameters.
+ */
+reservoir: ReservoirParams, 
+/**
+ * Readout hyperparameters.
+ */
+readout: ReadoutParams, 
+/**
+ * Input and target scaling (min–max to [0, 1] as in the paper).
+ */
+scaling: Scaling, 
+/**
+ * A causal low-pass on every input before it is scaled (none: the inputs as logged).
+ */
+input_filter: InputFilter | null, };
+
+/**
+ * What a failed channel reads.
+ */
+export type FaultKind = "zero" | "minimum" | "frozen" | "noisy" | "missing";
+
+/**
+ * A fault kind as the page and the CLI list it.
+ */
+export type FaultKindInfo = { 
+/**
+ * The kind; its JSON is [`FaultKind::name`].
+ */
+name: FaultKind, 
+/**
+ * [`FaultKind::meaning`].
+ */
+meaning: string, 
+/**
+ * Whether it is the default.
+ */
+default: boolean, };
+
+/**
+ * How a training run sets the leak rate and the direct inputs.
+ */
+export type Method = "validated" | "as_given";
+
+/**
+ * Training options beyond the hyperparameters.
+ */
+export type TrainOptions = { 
+/**
+ * Fraction of each training file (and of each labelled file, for the terrain
+ * readout) used for training.
+ */
+split: number, 
+/**
+ * Inject the paper's fault schedule into the training inputs.
+ */
+train_with_faults: boolean, 
+/**
+ * Fault period (samples).
+ */
+fault_period: number, 
+/**
+ * Fault length (samples).
+ */
+fault_length: number, 
+/**
+ * What the training faults read.
+ */
+fault_kind: FaultKind, 
+/**
+ * Terrain classification window (samples).
+ */
+terrain_window: number, 
+/**
+ * Sampling rate of the logs (Hz), for the terrain filter.
+ */
+sample_rate: number, 
+/**
+ * Whether training chooses the leak rate and direct inputs on validation rows
+ * (echoleg's default) or takes them from the configuration (the paper's network).
+ */
+method: Method, };
+
+/**
+ * One configuration tried on the validation rows.
+ */
+export type Candidate = { 
+/**
+ * Its leak rate.
+ */
+leak_rate: number, 
+/**
+ * Whether the normalised inputs were readout features beside the states.
+ */
+direct_inputs: boolean, 
+/**
+ * Mean NMSE over targets on the validation rows (normalised units).
+ */
+nmse: number, };
+
+/**
+ * The outcome of [`choose`]: every candidate in the order tried, and the one kept.
+ */
+export type Choice = { 
+/**
+ * Candidates in the order tried.
+ */
+candidates: Array<Candidate>, 
+/**
+ * Index of the kept one (least NMSE; the first on a tie).
+ */
+chosen: number, 
+/**
+ * Validation rows scored, over all parts.
+ */
+rows: number, 
+/**
+ * The FIR baseline's NMSE on the same rows ([`ValidationSplit::fir_nmse`]), what the
+ * candidates are worth against; absent in model files before it was recorded.
+ */
+fir_nmse: number | null, };
+
+/**
+ * Scores of one output channel.
+ */
+export type Scores = { 
+/**
+ * Channel name.
+ */
+name: string, 
+/**
+ * MSE in normalised units.
+ */
+mse: number, 
+/**
+ * NMSE (MSE / variance of the truth).
+ */
+nmse: number, 
+/**
+ * Pearson R.
+ */
+pearson_r: number, 
+/**
+ * RMSE in original units (e.g. newtons).
+ */
+rmse: number, 
+/**
+ * The share of estimates below [`Scores::below_zero_threshold`] when no measured
+ * value is below 0: a ground reaction force cannot pull. `None` for a target that does
+ * go below 0.
+ */
+below_zero: number | null, 
+/**
+ * −[`BELOW_ZERO_MARGIN`] × the largest measured value (original units), under which
+ * an estimate of a never-negative target is flagged; `None` as for `below_zero`.
+ */
+below_zero_threshold: number | null, };
+
+/**
+ * Which baseline.
+ */
+export type BaselineKind = "fir" | "linear" | "static_knee";
+
+/**
+ * One baseline's scores of an [`EvalEntry`]'s rows.
+ */
+export type BaselineScore = { 
+/**
+ * Samples of each input the model reads (1: instantaneous).
+ */
+lags: number, 
+/**
+ * Mean MSE over targets (normalised units).
+ */
+mse: number, 
+/**
+ * Mean NMSE over targets.
+ */
+nmse: number, 
+/**
+ * Mean Pearson R over targets.
+ */
+pearson_r: number, 
+/**
+ * Per-target scores.
+ */
+targets: Array<Scores>, };
+
+/**
+ * Each baseline's scores; absent where it was not fitted (a static knee model needs a
+ * knee torque of every target's leg).
+ */
+export type BaselineScores = { 
+/**
+ * Ridge on the inputs and their recent past.
+ */
+fir?: BaselineScore, 
+/**
+ * Ridge on the instantaneous inputs.
+ */
+linear?: BaselineScore, 
+/**
+ * Each leg's target from its own knee torque.
+ */
+static_knee?: BaselineScore, };
+
+/**
+ * Scores of one evaluated sequence (the CLI's `--json` entry).
+ */
+export type EvalEntry = { 
+/**
+ * Which data.
+ */
+name: string, 
+/**
+ * Scored samples.
+ */
+samples: number, 
+/**
+ * Mean MSE over targets (normalised units).
+ */
+mse: number, 
+/**
+ * Mean NMSE over targets.
+ */
+nmse: number, 
+/**
+ * Mean Pearson R over targets.
+ */
+pearson_r: number, 
+/**
+ * Per-target scores (RMSE in original units).
+ */
+targets: Array<Scores>, 
+/**
+ * What makes these scores less than they seem (a constant target, scored rows that
+ * were also trained on), each one sentence; printed by the CLI, carried by `--json`.
+ */
+warnings: Array<string>, 
+/**
+ * The same rows scored by models without a reservoir ([`super::baselines`]), where
+ * they were fitted (`echoleg evaluate`).
+ */
+baselines: BaselineScores, };
+
+/**
+ * Each baseline's terrain accuracy over some windows; absent where it was not fitted.
+ */
+export type TerrainBaselines = { 
+/**
+ * Ridge on the inputs and their recent past.
+ */
+fir?: number, 
+/**
+ * Ridge on the instantaneous inputs.
+ */
+linear?: number, };
+
+/**
+ * Scores and series of one file after prediction.
+ */
+export type FileResult = { 
+/**
+ * File name.
+ */
+name: string, 
+/**
+ * First scored sample.
+ */
+scored_from: number, 
+/**
+ * Scores over the scored rows.
+ */
+scores: EvalEntry, 
+/**
+ * The terrain readout is scored from this row on; the rows before it are its
+ * training part (training fits it there), whatever the file's role: a labelled test
+ * file lends it its first `split`. 0 without a terrain readout.
+ */
+terrain_scored_from: number, 
+/**
+ * Terrain accuracy over the file's terrain test windows, if any.
+ */
+terrain_accuracy: number | null, 
+/**
+ * The terrain baselines' accuracy over the same windows.
+ */
+terrain_baselines: TerrainBaselines, };
+
+/**
+ * A k × k confusion matrix, rows = true class, columns = predicted class.
+ */
+export type Confusion = { 
+/**
+ * Class labels.
+ */
+labels: Array<string>, 
+/**
+ * Counts, `counts[true][predicted]`.
+ */
+counts: Array<Array<number>>, };
+
+/**
+ * Summary of the last evaluation. The pooled scores are of the test data: every scored
+ * row of every file but the validation files (which chose the model), scored per file.
+ */
+export type Evaluation = { 
+/**
+ * One entry per file.
+ */
+files: Array<FileResult>, 
+/**
+ * Mean Pearson R per target over all scored rows of the test data.
+ */
+target_r: Array<number>, 
+/**
+ * Mean MSE / NMSE / R over targets and files (weighted by samples).
+ */
+mse: number, 
+/**
+ * See `mse`.
+ */
+nmse: number, 
+/**
+ * See `mse`.
+ */
+pearson_r: number, 
+/**
+ * Terrain confusion over the terrain test windows of the test data.
+ */
+terrain: Confusion | null, 
+/**
+ * How the last training chose the leak rate and direct inputs, if it did.
+ */
+choice: Choice | null, 
+/**
+ * The terrain baselines' accuracy over the terrain test windows of the test data.
+ */
+terrain_baselines: TerrainBaselines, 
+/**
+ * The baselines' scores over all scored rows of the test data, pooled as `mse`, `nmse`
+ * and `pearson_r` are.
+ */
+baselines: BaselineScores, };
+
+/**
+ * What the page lists of a dataset.
+ */
+export type DatasetSummary = { 
+/**
+ * Stable identifier (the order of creation, from 0).
+ */
+id: number, 
+/**
+ * The user's name for it, or its first file's name without the extension.
+ */
+name: string, 
+/**
+ * Loaded files.
+ */
+files: number, 
+/**
+ * Whether it holds a trained model.
+ */
+trained: boolean, 
+/**
+ * Whether every call but the dataset ones acts on it.
+ */
+active: boolean, };
+
+/**
+ * What the page mirrors after every request: the datasets, and the active one's files,
+ * mapping, parameters and model. One call, so the page never assembles it from pieces
+ * that could disagree.
+ */
+export type Snapshot = { 
+/**
+ * Every dataset, in the order they were made.
+ */
+datasets: Array<DatasetSummary>, 
+/**
+ * The active dataset's id.
+ */
+dataset: number, 
+/**
+ * The active dataset's files.
+ */
+files: Array<FileSummary>, 
+/**
+ * Its column mapping.
+ */
+mapping: ColumnMapping, 
+/**
+ * Its hyperparameters.
+ */
+config: TrainConfig, 
+/**
+ * Its options.
+ */
+options: TrainOptions, 
+/**
+ * The trained model's inputs, or null before training.
+ */
+inputNames: Array<string> | null, 
+/**
+ * The trained model's targets, or null before training.
+ */
+targetNames: Array<string> | null, 
+/**
+ * The model's scores on every file, or null before training.
+ */
+evaluation: Evaluation | null, 
+/**
+ * The leg and joint of every name above (files' columns, the model's inputs and targets).
+ */
+channels: { [key in string]: Channel }, 
+/**
+ * The first input of the model that the simulated robot does not produce (then the
+ * live robot cannot run), or null.
+ */
+liveMissing: string | null, };
+
+/**
+ * Where a loaded log went.
+ */
+export type Loaded = { 
+/**
+ * The file as its dataset's session summarises it.
+ */
+file: FileSummary, 
+/**
+ * The dataset that holds it, now the active one.
+ */
+dataset: number, 
+/**
+ * Whether its layout started a new dataset.
+ */
+created: boolean, };
+
+/**
+ * Channels `channels` fail over samples `start .. end`.
+ */
+export type FaultWindow = { 
+/**
+ * Input column indices.
+ */
+channels: Array<number>, 
+/**
+ * First faulty sample.
+ */
+start: number, 
+/**
+ * One past the last faulty sample.
+ */
+end: number, 
+/**
+ * What the channels read.
+ */
+kind: FaultKind, 
+/**
+ * Seed of the noise ([`FaultKind::Noisy`] only).
+ */
+seed: number, };
+
+/**
+ * All limits, as the page reads them.
+ */
+export type Limits = { 
+/**
+ * [`LOG_BYTES`].
+ */
+log_bytes: number, 
+/**
+ * [`MODEL_BYTES`].
+ */
+model_bytes: number, 
+/**
+ * [`COLUMNS`].
+ */
+columns: number, 
+/**
+ * [`CELLS`].
+ */
+cells: number, 
+/**
+ * [`INPUTS`].
+ */
+inputs: number, 
+/**
+ * [`TARGETS`].
+ */
+targets: number, 
+/**
+ * [`UNITS`].
+ */
+units: number, 
+/**
+ * [`STATES`].
+ */
+states: number, 
+/**
+ * [`MAGNITUDE`].
+ */
+magnitude: number, 
+/**
+ * [`DATASETS`].
+ */
+datasets: number, };
+
+/**
+ * The sizes of the lessons' figures, defined here once and read by the page
+ * ([`LessonSizes::DEFAULT`]).
+ */
+export type LessonSizes = { 
+/**
+ * The β slider's range, log10 of β.
+ */
+log10_beta: [number, number], 
+/**
+ * Steps the echo state property's two copies are driven for (100 s at 20 Hz: the
+ * slowest meeting the lesson shows, ρ = 1.6, takes about 50 s).
+ */
+echo_steps: number, 
+/**
+ * Steps of white noise the memory capacity is measured on.
+ */
+memory_steps: number, 
+/**
+ * Delays k = 1 … K of the memory capacity curve.
+ */
+memory_delays: number, 
+/**
+ * Steps of the impulse response (10 s at 20 Hz).
+ */
+impulse_steps: number, };
+
+/**
+ * The fault lesson (the paper's Fig. 4 against its Fig. 5): one target of one file under a
+ * sensor fault, estimated by the lab's network trained without faults and with them.
+ */
+export type FaultPair = { 
+/**
+ * The measured target over the file, original units.
+ */
+truth: Array<number>, 
+/**
+ * The estimate of the network trained without faults.
+ */
+plain: Array<number>, 
+/**
+ * The estimate of the network trained with the paper's fault schedule.
+ */
+trained: Array<number>, 
+/**
+ * The FIR baseline's estimate, fitted on the fault-trained network's rows (with its
+ * training faults): the fair comparison for `trained`.
+ */
+fir: Array<number>, 
+/**
+ * NMSE of each over the fault window.
+ */
+plain_nmse: number, 
+/**
+ * See `plain_nmse`.
+ */
+trained_nmse: number, 
+/**
+ * See `plain_nmse`.
+ */
+fir_nmse: number, 
+/**
+ * NMSE over the fault window of the FIR fitted without training faults.
+ */
+plain_fir_nmse: number, };
+
+/**
+ * One file of an export.
+ */
+export type CFile = { 
+/**
+ * Its name.
+ */
+name: string, 
+/**
+ * Its text.
+ */
+text: string, };
+
+/**
+ * The export as the page downloads it: the files and what the model costs.
+ */
+export type CDownload = { 
+/**
+ * `echoleg_model.h`, `echoleg_model.c`, `echoleg_demo.c`.
+ */
+files: Array<CFile>, 
+/**
+ * [`CCost::summary`].
+ */
+summary: string, };
+
+/**
+ * The grid searched: every combination of the axes, `seeds` reservoirs each.
+ */
+export type Grid = { 
+/**
+ * Spectral radii tried.
+ */
+spectral_radius: Array<number>, 
+/**
+ * Leak rates tried.
+ */
+leak_rate: Array<number>, 
+/**
+ * Unit counts tried.
+ */
+units: Array<number>, 
+/**
+ * Reservoir seeds per point: the configuration's seed and the next ones.
+ */
+seeds: number, };
+
+/**
+ * One point of the grid with one reservoir seed.
+ */
+export type Trial = { 
+/**
+ * Spectral radius.
+ */
+spectral_radius: number, 
+/**
+ * Leak rate.
+ */
+leak_rate: number, 
+/**
+ * Units.
+ */
+units: number, 
+/**
+ * Reservoir seed.
+ */
+seed: number, };
+
+/**
+ * One trial and its score.
+ */
+export type TrialScore = { 
+/**
+ * Mean NMSE over targets on the validation rows.
+ */
+validation_nmse: number, 
+/**
+ * Spectral radius.
+ */
+spectral_radius: number, 
+/**
+ * Leak rate.
+ */
+leak_rate: number, 
+/**
+ * Units.
+ */
+units: number, 
+/**
+ * Reservoir seed.
+ */
+seed: number, };
