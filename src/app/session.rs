@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::esn::{probe, spectral};
 use crate::paper;
 use crate::sensor::baselines::{Baseline, BaselineKind};
-use crate::sensor::choice::{Choice, Method, ValidationSplit, choose_on};
+use crate::sensor::choice::{Choice, Method};
 use crate::sensor::model;
 use crate::sensor::pipeline::{
     BaselineScores, EvalEntry, FilterMode, LiveSensor, Run, SoftSensor, TerrainBaselines,
@@ -21,6 +21,7 @@ use crate::sensor::pipeline::{
     fit_terrain_baselines, pool, pooled_scores, score_baseline_runs, split_point,
 };
 use crate::sensor::tune::{Grid, OwnedPart, TuneData};
+use crate::sensor::validation::{ValidationSplit, choose_on};
 
 /// What a loaded file is used for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, TS)]

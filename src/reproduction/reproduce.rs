@@ -29,11 +29,12 @@ use crate::error::{Error, Result};
 use crate::esn::{LinearMap, ReadoutKind, ReadoutParams, Rule};
 use crate::paper;
 use crate::sensor::baselines::{Baseline, BaselineKind};
-use crate::sensor::choice::{Method, choose};
+use crate::sensor::choice::Method;
 use crate::sensor::pipeline::{
     FilterMode, Run, SoftSensor, TrainConfig, TrainPart, as_parts, classify_terrain_from,
     fit_baselines, fit_terrain_baselines, pooled_scores, score_baselines, split_point,
 };
+use crate::sensor::validation::choose;
 
 /// Mean and standard deviation over seeds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

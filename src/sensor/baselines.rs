@@ -22,7 +22,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
-use super::pipeline::{Run, split_point};
+use super::run::{Run, split_point};
 use crate::data::legs::{self, Joint};
 use crate::data::metrics;
 use crate::error::{Error, Result};

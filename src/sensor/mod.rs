@@ -1,14 +1,24 @@
-//! The soft sensor: a reservoir with its scalings and readouts, trained on logs and run on
-//! them ([`pipeline`]), the baselines every score is shown beside ([`baselines`]), the
-//! validated choice of leak rate and direct inputs ([`choice`]), the grid search
-//! ([`tune`]) and the model file ([`model`]). Above `esn` and `data`, below the page's
+//! The soft sensor: its configuration ([`config`]), a reservoir with its scalings and
+//! readouts, trained on logs and run on them ([`pipeline`], giving a [`run::Run`]), the
+//! baselines every score is shown beside ([`baselines`]), the validated choice of leak rate
+//! and direct inputs (the record in [`choice`], the search in [`validation`]), the
+//! evaluation that joins them ([`evaluate`]), the grid search ([`tune`]) and the model file
+//! ([`model`]). Above `esn` and `data`, below the page's
 //! state (`app`) and the reproduction of the paper (`reproduction`).
 
 pub mod baselines;
 pub mod choice;
+pub mod config;
+pub mod evaluate;
 pub mod model;
 pub mod pipeline;
+pub mod run;
+#[cfg(test)]
+mod toy;
 pub mod tune;
+pub mod validation;
 
 pub use choice::{Choice, Method};
-pub use pipeline::{EvalEntry, SoftSensor, TrainConfig, evaluate, evaluate_runs, evaluate_with};
+pub use config::TrainConfig;
+pub use evaluate::{evaluate, evaluate_runs, evaluate_with};
+pub use pipeline::{EvalEntry, SoftSensor};

@@ -5,29 +5,16 @@ use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
 use super::baselines::{Baseline, BaselineKind, LiveBaseline};
-use super::choice::{Choice, Method, choose};
+use super::choice::Choice;
+pub use super::config::TrainConfig;
+pub use super::run::{Run, split_point};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::filter::{InputFilter, InputFilterState};
 use crate::data::log::{Dataset, Terrain};
 use crate::data::metrics::{self, Confusion, Scores};
-use crate::data::normalize::{Normalizer, Scaling};
+use crate::data::normalize::Normalizer;
 use crate::error::{Error, Result};
-use crate::esn::{self, Feature, LinearMap, Readout, ReadoutParams, Reservoir, ReservoirParams};
-
-/// Everything that decides a trained model apart from the data.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, TS)]
-#[serde(default)]
-pub struct TrainConfig {
-    /// Reservoir hyperparameters.
-    pub reservoir: ReservoirParams,
-    /// Readout hyperparameters.
-    pub readout: ReadoutParams,
-    /// Input and target scaling (min–max to [0, 1] as in the paper).
-    pub scaling: Scaling,
-    /// A causal low-pass on every input before it is scaled (none: the inputs as logged).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub input_filter: Option<InputFilter>,
-}
+use crate::esn::{self, Feature, LinearMap, Readout, Reservoir};
 
 /// A trained soft sensor: reservoir, scalings and the GRF readout (and optionally the
 /// terrain readout, trained on the same states).
@@ -86,21 +73,6 @@ impl TrainPart<'_> {
     }
 }
 
-/// The outcome of running a sensor over one sequence.
-#[derive(Debug, Clone)]
-pub struct Run {
-    /// Reservoir states, T × N.
-    pub states: Vec<f32>,
-    /// Readout features, T × F (f32 values, see [`esn::Feature`]).
-    pub features: Vec<f32>,
-    /// Normalised inputs after faults, T × inputs.
-    pub inputs: Vec<f64>,
-    /// Predictions in normalised units, T × targets.
-    pub prediction: Vec<f64>,
-    /// Truth in normalised units, T × targets.
-    pub truth: Vec<f64>,
-}
-
 /// Scores of one evaluated sequence (the CLI's `--json` entry).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct EvalEntry {
@@ -157,14 +129,6 @@ pub struct BaselineScores {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[ts(optional)]
     pub static_knee: Option<BaselineScore>,
-}
-
-/// Number of training rows for a split fraction.
-pub fn split_point(len: usize, split: f64) -> Result<usize> {
-    if !(split.is_finite() && split > 0.0 && split <= 1.0) {
-        return Err(Error::param("split", split, "must be in (0, 1]"));
-    }
-    Ok(((len as f64) * split).floor() as usize)
 }
 
 /// Refuses a value a log could not have held (non-finite, or beyond
@@ -888,165 +852,10 @@ pub fn pool(parts: &[(&Run, usize, usize)], targets: usize) -> Run {
     out
 }
 
-/// Train on the first `split` of `train` (after washout) with `config` as given, score
-/// its remaining tail (state continuing from training), then each test set from a zero
-/// state with its first `washout` samples left out.
-pub fn evaluate(
-    train: &Dataset,
-    split: f64,
-    tests: &[Dataset],
-    config: &TrainConfig,
-) -> Result<Vec<EvalEntry>> {
-    Ok(evaluate_with(train, split, tests, config, Method::AsGiven)?.0)
-}
-
-/// `echoleg evaluate`: [`evaluate`], with the leak rate and direct inputs set by `method`
-/// (chosen on the training rows' validation tail, which the test logs never see), the
-/// choice made, if any, and the trained sensor (for a model file).
-pub fn evaluate_with(
-    train: &Dataset,
-    split: f64,
-    tests: &[Dataset],
-    config: &TrainConfig,
-    method: Method,
-) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
-    evaluate_runs(std::slice::from_ref(train), split, tests, config, method)
-}
-
-/// [`evaluate_with`] on a training log of several runs (or several training logs): each
-/// run from a zero state, its first `split` learned after its washout, its tail scored
-/// with the state continuing from training; then each test log (or run) from a zero state.
-pub fn evaluate_runs(
-    train: &[Dataset],
-    split: f64,
-    tests: &[Dataset],
-    config: &TrainConfig,
-    method: Method,
-) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
-    let first = train
-        .first()
-        .ok_or_else(|| Error::NotEnoughData("no training log".into()))?;
-    let ends = train
-        .iter()
-        .map(|d| split_point(d.len(), split))
-        .collect::<Result<Vec<_>>>()?;
-    if ends.iter().zip(train).all(|(e, d)| *e >= d.len()) && tests.is_empty() {
-        return Err(Error::NotEnoughData(format!(
-            "{}: nothing to score: split {split} leaves no held-out tail and no test logs are given",
-            first.name
-        )));
-    }
-    let parts: Vec<TrainPart<'_>> = train
-        .iter()
-        .zip(&ends)
-        .map(|(data, &train_end)| TrainPart {
-            data,
-            train_end,
-            faults: &[],
-        })
-        .collect();
-    let (choice, config) = match method {
-        Method::Validated => {
-            let c = choose(&parts, config, &mut |_| true)?;
-            let config = c.apply(config);
-            (Some(c), config)
-        }
-        Method::AsGiven => (None, config.clone()),
-    };
-    let config = &config;
-    let (mut sensor, runs) = SoftSensor::train_parts(&parts, config)?;
-    let washout = config.reservoir.washout;
-    let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
-        .iter()
-        .zip(&ends)
-        .map(|(r, &end)| (r, washout.min(end)..end))
-        .collect();
-    let fitted = fit_baselines(&sensor, &learned)?;
-    let mut out = Vec::new();
-    for ((d, run), &end) in train.iter().zip(&runs).zip(&ends) {
-        if end < d.len() {
-            let mut e = sensor.score(&format!("{} (held-out tail)", d.name), run, end, d.len());
-            e.baselines = score_baselines(&sensor, &fitted, run, end, d.len())?;
-            out.push(e);
-        }
-    }
-    for t in tests {
-        let r = sensor.run(t, &[])?;
-        let mut e = sensor.score(&t.name, &r, washout, t.len());
-        e.baselines = score_baselines(&sensor, &fitted, &r, washout, t.len())?;
-        if let Some((d, end)) = train
-            .iter()
-            .zip(&ends)
-            .find(|(d, _)| t.name == d.name || (t.inputs == d.inputs && t.targets == d.targets))
-        {
-            e.warnings.push(format!(
-                "{}: is also the training log{}: its first {end} samples were learned, so its scores are not held out",
-                t.name,
-                if d.name == t.name { String::new() } else { format!(" {}", d.name) }
-            ));
-        }
-        out.push(e);
-    }
-    sensor.choice = choice.clone();
-    Ok((out, choice, sensor))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A toy "gait": targets are a delayed, rectified mix of the inputs, which needs memory.
-    fn toy(t: usize, phase: f64) -> Dataset {
-        let mut inputs = Vec::new();
-        let mut targets = Vec::new();
-        for i in 0..t {
-            let s = (i as f64 * 0.31 + phase).sin();
-            let c = (i as f64 * 0.31 * 2.0 + phase).cos();
-            inputs.extend([s * 2.0 + 1.0, c]);
-            let lag = ((i as f64 - 3.0) * 0.31 + phase).sin();
-            targets.push(10.0 * lag.max(0.0));
-        }
-        Dataset {
-            name: "toy".into(),
-            input_names: vec!["a".into(), "b".into()],
-            target_names: vec!["y".into()],
-            inputs,
-            targets,
-            terrain: None,
-        }
-    }
-
-    #[test]
-    fn evaluate_learns_a_delayed_nonlinear_map() {
-        let cfg = TrainConfig::default();
-        let res = evaluate(&toy(3000, 0.0), 0.8, &[toy(1000, 0.5)], &cfg).unwrap();
-        assert_eq!(res.len(), 2);
-        assert_eq!(res[0].samples, 600);
-        assert_eq!(res[1].samples, 900);
-        for r in &res {
-            assert!(r.pearson_r > 0.95, "{r:?}");
-        }
-    }
-
-    #[test]
-    fn evaluate_scores_the_baselines_on_the_esns_rows() {
-        let cfg = TrainConfig::default();
-        let res = evaluate(&toy(3000, 0.0), 0.8, &[toy(1000, 0.5)], &cfg).unwrap();
-        for r in &res {
-            let b = &r.baselines;
-            let (fir, lin) = (b.fir.as_ref().unwrap(), b.linear.as_ref().unwrap());
-            assert_eq!(fir.targets.len(), 1);
-            assert_eq!(lin.lags, 1);
-            // The toy's target is the input 3 samples back, rectified: memory beats the
-            // instantaneous map (a sinusoid's past is two of its samples, so any window does).
-            assert!(
-                crate::sensor::baselines::FIR_WINDOWS.contains(&fir.lags) && fir.mse < lin.mse,
-                "{fir:?} vs {lin:?}"
-            );
-            // Its columns name no leg's knee: no static knee model.
-            assert!(b.static_knee.is_none());
-        }
-    }
+    use crate::sensor::toy::toy;
 
     #[test]
     fn live_steps_give_the_batch_predictions_under_every_fault_kind() {
@@ -1094,16 +903,6 @@ mod tests {
         );
         let e = LiveSensor::new(&sensor, &["t".to_string(), "a".to_string()]).unwrap_err();
         assert!(e.to_string().contains("'b'"), "{e}");
-    }
-
-    #[test]
-    fn too_little_data_is_an_error_not_a_panic() {
-        let cfg = TrainConfig::default();
-        let e = evaluate(&toy(50, 0.0), 0.8, &[], &cfg)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("washout"), "{e}");
-        assert!(evaluate(&toy(500, 0.0), 1.5, &[], &cfg).is_err());
     }
 
     #[test]

@@ -10,8 +10,8 @@
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
-use super::choice::ValidationSplit;
 use super::pipeline::{TrainConfig, TrainPart};
+use super::validation::ValidationSplit;
 use crate::data::faults::FaultWindow;
 use crate::data::log::Dataset;
 use crate::error::{Error, Result};

@@ -146,15 +146,7 @@ fn circles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<BTreeSet<String>> 
 fn no_two_modules_of_src_import_each_other() {
     let edges = graph();
     assert!(edges.len() > 30 && edges["data::bag"].contains("data::log"));
-    // The one circle left, to be cut by moving what baselines and choice need of pipeline below it (issue 33):
-    // pipeline's Run and split_point are what baselines and choice need of it.
-    let known: BTreeSet<String> = ["sensor::baselines", "sensor::choice", "sensor::pipeline"]
-        .map(String::from)
-        .into();
-    let found: Vec<_> = circles(&edges)
-        .into_iter()
-        .filter(|c| *c != known)
-        .collect();
+    let found = circles(&edges);
     assert!(
         found.is_empty(),
         "modules that import each other: {found:?}"

@@ -1,0 +1,23 @@
+//! [`TrainConfig`]: every hyperparameter of a trained model, apart from the data.
+
+use serde::{Deserialize, Serialize};
+use ts_rs::TS;
+
+use crate::data::filter::InputFilter;
+use crate::data::normalize::Scaling;
+use crate::esn::{ReadoutParams, ReservoirParams};
+
+/// Everything that decides a trained model apart from the data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, TS)]
+#[serde(default)]
+pub struct TrainConfig {
+    /// Reservoir hyperparameters.
+    pub reservoir: ReservoirParams,
+    /// Readout hyperparameters.
+    pub readout: ReadoutParams,
+    /// Input and target scaling (min–max to [0, 1] as in the paper).
+    pub scaling: Scaling,
+    /// A causal low-pass on every input before it is scaled (none: the inputs as logged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub input_filter: Option<InputFilter>,
+}

@@ -1,0 +1,163 @@
+//! `echoleg evaluate`: train on logs, with the leak rate and direct inputs as given or
+//! chosen on validation rows, and score the held-out tails and the test logs beside the
+//! baselines. Above the pipeline and the validated choice, which it joins.
+
+use super::choice::{Choice, Method};
+use super::pipeline::{
+    EvalEntry, SoftSensor, TrainConfig, TrainPart, fit_baselines, score_baselines,
+};
+use super::run::{Run, split_point};
+use super::validation::choose;
+use crate::data::log::Dataset;
+use crate::error::{Error, Result};
+
+/// Train on the first `split` of `train` (after washout) with `config` as given, score
+/// its remaining tail (state continuing from training), then each test set from a zero
+/// state with its first `washout` samples left out.
+pub fn evaluate(
+    train: &Dataset,
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+) -> Result<Vec<EvalEntry>> {
+    Ok(evaluate_with(train, split, tests, config, Method::AsGiven)?.0)
+}
+
+/// `echoleg evaluate`: [`evaluate`], with the leak rate and direct inputs set by `method`
+/// (chosen on the training rows' validation tail, which the test logs never see), the
+/// choice made, if any, and the trained sensor (for a model file).
+pub fn evaluate_with(
+    train: &Dataset,
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+    method: Method,
+) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
+    evaluate_runs(std::slice::from_ref(train), split, tests, config, method)
+}
+
+/// [`evaluate_with`] on a training log of several runs (or several training logs): each
+/// run from a zero state, its first `split` learned after its washout, its tail scored
+/// with the state continuing from training; then each test log (or run) from a zero state.
+pub fn evaluate_runs(
+    train: &[Dataset],
+    split: f64,
+    tests: &[Dataset],
+    config: &TrainConfig,
+    method: Method,
+) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
+    let first = train
+        .first()
+        .ok_or_else(|| Error::NotEnoughData("no training log".into()))?;
+    let ends = train
+        .iter()
+        .map(|d| split_point(d.len(), split))
+        .collect::<Result<Vec<_>>>()?;
+    if ends.iter().zip(train).all(|(e, d)| *e >= d.len()) && tests.is_empty() {
+        return Err(Error::NotEnoughData(format!(
+            "{}: nothing to score: split {split} leaves no held-out tail and no test logs are given",
+            first.name
+        )));
+    }
+    let parts: Vec<TrainPart<'_>> = train
+        .iter()
+        .zip(&ends)
+        .map(|(data, &train_end)| TrainPart {
+            data,
+            train_end,
+            faults: &[],
+        })
+        .collect();
+    let (choice, config) = match method {
+        Method::Validated => {
+            let c = choose(&parts, config, &mut |_| true)?;
+            let config = c.apply(config);
+            (Some(c), config)
+        }
+        Method::AsGiven => (None, config.clone()),
+    };
+    let config = &config;
+    let (mut sensor, runs) = SoftSensor::train_parts(&parts, config)?;
+    let washout = config.reservoir.washout;
+    let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
+        .iter()
+        .zip(&ends)
+        .map(|(r, &end)| (r, washout.min(end)..end))
+        .collect();
+    let fitted = fit_baselines(&sensor, &learned)?;
+    let mut out = Vec::new();
+    for ((d, run), &end) in train.iter().zip(&runs).zip(&ends) {
+        if end < d.len() {
+            let mut e = sensor.score(&format!("{} (held-out tail)", d.name), run, end, d.len());
+            e.baselines = score_baselines(&sensor, &fitted, run, end, d.len())?;
+            out.push(e);
+        }
+    }
+    for t in tests {
+        let r = sensor.run(t, &[])?;
+        let mut e = sensor.score(&t.name, &r, washout, t.len());
+        e.baselines = score_baselines(&sensor, &fitted, &r, washout, t.len())?;
+        if let Some((d, end)) = train
+            .iter()
+            .zip(&ends)
+            .find(|(d, _)| t.name == d.name || (t.inputs == d.inputs && t.targets == d.targets))
+        {
+            e.warnings.push(format!(
+                "{}: is also the training log{}: its first {end} samples were learned, so its scores are not held out",
+                t.name,
+                if d.name == t.name { String::new() } else { format!(" {}", d.name) }
+            ));
+        }
+        out.push(e);
+    }
+    sensor.choice = choice.clone();
+    Ok((out, choice, sensor))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensor::toy::toy;
+
+    #[test]
+    fn evaluate_learns_a_delayed_nonlinear_map() {
+        let cfg = TrainConfig::default();
+        let res = evaluate(&toy(3000, 0.0), 0.8, &[toy(1000, 0.5)], &cfg).unwrap();
+        assert_eq!(res.len(), 2);
+        assert_eq!(res[0].samples, 600);
+        assert_eq!(res[1].samples, 900);
+        for r in &res {
+            assert!(r.pearson_r > 0.95, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn evaluate_scores_the_baselines_on_the_esns_rows() {
+        let cfg = TrainConfig::default();
+        let res = evaluate(&toy(3000, 0.0), 0.8, &[toy(1000, 0.5)], &cfg).unwrap();
+        for r in &res {
+            let b = &r.baselines;
+            let (fir, lin) = (b.fir.as_ref().unwrap(), b.linear.as_ref().unwrap());
+            assert_eq!(fir.targets.len(), 1);
+            assert_eq!(lin.lags, 1);
+            // The toy's target is the input 3 samples back, rectified: memory beats the
+            // instantaneous map (a sinusoid's past is two of its samples, so any window does).
+            assert!(
+                crate::sensor::baselines::FIR_WINDOWS.contains(&fir.lags) && fir.mse < lin.mse,
+                "{fir:?} vs {lin:?}"
+            );
+            // Its columns name no leg's knee: no static knee model.
+            assert!(b.static_knee.is_none());
+        }
+    }
+
+    #[test]
+    fn too_little_data_is_an_error_not_a_panic() {
+        let cfg = TrainConfig::default();
+        let e = evaluate(&toy(50, 0.0), 0.8, &[], &cfg)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("washout"), "{e}");
+        assert!(evaluate(&toy(500, 0.0), 1.5, &[], &cfg).is_err());
+    }
+}

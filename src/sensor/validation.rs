@@ -1,0 +1,346 @@
+//! The validated choice made: training parts cut for validation ([`ValidationSplit`]), each
+//! candidate leak rate and direct-inputs setting trained on the rest and scored on them, the
+//! least kept ([`choose`]). What it keeps is a [`Choice`].
+
+use super::choice::{CHOICE_LEAKS, Candidate, Choice};
+use super::pipeline::{SoftSensor, TrainConfig, TrainPart, fit_fir, pooled_scores};
+use super::run::{Run, split_point};
+use crate::data::log::Dataset;
+use crate::error::{Error, Result};
+use crate::paper;
+
+/// The training parts cut for validation: each part's rows `washout .. train_end` split
+/// [`paper::TRAIN_SPLIT`] / rest; parts too short to split train on whole and are not scored.
+/// Or, with files of their own for validation ([`ValidationSplit::on_files`]), the parts
+/// train whole and those files' rows after the washout are the validation rows.
+#[derive(Debug, Clone)]
+pub struct ValidationSplit<'a> {
+    /// The parts as given.
+    pub parts: Vec<TrainPart<'a>>,
+    /// The same parts ending at their cut: what a candidate trains on.
+    pub short: Vec<TrainPart<'a>>,
+    /// Where each part's validation rows start (its `train_end` when it has none).
+    pub cuts: Vec<usize>,
+    /// Validation rows over all parts (or files).
+    pub rows: usize,
+    /// Files that only validate: scored after `washout`, never trained on.
+    pub held: Vec<&'a Dataset>,
+    /// The washout before a held file's scored rows.
+    pub washout: usize,
+}
+
+impl<'a> ValidationSplit<'a> {
+    /// Cuts `parts` after a washout of `washout`; no validation rows at all is an error.
+    pub fn new(parts: &[TrainPart<'a>], washout: usize) -> Result<Self> {
+        let mut cuts = Vec::with_capacity(parts.len());
+        for p in parts {
+            let learned = p.train_end.saturating_sub(washout);
+            let cut = washout + split_point(learned, paper::TRAIN_SPLIT)?;
+            // A part whose first rows cannot train keeps all its rows for training.
+            cuts.push(if cut > washout && cut < p.train_end {
+                cut
+            } else {
+                p.train_end
+            });
+        }
+        let rows: usize = parts.iter().zip(&cuts).map(|(p, c)| p.train_end - c).sum();
+        if rows == 0 {
+            let files: Vec<String> = (parts.iter())
+                .map(|p| format!("{} ({} rows to train on)", p.data.name, p.train_end))
+                .collect();
+            return Err(Error::NotEnoughData(format!(
+                "choosing on validation needs training rows after the washout of {washout} to hold out; none of the training files has them: {}. Give a longer training log, or train with the parameters as given",
+                crate::limits::list_names(&files)
+            )));
+        }
+        let short = parts
+            .iter()
+            .zip(&cuts)
+            .map(|(p, &cut)| TrainPart {
+                train_end: cut,
+                ..*p
+            })
+            .collect();
+        Ok(Self {
+            parts: parts.to_vec(),
+            short,
+            cuts,
+            rows,
+            held: Vec::new(),
+            washout,
+        })
+    }
+
+    /// The parts train whole; `held`'s rows after `washout` validate (a file the user set
+    /// aside for it). No validation rows at all is an error.
+    pub fn on_files(parts: &[TrainPart<'a>], held: &[&'a Dataset], washout: usize) -> Result<Self> {
+        let rows: usize = held.iter().map(|d| d.len().saturating_sub(washout)).sum();
+        if rows == 0 {
+            return Err(Error::NotEnoughData(format!(
+                "choosing on validation files needs rows after the washout of {washout}; the {} validation file(s) have none",
+                held.len()
+            )));
+        }
+        Ok(Self {
+            parts: parts.to_vec(),
+            short: parts.to_vec(),
+            cuts: parts.iter().map(|p| p.train_end).collect(),
+            rows,
+            held: held.to_vec(),
+            washout,
+        })
+    }
+
+    /// Trains `config` on the first rows and returns its mean NMSE over targets on the
+    /// validation rows (scored with the training faults that fall there; infinite when
+    /// no target varies there).
+    pub fn nmse(&self, config: &TrainConfig) -> Result<f64> {
+        Ok(self.scores(config, false)?.0)
+    }
+
+    /// The FIR baseline's mean NMSE over targets on the same validation rows: fitted, as
+    /// the baselines beside every score are, on the rows `config` would learn (its
+    /// normalisation and training faults), its window chosen inside them. What a cell of a
+    /// search must beat to be worth a reservoir.
+    pub fn fir_nmse(&self, config: &TrainConfig) -> Result<f64> {
+        self.nmse_and_fir(config).map(|(_, fir)| fir)
+    }
+
+    /// [`ValidationSplit::nmse`] and [`ValidationSplit::fir_nmse`] from one training.
+    pub fn nmse_and_fir(&self, config: &TrainConfig) -> Result<(f64, f64)> {
+        let (nmse, fir) = self.scores(config, true)?;
+        Ok((nmse, fir.unwrap_or(f64::INFINITY)))
+    }
+
+    /// The mean NMSE of `config` trained on the first rows, and the FIR's on the same rows
+    /// when `with_fir` (fitted on the rows the network learned).
+    fn scores(&self, config: &TrainConfig, with_fir: bool) -> Result<(f64, Option<f64>)> {
+        let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
+        let fir = if with_fir {
+            let washout = config.reservoir.washout;
+            let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
+                .iter()
+                .zip(&self.short)
+                .map(|(r, p)| (r, washout.min(p.train_end)..p.train_end))
+                .collect();
+            Some(fit_fir(&sensor, &learned)?)
+        } else {
+            None
+        };
+        let scored = self.validation_runs(&mut sensor, runs)?;
+        let nt = sensor.target_names.len();
+        let fir_nmse = match fir {
+            Some(fir) => {
+                let own = scored
+                    .iter()
+                    .map(|(run, a, b)| Ok((fir.run(run)?, *a, *b)))
+                    .collect::<Result<Vec<_>>>()?;
+                Some(mean_nmse(&own, nt))
+            }
+            None => None,
+        };
+        Ok((mean_nmse(&scored, nt), fir_nmse))
+    }
+
+    /// The runs and rows scored on: each held file after the washout, each part's rows
+    /// from its cut (with the training faults that fall there).
+    fn validation_runs(
+        &self,
+        sensor: &mut SoftSensor,
+        runs: Vec<Run>,
+    ) -> Result<Vec<(Run, usize, usize)>> {
+        let mut scored = Vec::new();
+        for d in &self.held {
+            scored.push((sensor.run(d, &[])?, self.washout.min(d.len()), d.len()));
+        }
+        for ((p, run), &cut) in self.parts.iter().zip(runs).zip(&self.cuts) {
+            if cut == p.train_end {
+                continue;
+            }
+            // Training faults reach past the cut: score the rows as training sees them.
+            let past_cut = p
+                .faults
+                .iter()
+                .any(|w| w.start < p.train_end && w.end > cut);
+            let run = if past_cut {
+                sensor.run(p.data, &p.faults_before(p.train_end))?
+            } else {
+                run
+            };
+            scored.push((run, cut, p.train_end));
+        }
+        Ok(scored)
+    }
+}
+
+/// Mean NMSE over the targets that vary on the scored rows (infinite when none does).
+fn mean_nmse(scored: &[(Run, usize, usize)], nt: usize) -> f64 {
+    let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
+    let finite: Vec<f64> = pooled_scores(&pooled, nt)
+        .iter()
+        .map(|s| s.1)
+        .filter(|v| v.is_finite())
+        .collect();
+    if finite.is_empty() {
+        f64::INFINITY
+    } else {
+        finite.iter().sum::<f64>() / finite.len() as f64
+    }
+}
+
+/// Tries each candidate on `parts` ([`ValidationSplit`]), as the FIR baseline's windows
+/// are validated. `progress(f)` gets the fraction done and returns false to cancel.
+pub fn choose(
+    parts: &[TrainPart<'_>],
+    config: &TrainConfig,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Choice> {
+    choose_on(
+        &ValidationSplit::new(parts, config.reservoir.washout)?,
+        config,
+        progress,
+    )
+}
+
+/// Tries each candidate on `split`: [`choose`] on a split made by the caller, e.g. with
+/// validation files ([`ValidationSplit::on_files`]).
+pub fn choose_on(
+    split: &ValidationSplit<'_>,
+    config: &TrainConfig,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Choice> {
+    let rows = split.rows;
+    let total = CHOICE_LEAKS.len() * 2;
+    let mut candidates = Vec::with_capacity(total);
+    let mut fir_nmse = None;
+    for leak_rate in CHOICE_LEAKS {
+        for direct_inputs in [false, true] {
+            if !progress(candidates.len() as f64 / total as f64) {
+                return Err(Error::Cancelled);
+            }
+            let mut c = config.clone();
+            c.reservoir.leak_rate = leak_rate;
+            c.readout.direct_inputs = direct_inputs;
+            // The FIR reads only the inputs and their scaling, which no candidate changes:
+            // fitted once, beside the first.
+            let nmse = if fir_nmse.is_none() {
+                let (nmse, fir) = split.nmse_and_fir(&c)?;
+                fir_nmse = Some(fir);
+                nmse
+            } else {
+                split.nmse(&c)?
+            };
+            candidates.push(Candidate {
+                leak_rate,
+                direct_inputs,
+                nmse,
+            });
+        }
+    }
+    let mut chosen = 0;
+    for (i, c) in candidates.iter().enumerate() {
+        if c.nmse < candidates[chosen].nmse {
+            chosen = i;
+        }
+    }
+    if !candidates[chosen].nmse.is_finite() {
+        return Err(Error::NotEnoughData(format!(
+            "choosing the leak rate on validation: every target is constant over the {rows} validation rows, so no candidate can be scored: train with the leak rate as given"
+        )));
+    }
+    let fir_nmse = fir_nmse.filter(|v| v.is_finite());
+    progress(1.0);
+    Ok(Choice {
+        candidates,
+        chosen,
+        rows,
+        fir_nmse,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::log::Dataset;
+
+    /// Targets that follow the inputs at once: the direct inputs help, a fast leak does.
+    fn follow(t: usize) -> Dataset {
+        let mut inputs = Vec::new();
+        let mut targets = Vec::new();
+        for i in 0..t {
+            let s = (i as f64 * 0.29).sin() + 0.3 * (i as f64 * 0.071).cos();
+            let c = (i as f64 * 0.53).cos();
+            inputs.extend([s, c]);
+            targets.push(3.0 * s - c);
+        }
+        Dataset {
+            name: "follow".into(),
+            input_names: vec!["a".into(), "b".into()],
+            target_names: vec!["y".into()],
+            inputs,
+            targets,
+            terrain: None,
+        }
+    }
+
+    #[test]
+    fn the_kept_candidate_has_the_least_validation_nmse() {
+        let d = follow(2000);
+        let parts = [TrainPart {
+            data: &d,
+            train_end: 1600,
+            faults: &[],
+        }];
+        let mut calls = 0;
+        let choice = choose(&parts, &TrainConfig::default(), &mut |_| {
+            calls += 1;
+            true
+        })
+        .unwrap();
+        assert_eq!(choice.candidates.len(), 6);
+        assert_eq!(calls, 7);
+        // Validation is the last 20 % of rows 100 .. 1600.
+        assert_eq!(choice.rows, 1500 - 1200);
+        let best = choice.best().unwrap();
+        assert!(choice.candidates.iter().all(|c| best.nmse <= c.nmse));
+        // A linear target of the inputs now: reading them directly must win.
+        assert!(best.direct_inputs, "{choice:?}");
+        let applied = choice.apply(&TrainConfig::default());
+        assert_eq!(applied.reservoir.leak_rate, best.leak_rate);
+        assert!(applied.readout.direct_inputs);
+        // The FIR fitted beside the first candidate is the FIR of any configuration: it
+        // reads only the inputs and their scaling.
+        let split = ValidationSplit::new(&parts, TrainConfig::default().reservoir.washout).unwrap();
+        let mut other = TrainConfig::default();
+        other.reservoir.leak_rate = 0.9;
+        other.reservoir.units = 30;
+        assert_eq!(choice.fir_nmse, Some(split.fir_nmse(&other).unwrap()));
+    }
+
+    #[test]
+    fn table_1s_leak_rate_is_tried_first() {
+        let table1 = crate::esn::ReservoirParams::default().leak_rate;
+        assert_eq!(CHOICE_LEAKS[0], table1);
+    }
+
+    #[test]
+    fn cancelling_and_too_few_rows_are_errors() {
+        let d = follow(2000);
+        let parts = [TrainPart {
+            data: &d,
+            train_end: 1600,
+            faults: &[],
+        }];
+        let e = choose(&parts, &TrainConfig::default(), &mut |_| false).unwrap_err();
+        assert!(matches!(e, Error::Cancelled));
+        let tiny = [TrainPart {
+            data: &d,
+            train_end: 101,
+            faults: &[],
+        }];
+        let e = choose(&tiny, &TrainConfig::default(), &mut |_| true)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("as given"), "{e}");
+    }
+}
