@@ -3,6 +3,37 @@
 
 use thiserror::Error as ThisError;
 
+/// Where a record of a log came from, as an error names it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Place {
+    /// A line of a text file (1-based; the header is row 1), as an editor shows it.
+    Row(usize),
+    /// A sample of a log resampled onto a time grid (a ROS 2 bag, a CSV at another rate):
+    /// 1-based within its run, and its time in seconds where the log has a time column.
+    Sample {
+        /// 1-based sample.
+        index: usize,
+        /// Its time, s.
+        seconds: Option<f64>,
+    },
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Place::Row(r) => write!(f, "row {r}"),
+            Place::Sample {
+                index,
+                seconds: Some(s),
+            } => write!(f, "sample {index} (t = {s:.3} s)"),
+            Place::Sample {
+                index,
+                seconds: None,
+            } => write!(f, "sample {index}"),
+        }
+    }
+}
+
 /// Everything that can go wrong in echoleg, each with enough context for a user
 /// to find the cause: the parameter and its value, or the file, row and column.
 #[derive(Debug, Clone, PartialEq, ThisError)]
@@ -17,14 +48,14 @@ pub enum Error {
         /// What the value must be.
         reason: String,
     },
-    /// A cell in a log file is unusable. `row` is the 1-based line of the file
-    /// (the header is row 1), so it matches what an editor shows.
-    #[error("{file}: row {row}, column '{column}': {message}")]
+    /// A cell in a log file is unusable, named by where its record came from: a line of a
+    /// text file as an editor shows it, or a sample of a log resampled onto a grid.
+    #[error("{file}: {place}, column '{column}': {message}")]
     Cell {
         /// File name as the user gave it.
         file: String,
-        /// 1-based row, header = 1.
-        row: usize,
+        /// Where the cell's record came from.
+        place: Place,
         /// Column name from the header.
         column: String,
         /// What is wrong with the cell.

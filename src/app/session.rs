@@ -7,8 +7,10 @@ use ts_rs::TS;
 
 use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
-use crate::data::log::{ColumnMapping, Dataset, Table, Terrain, suggest_mapping};
+use crate::data::mapping::{ColumnMapping, Dataset, suggest_mapping};
 use crate::data::metrics::Confusion;
+use crate::data::table::Table;
+use crate::data::terrain::Terrain;
 use crate::error::{Error, Result};
 use crate::esn::{probe, spectral};
 use crate::paper;

@@ -10,7 +10,7 @@ use ts_rs::TS;
 
 use super::session::{Evaluation, FileSummary, Session, TrainOptions};
 use crate::data::legs::{self, Channel};
-use crate::data::log::ColumnMapping;
+use crate::data::mapping::ColumnMapping;
 use crate::data::read::read_table;
 use crate::error::{Error, Result};
 use crate::limits::{self, DATASETS};

@@ -1,14 +1,20 @@
 //! What turns logs into matrices and matrices into numbers.
 
 pub mod bag;
+pub mod csv;
 pub mod faults;
 pub mod filter;
 pub mod legs;
-pub mod log;
+pub mod mapping;
 pub mod metrics;
 pub mod normalize;
 pub mod read;
 pub mod resample;
+pub mod runs;
+pub mod table;
+pub mod terrain;
 
-pub use log::{ColumnMapping, Dataset, Table, Terrain};
+pub use mapping::{ColumnMapping, Dataset, suggest_mapping};
 pub use read::read_table;
+pub use table::{Table, TableBuilder};
+pub use terrain::Terrain;

@@ -3,7 +3,7 @@
 //! point of the session and the CLI, above the formats, which know only the table: a new
 //! format is added here once.
 
-use crate::data::log::Table;
+use crate::data::table::Table;
 use crate::error::Result;
 
 /// The table of a log in a format echoleg reads, the reader chosen from the bytes: a ROS 2
@@ -14,7 +14,7 @@ pub fn read_table(name: &str, bytes: &[u8], rate: f64) -> Result<Table> {
     if crate::data::bag::is_mcap(bytes) {
         crate::data::bag::read(name, bytes, rate)
     } else {
-        at_rate(Table::parse(name, bytes)?, rate)
+        at_rate(crate::data::csv::read(name, bytes)?, rate)
     }
 }
 

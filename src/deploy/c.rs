@@ -686,9 +686,10 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
 }
 
 /// The demo program with the core's names of run and time columns, so that it cuts a log
-/// into runs as [`crate::data::log::Table::runs`] does.
+/// into runs as [`crate::data::table::Table::runs`] does.
 fn demo() -> String {
-    use crate::data::log::{RUN_COLUMNS, TIME_COLUMNS};
+    use crate::data::runs::RUN_COLUMNS;
+    use crate::data::table::TIME_COLUMNS;
     let names = |v: &[&str]| list(v.iter().map(|s| string(s)).chain(["0".to_string()]));
     DEMO.replace(
         "/* RUN AND TIME COLUMNS */",

@@ -4,7 +4,7 @@
 
 pub mod c;
 
-use crate::data::log::Table;
+use crate::data::table::Table;
 use crate::error::Result;
 use crate::sensor::pipeline::{LiveSensor, SoftSensor};
 

@@ -5,7 +5,8 @@
 pub mod c_lex;
 
 use crate::app::session::Session;
-use crate::data::log::{Table, suggest_mapping};
+use crate::data::mapping::suggest_mapping;
+use crate::data::table::Table;
 
 /// A short log in the canonical column names, loaded before a fuzzed model is imported so
 /// that the import also maps and runs a file.

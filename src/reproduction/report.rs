@@ -8,7 +8,7 @@ use super::reproduce::{
     BaselineFaults, FaultKindReport, FaultRobustnessEntry, Report, TerrainVariantEntry,
 };
 use crate::data::faults::FaultKind;
-use crate::data::log::Terrain;
+use crate::data::terrain::Terrain;
 
 /// Training times measured by the CLI (the core has no clock).
 #[derive(Debug, Clone, Copy, PartialEq)]

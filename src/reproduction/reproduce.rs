@@ -23,8 +23,10 @@ use serde::Serialize;
 
 use crate::data::faults::{FaultKind, FaultWindow, TrainingFaults};
 use crate::data::legs::{self, Joint, Leg};
-use crate::data::log::{ColumnMapping, Dataset, Table, Terrain};
+use crate::data::mapping::{ColumnMapping, Dataset};
 use crate::data::metrics::Confusion;
+use crate::data::table::Table;
+use crate::data::terrain::Terrain;
 use crate::error::{Error, Result};
 use crate::esn::{LinearMap, ReadoutKind, ReadoutParams, Rule};
 use crate::paper;

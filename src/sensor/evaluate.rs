@@ -8,7 +8,7 @@ use super::pipeline::{
 };
 use super::run::{Run, split_point};
 use super::validation::choose;
-use crate::data::log::Dataset;
+use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 
 /// Train on the first `split` of `train` (after washout) with `config` as given, score

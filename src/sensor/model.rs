@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::choice::Choice;
 use super::pipeline::{SoftSensor, TrainConfig};
 use crate::data::faults::TrainingFaults;
-use crate::data::log::ColumnMapping;
+use crate::data::mapping::ColumnMapping;
 use crate::data::normalize::Normalizer;
 use crate::error::{Error, Result};
 use crate::esn::{LinearMap, Reservoir};

@@ -10,9 +10,10 @@ pub use super::config::TrainConfig;
 pub use super::run::{Run, split_point};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::filter::{InputFilter, InputFilterState};
-use crate::data::log::{Dataset, Terrain};
+use crate::data::mapping::Dataset;
 use crate::data::metrics::{self, Confusion, Scores};
 use crate::data::normalize::Normalizer;
+use crate::data::terrain::Terrain;
 use crate::error::{Error, Result};
 use crate::esn::{self, Feature, LinearMap, Readout, Reservoir};
 

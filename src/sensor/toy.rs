@@ -1,6 +1,6 @@
 //! Test data for the sensor's unit tests.
 
-use crate::data::log::Dataset;
+use crate::data::mapping::Dataset;
 
 /// A toy "gait": targets are a delayed, rectified mix of the inputs, which needs memory.
 pub(crate) fn toy(t: usize, phase: f64) -> Dataset {

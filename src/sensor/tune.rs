@@ -13,7 +13,7 @@ use ts_rs::TS;
 use super::pipeline::{TrainConfig, TrainPart};
 use super::validation::ValidationSplit;
 use crate::data::faults::FaultWindow;
-use crate::data::log::Dataset;
+use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 use crate::esn::ReadoutParams;
 use crate::esn::params::{DEFAULT_BETA, MAX_UNITS, MIN_LEAK_RATE};

@@ -5,7 +5,7 @@
 use super::choice::{CHOICE_LEAKS, Candidate, Choice};
 use super::pipeline::{SoftSensor, TrainConfig, TrainPart, fit_fir, pooled_scores};
 use super::run::{Run, split_point};
-use crate::data::log::Dataset;
+use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 use crate::paper;
 
@@ -261,7 +261,7 @@ pub fn choose_on(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::log::Dataset;
+    use crate::data::mapping::Dataset;
 
     /// Targets that follow the inputs at once: the direct inputs help, a fast leak does.
     fn follow(t: usize) -> Dataset {

@@ -10,7 +10,8 @@ use wasm_bindgen::prelude::*;
 use crate::app::session::{Role, TrainOptions};
 use crate::app::workbench::Workbench;
 use crate::data::faults::{FaultKind, FaultWindow};
-use crate::data::log::{ColumnMapping, Terrain};
+use crate::data::mapping::ColumnMapping;
+use crate::data::terrain::Terrain;
 use crate::sensor::TrainConfig;
 use crate::sensor::baselines::BaselineKind;
 
@@ -99,7 +100,7 @@ impl WasmWorkbench {
     /// the size limit; call it with a file's size before reading the file.
     #[wasm_bindgen(js_name = checkSize)]
     pub fn check_size(&self, name: &str, bytes: f64) -> Result<(), JsError> {
-        crate::data::log::check_size(name, bytes as u64).map_err(js_err)
+        crate::data::table::check_size(name, bytes as u64).map_err(js_err)
     }
 
     /// Refuses, with the message `importModel` would give, a model file of `bytes` bytes

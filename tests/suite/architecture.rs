@@ -145,7 +145,7 @@ fn circles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<BTreeSet<String>> 
 #[test]
 fn no_two_modules_of_src_import_each_other() {
     let edges = graph();
-    assert!(edges.len() > 30 && edges["data::bag"].contains("data::log"));
+    assert!(edges.len() > 30 && edges["data::bag"].contains("data::table"));
     let found = circles(&edges);
     assert!(
         found.is_empty(),

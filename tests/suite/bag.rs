@@ -11,8 +11,8 @@ use std::io::Cursor;
 use std::path::Path;
 
 use echoleg::app::session::Session;
-use echoleg::data::log::Table;
 use echoleg::data::read::read_table;
+use echoleg::data::table::Table;
 use mcap::records::MessageHeader;
 use mcap::{WriteOptions, Writer};
 use proptest::prelude::*;
@@ -360,7 +360,7 @@ fn unitree_foot_force_and_motor_torques_get_leg_names() {
     assert_eq!(values(&bag, "FL_calf_tau")[0], 2.5);
     assert_eq!(values(&bag, "RL_hip_q")[0], 9.0);
     // The suggested mapping takes the torques as inputs and the foot forces as targets.
-    let m = echoleg::data::log::suggest_mapping(bag.header());
+    let m = echoleg::data::mapping::suggest_mapping(bag.header());
     assert_eq!(m.inputs.len(), 12, "{m:?}");
     assert_eq!(
         m.targets,

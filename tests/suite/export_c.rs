@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use echoleg::data::log::Table;
+use echoleg::data::table::Table;
 use echoleg::deploy::{self, c};
 use echoleg::sensor::{Method, SoftSensor, model};
 
@@ -436,7 +436,7 @@ fn log_with(inputs: &[String], targets: &[String; 2], rows: usize) -> Vec<u8> {
 /// page saves it.
 fn model_of_log(log: &[u8], inputs: &[String], targets: &[String; 2]) -> String {
     use echoleg::app::session::Session;
-    use echoleg::data::log::ColumnMapping;
+    use echoleg::data::mapping::ColumnMapping;
     let mut s = Session::new();
     s.load("hostile.csv", log).unwrap();
     s.set_mapping(ColumnMapping {

@@ -5,8 +5,9 @@
 
 use crate::common::{log, trained};
 use echoleg::app::session::Session;
-use echoleg::data::log::{ColumnMapping, Dataset, Table};
+use echoleg::data::mapping::{ColumnMapping, Dataset};
 use echoleg::data::metrics;
+use echoleg::data::table::Table;
 use echoleg::esn::{LinearMap, ReservoirParams};
 use echoleg::limits;
 use echoleg::sensor::{SoftSensor, TrainConfig, evaluate};

@@ -5,7 +5,8 @@
 use crate::common;
 
 use echoleg::app::session::Session;
-use echoleg::data::log::{ColumnMapping, Table, check_size};
+use echoleg::data::mapping::ColumnMapping;
+use echoleg::data::table::{Table, check_size};
 use echoleg::limits::LOG_BYTES as MAX_BYTES;
 
 /// A log in the canonical format (docs/log-format.md, the simulator's header) of at

@@ -2,8 +2,9 @@
 //! panic, clean numeric tables read back exactly, errors name the file, and the fitted
 //! scalings do what they promise on any data. Native only: the Wasm test runner runs
 //! `#[wasm_bindgen_test]`s, not these.
-use echoleg::data::log::{ColumnMapping, Table};
+use echoleg::data::mapping::ColumnMapping;
 use echoleg::data::normalize::{Normalizer, Scaling};
+use echoleg::data::table::Table;
 use proptest::prelude::*;
 
 proptest! {

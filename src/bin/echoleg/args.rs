@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::ValueEnum;
 
 use echoleg::Result;
-use echoleg::data::log::{ColumnMapping, Dataset};
+use echoleg::data::mapping::{ColumnMapping, Dataset};
 use echoleg::sensor::Method;
 
 use crate::io::read_datasets;

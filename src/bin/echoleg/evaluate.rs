@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use echoleg::data::log::ColumnMapping;
+use echoleg::data::mapping::ColumnMapping;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::sensor::tune::Grid;
 use echoleg::sensor::{Choice, EvalEntry, Method, TrainConfig, evaluate_runs};

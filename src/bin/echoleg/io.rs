@@ -4,8 +4,9 @@
 use std::io::Read;
 use std::path::Path;
 
-use echoleg::data::log::{ColumnMapping, Dataset, Table, check_size};
+use echoleg::data::mapping::{ColumnMapping, Dataset};
 use echoleg::data::read::read_table;
+use echoleg::data::table::{Table, check_size};
 use echoleg::limits::LOG_BYTES;
 use echoleg::{Error, Result};
 

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use echoleg::data::log::ColumnMapping;
+use echoleg::data::mapping::ColumnMapping;
 use echoleg::esn::ReadoutKind;
 use echoleg::sensor::TrainConfig;
 use echoleg::{Error, Result};

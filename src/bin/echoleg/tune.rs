@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use echoleg::Result;
-use echoleg::data::log::Dataset;
+use echoleg::data::mapping::Dataset;
 use echoleg::sensor::tune::{Grid, Tuned};
 use echoleg::sensor::{Method, TrainConfig, evaluate_runs};
 

@@ -25,8 +25,8 @@ use mcap::McapError;
 use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
-use crate::data::log::{Table, TableBuilder, check_size};
 use crate::data::resample::{self, holds};
+use crate::data::table::{Table, TableBuilder, check_size};
 use crate::error::{Error, Result};
 use crate::limits::{
     self, BAG_MESSAGE_BYTES, BAG_RECORD_BYTES, BAG_SAMPLES, CELLS, COLUMNS, MAGNITUDE,
