@@ -53,48 +53,55 @@ pub struct Args {
     pub save_model: Option<PathBuf>,
 }
 
-/// Trains, scores and prints (or writes) what `args` ask for.
-pub fn run(args: Args) -> Result<()> {
-    let Args {
-        logs,
-        readout,
-        units,
-        seed,
-        ridge,
-        method,
-        input_lowpass,
-        tune,
-        grid,
-        json,
-        save_model,
-    } = args;
-    let split = logs.split;
-    let input_filter = input_lowpass
-        .map(|spec| input_filter(&spec, logs.rate))
-        .transpose()?;
-    let (train_set, tests) = logs.read()?;
-    let config = TrainConfig {
-        reservoir: ReservoirParams {
-            units,
-            seed,
-            ..Default::default()
-        },
-        readout: match (readout, ridge) {
+/// The configuration the arguments ask for: Table 1 with their units, seed, readout and
+/// input low-pass; a parameter of the other readout rule is refused.
+impl TryFrom<&Args> for TrainConfig {
+    type Error = Error;
+
+    fn try_from(args: &Args) -> Result<Self> {
+        let readout = match (args.readout, args.ridge) {
             (ReadoutArg::Ridge, beta) => {
                 ReadoutParams::ridge(beta.unwrap_or(echoleg::esn::params::DEFAULT_BETA))
             }
             (ReadoutArg::Rls, None) => ReadoutParams::of(ReadoutKind::Rls),
             (ReadoutArg::Rls, Some(beta)) => {
-                return Err(echoleg::Error::param(
+                return Err(Error::param(
                     "--ridge",
                     beta,
                     "is the ridge readout's β, and the readout is RLS (add --readout ridge)",
                 ));
             }
-        },
-        input_filter,
-        ..Default::default()
-    };
+        };
+        let input_filter = (args.input_lowpass.as_deref())
+            .map(|spec| input_filter(spec, args.logs.rate))
+            .transpose()?;
+        Ok(TrainConfig {
+            reservoir: ReservoirParams {
+                units: args.units,
+                seed: args.seed,
+                ..Default::default()
+            },
+            readout,
+            input_filter,
+            ..Default::default()
+        })
+    }
+}
+
+/// Trains, scores and prints (or writes) what `args` ask for.
+pub fn run(args: Args) -> Result<()> {
+    let config = TrainConfig::try_from(&args)?;
+    let Args {
+        logs,
+        method,
+        tune,
+        grid,
+        json,
+        save_model,
+        ..
+    } = args;
+    let split = logs.split;
+    let (train_set, tests) = logs.read()?;
     let (tuned, config, method) = if tune {
         let (t, _) = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
         let c = t.apply(&config);

@@ -43,35 +43,33 @@ pub struct Args {
     pub gain_scale: Option<f64>,
 }
 
+/// The simulator's parameters the arguments ask for: the default robot with the variant's
+/// changes, on the terrain named; out-of-range values are refused by the core's checks.
+impl TryFrom<&Args> for SimParams {
+    type Error = echoleg::Error;
+
+    fn try_from(args: &Args) -> Result<Self> {
+        let d = echoleg::sim::RobotVariant::default();
+        let variant = echoleg::sim::RobotVariant {
+            trunk_mass: args.trunk_mass.unwrap_or(d.trunk_mass),
+            leg_scale: args.leg_scale.unwrap_or(d.leg_scale),
+            gait_hz: args.gait_hz.unwrap_or(d.gait_hz),
+            gain_scale: args.gain_scale.unwrap_or(d.gain_scale),
+        };
+        variant.apply(SimParams {
+            slope_deg: echoleg::sim::slope_of(&args.terrain)?,
+            seed: args.seed,
+            torque_noise: args.torque_noise,
+            substeps: args.substeps,
+            ..Default::default()
+        })
+    }
+}
+
 /// Walks the robot and writes its log.
 pub fn run(args: Args) -> Result<()> {
-    let Args {
-        terrain,
-        seconds,
-        seed,
-        out,
-        torque_noise,
-        substeps,
-        trunk_mass,
-        leg_scale,
-        gait_hz,
-        gain_scale,
-    } = args;
-    let d = echoleg::sim::RobotVariant::default();
-    let variant = echoleg::sim::RobotVariant {
-        trunk_mass: trunk_mass.unwrap_or(d.trunk_mass),
-        leg_scale: leg_scale.unwrap_or(d.leg_scale),
-        gait_hz: gait_hz.unwrap_or(d.gait_hz),
-        gain_scale: gain_scale.unwrap_or(d.gain_scale),
-    };
-    let slope = echoleg::sim::slope_of(&terrain)?;
-    let params = variant.apply(SimParams {
-        slope_deg: slope,
-        seed,
-        torque_noise,
-        substeps,
-        ..Default::default()
-    })?;
+    let params = SimParams::try_from(&args)?;
+    let (seconds, out, slope) = (args.seconds, args.out, params.slope_deg);
     let mut sim = Simulator::new(params)?;
     let samples = sim.run(seconds)?;
     let text = echoleg::sim::to_csv(&samples, echoleg::sim::terrain_label(slope));
