@@ -4,7 +4,7 @@
  * rebuild after the Wasm module traps (out of memory, a panic), so that one hostile file
  * never leaves the session unusable.
  */
-import type { Kind, Replies, Request, RequestOf, Response, Snapshot, WasmUrls } from './protocol';
+import type { Kind, Replies, Request, RequestOf, Response, Snapshot, WasmUrls } from './messages';
 
 type Pending = {
   resolve: (r: { snapshot: Snapshot; value: unknown }) => void;

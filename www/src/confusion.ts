@@ -3,7 +3,7 @@
  * counts as the core gives them, and the accuracy the caption states.
  */
 import { terrainBaselineSummary } from './logic';
-import type { Evaluation } from './protocol';
+import type { Evaluation } from './messages';
 import { table } from './ui';
 
 /** Fills `cm` (a table) with the evaluation's terrain confusion, or says there is none. */

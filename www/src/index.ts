@@ -9,7 +9,7 @@ import './style.css';
 import { Learn } from './learn';
 import { type ShareState, decodeShare, gunzip, presetInputs } from './logic';
 import { FIELDS } from './params';
-import type { Terrain } from './protocol';
+import type { Terrain } from './messages';
 import { dataUrls, makeSweepWorker, wasmUrls } from 'virtual:echoleg-assets';
 import { DEMO_NAME, wireData } from './panels/data';
 import { wireKeep } from './panels/keep';

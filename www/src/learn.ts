@@ -3,7 +3,7 @@
  * the core from the model the lab holds (same worker, same session). Which lesson is open
  * lives in the URL's hash (`#lesson=esp`), so a link opens it.
  */
-import type { Grid, LessonSizes, Replies, Send, Snapshot, TrainConfig, TrialScore, WasmUrls } from './protocol';
+import type { Grid, LessonSizes, Replies, Send, Snapshot, TrainConfig, TrialScore, WasmUrls } from './messages';
 import { drawSweep } from './plots/heatmap';
 import { Sweep, SweepCancelled } from './sweep';
 import { TerrainPlot } from './plots/terrain';

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scores, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scores, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './messages';
 
 export type { Joint, Leg };
 

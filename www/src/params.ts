@@ -3,7 +3,7 @@
  * shows for a configuration. The panel builds its controls from it and the shared link
  * compares against it, so both read the same list.
  */
-import type { ReadoutParams, TrainConfig, TrainOptions } from './protocol';
+import type { ReadoutParams, TrainConfig, TrainOptions } from './messages';
 import { app } from './store';
 
 /** A field of the Train panel; `help` is its tooltip: what it is and what raising it does. */

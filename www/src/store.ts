@@ -9,7 +9,7 @@
  * `madge --circular` on `www/src`).
  */
 import { Cancelled, EsnClient, WorkerRestarted } from './client';
-import type { Channel, ColumnMapping, FaultKindInfo, FaultKindName, Kind, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Snapshot, TrainConfig, TrainOptions, ViewData } from './protocol';
+import type { Channel, ColumnMapping, FaultKindInfo, FaultKindName, Kind, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Snapshot, TrainConfig, TrainOptions, ViewData } from './messages';
 import type { FaultToggles } from './logic';
 import type { Learn } from './learn';
 import { makeWorker, wasmUrls } from 'virtual:echoleg-assets';

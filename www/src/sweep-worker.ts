@@ -4,7 +4,7 @@
  * again), then scores whichever trial it is sent.
  */
 import { initEsn, Sweeper } from './wasm';
-import type { SweepIn, SweepOut, TrialScore } from './protocol';
+import type { SweepIn, SweepOut, TrialScore } from './messages';
 
 let sweeper: Sweeper | null = null;
 

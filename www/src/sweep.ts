@@ -3,7 +3,7 @@
  * training parts once, then trial after trial until the grid is done. Cancel terminates
  * the workers: nothing else (the lab's worker, its model) is touched.
  */
-import type { SweepIn, SweepOut, TrialScore, TuneDataValue, WasmUrls } from './protocol';
+import type { SweepIn, SweepOut, TrialScore, TuneDataValue, WasmUrls } from './messages';
 
 /** A sweep stopped by Cancel. */
 export class SweepCancelled extends Error {

@@ -4,7 +4,7 @@
  * workers.
  */
 import init, { Workbench, Simulation, Sweeper } from '../../pkg/echoleg.js';
-import type { WasmUrls } from './protocol';
+import type { WasmUrls } from './messages';
 
 export { Workbench, Simulation, Sweeper };
 

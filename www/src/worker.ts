@@ -1,5 +1,5 @@
 /**
- * The worker owns the ESN session: the page sends typed requests (`protocol.ts`) and
+ * The worker owns the ESN session: the page sends typed requests (`messages.ts`) and
  * receives a snapshot of the session's state after each one, so the page never blocks.
  */
 import { initEsn, Workbench, Simulation, wasmBytes } from './wasm';
@@ -36,7 +36,7 @@ import type {
   TrainConfig,
   TrainOptions,
   ViewData,
-} from './protocol';
+} from './messages';
 
 let session: Workbench | null = null;
 /** The lessons' figure sizes, read from the core once. */

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
 import csvFields from '../../tests/fixtures/csv_fields.json';
 import { baselineSummary, choiceSummary, decodeShare, encodeShare, presetConfig, type ShareState, terrainBaselineSummary, csvField, describeFaults, downloadName, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
-import type { Channel, Joint, Leg } from '../src/protocol';
+import type { Channel, Joint, Leg } from '../src/messages';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
 

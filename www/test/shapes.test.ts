@@ -1,5 +1,5 @@
 /**
- * The page's types of the core's JSON (`src/protocol.ts`) against what the core writes:
+ * The page's types of the core's JSON (`src/core.ts`, generated) against what the core writes:
  * `tests/fixtures/shapes.json` holds one example of each shape, kept current by
  * `tests/suite/shapes.rs`. Each list below must name exactly the keys of its type (tsc refuses a
  * missing or an extra one), and this test holds the lists to the core's keys; so a field
@@ -7,7 +7,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import shapes from '../../tests/fixtures/shapes.json';
-import type { BaselineScore, CDownload, BaselineScores, Candidate, Channel, Choice, ColumnMapping, Confusion, DatasetSummary, Evaluation, FaultKindInfo, FaultPair, FaultWindow, FileResult, FileSummary, Grid, InputFilter, LessonSizes, Limits, Loaded, ReservoirParams, RidgeReadout, RlsReadout, Scores, TerrainBaselines, TrainConfig, TrainOptions } from '../src/protocol';
+import type { BaselineScore, CDownload, BaselineScores, Candidate, Channel, Choice, ColumnMapping, Confusion, DatasetSummary, Evaluation, FaultKindInfo, FaultPair, FaultWindow, FileResult, FileSummary, Grid, InputFilter, LessonSizes, Limits, Loaded, ReservoirParams, RidgeReadout, RlsReadout, Scores, TerrainBaselines, TrainConfig, TrainOptions } from '../src/messages';
 
 /** The keys of `T`, listed as an object of 1s: every key, and no other, or tsc fails. */
 function keysOf<T>() {

@@ -1,6 +1,6 @@
 /** The Data panel: datasets (one per robot's column layout), their files and roles, the column mapping, and loading logs. */
 import { ROLES, TERRAINS, presetInputs } from '../logic';
-import type { Snapshot } from '../protocol';
+import type { Snapshot } from '../messages';
 import { app, channelOf, keptOf, modelChanged, on, publish, redraw, run, send, setBusy, showError, status } from '../store';
 import { $, type CellLike, table } from '../ui';
 

@@ -1,7 +1,7 @@
 /** The live robot: the simulator in the worker walks, the trained ESN estimates its GRFs a sample at a time. */
 import { BASELINE_LABELS, LEGS, faultWindows, fmt, legTargets, liveFaults, worstOverFiles } from '../logic';
 import { LiveView } from '../plots/live-view';
-import type { FaultKindName, LiveFrame, Snapshot } from '../protocol';
+import type { FaultKindName, LiveFrame, Snapshot } from '../messages';
 import { app, channelOf, client, kindNamed, on, run, send } from '../store';
 import { $, type CellLike, table } from '../ui';
 

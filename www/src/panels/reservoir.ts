@@ -1,6 +1,6 @@
 /** Inside the reservoir: eigenvalues, the state heatmap and the two teaching sliders that retrain. */
 import { type StatesView, drawEigenvalues, drawStates, stateAt } from '../plots/teach';
-import type { Snapshot } from '../protocol';
+import type { Snapshot } from '../messages';
 import { on, publish, run, send } from '../store';
 import { $ } from '../ui';
 

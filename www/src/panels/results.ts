@@ -4,7 +4,7 @@ import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary, worstOv
 import { GrfPlots, type Span } from '../plots/grf';
 import { COLORS } from '../plots/palette';
 import { TerrainPlot } from '../plots/terrain';
-import type { Evaluation, Role, Snapshot } from '../protocol';
+import type { Evaluation, Role, Snapshot } from '../messages';
 import { app, channelOf, on, publish, run, send } from '../store';
 import { $, type CellLike, download, table } from '../ui';
 

@@ -1,7 +1,7 @@
 /** The Train panel: the parameter fields (read from and written to the model's config), Train, Cancel and the presets. */
 import { CONFIG_PRESETS, CONFIG_PRESET_NAMES, type ConfigPreset, type ShareState, choiceSummary, presetConfig } from '../logic';
 import { FIELDS, type Field, RULE_FIELDS, fieldTexts } from '../params';
-import type { InputFilter, ReadoutParams, Snapshot, TrainConfig, TrainOptions } from '../protocol';
+import type { InputFilter, ReadoutParams, Snapshot, TrainConfig, TrainOptions } from '../messages';
 import { type ModelCause, app, client, keptOf, kindNamed, modelChanged, on, publish, redraw, run, send, setBusy, showError, status } from '../store';
 import { $, control } from '../ui';
 

@@ -3,7 +3,7 @@
  * WebGL 2, the side view otherwise or when chosen. It draws the frames it is given and keeps
  * the last one, so switching the view while stopped redraws it. Drawing only.
  */
-import type { LiveFrame, RobotBody } from '../protocol';
+import type { LiveFrame, RobotBody } from '../messages';
 import { drawRobot, drawRobotPlaceholder, terrainText } from './robot';
 import type { Robot3d } from './robot3d';
 import { COLORS } from './palette';

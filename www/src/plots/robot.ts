@@ -4,7 +4,7 @@
  * only: the frame comes from the worker.
  */
 import { fitCanvas } from './canvas';
-import type { LiveFrame } from '../protocol';
+import type { LiveFrame } from '../messages';
 import { COLORS, ink } from './palette';
 
 /** Legs in the order of the pose (FL, FR, HL, HR). */

@@ -30,7 +30,7 @@ import {
   WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import type { LiveFrame, RobotBody } from '../protocol';
+import type { LiveFrame, RobotBody } from '../messages';
 import { COLORS, ink } from './palette';
 
 /** Legs in the order of the pose (FL, FR, HL, HR). */
