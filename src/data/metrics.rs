@@ -74,6 +74,13 @@ pub struct Scores {
     pub pearson_r: f64,
     /// RMSE in original units (e.g. newtons).
     pub rmse: f64,
+    /// The 95th percentile of |estimate − truth| in original units (nearest rank): the
+    /// error a controller must expect on one sample in twenty.
+    #[serde(default)]
+    pub p95_abs_error: f64,
+    /// The largest |estimate − truth| in original units.
+    #[serde(default)]
+    pub peak_abs_error: f64,
     /// The share of estimates below [`Scores::below_zero_threshold`] when no measured
     /// value is below 0: a ground reaction force cannot pull. `None` for a target that does
     /// go below 0.
@@ -117,17 +124,39 @@ pub fn score_columns(
             let below_zero = below_zero_threshold.map(|th| {
                 p.iter().filter(|&&v| orig(v) < th).count() as f64 / p.len().max(1) as f64
             });
+            let (p95_abs_error, peak_abs_error) = abs_error_tail(&p, &t, s);
             Scores {
                 name: names[c].clone(),
                 mse: e,
                 nmse: ratio(e, variance(&t)),
                 pearson_r: pearson_r(&p, &t),
                 rmse: e.sqrt() * s,
+                p95_abs_error,
+                peak_abs_error,
                 below_zero,
                 below_zero_threshold,
             }
         })
         .collect()
+}
+
+/// The 95th percentile (nearest rank) and the largest of |p − t| × `scale`: normalised
+/// errors in original units. NaN for no samples.
+pub fn abs_error_tail(pred: &[f64], truth: &[f64], scale: f64) -> (f64, f64) {
+    let mut e: Vec<f64> = pred
+        .iter()
+        .zip(truth)
+        .map(|(p, t)| ((p - t) * scale).abs())
+        .collect();
+    if e.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = e.len();
+    let rank = ((0.95 * n as f64).ceil() as usize).clamp(1, n);
+    let (_, p95, _) = e.select_nth_unstable_by(rank - 1, f64::total_cmp);
+    let p95 = *p95;
+    let peak = e.iter().copied().fold(0.0, f64::max);
+    (p95, peak)
 }
 
 /// Mean of `f` over scores, ignoring NaN.
@@ -202,6 +231,20 @@ impl Confusion {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_error_tail_is_in_original_units_by_nearest_rank() {
+        // Errors 1 … 20 (normalised), scale 2: the 19th of 20 is the 95th percentile.
+        let truth = vec![0.0; 20];
+        let pred: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(abs_error_tail(&pred, &truth, 2.0), (38.0, 40.0));
+        // The sign of an error does not matter, and one sample is its own tail.
+        assert_eq!(abs_error_tail(&[-3.0], &[0.0], 1.0), (3.0, 3.0));
+        assert!(abs_error_tail(&[], &[], 1.0).0.is_nan());
+        let s = &score_columns(&pred, &truth, &["y".to_string()], &[5.0], &[2.0])[0];
+        assert_eq!((s.p95_abs_error, s.peak_abs_error), (38.0, 40.0));
+        assert!(s.rmse <= s.peak_abs_error && s.p95_abs_error <= s.peak_abs_error);
+    }
 
     #[test]
     fn textbook_values() {

@@ -122,6 +122,15 @@ fn every_score_has_its_baselines_beside_it() {
     let results = v["results"].as_array().unwrap();
     assert_eq!(results.len(), 2, "the held-out tail and the test log");
     for r in results {
+        // Each target's errors in its own units beside the normalised ones.
+        for target in r["targets"].as_array().unwrap() {
+            let (rmse, p95, peak) = (
+                target["rmse"].as_f64().unwrap(),
+                target["p95_abs_error"].as_f64().unwrap(),
+                target["peak_abs_error"].as_f64().unwrap(),
+            );
+            assert!(0.0 < rmse && rmse <= peak && p95 <= peak, "{target}");
+        }
         let b = &r["baselines"];
         let lags = b["fir"]["lags"].as_u64().unwrap();
         assert!([2, 5, 10, 20].contains(&lags), "{b}");
@@ -136,6 +145,11 @@ fn every_score_has_its_baselines_beside_it() {
     }
     let (ok, table, _) = echoleg(&args);
     assert!(ok);
+    assert_eq!(
+        table.matches(" p95 ").count(),
+        4,
+        "both targets of both results:\n{table}"
+    );
     for line in [
         "baseline fir (",
         "baseline linear ",

@@ -648,3 +648,35 @@ fn a_log_of_several_runs_trains_each_from_zero_with_its_own_washout() {
     let (a, b) = (apart.evaluate().unwrap(), ev);
     assert_eq!(a.files[1].scores.nmse, b.files[1].scores.nmse);
 }
+
+#[test]
+fn each_targets_pooled_errors_are_in_its_own_units_and_agree_with_the_files() {
+    let s = trained();
+    let ev = s.evaluate().unwrap();
+    let nt = ev.target_r.len();
+    assert_eq!(ev.targets.len(), nt);
+    for (i, t) in ev.targets.iter().enumerate() {
+        // Pooled R is the one the page already shows beside it.
+        assert!((t.pearson_r - ev.target_r[i]).abs() < 1e-12);
+        assert!(t.rmse > 0.0 && t.rmse <= t.peak_abs_error && t.p95_abs_error <= t.peak_abs_error);
+        // Pooled over files, the squared RMSE is the files' weighted by their samples.
+        let (mut sum, mut n) = (0.0, 0usize);
+        for f in &ev.files {
+            sum += f.scores.targets[i].rmse.powi(2) * f.scores.samples as f64;
+            n += f.scores.samples;
+        }
+        let pooled = (sum / n as f64).sqrt();
+        assert!(
+            (pooled - t.rmse).abs() < 1e-9 * t.rmse.max(1.0),
+            "{pooled} vs {}",
+            t.rmse
+        );
+        // No file's worst error is beyond the pooled peak.
+        let worst = ev
+            .files
+            .iter()
+            .map(|f| f.scores.targets[i].peak_abs_error)
+            .fold(0.0, f64::max);
+        assert_eq!(worst, t.peak_abs_error);
+    }
+}

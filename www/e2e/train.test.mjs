@@ -36,6 +36,12 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
     const cells = await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).locator('td').allTextContents();
     assert.ok(cells.filter((c) => /^-?[01]\.\d{3}\nFIR -?[01]\.\d{3}$/.test(c)).length >= 3, cells.join(' | '));
   }
+  // Each leg's errors in newtons, pooled over the test data: RMSE ≤ peak, p95 ≤ peak, and of
+  // the size of a few per cent of the robot's ~10 N a leg.
+  for (const l of LEGS) {
+    const [rmse, p95, peak] = await Promise.all(['rmse', 'p95', 'peak'].map(async (k) => Number(await page.getByTestId(`metric-${k}-${l}`).textContent())));
+    assert.ok(rmse > 0.05 && rmse < 5 && rmse <= peak && p95 <= peak, `${l}: RMSE ${rmse} N, p95 ${p95} N, peak ${peak} N`);
+  }
   // The "All legs" line too, pooled over every scored row, and the ESN beats the FIR there.
   const overall = await page.locator('#overall').textContent();
   const pooled = overall.match(/NMSE (0\.\d{4}) \(normalised units\) · without a reservoir, NMSE: FIR (0\.\d{4}) \(\d+ samples\), linear 0\.\d{4}, static knee 0\.\d{4}$/);

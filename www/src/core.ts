@@ -401,6 +401,15 @@ pearson_r: number,
  */
 rmse: number, 
 /**
+ * The 95th percentile of |estimate − truth| in original units (nearest rank): the
+ * error a controller must expect on one sample in twenty.
+ */
+p95_abs_error: number, 
+/**
+ * The largest |estimate − truth| in original units.
+ */
+peak_abs_error: number, 
+/**
  * The share of estimates below [`Scores::below_zero_threshold`] when no measured
  * value is below 0: a ground reaction force cannot pull. `None` for a target that does
  * go below 0.
@@ -569,6 +578,11 @@ files: Array<FileResult>,
  * Mean Pearson R per target over all scored rows of the test data.
  */
 target_r: Array<number>, 
+/**
+ * Each target's scores over all scored rows of the test data pooled, with its errors
+ * in its own units (RMSE, 95th-percentile and peak |error|: newtons for a force).
+ */
+targets: Array<Scores>, 
 /**
  * Mean MSE / NMSE / R over targets and files (weighted by samples).
  */

@@ -20,7 +20,7 @@ use ts_rs::TS;
 use super::lessons::{self, BetaCurve, BetaPath, FaultPair};
 use crate::data::faults::{self, FaultKind, FaultWindow, TrainingFaults};
 use crate::data::mapping::{ColumnMapping, Dataset, suggest_mapping};
-use crate::data::metrics::Confusion;
+use crate::data::metrics::{Confusion, Scores};
 use crate::data::table::Table;
 use crate::data::terrain::Terrain;
 use crate::error::{Error, Result};
@@ -156,6 +156,10 @@ pub struct Evaluation {
     pub files: Vec<FileResult>,
     /// Mean Pearson R per target over all scored rows of the test data.
     pub target_r: Vec<f64>,
+    /// Each target's scores over all scored rows of the test data pooled, with its errors
+    /// in its own units (RMSE, 95th-percentile and peak |error|: newtons for a force).
+    #[serde(default)]
+    pub targets: Vec<Scores>,
     /// Mean MSE / NMSE / R over targets and files (weighted by samples).
     pub mse: f64,
     /// See `mse`.

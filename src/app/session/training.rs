@@ -296,6 +296,10 @@ impl Session {
         }
         let per = pooled_scores(&scored, nt);
         let target_r: Vec<f64> = per.iter().map(|p| p.2).collect();
+        let pooled = pool(&scored, nt);
+        let targets = sensor
+            .score("all test data", &pooled, 0, usize::MAX)
+            .targets;
         let pooled_baselines: Vec<Run> = baseline_runs
             .iter()
             .map(|parts| pool(&as_parts(parts), nt))
@@ -307,6 +311,7 @@ impl Session {
             nmse: mean(&per.iter().map(|p| p.1).collect::<Vec<_>>()),
             pearson_r: mean(&target_r),
             target_r,
+            targets,
             terrain: sensor
                 .terrain
                 .as_ref()

@@ -183,14 +183,17 @@ fn print_table(results: &[EvalEntry]) {
             r.pearson_r
         );
         for t in &r.targets {
+            // Errors in the target's own units (newtons for a force), beside the normalised.
             outln!(
-                "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}   rmse {:.4}",
+                "  {:<46} {:>8} {:>10.5} {:>10.5} {:>8.4}   rmse {:.4} p95 {:.4} peak {:.4}",
                 t.name,
                 "",
                 t.mse,
                 t.nmse,
                 t.pearson_r,
-                t.rmse
+                t.rmse,
+                t.p95_abs_error,
+                t.peak_abs_error
             );
         }
         let b = &r.baselines;

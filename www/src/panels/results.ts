@@ -89,7 +89,18 @@ function fileNote(role: Role | undefined, scoredFrom: number): string {
 export function renderMetrics(ev: Evaluation | null, targetNames: string[] | null): void {
   const below = "Share of the ESN's estimates below 0 N by more than 5 % of the measured peak, in the worst file (⚠ from 10 %): a foot cannot pull on the ground";
   const pooled = 'Pooled over the scored rows of every file but the validation files, which chose the model';
-  const head: CellLike[] = ['Leg', { text: 'R (all test data)', title: pooled }, { text: 'FIR R', title: `The FIR baseline (ridge on the inputs' last samples, no reservoir) on the same rows. ${pooled}` }, ...(ev?.files.map((f) => `R · ${f.name}`) ?? []), ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []), { text: 'below 0 N', title: below }];
+  const units = "in the target's own units (newtons for a ground reaction force)";
+  const head: CellLike[] = [
+    'Leg',
+    { text: 'R (all test data)', title: pooled },
+    { text: 'FIR R', title: `The FIR baseline (ridge on the inputs' last samples, no reservoir) on the same rows. ${pooled}` },
+    { text: 'RMSE', title: `Root-mean-square error ${units}. ${pooled}` },
+    { text: 'p95 |error|', title: `The error one sample in twenty exceeds, ${units}. ${pooled}` },
+    { text: 'peak |error|', title: `The largest error, ${units}. ${pooled}` },
+    ...(ev?.files.map((f) => `R · ${f.name}`) ?? []),
+    ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []),
+    { text: 'below 0 N', title: below },
+  ];
   const idx = legTargets(targetNames ?? [], channelOf);
   const legRows = LEGS.map((leg): CellLike[] => {
     const i = idx[leg];
@@ -97,6 +108,9 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
       { text: leg + (app.toggles[leg] ? ` ⚠ ${app.toggles[leg]?.kind}` : ''), scope: 'row' },
       { text: fmt(ev ? ev.target_r[i] : null), testid: `metric-r-${leg}` },
       { text: fmt(ev?.baselines.fir?.targets[i]?.pearson_r), testid: `metric-fir-r-${leg}` },
+      { text: fmt(ev?.targets[i]?.rmse, 2), testid: `metric-rmse-${leg}` },
+      { text: fmt(ev?.targets[i]?.p95_abs_error, 2), testid: `metric-p95-${leg}` },
+      { text: fmt(ev?.targets[i]?.peak_abs_error, 2), testid: `metric-peak-${leg}` },
       // Each file's R and NMSE with the FIR baseline's for the same leg beside them.
       ...(ev?.files.map((f) => {
         const fir = f.scores.baselines.fir?.targets[i];
