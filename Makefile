@@ -27,7 +27,8 @@ lint:
 	# No two modules of src/ import each other (tests/suite/architecture.rs); the suite it
 	# builds is the one test-rust runs.
 	cargo test --target $(HOST_TARGET) --test suite architecture::
-	# No import cycle in www/src, and no panel imports another (www/lint/imports.mjs).
+	# No import cycle in www/src, and no panel imports another (www/lint/imports.mjs; the
+	# page is type-checked by build-www, once the Wasm it imports is built).
 	npm --prefix www run lint
 	cargo clippy --all-targets --target $(HOST_TARGET) -- -D warnings
 	cargo clippy --all-targets --target wasm32-unknown-unknown -- -D warnings
