@@ -110,6 +110,27 @@ fn joint_of_token(t: &str) -> Option<Joint> {
     }
 }
 
+/// A wrench's six components as a log names them: the message's part and axis, and the
+/// suffix its column gets (`<topic>_fz`). The bag reader names columns by it and the mapping
+/// suggestion reads it back, so the two agree.
+pub const WRENCH_COMPONENTS: [(&str, &str, &str); 6] = [
+    ("force", "x", "fx"),
+    ("force", "y", "fy"),
+    ("force", "z", "fz"),
+    ("torque", "x", "tx"),
+    ("torque", "y", "ty"),
+    ("torque", "z", "tz"),
+];
+
+/// Whether `name` is a wrench component other than the vertical force (`_fz`): a foot's
+/// sideways force or a torque, which no ground-reaction-force target should be.
+pub fn is_off_axis_wrench(name: &str) -> bool {
+    let l = name.to_ascii_lowercase();
+    WRENCH_COMPONENTS
+        .iter()
+        .any(|(_, _, s)| *s != "fz" && l.ends_with(&format!("_{s}")))
+}
+
 /// The leg and joint of a column name.
 pub fn classify(name: &str) -> Channel {
     let t = tokens(name);

@@ -124,6 +124,10 @@ pub fn suggest_mapping(header: &[String]) -> ColumnMapping {
     };
     let mut m = ColumnMapping::default();
     for h in header {
+        // A wrench log's sideways forces and torques are neither a GRF nor a joint torque.
+        if crate::data::legs::is_off_axis_wrench(h) {
+            continue;
+        }
         if has(h, &["terrain", "slope", "surface"]) && m.terrain.is_none() {
             m.terrain = Some(h.clone());
         } else if has(h, &["grf", "force", "fz", "contact"]) {
@@ -283,5 +287,33 @@ mod tests {
         assert_eq!(m.inputs, ["LF_KFE_effort", "RF_motor_current"]);
         assert_eq!(m.targets, ["lf_foot_force_z", "RH_contact"]);
         assert_eq!(m.terrain.as_deref(), Some("surface"));
+    }
+
+    #[test]
+    fn a_wrench_logs_vertical_forces_are_the_suggested_targets() {
+        // A bag of four WrenchStamped topics named for the feet's force sensors.
+        let mut h = vec!["t".to_string()];
+        for leg in ["fl", "fr", "rl", "rr"] {
+            h.push(format!("{leg}_calf_tau"));
+            for (_, _, s) in crate::data::legs::WRENCH_COMPONENTS {
+                h.push(format!("{leg}_foot_force_{s}"));
+            }
+        }
+        let m = suggest_mapping(&h);
+        assert_eq!(
+            m.targets,
+            [
+                "fl_foot_force_fz",
+                "fr_foot_force_fz",
+                "rl_foot_force_fz",
+                "rr_foot_force_fz"
+            ]
+        );
+        assert_eq!(
+            m.inputs.len(),
+            4,
+            "the torques, not the wrench's: {:?}",
+            m.inputs
+        );
     }
 }

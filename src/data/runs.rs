@@ -178,7 +178,7 @@ impl Table {
             .map(|(k, rows)| {
                 let mut t = self.rows_of(rows.clone(), &format!("{} · run {}", self.name, k + 1));
                 t.notes.push(format!(
-                    "run {} of {count} in {} (rows {} to {} of the file's data)",
+                    "took run {} of {count} in {} (rows {} to {} of the file's data)",
                     k + 1,
                     self.name,
                     rows.start + 1,
@@ -341,7 +341,7 @@ mod tests {
         assert_eq!(runs[1].name(), "t.csv · run 2");
         assert_eq!(runs[1].rows(), 2);
         assert_eq!(runs[0].matrix(&[1]).unwrap(), [1.0, 2.0, 3.0]);
-        assert!(runs[1].notes()[0].starts_with("run 2 of 2 in t.csv (rows 4 to 5"));
+        assert!(runs[1].notes()[0].starts_with("took run 2 of 2 in t.csv (rows 4 to 5"));
         // A bad cell of run 2 is still an error there, naming its line in the file.
         let e = runs[1].matrix(&[1]).unwrap_err().to_string();
         assert!(e.contains("row 6") && e.contains("'x'"), "{e}");

@@ -145,7 +145,8 @@ test('a log of two runs loads as two files, each scored from its own zero state'
   // The time restarts at the second walk.
   writeFileSync(file, [lines[0], ...lines.slice(3001, 4201), ...lines.slice(1, 1201)].join('\n') + '\n');
   await page.getByTestId('file-input').setInputFiles(file);
-  await page.waitForFunction(() => /run 1 of 2 in two_walks\.csv/.test(document.getElementById('status')?.textContent ?? ''));
+  // The reader's note reads as a sentence after "The reader".
+  await page.waitForFunction(() => /The reader took run 1 of 2 in two_walks\.csv/.test(document.getElementById('status')?.textContent ?? ''));
   const list = await page.locator('#file-list').textContent();
   assert.match(list, /two_walks\.csv · run 1/);
   assert.match(list, /two_walks\.csv · run 2/);

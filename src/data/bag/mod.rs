@@ -681,14 +681,7 @@ fn columns(kind: Kind, prefix: &str, v: &Value) -> std::result::Result<Vec<(Stri
             } else {
                 ""
             };
-            for (part, axis, suffix) in [
-                ("force", "x", "fx"),
-                ("force", "y", "fy"),
-                ("force", "z", "fz"),
-                ("torque", "x", "tx"),
-                ("torque", "y", "ty"),
-                ("torque", "z", "tz"),
-            ] {
+            for (part, axis, suffix) in crate::data::legs::WRENCH_COMPONENTS {
                 out.push((
                     format!("{prefix}_{suffix}"),
                     num(&format!("{base}{part}.{axis}"))?,
