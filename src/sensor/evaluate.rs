@@ -2,12 +2,14 @@
 //! chosen on validation rows, and score the held-out tails and the test logs beside the
 //! baselines. Above the pipeline and the validated choice, which it joins.
 
+use super::baselines::Baseline;
 use super::choice::{Choice, Method};
 use super::pipeline::{
-    EvalEntry, SoftSensor, TrainConfig, TrainPart, fit_baselines, score_baselines,
+    EvalEntry, SoftSensor, TrainConfig, TrainPart, fit_baselines, pool, score_baseline_runs,
+    score_baselines,
 };
 use super::run::{Run, split_point};
-use super::validation::choose;
+use super::validation::{ValidationSplit, choose, choose_on};
 use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 
@@ -46,6 +48,58 @@ pub fn evaluate_runs(
     config: &TrainConfig,
     method: Method,
 ) -> Result<(Vec<EvalEntry>, Option<Choice>, SoftSensor)> {
+    let e = evaluate_logs(
+        &Logs {
+            train,
+            validate: &[],
+            tests,
+        },
+        split,
+        config,
+        method,
+    )?;
+    Ok((e.results, e.choice, e.sensor))
+}
+
+/// The logs of an evaluation, by role.
+#[derive(Debug, Clone, Copy)]
+pub struct Logs<'a> {
+    /// Training logs (or runs): their first `split` is learned, their tails scored.
+    pub train: &'a [Dataset],
+    /// Validation logs: with [`Method::Validated`] they choose the leak rate and direct
+    /// inputs in place of the training logs' tails; never learned, never in the scores.
+    pub validate: &'a [Dataset],
+    /// Test logs: scored only, each from a zero state.
+    pub tests: &'a [Dataset],
+}
+
+/// What an evaluation gives: each scored log's entry, the test logs' pooled, the choice
+/// made and the trained sensor.
+#[derive(Debug, Clone)]
+pub struct Evaluated {
+    /// Each training log's held-out tail, then each test log.
+    pub results: Vec<EvalEntry>,
+    /// The test logs' scored rows pooled, as the page's "all test data" (none without test
+    /// logs), with the baselines pooled alike.
+    pub pooled: Option<EvalEntry>,
+    /// How the leak rate and direct inputs were chosen, when they were.
+    pub choice: Option<Choice>,
+    /// The trained sensor.
+    pub sensor: SoftSensor,
+}
+
+/// [`evaluate_runs`] with validation logs, and the test logs' scores pooled.
+pub fn evaluate_logs(
+    logs: &Logs<'_>,
+    split: f64,
+    config: &TrainConfig,
+    method: Method,
+) -> Result<Evaluated> {
+    let Logs {
+        train,
+        validate,
+        tests,
+    } = *logs;
     let first = train
         .first()
         .ok_or_else(|| Error::NotEnoughData("no training log".into()))?;
@@ -70,7 +124,14 @@ pub fn evaluate_runs(
         .collect();
     let (choice, config) = match method {
         Method::Validated => {
-            let c = choose(&parts, config, &mut |_| true)?;
+            let c = if validate.is_empty() {
+                choose(&parts, config, &mut |_| true)?
+            } else {
+                let held: Vec<&Dataset> = validate.iter().collect();
+                let washout = config.reservoir.washout;
+                let split = ValidationSplit::on_files(&parts, &held, washout)?;
+                choose_on(&split, config, &mut |_| true)?
+            };
             let config = c.apply(config);
             (Some(c), config)
         }
@@ -93,6 +154,7 @@ pub fn evaluate_runs(
             out.push(e);
         }
     }
+    let mut test_runs = Vec::with_capacity(tests.len());
     for t in tests {
         let r = sensor.run(t, &[])?;
         let mut e = sensor.score(&t.name, &r, washout, t.len());
@@ -109,9 +171,49 @@ pub fn evaluate_runs(
             ));
         }
         out.push(e);
+        test_runs.push(r);
     }
+    let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, washout)?;
     sensor.choice = choice.clone();
-    Ok((out, choice, sensor))
+    Ok(Evaluated {
+        results: out,
+        pooled,
+        choice,
+        sensor,
+    })
+}
+
+/// The test logs' rows after the washout pooled into one entry, the baselines' alike.
+fn pooled_tests(
+    sensor: &SoftSensor,
+    fitted: &[Baseline],
+    runs: &[Run],
+    tests: &[Dataset],
+    washout: usize,
+) -> Result<Option<EvalEntry>> {
+    if runs.is_empty() {
+        return Ok(None);
+    }
+    let nt = sensor.target_names.len();
+    // The rows each test log's own entry scores.
+    let parts: Vec<(&Run, usize, usize)> = runs
+        .iter()
+        .zip(tests)
+        .map(|(r, d)| (r, washout.min(d.len()), d.len()))
+        .collect();
+    let mut e = sensor.score("all test logs", &pool(&parts, nt), 0, usize::MAX);
+    let mut baseline_runs = Vec::with_capacity(fitted.len());
+    for b in fitted {
+        let each = runs.iter().map(|r| b.run(r)).collect::<Result<Vec<_>>>()?;
+        let parts: Vec<(&Run, usize, usize)> = each
+            .iter()
+            .zip(&parts)
+            .map(|(r, &(_, a, z))| (r, a, z))
+            .collect();
+        baseline_runs.push(pool(&parts, nt));
+    }
+    e.baselines = score_baseline_runs(sensor, fitted, &baseline_runs, 0, usize::MAX);
+    Ok(Some(e))
 }
 
 #[cfg(test)]

@@ -20,5 +20,5 @@ pub mod validation;
 
 pub use choice::{Choice, Method};
 pub use config::TrainConfig;
-pub use evaluate::{evaluate, evaluate_runs, evaluate_with};
+pub use evaluate::{Evaluated, Logs, evaluate, evaluate_logs, evaluate_runs, evaluate_with};
 pub use pipeline::{EvalEntry, SoftSensor};

@@ -699,3 +699,93 @@ fn predict_resamples_a_log_at_another_rate_to_the_models() {
         "{err}"
     );
 }
+
+#[test]
+fn evaluate_trains_on_several_logs_chooses_on_validation_logs_and_pools_the_tests() {
+    let d = dir("several");
+    let path = |n: &str| d.join(n);
+    let logs = [
+        ("a.csv", common::log(1200, 0.0)),
+        ("b.csv", common::log(1200, 0.7)),
+        ("v.csv", common::log(500, 1.3)),
+        ("t1.csv", common::log(600, 0.4)),
+        ("t2.csv", common::log(400, 2.1)),
+    ];
+    for (n, text) in &logs {
+        std::fs::write(path(n), text).unwrap();
+    }
+    let (a, b, v, t1, t2) = (
+        path("a.csv"),
+        path("b.csv"),
+        path("v.csv"),
+        path("t1.csv"),
+        path("t2.csv"),
+    );
+    let args = [
+        &[
+            "evaluate",
+            "--train",
+            p(&a),
+            "--train",
+            p(&b),
+            "--validate",
+            p(&v),
+        ][..],
+        &["--test", p(&t1), "--test", p(&t2)],
+        &MAP,
+    ]
+    .concat();
+    let (ok, out, err) = echoleg(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let names: Vec<&str> = j["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    // Both training logs' tails, then both tests; the validation log is never scored.
+    assert_eq!(names.len(), 4, "{names:?}");
+    assert!(
+        names[0].contains("a.csv") && names[1].contains("b.csv"),
+        "{names:?}"
+    );
+    assert!(!names.iter().any(|n| n.contains("v.csv")), "{names:?}");
+    // The choice was made on the validation log's rows after the washout.
+    assert_eq!(j["choice"]["rows"], 500 - 100);
+    // The tests pooled: their samples summed, the squared RMSE their sample-weighted mean.
+    let pooled = &j["pooled"];
+    let (s1, s2) = (
+        j["results"][2]["samples"].as_f64().unwrap(),
+        j["results"][3]["samples"].as_f64().unwrap(),
+    );
+    assert_eq!(pooled["samples"].as_f64().unwrap(), s1 + s2);
+    for k in 0..2 {
+        let rmse = |r: &serde_json::Value| r["targets"][k]["rmse"].as_f64().unwrap();
+        let want = ((rmse(&j["results"][2]).powi(2) * s1 + rmse(&j["results"][3]).powi(2) * s2)
+            / (s1 + s2))
+            .sqrt();
+        assert!(
+            (rmse(pooled) - want).abs() < 1e-9,
+            "{} vs {want}",
+            rmse(pooled)
+        );
+    }
+    assert!(
+        pooled["baselines"]["fir"]["nmse"]
+            .as_f64()
+            .unwrap()
+            .is_finite()
+    );
+    // The text says where the choice was made and prints the pooled row.
+    let (ok, table, _) = echoleg(&args);
+    assert!(ok);
+    assert!(
+        table.contains("validation rows of the validation logs"),
+        "{table}"
+    );
+    assert!(table.contains("all test logs"), "{table}");
+    // A validation log with a method that chooses nothing is refused, not ignored.
+    let (ok, _, err) = echoleg(&[&args[..], &["--method", "as-given"]].concat());
+    assert!(!ok && err.contains("--validate"), "{err}");
+}

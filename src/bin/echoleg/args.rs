@@ -37,9 +37,10 @@ impl From<MethodArg> for Method {
 /// The logs of `evaluate` and `tune` and how their columns are read.
 #[derive(clap::Args)]
 pub struct Logs {
-    /// Training log (CSV, .csv.gz, or a ROS 2 bag in MCAP).
-    #[arg(long)]
-    pub train: PathBuf,
+    /// Training log (CSV, .csv.gz, or a ROS 2 bag in MCAP); repeat it for several logs,
+    /// each (and each run of one) from a zero state.
+    #[arg(long, required = true)]
+    pub train: Vec<PathBuf>,
     /// Fraction of the training log used for training (the rest is held out; `tune` and
     /// the validated method also validate on the last 20 % of that fraction).
     #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
@@ -60,14 +61,19 @@ pub struct Logs {
 }
 
 impl Logs {
-    /// The training log's runs (one, unless it holds several) and every test log's, mapped.
+    /// Every training log's runs (one a log, unless it holds several) and every test log's,
+    /// mapped.
     pub fn read(&self) -> Result<(Vec<Dataset>, Vec<Dataset>)> {
+        Ok((self.read_all(&self.train)?, self.read_all(&self.test)?))
+    }
+
+    /// Every run of the logs at `paths`, mapped as the others are.
+    pub fn read_all(&self, paths: &[PathBuf]) -> Result<Vec<Dataset>> {
         let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
-        let train = read_datasets(&self.train, &mapping, self.rate)?;
-        let mut tests = Vec::new();
-        for p in &self.test {
-            tests.extend(read_datasets(p, &mapping, self.rate)?);
+        let mut out = Vec::new();
+        for p in paths {
+            out.extend(read_datasets(p, &mapping, self.rate)?);
         }
-        Ok((train, tests))
+        Ok(out)
     }
 }

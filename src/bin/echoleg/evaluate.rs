@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use echoleg::data::mapping::ColumnMapping;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::sensor::tune::Grid;
-use echoleg::sensor::{Choice, EvalEntry, Method, TrainConfig, evaluate_runs};
+use echoleg::sensor::{Choice, EvalEntry, Evaluated, Logs, Method, TrainConfig, evaluate_logs};
 use echoleg::{Error, Result};
 
-use crate::args::{Logs, MethodArg, ReadoutArg};
+use crate::args::{Logs as LogArgs, MethodArg, ReadoutArg};
 use crate::io::write_file;
 use crate::outln;
 use crate::tune::search;
@@ -17,7 +17,11 @@ use crate::tune::search;
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    pub logs: Logs,
+    pub logs: LogArgs,
+    /// Validation log, repeatable: with `--method validated` it chooses the leak rate and
+    /// direct inputs in place of the training logs' last 20 %; never learned or scored.
+    #[arg(long)]
+    pub validate: Vec<PathBuf>,
     /// Readout learning rule.
     #[arg(long, value_enum, default_value_t = ReadoutArg::Rls)]
     pub readout: ReadoutArg,
@@ -93,6 +97,7 @@ pub fn run(args: Args) -> Result<()> {
     let config = TrainConfig::try_from(&args)?;
     let Args {
         logs,
+        validate,
         method,
         tune,
         grid,
@@ -100,8 +105,16 @@ pub fn run(args: Args) -> Result<()> {
         save_model,
         ..
     } = args;
+    if !validate.is_empty() && (tune || matches!(method, MethodArg::AsGiven)) {
+        return Err(Error::param(
+            "--validate",
+            validate[0].display(),
+            "chooses the leak rate and direct inputs, which --method as-given and --tune do not: drop one",
+        ));
+    }
     let split = logs.split;
     let (train_set, tests) = logs.read()?;
+    let validate = logs.read_all(&validate)?;
     let (tuned, config, method) = if tune {
         let (t, _) = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
         let c = t.apply(&config);
@@ -109,7 +122,17 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         (None, config, method.into())
     };
-    let (results, choice, mut sensor) = evaluate_runs(&train_set, split, &tests, &config, method)?;
+    let sets = Logs {
+        train: &train_set,
+        validate: &validate,
+        tests: &tests,
+    };
+    let Evaluated {
+        results,
+        pooled,
+        choice,
+        mut sensor,
+    } = evaluate_logs(&sets, split, &config, method)?;
     sensor.sample_rate = Some(logs.rate);
     if let Some(path) = &save_model {
         let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
@@ -120,7 +143,7 @@ pub fn run(args: Args) -> Result<()> {
     if json {
         outln!(
             "{}",
-            serde_json::json!({ "results": results, "warnings": warnings, "choice": choice, "tuned": tuned })
+            serde_json::json!({ "results": results, "pooled": pooled, "warnings": warnings, "choice": choice, "tuned": tuned })
         );
     } else {
         if let Some(t) = &tuned {
@@ -133,9 +156,13 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         if let Some(c) = &choice {
-            print_choice(c);
+            print_choice(c, !validate.is_empty());
         }
         print_table(&results);
+        // The test logs pooled, when there are several to pool.
+        if let Some(p) = pooled.as_ref().filter(|_| tests.len() > 1) {
+            print_table(std::slice::from_ref(p));
+        }
     }
     for w in &warnings {
         eprintln!("echoleg: warning: {w}");
@@ -144,7 +171,7 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 /// The leak rate and direct inputs training chose, and what each candidate scored.
-fn print_choice(c: &Choice) {
+fn print_choice(c: &Choice, on_files: bool) {
     for (i, x) in c.candidates.iter().enumerate() {
         outln!(
             "{} leak {:<4} direct inputs {:<3}  validation nmse {:.5}",
@@ -157,8 +184,13 @@ fn print_choice(c: &Choice) {
     if let Some(fir) = c.fir_nmse {
         outln!("baseline fir                    validation nmse {fir:.5}");
     }
+    let whose = if on_files {
+        "the validation logs"
+    } else {
+        "the training log"
+    };
     outln!(
-        "(on {} validation rows of the training log; --method as-given trains Table 1's network)\n",
+        "(on {} validation rows of {whose}; --method as-given trains Table 1's network)\n",
         c.rows
     );
 }
