@@ -826,11 +826,46 @@ static void put_field(const char *s) {
   if (quote) putchar('"');
 }
 
+/* The log's rate from the median of its first RATE_STEPS time steps, checked against the
+   model's: a log at another rate would be stepped a row a sample, each step the wrong
+   length of time, so it is refused, naming both rates (echoleg predict resamples it). */
+#define RATE_STEPS 8
+static double steps[RATE_STEPS];
+static char rate_name[256];
+static int n_steps = 0, rate_checked = 0;
+
+/* 0 while the steps seen agree with the model's rate, or 1 after saying why not. A step
+   a quarter off is refused at once; the median of the first RATE_STEPS within 1 %. */
+static int wrong_rate(long row, const char *column, double step) {
+  const double want = 1.0 / (double)ECHOLEG_SAMPLE_RATE_HZ;
+  double said = 0, off;
+  int a, b;
+  if (rate_checked) return 0;
+  if (step > 1.25 * want || step < 0.8 * want) {
+    said = 1.0 / step;
+  } else {
+    steps[n_steps++] = step;
+    if (n_steps < RATE_STEPS) return 0;
+    for (a = 1; a < RATE_STEPS; a++)
+      for (b = a; b > 0 && steps[b - 1] > steps[b]; b--) {
+        double x = steps[b];
+        steps[b] = steps[b - 1];
+        steps[b - 1] = x;
+      }
+    rate_checked = 1;
+    off = (steps[RATE_STEPS / 2] - want) / want;
+    if (off < 0.01 && off > -0.01) return 0;
+    said = 1.0 / steps[RATE_STEPS / 2];
+  }
+  fprintf(stderr, "echoleg_demo: stdin: row %ld: the time column '%s' says %.4g Hz, and the model runs at %.4g Hz: resample the log to %.4g Hz first (echoleg predict does), or train the model at %.4g Hz\n", row, column, said, (double)ECHOLEG_SAMPLE_RATE_HZ, (double)ECHOLEG_SAMPLE_RATE_HZ, said);
+  return 1;
+}
+
 int main(int argc, char **argv) {
   int col[ECHOLEG_N_IN];
-  int i, j, width, run_col, time_col, have_run = 0, got;
+  int i, j, width, run_col, time_col, rate_col, have_run = 0, got;
   long row, rows = 0, in_run = 0;
-  double t_prev = 0, t_start = 0;
+  double t_prev = 0, t_start = 0, r_prev = 0;
   echoleg_state s;
   float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
   char *head;
@@ -878,6 +913,8 @@ int main(int argc, char **argv) {
   }
   run_col = find(width, run_columns);
   time_col = run_col < 0 ? find(width, time_columns) : -1;
+  rate_col = find(width, time_columns);
+  if (rate_col >= 0) strncpy(rate_name, cell[rate_col], sizeof rate_name - 1);
   printf("t");
   for (i = 0; i < ECHOLEG_N_OUT; i++) {
     putchar(',');
@@ -927,6 +964,14 @@ int main(int argc, char **argv) {
           t_start = t;
         }
         t_prev = t;
+      }
+    }
+    if (rate_col >= 0 && rate_col < n) {
+      char *end;
+      double t = strtod(cell[rate_col], &end);
+      if (end != cell[rate_col] && !*end) {
+        if (in_run > 0 && t > r_prev && wrong_rate(row, rate_name, t - r_prev)) return 1;
+        r_prev = t;
       }
     }
     if (in_run == 0) echoleg_reset(&s);

@@ -209,6 +209,46 @@ fn the_demo_names_a_missing_column_and_a_bad_cell() {
 }
 
 #[test]
+fn the_demo_refuses_a_log_at_another_rate_naming_both() {
+    let sensor = exported_model(15, Method::AsGiven);
+    let exe = build(&c::export(&sensor, "model.json", 20.0).unwrap(), "rates");
+    let text = String::from_utf8(gunzip("flat")).unwrap();
+    // The shipped log with its time column rewritten to `hz`.
+    let at = |hz: f64| {
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().to_string();
+        let tc = header.split(',').position(|c| c == "t").unwrap();
+        let rows = lines.take(40).enumerate().map(|(r, l)| {
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            cells[tc] = format!("{}", r as f64 / hz);
+            cells.join(",")
+        });
+        std::iter::once(header)
+            .chain(rows)
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n"
+    };
+    // 100 Hz: the first step is five times short, refused at once (row 3 of the input).
+    let (ok, out, err) = run(&exe, at(100.0).as_bytes());
+    assert!(!ok, "{out}");
+    assert!(
+        err.contains("row 3") && err.contains("says 100 Hz") && err.contains("runs at 20 Hz"),
+        "{err}"
+    );
+    // 20.5 Hz: each step within a quarter, the median of the first eight 2.5 % off.
+    let (ok, _, err) = run(&exe, at(20.5).as_bytes());
+    assert!(
+        !ok && err.contains("row 10") && err.contains("20.5 Hz"),
+        "{err}"
+    );
+    // 20.1 Hz is within 1 %, as predict reads it too.
+    let (ok, out, err) = run(&exe, at(20.1).as_bytes());
+    assert!(ok, "{err}");
+    assert_eq!(out.lines().count(), 41);
+}
+
+#[test]
 fn predict_matches_the_batch_run_of_the_same_model() {
     // `predict` steps one sample at a time, as the robot and the C code do; the page
     // scores a whole run at once. They are the same model.
