@@ -373,6 +373,74 @@ fn unitree_foot_force_and_motor_torques_get_leg_names() {
     );
 }
 
+#[test]
+fn a_go1_low_state_is_read_by_its_fields_whatever_its_type_is_called() {
+    // The Go1's ROS 2 message: another package, and fields around the ones echoleg reads.
+    let schema = format!(
+        "uint8[2] head\nuint8 level_flag\nMotorState[20] motor_state\nint16[4] foot_force\nint16[4] foot_force_est\nuint32 tick{SEP}MSG: ros2_unitree_legged_msgs/MotorState\nuint8 mode\nfloat32 q\nfloat32 dq\nfloat32 ddq\nfloat32 tau_est\nfloat32 q_raw\nint8 temperature"
+    );
+    let low_state = |k: u64| {
+        cdr(|w| {
+            w.write_u8(0xFE);
+            w.write_u8(0xEF);
+            w.write_u8(0xFF);
+            for m in 0..20 {
+                w.write_u8(10);
+                w.write_f32(m as f32);
+                w.write_f32(0.1);
+                w.write_f32(0.0);
+                w.write_f32(-0.25 * m as f32);
+                w.write_f32(0.0);
+                w.write_i8(35);
+            }
+            for f in [100, 200, 300, 400] {
+                w.write_i16(f + k as i16);
+            }
+            for _ in 0..4 {
+                w.write_i16(0);
+            }
+            w.write_u32(k as u32);
+        })
+    };
+    let topic = Topic {
+        topic: "/low_state".into(),
+        schema: ("ros2_unitree_legged_msgs/msg/LowState", schema),
+        messages: (0..50u64)
+            .map(|k| (T0_NS + k * 2_000_000, low_state(k)))
+            .collect(),
+    };
+    let bag = read_table("go1.mcap", &write_bag(WriteOptions::new(), &[topic]), 500.0).unwrap();
+    assert_eq!(values(&bag, "FR_foot_force")[0], 100.0);
+    assert_eq!(values(&bag, "RL_foot_force")[2], 402.0);
+    assert_eq!(values(&bag, "FL_calf_tau")[0], -1.25);
+    assert_eq!(values(&bag, "RL_calf_q")[0], 11.0);
+    // A message without a LowState's fields is still skipped, and said so.
+    let other = Topic {
+        topic: "/status".into(),
+        schema: (
+            "acme_msgs/msg/Status",
+            "int16[4] foot_force\nuint8 mode".into(),
+        ),
+        messages: vec![(
+            T0_NS,
+            cdr(|w| {
+                for _ in 0..4 {
+                    w.write_i16(0);
+                }
+                w.write_u8(0);
+            }),
+        )],
+    };
+    let e = read_table(
+        "other.mcap",
+        &write_bag(WriteOptions::new(), &[other]),
+        20.0,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("acme_msgs/msg/Status"), "{e}");
+}
+
 fn small_bag(options: WriteOptions) -> Vec<u8> {
     let csv = Table::parse("u.csv", common::log(200, 0.0).as_bytes()).unwrap();
     let names = vec!["FL_knee".to_string(), "FR_knee".to_string()];

@@ -98,6 +98,34 @@ impl Decoder {
         })
     }
 
+    /// Whether the main message has an array field `name` of numbers.
+    pub fn has_numbers(&self, name: &str) -> bool {
+        self.main.fields.iter().any(|f| {
+            f.name == name
+                && matches!(&f.ty, Type::Array { ty, .. }
+                    if matches!(ty.as_ref(), Type::BuiltIn(b) if !matches!(b, BuiltInType::String(_))))
+        })
+    }
+
+    /// Whether the main message has an array field `name` of messages that have every
+    /// field of `fields`.
+    pub fn has_list_of(&self, name: &str, fields: &[&str]) -> bool {
+        self.main.fields.iter().any(|f| {
+            f.name == name
+                && match &f.ty {
+                    Type::Array { ty, .. } => match ty.as_ref() {
+                        Type::Complex(c) => self.resolve(&self.main, c).is_some_and(|spec| {
+                            fields
+                                .iter()
+                                .all(|n| spec.fields.iter().any(|g| g.name == *n))
+                        }),
+                        _ => false,
+                    },
+                    _ => false,
+                }
+        })
+    }
+
     /// Decodes one payload: a 4-byte encapsulation header (plain CDR, little or big
     /// endian), then the message.
     pub fn decode(&self, payload: &[u8]) -> Result<Value, String> {

@@ -57,7 +57,7 @@ pub const COLUMN_NAMES: &[(&str, &str)] = &[
     ),
     (
         "unitree_go/msg/LowState",
-        "FR/FL/RR/RL_foot_force (raw counts), FR_hip_q … RL_calf_tau from motor_state[0..12]",
+        "FR/FL/RR/RL_foot_force (raw counts), FR_hip_q … RL_calf_tau from motor_state[0..12]; any type with a LowState's fields (foot_force, motor_state[].q/dq/tau_est), the Go1's ros2_unitree_legged_msgs/msg/LowState too",
     ),
 ];
 
@@ -135,6 +135,12 @@ fn kind_of(schema: &str) -> Kind {
         _ if std.is_some_and(|t| t == "Bool" || STD_NUMBERS.contains(&t)) => Kind::Scalar,
         _ => Kind::Skipped,
     }
+}
+
+/// Whether a message has a Unitree LowState's fields: `foot_force` numbers and a
+/// `motor_state` list of motors with `q`, `dq` and `tau_est`.
+fn is_low_state(d: &Decoder) -> bool {
+    d.has_numbers("foot_force") && d.has_list_of("motor_state", &["q", "dq", "tau_est"])
 }
 
 /// `/a/b` → `a_b`.
@@ -324,10 +330,21 @@ impl Bag {
         })?;
         topic.schema = schema.clone();
         topic.kind = kind_of(schema);
+        let ros2 = encoding == "ros2msg" && channel.message_encoding == "cdr";
         if topic.kind == Kind::Skipped {
-            return Ok(topic);
+            // A Unitree LowState is known by its fields, whatever its package calls it:
+            // the Go2's unitree_go, the Go1's ros2_unitree_legged_msgs, a fork's own.
+            let low_state = ros2
+                && std::str::from_utf8(data)
+                    .ok()
+                    .and_then(|text| Decoder::new(schema, text).ok())
+                    .is_some_and(|d| is_low_state(&d));
+            if !low_state {
+                return Ok(topic);
+            }
+            topic.kind = Kind::UnitreeLowState;
         }
-        if encoding != "ros2msg" || channel.message_encoding != "cdr" {
+        if !ros2 {
             return Err(format!(
                 "topic {} ({schema}) is encoded as {} with a '{encoding}' schema; echoleg reads ROS 2 bags (cdr messages, ros2msg schemas)",
                 channel.topic, channel.message_encoding
