@@ -17,7 +17,8 @@ pub const RUN_COLUMNS: &[&str] = &[
 ];
 
 impl Table {
-    /// Where each run of the log starts and ends, when it holds several: a run column
+    /// Where each run of the log starts and ends, when it holds several: where its reader
+    /// said so (a bag cut at a gap, [`TableBuilder::start_run`]); else a run column
     /// ([`RUN_COLUMNS`]) starts a run at each change of its value; without one, a time
     /// column ([`TIME_COLUMNS`]) that jumps back by more than half the run so far starts
     /// one (a stamp a hair out of order does not). One range (all rows) otherwise.
@@ -28,7 +29,10 @@ impl Table {
                 .iter()
                 .position(|h| names.iter().any(|n| h.eq_ignore_ascii_case(n)))
         };
-        let starts: Vec<usize> = if let Some(c) = find(RUN_COLUMNS) {
+        let starts: Vec<usize> = if !self.run_starts.is_empty() {
+            // The reader knew where the log breaks.
+            self.run_starts.iter().copied().filter(|&s| s < n).collect()
+        } else if let Some(c) = find(RUN_COLUMNS) {
             // Compared in place: a run column of a long log costs no string per row.
             let same = |a: usize, b: usize| match &self.columns[c] {
                 Column::Numeric { values, .. } => {
@@ -231,6 +235,7 @@ impl Table {
             notes: self.notes.clone(),
             source: Some(self.name.clone()),
             grid: self.grid,
+            run_starts: Vec::new(),
         }
     }
 }

@@ -63,6 +63,9 @@ pub struct Table {
     /// Its records are samples on a time grid (a reader pushed every one with no line),
     /// not lines of a file: errors name a sample and its time, not an invented row.
     pub(super) grid: bool,
+    /// Where the reader said a new run starts (a bag's gap): records, ascending, none at 0.
+    /// When any, they are the runs ([`Table::runs`]).
+    pub(super) run_starts: Vec<usize>,
 }
 
 /// A cell as messages show it: at most 40 characters.
@@ -139,6 +142,8 @@ pub struct TableBuilder {
     /// A record was pushed with its line: the table's records are lines of a file, not
     /// samples of a grid.
     lined: bool,
+    /// Where the reader said a new run starts.
+    run_starts: Vec<usize>,
 }
 
 impl TableBuilder {
@@ -182,6 +187,7 @@ impl TableBuilder {
             max_rows,
             capacity: expected_rows.min(max_rows),
             lined: false,
+            run_starts: Vec::new(),
         })
     }
 
@@ -290,6 +296,15 @@ impl TableBuilder {
         Ok(())
     }
 
+    /// Starts a new run at the next record (a reader that knows where its log breaks, as a
+    /// bag at a gap in its messages); nothing before the first record.
+    pub fn start_run(&mut self) {
+        let r = self.lines.len();
+        if r > 0 && self.run_starts.last() != Some(&r) {
+            self.run_starts.push(r);
+        }
+    }
+
     /// The table; one without records is an error.
     pub fn finish(self) -> Result<Table> {
         if self.lines.is_empty() {
@@ -321,6 +336,7 @@ impl TableBuilder {
             notes: Vec::new(),
             source: None,
             grid: !self.lined,
+            run_starts: self.run_starts,
         })
     }
 }

@@ -441,6 +441,48 @@ fn a_go1_low_state_is_read_by_its_fields_whatever_its_type_is_called() {
     assert!(e.contains("acme_msgs/msg/Status"), "{e}");
 }
 
+#[test]
+fn a_gap_in_a_bag_cuts_it_into_runs_instead_of_being_interpolated() {
+    // One joint at 100 Hz for 4 s, silent for 0.8 s from 1.5 s (a dropped bus), and for
+    // 0.1 s from 3.0 s (two samples at 20 Hz, interpolated as before).
+    let names = vec!["fl_knee_joint".to_string()];
+    let silent = |s: f64| (1.5 < s && s < 2.3) || (3.0 < s && s < 3.1);
+    let messages: Vec<(u64, Vec<u8>)> = (0..=400u64)
+        .filter(|&k| !silent(k as f64 / 100.0))
+        .map(|k| {
+            let ns = T0_NS + k * 10_000_000;
+            let s = k as f64 / 100.0;
+            (ns, joint_state(ns, &names, &[s.sin()], &[s]))
+        })
+        .collect();
+    let topic = Topic {
+        topic: "/joint_states".into(),
+        schema: ("sensor_msgs/msg/JointState", joint_state_schema()),
+        messages,
+    };
+    let bag = read_table("gap.mcap", &write_bag(WriteOptions::new(), &[topic]), 20.0).unwrap();
+    let runs = bag.runs();
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    let t = values(&bag, "t");
+    // No sample is invented inside the long gap; each run's rows are from its own messages.
+    assert!(t.iter().all(|&s| !(1.5 < s && s < 2.3)), "{t:?}");
+    assert!((t[runs[0].end - 1] - 1.5).abs() < 1e-9 && (t[runs[1].start] - 2.3).abs() < 1e-9, "{} {}", t[runs[0].end - 1], t[runs[1].start]);
+    // The short gap is interpolated across: 3.05 s is there, its torque on the line.
+    let tau = values(&bag, "fl_knee_joint_tau");
+    let k = t.iter().position(|&s| (s - 3.05).abs() < 1e-9).unwrap();
+    assert!((tau[k] - 3.05).abs() < 1e-9);
+    assert!(
+        bag.notes().iter().any(|n| n.contains("cut into runs")),
+        "{:?}",
+        bag.notes()
+    );
+    // The session loads it as one file a run, each from a zero state.
+    let mut s = echoleg::app::session::Session::new();
+    s.load_table(bag).unwrap();
+    let files: Vec<String> = s.files().into_iter().map(|f| f.name).collect();
+    assert_eq!(files, ["gap.mcap · run 1", "gap.mcap · run 2"]);
+}
+
 fn small_bag(options: WriteOptions) -> Vec<u8> {
     let csv = Table::parse("u.csv", common::log(200, 0.0).as_bytes()).unwrap();
     let names = vec!["FL_knee".to_string(), "FR_knee".to_string()];

@@ -137,6 +137,35 @@ fn kind_of(schema: &str) -> Kind {
     }
 }
 
+/// A pause of a column longer than this many of the model's samples (and five of its own
+/// intervals) cuts the bag into runs there instead of being interpolated across: a robot
+/// that stopped sending for 0.8 s did not walk 16 samples in a straight line.
+const GAP_SAMPLES: f64 = 5.0;
+
+/// The longest pause still interpolated across at `rate` Hz, for a column whose messages
+/// come every `typical` seconds.
+fn gap_limit(typical: f64, rate: f64) -> f64 {
+    (GAP_SAMPLES / rate).max(5.0 * typical)
+}
+
+/// Every pause of any column longer than its [`gap_limit`], as (start, end) times.
+fn gaps(series: &[Series], rate: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for s in series {
+        let typical = match s.times.as_slice() {
+            [first, .., last] => (last - first) / (s.times.len() - 1) as f64,
+            _ => 0.0,
+        };
+        let limit = gap_limit(typical, rate);
+        for w in s.times.windows(2) {
+            if w[1] - w[0] > limit {
+                out.push((w[0], w[1]));
+            }
+        }
+    }
+    out
+}
+
 /// Whether a message has a Unitree LowState's fields: `foot_force` numbers and a
 /// `motor_state` list of motors with `q`, `dq` and `tau_est`.
 fn is_low_state(d: &Decoder) -> bool {
@@ -516,7 +545,14 @@ impl Bag {
             } else {
                 0.0
             };
-            if t.gap.0 > (3.0 * typical).max(1.0 / rate) {
+            let limit = gap_limit(typical, rate);
+            if t.gap.0 > limit {
+                s.push_str(&format!(
+                    "; longest gap {:.3} s at {:.3} s, longer than {limit:.3} s: the log is cut into runs at its gaps",
+                    t.gap.0,
+                    t.gap.1 - t0
+                ));
+            } else if t.gap.0 > (3.0 * typical).max(1.0 / rate) {
                 s.push_str(&format!(
                     "; longest gap {:.3} s at {:.3} s, interpolated across",
                     t.gap.0,
@@ -608,8 +644,22 @@ impl Bag {
         let mut cursors = vec![0usize; self.series.len()];
         let held: Vec<bool> = self.series.iter().map(|s| holds(&s.name)).collect();
         let mut row = vec![0.0; width];
+        let gaps = gaps(&self.series, rate);
+        let mut in_gap = false;
         for k in 0..rows {
             let t = from + k as f64 / rate;
+            // No sample is invented inside a gap: the run ends before it, the next starts
+            // after it.
+            // A microsecond of slack: times are epoch seconds, a grid time on a message's
+            // stamp may round either side of it.
+            if gaps.iter().any(|&(a, b)| a + 1e-6 < t && t < b - 1e-6) {
+                in_gap = true;
+                continue;
+            }
+            if in_gap {
+                builder.start_run();
+                in_gap = false;
+            }
             row[0] = t - t0;
             let columns = self.series.iter().zip(&held).zip(&mut cursors);
             for (((s, &hold), j), cell) in columns.zip(&mut row[1..]) {
