@@ -49,12 +49,16 @@ test('the lessons open from a link and their figures show what their text says',
     assert.ok(await page.locator('#lesson-esp-panel').isVisible());
     assert.ok(await page.locator('#lab').isHidden());
     assert.ok(await page.locator('#lesson-esp-panel .needs-model').isVisible());
-    await lessonFigure(page, 'lesson-esp', 'data-last', () => page.locator('#lesson-esp-panel [data-lesson-train]').click());
-    // Table 1: the copies meet; ρ = 2: they stay apart; leak 1 at ρ = 1.5: apart again.
-    const met = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-table1').click());
+    // The lesson opens at the network its text speaks of, Table 1's, whatever leak rate the
+    // lab's validated model chose: the copies meet.
+    const met = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.locator('#lesson-esp-panel [data-lesson-train]').click());
+    assert.deepEqual([await page.getByTestId('esp-sr').inputValue(), await page.getByTestId('esp-leak').inputValue()], ['0.95', '0.3']);
     assert.ok(met < 1e-4, `Table 1: still ${met} apart`);
+    assert.equal(await page.locator('#esp-verdict').getAttribute('data-met'), 'true');
+    // ρ = 2: they stay apart; leak 1 at ρ = 1.5: apart again.
     const apart = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-sr').fill('2'));
     assert.ok(apart > 1, `ρ 2: ${apart} apart`);
+    assert.equal(await page.locator('#esp-verdict').getAttribute('data-met'), 'false');
     await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-sr').fill('1.5'));
     const noLeak = await lessonFigure(page, 'lesson-esp', 'data-last', () => page.getByTestId('esp-leak').fill('1'));
     assert.ok(noLeak > 1, `ρ 1.5, leak 1: ${noLeak} apart`);

@@ -269,10 +269,12 @@ export class Learn {
     const r = snap?.config.reservoir;
     const key = JSON.stringify([snap?.config, snap?.evaluation?.nmse]);
     if (r && key !== this.modelKey) {
-      // Each lesson's sliders start at the model's values; a shared link's then apply.
+      // Each lesson's sliders start at the model's values, lesson 2's at Table 1's (the
+      // network its text speaks of: a validated lab model may have another leak rate);
+      // a shared link's then apply.
       this.modelKey = key;
       this.resetSliders('update');
-      this.resetSliders('esp');
+      this.resetSliders('esp', 'table1');
       this.resetSliders('memory');
       for (const id of Object.keys(Learn.SHARED)) {
         const e = document.getElementById(id);
@@ -331,6 +333,8 @@ export class Learn {
     fig.dataset.spectralRadius = String(spectralRadius);
     fig.dataset.state = 'ready';
     const seconds = d.time[d.time.length - 1] ?? 0;
+    // Whether the copies met, for tests and for anyone reading the page's state.
+    $('esp-verdict').dataset.met = String(last < 1e-4);
     $('esp-verdict').textContent =
       last < 1e-4
         ? `ρ = ${spectralRadius.toFixed(2)}, leak ${leakRate.toFixed(2)}: after ${seconds.toFixed(0)} s the copies are ${last.toExponential(1)} apart — they met: the state forgot where it started.`
