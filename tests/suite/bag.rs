@@ -466,7 +466,12 @@ fn a_gap_in_a_bag_cuts_it_into_runs_instead_of_being_interpolated() {
     let t = values(&bag, "t");
     // No sample is invented inside the long gap; each run's rows are from its own messages.
     assert!(t.iter().all(|&s| !(1.5 < s && s < 2.3)), "{t:?}");
-    assert!((t[runs[0].end - 1] - 1.5).abs() < 1e-9 && (t[runs[1].start] - 2.3).abs() < 1e-9, "{} {}", t[runs[0].end - 1], t[runs[1].start]);
+    assert!(
+        (t[runs[0].end - 1] - 1.5).abs() < 1e-9 && (t[runs[1].start] - 2.3).abs() < 1e-9,
+        "{} {}",
+        t[runs[0].end - 1],
+        t[runs[1].start]
+    );
     // The short gap is interpolated across: 3.05 s is there, its torque on the line.
     let tau = values(&bag, "fl_knee_joint_tau");
     let k = t.iter().position(|&s| (s - 3.05).abs() < 1e-9).unwrap();
