@@ -238,11 +238,14 @@ impl SoftSensor {
         let mut learned = 0;
         for (p, _) in &parts {
             if p.train_end <= washout || p.train_end > p.data.len() {
+                let has = p.train_end.min(p.data.len());
                 return Err(Error::NotEnoughData(format!(
-                    "{}: training needs more than washout = {washout} samples, has {} of {}",
+                    "{}: training needs more than washout = {washout} samples, has {has} of {}: \
+                     set the washout to {} or less (`--washout`; the page's Washout field), \
+                     which leaves three quarters of them to learn, or give a longer log",
                     p.data.name,
-                    p.train_end.min(p.data.len()),
-                    p.data.len()
+                    p.data.len(),
+                    has / 4
                 )));
             }
             learned += p.train_end - washout;
@@ -253,8 +256,12 @@ impl SoftSensor {
         if learned < features {
             return Err(Error::NotEnoughData(format!(
                 "{}: {learned} training samples after the washout of {washout}; a readout of \
-                 {features} weights per target needs at least {features}",
-                first.name
+                 {features} weights per target needs at least {features}: use {} units or \
+                 fewer (`--units`; Units N) or a lower washout, or give longer logs",
+                first.name,
+                learned
+                    .saturating_sub(features - config.reservoir.units + 1)
+                    .max(1)
             )));
         }
         let mut train_inputs = Vec::new();

@@ -48,8 +48,24 @@ impl<'a> ValidationSplit<'a> {
             let files: Vec<String> = (parts.iter())
                 .map(|p| format!("{} ({} rows to train on)", p.data.name, p.train_end))
                 .collect();
+            // Advice that works: as given trains when every part has rows past the washout;
+            // otherwise only a lower washout (or more data) does.
+            let trains = parts.iter().all(|p| p.train_end > washout);
+            let shortest = parts.iter().map(|p| p.train_end).min().unwrap_or(0);
+            let advice = if trains {
+                "Train with the parameters as given (`--method as-given`; on the page, untick \
+                 \"Choose leak rate and direct inputs\"), or give a longer training log"
+                    .to_string()
+            } else {
+                format!(
+                    "Set the washout to {} or less (`--washout`; the page's Washout field), \
+                     which leaves three quarters of each file's training rows to learn and \
+                     validate on, or give a longer training log",
+                    shortest / 4
+                )
+            };
             return Err(Error::NotEnoughData(format!(
-                "choosing on validation needs training rows after the washout of {washout} to hold out; none of the training files has them: {}. Give a longer training log, or train with the parameters as given",
+                "choosing on validation needs training rows after the washout of {washout} to hold out; none of the training files has them: {}. {advice}",
                 crate::limits::list_names(&files)
             )));
         }

@@ -789,3 +789,39 @@ fn evaluate_trains_on_several_logs_chooses_on_validation_logs_and_pools_the_test
     let (ok, _, err) = echoleg(&[&args[..], &["--method", "as-given"]].concat());
     assert!(!ok && err.contains("--validate"), "{err}");
 }
+
+#[test]
+fn ten_five_second_runs_are_refused_with_advice_that_then_trains() {
+    // A walkway's trials: ten 5 s runs at 20 Hz (100 samples each), one file with a run column.
+    let d = dir("short_runs");
+    let flat = String::from_utf8(common::shipped("flat")).unwrap();
+    let mut lines = flat.lines();
+    let mut text = format!("run,{}\n", lines.next().unwrap());
+    for (i, l) in lines.take(1000).enumerate() {
+        text += &format!("{},{l}\n", i / 100);
+    }
+    let path = d.join("trials.csv");
+    std::fs::write(&path, text).unwrap();
+    let args = [&["evaluate", "--train", p(&path)][..], &MAP].concat();
+    let (ok, _, err) = echoleg(&args);
+    assert!(!ok, "the washout of 100 eats every 100-sample trial");
+    // The advice names a washout that works; following it trains and scores every trial.
+    let n: String = err
+        .split("et the washout to ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no washout advice in: {err}"))
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    let (ok, out, err) = echoleg(&[&args[..], &["--washout", &n, "--json"]].concat());
+    assert!(ok, "--washout {n}: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 10, "each trial's held-out tail");
+    for r in results {
+        assert!(r["pearson_r"].as_f64().unwrap() > 0.5, "{r}");
+    }
+    // As given, the advice that a refused validated choice gives, trains too.
+    let (ok, _, err) = echoleg(&[&args[..], &["--washout", &n, "--method", "as-given"]].concat());
+    assert!(ok, "{err}");
+}

@@ -31,6 +31,10 @@ pub struct Args {
     /// Reservoir seed.
     #[arg(long, default_value_t = 42)]
     pub seed: u64,
+    /// Samples at the start of each log (and run) neither learned nor scored while the
+    /// state forgets its zero start (Table 1: 100 = 5 s at 20 Hz).
+    #[arg(long, default_value_t = echoleg::esn::ReservoirParams::default().washout)]
+    pub washout: usize,
     /// Ridge β (ridge readout only; default 1e-6).
     #[arg(long)]
     pub ridge: Option<f64>,
@@ -83,6 +87,7 @@ impl TryFrom<&Args> for TrainConfig {
             reservoir: ReservoirParams {
                 units: args.units,
                 seed: args.seed,
+                washout: args.washout,
                 ..Default::default()
             },
             readout,
