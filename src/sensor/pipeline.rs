@@ -254,14 +254,29 @@ impl SoftSensor {
             + if config.readout.direct_inputs { ni } else { 0 }
             + usize::from(config.readout.bias);
         if learned < features {
+            // Ways that work: units to fit the rows there are, or a washout that leaves
+            // enough rows for these weights; more data always does.
+            let others = features - config.reservoir.units;
+            let total: usize = parts.iter().map(|(p, _)| p.train_end).sum();
+            let mut ways = Vec::new();
+            if learned > others {
+                ways.push(format!(
+                    "use {} units or fewer (`--units`; Units N)",
+                    learned - others
+                ));
+            }
+            if total >= features {
+                let w = (total - features) / parts.len();
+                ways.push(format!(
+                    "set the washout to {w} or less (`--washout`; the page's Washout field)"
+                ));
+            }
+            ways.push("give longer logs".to_string());
             return Err(Error::NotEnoughData(format!(
                 "{}: {learned} training samples after the washout of {washout}; a readout of \
-                 {features} weights per target needs at least {features}: use {} units or \
-                 fewer (`--units`; Units N) or a lower washout, or give longer logs",
+                 {features} weights per target needs at least {features}: {}",
                 first.name,
-                learned
-                    .saturating_sub(features - config.reservoir.units + 1)
-                    .max(1)
+                ways.join(", or ")
             )));
         }
         let mut train_inputs = Vec::new();

@@ -378,8 +378,12 @@ fn a_log_too_short_to_determine_the_readout_is_an_error() {
         .to_string();
     assert_eq!(
         e,
-        "not enough data: short.csv: 1 training samples after the washout of 100; a readout of 101 weights per target needs at least 101"
+        "not enough data: short.csv: 1 training samples after the washout of 100; a readout of 101 weights per target needs at least 101: set the washout to 0 or less (`--washout`; the page's Washout field), or give longer logs"
     );
+    // The advice trains.
+    let mut config = TrainConfig::default();
+    config.reservoir.washout = 0;
+    assert!(evaluate(&d, 0.8, &[], &config).is_ok());
 }
 
 #[test]
