@@ -154,11 +154,16 @@ pub fn evaluate_logs(
             out.push(e);
         }
     }
+    // Each test log's run and its baselines' runs, kept to be pooled after.
     let mut test_runs = Vec::with_capacity(tests.len());
     for t in tests {
         let r = sensor.run(t, &[])?;
         let mut e = sensor.score(&t.name, &r, washout, t.len());
-        e.baselines = score_baselines(&sensor, &fitted, &r, washout, t.len())?;
+        let baseline_runs = fitted
+            .iter()
+            .map(|b| b.run(&r))
+            .collect::<Result<Vec<_>>>()?;
+        e.baselines = score_baseline_runs(&sensor, &fitted, &baseline_runs, washout, t.len());
         if let Some((d, end)) = train
             .iter()
             .zip(&ends)
@@ -171,9 +176,9 @@ pub fn evaluate_logs(
             ));
         }
         out.push(e);
-        test_runs.push(r);
+        test_runs.push((r, baseline_runs));
     }
-    let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, washout)?;
+    let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, washout);
     sensor.choice = choice.clone();
     Ok(Evaluated {
         results: out,
@@ -183,37 +188,39 @@ pub fn evaluate_logs(
     })
 }
 
-/// The test logs' rows after the washout pooled into one entry, the baselines' alike.
+/// The test logs' rows after the washout pooled into one entry, the baselines' alike, from
+/// each log's run and its baselines' runs.
 fn pooled_tests(
     sensor: &SoftSensor,
     fitted: &[Baseline],
-    runs: &[Run],
+    runs: &[(Run, Vec<Run>)],
     tests: &[Dataset],
     washout: usize,
-) -> Result<Option<EvalEntry>> {
+) -> Option<EvalEntry> {
     if runs.is_empty() {
-        return Ok(None);
+        return None;
     }
     let nt = sensor.target_names.len();
     // The rows each test log's own entry scores.
-    let parts: Vec<(&Run, usize, usize)> = runs
+    let rows: Vec<(usize, usize)> = tests
         .iter()
-        .zip(tests)
-        .map(|(r, d)| (r, washout.min(d.len()), d.len()))
+        .map(|d| (washout.min(d.len()), d.len()))
         .collect();
-    let mut e = sensor.score("all test logs", &pool(&parts, nt), 0, usize::MAX);
-    let mut baseline_runs = Vec::with_capacity(fitted.len());
-    for b in fitted {
-        let each = runs.iter().map(|r| b.run(r)).collect::<Result<Vec<_>>>()?;
+    let pool_of = |each: Vec<&Run>| {
         let parts: Vec<(&Run, usize, usize)> = each
-            .iter()
-            .zip(&parts)
-            .map(|(r, &(_, a, z))| (r, a, z))
+            .into_iter()
+            .zip(&rows)
+            .map(|(r, &(a, z))| (r, a, z))
             .collect();
-        baseline_runs.push(pool(&parts, nt));
-    }
-    e.baselines = score_baseline_runs(sensor, fitted, &baseline_runs, 0, usize::MAX);
-    Ok(Some(e))
+        pool(&parts, nt)
+    };
+    let esn = pool_of(runs.iter().map(|(r, _)| r).collect());
+    let mut e = sensor.score("all test logs", &esn, 0, usize::MAX);
+    let baselines: Vec<Run> = (0..fitted.len())
+        .map(|k| pool_of(runs.iter().map(|(_, b)| &b[k]).collect()))
+        .collect();
+    e.baselines = score_baseline_runs(sensor, fitted, &baselines, 0, usize::MAX);
+    Some(e)
 }
 
 #[cfg(test)]
