@@ -863,9 +863,9 @@ static int wrong_rate(long row, const char *column, double step) {
 
 int main(int argc, char **argv) {
   int col[ECHOLEG_N_IN];
-  int i, j, width, run_col, time_col, rate_col, have_run = 0, got;
+  int i, j, width, run_col, time_col, rate_col, have_run = 0, have_t, got;
   long row, rows = 0, in_run = 0;
-  double t_prev = 0, t_start = 0, r_prev = 0;
+  double t = 0, t_prev = 0, t_start = 0;
   echoleg_state s;
   float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
   char *head;
@@ -912,8 +912,8 @@ int main(int argc, char **argv) {
     }
   }
   run_col = find(width, run_columns);
-  time_col = run_col < 0 ? find(width, time_columns) : -1;
   rate_col = find(width, time_columns);
+  time_col = run_col < 0 ? rate_col : -1;
   if (rate_col >= 0) strncpy(rate_name, cell[rate_col], sizeof rate_name - 1);
   printf("t");
   for (i = 0; i < ECHOLEG_N_OUT; i++) {
@@ -950,29 +950,27 @@ int main(int argc, char **argv) {
       }
       if (numbers == 0) continue;
     }
+    /* The row's time, read once: it cuts runs (without a run column) and checks the rate. */
+    have_t = 0;
+    if (rate_col >= 0 && rate_col < n) {
+      char *end;
+      t = strtod(cell[rate_col], &end);
+      have_t = end != cell[rate_col] && !*end;
+    }
     if (run_col >= 0 && run_col < n) {
       if (have_run && differ(cell[run_col], last_run)) in_run = 0;
       strncpy(last_run, cell[run_col], sizeof last_run - 1);
       have_run = 1;
-    } else if (time_col >= 0 && time_col < n) {
-      char *end;
-      double t = strtod(cell[time_col], &end);
-      if (end != cell[time_col] && !*end) {
-        if (in_run == 0) t_start = t;
-        else if (t_prev - t > 0 && t_prev - t > 0.5 * (t_prev - t_start)) {
-          in_run = 0;
-          t_start = t;
-        }
-        t_prev = t;
+    } else if (time_col >= 0 && have_t) {
+      if (in_run == 0) t_start = t;
+      else if (t_prev - t > 0 && t_prev - t > 0.5 * (t_prev - t_start)) {
+        in_run = 0;
+        t_start = t;
       }
     }
-    if (rate_col >= 0 && rate_col < n) {
-      char *end;
-      double t = strtod(cell[rate_col], &end);
-      if (end != cell[rate_col] && !*end) {
-        if (in_run > 0 && t > r_prev && wrong_rate(row, rate_name, t - r_prev)) return 1;
-        r_prev = t;
-      }
+    if (have_t) {
+      if (in_run > 0 && t > t_prev && wrong_rate(row, rate_name, t - t_prev)) return 1;
+      t_prev = t;
     }
     if (in_run == 0) echoleg_reset(&s);
     for (i = 0; i < ECHOLEG_N_IN; i++) {
