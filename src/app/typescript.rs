@@ -19,11 +19,11 @@ use crate::deploy::c::{CDownload, CFile};
 use crate::esn::params::{ReadoutJson, RidgeReadout, RlsReadout};
 use crate::esn::{ReservoirParams, SparsityConvention};
 use crate::limits::Limits;
-use crate::sensor::TrainConfig;
 use crate::sensor::baselines::BaselineKind;
 use crate::sensor::choice::{Candidate, Choice, Method};
 use crate::sensor::pipeline::{BaselineScore, BaselineScores, EvalEntry, TerrainBaselines};
 use crate::sensor::tune::{Grid, Trial, TrialScore};
+use crate::sensor::{TrainConfig, WarmUp};
 
 /// One exported declaration, its doc comment first.
 fn declare<T: TS>(cfg: &Config) -> String {
@@ -51,6 +51,7 @@ pub fn declarations() -> String {
         declare::<ReadoutJson>(&cfg),
         declare::<Scaling>(&cfg),
         declare::<InputFilter>(&cfg),
+        declare::<WarmUp>(&cfg),
         declare::<TrainConfig>(&cfg),
         declare::<FaultKind>(&cfg),
         declare::<FaultKindInfo>(&cfg),

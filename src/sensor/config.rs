@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
+use super::warm_up::{WarmUp, WarmUpRule};
 use crate::data::filter::InputFilter;
 use crate::data::normalize::Scaling;
 use crate::esn::{ReadoutParams, ReservoirParams};
@@ -20,4 +21,18 @@ pub struct TrainConfig {
     /// A causal low-pass on every input before it is scaled (none: the inputs as logged).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub input_filter: Option<InputFilter>,
+    /// How each run starts: its washout dropped, or its opening cycle replayed first
+    /// ([`WarmUp`]; model files before it read `auto`, which drops the washout of every
+    /// run at least four washouts long, as they did).
+    pub warm_up: WarmUp,
+}
+
+impl TrainConfig {
+    /// The warm-up applied to each run ([`WarmUpRule`]).
+    pub fn warm_up_rule(&self) -> WarmUpRule {
+        WarmUpRule {
+            mode: self.warm_up,
+            washout: self.reservoir.washout,
+        }
+    }
 }

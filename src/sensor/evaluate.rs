@@ -10,12 +10,13 @@ use super::pipeline::{
 };
 use super::run::{Run, split_point};
 use super::validation::{ValidationSplit, choose, choose_on};
+use super::warm_up::WarmUpRule;
 use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 
 /// Train on the first `split` of `train` (after washout) with `config` as given, score
 /// its remaining tail (state continuing from training), then each test set from a zero
-/// state with its first `washout` samples left out.
+/// state with its first `washout` samples left out (or primed, [`super::warm_up`]).
 pub fn evaluate(
     train: &Dataset,
     split: f64,
@@ -128,8 +129,7 @@ pub fn evaluate_logs(
                 choose(&parts, config, &mut |_| true)?
             } else {
                 let held: Vec<&Dataset> = validate.iter().collect();
-                let washout = config.reservoir.washout;
-                let split = ValidationSplit::on_files(&parts, &held, washout)?;
+                let split = ValidationSplit::on_files(&parts, &held, config.warm_up_rule())?;
                 choose_on(&split, config, &mut |_| true)?
             };
             let config = c.apply(config);
@@ -139,11 +139,11 @@ pub fn evaluate_logs(
     };
     let config = &config;
     let (mut sensor, runs) = SoftSensor::train_parts(&parts, config)?;
-    let washout = config.reservoir.washout;
+    let rule = config.warm_up_rule();
     let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
         .iter()
-        .zip(&ends)
-        .map(|(r, &end)| (r, washout.min(end)..end))
+        .zip(train.iter().zip(&ends))
+        .map(|(r, (d, &end))| (r, rule.skipped(d.len()).min(end)..end))
         .collect();
     let fitted = fit_baselines(&sensor, &learned)?;
     let mut out = Vec::new();
@@ -158,12 +158,13 @@ pub fn evaluate_logs(
     let mut test_runs = Vec::with_capacity(tests.len());
     for t in tests {
         let r = sensor.run(t, &[])?;
-        let mut e = sensor.score(&t.name, &r, washout, t.len());
+        let from = rule.skipped(t.len());
+        let mut e = sensor.score(&t.name, &r, from, t.len());
         let baseline_runs = fitted
             .iter()
             .map(|b| b.run(&r))
             .collect::<Result<Vec<_>>>()?;
-        e.baselines = score_baseline_runs(&sensor, &fitted, &baseline_runs, washout, t.len());
+        e.baselines = score_baseline_runs(&sensor, &fitted, &baseline_runs, from, t.len());
         if let Some((d, end)) = train
             .iter()
             .zip(&ends)
@@ -178,7 +179,7 @@ pub fn evaluate_logs(
         out.push(e);
         test_runs.push((r, baseline_runs));
     }
-    let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, washout);
+    let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, rule);
     sensor.choice = choice.clone();
     Ok(Evaluated {
         results: out,
@@ -188,14 +189,14 @@ pub fn evaluate_logs(
     })
 }
 
-/// The test logs' rows after the washout pooled into one entry, the baselines' alike, from
+/// The test logs' scored rows (after the washout, or all of a primed log) pooled into one entry, the baselines' alike, from
 /// each log's run and its baselines' runs.
 fn pooled_tests(
     sensor: &SoftSensor,
     fitted: &[Baseline],
     runs: &[(Run, Vec<Run>)],
     tests: &[Dataset],
-    washout: usize,
+    rule: WarmUpRule,
 ) -> Option<EvalEntry> {
     if runs.is_empty() {
         return None;
@@ -204,7 +205,7 @@ fn pooled_tests(
     // The rows each test log's own entry scores.
     let rows: Vec<(usize, usize)> = tests
         .iter()
-        .map(|d| (washout.min(d.len()), d.len()))
+        .map(|d| (rule.skipped(d.len()), d.len()))
         .collect();
     let pool_of = |each: Vec<&Run>| {
         let parts: Vec<(&Run, usize, usize)> = each
@@ -266,7 +267,10 @@ mod tests {
         let e = evaluate(&toy(50, 0.0), 0.8, &[], &cfg)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("washout"), "{e}");
+        assert!(
+            e.contains("training samples") && e.contains("units or fewer"),
+            "{e}"
+        );
         assert!(evaluate(&toy(500, 0.0), 1.5, &[], &cfg).is_err());
     }
 }

@@ -2,8 +2,8 @@
 //! readouts, trained on logs and run on them ([`pipeline`], giving a [`run::Run`]), the
 //! baselines every score is shown beside ([`baselines`]), the validated choice of leak rate
 //! and direct inputs (the record in [`choice`], the search in [`validation`]), the
-//! evaluation that joins them ([`evaluate`]), the grid search ([`tune`]) and the model file
-//! ([`model`]). Above `esn` and `data`, below the page's
+//! evaluation that joins them ([`evaluate`]), the grid search ([`tune`]), the model file
+//! ([`model`]) and how a run starts ([`warm_up`]). Above `esn` and `data`, below the page's
 //! state (`app`) and the reproduction of the paper (`reproduction`).
 
 pub mod baselines;
@@ -17,8 +17,10 @@ pub mod run;
 mod toy;
 pub mod tune;
 pub mod validation;
+pub mod warm_up;
 
 pub use choice::{Choice, Method};
 pub use config::TrainConfig;
 pub use evaluate::{Evaluated, Logs, evaluate, evaluate_logs, evaluate_runs, evaluate_with};
 pub use pipeline::{EvalEntry, SoftSensor};
+pub use warm_up::WarmUp;

@@ -206,9 +206,10 @@ impl SoftSensor {
         Ok((sensor, runs.remove(0)))
     }
 
-    /// Trains one readout on several sequences: each is run from a zero state, its rows
-    /// `washout .. train_end` are learned (RLS in order, sequence after sequence). The
-    /// scalings are fitted on all training rows together. Returns one [`Run`] per part,
+    /// Trains one readout on several sequences: each is run from a zero state (primed by
+    /// its opening cycle where its [`WarmUp`](super::warm_up::WarmUp) says so), its rows
+    /// after the washout (all of a primed one) up to `train_end` are learned (RLS in
+    /// order, sequence after sequence). The scalings are fitted on all training rows together. Returns one [`Run`] per part,
     /// over the whole sequence (faults only where given, and only before `train_end`).
     pub fn train_parts(
         parts: &[TrainPart<'_>],
@@ -235,20 +236,28 @@ impl SoftSensor {
                 Ok((*p, filtered(config.input_filter.as_ref(), aligned)?))
             })
             .collect::<Result<_>>()?;
+        let rule = config.warm_up_rule();
+        // Each part's first learned row: after its washout, or 0 where it is primed.
+        let skips: Vec<usize> = parts
+            .iter()
+            .map(|(p, _)| rule.skipped(p.data.len()))
+            .collect();
         let mut learned = 0;
-        for (p, _) in &parts {
-            if p.train_end <= washout || p.train_end > p.data.len() {
+        for ((p, _), &skip) in parts.iter().zip(&skips) {
+            if p.train_end <= skip || p.train_end > p.data.len() {
                 let has = p.train_end.min(p.data.len());
                 return Err(Error::NotEnoughData(format!(
                     "{}: training needs more than washout = {washout} samples, has {has} of {}: \
                      set the washout to {} or less (`--washout`; the page's Washout field), \
-                     which leaves three quarters of them to learn, or give a longer log",
+                     which leaves three quarters of them to learn, or replay each run's \
+                     opening cycle instead of dropping its washout (`--warm-up replay`; the \
+                     page's Warm-up field), or give a longer log",
                     p.data.name,
                     p.data.len(),
                     has / 4
                 )));
             }
-            learned += p.train_end - washout;
+            learned += p.train_end - skip;
         }
         let features = config.reservoir.units
             + if config.readout.direct_inputs { ni } else { 0 }
@@ -265,15 +274,20 @@ impl SoftSensor {
                     learned - others
                 ));
             }
-            if total >= features {
+            if total >= features && skips.iter().any(|&s| s > 0) {
                 let w = (total - features) / parts.len();
                 ways.push(format!(
                     "set the washout to {w} or less (`--washout`; the page's Washout field)"
                 ));
             }
             ways.push("give longer logs".to_string());
+            let after = if skips.iter().all(|&s| s == 0) {
+                "(every run primed by its opening cycle, none dropped)".to_string()
+            } else {
+                format!("after the washout of {washout}")
+            };
             return Err(Error::NotEnoughData(format!(
-                "{}: {learned} training samples after the washout of {washout}; a readout of \
+                "{}: {learned} training samples {after}; a readout of \
                  {features} weights per target needs at least {features}: {}",
                 first.name,
                 ways.join(", or ")
@@ -319,14 +333,14 @@ impl SoftSensor {
         let mut readout = Readout::checked(&config.readout, f, nt);
         let mut runs = Vec::with_capacity(parts.len());
         let mut before = 0;
-        for (p, d) in &parts {
+        for ((p, d), &skip) in parts.iter().zip(&skips) {
             let windows = p.faults_before(p.train_end);
             // The aligned, filtered copy: harvested as it is.
             let run = sensor.harvest_prepared(d, &windows)?;
             readout
                 .partial_fit(
-                    &run.features[washout * f..p.train_end * f],
-                    &run.truth[washout * nt..p.train_end * nt],
+                    &run.features[skip * f..p.train_end * f],
+                    &run.truth[skip * nt..p.train_end * nt],
                 )
                 .map_err(|e| match e {
                     // The readout counts samples over every part; the user counts rows.
@@ -334,13 +348,13 @@ impl SoftSensor {
                         file: p.data.name.clone(),
                         message: format!(
                             "RLS diverged at sample {} (data row {}): {reason}",
-                            washout + step - before,
-                            washout + step - before + 2
+                            skip + step - before,
+                            skip + step - before + 2
                         ),
                     },
                     other => other,
                 })?;
-            before += p.train_end - washout;
+            before += p.train_end - skip;
             runs.push(run);
         }
         sensor.readout = readout.finish()?;
@@ -360,7 +374,8 @@ impl SoftSensor {
             }
     }
 
-    /// Resets the reservoir and runs it over `data` (its inputs low-passed first when the
+    /// Resets the reservoir, primes it where the run is too short for its washout
+    /// ([`super::warm_up`]) and runs it over `data` (its inputs low-passed first when the
     /// model has an input filter) with `windows` applied to the normalised inputs; fills
     /// everything but the prediction.
     pub fn harvest(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
@@ -396,6 +411,9 @@ impl SoftSensor {
         }
         let truth = self.target_norm.transform(&data.targets);
         self.reservoir.reset();
+        // A run too short for its washout starts where its opening cycle leaves the state.
+        let priming = self.config.warm_up_rule().priming(&inputs, ni);
+        self.reservoir.run(&priming, |_, _| {})?;
         let states = self.reservoir.harvest(&inputs)?;
         let features = esn::features(
             &states,
@@ -413,7 +431,8 @@ impl SoftSensor {
         })
     }
 
-    /// Runs over `data` from a zero state and predicts the targets (normalised units).
+    /// Runs over `data` from a zero state (primed where its warm-up says so) and predicts
+    /// the targets (normalised units).
     pub fn run(&mut self, data: &Dataset, windows: &[FaultWindow]) -> Result<Run> {
         let mut run = self.harvest(data, windows)?;
         run.prediction = self.readout.predict(&run.features)?;
@@ -882,7 +901,11 @@ mod tests {
 
     #[test]
     fn live_steps_give_the_batch_predictions_under_every_fault_kind() {
-        let cfg = TrainConfig::default();
+        // The live step starts from zero as the robot does: the batch run alike, unprimed.
+        let cfg = TrainConfig {
+            warm_up: crate::sensor::warm_up::WarmUp::Washout,
+            ..Default::default()
+        };
         let (mut sensor, _) = SoftSensor::train(&toy(2000, 0.0), 1600, &cfg, &[]).unwrap();
         let test = toy(300, 0.7);
         let mut run = sensor.run(&test, &[]).unwrap();

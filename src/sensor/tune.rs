@@ -328,7 +328,7 @@ pub fn tune(
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Tuned> {
     grid.check()?;
-    let split = ValidationSplit::new(parts, config.reservoir.washout)?;
+    let split = ValidationSplit::new(parts, config.warm_up_rule())?;
     let trials = grid.trials(config.reservoir.seed);
     let mut scores = Vec::with_capacity(trials.len());
     for (i, t) in trials.iter().enumerate() {
@@ -354,7 +354,7 @@ pub fn tune_on_every_core(
 ) -> Result<(Tuned, f64)> {
     use rayon::prelude::*;
     grid.check()?;
-    let split = ValidationSplit::new(parts, config.reservoir.washout)?;
+    let split = ValidationSplit::new(parts, config.warm_up_rule())?;
     let scores = (grid.trials(config.reservoir.seed).par_iter())
         .map(|t| {
             Ok(TrialScore {
@@ -470,7 +470,7 @@ impl Sweeper {
             )
         })?;
         let parts = self.parts();
-        let split = ValidationSplit::new(&parts, self.data.config.reservoir.washout)?;
+        let split = ValidationSplit::new(&parts, self.data.config.warm_up_rule())?;
         Ok(TrialScore {
             trial,
             validation_nmse: trial.score(&split, &self.data.config)?,
@@ -481,8 +481,7 @@ impl Sweeper {
     /// ([`ValidationSplit::fir_nmse`]): what a cell must beat to be worth a reservoir.
     pub fn fir_nmse(&self) -> Result<f64> {
         let parts = self.parts();
-        ValidationSplit::new(&parts, self.data.config.reservoir.washout)?
-            .fir_nmse(&self.data.config)
+        ValidationSplit::new(&parts, self.data.config.warm_up_rule())?.fir_nmse(&self.data.config)
     }
 
     fn parts(&self) -> Vec<TrainPart<'_>> {

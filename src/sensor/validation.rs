@@ -5,14 +5,16 @@
 use super::choice::{CHOICE_LEAKS, Candidate, Choice};
 use super::pipeline::{SoftSensor, TrainConfig, TrainPart, fit_fir, pooled_scores};
 use super::run::{Run, split_point};
+use super::warm_up::WarmUpRule;
 use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 use crate::paper;
 
-/// The training parts cut for validation: each part's rows `washout .. train_end` split
-/// [`paper::TRAIN_SPLIT`] / rest; parts too short to split train on whole and are not scored.
-/// Or, with files of their own for validation ([`ValidationSplit::on_files`]), the parts
-/// train whole and those files' rows after the washout are the validation rows.
+/// The training parts cut for validation: each part's rows after its warm-up up to
+/// `train_end` split [`paper::TRAIN_SPLIT`] / rest; parts too short to split train on
+/// whole and are not scored. Or, with files of their own for validation
+/// ([`ValidationSplit::on_files`]), the parts train whole and those files' rows after
+/// their warm-up are the validation rows.
 #[derive(Debug, Clone)]
 pub struct ValidationSplit<'a> {
     /// The parts as given.
@@ -23,21 +25,23 @@ pub struct ValidationSplit<'a> {
     pub cuts: Vec<usize>,
     /// Validation rows over all parts (or files).
     pub rows: usize,
-    /// Files that only validate: scored after `washout`, never trained on.
+    /// Files that only validate: scored after their warm-up, never trained on.
     pub held: Vec<&'a Dataset>,
-    /// The washout before a held file's scored rows.
-    pub washout: usize,
+    /// The warm-up before a held file's scored rows.
+    pub warm_up: WarmUpRule,
 }
 
 impl<'a> ValidationSplit<'a> {
-    /// Cuts `parts` after a washout of `washout`; no validation rows at all is an error.
-    pub fn new(parts: &[TrainPart<'a>], washout: usize) -> Result<Self> {
+    /// Cuts `parts` after their warm-up (`rule`); no validation rows at all is an error.
+    pub fn new(parts: &[TrainPart<'a>], rule: WarmUpRule) -> Result<Self> {
+        let washout = rule.washout;
         let mut cuts = Vec::with_capacity(parts.len());
         for p in parts {
-            let learned = p.train_end.saturating_sub(washout);
-            let cut = washout + split_point(learned, paper::TRAIN_SPLIT)?;
+            let skip = rule.skipped(p.data.len());
+            let learned = p.train_end.saturating_sub(skip);
+            let cut = skip + split_point(learned, paper::TRAIN_SPLIT)?;
             // A part whose first rows cannot train keeps all its rows for training.
-            cuts.push(if cut > washout && cut < p.train_end {
+            cuts.push(if cut > skip && cut < p.train_end {
                 cut
             } else {
                 p.train_end
@@ -50,7 +54,9 @@ impl<'a> ValidationSplit<'a> {
                 .collect();
             // Advice that works: as given trains when every part has rows past the washout;
             // otherwise only a lower washout (or more data) does.
-            let trains = parts.iter().all(|p| p.train_end > washout);
+            let trains = parts
+                .iter()
+                .all(|p| p.train_end > rule.skipped(p.data.len()));
             let shortest = parts.iter().map(|p| p.train_end).min().unwrap_or(0);
             let advice = if trains {
                 "Train with the parameters as given (`--method as-given`; on the page, untick \
@@ -60,7 +66,9 @@ impl<'a> ValidationSplit<'a> {
                 format!(
                     "Set the washout to {} or less (`--washout`; the page's Washout field), \
                      which leaves three quarters of each file's training rows to learn and \
-                     validate on, or give a longer training log",
+                     validate on, or replay each run's opening cycle instead of dropping its \
+                     washout (`--warm-up replay`; the page's Warm-up field), or give a longer \
+                     training log",
                     shortest / 4
                 )
             };
@@ -83,17 +91,22 @@ impl<'a> ValidationSplit<'a> {
             cuts,
             rows,
             held: Vec::new(),
-            washout,
+            warm_up: rule,
         })
     }
 
-    /// The parts train whole; `held`'s rows after `washout` validate (a file the user set
-    /// aside for it). No validation rows at all is an error.
-    pub fn on_files(parts: &[TrainPart<'a>], held: &[&'a Dataset], washout: usize) -> Result<Self> {
-        let rows: usize = held.iter().map(|d| d.len().saturating_sub(washout)).sum();
+    /// The parts train whole; `held`'s rows after their warm-up validate (a file the user
+    /// set aside for it). No validation rows at all is an error.
+    pub fn on_files(
+        parts: &[TrainPart<'a>],
+        held: &[&'a Dataset],
+        rule: WarmUpRule,
+    ) -> Result<Self> {
+        let rows: usize = held.iter().map(|d| d.len() - rule.skipped(d.len())).sum();
         if rows == 0 {
             return Err(Error::NotEnoughData(format!(
-                "choosing on validation files needs rows after the washout of {washout}; the {} validation file(s) have none",
+                "choosing on validation files needs rows after the washout of {}; the {} validation file(s) have none",
+                rule.washout,
                 held.len()
             )));
         }
@@ -103,7 +116,7 @@ impl<'a> ValidationSplit<'a> {
             cuts: parts.iter().map(|p| p.train_end).collect(),
             rows,
             held: held.to_vec(),
-            washout,
+            warm_up: rule,
         })
     }
 
@@ -133,11 +146,11 @@ impl<'a> ValidationSplit<'a> {
     fn scores(&self, config: &TrainConfig, with_fir: bool) -> Result<(f64, Option<f64>)> {
         let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
         let fir = if with_fir {
-            let washout = config.reservoir.washout;
+            let rule = config.warm_up_rule();
             let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
                 .iter()
                 .zip(&self.short)
-                .map(|(r, p)| (r, washout.min(p.train_end)..p.train_end))
+                .map(|(r, p)| (r, rule.skipped(p.data.len()).min(p.train_end)..p.train_end))
                 .collect();
             Some(fit_fir(&sensor, &learned)?)
         } else {
@@ -158,7 +171,7 @@ impl<'a> ValidationSplit<'a> {
         Ok((mean_nmse(&scored, nt), fir_nmse))
     }
 
-    /// The runs and rows scored on: each held file after the washout, each part's rows
+    /// The runs and rows scored on: each held file after its warm-up, each part's rows
     /// from its cut (with the training faults that fall there).
     fn validation_runs(
         &self,
@@ -167,7 +180,7 @@ impl<'a> ValidationSplit<'a> {
     ) -> Result<Vec<(Run, usize, usize)>> {
         let mut scored = Vec::new();
         for d in &self.held {
-            scored.push((sensor.run(d, &[])?, self.washout.min(d.len()), d.len()));
+            scored.push((sensor.run(d, &[])?, self.warm_up.skipped(d.len()), d.len()));
         }
         for ((p, run), &cut) in self.parts.iter().zip(runs).zip(&self.cuts) {
             if cut == p.train_end {
@@ -192,7 +205,12 @@ impl<'a> ValidationSplit<'a> {
 /// Mean NMSE over the targets that vary on the scored rows (infinite when none does).
 fn mean_nmse(scored: &[(Run, usize, usize)], nt: usize) -> f64 {
     let pooled: Vec<_> = scored.iter().map(|(r, a, b)| (r, *a, *b)).collect();
-    let finite: Vec<f64> = pooled_scores(&pooled, nt)
+    pooled_nmse(&pooled, nt)
+}
+
+/// [`mean_nmse`] of rows of runs held elsewhere.
+pub fn pooled_nmse(pooled: &[(&Run, usize, usize)], nt: usize) -> f64 {
+    let finite: Vec<f64> = pooled_scores(pooled, nt)
         .iter()
         .map(|s| s.1)
         .filter(|v| v.is_finite())
@@ -212,7 +230,7 @@ pub fn choose(
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Choice> {
     choose_on(
-        &ValidationSplit::new(parts, config.reservoir.washout)?,
+        &ValidationSplit::new(parts, config.warm_up_rule())?,
         config,
         progress,
     )
@@ -326,7 +344,7 @@ mod tests {
         assert!(applied.readout.direct_inputs);
         // The FIR fitted beside the first candidate is the FIR of any configuration: it
         // reads only the inputs and their scaling.
-        let split = ValidationSplit::new(&parts, TrainConfig::default().reservoir.washout).unwrap();
+        let split = ValidationSplit::new(&parts, TrainConfig::default().warm_up_rule()).unwrap();
         let mut other = TrainConfig::default();
         other.reservoir.leak_rate = 0.9;
         other.reservoir.units = 30;

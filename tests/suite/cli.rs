@@ -791,7 +791,7 @@ fn evaluate_trains_on_several_logs_chooses_on_validation_logs_and_pools_the_test
 }
 
 #[test]
-fn ten_five_second_runs_are_refused_with_advice_that_then_trains() {
+fn ten_five_second_runs_train_at_the_defaults_and_a_refused_washout_advises_what_trains() {
     // A walkway's trials: ten 5 s runs at 20 Hz (100 samples each), one file with a run column.
     let d = dir("short_runs");
     let flat = String::from_utf8(common::shipped("flat")).unwrap();
@@ -803,9 +803,23 @@ fn ten_five_second_runs_are_refused_with_advice_that_then_trains() {
     let path = d.join("trials.csv");
     std::fs::write(&path, text).unwrap();
     let args = [&["evaluate", "--train", p(&path)][..], &MAP].concat();
-    let (ok, _, err) = echoleg(&args);
+    // At the defaults each trial is primed by its opening cycle: every sample trains or
+    // scores, and each trial's held-out tail (its last 20 samples) is scored whole.
+    let (ok, out, err) = echoleg(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 10, "each trial's held-out tail");
+    for r in results {
+        assert_eq!(r["samples"], 20, "{r}");
+        assert!(r["pearson_r"].as_f64().unwrap() > 0.5, "{r}");
+    }
+    // Table 1's washout as asked eats every trial; the advice names a washout and the
+    // replay, and following either trains and scores every trial.
+    let washout = [&args[..], &["--warm-up", "washout"]].concat();
+    let (ok, _, err) = echoleg(&washout);
     assert!(!ok, "the washout of 100 eats every 100-sample trial");
-    // The advice names a washout that works; following it trains and scores every trial.
+    assert!(err.contains("--warm-up replay"), "{err}");
     let n: String = err
         .split("et the washout to ")
         .nth(1)
@@ -813,15 +827,16 @@ fn ten_five_second_runs_are_refused_with_advice_that_then_trains() {
         .chars()
         .take_while(char::is_ascii_digit)
         .collect();
-    let (ok, out, err) = echoleg(&[&args[..], &["--washout", &n, "--json"]].concat());
-    assert!(ok, "--washout {n}: {err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let results = v["results"].as_array().unwrap();
-    assert_eq!(results.len(), 10, "each trial's held-out tail");
-    for r in results {
-        assert!(r["pearson_r"].as_f64().unwrap() > 0.5, "{r}");
+    for advice in [
+        &["--warm-up", "washout", "--washout", &n][..],
+        &["--warm-up", "replay"],
+    ] {
+        let (ok, out, err) = echoleg(&[&args[..], advice, &["--json"]].concat());
+        assert!(ok, "{advice:?}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["results"].as_array().unwrap().len(), 10, "{advice:?}");
+        // As given trains too.
+        let (ok, _, err) = echoleg(&[&args[..], advice, &["--method", "as-given"]].concat());
+        assert!(ok, "{advice:?} as given: {err}");
     }
-    // As given, the advice that a refused validated choice gives, trains too.
-    let (ok, _, err) = echoleg(&[&args[..], &["--washout", &n, "--method", "as-given"]].concat());
-    assert!(ok, "{err}");
 }

@@ -10,7 +10,7 @@ use echoleg::data::metrics;
 use echoleg::data::table::Table;
 use echoleg::esn::{LinearMap, ReservoirParams};
 use echoleg::limits;
-use echoleg::sensor::{SoftSensor, TrainConfig, evaluate};
+use echoleg::sensor::{SoftSensor, TrainConfig, WarmUp, evaluate};
 
 fn model_json(s: &Session) -> serde_json::Value {
     serde_json::from_str(&s.export_model().unwrap()).unwrap()
@@ -369,11 +369,18 @@ fn constant_targets_are_a_training_error_and_a_scoring_warning() {
 
 #[test]
 fn a_log_too_short_to_determine_the_readout_is_an_error() {
-    let d = Table::parse("short.csv", log(127, 0.0).as_bytes())
-        .unwrap()
-        .dataset(&ColumnMapping::from_lists("*_knee_tau", "*_grf", None))
-        .unwrap();
-    let e = evaluate(&d, 0.8, &[], &TrainConfig::default())
+    let short = |rows: usize| {
+        Table::parse("short.csv", log(rows, 0.0).as_bytes())
+            .unwrap()
+            .dataset(&ColumnMapping::from_lists("*_knee_tau", "*_grf", None))
+            .unwrap()
+    };
+    // Table 1's washout as asked leaves 1 of 101 training rows.
+    let washout = TrainConfig {
+        warm_up: WarmUp::Washout,
+        ..Default::default()
+    };
+    let e = evaluate(&short(127), 0.8, &[], &washout)
         .unwrap_err()
         .to_string();
     assert_eq!(
@@ -381,9 +388,22 @@ fn a_log_too_short_to_determine_the_readout_is_an_error() {
         "not enough data: short.csv: 1 training samples after the washout of 100; a readout of 101 weights per target needs at least 101: set the washout to 0 or less (`--washout`; the page's Washout field), or give longer logs"
     );
     // The advice trains.
-    let mut config = TrainConfig::default();
+    let mut config = washout.clone();
     config.reservoir.washout = 0;
-    assert!(evaluate(&d, 0.8, &[], &config).is_ok());
+    assert!(evaluate(&short(127), 0.8, &[], &config).is_ok());
+    // At the defaults the same log is primed by its opening cycle and all 101 rows train.
+    assert!(evaluate(&short(127), 0.8, &[], &TrainConfig::default()).is_ok());
+    // Shorter still, a washout would not help: only fewer units, which then train.
+    let e = evaluate(&short(60), 0.8, &[], &TrainConfig::default())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "not enough data: short.csv: 48 training samples (every run primed by its opening cycle, none dropped); a readout of 101 weights per target needs at least 101: use 47 units or fewer (`--units`; Units N), or give longer logs"
+    );
+    let mut config = TrainConfig::default();
+    config.reservoir.units = 47;
+    assert!(evaluate(&short(60), 0.8, &[], &config).is_ok());
 }
 
 #[test]

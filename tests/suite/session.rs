@@ -45,9 +45,27 @@ fn a_new_washout_rescores_without_retraining() {
     let (config, options) = s.config();
     let (mut config, options) = (config.clone(), options.clone());
     config.reservoir.washout = 300;
-    s.set_config(config, options).unwrap();
+    config.warm_up = echoleg::sensor::WarmUp::Washout;
+    s.set_config(config.clone(), options.clone()).unwrap();
     let after = s.evaluate().unwrap();
     assert_eq!(other(&after), 300);
+    let file = |e: &echoleg::app::session::Evaluation| {
+        e.files
+            .iter()
+            .find(|f| f.name == "other.csv")
+            .unwrap()
+            .clone()
+    };
+    assert_eq!(file(&after).warm_up_lost, 300);
+    assert_eq!(file(&after).warm_up_cycle, None);
+    // Under `auto` the 800-row file is shorter than four washouts of 300: it is primed by
+    // its opening cycle instead, and loses no sample.
+    config.warm_up = echoleg::sensor::WarmUp::Auto;
+    s.set_config(config, options).unwrap();
+    let auto = file(&s.evaluate().unwrap());
+    assert_eq!((auto.scored_from, auto.warm_up_lost), (0, 0));
+    // The log's sinusoid advances 0.5 rad a sample: a cycle of 4π, 12.6 samples.
+    assert!(matches!(auto.warm_up_cycle, Some(12 | 13)), "{auto:?}");
 }
 
 #[test]

@@ -169,6 +169,43 @@ test('a log of two runs loads as two files, each scored from its own zero state'
   await page.close();
 });
 
+test('ten 5 s force-plate trials train and score, each primed by its opening cycle, and the table says what warm-up cost', async () => {
+  const { page, errors } = await open(env.browser, env.url);
+  // A walkway's trials: ten runs of 100 samples at 20 Hz, one file with a run column.
+  const lines = flatLines();
+  const file = join(tmp, 'trials.csv');
+  writeFileSync(file, [`run,${lines[0]}`, ...lines.slice(1, 1001).map((l, i) => `${Math.floor(i / 100)},${l}`)].join('\n') + '\n');
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await page.waitForFunction(() => /run 1 of 10 in trials\.csv/.test(document.getElementById('status')?.textContent ?? ''));
+  await train(page);
+  assert.match(await page.locator('#status').textContent(), /Trained/);
+  const rows = page.locator('#file-metrics tr');
+  assert.equal(await rows.count(), 11, 'a header and each trial');
+  for (let i = 0; i < 10; i++) {
+    // Each trial's held-out tail is scored whole; its warm-up replayed its opening gait
+    // cycle: one 1 s stride, or two where the torques repeat better over two.
+    assert.equal(await rows.nth(i + 1).locator('td').first().textContent(), '20');
+    assert.match(await page.getByTestId(`file-warm-up-${i}`).textContent(), /^0 \(primed: its (19|20|21|39|40|41|42)-sample opening cycle replayed\)$/);
+  }
+  const r = await allR(page);
+  for (const l of LEGS) assert.ok(r[l] > 0.8, `${l}: R = ${r[l]}`);
+  // Table 1's washout, asked for, eats every trial: refused with advice that names the
+  // replay, and the model trained before stays.
+  const before = await page.locator('#leg-metrics').textContent();
+  await page.locator('#param-warm_up').selectOption('washout');
+  await page.getByTestId('train-button').click();
+  assert.match(await errorText(page, /washout/), /Warm-up field/);
+  await idle(page);
+  assert.equal(await page.locator('#leg-metrics').textContent(), before);
+  await page.getByRole('button', { name: 'Dismiss this message' }).click();
+  await page.locator('#param-warm_up').selectOption('replay');
+  await page.getByTestId('train-button').click();
+  await page.waitForFunction(() => /Trained/.test(document.getElementById('status')?.textContent ?? ''), null, { timeout: 60000 });
+  assert.match(await page.getByTestId('file-warm-up-0').textContent(), /^0 \(primed/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('two robots side by side: a log of other columns starts its own dataset, and neither disables the other', async () => {
   const { page, errors } = await open(env.browser, env.url);
   await train(page);

@@ -251,6 +251,20 @@ cutoff_hz: number,
 sample_rate_hz: number, };
 
 /**
+ * How each run (a log, or one run of a log) starts.
+ *
+ * | Name | Meaning |
+ * |---|---|
+ * | `auto` (default) | `washout` where it takes at most a quarter of the run, `replay` where it would take more |
+ * | `washout` | the first `washout` samples of each run are stepped but neither learned nor scored (Table 1) |
+ * | `replay` | the run's opening gait cycle is played into the reservoir until `washout` steps have run; every sample is learned and scored |
+ *
+ * Replay is offline only: on the robot the reservoir runs on from its start, and
+ * `predict` and the C step start from a zero state as the robot does.
+ */
+export type WarmUp = "auto" | "washout" | "replay";
+
+/**
  * Everything that decides a trained model apart from the data.
  */
 export type TrainConfig = { 
@@ -269,7 +283,13 @@ scaling: Scaling,
 /**
  * A causal low-pass on every input before it is scaled (none: the inputs as logged).
  */
-input_filter: InputFilter | null, };
+input_filter: InputFilter | null, 
+/**
+ * How each run starts: its washout dropped, or its opening cycle replayed first
+ * ([`WarmUp`]; model files before it read `auto`, which drops the washout of every
+ * run at least four washouts long, as they did).
+ */
+warm_up: WarmUp, };
 
 /**
  * What a failed channel reads.
@@ -533,6 +553,16 @@ name: string,
  * First scored sample.
  */
 scored_from: number, 
+/**
+ * Its first samples neither learned nor scored while the reservoir forgot its zero
+ * start (the washout; 0 where the file was primed).
+ */
+warm_up_lost: number, 
+/**
+ * Where the file was primed instead ([`crate::sensor::warm_up`]): the samples of its
+ * opening cycle that were replayed into the reservoir before its first sample.
+ */
+warm_up_cycle: number | null, 
 /**
  * Scores over the scored rows.
  */

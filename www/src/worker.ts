@@ -117,13 +117,14 @@ function view(s: Workbench, file: string, ev: Evaluation | null): ViewData {
   const terrainFrom = terrain ? Math.min(n, result?.terrain_scored_from ?? 0) : 0;
   const terrainTrained: [number, number] | null = terrainFrom > 0 ? [0, terrainFrom / options.sample_rate] : null;
   // The y-range the terrain plot needs: the class targets with a margin, and all of the
-  // raw and filtered output after the washout (a fault drives it far past the targets; the
-  // start-up from a zero state before the washout is not output worth scaling to).
+  // raw and filtered output after the warm-up (a fault drives it far past the targets; the
+  // start-up from a zero state before the washout is not output worth scaling to; a
+  // primed file has none).
   let lo = -0.3;
   let hi = 1.3;
   const { config } = s.config() as { config: TrainConfig };
   for (const series of terrain?.slice(0, 2) ?? [])
-    for (const v of series.subarray(config.reservoir.washout))
+    for (const v of series.subarray(result?.warm_up_lost ?? config.reservoir.washout))
       if (Number.isFinite(v)) {
         lo = Math.min(lo, v);
         hi = Math.max(hi, v);

@@ -134,6 +134,14 @@ pub struct FileResult {
     pub name: String,
     /// First scored sample.
     pub scored_from: usize,
+    /// Its first samples neither learned nor scored while the reservoir forgot its zero
+    /// start (the washout; 0 where the file was primed).
+    #[serde(default)]
+    pub warm_up_lost: usize,
+    /// Where the file was primed instead ([`crate::sensor::warm_up`]): the samples of its
+    /// opening cycle that were replayed into the reservoir before its first sample.
+    #[serde(default)]
+    pub warm_up_cycle: Option<usize>,
     /// Scores over the scored rows.
     pub scores: EvalEntry,
     /// The terrain readout is scored from this row on; the rows before it are its
@@ -200,6 +208,13 @@ struct Harvested {
     terrain_end: usize,
     /// Its role when it was harvested: validation files stay out of the pooled scores.
     role: Role,
+}
+
+impl Harvested {
+    /// Its first rows neither learned nor scored under `rule` (none where it was primed).
+    fn skipped(&self, rule: crate::sensor::warm_up::WarmUpRule) -> usize {
+        rule.skipped(self.data.len())
+    }
 }
 
 /// The whole state behind the page.

@@ -99,7 +99,7 @@ fn imported_baselines(
     sensor: &mut SoftSensor,
     harvested: &[Harvested],
 ) -> Result<(Vec<Baseline>, Vec<Baseline>)> {
-    let washout = sensor.config.reservoir.washout;
+    let rule = sensor.config.warm_up_rule();
     let mut faulty = Vec::new();
     for h in harvested {
         let schedule = if h.train_end > 0 {
@@ -122,7 +122,7 @@ fn imported_baselines(
         .map(|(h, run)| {
             (
                 run.as_ref().unwrap_or(&h.run),
-                washout.min(h.train_end)..h.train_end,
+                h.skipped(rule).min(h.train_end)..h.train_end,
             )
         })
         .collect();
@@ -138,7 +138,7 @@ fn imported_baselines(
                 (
                     run.as_ref().unwrap_or(&h.run),
                     t,
-                    washout.min(h.terrain_end)..h.terrain_end,
+                    h.skipped(rule).min(h.terrain_end)..h.terrain_end,
                 )
             })
         })

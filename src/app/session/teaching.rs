@@ -9,12 +9,12 @@ impl Session {
     pub(super) fn beta_path(&mut self) -> Result<&BetaPath> {
         if self.beta_path.is_none() {
             let sensor = self.sensor()?;
-            let washout = self.config.reservoir.washout;
+            let rule = self.config.warm_up_rule();
             let train: Vec<(&Run, std::ops::Range<usize>)> = self
                 .harvested
                 .iter()
                 .filter(|h| h.train_end > 0)
-                .map(|h| (&h.run, washout.min(h.train_end)..h.train_end))
+                .map(|h| (&h.run, h.skipped(rule).min(h.train_end)..h.train_end))
                 .collect();
             let test: Vec<(&Run, std::ops::Range<usize>)> = self
                 .harvested
@@ -23,7 +23,7 @@ impl Session {
                     let from = if h.train_end > 0 {
                         h.train_end
                     } else {
-                        washout
+                        h.skipped(rule)
                     };
                     (&h.run, from.min(h.data.len())..h.data.len())
                 })
@@ -138,13 +138,13 @@ impl Session {
                     .collect()
             };
             let config = &self.sensor()?.config;
-            let washout = config.reservoir.washout;
+            let rule = config.warm_up_rule();
             // The FIR on the rows its network learned, after the same training faults.
             let fir = |sensor: &SoftSensor, runs: &[Run]| -> Result<Baseline> {
                 let rows: Vec<(&Run, std::ops::Range<usize>)> = runs
                     .iter()
                     .zip(&datasets)
-                    .map(|(r, (_, end))| (r, washout.min(*end)..*end))
+                    .map(|(r, (d, end))| (r, rule.skipped(d.len()).min(*end)..*end))
                     .collect();
                 fit_fir(sensor, &rows)
             };

@@ -94,11 +94,11 @@ impl Session {
                     .filter(|(_, r)| *r == Role::Validation)
                     .map(|(d, _)| d)
                     .collect();
-                let washout = self.config.reservoir.washout;
+                let rule = self.config.warm_up_rule();
                 let split = if held.is_empty() {
-                    ValidationSplit::new(&parts, washout)?
+                    ValidationSplit::new(&parts, rule)?
                 } else {
-                    ValidationSplit::on_files(&parts, &held, washout)?
+                    ValidationSplit::on_files(&parts, &held, rule)?
                 };
                 let c = choose_on(&split, &self.config, &mut |f| progress(0.05 + 0.75 * f))?;
                 let config = c.apply(&self.config);
@@ -131,14 +131,14 @@ impl Session {
                 role: *role,
             });
         }
-        let washout = self.config.reservoir.washout;
+        let rule = self.config.warm_up_rule();
         let terrain_parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = harvested
             .iter()
             .filter_map(|h| {
                 h.data
                     .terrain
                     .as_deref()
-                    .map(|t| (&h.run, t, washout.min(h.terrain_end)..h.terrain_end))
+                    .map(|t| (&h.run, t, h.skipped(rule).min(h.terrain_end)..h.terrain_end))
             })
             .collect();
         let labels: std::collections::BTreeSet<usize> = terrain_parts
@@ -153,7 +153,7 @@ impl Session {
         let learned: Vec<(&Run, std::ops::Range<usize>)> = harvested
             .iter()
             .filter(|h| h.train_end > 0)
-            .map(|h| (&h.run, washout.min(h.train_end)..h.train_end))
+            .map(|h| (&h.run, h.skipped(rule).min(h.train_end)..h.train_end))
             .collect();
         self.baselines = fit_baselines(&sensor, &learned)?;
         self.terrain_baselines = terrain_baselines;
@@ -227,7 +227,7 @@ impl Session {
 
     pub(super) fn score(&self) -> Result<Evaluation> {
         let sensor = self.sensor()?;
-        let washout = self.config.reservoir.washout;
+        let rule = self.config.warm_up_rule();
         let nt = sensor.target_names.len();
         let mut files = Vec::new();
         let mut scored = Vec::with_capacity(self.harvested.len());
@@ -240,7 +240,7 @@ impl Session {
             let from = if h.train_end > 0 {
                 h.train_end
             } else {
-                washout
+                h.skipped(rule)
             };
             let mut scores = sensor.score(&h.data.name, &h.run, from, h.data.len());
             let runs = self
@@ -285,9 +285,14 @@ impl Session {
                     }
                 }
             }
+            let primed = rule.primes(h.data.len());
             files.push(FileResult {
                 name: h.data.name.clone(),
                 scored_from: from,
+                warm_up_lost: h.skipped(rule),
+                warm_up_cycle: primed.then(|| {
+                    crate::sensor::warm_up::opening_cycle(&h.run.inputs, sensor.input_names.len())
+                }),
                 scores,
                 terrain_scored_from,
                 terrain_accuracy,

@@ -6,7 +6,7 @@ use clap::ValueEnum;
 
 use echoleg::Result;
 use echoleg::data::mapping::{ColumnMapping, Dataset};
-use echoleg::sensor::Method;
+use echoleg::sensor::{Method, WarmUp};
 
 use crate::io::read_datasets;
 
@@ -23,6 +23,28 @@ pub enum MethodArg {
     Validated,
     /// Table 1's network as the paper trains it (leak 0.3, the states only).
     AsGiven,
+}
+
+/// How each run starts (`echoleg::sensor::WarmUp`).
+#[derive(Clone, Copy, ValueEnum)]
+pub enum WarmUpArg {
+    /// Drop the washout where it takes at most a quarter of the run, else replay.
+    Auto,
+    /// Drop each run's first `--washout` samples (Table 1).
+    Washout,
+    /// Play each run's opening gait cycle into the reservoir for `--washout` steps, then
+    /// learn and score every sample.
+    Replay,
+}
+
+impl From<WarmUpArg> for WarmUp {
+    fn from(w: WarmUpArg) -> Self {
+        match w {
+            WarmUpArg::Auto => WarmUp::Auto,
+            WarmUpArg::Washout => WarmUp::Washout,
+            WarmUpArg::Replay => WarmUp::Replay,
+        }
+    }
 }
 
 impl From<MethodArg> for Method {

@@ -8,7 +8,7 @@ use echoleg::sensor::tune::Grid;
 use echoleg::sensor::{Choice, EvalEntry, Evaluated, Logs, Method, TrainConfig, evaluate_logs};
 use echoleg::{Error, Result};
 
-use crate::args::{Logs as LogArgs, MethodArg, ReadoutArg};
+use crate::args::{Logs as LogArgs, MethodArg, ReadoutArg, WarmUpArg};
 use crate::io::write_file;
 use crate::outln;
 use crate::tune::search;
@@ -35,6 +35,10 @@ pub struct Args {
     /// state forgets its zero start (Table 1: 100 = 5 s at 20 Hz).
     #[arg(long, default_value_t = echoleg::esn::ReservoirParams::default().washout)]
     pub washout: usize,
+    /// What a run's first samples are for: `auto` drops the washout of a run at least four
+    /// washouts long and replays the opening gait cycle of a shorter one.
+    #[arg(long, value_enum, default_value_t = WarmUpArg::Auto)]
+    pub warm_up: WarmUpArg,
     /// Ridge β (ridge readout only; default 1e-6).
     #[arg(long)]
     pub ridge: Option<f64>,
@@ -92,6 +96,7 @@ impl TryFrom<&Args> for TrainConfig {
             },
             readout,
             input_filter,
+            warm_up: args.warm_up.into(),
             ..Default::default()
         })
     }

@@ -105,7 +105,7 @@ pub fn read_datasets(path: &Path, mapping: &ColumnMapping, rate: f64) -> Result<
     let runs = read_log_file(path, rate)?.split_runs();
     if runs.len() > 1 {
         eprintln!(
-            "echoleg: note: {}: {} runs (a run column, or a time that jumps back): each starts from a zero state with its own washout",
+            "echoleg: note: {}: {} runs (a run column, or a time that jumps back): each starts from a zero state with its own warm-up (`--warm-up`)",
             path.display(),
             runs.len()
         );

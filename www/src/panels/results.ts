@@ -4,7 +4,7 @@ import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary, worstOv
 import { GrfPlots, type Span } from '../plots/grf';
 import { COLORS } from '../plots/palette';
 import { TerrainPlot } from '../plots/terrain';
-import type { Evaluation, Role, Snapshot } from '../messages';
+import type { Evaluation, FileResult, Role, Snapshot } from '../messages';
 import { app, channelOf, on, publish, run, send } from '../store';
 import { $, type CellLike, download, table } from '../ui';
 
@@ -81,6 +81,12 @@ export function belowZero(ev: Evaluation | null, i: number): string {
 }
 
 /** What a file's row in the scores says of its rows: a training file's held-out tail, a validation file. */
+/** How many of a file's samples its warm-up took, and how. */
+function warmUpText(f: FileResult): string {
+  if (f.warm_up_cycle != null) return `0 (primed: its ${f.warm_up_cycle}-sample opening cycle replayed)`;
+  return f.warm_up_lost > 0 ? `${f.warm_up_lost} (washout)` : '0';
+}
+
 function fileNote(role: Role | undefined, scoredFrom: number): string {
   if (role === 'validation') return ' (validation: chose the model, not in the pooled scores)';
   return role === 'train' && scoredFrom > 0 ? ' (held-out tail)' : '';
@@ -131,9 +137,11 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
 
   const terrainTip = "The terrain readout's accuracy over the file's test windows, then the same windows decided by models without a reservoir fitted as the readout is (FIR: the inputs' last samples; linear: the inputs now).";
   const baselineTip = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque. Lower NMSE is better.";
-  const fileRows = (ev?.files ?? []).map((f): CellLike[] => [
+  const warmUpTip = "What the file's first samples were for: dropped while the reservoir forgot its zero start (the washout), or none lost because its opening gait cycle was replayed into the reservoir first (Warm-up: replay, or auto on a run shorter than four washouts).";
+  const fileRows = (ev?.files ?? []).map((f, i): CellLike[] => [
     { text: f.name + fileNote(app.snap?.files.find((x) => x.name === f.name)?.role, f.scored_from), scope: 'row' },
     String(f.scores.samples),
+    { text: warmUpText(f), testid: `file-warm-up-${i}` },
     fmt(f.scores.mse, 4),
     fmt(f.scores.nmse, 4),
     fmt(f.scores.pearson_r),
@@ -141,7 +149,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
     { text: baselineSummary(f.scores.baselines), className: 'lines' },
     { text: f.terrain_accuracy === null ? '—' : [`${(f.terrain_accuracy * 100).toFixed(1)} %`, terrainBaselineSummary(f.terrain_baselines, '\n')].filter((x) => x !== '').join('\n'), className: 'lines' },
   ]);
-  table($('file-metrics'), ['File', 'Scored samples', 'MSE', 'NMSE', 'R', { text: 'vs baselines (NMSE)', title: baselineTip }, { text: 'Terrain accuracy', title: terrainTip }], fileRows);
+  table($('file-metrics'), ['File', 'Scored samples', { text: 'Lost to warm-up', title: warmUpTip }, 'MSE', 'NMSE', 'R', { text: 'vs baselines (NMSE)', title: baselineTip }, { text: 'Terrain accuracy', title: terrainTip }], fileRows);
 
   // The core's caveats on the scores (an undefined NMSE of a constant target, …), said
   // beside them rather than left as a silent "—".
