@@ -983,6 +983,8 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         r.small_network.fir_pearson_r
     );
 
+    short_runs_section(&mut s, r);
+
     let _ = writeln!(s, "## Discussion\n");
     let t2 = &r.table2;
     let checks = [
@@ -1108,6 +1110,66 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
 }
 
 /// " (k samples)" for a baseline that reads a window, nothing for an instantaneous one.
+/// The logs cut into 5 s runs: each warm-up against the same rows uncut.
+fn short_runs_section(s: &mut String, r: &Report) {
+    use crate::reproduction::short_runs::RUN_SECONDS;
+    let _ = writeln!(
+        s,
+        "## Short runs: the logs cut into {RUN_SECONDS} s runs\n\nA force-plate trial lasts a few strides. The flat log's first {:.0} % is cut into {RUN_SECONDS} s runs ({} samples), each trained from a zero state; the flat tail and the slopes after their first run are cut alike and scored. Beside each warm-up, the same rows scored by Table 1's network trained on the logs uncut (its state carried from run to run). Table 1's network as given, RLS, 8 joints, no faults; mean ± sd over seeds. `auto`, the default warm-up, drops the washout of a run at least {} washouts long and replays the opening cycle of a shorter one (`src/sensor/warm_up.rs`).\n",
+        paper::TRAIN_SPLIT * 100.0,
+        (RUN_SECONDS * paper::SAMPLE_RATE).round(),
+        crate::sensor::warm_up::AUTO_RUNS_PER_WASHOUT,
+    );
+    let _ = writeln!(
+        s,
+        "| warm-up | samples lost per run | test rows scored | NMSE (cut) | NMSE (uncut, same rows) | cut / uncut |\n|---|---|---|---|---|---|"
+    );
+    for e in &r.short_runs {
+        match &e.refused {
+            Some(why) => {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | refused: {} | — | — | — |",
+                    e.warm_up,
+                    e.lost_per_run,
+                    why.split(':').nth(1).unwrap_or(why).trim()
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} | {:.4} ± {:.4} | {:.4} ± {:.4} | {:.2} |",
+                    e.warm_up,
+                    e.lost_per_run,
+                    pct(e.scored_share),
+                    e.nmse.mean,
+                    e.nmse.std,
+                    e.uncut_nmse.mean,
+                    e.uncut_nmse.std,
+                    e.nmse.mean / e.uncut_nmse.mean
+                );
+            }
+        }
+    }
+    let replay = r
+        .short_runs
+        .iter()
+        .find(|e| e.warm_up.starts_with("replay"));
+    let cold = r
+        .short_runs
+        .iter()
+        .find(|e| e.warm_up.contains("cold start"));
+    if let (Some(replay), Some(cold)) = (replay, cold) {
+        let _ = writeln!(
+            s,
+            "\nThe replay loses no sample and scores {:.2}× the uncut logs on the same rows; a cold start, which loses none either, {:.2}×; a washout of a quarter of each run gives up a quarter of the samples. So a run too short for its washout is primed: its state at its first sample is close to the state the robot had, walking, before the trial began. (The first run of each slope is left out of the test rows because the uncut model spends it on its own washout; the replay also scores it.)",
+            replay.nmse.mean / replay.uncut_nmse.mean,
+            cold.nmse.mean / cold.uncut_nmse.mean,
+        );
+    }
+    let _ = writeln!(s);
+}
+
 fn samples_of(lags: usize) -> String {
     if lags > 1 {
         format!(" ({lags} samples)")

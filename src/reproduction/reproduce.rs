@@ -38,30 +38,7 @@ use crate::sensor::pipeline::{
 };
 use crate::sensor::validation::choose;
 
-/// Mean and standard deviation over seeds.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Stat {
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation (0 for one seed).
-    pub std: f64,
-}
-
-impl Stat {
-    fn of(v: &[f64]) -> Stat {
-        let n = v.len().max(1) as f64;
-        let mean = v.iter().sum::<f64>() / n;
-        let var = if v.len() > 1 {
-            v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
-        } else {
-            0.0
-        };
-        Stat {
-            mean,
-            std: var.sqrt(),
-        }
-    }
-}
+pub use super::stat::Stat;
 
 /// Table 2: one train × test fault case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -375,6 +352,8 @@ pub struct Report {
     pub readouts: Vec<ModelEntry>,
     /// (g) §3.2's small network.
     pub small_network: SmallEntry,
+    /// The logs cut into 5 s runs: what each warm-up costs against the logs uncut.
+    pub short_runs: Vec<super::short_runs::ShortRunsEntry>,
     /// Series for the figures, from the first seed.
     pub figures: Figures,
 }
@@ -1915,9 +1894,12 @@ pub fn reproduce(
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    let short_runs =
+        super::short_runs::short_runs([&l8.flat, &l8.uphill, &l8.downhill], &seed_list)?;
     Ok(Report {
         fault_robustness,
         terrain_variants,
+        short_runs,
         seeds: seed_list,
         samples: PerTerrainCount {
             flat: l8.flat.len(),
@@ -1997,13 +1979,6 @@ pub fn reproduce(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn stat_is_mean_and_sample_sd() {
-        let s = Stat::of(&[1.0, 2.0, 3.0]);
-        assert!((s.mean - 2.0).abs() < 1e-15 && (s.std - 1.0).abs() < 1e-15);
-        assert_eq!(Stat::of(&[4.0]).std, 0.0);
-    }
 
     /// A harvest of three logs (flat, uphill, downhill) of `rows` rows and `f` features
     /// from `row(log, i)`, rows `fault` of each under a training fault.
