@@ -9,7 +9,8 @@ use super::pipeline::{
     score_baselines,
 };
 use super::run::{Run, split_point};
-use super::validation::{ValidationSplit, choose, choose_on};
+use super::shift;
+use super::validation::{ValidationSplit, choose, choose_on, promised_nmse};
 use super::warm_up::WarmUpRule;
 use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
@@ -178,6 +179,21 @@ pub fn evaluate_logs(
         }
         out.push(e);
         test_runs.push((r, baseline_runs));
+    }
+    // What validation promised: the chosen candidate's NMSE, else the held-out tails'.
+    let tails: Vec<(&Run, usize, usize)> = runs
+        .iter()
+        .zip(train.iter().zip(&ends))
+        .filter(|(_, (d, end))| **end < d.len())
+        .map(|(r, (d, &end))| (r, end, d.len()))
+        .collect();
+    let validation = promised_nmse(choice.as_ref(), &tails, sensor.target_names.len());
+    for e in out
+        .iter_mut()
+        .filter(|e| tests.iter().any(|t| t.name == e.name))
+    {
+        e.warnings
+            .extend(shift::warning(&e.name, e.nmse, e.out_of_range, validation));
     }
     let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, rule);
     sensor.choice = choice.clone();

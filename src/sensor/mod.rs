@@ -3,7 +3,7 @@
 //! baselines every score is shown beside ([`baselines`]), the validated choice of leak rate
 //! and direct inputs (the record in [`choice`], the search in [`validation`]), the
 //! evaluation that joins them ([`evaluate`]), the grid search ([`tune`]), the model file
-//! ([`model`]) and how a run starts ([`warm_up`]). Above `esn` and `data`, below the page's
+//! ([`model`]), how a run starts ([`warm_up`]) and what training did not cover ([`shift`]). Above `esn` and `data`, below the page's
 //! state (`app`) and the reproduction of the paper (`reproduction`).
 
 pub mod baselines;
@@ -13,6 +13,7 @@ pub mod evaluate;
 pub mod model;
 pub mod pipeline;
 pub mod run;
+pub mod shift;
 #[cfg(test)]
 mod toy;
 pub mod tune;

@@ -89,6 +89,11 @@ pub struct EvalEntry {
     pub pearson_r: f64,
     /// Per-target scores (RMSE in original units).
     pub targets: Vec<Scores>,
+    /// The share of its scored samples with an input beyond the training range by more
+    /// than [`super::shift::OUT_OF_RANGE_MARGIN`] of it; absent where the model records no
+    /// training range (model files before version 2).
+    #[serde(default)]
+    pub out_of_range: Option<f64>,
     /// What makes these scores less than they seem (a constant target, scored rows that
     /// were also trained on), each one sentence; printed by the CLI, carried by `--json`.
     #[serde(default)]
@@ -465,6 +470,7 @@ impl SoftSensor {
         EvalEntry {
             name: name.to_string(),
             samples: to - from,
+            out_of_range: super::shift::out_of_range_share(&self.input_norm, &run.inputs, from, to),
             warnings,
             baselines: BaselineScores::default(),
             mse: metrics::mean_of(&targets, |s| s.mse),
@@ -890,6 +896,19 @@ pub fn pool(parts: &[(&Run, usize, usize)], targets: usize) -> Run {
         out.prediction
             .extend_from_slice(&run.prediction[rows.clone()]);
         out.truth.extend_from_slice(&run.truth[rows]);
+    }
+    // The inputs too where every run has them alike: what the pooled out-of-range share reads.
+    let width = |run: &Run| {
+        let len = run.truth.len() / targets.max(1);
+        (len > 0 && run.inputs.len().is_multiple_of(len)).then(|| run.inputs.len() / len)
+    };
+    let widths: Vec<Option<usize>> = parts.iter().map(|(r, _, _)| width(r)).collect();
+    if let Some(Some(w)) = widths.first()
+        && widths.iter().all(|x| *x == Some(*w))
+    {
+        for (run, a, b) in parts {
+            out.inputs.extend_from_slice(&run.inputs[a * w..b * w]);
+        }
     }
     out
 }

@@ -208,6 +208,21 @@ fn mean_nmse(scored: &[(Run, usize, usize)], nt: usize) -> f64 {
     pooled_nmse(&pooled, nt)
 }
 
+/// What validation promised a model: the chosen candidate's NMSE on the validation rows,
+/// else (a model trained as given) the NMSE of its training files' held-out `tails`;
+/// `None` where neither is a number. What a test file's NMSE is held against.
+pub fn promised_nmse(
+    choice: Option<&super::choice::Choice>,
+    tails: &[(&Run, usize, usize)],
+    nt: usize,
+) -> Option<f64> {
+    choice
+        .and_then(super::choice::Choice::best)
+        .map(|b| b.nmse)
+        .or_else(|| (!tails.is_empty()).then(|| pooled_nmse(tails, nt)))
+        .filter(|v| v.is_finite())
+}
+
 /// [`mean_nmse`] of rows of runs held elsewhere.
 pub fn pooled_nmse(pooled: &[(&Run, usize, usize)], nt: usize) -> f64 {
     let finite: Vec<f64> = pooled_scores(pooled, nt)

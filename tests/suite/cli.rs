@@ -840,3 +840,81 @@ fn ten_five_second_runs_train_at_the_defaults_and_a_refused_washout_advises_what
         assert!(ok, "{advice:?} as given: {err}");
     }
 }
+
+#[test]
+fn a_test_log_the_training_range_does_not_cover_gets_a_distribution_shift_warning() {
+    // A heavier robot's walk: the same log with every knee torque 1.5 times larger, so its
+    // stances load the joints past anything the flat training run saw.
+    let d = dir("shift");
+    let flat = String::from_utf8(common::shipped("flat")).unwrap();
+    let mut lines = flat.lines();
+    let header = lines.next().unwrap();
+    let knees: Vec<usize> = (header.split(','))
+        .enumerate()
+        .filter(|(_, c)| c.ends_with("_knee_tau"))
+        .map(|(i, _)| i)
+        .collect();
+    let rows: Vec<&str> = lines.take(4000).collect();
+    let heavy: String = rows[2000..]
+        .iter()
+        .map(|l| {
+            let cells: Vec<String> = (l.split(','))
+                .enumerate()
+                .map(|(i, c)| match c.parse::<f64>() {
+                    Ok(v) if knees.contains(&i) => format!("{}", 1.5 * v),
+                    _ => c.to_string(),
+                })
+                .collect();
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let (train, same, shifted) = (d.join("train.csv"), d.join("same.csv"), d.join("heavy.csv"));
+    std::fs::write(&train, format!("{header}\n{}\n", rows[..2000].join("\n"))).unwrap();
+    std::fs::write(&same, format!("{header}\n{}\n", rows[2000..].join("\n"))).unwrap();
+    std::fs::write(&shifted, format!("{header}\n{heavy}")).unwrap();
+    let args = [
+        &[
+            "evaluate",
+            "--train",
+            p(&train),
+            "--test",
+            p(&same),
+            "--test",
+            p(&shifted),
+        ][..],
+        &MAP,
+    ]
+    .concat();
+    let (ok, out, err) = echoleg(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let entry = |name: &str| {
+        v["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["name"].as_str().unwrap().ends_with(name))
+            .unwrap()
+            .clone()
+    };
+    // The same robot's next walk stays inside the training range and is not warned about.
+    let s = entry("same.csv");
+    assert!(s["out_of_range"].as_f64().unwrap() < 0.01, "{s}");
+    assert_eq!(s["warnings"], serde_json::json!([]));
+    let h = entry("heavy.csv");
+    let share = h["out_of_range"].as_f64().unwrap();
+    assert!(share > 0.01, "{h}");
+    let w = h["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1, "{h}");
+    let w = w[0].as_str().unwrap();
+    assert!(w.starts_with("distribution shift: "), "{w}");
+    assert!(
+        w.contains("heavy.csv")
+            && w.contains("on validation")
+            && w.contains("% of its samples have an input beyond the training range"),
+        "{w}"
+    );
+    // Printed by the CLI too.
+    let (_, _, err) = echoleg(&args);
+    assert!(err.contains("distribution shift: "), "{err}");
+}

@@ -352,11 +352,15 @@ fn a_version_1_model_file_loads_and_predicts_as_before() {
     v["target_norm"].as_object_mut().unwrap().remove("stats");
     let old = v.to_string();
     let mut fresh = trained();
-    // It predicts as before; it cannot say how its leak rate was chosen.
-    let healthy = echoleg::app::session::Evaluation {
+    // It predicts as before; it cannot say how its leak rate was chosen, nor its training
+    // range (so no sample is out of it).
+    let mut healthy = echoleg::app::session::Evaluation {
         choice: None,
         ..healthy
     };
+    for f in &mut healthy.files {
+        f.scores.out_of_range = None;
+    }
     assert_eq!(fresh.import_model("old.json", &old).unwrap(), healthy);
     // Its faults read what they read then: "minimum" is normalised 0, and "zero" too,
     // since the file does not say where 0 N·m lies.

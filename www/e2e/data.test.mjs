@@ -206,6 +206,26 @@ test('ten 5 s force-plate trials train and score, each primed by its opening cyc
   await page.close();
 });
 
+test('a test log past the training range is flagged "distribution shift" beside the scores, and the shipped slopes are not', async () => {
+  const { page, errors } = await open(env.browser, env.url);
+  // A heavier robot's walk: every knee torque 1.5 times the flat walk's.
+  const [head, ...rows] = flatLines();
+  const knees = head.split(',').flatMap((c, i) => (c.endsWith('_knee_tau') ? [i] : []));
+  const heavy = rows.slice(4000, 6000).map((l) => l.split(',').map((v, i) => (knees.includes(i) ? String(1.5 * Number(v)) : v)).join(','));
+  const file = join(tmp, 'heavy.csv');
+  writeFileSync(file, [head, ...heavy].join('\n') + '\n');
+  await andRedraw(page, () => page.getByTestId('file-input').setInputFiles(file));
+  await train(page);
+  const warnings = await page.locator('#score-warnings').textContent();
+  assert.match(warnings, /⚠ distribution shift: heavy\.csv: NMSE \d\.\d{4} against \d\.\d{4} on validation \(\d+\.\d×(, over 3×)?\); \d+\.\d % of its samples have an input beyond the training range/);
+  assert.doesNotMatch(warnings, /uphill|downhill/);
+  const names = await page.locator('#file-metrics th[scope=row]').allTextContents();
+  const i = names.indexOf('heavy.csv');
+  assert.ok(Number((await page.getByTestId(`file-out-of-range-${i}`).textContent()).replace(' %', '')) > 1);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('two robots side by side: a log of other columns starts its own dataset, and neither disables the other', async () => {
   const { page, errors } = await open(env.browser, env.url);
   await train(page);

@@ -53,13 +53,14 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   for (let i = 1; i < 4; i++) {
     assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}/);
     // echoleg's default method beats the linear filter of equal memory on every file.
-    // File, samples, lost to warm-up, MSE, NMSE, R, baselines, terrain.
+    // File, samples, lost to warm-up, out of range, MSE, NMSE, R, baselines, terrain.
     const cells = rows.nth(i).locator('td, th');
     assert.equal(await cells.nth(2).textContent(), '100 (washout)');
-    const esn = Number(await cells.nth(4).textContent());
-    const fir = Number((await cells.nth(6).textContent()).match(/FIR (0\.\d+)/)[1]);
+    assert.match(await cells.nth(3).textContent(), /^0\.\d %$/);
+    const esn = Number(await cells.nth(5).textContent());
+    const fir = Number((await cells.nth(7).textContent()).match(/FIR (0\.\d+)/)[1]);
     assert.ok(esn < fir, `row ${i}: ESN NMSE ${esn} vs FIR ${fir}`);
-    assert.match(await cells.nth(7).textContent(), /^\d+\.\d %\nFIR \d+\.\d %\nlinear \d+\.\d %$/);
+    assert.match(await cells.nth(8).textContent(), /^\d+\.\d %\nFIR \d+\.\d %\nlinear \d+\.\d %$/);
   }
   await page.screenshot({ path: join(shots, 'trained.png') });
   await page.screenshot({ path: join(shots, 'trained-full.png'), fullPage: true });

@@ -518,6 +518,12 @@ pearson_r: number,
  */
 targets: Array<Scores>, 
 /**
+ * The share of its scored samples with an input beyond the training range by more
+ * than [`super::shift::OUT_OF_RANGE_MARGIN`] of it; absent where the model records no
+ * training range (model files before version 2).
+ */
+out_of_range: number | null, 
+/**
  * What makes these scores less than they seem (a constant target, scored rows that
  * were also trained on), each one sentence; printed by the CLI, carried by `--json`.
  */

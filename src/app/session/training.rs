@@ -236,6 +236,12 @@ impl Session {
         // Each GRF baseline's run of each file, with its scored rows, for the pooled scores.
         let mut baseline_runs: Vec<Vec<(Run, usize, usize)>> =
             vec![Vec::new(); self.baselines.len()];
+        // What validation promised, which each test file's NMSE is held against.
+        let tails: Vec<(&Run, usize, usize)> = (self.harvested.iter())
+            .filter(|h| h.train_end > 0 && h.train_end < h.data.len())
+            .map(|h| (&h.run, h.train_end, h.data.len()))
+            .collect();
+        let promised = crate::sensor::validation::promised_nmse(sensor.choice.as_ref(), &tails, nt);
         for h in &self.harvested {
             let from = if h.train_end > 0 {
                 h.train_end
@@ -250,6 +256,14 @@ impl Session {
                 .collect::<Result<Vec<_>>>()?;
             scores.baselines =
                 score_baseline_runs(sensor, &self.baselines, &runs, from, h.data.len());
+            if h.role == Role::Test {
+                scores.warnings.extend(crate::sensor::shift::warning(
+                    &h.data.name,
+                    scores.nmse,
+                    scores.out_of_range,
+                    promised,
+                ));
+            }
             let rows = (from.min(h.data.len()), h.data.len());
             // Validation rows chose the model: they are scored per file, not as test data.
             let test = h.role != Role::Validation;

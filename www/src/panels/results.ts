@@ -142,6 +142,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
     { text: f.name + fileNote(app.snap?.files.find((x) => x.name === f.name)?.role, f.scored_from), scope: 'row' },
     String(f.scores.samples),
     { text: warmUpText(f), testid: `file-warm-up-${i}` },
+    { text: f.scores.out_of_range == null ? '—' : `${(100 * f.scores.out_of_range).toFixed(1)} %`, testid: `file-out-of-range-${i}` },
     fmt(f.scores.mse, 4),
     fmt(f.scores.nmse, 4),
     fmt(f.scores.pearson_r),
@@ -149,7 +150,8 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
     { text: baselineSummary(f.scores.baselines), className: 'lines' },
     { text: f.terrain_accuracy === null ? '—' : [`${(f.terrain_accuracy * 100).toFixed(1)} %`, terrainBaselineSummary(f.terrain_baselines, '\n')].filter((x) => x !== '').join('\n'), className: 'lines' },
   ]);
-  table($('file-metrics'), ['File', 'Scored samples', { text: 'Lost to warm-up', title: warmUpTip }, 'MSE', 'NMSE', 'R', { text: 'vs baselines (NMSE)', title: baselineTip }, { text: 'Terrain accuracy', title: terrainTip }], fileRows);
+  const rangeTip = "Share of the scored samples with an input beyond the training range by more than 10 % of it: what the training data did not cover. Over 1 % on a test file, or an NMSE over 3× what validation promised, is warned about under the scores (distribution shift).";
+  table($('file-metrics'), ['File', 'Scored samples', { text: 'Lost to warm-up', title: warmUpTip }, { text: 'Out of range', title: rangeTip }, 'MSE', 'NMSE', 'R', { text: 'vs baselines (NMSE)', title: baselineTip }, { text: 'Terrain accuracy', title: terrainTip }], fileRows);
 
   // The core's caveats on the scores (an undefined NMSE of a constant target, …), said
   // beside them rather than left as a silent "—".
