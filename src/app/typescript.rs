@@ -20,7 +20,7 @@ use crate::esn::params::{ReadoutJson, RidgeReadout, RlsReadout};
 use crate::esn::{ReservoirParams, SparsityConvention};
 use crate::limits::Limits;
 use crate::sensor::baselines::BaselineKind;
-use crate::sensor::choice::{Candidate, Choice, Method};
+use crate::sensor::choice::{Candidate, Choice, Method, Scheme};
 use crate::sensor::pipeline::{BaselineScore, BaselineScores, EvalEntry, TerrainBaselines};
 use crate::sensor::tune::{Grid, Trial, TrialScore};
 use crate::sensor::{TrainConfig, WarmUp};
@@ -58,6 +58,7 @@ pub fn declarations() -> String {
         declare::<Method>(&cfg),
         declare::<TrainOptions>(&cfg),
         declare::<Candidate>(&cfg),
+        declare::<Scheme>(&cfg),
         declare::<Choice>(&cfg),
         declare::<Scores>(&cfg),
         declare::<BaselineKind>(&cfg),

@@ -39,6 +39,34 @@ pub struct Candidate {
     pub nmse: f64,
 }
 
+/// Which rows validated the candidates: named in the output and kept in the model file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
+#[serde(rename_all = "snake_case")]
+pub enum Scheme {
+    /// The last 20 % of each training log's rows after its warm-up (one training log;
+    /// model files before the scheme was recorded).
+    #[default]
+    Tails,
+    /// Logs set aside for validation, never trained on.
+    Files,
+    /// Each training run (or group of runs) held out in turn, the others trained on.
+    LeaveOneRunOut,
+    /// Each terrain's training runs held out in turn, the other terrains trained on.
+    LeaveOneTerrainOut,
+}
+
+impl Scheme {
+    /// The scheme in words, with its number of folds.
+    pub fn describe(self, folds: usize) -> String {
+        match self {
+            Scheme::Tails => "the last 20 % of each training log".into(),
+            Scheme::Files => "the validation logs".into(),
+            Scheme::LeaveOneRunOut => format!("leave one run out, {folds} folds"),
+            Scheme::LeaveOneTerrainOut => format!("leave one terrain out, {folds} terrains"),
+        }
+    }
+}
+
 /// The outcome of [`choose`]: every candidate in the order tried, and the one kept.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Choice {
@@ -52,6 +80,17 @@ pub struct Choice {
     /// candidates are worth against; absent in model files before it was recorded.
     #[serde(default)]
     pub fir_nmse: Option<f64>,
+    /// Which rows validated.
+    #[serde(default)]
+    pub scheme: Scheme,
+    /// How many times a candidate was trained and scored (1 but for the leave-one-out
+    /// schemes).
+    #[serde(default = "one")]
+    pub folds: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 impl Choice {

@@ -2,7 +2,7 @@
 //! candidate leak rate and direct-inputs setting trained on the rest and scored on them, the
 //! least kept ([`choose`]). What it keeps is a [`Choice`].
 
-use super::choice::{CHOICE_LEAKS, Candidate, Choice};
+use super::choice::{CHOICE_LEAKS, Candidate, Choice, Scheme};
 use super::pipeline::{SoftSensor, TrainConfig, TrainPart, fit_fir, pooled_scores};
 use super::run::{Run, split_point};
 use super::warm_up::WarmUpRule;
@@ -29,7 +29,15 @@ pub struct ValidationSplit<'a> {
     pub held: Vec<&'a Dataset>,
     /// The warm-up before a held file's scored rows.
     pub warm_up: WarmUpRule,
+    /// Which rows validate.
+    pub scheme: Scheme,
+    /// For the leave-one-out schemes, the parts held out together in each fold (each
+    /// part's rows after its warm-up validate; the other parts train whole).
+    pub folds: Vec<Vec<usize>>,
 }
+
+/// At most this many folds: more runs are held out in contiguous groups.
+pub const MAX_FOLDS: usize = 10;
 
 impl<'a> ValidationSplit<'a> {
     /// Cuts `parts` after their warm-up (`rule`); no validation rows at all is an error.
@@ -92,6 +100,67 @@ impl<'a> ValidationSplit<'a> {
             rows,
             held: Vec::new(),
             warm_up: rule,
+            scheme: Scheme::Tails,
+            folds: Vec::new(),
+        })
+    }
+
+    /// The split the training data call for: with several training runs, one held out at
+    /// a time (leave one terrain out where their terrain labels differ, else leave one run
+    /// out, in at most [`MAX_FOLDS`] contiguous groups); with one, its tail
+    /// ([`ValidationSplit::new`]).
+    pub fn auto(parts: &[TrainPart<'a>], rule: WarmUpRule) -> Result<Self> {
+        let usable: Vec<usize> = (0..parts.len())
+            .filter(|&i| parts[i].train_end > rule.skipped(parts[i].data.len()))
+            .collect();
+        if usable.len() < 2 {
+            return Self::new(parts, rule);
+        }
+        // Each part's terrain: the most common label of its training rows.
+        let terrain = |p: &TrainPart<'_>| -> Option<usize> {
+            let labels = p.data.terrain.as_ref()?;
+            let rows = rule.skipped(p.data.len())..p.train_end.min(labels.len());
+            let mut counts = [0usize; 3];
+            for t in &labels[rows] {
+                counts[t.index()] += 1;
+            }
+            (0..3).filter(|&k| counts[k] > 0).max_by_key(|&k| counts[k])
+        };
+        let terrains: Vec<Option<usize>> = usable.iter().map(|&i| terrain(&parts[i])).collect();
+        let mut kinds: Vec<usize> = terrains.iter().flatten().copied().collect();
+        kinds.sort_unstable();
+        kinds.dedup();
+        let (scheme, folds) = if kinds.len() >= 2 && terrains.iter().all(Option::is_some) {
+            let folds = kinds
+                .iter()
+                .map(|k| {
+                    (usable.iter().zip(&terrains))
+                        .filter(|(_, t)| **t == Some(*k))
+                        .map(|(&i, _)| i)
+                        .collect()
+                })
+                .collect();
+            (Scheme::LeaveOneTerrainOut, folds)
+        } else {
+            let k = usable.len().min(MAX_FOLDS);
+            let folds = (0..k)
+                .map(|f| usable[f * usable.len() / k..(f + 1) * usable.len() / k].to_vec())
+                .collect();
+            (Scheme::LeaveOneRunOut, folds)
+        };
+        let rows = usable
+            .iter()
+            .map(|&i| parts[i].train_end - rule.skipped(parts[i].data.len()))
+            .sum();
+        Ok(Self {
+            parts: parts.to_vec(),
+            short: parts.to_vec(),
+            cuts: parts.iter().map(|p| p.train_end).collect(),
+            rows,
+            held: Vec::new(),
+            warm_up: rule,
+            scheme,
+            folds,
         })
     }
 
@@ -117,6 +186,8 @@ impl<'a> ValidationSplit<'a> {
             rows,
             held: held.to_vec(),
             warm_up: rule,
+            scheme: Scheme::Files,
+            folds: Vec::new(),
         })
     }
 
@@ -144,6 +215,9 @@ impl<'a> ValidationSplit<'a> {
     /// The mean NMSE of `config` trained on the first rows, and the FIR's on the same rows
     /// when `with_fir` (fitted on the rows the network learned).
     fn scores(&self, config: &TrainConfig, with_fir: bool) -> Result<(f64, Option<f64>)> {
+        if !self.folds.is_empty() {
+            return self.fold_scores(config, with_fir);
+        }
         let (mut sensor, runs) = SoftSensor::train_parts(&self.short, config)?;
         let fir = if with_fir {
             let rule = config.warm_up_rule();
@@ -169,6 +243,46 @@ impl<'a> ValidationSplit<'a> {
             None => None,
         };
         Ok((mean_nmse(&scored, nt), fir_nmse))
+    }
+
+    /// [`ValidationSplit::scores`] of a leave-one-out split: each fold's parts scored by a
+    /// model of the other parts (and the FIR fitted on that model's learned rows), the
+    /// folds' NMSEs averaged weighted by their rows (each fold has its own scaling).
+    fn fold_scores(&self, config: &TrainConfig, with_fir: bool) -> Result<(f64, Option<f64>)> {
+        let rule = config.warm_up_rule();
+        let (mut esn, mut fir, mut weight) = (0.0, 0.0, 0usize);
+        for held in &self.folds {
+            let train: Vec<TrainPart<'a>> = (0..self.parts.len())
+                .filter(|i| !held.contains(i))
+                .map(|i| self.parts[i])
+                .collect();
+            let (mut sensor, runs) = SoftSensor::train_parts(&train, config)?;
+            let mut scored = Vec::with_capacity(held.len());
+            for &i in held {
+                let p = &self.parts[i];
+                let run = sensor.run(p.data, &p.faults_before(p.train_end))?;
+                scored.push((run, rule.skipped(p.data.len()), p.train_end));
+            }
+            let nt = sensor.target_names.len();
+            let rows: usize = scored.iter().map(|(_, a, b)| b - a).sum();
+            esn += mean_nmse(&scored, nt) * rows as f64;
+            if with_fir {
+                let learned: Vec<(&Run, std::ops::Range<usize>)> = runs
+                    .iter()
+                    .zip(&train)
+                    .map(|(r, p)| (r, rule.skipped(p.data.len()).min(p.train_end)..p.train_end))
+                    .collect();
+                let model = fit_fir(&sensor, &learned)?;
+                let own = scored
+                    .iter()
+                    .map(|(run, a, b)| Ok((model.run(run)?, *a, *b)))
+                    .collect::<Result<Vec<_>>>()?;
+                fir += mean_nmse(&own, nt) * rows as f64;
+            }
+            weight += rows;
+        }
+        let w = weight.max(1) as f64;
+        Ok((esn / w, with_fir.then_some(fir / w)))
     }
 
     /// The runs and rows scored on: each held file after its warm-up, each part's rows
@@ -237,15 +351,15 @@ pub fn pooled_nmse(pooled: &[(&Run, usize, usize)], nt: usize) -> f64 {
     }
 }
 
-/// Tries each candidate on `parts` ([`ValidationSplit`]), as the FIR baseline's windows
-/// are validated. `progress(f)` gets the fraction done and returns false to cancel.
+/// Tries each candidate on `parts` ([`ValidationSplit::auto`]), as the FIR baseline's
+/// windows are validated. `progress(f)` gets the fraction done and returns false to cancel.
 pub fn choose(
     parts: &[TrainPart<'_>],
     config: &TrainConfig,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Choice> {
     choose_on(
-        &ValidationSplit::new(parts, config.warm_up_rule())?,
+        &ValidationSplit::auto(parts, config.warm_up_rule())?,
         config,
         progress,
     )
@@ -304,6 +418,8 @@ pub fn choose_on(
         chosen,
         rows,
         fir_nmse,
+        scheme: split.scheme,
+        folds: split.folds.len().max(1),
     })
 }
 
@@ -330,6 +446,75 @@ mod tests {
             targets,
             terrain: None,
         }
+    }
+
+    #[test]
+    fn several_runs_are_held_out_one_at_a_time_and_terrains_together() {
+        use crate::data::terrain::Terrain;
+        let rule = TrainConfig::default().warm_up_rule();
+        let runs: Vec<Dataset> = (0..25)
+            .map(|k| Dataset {
+                name: format!("run {k}"),
+                ..follow(600 + k)
+            })
+            .collect();
+        let parts = |n: usize| -> Vec<TrainPart<'_>> {
+            runs[..n]
+                .iter()
+                .map(|d| TrainPart {
+                    data: d,
+                    train_end: 480,
+                    faults: &[],
+                })
+                .collect()
+        };
+        // One run: its tail.
+        let one = ValidationSplit::auto(&parts(1), rule).unwrap();
+        assert_eq!((one.scheme, one.folds.len()), (Scheme::Tails, 0));
+        // Three: each held out, its rows after the washout scored whole.
+        let three = ValidationSplit::auto(&parts(3), rule).unwrap();
+        assert_eq!(three.scheme, Scheme::LeaveOneRunOut);
+        assert_eq!(three.folds, [vec![0], vec![1], vec![2]]);
+        assert_eq!(three.rows, 3 * (480 - 100));
+        // Twenty-five: ten contiguous groups.
+        let many = ValidationSplit::auto(&parts(25), rule).unwrap();
+        assert_eq!(many.folds.len(), MAX_FOLDS);
+        assert_eq!(many.folds.concat(), (0..25).collect::<Vec<_>>());
+        // Runs labelled with two terrains: one terrain held out at a time.
+        let labelled: Vec<Dataset> = runs[..4]
+            .iter()
+            .enumerate()
+            .map(|(k, d)| Dataset {
+                terrain: Some(vec![
+                    if k % 2 == 0 {
+                        Terrain::Flat
+                    } else {
+                        Terrain::Uphill
+                    };
+                    d.len()
+                ]),
+                ..d.clone()
+            })
+            .collect();
+        let lparts: Vec<TrainPart<'_>> = labelled
+            .iter()
+            .map(|d| TrainPart {
+                data: d,
+                train_end: 480,
+                faults: &[],
+            })
+            .collect();
+        let split = ValidationSplit::auto(&lparts, rule).unwrap();
+        assert_eq!(split.scheme, Scheme::LeaveOneTerrainOut);
+        assert_eq!(split.folds, [vec![0, 2], vec![1, 3]]);
+        // The choice records the scheme; each candidate's NMSE is over the folds.
+        let c = choose_on(&three, &TrainConfig::default(), &mut |_| true).unwrap();
+        assert_eq!(
+            (c.scheme, c.folds, c.rows),
+            (Scheme::LeaveOneRunOut, 3, 1140)
+        );
+        assert!(c.best().unwrap().nmse < 0.05, "{c:?}");
+        assert!(c.fir_nmse.is_some());
     }
 
     #[test]

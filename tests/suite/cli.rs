@@ -781,7 +781,7 @@ fn evaluate_trains_on_several_logs_chooses_on_validation_logs_and_pools_the_test
     let (ok, table, _) = echoleg(&args);
     assert!(ok);
     assert!(
-        table.contains("validation rows of the validation logs"),
+        table.contains("validation rows: the validation logs;"),
         "{table}"
     );
     assert!(table.contains("all test logs"), "{table}");
@@ -917,4 +917,51 @@ fn a_test_log_the_training_range_does_not_cover_gets_a_distribution_shift_warnin
     // Printed by the CLI too.
     let (_, _, err) = echoleg(&args);
     assert!(err.contains("distribution shift: "), "{err}");
+}
+
+#[test]
+fn several_training_logs_validate_one_run_or_one_terrain_at_a_time_and_say_so() {
+    let d = dir("leave_one_out");
+    let mut logs = Vec::new();
+    for name in ["flat", "uphill", "downhill"] {
+        let text = String::from_utf8(common::shipped(name)).unwrap();
+        let path = d.join(format!("{name}.csv"));
+        std::fs::write(
+            &path,
+            text.lines().take(1501).collect::<Vec<_>>().join("\n") + "\n",
+        )
+        .unwrap();
+        logs.push(path);
+    }
+    let model = d.join("model.json");
+    let mut args: Vec<&str> = vec!["evaluate"];
+    for l in &logs {
+        args.extend(["--train", p(l)]);
+    }
+    args.extend(MAP);
+    let (ok, out, err) = echoleg(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["choice"]["scheme"], "leave_one_run_out");
+    assert_eq!(v["choice"]["folds"], 3);
+    // Each held-out log's rows after its washout: 3 × (1200 − 100).
+    assert_eq!(v["choice"]["rows"], 3300);
+    // With their terrain column, one terrain at a time; named in the text and the model file.
+    let terrain = [&args[..], &["--terrain", "terrain"]].concat();
+    let (ok, out, err) = echoleg(&[&terrain[..], &["--save-model", p(&model)]].concat());
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("validation rows: leave one terrain out, 3 terrains;"),
+        "{out}"
+    );
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(m["choice"]["scheme"], "leave_one_terrain_out");
+    assert_eq!(m["choice"]["folds"], 3);
+    // One training log validates on its tail, as before.
+    let (ok, out, err) =
+        echoleg(&[&["evaluate", "--train", p(&logs[0])][..], &MAP, &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["choice"]["scheme"], "tails");
 }

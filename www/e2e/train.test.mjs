@@ -138,7 +138,7 @@ test('training chooses the leak rate on validation rows and the fields show the 
   assert.equal(await page.locator('#leak-slider').isDisabled(), true);
   await train(page);
   const said = await page.getByTestId('choice-summary').textContent();
-  const m = said.match(/Chosen on \d+ validation rows: leak ([\d.]+)( \+ direct inputs)? \(NMSE (0\.\d+)\)\. Tried: (.*)\. Without a reservoir \(FIR baseline\): (0\.\d{4})\.$/);
+  const m = said.match(/Chosen on \d+ validation rows \(the last 20 % of each training log\): leak ([\d.]+)( \+ direct inputs)? \(NMSE (0\.\d+)\)\. Tried: (.*)\. Without a reservoir \(FIR baseline\): (0\.\d{4})\.$/);
   assert.ok(m, said);
   // The kept candidate beats the FIR on the same validation rows, on the default data.
   assert.ok(Number(m[3]) < Number(m[5]), said);
@@ -171,7 +171,7 @@ test('a validation file chooses the leak rate, and its scores stay apart from th
   await andRedraw(page, () => page.locator('#file-list select[aria-label="Role of downhill.csv"]').selectOption('validation'));
   await train(page);
   // downhill.csv's 5 000 rows after the 100-sample washout chose the model.
-  assert.match(await page.getByTestId('choice-summary').textContent(), /^Chosen on 4900 validation rows: /);
+  assert.match(await page.getByTestId('choice-summary').textContent(), /^Chosen on 4900 validation rows \(the validation logs\): /);
   const row = page.locator('#file-metrics tr').filter({ hasText: 'downhill.csv' });
   assert.match(await row.textContent(), /downhill\.csv \(validation: chose the model, not in the pooled scores\)/);
   assert.notEqual(await page.locator('#overall').textContent(), pooled, 'the pooled scores are of the test data only');

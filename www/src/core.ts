@@ -375,6 +375,11 @@ direct_inputs: boolean,
 nmse: number, };
 
 /**
+ * Which rows validated the candidates: named in the output and kept in the model file.
+ */
+export type Scheme = "tails" | "files" | "leave_one_run_out" | "leave_one_terrain_out";
+
+/**
  * The outcome of [`choose`]: every candidate in the order tried, and the one kept.
  */
 export type Choice = { 
@@ -394,7 +399,16 @@ rows: number,
  * The FIR baseline's NMSE on the same rows ([`ValidationSplit::fir_nmse`]), what the
  * candidates are worth against; absent in model files before it was recorded.
  */
-fir_nmse: number | null, };
+fir_nmse: number | null, 
+/**
+ * Which rows validated.
+ */
+scheme: Scheme, 
+/**
+ * How many times a candidate was trained and scored (1 but for the leave-one-out
+ * schemes).
+ */
+folds: number, };
 
 /**
  * Scores of one output channel.

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scores, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './messages';
+import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scheme, Scores, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './messages';
 
 export type { Joint, Leg };
 
@@ -128,6 +128,14 @@ export function terrainBaselineSummary(b: TerrainBaselines | undefined, sep: str
   return parts.join(sep);
 }
 
+/** Which rows validated, in words (the core's `Scheme::describe`). */
+const SCHEMES: Record<Scheme, (folds: number) => string> = {
+  tails: () => 'the last 20 % of each training log',
+  files: () => 'the validation logs',
+  leave_one_run_out: (k) => `leave one run out, ${k} folds`,
+  leave_one_terrain_out: (k) => `leave one terrain out, ${k} terrains`,
+};
+
 /** What the last training chose on its validation rows, in one sentence, with every candidate's NMSE, or "" when the leak rate and direct inputs were as given. */
 export function choiceSummary(c: Choice | null | undefined): string {
   const best = c?.candidates[c.chosen];
@@ -135,7 +143,7 @@ export function choiceSummary(c: Choice | null | undefined): string {
   const name = (x: Candidate) => `leak ${x.leak_rate}${x.direct_inputs ? ' + direct inputs' : ''}`;
   const tried = c.candidates.map((x) => `${name(x)} ${fmt(x.nmse, 4)}`).join(', ');
   const fir = c.fir_nmse === null ? '' : ` Without a reservoir (FIR baseline): ${fmt(c.fir_nmse, 4)}.`;
-  return `Chosen on ${c.rows} validation rows: ${name(best)} (NMSE ${fmt(best.nmse, 4)}). Tried: ${tried}.${fir}`;
+  return `Chosen on ${c.rows} validation rows (${SCHEMES[c.scheme](c.folds)}): ${name(best)} (NMSE ${fmt(best.nmse, 4)}). Tried: ${tried}.${fir}`;
 }
 
 /**

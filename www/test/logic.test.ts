@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
 import csvFields from '../../tests/fixtures/csv_fields.json';
 import { baselineSummary, choiceSummary, decodeShare, encodeShare, presetConfig, type ShareState, terrainBaselineSummary, csvField, describeFaults, downloadName, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
-import type { Channel, Joint, Leg } from '../src/messages';
+import type { Channel, Choice, Joint, Leg } from '../src/messages';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
 
@@ -131,7 +131,7 @@ describe('baselineSummary', () => {
 
 describe('choiceSummary', () => {
   it('names the kept candidate and every one tried, or nothing when none was chosen', () => {
-    const c = {
+    const c: Choice = {
       candidates: [
         { leak_rate: 0.3, direct_inputs: false, nmse: 0.05 },
         { leak_rate: 0.6, direct_inputs: true, nmse: 0.04 },
@@ -139,8 +139,11 @@ describe('choiceSummary', () => {
       chosen: 1,
       rows: 2380,
       fir_nmse: 0.045,
+      scheme: 'tails',
+      folds: 1,
     };
-    expect(choiceSummary(c)).toBe('Chosen on 2380 validation rows: leak 0.6 + direct inputs (NMSE 0.0400). Tried: leak 0.3 0.0500, leak 0.6 + direct inputs 0.0400. Without a reservoir (FIR baseline): 0.0450.');
+    expect(choiceSummary({ ...c, scheme: 'leave_one_run_out', folds: 10 })).toMatch(/^Chosen on 2380 validation rows \(leave one run out, 10 folds\): /);
+    expect(choiceSummary(c)).toBe('Chosen on 2380 validation rows (the last 20 % of each training log): leak 0.6 + direct inputs (NMSE 0.0400). Tried: leak 0.3 0.0500, leak 0.6 + direct inputs 0.0400. Without a reservoir (FIR baseline): 0.0450.');
     expect(choiceSummary({ ...c, fir_nmse: null })).toMatch(/0\.0400\.$/);
     expect(choiceSummary(null)).toBe('');
     expect(choiceSummary({ ...c, chosen: 5 })).toBe('');

@@ -31,7 +31,7 @@ const PAGE: Record<string, string[]> = {
   BaselineScore: keysOf<BaselineScore>()({ lags: 1, mse: 1, nmse: 1, pearson_r: 1, targets: 1 }),
   TerrainBaselines: keysOf<TerrainBaselines>()({ fir: 1, linear: 1 }),
   Confusion: keysOf<Confusion>()({ labels: 1, counts: 1 }),
-  Choice: keysOf<Choice>()({ candidates: 1, chosen: 1, rows: 1, fir_nmse: 1 }),
+  Choice: keysOf<Choice>()({ candidates: 1, chosen: 1, rows: 1, fir_nmse: 1, scheme: 1, folds: 1 }),
   Candidate: keysOf<Candidate>()({ leak_rate: 1, direct_inputs: 1, nmse: 1 }),
   DatasetSummary: keysOf<DatasetSummary>()({ id: 1, name: 1, files: 1, trained: 1, active: 1 }),
   Loaded: keysOf<Loaded>()({ file: 1, dataset: 1, created: 1 }),

@@ -96,7 +96,7 @@ impl Session {
                     .collect();
                 let rule = self.config.warm_up_rule();
                 let split = if held.is_empty() {
-                    ValidationSplit::new(&parts, rule)?
+                    ValidationSplit::auto(&parts, rule)?
                 } else {
                     ValidationSplit::on_files(&parts, &held, rule)?
                 };

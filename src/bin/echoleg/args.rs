@@ -63,8 +63,9 @@ pub struct Logs {
     /// each (and each run of one) from a zero state.
     #[arg(long, required = true)]
     pub train: Vec<PathBuf>,
-    /// Fraction of the training log used for training (the rest is held out; `tune` and
-    /// the validated method also validate on the last 20 % of that fraction).
+    /// Fraction of the training log used for training (the rest is held out; `tune`, and
+    /// the validated method with one training run, validate on the last 20 % of that
+    /// fraction; with several runs the validated method holds one run out at a time).
     #[arg(long, default_value_t = echoleg::paper::TRAIN_SPLIT)]
     pub split: f64,
     /// Test logs, each run from a zero state; they choose nothing.
@@ -76,6 +77,11 @@ pub struct Logs {
     /// Target columns: names or globs, comma-separated.
     #[arg(long)]
     pub targets: String,
+    /// A column of terrain labels (downhill / flat / uphill, or 0 / 0.5 / 1): with several
+    /// training logs of more than one terrain, the validated method holds one terrain out
+    /// at a time.
+    #[arg(long, value_name = "COLUMN")]
+    pub terrain: Option<String>,
     /// The rate the model runs at, in Hz: a ROS 2 bag is resampled to it, and a CSV log
     /// whose time column says it is faster (up to 50 times).
     #[arg(long, default_value_t = echoleg::paper::SAMPLE_RATE)]
@@ -91,7 +97,8 @@ impl Logs {
 
     /// Every run of the logs at `paths`, mapped as the others are.
     pub fn read_all(&self, paths: &[PathBuf]) -> Result<Vec<Dataset>> {
-        let mapping = ColumnMapping::from_lists(&self.inputs, &self.targets, None);
+        let mapping =
+            ColumnMapping::from_lists(&self.inputs, &self.targets, self.terrain.as_deref());
         let mut out = Vec::new();
         for p in paths {
             out.extend(read_datasets(p, &mapping, self.rate)?);

@@ -166,7 +166,7 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         if let Some(c) = &choice {
-            print_choice(c, !validate.is_empty());
+            print_choice(c);
         }
         print_table(&results);
         // The test logs pooled, when there are several to pool.
@@ -181,7 +181,7 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 /// The leak rate and direct inputs training chose, and what each candidate scored.
-fn print_choice(c: &Choice, on_files: bool) {
+fn print_choice(c: &Choice) {
     for (i, x) in c.candidates.iter().enumerate() {
         outln!(
             "{} leak {:<4} direct inputs {:<3}  validation nmse {:.5}",
@@ -194,14 +194,10 @@ fn print_choice(c: &Choice, on_files: bool) {
     if let Some(fir) = c.fir_nmse {
         outln!("baseline fir                    validation nmse {fir:.5}");
     }
-    let whose = if on_files {
-        "the validation logs"
-    } else {
-        "the training log"
-    };
     outln!(
-        "(on {} validation rows of {whose}; --method as-given trains Table 1's network)\n",
-        c.rows
+        "(on {} validation rows: {}; --method as-given trains Table 1's network)\n",
+        c.rows,
+        c.scheme.describe(c.folds)
     );
 }
 
