@@ -8,6 +8,7 @@ use ts_rs::{Config, TS};
 use super::lessons::{FaultPair, LessonSizes};
 use super::session::{Evaluation, FileResult, FileSummary, Role, TrainOptions};
 use super::workbench::{DatasetSummary, Loaded, Snapshot};
+use crate::data::contact::{ContactScores, ContactThreshold};
 use crate::data::faults::{FaultKind, FaultKindInfo, FaultWindow};
 use crate::data::filter::InputFilter;
 use crate::data::legs::{Channel, Joint, Leg};
@@ -60,6 +61,8 @@ pub fn declarations() -> String {
         declare::<Candidate>(&cfg),
         declare::<Scheme>(&cfg),
         declare::<Choice>(&cfg),
+        declare::<ContactThreshold>(&cfg),
+        declare::<ContactScores>(&cfg),
         declare::<Scores>(&cfg),
         declare::<BaselineKind>(&cfg),
         declare::<BaselineScore>(&cfg),

@@ -90,6 +90,10 @@ pub struct Scores {
     /// an estimate of a never-negative target is flagged; `None` as for `below_zero`.
     #[serde(default)]
     pub below_zero_threshold: Option<f64>,
+    /// Stance and swing from the estimate against the measured force's, where the model
+    /// has a contact trigger for this target ([`super::contact`]).
+    #[serde(default)]
+    pub contact: Option<super::contact::ContactScores>,
 }
 
 /// How far below 0, as a share of the measured peak, an estimate of a never-negative
@@ -135,6 +139,7 @@ pub fn score_columns(
                 peak_abs_error,
                 below_zero,
                 below_zero_threshold,
+                contact: None,
             }
         })
         .collect()

@@ -214,6 +214,11 @@ impl Normalizer {
             }
         }
     }
+
+    /// Column `c`'s normalised value `v` in original units.
+    pub fn invert_one(&self, c: usize, v: f64) -> f64 {
+        v * self.scale.get(c).copied().unwrap_or(1.0) + self.offset.get(c).copied().unwrap_or(0.0)
+    }
 }
 
 #[cfg(test)]

@@ -179,6 +179,7 @@ fn fuzzed_sensor(data: &[u8]) -> Option<(crate::sensor::pipeline::SoftSensor, St
         training_faults: Default::default(),
         choice: None,
         sample_rate: Some(crate::paper::SAMPLE_RATE),
+        contact: Vec::new(),
     };
     Some((sensor, model))
 }

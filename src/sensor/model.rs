@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::choice::Choice;
 use super::pipeline::{SoftSensor, TrainConfig};
+use crate::data::contact::ContactThreshold;
 use crate::data::faults::TrainingFaults;
 use crate::data::mapping::ColumnMapping;
 use crate::data::normalize::Normalizer;
@@ -86,6 +87,10 @@ pub struct ModelFile {
     /// The training logs' sample rate, Hz (absent before version 5: unrecorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sample_rate_hz: Option<f64>,
+    /// Each target's contact trigger, `null` for a target without one (absent in files
+    /// written before contact was recorded: no contact scores).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub contact: Vec<Option<ContactThreshold>>,
 }
 
 fn unrecorded() -> TrainingFaults {
@@ -109,6 +114,7 @@ pub fn save(sensor: &SoftSensor, mapping: &ColumnMapping) -> Result<String> {
         training_faults: sensor.training_faults,
         choice: sensor.choice.clone(),
         sample_rate_hz: sensor.sample_rate,
+        contact: sensor.contact.clone(),
     };
     serde_json::to_string_pretty(&file).map_err(|e| Error::Serialize(e.to_string()))
 }
@@ -224,6 +230,25 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             }
         }
     }
+    if !f.contact.is_empty() && f.contact.len() != nt {
+        return Err(err(format!(
+            "it has {} contact triggers for {nt} targets",
+            f.contact.len()
+        )));
+    }
+    for (k, t) in f.contact.iter().enumerate() {
+        if let Some(t) = t
+            && !(t.measured.is_finite() && t.on.is_finite() && t.off.is_finite() && t.off <= t.on)
+        {
+            return Err(err(format!(
+                "target '{}': its contact trigger ({} on, {} off, {} measured) is not finite numbers with off ≤ on",
+                f.target_names[k],
+                crate::error::number(t.on),
+                crate::error::number(t.off),
+                crate::error::number(t.measured)
+            )));
+        }
+    }
     let reservoir = Reservoir::new(&f.config.reservoir, ni).map_err(|e| err(e.to_string()))?;
     if !Fingerprint::of(&reservoir).matches(&f.reservoir_fingerprint) {
         return Err(err(
@@ -243,6 +268,7 @@ pub fn load(name: &str, text: &str) -> Result<(SoftSensor, ColumnMapping)> {
             training_faults: f.training_faults,
             choice: f.choice,
             sample_rate: f.sample_rate_hz,
+            contact: f.contact,
         },
         f.mapping,
     ))

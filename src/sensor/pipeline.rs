@@ -8,6 +8,7 @@ use super::baselines::{Baseline, BaselineKind, LiveBaseline};
 use super::choice::Choice;
 pub use super::config::TrainConfig;
 pub use super::run::{Run, split_point};
+use crate::data::contact::{self, ContactThreshold};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::filter::{InputFilter, InputFilterState};
 use crate::data::mapping::Dataset;
@@ -47,6 +48,10 @@ pub struct SoftSensor {
     /// ([`SoftSensor::train_parts`] sets `None`; model files before version 5 have none).
     /// What `predict` resamples a log to.
     pub sample_rate: Option<f64>,
+    /// Each target's contact trigger, fitted on the training rows
+    /// ([`crate::data::contact::fit`]); `None` for a target that goes below 0 (not a
+    /// force a foot can only push with), and empty in model files before it was recorded.
+    pub contact: Vec<Option<ContactThreshold>>,
 }
 
 /// One training sequence: rows `washout .. train_end` of `data` are learned.
@@ -333,6 +338,7 @@ impl SoftSensor {
             training_faults: TrainingFaults::None,
             choice: None,
             sample_rate: None,
+            contact: Vec::new(),
         };
         let f = sensor.feature_count();
         let mut readout = Readout::checked(&config.readout, f, nt);
@@ -366,7 +372,33 @@ impl SoftSensor {
         for run in runs.iter_mut() {
             run.prediction = sensor.readout.predict(&run.features)?;
         }
+        let learned: Vec<(&Run, usize, usize)> = (runs.iter().zip(&parts).zip(&skips))
+            .map(|((r, (p, _)), &skip)| (r, skip, p.train_end))
+            .collect();
+        sensor.contact = sensor.fit_contact(&learned);
         Ok((sensor, runs))
+    }
+
+    /// Each target's contact trigger from the rows `from .. to` of `learned` runs: for a
+    /// target never below 0 over them, its estimate's threshold chosen there for the best
+    /// F1 against the measured force's contact.
+    fn fit_contact(&self, learned: &[(&Run, usize, usize)]) -> Vec<Option<ContactThreshold>> {
+        let nt = self.target_names.len();
+        (0..nt)
+            .map(|k| {
+                let orig = |v: f64| self.target_norm.invert_one(k, v);
+                let (mut est, mut truth) = (Vec::new(), Vec::new());
+                for (r, a, z) in learned {
+                    for i in *a..*z {
+                        est.push(orig(r.prediction[i * nt + k]));
+                        truth.push(orig(r.truth[i * nt + k]));
+                    }
+                }
+                let lo = truth.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = truth.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                (lo >= 0.0 && hi > lo).then(|| contact::fit(&est, &truth, lo, hi))
+            })
+            .collect()
     }
 
     /// Number of readout features F.
@@ -456,6 +488,23 @@ impl SoftSensor {
             &self.target_norm.offset,
             &self.target_norm.scale,
         );
+        let mut targets = targets;
+        let rate = self.sample_rate.unwrap_or(crate::paper::SAMPLE_RATE);
+        for (k, t) in targets.iter_mut().enumerate() {
+            if let Some(Some(th)) = self.contact.get(k) {
+                let orig = |v: &[f64]| -> Vec<f64> {
+                    (from..to)
+                        .map(|i| self.target_norm.invert_one(k, v[i * nt + k]))
+                        .collect()
+                };
+                t.contact = Some(contact::score(
+                    &orig(&run.prediction),
+                    &orig(&run.truth),
+                    *th,
+                    rate,
+                ));
+            }
+        }
         let warnings = targets
             .iter()
             .filter(|t| !(t.nmse.is_finite() && t.pearson_r.is_finite()))

@@ -965,3 +965,59 @@ fn several_training_logs_validate_one_run_or_one_terrain_at_a_time_and_say_so() 
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["choice"]["scheme"], "tails");
 }
+
+#[test]
+fn each_force_target_scores_its_stance_and_swing_and_the_model_keeps_its_trigger() {
+    let d = dir("contact");
+    let mut paths = Vec::new();
+    for name in ["flat", "uphill"] {
+        let text = String::from_utf8(common::shipped(name)).unwrap();
+        let path = d.join(format!("{name}.csv"));
+        std::fs::write(
+            &path,
+            text.lines().take(3001).collect::<Vec<_>>().join("\n") + "\n",
+        )
+        .unwrap();
+        paths.push(path);
+    }
+    let model = d.join("model.json");
+    let args = [
+        &["evaluate", "--train", p(&paths[0]), "--test", p(&paths[1])][..],
+        &[
+            "--inputs",
+            "*_hip2_tau,*_knee_tau",
+            "--targets",
+            "*_grf",
+            "--json",
+        ],
+        &["--save-model", p(&model)],
+    ]
+    .concat();
+    let (ok, out, err) = echoleg(&args);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let test = &v["results"][1];
+    assert!(test["name"].as_str().unwrap().ends_with("uphill.csv"));
+    for t in test["targets"].as_array().unwrap() {
+        let c = &t["contact"];
+        assert!(c["f1"].as_f64().unwrap() > 0.9, "{t}");
+        assert!(c["touchdown_ms"].as_f64().unwrap() < 100.0, "{t}");
+        assert!(c["liftoff_ms"].as_f64().unwrap() < 100.0, "{t}");
+        // About one stride a second over 145 scored seconds, nearly all matched.
+        let (n, m) = (
+            c["touchdowns"].as_u64().unwrap(),
+            c["matched"].as_u64().unwrap(),
+        );
+        assert!((100..300).contains(&n) && m * 100 >= n * 95, "{t}");
+        // The trigger is in newtons, with its hysteresis.
+        let th = &c["threshold"];
+        assert!(
+            th["off"].as_f64().unwrap() < th["on"].as_f64().unwrap(),
+            "{t}"
+        );
+    }
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(m["contact"].as_array().unwrap().len(), 4);
+    assert_eq!(m["contact"][0], test["targets"][0]["contact"]["threshold"]);
+}

@@ -41,6 +41,11 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   for (const l of LEGS) {
     const [rmse, p95, peak] = await Promise.all(['rmse', 'p95', 'peak'].map(async (k) => Number(await page.getByTestId(`metric-${k}-${l}`).textContent())));
     assert.ok(rmse > 0.05 && rmse < 5 && rmse <= peak && p95 <= peak, `${l}: RMSE ${rmse} N, p95 ${p95} N, peak ${peak} N`);
+    // Stance and swing from the estimate: the CLI's 0.97–0.98 F1 and 19–49 ms on this data.
+    const f1 = Number(await page.getByTestId(`metric-contact-f1-${l}`).textContent());
+    assert.ok(f1 > 0.9 && f1 <= 1, `${l}: contact F1 ${f1}`);
+    const ms = (await page.getByTestId(`metric-contact-ms-${l}`).textContent()).match(/^(\d+) · (\d+) ms$/);
+    assert.ok(ms && Number(ms[1]) < 100 && Number(ms[2]) < 100, `${l}: ${ms}`);
   }
   // The "All legs" line too, pooled over every scored row, and the ESN beats the FIR there.
   const overall = await page.locator('#overall').textContent();

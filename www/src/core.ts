@@ -411,6 +411,61 @@ scheme: Scheme,
 folds: number, };
 
 /**
+ * A target's contact trigger, in its own units (newtons for a force).
+ */
+export type ContactThreshold = { 
+/**
+ * The measured force is in contact above this.
+ */
+measured: number, 
+/**
+ * The estimate enters contact above this …
+ */
+on: number, 
+/**
+ * … and leaves it below this.
+ */
+off: number, };
+
+/**
+ * How well the estimate's contact follows the measured force's.
+ */
+export type ContactScores = { 
+/**
+ * Share of the samples the estimate calls contact that are.
+ */
+precision: number, 
+/**
+ * Share of the contact samples the estimate calls contact.
+ */
+recall: number, 
+/**
+ * Harmonic mean of precision and recall.
+ */
+f1: number, 
+/**
+ * Mean |estimated − measured| touchdown time over matched touchdowns, ms.
+ */
+touchdown_ms: number | null, 
+/**
+ * Mean |estimated − measured| lift-off time over matched lift-offs, ms.
+ */
+liftoff_ms: number | null, 
+/**
+ * Measured touchdowns, and how many the estimate matched within
+ * [`MATCH_SAMPLES`].
+ */
+touchdowns: number, 
+/**
+ * Of them, matched.
+ */
+matched: number, 
+/**
+ * The trigger used (original units).
+ */
+threshold: ContactThreshold, };
+
+/**
  * Scores of one output channel.
  */
 export type Scores = { 
@@ -453,7 +508,12 @@ below_zero: number | null,
  * −[`BELOW_ZERO_MARGIN`] × the largest measured value (original units), under which
  * an estimate of a never-negative target is flagged; `None` as for `below_zero`.
  */
-below_zero_threshold: number | null, };
+below_zero_threshold: number | null, 
+/**
+ * Stance and swing from the estimate against the measured force's, where the model
+ * has a contact trigger for this target ([`super::contact`]).
+ */
+contact: ContactScores | null, };
 
 /**
  * Which baseline.

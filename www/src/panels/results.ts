@@ -4,7 +4,7 @@ import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary, worstOv
 import { GrfPlots, type Span } from '../plots/grf';
 import { COLORS } from '../plots/palette';
 import { TerrainPlot } from '../plots/terrain';
-import type { Evaluation, FileResult, Role, Snapshot } from '../messages';
+import type { ContactScores, Evaluation, FileResult, Role, Snapshot } from '../messages';
 import { app, channelOf, on, publish, run, send } from '../store';
 import { $, type CellLike, download, table } from '../ui';
 
@@ -81,6 +81,12 @@ export function belowZero(ev: Evaluation | null, i: number): string {
 }
 
 /** What a file's row in the scores says of its rows: a training file's held-out tail, a validation file. */
+/** Touchdown and lift-off timing errors, ms, or "—". */
+function contactTiming(c: ContactScores | null | undefined): string {
+  if (!c || c.touchdown_ms == null || c.liftoff_ms == null) return '—';
+  return `${c.touchdown_ms.toFixed(0)} · ${c.liftoff_ms.toFixed(0)} ms`;
+}
+
 /** How many of a file's samples its warm-up took, and how. */
 function warmUpText(f: FileResult): string {
   if (f.warm_up_cycle != null) return `0 (primed: its ${f.warm_up_cycle}-sample opening cycle replayed)`;
@@ -103,6 +109,8 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
     { text: 'RMSE', title: `Root-mean-square error ${units}. ${pooled}` },
     { text: 'p95 |error|', title: `The error one sample in twenty exceeds, ${units}. ${pooled}` },
     { text: 'peak |error|', title: `The largest error, ${units}. ${pooled}` },
+    { text: 'contact F1', title: `Stance and swing from the estimate (a threshold with hysteresis chosen on the training rows) against the measured force's (above 10 % of its training span): the F1 of the per-sample contact. ${pooled}` },
+    { text: 'touchdown · lift-off', title: `Mean |estimated − measured| time of each touchdown and each lift-off, ms (matched within half a stride). ${pooled}` },
     ...(ev?.files.map((f) => `R · ${f.name}`) ?? []),
     ...(ev?.files.map((f) => `NMSE · ${f.name}`) ?? []),
     { text: 'below 0 N', title: below },
@@ -117,6 +125,8 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
       { text: fmt(ev?.targets[i]?.rmse, 2), testid: `metric-rmse-${leg}` },
       { text: fmt(ev?.targets[i]?.p95_abs_error, 2), testid: `metric-p95-${leg}` },
       { text: fmt(ev?.targets[i]?.peak_abs_error, 2), testid: `metric-peak-${leg}` },
+      { text: fmt(ev?.targets[i]?.contact?.f1), testid: `metric-contact-f1-${leg}` },
+      { text: contactTiming(ev?.targets[i]?.contact), testid: `metric-contact-ms-${leg}` },
       // Each file's R and NMSE with the FIR baseline's for the same leg beside them.
       ...(ev?.files.map((f) => {
         const fir = f.scores.baselines.fir?.targets[i];
