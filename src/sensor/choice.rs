@@ -67,7 +67,7 @@ impl Scheme {
     }
 }
 
-/// The outcome of [`choose`]: every candidate in the order tried, and the one kept.
+/// The outcome of [`choose`](super::validation::choose): every candidate in the order tried, and the one kept.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Choice {
     /// Candidates in the order tried.
@@ -76,8 +76,9 @@ pub struct Choice {
     pub chosen: usize,
     /// Validation rows scored, over all parts.
     pub rows: usize,
-    /// The FIR baseline's NMSE on the same rows ([`ValidationSplit::fir_nmse`]), what the
-    /// candidates are worth against; absent in model files before it was recorded.
+    /// The FIR baseline's NMSE on the same rows
+    /// ([`ValidationSplit::fir_nmse`](super::validation::ValidationSplit::fir_nmse)), what
+    /// the candidates are worth against; absent in model files before it was recorded.
     #[serde(default)]
     pub fir_nmse: Option<f64>,
     /// Which rows validated.

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 pub struct Run {
     /// Reservoir states, T × N.
     pub states: Vec<f32>,
-    /// Readout features, T × F (f32 values, see [`esn::Feature`]).
+    /// Readout features, T × F (f32 values, see [`crate::esn::Feature`]).
     pub features: Vec<f32>,
     /// Normalised inputs after faults, T × inputs.
     pub inputs: Vec<f64>,

@@ -337,7 +337,8 @@ pub fn promised_nmse(
         .filter(|v| v.is_finite())
 }
 
-/// [`mean_nmse`] of rows of runs held elsewhere.
+/// The mean NMSE over the targets that vary on rows of runs held elsewhere (infinite when
+/// none does).
 pub fn pooled_nmse(pooled: &[(&Run, usize, usize)], nt: usize) -> f64 {
     let finite: Vec<f64> = pooled_scores(pooled, nt)
         .iter()

@@ -380,7 +380,7 @@ nmse: number, };
 export type Scheme = "tails" | "files" | "leave_one_run_out" | "leave_one_terrain_out";
 
 /**
- * The outcome of [`choose`]: every candidate in the order tried, and the one kept.
+ * The outcome of [`choose`](super::validation::choose): every candidate in the order tried, and the one kept.
  */
 export type Choice = { 
 /**
@@ -396,8 +396,9 @@ chosen: number,
  */
 rows: number, 
 /**
- * The FIR baseline's NMSE on the same rows ([`ValidationSplit::fir_nmse`]), what the
- * candidates are worth against; absent in model files before it was recorded.
+ * The FIR baseline's NMSE on the same rows
+ * ([`ValidationSplit::fir_nmse`](super::validation::ValidationSplit::fir_nmse)), what
+ * the candidates are worth against; absent in model files before it was recorded.
  */
 fir_nmse: number | null, 
 /**
