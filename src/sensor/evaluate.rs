@@ -12,6 +12,7 @@ use super::run::{Run, split_point};
 use super::shift;
 use super::validation::{ValidationSplit, choose, choose_on, promised_nmse};
 use super::warm_up::WarmUpRule;
+use crate::data::faults::{FaultWindow, TrainingFaults};
 use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 
@@ -59,6 +60,7 @@ pub fn evaluate_runs(
         split,
         config,
         method,
+        TrainingFaults::None,
     )?;
     Ok((e.results, e.choice, e.sensor))
 }
@@ -90,12 +92,15 @@ pub struct Evaluated {
     pub sensor: SoftSensor,
 }
 
-/// [`evaluate_runs`] with validation logs, and the test logs' scores pooled.
+/// [`evaluate_runs`] with validation logs, the training rows faulted by `training_faults`
+/// (the paper's schedule over each training log's legs, as the page trains; recorded in
+/// the sensor), and the test logs' scores pooled.
 pub fn evaluate_logs(
     logs: &Logs<'_>,
     split: f64,
     config: &TrainConfig,
     method: Method,
+    training_faults: TrainingFaults,
 ) -> Result<Evaluated> {
     let Logs {
         train,
@@ -115,13 +120,18 @@ pub fn evaluate_logs(
             first.name
         )));
     }
+    let schedules: Vec<Vec<FaultWindow>> = train
+        .iter()
+        .map(|d| training_faults.windows(d.len(), &d.input_names))
+        .collect::<Result<_>>()?;
     let parts: Vec<TrainPart<'_>> = train
         .iter()
         .zip(&ends)
-        .map(|(data, &train_end)| TrainPart {
+        .zip(&schedules)
+        .map(|((data, &train_end), faults)| TrainPart {
             data,
             train_end,
-            faults: &[],
+            faults,
         })
         .collect();
     let (choice, config) = match method {
@@ -197,6 +207,7 @@ pub fn evaluate_logs(
     }
     let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, rule);
     sensor.choice = choice.clone();
+    sensor.training_faults = training_faults;
     Ok(Evaluated {
         results: out,
         pooled,

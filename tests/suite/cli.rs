@@ -1021,3 +1021,57 @@ fn each_force_target_scores_its_stance_and_swing_and_the_model_keeps_its_trigger
     assert_eq!(m["contact"].as_array().unwrap().len(), 4);
     assert_eq!(m["contact"][0], test["targets"][0]["contact"]["threshold"]);
 }
+
+#[test]
+fn evaluate_trains_with_the_papers_fault_schedule_and_records_it() {
+    let d = dir("train_faults");
+    let text = String::from_utf8(common::shipped("flat")).unwrap();
+    let path = d.join("flat.csv");
+    std::fs::write(
+        &path,
+        text.lines().take(3001).collect::<Vec<_>>().join("\n") + "\n",
+    )
+    .unwrap();
+    let model = d.join("faulty.json");
+    let args = [
+        &[
+            "evaluate",
+            "--train",
+            p(&path),
+            "--method",
+            "as-given",
+            "--json",
+        ][..],
+        &["--inputs", "*_hip2_tau,*_knee_tau", "--targets", "*_grf"],
+    ]
+    .concat();
+    let (ok, plain, err) = echoleg(&args);
+    assert!(ok, "{err}");
+    let (ok, faulty, err) = echoleg(
+        &[
+            &args[..],
+            &["--train-faults", "zero", "--save-model", p(&model)],
+        ]
+        .concat(),
+    );
+    assert!(ok, "{err}");
+    // The schedule changed what was learned; the healthy tail still scores well.
+    let nmse = |out: &str| {
+        let v: serde_json::Value = serde_json::from_str(out).unwrap();
+        v["results"][0]["nmse"].as_f64().unwrap()
+    };
+    assert_ne!(nmse(&plain), nmse(&faulty));
+    assert!(nmse(&faulty) < 0.1, "{faulty}");
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(
+        m["training_faults"],
+        serde_json::json!({"schedule": "paper", "kind": "zero", "period": 500, "length": 100})
+    );
+    let (ok, _, err) = echoleg(&[&args[..], &["--train-faults", "broken"]].concat());
+    assert!(
+        !ok && err
+            .contains("'broken' is not a fault kind: one of zero, minimum, frozen, noisy, missing"),
+        "{err}"
+    );
+}

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use echoleg::data::faults::{FaultKind, TrainingFaults};
 use echoleg::data::mapping::ColumnMapping;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::sensor::tune::Grid;
@@ -39,6 +40,11 @@ pub struct Args {
     /// washouts long and replays the opening gait cycle of a shorter one.
     #[arg(long, value_enum, default_value_t = WarmUpArg::Auto)]
     pub warm_up: WarmUpArg,
+    /// Train with the paper's fault schedule (Hip2 + Knee of one leg at a time, 100 of
+    /// every 500 samples, legs in turn), the faulty channels reading this kind: zero,
+    /// minimum, frozen, noisy or missing. Recorded in the model file.
+    #[arg(long, value_name = "KIND", value_parser = fault_kind)]
+    pub train_faults: Option<FaultKind>,
     /// Ridge β (ridge readout only; default 1e-6).
     #[arg(long)]
     pub ridge: Option<f64>,
@@ -102,6 +108,17 @@ impl TryFrom<&Args> for TrainConfig {
     }
 }
 
+/// A fault kind by its name (`zero`, `minimum`, …).
+fn fault_kind(name: &str) -> std::result::Result<FaultKind, String> {
+    FaultKind::ALL
+        .into_iter()
+        .find(|k| k.name() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = FaultKind::ALL.iter().map(|k| k.name()).collect();
+            format!("'{name}' is not a fault kind: one of {}", names.join(", "))
+        })
+}
+
 /// Trains, scores and prints (or writes) what `args` ask for.
 pub fn run(args: Args) -> Result<()> {
     let config = TrainConfig::try_from(&args)?;
@@ -113,8 +130,17 @@ pub fn run(args: Args) -> Result<()> {
         grid,
         json,
         save_model,
+        train_faults,
         ..
     } = args;
+    let training_faults = match train_faults {
+        Some(kind) => TrainingFaults::Paper {
+            kind,
+            period: echoleg::paper::FAULT_PERIOD,
+            length: echoleg::paper::FAULT_LENGTH,
+        },
+        None => TrainingFaults::None,
+    };
     if !validate.is_empty() && (tune || matches!(method, MethodArg::AsGiven)) {
         return Err(Error::param(
             "--validate",
@@ -142,7 +168,7 @@ pub fn run(args: Args) -> Result<()> {
         pooled,
         choice,
         mut sensor,
-    } = evaluate_logs(&sets, split, &config, method)?;
+    } = evaluate_logs(&sets, split, &config, method, training_faults)?;
     sensor.sample_rate = Some(logs.rate);
     if let Some(path) = &save_model {
         let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
