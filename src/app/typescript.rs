@@ -22,7 +22,9 @@ use crate::esn::{ReservoirParams, SparsityConvention};
 use crate::limits::Limits;
 use crate::sensor::baselines::BaselineKind;
 use crate::sensor::choice::{Candidate, Choice, Method, Scheme};
-use crate::sensor::pipeline::{BaselineScore, BaselineScores, EvalEntry, TerrainBaselines};
+use crate::sensor::pipeline::{
+    BaselineScore, BaselineScores, EvalEntry, TerrainBaselines, TerrainScore,
+};
 use crate::sensor::tune::{Grid, Trial, TrialScore};
 use crate::sensor::{TrainConfig, WarmUp};
 
@@ -67,6 +69,7 @@ pub fn declarations() -> String {
         declare::<BaselineKind>(&cfg),
         declare::<BaselineScore>(&cfg),
         declare::<BaselineScores>(&cfg),
+        declare::<TerrainScore>(&cfg),
         declare::<EvalEntry>(&cfg),
         declare::<TerrainBaselines>(&cfg),
         declare::<FileResult>(&cfg),

@@ -5,8 +5,8 @@
 use super::baselines::Baseline;
 use super::choice::{Choice, Method};
 use super::pipeline::{
-    EvalEntry, SoftSensor, TrainConfig, TrainPart, fit_baselines, pool, score_baseline_runs,
-    score_baselines,
+    EvalEntry, FilterMode, SoftSensor, TerrainScore, TrainConfig, TrainPart, classify_terrain_from,
+    fit_baselines, pool, score_baseline_runs, score_baselines,
 };
 use super::run::{Run, split_point};
 use super::shift;
@@ -14,7 +14,10 @@ use super::validation::{ValidationSplit, choose, choose_on, promised_nmse};
 use super::warm_up::WarmUpRule;
 use crate::data::faults::{FaultWindow, TrainingFaults};
 use crate::data::mapping::Dataset;
+use crate::data::metrics::Confusion;
+use crate::data::terrain::Terrain;
 use crate::error::{Error, Result};
+use crate::paper;
 
 /// Train on the first `split` of `train` (after washout) with `config` as given, score
 /// its remaining tail (state continuing from training), then each test set from a zero
@@ -57,10 +60,12 @@ pub fn evaluate_runs(
             validate: &[],
             tests,
         },
-        split,
         config,
-        method,
-        TrainingFaults::None,
+        &Protocol {
+            split,
+            method,
+            ..Default::default()
+        },
     )?;
     Ok((e.results, e.choice, e.sensor))
 }
@@ -92,16 +97,47 @@ pub struct Evaluated {
     pub sensor: SoftSensor,
 }
 
-/// [`evaluate_runs`] with validation logs, the training rows faulted by `training_faults`
-/// (the paper's schedule over each training log's legs, as the page trains; recorded in
-/// the sensor), and the test logs' scores pooled.
+/// How an evaluation trains and scores, beside the configuration: what `echoleg
+/// evaluate`'s flags say.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Protocol {
+    /// Share of each training log learned; the rest is its held-out tail.
+    pub split: f64,
+    /// How the leak rate and direct inputs are set.
+    pub method: Method,
+    /// The faults injected into the training rows (the paper's schedule over each training
+    /// log's legs, as the page trains with; recorded in the sensor).
+    pub training_faults: TrainingFaults,
+    /// The logs' sample rate, Hz: the terrain filter's design rate, recorded in the sensor.
+    pub sample_rate: f64,
+}
+
+impl Default for Protocol {
+    /// The paper's: 80 % learned, the validated method, no training faults, 20 Hz.
+    fn default() -> Self {
+        Self {
+            split: paper::TRAIN_SPLIT,
+            method: Method::Validated,
+            training_faults: TrainingFaults::None,
+            sample_rate: paper::SAMPLE_RATE,
+        }
+    }
+}
+
+/// [`evaluate_runs`] with validation logs, training faults, the terrain readout where the
+/// training logs carry labels of two terrains or more (each log's terrain accuracy over
+/// its windows after the rows the readout learned), and the test logs' scores pooled.
 pub fn evaluate_logs(
     logs: &Logs<'_>,
-    split: f64,
     config: &TrainConfig,
-    method: Method,
-    training_faults: TrainingFaults,
+    protocol: &Protocol,
 ) -> Result<Evaluated> {
+    let Protocol {
+        split,
+        method,
+        training_faults,
+        sample_rate,
+    } = *protocol;
     let Logs {
         train,
         validate,
@@ -157,14 +193,30 @@ pub fn evaluate_logs(
         .map(|(r, (d, &end))| (r, rule.skipped(d.len()).min(end)..end))
         .collect();
     let fitted = fit_baselines(&sensor, &learned)?;
+    sensor.sample_rate = Some(sample_rate);
+    // The terrain readout on the same states, where the training logs hold two terrains.
+    let labelled: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> = learned
+        .iter()
+        .zip(train)
+        .filter_map(|((r, rows), d)| d.terrain.as_deref().map(|t| (*r, t, rows.clone())))
+        .collect();
+    let classes: std::collections::BTreeSet<usize> = (labelled.iter())
+        .flat_map(|(_, t, rows)| t[rows.start.min(t.len())..rows.end.min(t.len())].iter())
+        .map(|t| t.index())
+        .collect();
+    if classes.len() >= 2 {
+        sensor.train_terrain(&labelled)?;
+    }
     let mut out = Vec::new();
     for ((d, run), &end) in train.iter().zip(&runs).zip(&ends) {
         if end < d.len() {
             let mut e = sensor.score(&format!("{} (held-out tail)", d.name), run, end, d.len());
             e.baselines = score_baselines(&sensor, &fitted, run, end, d.len())?;
+            e.terrain = terrain_rows(&sensor, run, d, end, sample_rate)?.map(|t| t.score);
             out.push(e);
         }
     }
+    let mut test_pairs = Vec::new();
     // Each test log's run and its baselines' runs, kept to be pooled after.
     let mut test_runs = Vec::with_capacity(tests.len());
     for t in tests {
@@ -176,6 +228,10 @@ pub fn evaluate_logs(
             .map(|b| b.run(&r))
             .collect::<Result<Vec<_>>>()?;
         e.baselines = score_baseline_runs(&sensor, &fitted, &baseline_runs, from, t.len());
+        if let Some(tr) = terrain_rows(&sensor, &r, t, from, sample_rate)? {
+            e.terrain = Some(tr.score);
+            test_pairs.extend(tr.pairs);
+        }
         if let Some((d, end)) = train
             .iter()
             .zip(&ends)
@@ -205,7 +261,14 @@ pub fn evaluate_logs(
         e.warnings
             .extend(shift::warning(&e.name, e.nmse, e.out_of_range, validation));
     }
-    let pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, rule);
+    let mut pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, rule);
+    if let Some(p) = pooled.as_mut().filter(|_| !test_pairs.is_empty()) {
+        let c = Confusion::from_pairs(&Terrain::LABELS, test_pairs);
+        p.terrain = Some(TerrainScore {
+            accuracy: c.accuracy(),
+            windows: c.total(),
+        });
+    }
     sensor.choice = choice.clone();
     sensor.training_faults = training_faults;
     Ok(Evaluated {
@@ -214,6 +277,42 @@ pub fn evaluate_logs(
         choice,
         sensor,
     })
+}
+
+/// A log's terrain accuracy over its windows from `from` (the causal filter run over the
+/// whole log), and their decisions; `None` without a terrain readout, labels or windows.
+fn terrain_rows(
+    sensor: &SoftSensor,
+    run: &Run,
+    d: &Dataset,
+    from: usize,
+    sample_rate: f64,
+) -> Result<Option<TerrainRows>> {
+    let (Some(_), Some(labels)) = (&sensor.terrain, &d.terrain) else {
+        return Ok(None);
+    };
+    let output = sensor.terrain_output(run)?;
+    let r = classify_terrain_from(
+        &output,
+        labels,
+        from,
+        paper::TERRAIN_WINDOW,
+        sample_rate,
+        FilterMode::Causal,
+    )?;
+    Ok((r.windows > 0).then(|| TerrainRows {
+        score: TerrainScore {
+            accuracy: r.accuracy,
+            windows: r.windows,
+        },
+        pairs: r.confusion.pairs().collect(),
+    }))
+}
+
+/// A log's terrain score and its windows' (true, decided) pairs, to be pooled.
+struct TerrainRows {
+    score: TerrainScore,
+    pairs: Vec<(usize, usize)>,
 }
 
 /// The test logs' scored rows (after the washout, or all of a primed log) pooled into one entry, the baselines' alike, from

@@ -107,6 +107,20 @@ pub struct EvalEntry {
     /// they were fitted (`echoleg evaluate`).
     #[serde(default)]
     pub baselines: BaselineScores,
+    /// The terrain readout's accuracy over the log's 100-sample windows after the rows it
+    /// learned, where it was trained and the log has labels (`echoleg evaluate
+    /// --terrain`; the page keeps its own per file).
+    #[serde(default)]
+    pub terrain: Option<TerrainScore>,
+}
+
+/// A terrain readout's accuracy over windows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
+pub struct TerrainScore {
+    /// Share of the windows decided right.
+    pub accuracy: f64,
+    /// Windows of one terrain scored.
+    pub windows: usize,
 }
 
 /// One baseline's scores of an [`EvalEntry`]'s rows.
@@ -522,6 +536,7 @@ impl SoftSensor {
             out_of_range: super::shift::out_of_range_share(&self.input_norm, &run.inputs, from, to),
             warnings,
             baselines: BaselineScores::default(),
+            terrain: None,
             mse: metrics::mean_of(&targets, |s| s.mse),
             nmse: metrics::mean_of(&targets, |s| s.nmse),
             pearson_r: metrics::mean_of(&targets, |s| s.pearson_r),

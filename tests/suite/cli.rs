@@ -1075,3 +1075,49 @@ fn evaluate_trains_with_the_papers_fault_schedule_and_records_it() {
         "{err}"
     );
 }
+
+#[test]
+fn with_a_terrain_column_evaluate_trains_the_terrain_readout_and_scores_each_log() {
+    let d = dir("terrain_readout");
+    let (mut train, mut test) = (Vec::new(), Vec::new());
+    for name in ["flat", "uphill", "downhill"] {
+        let text = String::from_utf8(common::shipped(name)).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let (a, b) = (
+            d.join(format!("{name}_a.csv")),
+            d.join(format!("{name}_b.csv")),
+        );
+        std::fs::write(&a, lines[..2001].join("\n") + "\n").unwrap();
+        std::fs::write(
+            &b,
+            format!("{}\n{}\n", lines[0], lines[2001..4001].join("\n")),
+        )
+        .unwrap();
+        train.extend(["--train".to_string(), p(&a).to_string()]);
+        test.extend(["--test".to_string(), p(&b).to_string()]);
+    }
+    let mut args: Vec<&str> = vec!["evaluate", "--terrain", "terrain", "--json"];
+    args.extend(train.iter().chain(&test).map(String::as_str));
+    args.extend(["--inputs", "*_hip2_tau,*_knee_tau", "--targets", "*_grf"]);
+    let (ok, out, err) = echoleg(&args);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for r in v["results"].as_array().unwrap() {
+        // Tails: the last 400 rows, 4 windows; tests: 2000 rows after the washout, 19.
+        let t = &r["terrain"];
+        let windows = t["windows"].as_u64().unwrap();
+        assert!(windows == 4 || windows == 19, "{r}");
+        assert!(t["accuracy"].as_f64().unwrap() >= 0.9, "{r}");
+    }
+    assert_eq!(v["pooled"]["terrain"]["windows"], 57);
+    // Without the column, no terrain readout and no terrain scores.
+    let plain: Vec<&str> = args
+        .iter()
+        .copied()
+        .filter(|a| !["--terrain", "terrain"].contains(a))
+        .collect();
+    let (ok, out, err) = echoleg(&plain);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["results"][0]["terrain"].is_null(), "{}", v["results"][0]);
+}

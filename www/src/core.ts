@@ -565,6 +565,19 @@ linear?: BaselineScore,
 static_knee?: BaselineScore, };
 
 /**
+ * A terrain readout's accuracy over windows.
+ */
+export type TerrainScore = { 
+/**
+ * Share of the windows decided right.
+ */
+accuracy: number, 
+/**
+ * Windows of one terrain scored.
+ */
+windows: number, };
+
+/**
  * Scores of one evaluated sequence (the CLI's `--json` entry).
  */
 export type EvalEntry = { 
@@ -607,7 +620,13 @@ warnings: Array<string>,
  * The same rows scored by models without a reservoir ([`super::baselines`]), where
  * they were fitted (`echoleg evaluate`).
  */
-baselines: BaselineScores, };
+baselines: BaselineScores, 
+/**
+ * The terrain readout's accuracy over the log's 100-sample windows after the rows it
+ * learned, where it was trained and the log has labels (`echoleg evaluate
+ * --terrain`; the page keeps its own per file).
+ */
+terrain: TerrainScore | null, };
 
 /**
  * Each baseline's terrain accuracy over some windows; absent where it was not fitted.

@@ -25,7 +25,7 @@ const PAGE: Record<string, string[]> = {
   TrainOptions: keysOf<TrainOptions>()({ split: 1, train_with_faults: 1, fault_period: 1, fault_length: 1, fault_kind: 1, terrain_window: 1, sample_rate: 1, method: 1 }),
   Evaluation: keysOf<Evaluation>()({ files: 1, target_r: 1, targets: 1, mse: 1, nmse: 1, pearson_r: 1, terrain: 1, choice: 1, terrain_baselines: 1, baselines: 1 }),
   FileResult: keysOf<FileResult>()({ name: 1, scored_from: 1, warm_up_lost: 1, warm_up_cycle: 1, scores: 1, terrain_scored_from: 1, terrain_accuracy: 1, terrain_baselines: 1 }),
-  EvalEntry: keysOf<FileResult['scores']>()({ name: 1, samples: 1, mse: 1, nmse: 1, pearson_r: 1, targets: 1, out_of_range: 1, baselines: 1, warnings: 1 }),
+  EvalEntry: keysOf<FileResult['scores']>()({ name: 1, samples: 1, mse: 1, nmse: 1, pearson_r: 1, targets: 1, out_of_range: 1, baselines: 1, warnings: 1, terrain: 1 }),
   Scores: keysOf<Scores>()({ name: 1, mse: 1, nmse: 1, pearson_r: 1, rmse: 1, p95_abs_error: 1, peak_abs_error: 1, below_zero: 1, below_zero_threshold: 1, contact: 1 }),
   BaselineScores: keysOf<BaselineScores>()({ fir: 1, linear: 1, static_knee: 1 }),
   BaselineScore: keysOf<BaselineScore>()({ lags: 1, mse: 1, nmse: 1, pearson_r: 1, targets: 1 }),

@@ -77,9 +77,10 @@ pub struct Logs {
     /// Target columns: names or globs, comma-separated.
     #[arg(long)]
     pub targets: String,
-    /// A column of terrain labels (downhill / flat / uphill, or 0 / 0.5 / 1): with several
-    /// training logs of more than one terrain, the validated method holds one terrain out
-    /// at a time.
+    /// A column of terrain labels (downhill / flat / uphill, or 0 / 0.5 / 1): where the
+    /// training logs hold two terrains or more, the terrain readout is trained on the same
+    /// states and each log's accuracy over its 100-sample windows reported, and the
+    /// validated method holds one terrain out at a time.
     #[arg(long, value_name = "COLUMN")]
     pub terrain: Option<String>,
     /// The rate the model runs at, in Hz: a ROS 2 bag is resampled to it, and a CSV log

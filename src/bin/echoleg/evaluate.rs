@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use echoleg::data::faults::{FaultKind, TrainingFaults};
 use echoleg::data::mapping::ColumnMapping;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
+use echoleg::sensor::evaluate::Protocol;
 use echoleg::sensor::tune::Grid;
 use echoleg::sensor::{Choice, EvalEntry, Evaluated, Logs, Method, TrainConfig, evaluate_logs};
 use echoleg::{Error, Result};
@@ -167,11 +168,20 @@ pub fn run(args: Args) -> Result<()> {
         results,
         pooled,
         choice,
-        mut sensor,
-    } = evaluate_logs(&sets, split, &config, method, training_faults)?;
-    sensor.sample_rate = Some(logs.rate);
+        sensor,
+    } = evaluate_logs(
+        &sets,
+        &config,
+        &Protocol {
+            split,
+            method,
+            training_faults,
+            sample_rate: logs.rate,
+        },
+    )?;
     if let Some(path) = &save_model {
-        let mapping = ColumnMapping::from_lists(&logs.inputs, &logs.targets, None);
+        let mapping =
+            ColumnMapping::from_lists(&logs.inputs, &logs.targets, logs.terrain.as_deref());
         write_file(path, &echoleg::sensor::model::save(&sensor, &mapping)?)?;
         eprintln!("wrote the model to {}", path.display());
     }
@@ -239,12 +249,19 @@ fn print_table(results: &[EvalEntry]) {
     );
     for r in results {
         outln!(
-            "{:<48} {:>8} {:>10.5} {:>10.5} {:>8.4}",
+            "{:<48} {:>8} {:>10.5} {:>10.5} {:>8.4}{}",
             r.name,
             r.samples,
             r.mse,
             r.nmse,
-            r.pearson_r
+            r.pearson_r,
+            r.terrain
+                .map(|t| format!(
+                    "   terrain {:.1} % of {} windows",
+                    100.0 * t.accuracy,
+                    t.windows
+                ))
+                .unwrap_or_default()
         );
         for t in &r.targets {
             // Errors in the target's own units (newtons for a force), beside the normalised.
