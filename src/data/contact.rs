@@ -54,14 +54,27 @@ pub struct ContactScores {
     pub threshold: ContactThreshold,
 }
 
+impl ContactThreshold {
+    /// The estimate's contact after a sample of value `v`, from contact `now`: on above
+    /// `on`, off below `off`, held between.
+    pub fn next(&self, now: bool, v: f64) -> bool {
+        if now { v >= self.off } else { v > self.on }
+    }
+}
+
 /// Contact of each sample by a Schmitt trigger: on above `on`, off below `off`, starting
 /// off.
 pub fn trigger(values: &[f64], on: f64, off: f64) -> Vec<bool> {
+    let t = ContactThreshold {
+        measured: on,
+        on,
+        off,
+    };
     let mut state = false;
     values
         .iter()
         .map(|&v| {
-            state = if state { v >= off } else { v > on };
+            state = t.next(state, v);
             state
         })
         .collect()

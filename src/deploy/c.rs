@@ -15,6 +15,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 use ts_rs::TS;
 
+use crate::data::contact::ContactThreshold;
 use crate::data::filter::Sos;
 use crate::error::{Error, Result};
 use crate::esn::LinearMap;
@@ -381,6 +382,16 @@ extern "C" {{
 #define ECHOLEG_N_TARGETS {nt}
 #define ECHOLEG_UNITS {n}
 #define ECHOLEG_HAS_TERRAIN {has_terrain}
+/* After the terrain outputs: each target with a contact trigger's stance (1) or swing (0),
+   ECHOLEG_N_CONTACT of them, then the sample's flags (a sum of the bits below) as a
+   number; both also in echoleg_state (contact[], flags). */
+#define ECHOLEG_N_CONTACT {ncontact}
+/* The reservoir is still inside its washout of ECHOLEG_WARMUP_STEPS samples since
+   echoleg_reset: its state still remembers the zero start. */
+#define ECHOLEG_FLAG_WARMUP 1u
+/* An input (after the low-pass) lies beyond the training range by more than 10 % of it. */
+#define ECHOLEG_FLAG_OUT_OF_RANGE 2u
+#define ECHOLEG_WARMUP_STEPS {washout}ul
 /* The rate echoleg_step must be called at (the terrain filter's design rate): in mHz,
    rounded, an integer for #if; in Hz, exact (an integer where the rate is one). */
 #define ECHOLEG_SAMPLE_RATE_MHZ {rate_mhz}
@@ -394,6 +405,9 @@ typedef struct {{
   float x[ECHOLEG_UNITS];
   double terrain_z[{zlen}][2];
 {input_state}  int started;
+  unsigned long steps;
+  unsigned char contact[ECHOLEG_N_TARGETS];
+  unsigned flags;
 }} echoleg_state;
 
 /* The column names, exactly as the training log spelled them (UTF-8). */
@@ -419,6 +433,8 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
             ""
         },
         has_terrain = u8::from(sos.is_some()),
+        ncontact = sensor.contact.iter().flatten().count(),
+        washout = sensor.config.reservoir.washout,
         rate_mhz = rate_mhz,
         rate = if sample_rate.fract() == 0.0 {
             format!("{sample_rate}")
@@ -483,6 +499,55 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         &mut c,
         &format!("double out_scale[{nt}]"),
         doubles(&sensor.target_norm.scale),
+        true,
+    );
+    // A model without a training range (a file before version 2) flags nothing out of it.
+    let bounds = crate::sensor::shift::bounds(&sensor.input_norm)
+        .unwrap_or_else(|| vec![(-f64::MAX, f64::MAX); ni]);
+    let _ = writeln!(
+        c,
+        "/* Each normalised input's training range widened by 10 % of it: beyond, a sample is flagged. */"
+    );
+    table(
+        &mut c,
+        &format!("double in_lo[{ni}]"),
+        bounds.iter().map(|b| double(b.0)),
+        false,
+    );
+    table(
+        &mut c,
+        &format!("double in_hi[{ni}]"),
+        bounds.iter().map(|b| double(b.1)),
+        true,
+    );
+    let _ = writeln!(
+        c,
+        "/* Each target's contact trigger (training units): stance above on, swing below off. */"
+    );
+    let trigger = |f: fn(&ContactThreshold) -> f64| -> Vec<String> {
+        (0..nt)
+            .map(|k| match sensor.contact.get(k).copied().flatten() {
+                Some(t) => double(f(&t)),
+                None => "0.0".to_string(),
+            })
+            .collect()
+    };
+    table(
+        &mut c,
+        &format!("unsigned char contact_has[{nt}]"),
+        (0..nt).map(|k| u8::from(matches!(sensor.contact.get(k), Some(Some(_)))).to_string()),
+        false,
+    );
+    table(
+        &mut c,
+        &format!("double contact_on[{nt}]"),
+        trigger(|t| t.on),
+        false,
+    );
+    table(
+        &mut c,
+        &format!("double contact_off[{nt}]"),
+        trigger(|t| t.off),
         true,
     );
     // One pair of section tables per low-pass: `{name}_b`, `{name}_a`.
@@ -607,7 +672,10 @@ void echoleg_reset(echoleg_state *s) {{
   int i;
   for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = 0.0f;
   for (i = 0; i < {zlen}; i++) s->terrain_z[i][0] = s->terrain_z[i][1] = 0.0;
-{input_reset}  s->started = 0;
+{input_reset}  for (i = 0; i < ECHOLEG_N_TARGETS; i++) s->contact[i] = 0;
+  s->started = 0;
+  s->steps = 0;
+  s->flags = 0u;
 }}
 
 /* Row o of a readout over the features [x; u] (u only when the model reads its inputs
@@ -622,10 +690,13 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
   float pre[ECHOLEG_UNITS];
   const float keep = 1.0f - leak;
   double acc;
-  int i, k;
+  int i, k, outside = 0;
   for (i = 0; i < ECHOLEG_UNITS; i++) z[i] = s->x[i];
-  for (i = 0; i < ECHOLEG_N_IN; i++)
-    z[ECHOLEG_UNITS + i] = (float)((echoleg_input(s, i, (double)in[i]) - in_offset[i]) / in_scale[i]);
+  for (i = 0; i < ECHOLEG_N_IN; i++) {{
+    double u = (echoleg_input(s, i, (double)in[i]) - in_offset[i]) / in_scale[i];
+    if (u < in_lo[i] || u > in_hi[i]) outside = 1;
+    z[ECHOLEG_UNITS + i] = (float)u;
+  }}
   for (i = 0; i < ECHOLEG_UNITS; i++) {{
     float sum = 0.0f;
     for (k = (int)w_row[i]; k < (int)w_row[i + 1]; k++) sum += w_val[k] * z[w_col[k]];
@@ -633,9 +704,15 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
   }}
   for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = leak * echoleg_tanh(pre[i] + bias[i]) + keep * s->x[i];
   for (i = 0; i < ECHOLEG_N_TARGETS; i++) {{
+    double v;
     READOUT(grf_w, grf_b, i, acc);
-    out[i] = (float)(acc * out_scale[i] + out_offset[i]);
+    v = acc * out_scale[i] + out_offset[i];
+    out[i] = (float)v;
+    if (contact_has[i]) s->contact[i] = (unsigned char)(s->contact[i] ? v >= contact_off[i] : v > contact_on[i]);
   }}
+  s->flags = (s->steps < ECHOLEG_WARMUP_STEPS ? ECHOLEG_FLAG_WARMUP : 0u) |
+             (outside ? ECHOLEG_FLAG_OUT_OF_RANGE : 0u);
+  if (s->steps + 1ul != 0ul) s->steps++;
 "#
     );
     if sos.is_some() {
@@ -653,6 +730,15 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
 "#
         );
     }
+    let after_terrain = if sos.is_some() {
+        "ECHOLEG_N_TARGETS + 2"
+    } else {
+        "ECHOLEG_N_TARGETS"
+    };
+    let _ = write!(
+        c,
+        "  k = {after_terrain};\n  for (i = 0; i < ECHOLEG_N_TARGETS; i++)\n    if (contact_has[i]) out[k++] = (float)s->contact[i];\n  out[k] = (float)s->flags;\n"
+    );
     c.push_str("  s->started = 1;\n}\n");
 
     let stack = 4 * (n + ni) + 4 * n + 8 * 3 + 4 * 2;
@@ -663,13 +749,15 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         + 4 * n
         + 4
         + 8 * 2 * (ni + nt)
+        + 8 * 2 * ni
+        + 17 * nt
         + readout_bytes(&sensor.readout)
         + sensor.terrain.as_ref().map_or(0, readout_bytes)
         + 8 * 5 * sections
         + 8 * 5 * in_sections;
     let cost = CCost {
         table_bytes,
-        state_bytes: 4 * n + 16 * sections.max(1) + 16 * ni * in_sections + 4,
+        state_bytes: 4 * n + 16 * sections.max(1) + 16 * ni * in_sections + 4 + 8 + nt + 4,
         stack_bytes: stack,
         macs_per_step: nnz
             + features * (nt + usize::from(sensor.terrain.is_some()))

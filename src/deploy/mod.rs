@@ -7,15 +7,24 @@ pub mod c;
 use crate::data::table::Table;
 use crate::error::Result;
 use crate::sensor::pipeline::{LiveSensor, SoftSensor};
+pub use crate::sensor::shift::{FLAG_OUT_OF_RANGE, FLAG_WARMUP};
 
 /// The names of a model's outputs, one per sample: each target (original units), then,
 /// when the model has a terrain readout, its raw output and the output after the paper's
-/// causal Butterworth low-pass (both on the 0 downhill / 0.5 flat / 1 uphill scale).
+/// causal Butterworth low-pass (both on the 0 downhill / 0.5 flat / 1 uphill scale), then
+/// `<target>_contact` (1 stance, 0 swing) for each target with a contact trigger, then
+/// `flags` (a sum of bits: [`FLAG_WARMUP`], [`FLAG_OUT_OF_RANGE`]).
 pub fn output_names(sensor: &SoftSensor) -> Vec<String> {
     let mut names = sensor.target_names.clone();
     if sensor.terrain.is_some() {
         names.extend(["terrain".to_string(), "terrain_filtered".to_string()]);
     }
+    for (name, t) in sensor.target_names.iter().zip(&sensor.contact) {
+        if t.is_some() {
+            names.push(format!("{name}_contact"));
+        }
+    }
+    names.push("flags".to_string());
     names
 }
 
@@ -120,6 +129,12 @@ pub fn predict(sensor: &SoftSensor, table: &Table, sample_rate: f64) -> Result<P
                 let filtered = st.step(sos, raw);
                 values.extend([raw, filtered]);
             }
+            for (c, t) in live.contact().iter().zip(&sensor.contact) {
+                if t.is_some() {
+                    values.push(f64::from(u8::from(*c)));
+                }
+            }
+            values.push(f64::from(live.flags()));
             time.push(i as f64 / sample_rate);
         }
     }

@@ -598,6 +598,14 @@ pub struct LiveSensor {
     baselines: Vec<(LiveBaseline, Vec<f64>)>,
     /// The model's input low-pass, started at the first row.
     filter: Option<InputFilterState>,
+    /// Samples stepped since the start.
+    steps: usize,
+    /// Each input's training bounds, normalised ([`super::shift::bounds`]).
+    bounds: Option<Vec<(f64, f64)>>,
+    /// The last sample's flags ([`super::shift::FLAG_WARMUP`], …).
+    flags: u8,
+    /// Each target's contact after the last sample (false without a trigger).
+    contact: Vec<bool>,
 }
 
 impl LiveSensor {
@@ -633,9 +641,26 @@ impl LiveSensor {
             levels,
             reader: FaultReader::new(0),
             input_cols,
+            steps: 0,
+            bounds: super::shift::bounds(&sensor.input_norm),
+            flags: 0,
+            contact: vec![false; sensor.target_names.len()],
             sensor,
             baselines: Vec::new(),
         })
+    }
+
+    /// The last sample's flags: [`super::shift::FLAG_WARMUP`] while the reservoir is inside
+    /// its washout, [`super::shift::FLAG_OUT_OF_RANGE`] when an input (as the reservoir
+    /// read it, faults included) was beyond the training range.
+    pub fn flags(&self) -> u8 {
+        self.flags
+    }
+
+    /// Each target's contact after the last sample: its estimate through the model's
+    /// trigger with hysteresis (false for a target without one).
+    pub fn contact(&self) -> &[bool] {
+        &self.contact
     }
 
     /// Runs `baselines` beside the ESN on the same (faulted) inputs, each sample.
@@ -721,6 +746,20 @@ impl LiveSensor {
             *last = b.step(&self.u)?;
             self.sensor.target_norm.invert(last);
         }
+        let warmup = self.steps < self.sensor.config.reservoir.washout;
+        let outside = (self.bounds.as_deref()).is_some_and(|b| super::shift::outside(&self.u, b));
+        self.flags = if warmup { super::shift::FLAG_WARMUP } else { 0 }
+            | if outside {
+                super::shift::FLAG_OUT_OF_RANGE
+            } else {
+                0
+            };
+        for (k, c) in self.contact.iter_mut().enumerate() {
+            if let Some(Some(t)) = self.sensor.contact.get(k) {
+                *c = t.next(*c, result[k]);
+            }
+        }
+        self.steps += 1;
         Ok(result)
     }
 }

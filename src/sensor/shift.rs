@@ -15,34 +15,50 @@ pub const OUT_OF_RANGE_WARNING: f64 = 0.01;
 /// A test file's NMSE over the validation NMSE above which it is warned about.
 pub const NMSE_WARNING_RATIO: f64 = 3.0;
 
-/// Per row of `inputs` (normalised by `norm`, T × its width), whether any input lies
-/// outside the training range by more than [`OUT_OF_RANGE_MARGIN`]. `None` where the
-/// normaliser has no training range (model files before version 2).
-pub fn out_of_range_rows(norm: &Normalizer, inputs: &[f64]) -> Option<Vec<bool>> {
+/// A sample's flag: the reservoir is still inside its washout since the run began (its
+/// state still remembers the zero start).
+pub const FLAG_WARMUP: u8 = 1;
+
+/// A sample's flag: an input lies outside the training range by more than
+/// [`OUT_OF_RANGE_MARGIN`] of it.
+pub const FLAG_OUT_OF_RANGE: u8 = 2;
+
+/// Each input's bounds in normalised units, (min − m·span − offset) / scale and the max
+/// alike; `None` where the normaliser has no training range (model files before version 2).
+pub fn bounds(norm: &Normalizer) -> Option<Vec<(f64, f64)>> {
     let stats = norm.stats.as_ref()?;
     let w = norm.offset.len();
     if w == 0 {
         return None;
     }
-    // The bounds in normalised units: (min − m·span − offset) / scale, and the max alike.
-    let bounds: Vec<(f64, f64)> = (0..w)
-        .map(|c| {
-            let span = stats.max[c] - stats.min[c];
-            let to = |v: f64| (v - norm.offset[c]) / norm.scale[c];
-            (
-                to(stats.min[c] - OUT_OF_RANGE_MARGIN * span),
-                to(stats.max[c] + OUT_OF_RANGE_MARGIN * span),
-            )
-        })
-        .collect();
+    Some(
+        (0..w)
+            .map(|c| {
+                let span = stats.max[c] - stats.min[c];
+                let to = |v: f64| (v - norm.offset[c]) / norm.scale[c];
+                (
+                    to(stats.min[c] - OUT_OF_RANGE_MARGIN * span),
+                    to(stats.max[c] + OUT_OF_RANGE_MARGIN * span),
+                )
+            })
+            .collect(),
+    )
+}
+
+/// Whether a row of normalised inputs lies outside `bounds` ([`bounds`]).
+pub fn outside(row: &[f64], bounds: &[(f64, f64)]) -> bool {
+    row.iter().zip(bounds).any(|(v, (lo, hi))| v < lo || v > hi)
+}
+
+/// Per row of `inputs` (normalised by `norm`, T × its width), whether any input lies
+/// outside the training range by more than [`OUT_OF_RANGE_MARGIN`]. `None` where the
+/// normaliser has no training range (model files before version 2).
+pub fn out_of_range_rows(norm: &Normalizer, inputs: &[f64]) -> Option<Vec<bool>> {
+    let bounds = bounds(norm)?;
     Some(
         inputs
-            .chunks_exact(w)
-            .map(|row| {
-                row.iter()
-                    .zip(&bounds)
-                    .any(|(v, (lo, hi))| v < lo || v > hi)
-            })
+            .chunks_exact(bounds.len())
+            .map(|row| outside(row, &bounds))
             .collect(),
     )
 }

@@ -482,8 +482,10 @@ fn a_saved_model_predicts_and_its_c_export_builds_and_agrees() {
     let (ok, predicted, err) = echoleg(&["predict", "--model", p(&model), "--data", &uphill]);
     assert!(ok, "{err}");
     assert!(
-        predicted.starts_with("t,FL_grf,FR_grf,HL_grf,HR_grf\n"),
-        "{predicted:.80}"
+        predicted.starts_with(
+            "t,FL_grf,FR_grf,HL_grf,HR_grf,FL_grf_contact,FR_grf_contact,HL_grf_contact,HR_grf_contact,flags\n"
+        ),
+        "{predicted:.200}"
     );
     assert_eq!(predicted.lines().count(), 5001);
     let (ok, _, err) = echoleg(&["export-c", "--model", p(&model), "--out", p(&c)]);
@@ -522,13 +524,20 @@ fn a_saved_model_predicts_and_its_c_export_builds_and_agrees() {
     assert!(out.status.success());
     let from_c = String::from_utf8(out.stdout).unwrap();
     assert_eq!(from_c.lines().next(), predicted.lines().next());
+    let mut flipped = 0;
     for (a, b) in from_c.lines().zip(predicted.lines()).skip(1) {
-        for (x, y) in a.split(',').zip(b.split(',')) {
+        for (k, (x, y)) in a.split(',').zip(b.split(',')).enumerate() {
             let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            // Contact and flags are decisions, which a float input may tip at a threshold.
+            if k > 4 {
+                flipped += usize::from(x != y);
+                continue;
+            }
             // Newtons: the GRFs' scale is several N, so this is well inside 1e-4 normalised.
             assert!((x - y).abs() < 1e-3, "{a} vs {b}");
         }
     }
+    assert!(flipped * 2000 <= 5000 * 5, "{flipped} decisions differ");
 }
 
 #[test]
@@ -915,8 +924,34 @@ fn a_test_log_the_training_range_does_not_cover_gets_a_distribution_shift_warnin
         "{w}"
     );
     // Printed by the CLI too.
-    let (_, _, err) = echoleg(&args);
+    let model = d.join("model.json");
+    let (_, _, err) = echoleg(&[&args[..], &["--save-model", p(&model)]].concat());
     assert!(err.contains("distribution shift: "), "{err}");
+    // Sample by sample, predict flags the warm-up and the samples out of range: the same
+    // share the evaluation reported for the rows after the washout.
+    let flags = |log: &Path| -> Vec<u8> {
+        let (ok, out, err) = echoleg(&["predict", "--model", p(&model), "--data", p(log)]);
+        assert!(ok, "{err}");
+        let mut lines = out.lines();
+        assert!(lines.next().unwrap().ends_with(",flags"));
+        lines
+            .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+            .collect()
+    };
+    let heavy = flags(&shifted);
+    let warm = echoleg::deploy::FLAG_WARMUP;
+    let outside = echoleg::deploy::FLAG_OUT_OF_RANGE;
+    assert!(heavy[..100].iter().all(|f| f & warm != 0));
+    assert!(heavy[100..].iter().all(|f| f & warm == 0));
+    let flagged = heavy[100..].iter().filter(|f| *f & outside != 0).count();
+    assert_eq!(flagged as f64 / (heavy.len() - 100) as f64, share);
+    let same_flags = flags(&same);
+    let same_share = same_flags[100..]
+        .iter()
+        .filter(|f| *f & outside != 0)
+        .count() as f64
+        / (same_flags.len() - 100) as f64;
+    assert_eq!(same_share, s["out_of_range"].as_f64().unwrap());
 }
 
 #[test]

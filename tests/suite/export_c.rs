@@ -115,9 +115,17 @@ fn worst_difference(sensor: &SoftSensor, exe: &Path) -> f64 {
         assert_eq!(header, names, "{name}");
         assert_eq!(rows.len(), table.rows(), "{name}");
         let width = core.names.len();
+        // The contact and flags columns are decisions: the C step's float inputs and
+        // reservoir may fall on the other side of a threshold on a rare sample.
+        let decisions = width - 1 - sensor.contact.iter().flatten().count();
+        let mut flipped = 0;
         for (i, (row, want)) in rows.iter().zip(core.values.chunks_exact(width)).enumerate() {
             assert!((row[0] - core.time[i]).abs() < 1e-4, "{name} row {i}: t");
             for (k, (got, want)) in row[1..].iter().zip(want).enumerate() {
+                if k >= decisions {
+                    flipped += usize::from(got != want);
+                    continue;
+                }
                 let scale = if k < nt {
                     sensor.target_norm.scale[k]
                 } else {
@@ -125,6 +133,16 @@ fn worst_difference(sensor: &SoftSensor, exe: &Path) -> f64 {
                 };
                 worst = worst.max((got - want).abs() / scale);
             }
+        }
+        assert!(
+            flipped * 2000 <= rows.len() * (width - decisions),
+            "{name}: {flipped} contact or flag decisions differ from the core's"
+        );
+        // The warm-up flag is exact: the first washout samples and no others.
+        let washout = sensor.config.reservoir.washout;
+        for (i, row) in rows.iter().enumerate() {
+            let warm = (*row.last().unwrap() as u8) & echoleg::deploy::FLAG_WARMUP != 0;
+            assert_eq!(warm, i < washout, "{name} row {i}");
         }
     }
     worst
@@ -634,9 +652,13 @@ fn hostile_column_names_stay_data_in_the_c_export_under_every_c_mode() {
     assert_eq!(sensor.target_names, targets);
     let core = deploy::predict(&sensor, &table, 20.0).unwrap();
     let core_csv = core.to_csv();
+    // The outputs: the targets, each one's contact, the flags.
+    let outputs = deploy::output_names(&sensor);
+    assert_eq!(outputs.len(), 5);
+    assert_eq!(outputs[2], format!("{}_contact", targets[0]));
     let header = format!(
         "t,{}\n",
-        targets
+        outputs
             .iter()
             .map(|n| deploy::csv_field(n))
             .collect::<Vec<_>>()
@@ -644,7 +666,7 @@ fn hostile_column_names_stay_data_in_the_c_export_under_every_c_mode() {
     );
     assert!(core_csv.starts_with(&header), "{}", &core_csv[..200]);
     let mut expected_names = Vec::new();
-    for n in names.iter().chain(&targets) {
+    for n in names.iter().chain(&outputs) {
         expected_names.extend_from_slice(n.as_bytes());
         expected_names.push(0);
     }
@@ -654,7 +676,7 @@ fn hostile_column_names_stay_data_in_the_c_export_under_every_c_mode() {
     for n in &names {
         listed += &format!("input,{}\n", deploy::csv_field(n));
     }
-    for n in &targets {
+    for n in &outputs {
         listed += &format!("output,{}\n", deploy::csv_field(n));
     }
     for mode in MODES {
@@ -683,7 +705,7 @@ fn hostile_column_names_stay_data_in_the_c_export_under_every_c_mode() {
         let width = core.names.len();
         for (row, want) in rows.iter().zip(core.values.chunks_exact(width)) {
             let cells: Vec<f64> = row.split(',').skip(1).map(|v| v.parse().unwrap()).collect();
-            for (k, (got, want)) in cells.iter().zip(want).enumerate() {
+            for (k, (got, want)) in cells.iter().zip(want).take(targets.len()).enumerate() {
                 let scale = sensor.target_norm.scale[k];
                 assert!(
                     (got - want).abs() / scale < 1e-4,
@@ -704,7 +726,10 @@ fn hostile_column_names_stay_data_in_the_c_export_under_every_c_mode() {
         [
             "t".to_string(),
             format!("'{}", targets[0]),
-            targets[1].clone()
+            targets[1].clone(),
+            format!("'{}_contact", targets[0]),
+            format!("{}_contact", targets[1]),
+            "flags".to_string()
         ]
     );
 }

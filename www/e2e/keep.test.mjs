@@ -81,7 +81,11 @@ test('Export C downloads C99 that the system compiler builds and that predicts w
   const rows = (text) => text.trim().split('\n').map((l) => l.split(','));
   const [head, ...pageRows] = rows(await download(page, () => page.locator('#export-csv').click()));
   const [cHead, ...cRows] = rows(execFileSync(join(dir, 'demo'), { input: gunzipSync(readFileSync(join(root, 'data/uphill.csv.gz'))) }).toString());
-  assert.deepEqual(cHead, ['t', 'FL_grf', 'FR_grf', 'HL_grf', 'HR_grf', 'terrain', 'terrain_filtered']);
+  // The outputs: the GRFs, the terrain raw and filtered, each leg's contact, the flags.
+  assert.deepEqual(cHead, ['t', 'FL_grf', 'FR_grf', 'HL_grf', 'HR_grf', 'terrain', 'terrain_filtered', 'FL_grf_contact', 'FR_grf_contact', 'HL_grf_contact', 'HR_grf_contact', 'flags']);
+  // The first 100 samples are the warm-up, the rest not (flags bit 1).
+  const flags = cRows.map((r) => Number(r[cHead.indexOf('flags')]));
+  assert.ok(flags.slice(0, 100).every((f) => (f & 1) === 1) && flags.slice(100).every((f) => (f & 1) === 0));
   assert.equal(cRows.length, pageRows.length);
   const pairs = [...cHead.slice(1, 5).map((n) => [n, `${n}_predicted`]), ['terrain', 'terrain_raw'], ['terrain_filtered', 'terrain_filtered']];
   let worst = 0;
