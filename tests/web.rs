@@ -287,6 +287,14 @@ fn live_estimates_follow_the_simulated_robot() {
             4,
             "four GRFs (the log is all flat: no terrain readout)"
         );
+        // The sample's flags as the page reads them: warming up for the washout's 100.
+        let status = s.live_status().unwrap();
+        assert_eq!(
+            get(&status, "warmup").as_bool(),
+            Some(k < 100),
+            "sample {k}"
+        );
+        assert_eq!(js_sys::Array::from(&get(&status, "contact")).length(), 4);
         if k >= 100 {
             for l in 0..4 {
                 err += (est[l] - row[25 + l]).abs();

@@ -6,7 +6,7 @@
 use ts_rs::{Config, TS};
 
 use super::lessons::{FaultPair, LessonSizes};
-use super::session::{Evaluation, FileResult, FileSummary, Role, TrainOptions};
+use super::session::{Evaluation, FileResult, FileSummary, LiveStatus, Role, TrainOptions};
 use super::workbench::{DatasetSummary, Loaded, Snapshot};
 use crate::data::contact::{ContactScores, ContactThreshold};
 use crate::data::faults::{FaultKind, FaultKindInfo, FaultWindow};
@@ -79,6 +79,7 @@ pub fn declarations() -> String {
         declare::<Snapshot>(&cfg),
         declare::<Loaded>(&cfg),
         declare::<FaultWindow>(&cfg),
+        declare::<LiveStatus>(&cfg),
         declare::<Limits>(&cfg),
         declare::<LessonSizes>(&cfg),
         declare::<FaultPair>(&cfg),

@@ -223,6 +223,12 @@ impl WasmWorkbench {
         Ok(Float64Array::from(out.as_slice()))
     }
 
+    /// The last live step's flags and contact (`LiveStatus`).
+    #[wasm_bindgen(js_name = liveStatus)]
+    pub fn live_status(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.session().live_status().map_err(js_err)?)
+    }
+
     /// The baselines' estimates at the last live step: `[[kind, values], …]`, original units.
     #[wasm_bindgen(js_name = liveBaselines)]
     pub fn live_baselines(&self) -> Result<JsValue, JsError> {

@@ -116,14 +116,23 @@ fn live_steps_follow_the_trained_model_and_need_a_start() {
     s.live_start(&columns).unwrap();
     let text = log(300, 2.0);
     let mut last = Vec::new();
-    for line in text.lines().skip(1) {
+    let mut stance = 0;
+    for (i, line) in text.lines().skip(1).enumerate() {
         let v: Vec<f64> = line
             .split(',')
             .take(3)
             .map(|x| x.parse().unwrap())
             .collect();
         last = s.live_step(&v, &[]).unwrap();
+        // Flagged while inside the washout, then not; the log's forces are in range.
+        let status = s.live_status().unwrap();
+        assert_eq!(status.warmup, i < 100, "sample {i}");
+        assert!(!status.out_of_range, "sample {i}");
+        stance += usize::from(status.contact[0] == Some(true));
+        assert!(status.measured_above.iter().all(|m| m.is_some()));
     }
+    // The rectified sinusoid pushes half the time.
+    assert!((100..200).contains(&stance), "{stance} of 300 in stance");
     assert_eq!(last.len(), 2);
     assert!(last.iter().all(|v| v.is_finite()));
     // A new training ends the live run.

@@ -18,8 +18,18 @@ test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sens
   await page.locator('#live-terrain').selectOption('5');
   await page.getByTestId('live-button').click();
   const liveT = () => page.evaluate(() => Number(document.body.dataset.liveT ?? 0));
-  // 100 samples: the reservoir's washout is over.
-  await page.waitForFunction(() => Number(document.body.dataset.liveT ?? 0) >= 5, null, { timeout: 60000 });
+  // Flagged while the reservoir is inside its washout …
+  await page.waitForFunction(() => Number(document.body.dataset.liveT ?? 0) > 0, null, { timeout: 60000 });
+  if ((await page.evaluate(() => Number(document.body.dataset.liveT))) < 4.5) {
+    assert.equal(await page.getByTestId('live-flags').getAttribute('data-warmup'), 'true');
+    assert.match(await page.getByTestId('live-flags').textContent(), /Warming up/);
+  }
+  // … 100 samples: the washout is over, and the flag with it.
+  await page.waitForFunction(() => Number(document.body.dataset.liveT ?? 0) >= 5.5, null, { timeout: 60000 });
+  assert.equal(await page.getByTestId('live-flags').getAttribute('data-warmup'), 'false');
+  // Each leg's contact from the model's trigger beside the simulated force's.
+  for (const leg of ['FL', 'FR', 'HL', 'HR'])
+    assert.match(await page.getByTestId(`live-contact-${leg}`).textContent(), /^(stance|swing) \/ (stance|swing)$/);
   const readings = async () => {
     const rows = await page.getByTestId('live-table').locator('tr').allTextContents();
     return rows.slice(1, 5).map((r) => r.match(/-?\d+\.\d/g).map(Number));

@@ -863,6 +863,27 @@ kind: FaultKind,
 seed: number, };
 
 /**
+ * The last live sample's flags and contact ([`Session::live_status`]).
+ */
+export type LiveStatus = { 
+/**
+ * The reservoir is still inside its washout since the live robot started.
+ */
+warmup: boolean, 
+/**
+ * An input was beyond the training range by more than 10 % of it.
+ */
+out_of_range: boolean, 
+/**
+ * Each target's contact from its estimate (`null`: the target has no trigger).
+ */
+contact: Array<boolean | null>, 
+/**
+ * The force above which each target's measured value is in contact (training units).
+ */
+measured_above: Array<number | null>, };
+
+/**
  * All limits, as the page reads them.
  */
 export type Limits = { 

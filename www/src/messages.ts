@@ -3,7 +3,7 @@
  * series the worker builds from typed arrays. The core's JSON shapes are generated from
  * the Rust types into `core.ts` (src/app/typescript.rs) and re-exported here.
  */
-import type { BaselineKind, CDownload, ColumnMapping, FaultKind, FaultKindInfo, FaultWindow, Grid, Leg, LessonSizes, Limits, Loaded, RidgeReadout, RlsReadout, Role, Snapshot, Terrain, TrainConfig, TrainOptions, TrialScore } from './core';
+import type { BaselineKind, CDownload, ColumnMapping, FaultKind, FaultKindInfo, FaultWindow, Grid, Leg, LessonSizes, Limits, LiveStatus, Loaded, RidgeReadout, RlsReadout, Role, Snapshot, Terrain, TrainConfig, TrainOptions, TrialScore } from './core';
 
 export type * from './core';
 
@@ -281,6 +281,8 @@ export interface LiveFrame {
   estimate: Float64Array;
   /** The baselines' estimates of each target from the same (faulted) inputs. */
   baselines: { kind: BaselineKind; estimate: Float64Array }[];
+  /** The last sample's flags and each target's contact, as the model holds them. */
+  status: LiveStatus;
 }
 
 /** Worker → page. */

@@ -5,6 +5,7 @@
 import { initEsn, Workbench, Simulation, wasmBytes } from './wasm';
 import type {
   BaselineKind,
+  LiveStatus,
   BetaCurveData,
   BetaWeightsData,
   EchoData,
@@ -83,7 +84,8 @@ function liveTick(s: Workbench, samples: number, faults: [number, FaultKindName]
   }
   const actual = Float64Array.from(live.targetCols, (c) => (c >= 0 ? (row[c] ?? NaN) : NaN));
   const baselines = (s.liveBaselines() as [BaselineKind, number[]][]).map(([kind, v]) => ({ kind, estimate: Float64Array.from(v) }));
-  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), pose3d: live.sim.pose3d(), targetNames: live.targetNames, actual, estimate, baselines };
+  const status = s.liveStatus() as LiveStatus;
+  return { t: row[0] ?? 0, slope: live.slope, pose: live.sim.pose(), pose3d: live.sim.pose3d(), targetNames: live.targetNames, actual, estimate, baselines, status };
 }
 
 function post(msg: Response, transfer: Transferable[] = []): void {

@@ -24,6 +24,28 @@ impl Session {
             .collect())
     }
 
+    /// What the last live sample's estimate is worth: its flags and each target's contact.
+    pub fn live_status(&self) -> Result<LiveStatus> {
+        let live = self
+            .live
+            .as_ref()
+            .ok_or_else(|| Error::NotReady("start the live robot after training".into()))?;
+        let sensor = self.sensor()?;
+        let flags = live.flags();
+        Ok(LiveStatus {
+            warmup: flags & crate::sensor::shift::FLAG_WARMUP != 0,
+            out_of_range: flags & crate::sensor::shift::FLAG_OUT_OF_RANGE != 0,
+            contact: (sensor.contact.iter().zip(live.contact()))
+                .map(|(t, &c)| t.map(|_| c))
+                .collect(),
+            measured_above: sensor
+                .contact
+                .iter()
+                .map(|t| t.map(|t| t.measured))
+                .collect(),
+        })
+    }
+
     /// One live sample; `faults` lists model inputs whose sensors are broken and what they
     /// read. Returns the targets in original units, then the raw terrain output if there is
     /// a terrain readout.

@@ -156,6 +156,19 @@ pub struct FileResult {
     pub terrain_baselines: TerrainBaselines,
 }
 
+/// The last live sample's flags and contact ([`Session::live_status`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
+pub struct LiveStatus {
+    /// The reservoir is still inside its washout since the live robot started.
+    pub warmup: bool,
+    /// An input was beyond the training range by more than 10 % of it.
+    pub out_of_range: bool,
+    /// Each target's contact from its estimate (`null`: the target has no trigger).
+    pub contact: Vec<Option<bool>>,
+    /// The force above which each target's measured value is in contact (training units).
+    pub measured_above: Vec<Option<f64>>,
+}
+
 /// Summary of the last evaluation. The pooled scores are of the test data: every scored
 /// row of every file but the validation files (which chose the model), scored per file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]

@@ -23,7 +23,8 @@ export function brokenInputs(): [number, FaultKindName][] {
 
 export function renderLiveTable(f: LiveFrame): void {
   const baselineTip = "The same (faulted) torques through a model without a reservoir, fitted on the ESN's training rows: FIR reads each input's last samples, linear the inputs now, static knee the leg's own knee torque.";
-  const head: CellLike[] = ['Leg', { text: 'physics (N)', title: 'The simulated ground reaction force' }, { text: 'ESN (N)', title: "The ESN's estimate from the torques" }, ...f.baselines.map((b) => ({ text: `${BASELINE_LABELS[b.kind]} (N)`, title: baselineTip }))];
+  const contactTip = "Stance or swing: the ESN's estimate through the model's contact trigger (a threshold with hysteresis chosen on the training rows), then the simulated force's (above 10 % of its training span).";
+  const head: CellLike[] = ['Leg', { text: 'physics (N)', title: 'The simulated ground reaction force' }, { text: 'ESN (N)', title: "The ESN's estimate from the torques" }, ...f.baselines.map((b) => ({ text: `${BASELINE_LABELS[b.kind]} (N)`, title: baselineTip })), { text: 'contact (ESN / physics)', title: contactTip }];
   const idx = legTargets(f.targetNames, channelOf);
   const rows: CellLike[][] = [];
   for (const leg of LEGS) {
@@ -39,10 +40,27 @@ export function renderLiveTable(f: LiveFrame): void {
       fmt(f.actual[k], 1),
       { text: `${fmt(est, 1)}${pulls ? ' ⚠' : ''}`, title: pulls ? `Below ${fmt(threshold, 1)} N: a foot cannot pull on the ground` : '' },
       ...f.baselines.map((b) => ({ text: fmt(b.estimate[k], 1), className: 'baseline' })),
+      { text: contactText(f.status.contact[k], f.status.measured_above[k], f.actual[k]), testid: `live-contact-${leg}` },
     ]);
   }
   if (f.estimate.length > f.targetNames.length) rows.push([{ text: 'terrain (raw)', scope: 'row' }, { text: `${fmt(f.estimate[f.targetNames.length], 2)} (0 down, 0.5 flat, 1 up)`, colSpan: 2 + f.baselines.length }]);
   table($('live-table'), head, rows);
+  // What the estimate is worth right now: inside the washout, or fed what training never saw.
+  const flags = $('live-flags');
+  flags.dataset.warmup = String(f.status.warmup);
+  flags.dataset.outOfRange = String(f.status.out_of_range);
+  const said = [
+    f.status.warmup ? 'Warming up: the reservoir is still inside its washout since the start, so the estimate is not yet to be trusted.' : '',
+    f.status.out_of_range ? '⚠ An input is beyond the training range by more than 10 % of it: the estimate extrapolates.' : '',
+  ].filter((x) => x !== '');
+  flags.textContent = said.length > 0 ? said.join(' ') : 'Past the washout, every input within the training range.';
+}
+
+/** Stance or swing from the model's trigger, then from the measured force ("—" without one). */
+function contactText(estimated: boolean | null | undefined, above: number | null | undefined, actual: number | undefined): string {
+  if (estimated == null || above == null) return '—';
+  const word = (c: boolean) => (c ? 'stance' : 'swing');
+  return `${word(estimated)} / ${actual === undefined || Number.isNaN(actual) ? '—' : word(actual > above)}`;
 }
 
 /** Ticks the live robot every 50 ms of wall time (× speed); one request in flight at most. */
