@@ -3,7 +3,7 @@
 //! values are converted with serde-wasm-bindgen, errors become `JsError`s carrying the
 //! core's message, series come back as `Float64Array`s.
 
-use js_sys::{Float64Array, Function};
+use js_sys::{Float64Array, Function, Uint32Array};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -233,6 +233,19 @@ impl WasmWorkbench {
     #[wasm_bindgen(js_name = liveBaselines)]
     pub fn live_baselines(&self) -> Result<JsValue, JsError> {
         to_js(&self.inner.session().live_baselines().map_err(js_err)?)
+    }
+
+    /// A file's stretches of samples with an input out of the training range: `[first, end,
+    /// first, end, …]`.
+    #[wasm_bindgen(js_name = outOfRangeSpans)]
+    pub fn out_of_range_spans(&self, file: &str) -> Result<Uint32Array, JsError> {
+        let v = self
+            .inner
+            .session()
+            .out_of_range_spans(file)
+            .map_err(js_err)?;
+        let v: Vec<u32> = v.into_iter().map(|x| x as u32).collect();
+        Ok(Uint32Array::from(v.as_slice()))
     }
 
     /// Predicted or actual values of one target for one file, in original units.

@@ -222,6 +222,16 @@ test('a test log past the training range is flagged "distribution shift" beside 
   const names = await page.locator('#file-metrics th[scope=row]').allTextContents();
   const i = names.indexOf('heavy.csv');
   assert.ok(Number((await page.getByTestId(`file-out-of-range-${i}`).textContent()).replace(' %', '')) > 1);
+  // Its plots mark where: the warm-up, and each stretch beyond the training range.
+  await page.locator('#view-file').selectOption('heavy.csv');
+  await page.waitForFunction(() => document.body.dataset.viewFile === 'heavy.csv');
+  assert.equal(await page.evaluate(() => document.body.dataset.viewWarmUp), '100');
+  assert.ok(Number(await page.evaluate(() => document.body.dataset.viewOutOfRange)) > 0);
+  await page.locator('#grf-plots').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(shots, 'out-of-range.png') });
+  await page.locator('#view-file').selectOption('uphill.csv');
+  await page.waitForFunction(() => document.body.dataset.viewFile === 'uphill.csv');
+  assert.equal(await page.evaluate(() => document.body.dataset.viewOutOfRange), '0');
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -28,6 +28,10 @@ export interface ViewData {
   /** The terrain plot's y-range: at least −0.3 … 1.3, and all of the raw and filtered output. */
   terrainRange: [number, number];
   scoredFrom: number;
+  /** Its first samples the warm-up took (neither learned nor scored; 0 where it was primed). */
+  warmUp: number;
+  /** Stretches of samples with an input beyond the training range: [first, end, first, end, …]. */
+  outOfRange: Uint32Array;
   /** The time span (s) whose samples trained the terrain readout, whatever the file's role; null: none did. */
   terrainTrained: [number, number] | null;
 }

@@ -131,7 +131,9 @@ function view(s: Workbench, file: string, ev: Evaluation | null): ViewData {
         lo = Math.min(lo, v);
         hi = Math.max(hi, v);
       }
-  return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom, terrainTrained };
+  const warmUp = Math.min(n, result?.warm_up_lost ?? 0);
+  const outOfRange = s.outOfRangeSpans(file);
+  return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom, warmUp, outOfRange, terrainTrained };
 }
 
 function teach(s: Workbench, file: string, count: number): TeachData {

@@ -66,6 +66,8 @@ describe('predictionsCsv and fmt', () => {
       terrain: null,
       terrainRange: [-0.3, 1.3],
       scoredFrom: 0,
+      warmUp: 0,
+      outOfRange: new Uint32Array(0),
       terrainTrained: null,
     });
     expect(csv).toBe('t,"a,b","a,b_predicted"\n0.000,3,1\n0.050,4,2\n');

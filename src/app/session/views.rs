@@ -24,6 +24,29 @@ impl Session {
         Ok(original_units(sensor, src, target))
     }
 
+    /// The file's stretches of samples with an input beyond the training range
+    /// ([`crate::sensor::shift::out_of_range_rows`]), as (first, one past the last) pairs
+    /// flattened; empty where none is, or the model records no training range.
+    pub fn out_of_range_spans(&self, name: &str) -> Result<Vec<usize>> {
+        let sensor = self.sensor()?;
+        let h = self.harvested(name)?;
+        let rows = crate::sensor::shift::out_of_range_rows(&sensor.input_norm, &h.run.inputs)
+            .unwrap_or_default();
+        let mut out = Vec::new();
+        let mut start = None;
+        for (i, &o) in rows.iter().chain(std::iter::once(&false)).enumerate() {
+            match (o, start) {
+                (true, None) => start = Some(i),
+                (false, Some(a)) => {
+                    out.extend([a, i]);
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+
     /// One baseline's estimate of one target for one file, in original units, from the
     /// same (faulted) inputs as the ESN's: what a filter without a reservoir makes of them.
     pub fn baseline_series(

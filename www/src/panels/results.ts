@@ -30,9 +30,15 @@ export function spans(): Span[][] {
   if (!app.view) return [];
   const t = app.view.time;
   const end = t[t.length - 1] ?? 0;
-  const trained: Span[] = app.view.scoredFrom > 0 ? [{ from: 0, to: t[app.view.scoredFrom] ?? 0, color: COLORS.train }] : [];
+  const v = app.view;
+  const at = (i: number) => t[Math.min(i, t.length - 1)] ?? 0;
+  // Warm-up, then (a training file) the rows learned, then what training never saw.
+  const shared: Span[] = [];
+  if (v.warmUp > 0) shared.push({ from: 0, to: at(v.warmUp), color: COLORS.warmUp });
+  if (v.scoredFrom > v.warmUp) shared.push({ from: at(v.warmUp), to: at(v.scoredFrom), color: COLORS.train });
+  for (let k = 0; k + 1 < v.outOfRange.length; k += 2) shared.push({ from: at(v.outOfRange[k] ?? 0), to: at(v.outOfRange[k + 1] ?? 0), color: COLORS.outOfRange });
   return LEGS.map((leg) => {
-    const out = [...trained];
+    const out = [...shared];
     if (app.toggles[leg]) out.push({ from: t[Math.max(app.faultStart, app.view?.scoredFrom ?? 0)] ?? 0, to: end, color: COLORS.fault });
     return out;
   });
@@ -51,8 +57,10 @@ export async function refreshView(): Promise<void> {
   const v = await run('Plot', () => send({ kind: 'view', file }));
   if (!v) return;
   app.view = v;
-  // Which file the plots and the CSV export show, for tests.
+  // Which file the plots and the CSV export show, and its marks, for tests.
   document.body.dataset.viewFile = v.file;
+  document.body.dataset.viewWarmUp = String(v.warmUp);
+  document.body.dataset.viewOutOfRange = String(v.outOfRange.length / 2);
   const idx = legTargets(v.targetNames, channelOf);
   const order = LEGS.map((l) => idx[l]);
   grf.set(

@@ -11,6 +11,9 @@ export const COLORS = {
   decision: '#009E73',
   fault: 'rgba(213, 94, 0, 0.18)',
   train: 'rgba(120, 120, 120, 0.12)',
+  // A run's warm-up (neither learned nor scored) and inputs beyond the training range.
+  warmUp: 'rgba(86, 180, 233, 0.16)',
+  outOfRange: 'rgba(240, 228, 66, 0.45)',
   cursor: '#D55E00',
 } as const;
 
