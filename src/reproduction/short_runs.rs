@@ -14,9 +14,8 @@ use super::stat::Stat;
 use crate::data::mapping::Dataset;
 use crate::error::{Error, Result};
 use crate::paper;
-use crate::sensor::pipeline::{
-    Run, SoftSensor, TrainConfig, TrainPart, pooled_scores, split_point,
-};
+use crate::sensor::pipeline::{SoftSensor, TrainConfig, TrainPart, as_parts, split_point};
+use crate::sensor::validation::pooled_nmse;
 use crate::sensor::warm_up::WarmUp;
 
 /// The length of a cut run, s.
@@ -79,10 +78,13 @@ fn cut(d: &Dataset, from: usize, to: usize, len: usize) -> Vec<(usize, Dataset)>
         .collect()
 }
 
-/// Mean NMSE over targets that vary, pooled over `parts`.
-fn nmse(parts: &[(&Run, usize, usize)], nt: usize) -> f64 {
-    let per = pooled_scores(parts, nt);
-    per.iter().map(|p| p.1).sum::<f64>() / per.len().max(1) as f64
+/// What one warm-up gathered over the seeds.
+#[derive(Default)]
+struct Tally {
+    nmse: Vec<f64>,
+    uncut: Vec<f64>,
+    scored: usize,
+    refused: Option<String>,
 }
 
 /// Every warm-up for each seed on `flat`, `uphill`, `downhill` (8 joints, GRF targets).
@@ -103,111 +105,101 @@ pub fn short_runs(logs: [&Dataset; 3], seeds: &[u64]) -> Result<Vec<ShortRunsEnt
         )));
     }
     let train_runs = cut(flat, 0, flat_end, run);
-    let test_runs: Vec<(&Dataset, usize, Dataset)> = tests
+    let parts: Vec<TrainPart<'_>> = train_runs
         .iter()
-        .flat_map(|&(d, a, z)| cut(d, a, z, run).into_iter().map(move |(s, r)| (d, s, r)))
+        .map(|(_, d)| TrainPart {
+            data: d,
+            train_end: d.len(),
+            faults: &[],
+        })
+        .collect();
+    // Each test run: which log (as `tests` orders them), its first row there, the run.
+    let test_runs: Vec<(usize, usize, Dataset)> = (tests.iter().enumerate())
+        .flat_map(|(k, &(d, a, z))| cut(d, a, z, run).into_iter().map(move |(s, r)| (k, s, r)))
         .collect();
     let test_rows: usize = tests.iter().map(|(_, a, z)| z - a).sum();
-    let mut out = Vec::new();
-    for (name, mode, w) in warm_ups(run, washout) {
-        let mut nmses = Vec::new();
-        let mut uncut_nmses = Vec::new();
-        let mut scored = 0;
-        let mut refused = None;
-        for &seed in seeds {
+    let modes = warm_ups(run, washout);
+    let mut tallies: Vec<Tally> = modes.iter().map(|_| Tally::default()).collect();
+    for &seed in seeds {
+        // The uncut model, once a seed: Table 1's washout on one flat sequence, the flat
+        // tail continuing from training, each slope whole.
+        let mut uncut_config = TrainConfig {
+            warm_up: WarmUp::Washout,
+            ..Default::default()
+        };
+        uncut_config.reservoir.seed = seed;
+        let (mut uncut, mut flat_runs) = SoftSensor::train_parts(
+            &[TrainPart {
+                data: flat,
+                train_end: flat_end,
+                faults: &[],
+            }],
+            &uncut_config,
+        )?;
+        let whole = [
+            flat_runs.remove(0),
+            uncut.run(uphill, &[])?,
+            uncut.run(downhill, &[])?,
+        ];
+        let nt = uncut.target_names.len();
+        for ((_, mode, w), tally) in modes.iter().zip(&mut tallies) {
+            if tally.refused.is_some() {
+                continue;
+            }
             let mut config = TrainConfig {
-                warm_up: mode,
+                warm_up: *mode,
                 ..Default::default()
             };
             config.reservoir.seed = seed;
-            config.reservoir.washout = w;
-            let parts: Vec<TrainPart<'_>> = train_runs
-                .iter()
-                .map(|(_, d)| TrainPart {
-                    data: d,
-                    train_end: d.len(),
-                    faults: &[],
-                })
-                .collect();
+            config.reservoir.washout = *w;
             let mut sensor = match SoftSensor::train_parts(&parts, &config) {
                 Ok((s, _)) => s,
                 Err(Error::NotEnoughData(why)) => {
-                    refused = Some(why);
-                    break;
+                    tally.refused = Some(why);
+                    continue;
                 }
                 Err(e) => return Err(e),
             };
-            let nt = sensor.target_names.len();
             let rule = config.warm_up_rule();
-            let mut cut_runs = Vec::new();
-            // Each test run's scored rows, as rows of its whole log.
-            let mut whole_rows: Vec<(&Dataset, usize, usize)> = Vec::new();
-            for (d, start, r) in &test_runs {
+            let mut cut_runs = Vec::with_capacity(test_runs.len());
+            // Each test run's scored rows, and the same rows of its whole log's run.
+            let mut same_rows = Vec::with_capacity(test_runs.len());
+            for (log, start, r) in &test_runs {
                 let skip = rule.skipped(r.len());
                 cut_runs.push((sensor.run(r, &[])?, skip, r.len()));
-                whole_rows.push((d, start + skip, start + r.len()));
+                same_rows.push((&whole[*log], start + skip, start + r.len()));
             }
-            scored = whole_rows.iter().map(|(_, a, z)| z - a).sum();
-            let parts: Vec<(&Run, usize, usize)> =
-                cut_runs.iter().map(|(r, a, z)| (r, *a, *z)).collect();
-            nmses.push(nmse(&parts, nt));
-            // The uncut model: Table 1's washout on one flat sequence; each test log whole.
-            let mut uncut_config = TrainConfig {
-                warm_up: WarmUp::Washout,
-                ..Default::default()
-            };
-            uncut_config.reservoir.seed = seed;
-            let (mut uncut, mut flat_runs) = SoftSensor::train_parts(
-                &[TrainPart {
-                    data: flat,
-                    train_end: flat_end,
-                    faults: &[],
-                }],
-                &uncut_config,
-            )?;
-            let whole: Vec<(&Dataset, Run)> = [
-                (flat, flat_runs.remove(0)),
-                (uphill, uncut.run(uphill, &[])?),
-                (downhill, uncut.run(downhill, &[])?),
-            ]
-            .into();
-            let parts: Vec<(&Run, usize, usize)> = whole_rows
-                .iter()
-                .map(|(d, a, z)| {
-                    let r = &whole
-                        .iter()
-                        .find(|(w, _)| std::ptr::eq(*w, *d))
-                        .ok_or_else(|| Error::Internal("a test run of no log".into()))?
-                        .1;
-                    Ok((r, *a, *z))
-                })
-                .collect::<Result<_>>()?;
-            uncut_nmses.push(nmse(&parts, nt));
+            tally.scored = same_rows.iter().map(|(_, a, z)| z - a).sum();
+            tally.nmse.push(pooled_nmse(&as_parts(&cut_runs), nt));
+            tally.uncut.push(pooled_nmse(&same_rows, nt));
         }
-        let nan = Stat {
-            mean: f64::NAN,
-            std: f64::NAN,
-        };
-        out.push(ShortRunsEntry {
+    }
+    let nan = Stat {
+        mean: f64::NAN,
+        std: f64::NAN,
+    };
+    Ok(modes
+        .into_iter()
+        .zip(tallies)
+        .map(|((name, mode, w), t)| ShortRunsEntry {
             warm_up: name,
             lost_per_run: if mode == WarmUp::Replay { 0 } else { w },
-            scored_share: if refused.is_some() {
+            scored_share: if t.refused.is_some() {
                 0.0
             } else {
-                scored as f64 / test_rows as f64
+                t.scored as f64 / test_rows as f64
             },
-            nmse: if refused.is_some() {
+            nmse: if t.refused.is_some() {
                 nan
             } else {
-                Stat::of(&nmses)
+                Stat::of(&t.nmse)
             },
-            uncut_nmse: if refused.is_some() {
+            uncut_nmse: if t.refused.is_some() {
                 nan
             } else {
-                Stat::of(&uncut_nmses)
+                Stat::of(&t.uncut)
             },
-            refused,
-        });
-    }
-    Ok(out)
+            refused: t.refused,
+        })
+        .collect())
 }
