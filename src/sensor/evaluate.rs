@@ -216,6 +216,15 @@ pub fn evaluate_logs(
             out.push(e);
         }
     }
+    // What validation promised, which each test log's NMSE is held against: the chosen
+    // candidate's NMSE, else the held-out tails'.
+    let tails: Vec<(&Run, usize, usize)> = runs
+        .iter()
+        .zip(train.iter().zip(&ends))
+        .filter(|(_, (d, end))| **end < d.len())
+        .map(|(r, (d, &end))| (r, end, d.len()))
+        .collect();
+    let validation = promised_nmse(choice.as_ref(), &tails, sensor.target_names.len());
     let mut test_pairs = Vec::new();
     // Each test log's run and its baselines' runs, kept to be pooled after.
     let mut test_runs = Vec::with_capacity(tests.len());
@@ -243,23 +252,10 @@ pub fn evaluate_logs(
                 if d.name == t.name { String::new() } else { format!(" {}", d.name) }
             ));
         }
+        e.warnings
+            .extend(shift::warning(&t.name, e.nmse, e.out_of_range, validation));
         out.push(e);
         test_runs.push((r, baseline_runs));
-    }
-    // What validation promised: the chosen candidate's NMSE, else the held-out tails'.
-    let tails: Vec<(&Run, usize, usize)> = runs
-        .iter()
-        .zip(train.iter().zip(&ends))
-        .filter(|(_, (d, end))| **end < d.len())
-        .map(|(r, (d, &end))| (r, end, d.len()))
-        .collect();
-    let validation = promised_nmse(choice.as_ref(), &tails, sensor.target_names.len());
-    for e in out
-        .iter_mut()
-        .filter(|e| tests.iter().any(|t| t.name == e.name))
-    {
-        e.warnings
-            .extend(shift::warning(&e.name, e.nmse, e.out_of_range, validation));
     }
     let mut pooled = pooled_tests(&sensor, &fitted, &test_runs, tests, rule);
     if let Some(p) = pooled.as_mut().filter(|_| !test_pairs.is_empty()) {
