@@ -62,14 +62,8 @@ impl ContactThreshold {
     }
 }
 
-/// Contact of each sample by a Schmitt trigger: on above `on`, off below `off`, starting
-/// off.
-pub fn trigger(values: &[f64], on: f64, off: f64) -> Vec<bool> {
-    let t = ContactThreshold {
-        measured: on,
-        on,
-        off,
-    };
+/// Contact of each sample by `t`'s trigger ([`ContactThreshold::next`]), starting off.
+pub fn trigger(values: &[f64], t: &ContactThreshold) -> Vec<bool> {
     let mut state = false;
     values
         .iter()
@@ -94,7 +88,7 @@ pub fn fit(estimate: &[f64], truth: &[f64], lo: f64, hi: f64) -> ContactThreshol
             on: lo + (share + HYSTERESIS_SHARE) * span,
             off: lo + (share - HYSTERESIS_SHARE) * span,
         };
-        let f1 = counts(&trigger(estimate, t.on, t.off), &contact).2;
+        let f1 = counts(&trigger(estimate, &t), &contact).2;
         if best.is_none_or(|(b, _)| f1 > b) {
             best = Some((f1, t));
         }
@@ -170,7 +164,7 @@ pub fn score(
     t: ContactThreshold,
     sample_rate: f64,
 ) -> ContactScores {
-    let est = trigger(estimate, t.on, t.off);
+    let est = trigger(estimate, &t);
     let meas: Vec<bool> = truth.iter().map(|&v| v > t.measured).collect();
     let (precision, recall, f1) = counts(&est, &meas);
     let ms = 1000.0 / sample_rate;
@@ -211,8 +205,13 @@ mod tests {
     #[test]
     fn the_trigger_holds_between_its_thresholds() {
         let v = [0.0, 0.6, 0.45, 0.5, 0.3, 0.55, 0.7];
+        let t = ContactThreshold {
+            measured: 0.5,
+            on: 0.55,
+            off: 0.4,
+        };
         assert_eq!(
-            trigger(&v, 0.55, 0.4),
+            trigger(&v, &t),
             [false, true, true, true, false, false, true]
         );
     }
