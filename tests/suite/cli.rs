@@ -20,6 +20,15 @@ fn p(path: &Path) -> &str {
     path.to_str().unwrap()
 }
 
+/// The first `rows` rows of a shipped log (and its header), written to `<dir>/<name>.csv`.
+fn shipped_head(dir: &Path, name: &str, rows: usize) -> PathBuf {
+    let text = String::from_utf8(common::shipped(name)).unwrap();
+    let head: Vec<&str> = text.lines().take(rows + 1).collect();
+    let path = dir.join(format!("{name}.csv"));
+    std::fs::write(&path, head.join("\n") + "\n").unwrap();
+    path
+}
+
 const MAP: [&str; 4] = ["--inputs", "*_knee_tau", "--targets", "*_grf"];
 
 #[test]
@@ -319,9 +328,7 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
     // 150 s flat and 50 s of each slope, which is long enough for every part of the report.
     let d = dir("reproduce_short");
     for (name, rows) in [("flat", 3000), ("uphill", 1000), ("downhill", 1000)] {
-        let text = String::from_utf8(common::shipped(name)).unwrap();
-        let head: Vec<&str> = text.lines().take(rows + 1).collect();
-        std::fs::write(d.join(format!("{name}.csv")), head.join("\n") + "\n").unwrap();
+        shipped_head(&d, name, rows);
     }
     let (ok, out, err) = echoleg(&["reproduce", "--seeds", "1", "--data", p(&d), "--json"]);
     assert!(ok, "{err}");
@@ -957,17 +964,9 @@ fn a_test_log_the_training_range_does_not_cover_gets_a_distribution_shift_warnin
 #[test]
 fn several_training_logs_validate_one_run_or_one_terrain_at_a_time_and_say_so() {
     let d = dir("leave_one_out");
-    let mut logs = Vec::new();
-    for name in ["flat", "uphill", "downhill"] {
-        let text = String::from_utf8(common::shipped(name)).unwrap();
-        let path = d.join(format!("{name}.csv"));
-        std::fs::write(
-            &path,
-            text.lines().take(1501).collect::<Vec<_>>().join("\n") + "\n",
-        )
-        .unwrap();
-        logs.push(path);
-    }
+    let logs: Vec<PathBuf> = ["flat", "uphill", "downhill"]
+        .map(|name| shipped_head(&d, name, 1500))
+        .to_vec();
     let model = d.join("model.json");
     let mut args: Vec<&str> = vec!["evaluate"];
     for l in &logs {
@@ -1004,17 +1003,7 @@ fn several_training_logs_validate_one_run_or_one_terrain_at_a_time_and_say_so() 
 #[test]
 fn each_force_target_scores_its_stance_and_swing_and_the_model_keeps_its_trigger() {
     let d = dir("contact");
-    let mut paths = Vec::new();
-    for name in ["flat", "uphill"] {
-        let text = String::from_utf8(common::shipped(name)).unwrap();
-        let path = d.join(format!("{name}.csv"));
-        std::fs::write(
-            &path,
-            text.lines().take(3001).collect::<Vec<_>>().join("\n") + "\n",
-        )
-        .unwrap();
-        paths.push(path);
-    }
+    let paths = ["flat", "uphill"].map(|name| shipped_head(&d, name, 3000));
     let model = d.join("model.json");
     let args = [
         &["evaluate", "--train", p(&paths[0]), "--test", p(&paths[1])][..],
@@ -1060,13 +1049,7 @@ fn each_force_target_scores_its_stance_and_swing_and_the_model_keeps_its_trigger
 #[test]
 fn evaluate_trains_with_the_papers_fault_schedule_and_records_it() {
     let d = dir("train_faults");
-    let text = String::from_utf8(common::shipped("flat")).unwrap();
-    let path = d.join("flat.csv");
-    std::fs::write(
-        &path,
-        text.lines().take(3001).collect::<Vec<_>>().join("\n") + "\n",
-    )
-    .unwrap();
+    let path = shipped_head(&d, "flat", 3000);
     let model = d.join("faulty.json");
     let args = [
         &[
