@@ -67,7 +67,8 @@ impl Scheme {
     }
 }
 
-/// The outcome of [`choose`](super::validation::choose): every candidate in the order tried, and the one kept.
+/// The outcome of [`choose`](super::validation::choose): every candidate in the order
+/// tried, and the one kept.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct Choice {
     /// Candidates in the order tried.

@@ -311,8 +311,8 @@ struct TerrainRows {
     pairs: Vec<(usize, usize)>,
 }
 
-/// The test logs' scored rows (after the washout, or all of a primed log) pooled into one entry, the baselines' alike, from
-/// each log's run and its baselines' runs.
+/// The test logs' scored rows (after the washout, or all of a primed log) pooled into one
+/// entry, the baselines' alike, from each log's run and its baselines' runs.
 fn pooled_tests(
     sensor: &SoftSensor,
     fitted: &[Baseline],

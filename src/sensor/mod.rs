@@ -2,9 +2,10 @@
 //! readouts, trained on logs and run on them ([`pipeline`], giving a [`run::Run`]), the
 //! baselines every score is shown beside ([`baselines`]), the validated choice of leak rate
 //! and direct inputs (the record in [`choice`], the search in [`validation`]), the
-//! evaluation that joins them ([`evaluate`](mod@evaluate)), the grid search ([`tune`]), the model file
-//! ([`model`]), how a run starts ([`warm_up`]) and what training did not cover ([`shift`]). Above `esn` and `data`, below the page's
-//! state (`app`) and the reproduction of the paper (`reproduction`).
+//! evaluation that joins them ([`evaluate`](mod@evaluate)), the grid search ([`tune`]), the
+//! model file ([`model`]), how a run starts ([`warm_up`]) and what training did not cover
+//! ([`shift`]). Above `esn` and `data`, below the page's state (`app`) and the reproduction
+//! of the paper (`reproduction`).
 
 pub mod baselines;
 pub mod choice;

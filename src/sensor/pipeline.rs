@@ -233,8 +233,9 @@ impl SoftSensor {
     /// Trains one readout on several sequences: each is run from a zero state (primed by
     /// its opening cycle where its [`WarmUp`](super::warm_up::WarmUp) says so), its rows
     /// after the washout (all of a primed one) up to `train_end` are learned (RLS in
-    /// order, sequence after sequence). The scalings are fitted on all training rows together. Returns one [`Run`] per part,
-    /// over the whole sequence (faults only where given, and only before `train_end`).
+    /// order, sequence after sequence). The scalings are fitted on all training rows
+    /// together. Returns one [`Run`] per part, over the whole sequence (faults only where
+    /// given, and only before `train_end`).
     pub fn train_parts(
         parts: &[TrainPart<'_>],
         config: &TrainConfig,

@@ -380,7 +380,8 @@ nmse: number, };
 export type Scheme = "tails" | "files" | "leave_one_run_out" | "leave_one_terrain_out";
 
 /**
- * The outcome of [`choose`](super::validation::choose): every candidate in the order tried, and the one kept.
+ * The outcome of [`choose`](super::validation::choose): every candidate in the order
+ * tried, and the one kept.
  */
 export type Choice = { 
 /**
