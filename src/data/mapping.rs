@@ -6,6 +6,7 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
+use super::joints::LegJoints;
 use super::table::Table;
 use super::terrain::Terrain;
 use crate::error::{Error, Result};
@@ -79,6 +80,7 @@ impl Table {
             inputs: self.matrix(inputs)?,
             targets: self.matrix(targets)?,
             terrain,
+            joints: self.leg_joints()?,
         })
     }
 }
@@ -154,6 +156,9 @@ pub struct Dataset {
     pub targets: Vec<f64>,
     /// Terrain label per sample, if mapped.
     pub terrain: Option<Vec<Terrain>>,
+    /// The sagittal joints of every leg the log names them for, whatever the mapping
+    /// chose (the physics baseline's data); empty where it names none.
+    pub joints: Vec<LegJoints>,
 }
 
 impl Dataset {
@@ -209,6 +214,7 @@ impl Dataset {
             inputs: pick(&self.inputs, self.input_names.len(), &oi),
             targets: pick(&self.targets, self.target_names.len(), &ot),
             terrain: self.terrain.clone(),
+            joints: self.joints.clone(),
         }))
     }
 
@@ -224,6 +230,7 @@ impl Dataset {
             inputs: self.inputs[start * ni..end * ni].to_vec(),
             targets: self.targets[start * nt..end * nt].to_vec(),
             terrain: self.terrain.as_ref().map(|t| t[start..end].to_vec()),
+            joints: self.joints.iter().map(|j| j.slice(start, end)).collect(),
         }
     }
 }

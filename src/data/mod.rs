@@ -5,6 +5,7 @@ pub mod contact;
 pub mod csv;
 pub mod faults;
 pub mod filter;
+pub mod joints;
 pub mod legs;
 pub mod mapping;
 pub mod metrics;

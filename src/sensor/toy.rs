@@ -20,5 +20,6 @@ pub(crate) fn toy(t: usize, phase: f64) -> Dataset {
         inputs,
         targets,
         terrain: None,
+        joints: Vec::new(),
     }
 }

@@ -429,6 +429,7 @@ impl TuneData {
                     inputs: p.inputs.clone(),
                     targets: p.targets.clone(),
                     terrain: None,
+                    joints: Vec::new(),
                 })
             })
             .collect()
@@ -542,6 +543,7 @@ mod tests {
             inputs,
             targets,
             terrain: None,
+            joints: Vec::new(),
         };
         let parts = [TrainPart {
             data: &d,

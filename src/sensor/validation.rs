@@ -446,6 +446,7 @@ mod tests {
             inputs,
             targets,
             terrain: None,
+            joints: Vec::new(),
         }
     }
 

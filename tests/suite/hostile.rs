@@ -217,6 +217,7 @@ fn a_dataset_of_other_columns_is_refused_naming_the_first_mismatch() {
         inputs: vec![0.0; 4],
         targets: vec![0.0; 2],
         terrain: None,
+        joints: Vec::new(),
     };
     let e = d
         .aligned(&["a".into(), "b".into()], &["y".into()])
@@ -533,6 +534,7 @@ fn rls_divergence_names_the_file_and_its_row() {
         inputs: vec![1.0; t],
         targets: (0..t).map(|i| (i as f64 * 0.3).sin()).collect(),
         terrain: None,
+        joints: Vec::new(),
     };
     let mut cfg = TrainConfig::default();
     cfg.readout.rule = echoleg::esn::Rule::Rls {
