@@ -22,6 +22,7 @@ use crate::esn::{ReservoirParams, SparsityConvention};
 use crate::limits::Limits;
 use crate::sensor::baselines::BaselineKind;
 use crate::sensor::choice::{Candidate, Choice, Method, Scheme};
+use crate::sensor::physics::{LegGeometry, Statics};
 use crate::sensor::pipeline::{
     BaselineScore, BaselineScores, EvalEntry, TerrainBaselines, TerrainScore,
 };
@@ -55,6 +56,8 @@ pub fn declarations() -> String {
         declare::<Scaling>(&cfg),
         declare::<InputFilter>(&cfg),
         declare::<WarmUp>(&cfg),
+        declare::<LegGeometry>(&cfg),
+        declare::<Statics>(&cfg),
         declare::<TrainConfig>(&cfg),
         declare::<FaultKind>(&cfg),
         declare::<FaultKindInfo>(&cfg),

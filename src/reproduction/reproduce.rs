@@ -2007,6 +2007,7 @@ mod tests {
                 inputs: Vec::new(),
                 prediction: Vec::new(),
                 truth: Vec::new(),
+                joints: Vec::new(),
             };
             h.train.push((run, vec![t; rows], 0..rows));
             h.faulty

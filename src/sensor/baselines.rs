@@ -10,6 +10,8 @@
 //! | `fir` | every input and its last k − 1 samples (k from [`FIR_WINDOWS`], chosen on validation rows of the training part) | k samples |
 //! | `linear` | every input, instantaneous | none |
 //! | `static_knee` | each leg's target from its own knee torque (Sun et al. 2020, the paper's reference) | none |
+//! | `physics` | each leg's vertical force from its joints' statics, F = −J(q)⁻ᵀ τ ([`super::physics`]; the log's Hip2 and Knee torques and angles) | none |
+//! | `physics_gated` | `physics`, 0 wherever its own contact trigger says swing | its contact state |
 //!
 //! The FIR's window is chosen on the training part alone: each training part's last
 //! 1 − [`paper::TRAIN_SPLIT`] of rows validate windows fitted on the rows before them; the
@@ -22,9 +24,12 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
+use super::physics::{self, LegGeometry, Statics};
 use super::run::{Run, split_point};
+use crate::data::contact::{self, ContactThreshold};
 use crate::data::legs::{self, Joint};
 use crate::data::metrics;
+use crate::data::normalize::Normalizer;
 use crate::error::{Error, Result};
 use crate::esn::LinearMap;
 use crate::esn::readout::{Cross, Gram, solve};
@@ -46,6 +51,10 @@ pub enum BaselineKind {
     Linear,
     /// Each leg from its own knee torque.
     StaticKnee,
+    /// Each leg's vertical force from its joints' statics.
+    Physics,
+    /// [`BaselineKind::Physics`] set to 0 in swing.
+    PhysicsGated,
 }
 
 impl BaselineKind {
@@ -55,6 +64,8 @@ impl BaselineKind {
             Self::Fir => "fir",
             Self::Linear => "linear",
             Self::StaticKnee => "static_knee",
+            Self::Physics => "physics",
+            Self::PhysicsGated => "physics_gated",
         }
     }
 }
@@ -77,6 +88,17 @@ pub struct Baseline {
     inputs: usize,
     outputs: usize,
     groups: Vec<Group>,
+    /// The physics baselines' model and where it reads: none for the learned ones.
+    physics: Option<PhysicsModel>,
+}
+
+/// A physics baseline's statics, its gate and the targets' scaling.
+#[derive(Debug, Clone)]
+struct PhysicsModel {
+    statics: Statics,
+    /// Each target's contact trigger, for the gated variant.
+    gates: Option<Vec<ContactThreshold>>,
+    target_norm: Normalizer,
 }
 
 /// Rows lagged at a time: the lagged features of a block (rows × inputs × window) stay
@@ -228,6 +250,7 @@ impl Baseline {
                 inputs: shape.0,
                 outputs: shape.1,
                 groups,
+                physics: None,
             });
         }
         Ok(out)
@@ -251,7 +274,75 @@ impl Baseline {
                 targets: (0..outputs).collect(),
                 map,
             }],
+            physics: None,
         }
+    }
+
+    /// The physics baselines ([`super::physics`]) on rows of training runs: `physics`, and
+    /// `physics_gated` where every target is a force never below 0 there. None where the
+    /// runs have no joints. The geometry is `given`, or fitted on the rows.
+    pub fn fit_physics(
+        parts: &[(&Run, Range<usize>)],
+        inputs: usize,
+        target_norm: &Normalizer,
+        given: Option<LegGeometry>,
+    ) -> Result<Vec<Self>> {
+        let outputs = target_norm.offset.len();
+        let rows: Vec<(&Run, usize, usize)> = parts
+            .iter()
+            .map(|(r, rows)| (*r, rows.start, rows.end))
+            .collect();
+        let orig = |k: usize, v: f64| target_norm.invert_one(k, v);
+        let Some(statics) = physics::fit(&rows, outputs, orig, given)? else {
+            return Ok(Vec::new());
+        };
+        let model = |gates| PhysicsModel {
+            statics,
+            gates,
+            target_norm: target_norm.clone(),
+        };
+        let of = |kind, physics| Self {
+            kind,
+            window: 1,
+            inputs,
+            outputs,
+            groups: Vec::new(),
+            physics: Some(physics),
+        };
+        let mut out = vec![of(BaselineKind::Physics, model(None))];
+        // Each target's gate from the estimate against the measured force on the same rows.
+        let gates: Option<Vec<ContactThreshold>> = (0..outputs)
+            .map(|k| {
+                let (mut est, mut truth) = (Vec::new(), Vec::new());
+                for (run, a, z) in &rows {
+                    let e = physics::estimate(&statics, run);
+                    if e.len() != run.truth.len() {
+                        continue;
+                    }
+                    for t in *a..*z {
+                        est.push(e[t * outputs + k]);
+                        truth.push(orig(k, run.truth[t * outputs + k]));
+                    }
+                }
+                let lo = truth.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = truth.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                (lo >= 0.0 && hi > lo).then(|| contact::fit(&est, &truth, lo, hi))
+            })
+            .collect();
+        if let Some(g) = gates {
+            out.push(of(BaselineKind::PhysicsGated, model(Some(g))));
+        }
+        Ok(out)
+    }
+
+    /// The statics a physics baseline reads the joints with (none for the learned ones).
+    pub fn statics(&self) -> Option<&Statics> {
+        self.physics.as_ref().map(|p| &p.statics)
+    }
+
+    /// Each target's contact trigger of the gated physics baseline (none for the others).
+    pub fn gates(&self) -> Option<&[ContactThreshold]> {
+        self.physics.as_ref().and_then(|p| p.gates.as_deref())
     }
 
     /// Mean squared error over rows of runs, every target.
@@ -286,6 +377,21 @@ impl Baseline {
 
     /// Predictions for every row of a run (normalised units, T × targets).
     pub fn predict(&self, run: &Run) -> Result<Vec<f64>> {
+        if let Some(p) = &self.physics {
+            let est = physics::estimate(&p.statics, run);
+            if est.len() != run.truth.len() {
+                return Err(Error::Shape(format!(
+                    "the {} baseline reads each target's leg joints, which this run has not",
+                    self.kind.name()
+                )));
+            }
+            let mut est = match &p.gates {
+                Some(g) => physics::gated(&est, self.outputs, g),
+                None => est,
+            };
+            p.target_norm.apply(&mut est);
+            return Ok(est);
+        }
         self.predict_rows(run, 0..run.inputs.len() / self.inputs.max(1))
     }
 
@@ -297,6 +403,7 @@ impl Baseline {
             inputs: Vec::new(),
             prediction: self.predict(run)?,
             truth: run.truth.clone(),
+            joints: Vec::new(),
         })
     }
 }
@@ -389,6 +496,7 @@ mod tests {
             inputs,
             prediction: vec![],
             truth,
+            joints: Vec::new(),
         }
     }
 

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
+use super::physics::LegGeometry;
 use super::warm_up::{WarmUp, WarmUpRule};
 use crate::data::filter::InputFilter;
 use crate::data::normalize::Scaling;
@@ -25,6 +26,11 @@ pub struct TrainConfig {
     /// ([`WarmUp`]; model files before it read `auto`, which drops the washout of every
     /// run at least four washouts long, as they did).
     pub warm_up: WarmUp,
+    /// The legs' segments the physics baseline reads the joints with (none: fitted on the
+    /// training rows, [`super::physics`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub leg_lengths: Option<LegGeometry>,
 }
 
 impl TrainConfig {

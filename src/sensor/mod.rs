@@ -12,6 +12,7 @@ pub mod choice;
 pub mod config;
 pub mod evaluate;
 pub mod model;
+pub mod physics;
 pub mod pipeline;
 pub mod run;
 pub mod shift;

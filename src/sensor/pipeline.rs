@@ -7,10 +7,12 @@ use ts_rs::TS;
 use super::baselines::{Baseline, BaselineKind, LiveBaseline};
 use super::choice::Choice;
 pub use super::config::TrainConfig;
+use super::physics::{JOINT_COLUMNS, Statics};
 pub use super::run::{Run, split_point};
 use crate::data::contact::{self, ContactThreshold};
 use crate::data::faults::{self, FaultKind, FaultLevels, FaultReader, FaultWindow, TrainingFaults};
 use crate::data::filter::{InputFilter, InputFilterState};
+use crate::data::legs;
 use crate::data::mapping::Dataset;
 use crate::data::metrics::{self, Confusion, Scores};
 use crate::data::normalize::Normalizer;
@@ -136,10 +138,15 @@ pub struct BaselineScore {
     pub pearson_r: f64,
     /// Per-target scores.
     pub targets: Vec<Scores>,
+    /// The statics a physics baseline read the joints with: the geometry, given or fitted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub statics: Option<Statics>,
 }
 
 /// Each baseline's scores; absent where it was not fitted (a static knee model needs a
-/// knee torque of every target's leg).
+/// knee torque of every target's leg; the physics baselines each target's leg's Hip2 and
+/// Knee torques and angles).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, TS)]
 pub struct BaselineScores {
     /// Ridge on the inputs and their recent past.
@@ -154,6 +161,14 @@ pub struct BaselineScores {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[ts(optional)]
     pub static_knee: Option<BaselineScore>,
+    /// Each leg's vertical force from its joints' statics.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub physics: Option<BaselineScore>,
+    /// The statics, 0 where its contact trigger says swing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub physics_gated: Option<BaselineScore>,
 }
 
 /// Refuses a value a log could not have held (non-finite, or beyond
@@ -474,13 +489,52 @@ impl SoftSensor {
             ni,
             self.config.readout.direct_inputs,
         );
+        let joints = self.joint_rows(data, &inputs);
         Ok(Run {
             states,
             features,
             inputs,
             prediction: Vec::new(),
             truth,
+            joints,
         })
+    }
+
+    /// Each target's leg's joints for [`Run::joints`], rows of `data`: a torque that is an
+    /// input is read back from `inputs` (normalised, faulted), so the physics baseline
+    /// sees what the sensor saw. Empty where a target's leg has no joints in the log.
+    fn joint_rows(&self, data: &Dataset, inputs: &[f64]) -> Vec<f64> {
+        let ni = self.input_names.len();
+        let legs: Option<Vec<_>> = self
+            .target_names
+            .iter()
+            .map(|name| {
+                let leg = legs::classify(name).leg?;
+                data.joints.iter().find(|j| j.leg == leg)
+            })
+            .collect();
+        let t = data.len();
+        let Some(legs) = legs.filter(|l| l.iter().all(|j| j.values.len() == t * JOINT_COLUMNS))
+        else {
+            return Vec::new();
+        };
+        let read_as_input: Vec<[Option<usize>; 2]> = legs
+            .iter()
+            .map(|j| [0, 1].map(|c| self.input_names.iter().position(|n| *n == j.names[c])))
+            .collect();
+        let mut out = Vec::with_capacity(t * legs.len() * JOINT_COLUMNS);
+        for i in 0..t {
+            for (j, input) in legs.iter().zip(&read_as_input) {
+                let row = &j.values[i * JOINT_COLUMNS..(i + 1) * JOINT_COLUMNS];
+                for (c, &v) in row.iter().enumerate() {
+                    out.push(match input.get(c).copied().flatten() {
+                        Some(at) => self.input_norm.invert_one(at, inputs[i * ni + at]),
+                        None => v,
+                    });
+                }
+            }
+        }
+        out
     }
 
     /// Runs over `data` from a zero state (primed where its warm-up says so) and predicts
@@ -666,8 +720,10 @@ impl LiveSensor {
 
     /// Runs `baselines` beside the ESN on the same (faulted) inputs, each sample.
     pub fn with_baselines(mut self, baselines: &[Baseline]) -> Self {
+        // A physics baseline reads joint angles, which the live rows do not bring it yet.
         self.baselines = baselines
             .iter()
+            .filter(|b| b.statics().is_none())
             .map(|b| (LiveBaseline::new(b.clone()), Vec::new()))
             .collect();
         self
@@ -869,12 +925,20 @@ pub fn classify_terrain_from(
 }
 
 /// Every baseline that fits the sensor's columns, fitted on the rows the sensor learned
-/// (a static knee model is left out where a target's leg has no knee torque).
+/// (a static knee model is left out where a target's leg has no knee torque; the physics
+/// baselines where the runs have no joints, their geometry `config.leg_lengths` or fitted).
 pub fn fit_baselines(
     sensor: &SoftSensor,
     parts: &[(&Run, std::ops::Range<usize>)],
 ) -> Result<Vec<Baseline>> {
-    Baseline::fit_all(parts, &sensor.input_names, &sensor.target_names)
+    let mut out = Baseline::fit_all(parts, &sensor.input_names, &sensor.target_names)?;
+    out.extend(Baseline::fit_physics(
+        parts,
+        sensor.input_names.len(),
+        &sensor.target_norm,
+        sensor.config.leg_lengths,
+    )?);
+    Ok(out)
 }
 
 /// The FIR baseline of [`fit_baselines`] alone, for a score that compares with it only.
@@ -902,6 +966,7 @@ pub fn fit_terrain_baselines(
                 inputs: run.inputs.clone(),
                 prediction: Vec::new(),
                 truth: labels.iter().map(|t| t.target()).collect(),
+                joints: Vec::new(),
             };
             let end = rows.end.min(labels.len());
             (labelled, rows.start.min(end)..end)
@@ -931,7 +996,7 @@ impl TerrainBaselines {
         match kind {
             BaselineKind::Fir => self.fir = Some(accuracy),
             BaselineKind::Linear => self.linear = Some(accuracy),
-            BaselineKind::StaticKnee => {}
+            BaselineKind::StaticKnee | BaselineKind::Physics | BaselineKind::PhysicsGated => {}
         }
     }
 }
@@ -970,11 +1035,14 @@ pub fn score_baseline_runs(
             nmse: e.nmse,
             pearson_r: e.pearson_r,
             targets: e.targets,
+            statics: b.statics().copied(),
         });
         match b.kind {
             BaselineKind::Fir => out.fir = score,
             BaselineKind::Linear => out.linear = score,
             BaselineKind::StaticKnee => out.static_knee = score,
+            BaselineKind::Physics => out.physics = score,
+            BaselineKind::PhysicsGated => out.physics_gated = score,
         }
     }
     out
@@ -994,6 +1062,7 @@ pub fn pool(parts: &[(&Run, usize, usize)], targets: usize) -> Run {
         inputs: Vec::new(),
         prediction: Vec::new(),
         truth: Vec::new(),
+        joints: Vec::new(),
     };
     for (run, a, b) in parts {
         let rows = a * targets..b * targets;

@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 
 /// The outcome of running a sensor over one sequence.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Run {
     /// Reservoir states, T × N.
     pub states: Vec<f32>,
@@ -17,6 +17,10 @@ pub struct Run {
     pub prediction: Vec<f64>,
     /// Truth in normalised units, T × targets.
     pub truth: Vec<f64>,
+    /// Each target's leg's sagittal joints in original units, T × targets × 4 (Hip2 τ,
+    /// Knee τ, Hip2 q, Knee q; a torque that is an input as the sensor read it, faults
+    /// included): what the physics baseline reads. Empty where a target's leg has none.
+    pub joints: Vec<f64>,
 }
 
 /// Number of training rows for a split fraction.

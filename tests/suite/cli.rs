@@ -166,6 +166,58 @@ fn every_score_has_its_baselines_beside_it() {
     ] {
         assert_eq!(table.matches(line).count(), 2, "{line} in\n{table}");
     }
+    // The log has no joint angles: no physics baseline, rather than one made up.
+    assert!(!table.contains("physics"), "{table}");
+}
+
+#[test]
+fn a_log_with_joint_angles_gets_the_physics_baselines_with_lengths_fitted_or_given() {
+    let d = dir("physics");
+    let log = shipped_head(&d, "flat", 3000);
+    let args = [
+        &["evaluate", "--train", p(&log)][..],
+        &["--inputs", "*_hip2_tau,*_knee_tau", "--targets", "*_grf"],
+    ]
+    .concat();
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let (ok, out, err) = echoleg(&[&args[..], extra, &["--json"]].concat());
+        assert!(ok, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let v = json(&[]);
+    let b = &v["results"][0]["baselines"];
+    for name in ["physics", "physics_gated"] {
+        assert_eq!(b[name]["targets"].as_array().unwrap().len(), 4, "{name}");
+        let r = b[name]["pearson_r"].as_f64().unwrap();
+        // Statics follow the force without learning but two lengths; the ESN does better.
+        assert!(r > 0.85, "{name}: R {r}");
+        assert!(v["results"][0]["pearson_r"].as_f64().unwrap() > r, "{name}");
+    }
+    let st = &b["physics"]["statics"];
+    assert_eq!(st["fitted"], true, "{st}");
+    let thigh = st["geometry"]["thigh"].as_f64().unwrap();
+    assert!((0.01..1.0).contains(&thigh), "{st}");
+    // The gate holds swing at 0, which the ungated statics read as force.
+    assert!(
+        b["physics_gated"]["nmse"].as_f64().unwrap() < b["physics"]["nmse"].as_f64().unwrap(),
+        "{b}"
+    );
+    let given = json(&["--leg-lengths", "0.09,0.102"]);
+    let st = &given["results"][0]["baselines"]["physics"]["statics"];
+    assert_eq!(st["fitted"], false, "{st}");
+    assert_eq!(st["geometry"]["shank"], 0.102, "{st}");
+    let (ok, table, _) = echoleg(&[&args[..], &["--leg-lengths", "0.09,0.102"]].concat());
+    assert!(
+        ok && table.contains("baseline physics (0.090+0.102 m, given)"),
+        "{table}"
+    );
+    for bad in ["0.09", "0.09,-1", "a,b", "0.09,1e9"] {
+        let (ok, _, err) = echoleg(&[&args[..], &["--leg-lengths", bad]].concat());
+        assert!(
+            !ok && err.contains("--leg-lengths") && err.contains(bad),
+            "{bad}: {err}"
+        );
+    }
 }
 
 #[test]
@@ -285,6 +337,11 @@ fn tune_prints_its_contract_and_evaluate_tune_trains_the_best() {
     assert!(fir.is_finite() && fir > 0.0, "{v}");
     for t in v["tests"].as_array().unwrap() {
         assert!(t["fir_nmse"].as_f64().unwrap() > 0.0, "{t}");
+        // The physics baselines' keys are there, null: this log has no joint angles.
+        assert!(
+            t["physics_nmse"].is_null() && t.get("physics_gated_nmse").is_some(),
+            "{t}"
+        );
     }
     // The same search, the same best: the trials run on several threads, in any order.
     let (_, again, _) = echoleg(&args);
@@ -435,13 +492,14 @@ fn reproduce_json_keeps_its_keys_and_adds_every_fault_kind() {
         }
         // The healthy case does not depend on the kind.
         assert_eq!(k["table2"][0], v["table2"][0]);
-        // Beside every fault table, the baselines' (three models): Table 2's four cases,
+        // Beside every fault table, the baselines' (five models, two of them physics: the
+        // logs have joint angles): Table 2's four cases,
         // Fig. 6's four legs, Fig. 7's three faults fitted without and with faults.
         let b = &k["baselines"];
         let len = |key: &str| b[key].as_array().map_or(0, Vec::len);
         assert_eq!(
             (len("table2"), len("fig6"), len("fig7")),
-            (12, 12, 18),
+            (20, 20, 30),
             "{b}"
         );
         for e in b["fig7"].as_array().unwrap() {

@@ -22,8 +22,26 @@ fn full_session() -> Session {
     s
 }
 
+/// The baselines of a simulated log's held-out tail, whose joint angles give the physics
+/// baselines too.
+fn simulated_baselines() -> echoleg::sensor::pipeline::BaselineScores {
+    use echoleg::sim::{SimParams, Simulator, to_csv};
+    let samples = Simulator::new(SimParams::default())
+        .unwrap()
+        .run(40.0)
+        .unwrap();
+    let mut s = Session::new();
+    s.load("sim.csv", to_csv(&samples, "flat").as_bytes())
+        .unwrap();
+    s.train(&mut |_| true).unwrap();
+    let ev = s.evaluate().unwrap();
+    ev.files[0].scores.baselines.clone()
+}
+
 fn shapes() -> Value {
     let mut s = full_session();
+    let simulated = simulated_baselines();
+    assert!(simulated.physics_gated.is_some(), "every baseline fitted");
     let mut c_download = s.export_c().unwrap();
     // A shape needs the files' names, not their weights.
     for f in &mut c_download.files {
@@ -57,6 +75,7 @@ fn shapes() -> Value {
         // With its optional input filter, so that the page's type names that key too.
         "TrainConfig": echoleg::sensor::TrainConfig {
             input_filter: Some(echoleg::data::filter::InputFilter::default()),
+            leg_lengths: Some(echoleg::sensor::physics::LegGeometry { thigh: 0.09, shank: 0.1 }),
             ..config.clone()
         },
         "InputFilter": echoleg::data::filter::InputFilter::default(),
@@ -68,8 +87,8 @@ fn shapes() -> Value {
         "FileResult": file,
         "EvalEntry": file.scores,
         "Scores": file.scores.targets[0],
-        "BaselineScores": file.scores.baselines,
-        "BaselineScore": file.scores.baselines.fir,
+        "BaselineScores": simulated,
+        "BaselineScore": simulated.physics,
         "TerrainBaselines": file.terrain_baselines,
         "Confusion": ev.terrain,
         "Choice": ev.choice,

@@ -320,3 +320,53 @@ fn other_robots_walk_and_carry_their_own_weight() {
             .contains("leg_scale = 3")
     );
 }
+
+/// The physics baseline's statics (F = −J⁻ᵀ τ) on the simulated robot's own legs: the
+/// thigh and the shank to the foot's contact (its length plus the ball's radius). The legs'
+/// static estimates together carry the robot's weight over the run, and follow each leg's
+/// force; what they miss is the legs' own dynamics.
+#[test]
+fn the_statics_of_the_simulators_own_legs_carry_its_weight() {
+    use echoleg::sensor::physics::{LegGeometry, Statics};
+    let p = SimParams {
+        seed: SEED,
+        ..Default::default()
+    };
+    let (mass, robot) = (p.robot.total_mass(), p.robot.clone());
+    let s = Simulator::new(p)
+        .expect("the robot stands up")
+        .run(20.0)
+        .expect("it walks");
+    let statics = Statics {
+        geometry: LegGeometry {
+            thigh: robot.thigh_length,
+            shank: robot.shank_length + robot.foot_radius,
+        },
+        fitted: false,
+        knee_axis: 1.0,
+        torque_sign: 1.0,
+    };
+    let est = |x: &echoleg::sim::Sample, l: usize| {
+        statics.vertical_force(&[x.tau[l][1], x.tau[l][2], x.q[l][1], x.q[l][2]])
+    };
+    let total: f64 = s
+        .iter()
+        .map(|x| (0..4).map(|l| est(x, l)).sum::<f64>())
+        .sum();
+    let ratio = total / s.len() as f64 / (mass * G);
+    eprintln!("Σ static estimate / m g = {ratio:.3}");
+    assert!(
+        (ratio - 1.0).abs() < 0.15,
+        "Σ static estimate / m g = {ratio:.3}"
+    );
+    for l in 0..4 {
+        let e: Vec<f64> = s.iter().map(|x| est(x, l)).collect();
+        let g: Vec<f64> = s.iter().map(|x| x.grf[l]).collect();
+        let r = pearson_r(&e, &g);
+        eprintln!("leg {l}: R {r:.3}");
+        assert!(
+            r > 0.85,
+            "leg {l}: the statics follow the force with R {r:.3}"
+        );
+    }
+}

@@ -24,7 +24,7 @@ fn the_generated_typescript_holds_every_enum_by_value_and_every_optional_field()
     for decl in [
         r#"export type Role = "train" | "test" | "validation" | "off";"#,
         r#"export type FaultKind = "zero" | "minimum" | "frozen" | "noisy" | "missing";"#,
-        r#"export type BaselineKind = "fir" | "linear" | "static_knee";"#,
+        r#"export type BaselineKind = "fir" | "linear" | "static_knee" | "physics" | "physics_gated";"#,
         "export type ReadoutParams = RlsReadout | RidgeReadout;",
     ] {
         assert!(ts.contains(decl), "missing: {decl}");

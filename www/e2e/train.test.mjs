@@ -49,14 +49,14 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   }
   // The "All legs" line too, pooled over every scored row, and the ESN beats the FIR there.
   const overall = await page.locator('#overall').textContent();
-  const pooled = overall.match(/NMSE (0\.\d{4}) \(normalised units\) · without a reservoir, NMSE: FIR (0\.\d{4}) \(\d+ samples\), linear 0\.\d{4}, static knee 0\.\d{4}$/);
+  const pooled = overall.match(/NMSE (0\.\d{4}) \(normalised units\) · without a reservoir, NMSE: FIR (0\.\d{4}) \(\d+ samples\), linear 0\.\d{4}, static knee 0\.\d{4}, statics J⁻ᵀτ 0\.\d{4}, gated statics 0\.\d{4}$/);
   assert.ok(pooled, overall);
   assert.ok(Number(pooled[1]) < Number(pooled[2]), overall);
   // Every file's scores have the baselines beside them, the FIR with its window.
   const rows = page.locator('#file-metrics tr');
   assert.equal(await rows.count(), 4);
   for (let i = 1; i < 4; i++) {
-    assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}/);
+    assert.match(await rows.nth(i).textContent(), /FIR 0\.\d{4} \(\d+ samples\)\nlinear 0\.\d{4}\nstatic knee 0\.\d{4}\nstatics J⁻ᵀτ 0\.\d{4}\ngated statics 0\.\d{4}/);
     // echoleg's default method beats the linear filter of equal memory on every file.
     // File, samples, lost to warm-up, out of range, MSE, NMSE, R, baselines, terrain.
     const cells = rows.nth(i).locator('td, th');

@@ -265,6 +265,41 @@ sample_rate_hz: number, };
 export type WarmUp = "auto" | "washout" | "replay";
 
 /**
+ * A leg's two sagittal segments, m.
+ */
+export type LegGeometry = { 
+/**
+ * Hip-to-knee length.
+ */
+thigh: number, 
+/**
+ * Knee-to-contact length.
+ */
+shank: number, };
+
+/**
+ * The static model of a log's robot: its geometry and how its joints count.
+ */
+export type Statics = { 
+/**
+ * The legs' segments.
+ */
+geometry: LegGeometry, 
+/**
+ * Whether the geometry was fitted on the training rows (else given).
+ */
+fitted: boolean, 
+/**
+ * +1 where the Knee's angle and torque count the way the Hip2's do (the simulator's
+ * convention), −1 the other way.
+ */
+knee_axis: number, 
+/**
+ * −1 where the logged torque is the reaction (so τ = −Jᵀ F).
+ */
+torque_sign: number, };
+
+/**
  * Everything that decides a trained model apart from the data.
  */
 export type TrainConfig = { 
@@ -289,7 +324,12 @@ input_filter: InputFilter | null,
  * ([`WarmUp`]; model files before it read `auto`, which drops the washout of every
  * run at least four washouts long, as they did).
  */
-warm_up: WarmUp, };
+warm_up: WarmUp, 
+/**
+ * The legs' segments the physics baseline reads the joints with (none: fitted on the
+ * training rows, [`super::physics`]).
+ */
+leg_lengths?: LegGeometry, };
 
 /**
  * What a failed channel reads.
@@ -520,7 +560,7 @@ contact: ContactScores | null, };
 /**
  * Which baseline.
  */
-export type BaselineKind = "fir" | "linear" | "static_knee";
+export type BaselineKind = "fir" | "linear" | "static_knee" | "physics" | "physics_gated";
 
 /**
  * One baseline's scores of an [`EvalEntry`]'s rows.
@@ -545,11 +585,16 @@ pearson_r: number,
 /**
  * Per-target scores.
  */
-targets: Array<Scores>, };
+targets: Array<Scores>, 
+/**
+ * The statics a physics baseline read the joints with: the geometry, given or fitted.
+ */
+statics?: Statics, };
 
 /**
  * Each baseline's scores; absent where it was not fitted (a static knee model needs a
- * knee torque of every target's leg).
+ * knee torque of every target's leg; the physics baselines each target's leg's Hip2 and
+ * Knee torques and angles).
  */
 export type BaselineScores = { 
 /**
@@ -563,7 +608,15 @@ linear?: BaselineScore,
 /**
  * Each leg's target from its own knee torque.
  */
-static_knee?: BaselineScore, };
+static_knee?: BaselineScore, 
+/**
+ * Each leg's vertical force from its joints' statics.
+ */
+physics?: BaselineScore, 
+/**
+ * The statics, 0 where its contact trigger says swing.
+ */
+physics_gated?: BaselineScore, };
 
 /**
  * A terrain readout's accuracy over windows.

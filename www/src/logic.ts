@@ -102,9 +102,9 @@ export function fmt(x: number | null | undefined, digits = 3): string {
 }
 
 /** How the page names each baseline. */
-export const BASELINE_LABELS: Record<BaselineKind, string> = { fir: 'FIR', linear: 'linear', static_knee: 'static knee' };
+export const BASELINE_LABELS: Record<BaselineKind, string> = { fir: 'FIR', linear: 'linear', static_knee: 'static knee', physics: 'statics J⁻ᵀτ', physics_gated: 'gated statics' };
 /** The order the page lists baselines in: the one of equal memory first. */
-export const BASELINES: readonly BaselineKind[] = ['fir', 'linear', 'static_knee'];
+export const BASELINES: readonly BaselineKind[] = ['fir', 'linear', 'static_knee', 'physics', 'physics_gated'];
 
 /** The baselines' NMSE of one file, one line each as the metrics table shows them ("FIR 0.0312 (10 samples)", "linear 0.1204", "static knee 0.2100"), or "—" when none was fitted. */
 export function baselineSummary(b: BaselineScores | undefined): string {

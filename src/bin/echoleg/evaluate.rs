@@ -6,6 +6,7 @@ use echoleg::data::faults::{FaultKind, TrainingFaults};
 use echoleg::data::mapping::ColumnMapping;
 use echoleg::esn::{ReadoutKind, ReadoutParams, ReservoirParams};
 use echoleg::sensor::evaluate::Protocol;
+use echoleg::sensor::physics::LegGeometry;
 use echoleg::sensor::tune::Grid;
 use echoleg::sensor::{Choice, EvalEntry, Evaluated, Logs, Method, TrainConfig, evaluate_logs};
 use echoleg::{Error, Result};
@@ -64,6 +65,11 @@ pub struct Args {
     /// The grid `--tune` searches.
     #[arg(long, default_value = Grid::DEFAULT_SPEC)]
     pub grid: String,
+    /// The legs' thigh and shank lengths in m that the physics baseline reads the joints
+    /// with (hip to knee, knee to the foot's contact); without it they are fitted on the
+    /// training rows by least squares, and the output says which.
+    #[arg(long, value_name = "THIGH,SHANK")]
+    pub leg_lengths: Option<String>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -104,9 +110,30 @@ impl TryFrom<&Args> for TrainConfig {
             readout,
             input_filter,
             warm_up: args.warm_up.into(),
+            leg_lengths: args.leg_lengths.as_deref().map(leg_lengths).transpose()?,
             ..Default::default()
         })
     }
+}
+
+/// `THIGH,SHANK` in m, checked.
+fn leg_lengths(spec: &str) -> Result<LegGeometry> {
+    let bad = || {
+        Error::param(
+            "--leg-lengths",
+            spec,
+            "must be two lengths in m, THIGH,SHANK (for example 0.09,0.1)",
+        )
+    };
+    let (thigh, shank) = spec.split_once(',').ok_or_else(bad)?;
+    let parse = |v: &str| v.trim().parse::<f64>().map_err(|_| bad());
+    let g = LegGeometry {
+        thigh: parse(thigh)?,
+        shank: parse(shank)?,
+    };
+    g.check()
+        .map_err(|e| Error::param("--leg-lengths", spec, e.to_string()))?;
+    Ok(g)
 }
 
 /// A fault kind by its name (`zero`, `minimum`, …).
@@ -282,10 +309,19 @@ fn print_table(results: &[EvalEntry]) {
             ("fir", &b.fir),
             ("linear", &b.linear),
             ("static_knee", &b.static_knee),
+            ("physics", &b.physics),
+            ("physics_gated", &b.physics_gated),
         ] {
             if let Some(s) = score {
                 let label = if s.lags > 1 {
                     format!("baseline {name} ({} samples)", s.lags)
+                } else if let Some(st) = &s.statics {
+                    format!(
+                        "baseline {name} ({:.3}+{:.3} m, {})",
+                        st.geometry.thigh,
+                        st.geometry.shank,
+                        if st.fitted { "fitted" } else { "given" }
+                    )
                 } else {
                     format!("baseline {name}")
                 };

@@ -60,20 +60,37 @@ pub fn search(
     echoleg::sensor::tune::tune_on_every_core(&parts, config, grid)
 }
 
-/// Mean NMSE over the test logs' rows (and the held-out tail) of `config` trained as given,
-/// and the FIR baseline's on the same rows.
+/// One test log's NMSE of a configuration trained as given, with the FIR's and the physics
+/// baselines' on the same rows (absent where not fitted).
+struct TestNmse {
+    name: String,
+    nmse: f64,
+    fir: Option<f64>,
+    physics: Option<f64>,
+    physics_gated: Option<f64>,
+}
+
+/// [`TestNmse`] of each test log (and the held-out tail) of `config` trained as given.
 fn test_nmse(
     train: &[Dataset],
     split: f64,
     tests: &[Dataset],
     config: &TrainConfig,
-) -> Result<Vec<(String, f64, Option<f64>)>> {
+) -> Result<Vec<TestNmse>> {
     let (results, _, _) = evaluate_runs(train, split, tests, config, Method::AsGiven)?;
     Ok(results
         .into_iter()
         .map(|r| {
-            let fir = r.baselines.fir.as_ref().map(|b| b.nmse);
-            (r.name, r.nmse, fir)
+            let b = &r.baselines;
+            let nmse =
+                |s: &Option<echoleg::sensor::pipeline::BaselineScore>| s.as_ref().map(|b| b.nmse);
+            TestNmse {
+                fir: nmse(&b.fir),
+                physics: nmse(&b.physics),
+                physics_gated: nmse(&b.physics_gated),
+                name: r.name,
+                nmse: r.nmse,
+            }
         })
         .collect())
 }
@@ -93,7 +110,16 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
     let compared: Vec<serde_json::Value> = table1
         .iter()
         .zip(&best)
-        .map(|((name, a, fir), (_, b, _))| serde_json::json!({ "name": name, "table1_nmse": a, "tuned_nmse": b, "fir_nmse": fir }))
+        .map(|(a, b)| {
+            serde_json::json!({
+                "name": a.name,
+                "table1_nmse": a.nmse,
+                "tuned_nmse": b.nmse,
+                "fir_nmse": a.fir,
+                "physics_nmse": a.physics,
+                "physics_gated_nmse": a.physics_gated,
+            })
+        })
         .collect();
     if json {
         outln!(
@@ -154,10 +180,16 @@ fn tune(logs: &Logs, grid: &str, seed: u64, json: bool) -> Result<()> {
             "does not beat"
         }
     );
-    for ((name, a, fir), (_, b, _)) in table1.iter().zip(&best) {
-        let fir = fir.map_or("—".to_string(), |v| format!("{v:.4}"));
+    for (a, b) in table1.iter().zip(&best) {
+        let text = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
         outln!(
-            "{name}: NMSE {a:.4} with Table 1, {b:.4} with the best (both RLS, as given), {fir} for the FIR baseline"
+            "{}: NMSE {:.4} with Table 1, {:.4} with the best (both RLS, as given), {} for the FIR baseline, {} / {} for the physics one (gated)",
+            a.name,
+            a.nmse,
+            b.nmse,
+            text(a.fir),
+            text(a.physics),
+            text(a.physics_gated)
         );
     }
     Ok(())
