@@ -651,6 +651,10 @@ pub struct LiveSensor {
     reader: FaultReader,
     /// Models without a reservoir fed the same inputs, and their last estimates (original units).
     baselines: Vec<(LiveBaseline, Vec<f64>)>,
+    /// The physics baselines, stepped on the live rows' joints, and their last estimates.
+    physics: Vec<(LivePhysics, Vec<f64>)>,
+    /// The live rows' column names, where the physics baselines find each leg's joints.
+    columns: Vec<String>,
     /// The model's input low-pass, started at the first row.
     filter: Option<InputFilterState>,
     /// Samples stepped since the start.
@@ -702,6 +706,8 @@ impl LiveSensor {
             contact: vec![false; sensor.target_names.len()],
             sensor,
             baselines: Vec::new(),
+            physics: Vec::new(),
+            columns: columns.to_vec(),
         })
     }
 
@@ -720,11 +726,16 @@ impl LiveSensor {
 
     /// Runs `baselines` beside the ESN on the same (faulted) inputs, each sample.
     pub fn with_baselines(mut self, baselines: &[Baseline]) -> Self {
-        // A physics baseline reads joint angles, which the live rows do not bring it yet.
         self.baselines = baselines
             .iter()
             .filter(|b| b.statics().is_none())
             .map(|b| (LiveBaseline::new(b.clone()), Vec::new()))
+            .collect();
+        // A physics baseline steps only where the live rows name every target's leg joints.
+        self.physics = baselines
+            .iter()
+            .filter_map(|b| LivePhysics::new(b, &self.sensor, &self.columns))
+            .map(|p| (p, Vec::new()))
             .collect();
         self
     }
@@ -732,9 +743,11 @@ impl LiveSensor {
     /// Each baseline's estimate of the targets at the last step, original units (empty
     /// before the first).
     pub fn baseline_estimates(&self) -> Vec<(BaselineKind, &[f64])> {
-        self.baselines
-            .iter()
-            .map(|(b, last)| (b.kind(), last.as_slice()))
+        let learned = self.baselines.iter().map(|(b, last)| (b.kind(), last));
+        let physics = self.physics.iter().map(|(p, last)| (p.kind, last));
+        learned
+            .chain(physics)
+            .map(|(k, v)| (k, v.as_slice()))
             .collect()
     }
 
@@ -789,8 +802,8 @@ impl LiveSensor {
         let x = self.sensor.reservoir.step(&self.u)?;
         // The one row as `esn::features` makes a whole run's, so that live and batch
         // predictions agree.
-        let row = esn::features(x, units, &self.u, self.u.len(), direct);
-        let features = f32::widen(&row, &mut self.features);
+        let feature_row = esn::features(x, units, &self.u, self.u.len(), direct);
+        let features = f32::widen(&feature_row, &mut self.features);
         let mut result = vec![0.0; self.sensor.target_names.len()];
         self.sensor.readout.predict_into(features, &mut result);
         self.sensor.target_norm.invert(&mut result);
@@ -802,6 +815,9 @@ impl LiveSensor {
         for (b, last) in &mut self.baselines {
             *last = b.step(&self.u)?;
             self.sensor.target_norm.invert(last);
+        }
+        for (p, last) in &mut self.physics {
+            *last = p.step(row, &self.u, &self.sensor.input_norm);
         }
         let warmup = self.steps < self.sensor.config.reservoir.washout;
         let outside = (self.bounds.as_deref()).is_some_and(|b| super::shift::outside(&self.u, b));
@@ -818,6 +834,72 @@ impl LiveSensor {
         }
         self.steps += 1;
         Ok(result)
+    }
+}
+
+/// A physics baseline stepped one live row at a time, as [`Baseline::predict`] runs a
+/// whole log: each target's leg joints read from the row, a torque that is a model input
+/// as the sensor read it (faults included), the gate's contact kept between rows.
+#[derive(Debug, Clone)]
+struct LivePhysics {
+    kind: BaselineKind,
+    statics: Statics,
+    gates: Option<Vec<ContactThreshold>>,
+    /// Each target's leg joints' columns in the live rows ([`crate::data::joints`] order).
+    cols: Vec<[usize; 4]>,
+    /// Each target's Hip2 and Knee torque as a model input, where it is one.
+    inputs: Vec<[Option<usize>; 2]>,
+    /// Each target's gate state.
+    contact: Vec<bool>,
+}
+
+impl LivePhysics {
+    /// `baseline` on rows named `columns`, if it is a physics one and they name every
+    /// target's leg joints.
+    fn new(baseline: &Baseline, sensor: &SoftSensor, columns: &[String]) -> Option<Self> {
+        let statics = *baseline.statics()?;
+        let found = crate::data::joints::find(columns);
+        let cols: Vec<[usize; 4]> = (sensor.target_names.iter())
+            .map(|name| {
+                let leg = legs::classify(name).leg?;
+                found.iter().find(|(l, _)| *l == leg).map(|(_, c)| *c)
+            })
+            .collect::<Option<_>>()?;
+        let inputs = cols
+            .iter()
+            .map(|c| [0, 1].map(|j| sensor.input_names.iter().position(|n| *n == columns[c[j]])))
+            .collect();
+        Some(Self {
+            kind: baseline.kind,
+            statics,
+            gates: baseline.gates().map(<[_]>::to_vec),
+            contact: vec![false; cols.len()],
+            cols,
+            inputs,
+        })
+    }
+
+    /// Each target's estimate from one live row, original units; `u` holds the model's
+    /// normalised (faulted) inputs of the same row.
+    fn step(&mut self, row: &[f64], u: &[f64], norm: &Normalizer) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.cols.len());
+        for (k, (cols, inputs)) in self.cols.iter().zip(&self.inputs).enumerate() {
+            let mut joints = cols.map(|c| row.get(c).copied().unwrap_or(f64::NAN));
+            for (j, input) in inputs.iter().enumerate() {
+                if let Some(at) = *input {
+                    joints[j] = norm.invert_one(at, u[at]);
+                }
+            }
+            let f = self.statics.vertical_force(&joints);
+            out.push(match &self.gates {
+                Some(g) => {
+                    self.contact[k] = g[k].next(self.contact[k], f);
+                    if self.contact[k] { f } else { 0.0 }
+                }
+                None => f,
+            });
+        }
+        out
     }
 }
 

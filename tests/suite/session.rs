@@ -711,3 +711,64 @@ fn each_targets_pooled_errors_are_in_its_own_units_and_agree_with_the_files() {
         assert_eq!(worst, t.peak_abs_error);
     }
 }
+
+#[test]
+fn live_physics_baselines_estimate_what_their_batch_runs_do_on_a_simulated_log() {
+    // The physics baselines read each leg's joint angles from the live row beside the
+    // torques the ESN reads; stepped over a whole file they give its batch series.
+    use echoleg::sensor::baselines::BaselineKind;
+    use echoleg::sim::{SimParams, Simulator, csv_header, to_csv};
+    let samples = Simulator::new(SimParams::default())
+        .unwrap()
+        .run(40.0)
+        .unwrap();
+    let text = to_csv(&samples, "flat");
+    let mut s = Session::new();
+    s.load("sim.csv", text.as_bytes()).unwrap();
+    s.train(&mut |_| true).unwrap();
+    let header: Vec<String> = csv_header().split(',').map(String::from).collect();
+    // The live rows: every numeric column of the log (the terrain label left out).
+    let columns: Vec<String> = header.iter().filter(|c| *c != "terrain").cloned().collect();
+    s.live_start(&columns).unwrap();
+    let kinds = [BaselineKind::Physics, BaselineKind::PhysicsGated];
+    let targets = 4;
+    let batch: Vec<Vec<Vec<f64>>> = kinds
+        .iter()
+        .map(|&k| {
+            (0..targets)
+                .map(|t| s.baseline_series("sim.csv", t, k).unwrap())
+                .collect()
+        })
+        .collect();
+    let mut gated_zero = 0;
+    for (i, line) in text.lines().skip(1).enumerate() {
+        let v: Vec<f64> = line
+            .split(',')
+            .zip(&header)
+            .filter(|(_, h)| *h != "terrain")
+            .map(|(x, _)| x.parse().unwrap())
+            .collect();
+        s.live_step(&v, &[]).unwrap();
+        let live = s.live_baselines().unwrap();
+        for (kind, series) in kinds.iter().zip(&batch) {
+            let (_, est) = live.iter().find(|(k, _)| k == kind).expect("stepped live");
+            for t in 0..targets {
+                assert!(
+                    (est[t] - series[t][i]).abs() < 1e-9 * (1.0 + series[t][i].abs()),
+                    "{kind:?} target {t} row {i}: live {} batch {}",
+                    est[t],
+                    series[t][i]
+                );
+            }
+            if *kind == BaselineKind::PhysicsGated {
+                gated_zero += est.iter().filter(|v| **v == 0.0).count();
+            }
+        }
+    }
+    // The gate holds the swing legs at 0: about half of a trot's leg-samples.
+    let all = samples.len() * targets;
+    assert!(
+        (all / 5..all * 4 / 5).contains(&gated_zero),
+        "{gated_zero} of {all} gated to 0"
+    );
+}
