@@ -47,7 +47,7 @@ test('the live robot walks and the ESN follows its GRFs, also with a leg\'s sens
   assert.ok(mae < 3, `mean |ESN − physics| over the live frames = ${mae.toFixed(2)} N`);
   // The baselines estimate live from the same torques, beside the ESN.
   const head = await page.getByTestId('live-table').locator('tr').first().textContent();
-  assert.match(head, /physics \(N\)ESN \(N\)FIR \(N\)linear \(N\)static knee \(N\)/);
+  assert.match(head, /simulated \(N\)ESN \(N\)FIR \(N\)linear \(N\)static knee \(N\)/);
   // Drawn in 3D where the browser has WebGL: the ESN's blue arrows at the feet, no leg in
   // the fault colour until a leg's sensors are off.
   assert.equal(await page.getByTestId('live-stage').getAttribute('data-view'), '3d');

@@ -33,6 +33,10 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   for (const l of LEGS) {
     const fir = Number(await page.getByTestId(`metric-fir-r-${l}`).textContent());
     assert.ok(fir > 0 && fir <= 1, `${l}: FIR R = ${fir}`);
+    // The physics baseline from the log's joint angles (gated statics): the CLI's R 0.94 on
+    // this data, below the ESN's.
+    const physics = Number(await page.getByTestId(`metric-physics-r-${l}`).textContent());
+    assert.ok(physics > 0.85 && physics < r[l], `${l}: statics R = ${physics}, ESN ${r[l]}`);
     const cells = await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).locator('td').allTextContents();
     assert.ok(cells.filter((c) => /^-?[01]\.\d{3}\nFIR -?[01]\.\d{3}$/.test(c)).length >= 3, cells.join(' | '));
   }

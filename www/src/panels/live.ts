@@ -24,7 +24,7 @@ export function brokenInputs(): [number, FaultKindName][] {
 export function renderLiveTable(f: LiveFrame): void {
   const baselineTip = "The same (faulted) torques through a model without a reservoir, fitted on the ESN's training rows: FIR reads each input's last samples, linear the inputs now, static knee the leg's own knee torque; statics J⁻ᵀτ the leg's vertical force from the row's joint angles beside its torques (as the sensor read them), gated statics the same at 0 where its contact trigger says swing.";
   const contactTip = "Stance or swing: the ESN's estimate through the model's contact trigger (a threshold with hysteresis chosen on the training rows), then the simulated force's (above 10 % of its training span).";
-  const head: CellLike[] = ['Leg', { text: 'physics (N)', title: 'The simulated ground reaction force' }, { text: 'ESN (N)', title: "The ESN's estimate from the torques" }, ...f.baselines.map((b) => ({ text: `${BASELINE_LABELS[b.kind]} (N)`, title: baselineTip })), { text: 'contact (ESN / physics)', title: contactTip }];
+  const head: CellLike[] = ['Leg', { text: 'simulated (N)', title: "The simulator's ground reaction force (rapier's contact impulse)" }, { text: 'ESN (N)', title: "The ESN's estimate from the torques" }, ...f.baselines.map((b) => ({ text: `${BASELINE_LABELS[b.kind]} (N)`, title: baselineTip })), { text: 'contact (ESN / simulated)', title: contactTip }];
   const idx = legTargets(f.targetNames, channelOf);
   const rows: CellLike[][] = [];
   for (const leg of LEGS) {

@@ -114,6 +114,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
     'Leg',
     { text: 'R (all test data)', title: pooled },
     { text: 'FIR R', title: `The FIR baseline (ridge on the inputs' last samples, no reservoir) on the same rows. ${pooled}` },
+    { text: 'statics R', title: `The physics baseline on the same rows: each leg's vertical force from its Hip2 and Knee torques and angles, F = −J(q)⁻ᵀτ (the log's own joint angles; thigh and shank fitted on the training rows), 0 in swing by its own contact trigger; — where the log has no joint angles. ${pooled}` },
     { text: 'RMSE', title: `Root-mean-square error ${units}. ${pooled}` },
     { text: 'p95 |error|', title: `The error one sample in twenty exceeds, ${units}. ${pooled}` },
     { text: 'peak |error|', title: `The largest error, ${units}. ${pooled}` },
@@ -130,6 +131,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
       { text: leg + (app.toggles[leg] ? ` ⚠ ${app.toggles[leg]?.kind}` : ''), scope: 'row' },
       { text: fmt(ev ? ev.target_r[i] : null), testid: `metric-r-${leg}` },
       { text: fmt(ev?.baselines.fir?.targets[i]?.pearson_r), testid: `metric-fir-r-${leg}` },
+      { text: fmt(ev?.baselines.physics_gated?.targets[i]?.pearson_r), testid: `metric-physics-r-${leg}` },
       { text: fmt(ev?.targets[i]?.rmse, 2), testid: `metric-rmse-${leg}` },
       { text: fmt(ev?.targets[i]?.p95_abs_error, 2), testid: `metric-p95-${leg}` },
       { text: fmt(ev?.targets[i]?.peak_abs_error, 2), testid: `metric-peak-${leg}` },
@@ -154,7 +156,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
     : 'Not trained yet: press Train.';
 
   const terrainTip = "The terrain readout's accuracy over the file's test windows, then the same windows decided by models without a reservoir fitted as the readout is (FIR: the inputs' last samples; linear: the inputs now).";
-  const baselineTip = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque. Lower NMSE is better.";
+  const baselineTip = "The same rows predicted without a reservoir, by ridge regression on the ESN's training rows (and its training faults): FIR reads each input's last samples (window chosen on the training part), linear the inputs now, static knee each leg's own knee torque; statics J⁻ᵀτ each leg's vertical force from its joints' torques and angles (no learning but its two leg lengths), gated statics the same at 0 where its contact trigger says swing. Lower NMSE is better.";
   const warmUpTip = "What the file's first samples were for: dropped while the reservoir forgot its zero start (the washout), or none lost because its opening gait cycle was replayed into the reservoir first (Warm-up: replay, or auto on a run shorter than four washouts).";
   const fileRows = (ev?.files ?? []).map((f, i): CellLike[] => [
     { text: f.name + fileNote(app.snap?.files.find((x) => x.name === f.name)?.role, f.scored_from), scope: 'row' },

@@ -139,7 +139,7 @@ export class LiveView {
       s.textContent = text;
       return s;
     };
-    const parts: (string | Node)[] = [`t = ${f.t.toFixed(1)} s · ${terrainText(f.slope)}${f.slope !== 0 ? ' (dashed: level)' : ''} · arrows normal to the ground, 1 N = ${M_PER_N * 100} cm: `, swatch(COLORS.actual, 'physics'), ' ', swatch(COLORS.predicted, 'ESN estimate')];
+    const parts: (string | Node)[] = [`t = ${f.t.toFixed(1)} s · ${terrainText(f.slope)}${f.slope !== 0 ? ' (dashed: level)' : ''} · arrows normal to the ground, 1 N = ${M_PER_N * 100} cm: `, swatch(COLORS.actual, 'simulated'), ' ', swatch(COLORS.predicted, 'ESN estimate')];
     if (dead.size > 0) parts.push(' · ', swatch(COLORS.cursor, `${[...dead].join(', ')}: sensors off`));
     parts.push(' · drag to turn, scroll to zoom');
     this.el.legend.replaceChildren(...parts);

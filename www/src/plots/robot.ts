@@ -87,7 +87,7 @@ export function drawRobot(canvas: HTMLCanvasElement, f: LiveFrame, legIndex: Rec
   const terrain = terrainText(f.slope);
   ctx.fillText(`t = ${f.t.toFixed(1)} s · ${terrain} · arrows: GRF normal to the ground, 1 N = ${PX_PER_N} px`, 8, 18);
   ctx.fillStyle = COLORS.actual;
-  ctx.fillText('■ physics', 8, h - 12);
+  ctx.fillText('■ simulated', 8, h - 12);
   ctx.fillStyle = COLORS.predicted;
   ctx.fillText('■ ESN estimate', 90, h - 12);
   ctx.fillStyle = k0.axis;
