@@ -604,17 +604,29 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
             s,
             "\nThe baselines on the same rows, trained with the same faults (they do not depend on the seed):\n\n| model | train with faults | test with faults | MSE | R |\n|---|---|---|---|---|"
         );
+        let mut undefined = false;
         for b in &r.baselines_table2 {
             let yn = |v: bool| if v { "yes" } else { "no" };
+            let pearson = if b.pearson_r.is_finite() {
+                format!("{:.3}", b.pearson_r)
+            } else {
+                undefined = true;
+                "—".to_string()
+            };
             let _ = writeln!(
                 s,
-                "| `{}`{} | {} | {} | {:.4} | {:.3} |",
+                "| `{}`{} | {} | {} | {:.4} | {pearson} |",
                 b.name,
                 samples_of(b.lags),
                 yn(b.train_faults),
                 yn(b.test_faults),
                 b.mse,
-                b.pearson_r
+            );
+        }
+        if undefined {
+            let _ = writeln!(
+                s,
+                "\n—: R is undefined, an estimate being constant over the fault windows (the physics baselines read a leg's own torques only, so the gated one holds FR at 0 there)."
             );
         }
         // Case by case, where the ESN's mean MSE is below the FIR's.
@@ -811,10 +823,14 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
         "| inputs | flat (held-out 20 %) | uphill | downhill |\n|---|---|---|---|"
     );
     for e in &r.inputs {
+        let label = if e.joints == super::reproduce::ANGLES {
+            "8 joints + their angles".to_string()
+        } else {
+            format!("{} joints", e.joints)
+        };
         let _ = writeln!(
             s,
-            "| {} joints | {:.4} ± {:.4} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
-            e.joints,
+            "| {label} | {:.4} ± {:.4} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
             e.nmse.flat,
             e.nmse_std.flat,
             e.nmse.uphill,
@@ -841,6 +857,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     if let Some(line) = esn_against_fir(r) {
         let _ = writeln!(s, "{line}\n");
     }
+    angles_paragraph(&mut s, r);
     esn_variants_section(&mut s, r);
     validated_section(&mut s, r);
     fault_robustness_section(&mut s, r);
@@ -940,7 +957,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     }
     let _ = writeln!(
         s,
-        "\n`static_knee`: each leg's GRF from its own instantaneous knee torque by least squares (Sun et al. 2020); `linear_8`: all 8 instantaneous torques to all 4 GRFs; `fir`: all 8 torques and their last k − 1 samples to all 4 GRFs (ridge, β = {:e}), a linear filter with memory but no reservoir, its window k chosen from {:?} samples on the last {:.0} % of the flat training rows. All are fitted on the ESN's training rows.\n",
+        "\n`static_knee`: each leg's GRF from its own instantaneous knee torque by least squares (Sun et al. 2020); `linear_8`: all 8 instantaneous torques to all 4 GRFs; `fir`: all 8 torques and their last k − 1 samples to all 4 GRFs (ridge, β = {:e}), a linear filter with memory but no reservoir, its window k chosen from {:?} samples on the last {:.0} % of the flat training rows; `physics`: each leg's vertical force from the statics of its Hip2 and Knee, F = −J(q)⁻ᵀ τ, from the logged torques and angles, its thigh and shank lengths fitted by least squares (no dynamics, no memory); `physics_gated`: the same, 0 wherever its own contact trigger says swing. All are fitted on the ESN's training rows.\n",
         crate::sensor::baselines::BETA,
         crate::sensor::baselines::FIR_WINDOWS,
         (1.0 - paper::TRAIN_SPLIT) * 100.0
@@ -1430,6 +1447,35 @@ fn ordinal(n: usize) -> String {
         _ => "th",
     };
     format!("{n}{suffix}")
+}
+
+/// What the joints' angles beside the torques do to the ESN (Fig. 3's [`ANGLES`] row
+/// against its 8 joints), terrain by terrain.
+///
+/// [`ANGLES`]: super::reproduce::ANGLES
+fn angles_paragraph(s: &mut String, r: &Report) {
+    let find = |j: usize| r.inputs.iter().find(|e| e.joints == j);
+    let (Some(with), Some(without)) = (find(super::reproduce::ANGLES), find(8)) else {
+        return;
+    };
+    let cell = |name: &str, a: f64, b: f64| {
+        format!(
+            "{name} {a:.4} vs {b:.4} ({})",
+            if a < b { "better" } else { "worse" }
+        )
+    };
+    let _ = writeln!(
+        s,
+        "The angles the physics baseline reads, given to the ESN beside the 8 torques (NMSE with vs without): {}, {}, {}.{}\n",
+        cell("flat", with.nmse.flat, without.nmse.flat),
+        cell("uphill", with.nmse.uphill, without.nmse.uphill),
+        cell("downhill", with.nmse.downhill, without.nmse.downhill),
+        if with.nmse.uphill > without.nmse.uphill && with.nmse.downhill > without.nmse.downhill {
+            " Trained on flat ground only, the slopes hold postures (angles) the training never saw, so the angles are not kept as inputs: the physics baseline uses them through the legs' geometry, which holds on any slope."
+        } else {
+            ""
+        },
+    );
 }
 
 #[cfg(test)]

@@ -86,7 +86,8 @@ pub struct PerTerrain {
 /// Fig. 3: one input set.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct InputsEntry {
-    /// 12 (Hip1 + Hip2 + Knee), 8 (Hip2 + Knee) or 4 (Knee).
+    /// 12 (Hip1 + Hip2 + Knee), 8 (Hip2 + Knee), 4 (Knee) torques, or [`ANGLES`] (the 8
+    /// torques and their joints' angles).
     pub joints: usize,
     /// NMSE mean over seeds, per terrain.
     pub nmse: PerTerrain,
@@ -415,11 +416,16 @@ struct Logs {
 fn mapping(joints: usize) -> ColumnMapping {
     let inputs = match joints {
         12 => "*_hip1_tau,*_hip2_tau,*_knee_tau",
+        ANGLES => "*_hip2_tau,*_knee_tau,*_hip2_q,*_knee_q",
         4 => "*_knee_tau",
         _ => "*_hip2_tau,*_knee_tau",
     };
     ColumnMapping::from_lists(inputs, "*_grf", Some("terrain"))
 }
+
+/// Fig. 3's input set of the 8 Hip2 + Knee torques with their joints' 8 angles beside
+/// them: what the physics baseline reads, given to the ESN.
+pub const ANGLES: usize = 16;
 
 fn logs(tables: [&Table; 3], joints: usize) -> Result<Logs> {
     // Inputs in the canonical leg-major order (FL hip2, FL knee, FR hip2, …), whatever the
@@ -1647,9 +1653,9 @@ pub fn reproduce(
         return Err(Error::param("seeds", 0, "must be at least 1"));
     }
     let tables = [flat, uphill, downhill];
-    let by_joints = [12, 8, 4].map(|j| logs(tables, j));
-    let [l12, l8, l4] = by_joints;
-    let (l12, l8, l4) = (l12?, l8?, l4?);
+    let by_joints = [12, 8, 4, ANGLES].map(|j| logs(tables, j));
+    let [l12, l8, l4, l16] = by_joints;
+    let (l12, l8, l4, l16) = (l12?, l8?, l4?, l16?);
     let seed_list: Vec<u64> = (0..seeds as u64).map(|k| first_seed + k).collect();
     let channels = |joints: &[Joint]| legs::channels(&l8.flat.input_names, Leg::FR, joints);
     let fr = FrontRight {
@@ -1663,7 +1669,7 @@ pub fn reproduce(
             .position(|n| legs::classify(n).leg == Some(Leg::FR)),
     };
 
-    let joint_sets = [(12, &l12), (8, &l8), (4, &l4)];
+    let joint_sets = [(12, &l12), (8, &l8), (4, &l4), (ANGLES, &l16)];
     let mut inputs: Vec<Vec<PerTerrain>> = joint_sets.iter().map(|_| Vec::new()).collect();
     let mut by_kind: Vec<Vec<FaultSeed>> = FaultKind::ALL.iter().map(|_| Vec::new()).collect();
     let mut variants: Vec<Vec<Confusion>> =
@@ -1924,6 +1930,8 @@ pub fn reproduce(
         validated,
         baselines: [
             BaselineKind::StaticKnee,
+            BaselineKind::Physics,
+            BaselineKind::PhysicsGated,
             BaselineKind::Linear,
             BaselineKind::Fir,
         ]
