@@ -225,7 +225,7 @@ fn rows(sensor: &SoftSensor) -> (Vec<usize>, Vec<usize>, Vec<f32>) {
 /// Refuses a model with a number that C cannot be given as a literal: NaN, an infinity,
 /// or a value past f32's range in a table written as float. Loaded model files are
 /// finite already; this holds for any [`SoftSensor`].
-fn finite_numbers(sensor: &SoftSensor, model: &str) -> Result<()> {
+fn finite_numbers(sensor: &SoftSensor, model: &str, float_only: bool) -> Result<()> {
     let r = &sensor.reservoir;
     let weights = match r.weights() {
         Weights::Dense(w) => w.as_slice(),
@@ -250,6 +250,7 @@ fn finite_numbers(sensor: &SoftSensor, model: &str) -> Result<()> {
         tables.push(("terrain bias", &t.bias, true));
     }
     for (what, values, float) in tables {
+        let float = float || float_only;
         let bad = |v: &f64| !v.is_finite() || (float && !(*v as f32).is_finite());
         if let Some((i, &v)) = values.iter().enumerate().find(|(_, v)| bad(v)) {
             return Err(Error::Model {
@@ -310,8 +311,74 @@ static float echoleg_tanh(float x) {
 /// line; a name with a NUL and a weight that is not a finite number are refused, naming
 /// them.
 pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExport> {
-    // Bounded to 10 kHz, so its mHz fit an i64 and a C long.
-    crate::limits::check_rate("sample_rate", sample_rate)?;
+    export_with(sensor, model, &COptions::at(sample_rate))
+}
+
+/// How the exported code is called and what it computes in.
+///
+/// | Name | Default | Meaning | Range |
+/// |---|---|---|---|
+/// | `sample_rate` | the model's (20 Hz) | the rate `echoleg_step` runs at: the model's, and the terrain filter's design rate | (0, 10 000] Hz |
+/// | `loop_rate` | `sample_rate` | the controller's rate `echoleg_loop_step` is called at: each input is averaged over `loop_rate / sample_rate` calls (a block mean, the anti-alias low-pass whose zeros fall on every alias of 0 Hz, and how the simulator's 20 Hz samples are made of its 500 Hz steps), then one model step runs and its outputs are held until the next | a whole multiple of `sample_rate`, ≤ 10 000 Hz |
+/// | `float_only` | false | every table, sum and filter in `float` instead of `double`, for a controller whose FPU has no double (a Cortex-M4F): no `double` in the model's code | |
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct COptions {
+    /// Hz of `echoleg_step`.
+    pub sample_rate: f64,
+    /// Hz of `echoleg_loop_step` (`None`: the sample rate).
+    pub loop_rate: Option<f64>,
+    /// `float` instead of `double`.
+    pub float_only: bool,
+}
+
+impl COptions {
+    /// `echoleg_step` at `sample_rate`, called at that rate, in double.
+    pub fn at(sample_rate: f64) -> Self {
+        Self {
+            sample_rate,
+            loop_rate: None,
+            float_only: false,
+        }
+    }
+
+    /// Checks both rates and gives the decimation: loop calls per model step.
+    pub fn check(&self) -> Result<usize> {
+        // Bounded to 10 kHz, so their mHz fit an i64 and a C long.
+        crate::limits::check_rate("sample_rate", self.sample_rate)?;
+        let Some(loop_rate) = self.loop_rate else {
+            return Ok(1);
+        };
+        crate::limits::check_rate("loop_rate", loop_rate)?;
+        let k = loop_rate / self.sample_rate;
+        let whole = k.round();
+        if whole < 1.0 || (k - whole).abs() > 1e-9 * k {
+            return Err(Error::param(
+                "loop_rate",
+                loop_rate,
+                format!(
+                    "must be a whole multiple of the model's {} Hz (the loop averages a whole number of its calls into one model step)",
+                    self.sample_rate
+                ),
+            ));
+        }
+        Ok(whole as usize)
+    }
+}
+
+/// [`export`] with a controller loop rate and a float-only build ([`COptions`]).
+pub fn export_with(sensor: &SoftSensor, model: &str, options: &COptions) -> Result<CExport> {
+    let decimation = options.check()?;
+    let sample_rate = options.sample_rate;
+    let loop_rate = options.loop_rate.unwrap_or(sample_rate);
+    let float_only = options.float_only;
+    // A number of the model's code in its type: double, or float (rounded to f32).
+    let real = |v: f64| {
+        if float_only {
+            float(v as f32)
+        } else {
+            double(v)
+        }
+    };
     let r = &sensor.reservoir;
     let (n, ni) = (r.units(), r.inputs());
     let nt = sensor.target_names.len();
@@ -348,7 +415,7 @@ pub fn export(sensor: &SoftSensor, model: &str, sample_rate: f64) -> Result<CExp
     let output_names = (names.iter().enumerate())
         .map(|(i, n)| c_name(model, &format!("output {}", i + 1), n))
         .collect::<Result<Vec<_>>>()?;
-    finite_numbers(sensor, model)?;
+    finite_numbers(sensor, model, float_only)?;
     let (indptr, cols, vals) = rows(sensor);
     let nnz = vals.len();
     let index_type = if n + ni <= usize::from(u16::MAX) {
@@ -397,13 +464,27 @@ extern "C" {{
 #define ECHOLEG_SAMPLE_RATE_MHZ {rate_mhz}
 #define ECHOLEG_SAMPLE_RATE_HZ {rate}
 
+/* The type of the normalisation, the readout's sums and the filters: double, as the core
+   computes them, or float in a float-only export (no double anywhere in the model). */
+typedef {real_type} echoleg_real;
+
+/* The controller's loop: echoleg_loop_step is called at ECHOLEG_LOOP_RATE_HZ with each new
+   sample; it averages each input over ECHOLEG_DECIMATION calls (a block mean: the
+   anti-alias low-pass, as the simulator's 20 Hz samples are the means of its 500 Hz
+   steps), runs echoleg_step once a block, and holds its outputs until the next. An
+   estimate is out at the last call of its block: its block's centre lies
+   (ECHOLEG_DECIMATION - 1) / 2 loop samples before, and it is held ECHOLEG_DECIMATION
+   samples more. */
+#define ECHOLEG_LOOP_RATE_HZ {loop_rate}
+#define ECHOLEG_DECIMATION {decimation}
+
 /* Everything that lives between samples. Set it with echoleg_reset before the first. */
 /* The inputs' low-pass before normalisation (order {in_order}, {in_cutoff} Hz; 0: none). */
 #define ECHOLEG_INPUT_FILTER_SECTIONS {in_sections}
 
 typedef struct {{
   float x[ECHOLEG_UNITS];
-  double terrain_z[{zlen}][2];
+  echoleg_real terrain_z[{zlen}][2];
 {input_state}  int started;
   unsigned long steps;
   unsigned char contact[ECHOLEG_N_TARGETS];
@@ -421,6 +502,20 @@ void echoleg_reset(echoleg_state *s);
 /* One sample: in[] the raw inputs, out[] the outputs (see echoleg_output_names). */
 void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]);
 
+/* The loop's state: the model's, the block's sums so far, the held outputs. */
+typedef struct {{
+  echoleg_state model;
+  echoleg_real sum[ECHOLEG_N_IN];
+  unsigned phase;
+  float out[ECHOLEG_N_OUT];
+}} echoleg_loop_state;
+
+/* As echoleg_reset; until the first block ends the outputs read 0, flagged warm-up. */
+void echoleg_loop_reset(echoleg_loop_state *s);
+/* One loop sample (see ECHOLEG_LOOP_RATE_HZ): in[] the raw inputs, out[] the held
+   outputs. Returns 1 where this call ran the model, else 0. */
+int echoleg_loop_step(echoleg_loop_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]);
+
 #ifdef __cplusplus
 }}
 #endif
@@ -433,6 +528,13 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
             ""
         },
         has_terrain = u8::from(sos.is_some()),
+        real_type = if float_only { "float" } else { "double" },
+        loop_rate = if loop_rate.fract() == 0.0 {
+            format!("{loop_rate}")
+        } else {
+            double(loop_rate)
+        },
+        decimation = decimation,
         ncontact = sensor.contact.iter().flatten().count(),
         washout = sensor.config.reservoir.washout,
         rate_mhz = rate_mhz,
@@ -443,7 +545,7 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         },
         zlen = sections.max(1),
         input_state = if in_sections > 0 {
-            format!("  double input_z[ECHOLEG_N_IN][{in_sections}][2];\n")
+            format!("  echoleg_real input_z[ECHOLEG_N_IN][{in_sections}][2];\n")
         } else {
             String::new()
         },
@@ -476,48 +578,49 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         c,
         "/* Normalisation fitted on the training rows: u = (in - offset) / scale. */"
     );
-    let doubles = |v: &[f64]| v.iter().map(|&x| double(x)).collect::<Vec<_>>();
+    let doubles = |v: &[f64]| v.iter().map(|&x| real(x)).collect::<Vec<_>>();
     table(
         &mut c,
-        &format!("double in_offset[{ni}]"),
+        &format!("echoleg_real in_offset[{ni}]"),
         doubles(&sensor.input_norm.offset),
         false,
     );
     table(
         &mut c,
-        &format!("double in_scale[{ni}]"),
+        &format!("echoleg_real in_scale[{ni}]"),
         doubles(&sensor.input_norm.scale),
         false,
     );
     table(
         &mut c,
-        &format!("double out_offset[{nt}]"),
+        &format!("echoleg_real out_offset[{nt}]"),
         doubles(&sensor.target_norm.offset),
         false,
     );
     table(
         &mut c,
-        &format!("double out_scale[{nt}]"),
+        &format!("echoleg_real out_scale[{nt}]"),
         doubles(&sensor.target_norm.scale),
         true,
     );
     // A model without a training range (a file before version 2) flags nothing out of it.
-    let bounds = crate::sensor::shift::bounds(&sensor.input_norm)
-        .unwrap_or_else(|| vec![(-f64::MAX, f64::MAX); ni]);
+    let wide = f64::from(f32::MAX);
+    let bounds =
+        crate::sensor::shift::bounds(&sensor.input_norm).unwrap_or_else(|| vec![(-wide, wide); ni]);
     let _ = writeln!(
         c,
         "/* Each normalised input's training range widened by 10 % of it: beyond, a sample is flagged. */"
     );
     table(
         &mut c,
-        &format!("double in_lo[{ni}]"),
-        bounds.iter().map(|b| double(b.0)),
+        &format!("echoleg_real in_lo[{ni}]"),
+        bounds.iter().map(|b| real(b.0)),
         false,
     );
     table(
         &mut c,
-        &format!("double in_hi[{ni}]"),
-        bounds.iter().map(|b| double(b.1)),
+        &format!("echoleg_real in_hi[{ni}]"),
+        bounds.iter().map(|b| real(b.1)),
         true,
     );
     let _ = writeln!(
@@ -527,8 +630,8 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     let trigger = |f: fn(&ContactThreshold) -> f64| -> Vec<String> {
         (0..nt)
             .map(|k| match sensor.contact.get(k).copied().flatten() {
-                Some(t) => double(f(&t)),
-                None => "0.0".to_string(),
+                Some(t) => real(f(&t)),
+                None => real(0.0),
             })
             .collect()
     };
@@ -540,13 +643,13 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     );
     table(
         &mut c,
-        &format!("double contact_on[{nt}]"),
+        &format!("echoleg_real contact_on[{nt}]"),
         trigger(|t| t.on),
         false,
     );
     table(
         &mut c,
-        &format!("double contact_off[{nt}]"),
+        &format!("echoleg_real contact_off[{nt}]"),
         trigger(|t| t.off),
         true,
     );
@@ -560,13 +663,13 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         );
         table(
             c,
-            &format!("double {name}_b[{n}][3]"),
+            &format!("echoleg_real {name}_b[{n}][3]"),
             sos.sections.iter().map(|s| section(&s.b)),
             false,
         );
         table(
             c,
-            &format!("double {name}_a[{n}][2]"),
+            &format!("echoleg_real {name}_a[{n}][2]"),
             sos.sections.iter().map(|s| section(&s.a)),
             true,
         );
@@ -615,17 +718,17 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
     c.push_str(TANH);
     let zlen = sections.max(1);
     let direct_feature = if direct {
-        "f < ECHOLEG_UNITS ? (double)s->x[f] : (double)z[f]"
+        "f < ECHOLEG_UNITS ? (echoleg_real)s->x[f] : (echoleg_real)z[f]"
     } else {
-        "(double)s->x[f]"
+        "(echoleg_real)s->x[f]"
     };
     // One cascade routine for both low-passes, written only when one is used (-Wall would
     // refuse an unused static function).
     let cascade = if input_sos.is_some() || sos.is_some() {
         r#"/* One sample v through n second-order sections (DF-II transposed) with state z,
    started at the steady state of v when start is set: each section has unit DC gain. */
-static double echoleg_sos(int n, const double b[][3], const double a[][2], double z[][2],
-                          double v, int start) {
+static echoleg_real echoleg_sos(int n, const echoleg_real b[][3], const echoleg_real a[][2],
+                                echoleg_real z[][2], echoleg_real v, int start) {
   int j;
   if (start)
     for (j = 0; j < n; j++) {
@@ -633,7 +736,7 @@ static double echoleg_sos(int n, const double b[][3], const double a[][2], doubl
       z[j][0] = v - b[j][0] * v;
     }
   for (j = 0; j < n; j++) {
-    double y = b[j][0] * v + z[j][0];
+    echoleg_real y = b[j][0] * v + z[j][0];
     z[j][0] = b[j][1] * v - a[j][0] * y + z[j][1];
     z[j][1] = b[j][2] * v - a[j][1] * y;
     v = y;
@@ -648,14 +751,14 @@ static double echoleg_sos(int n, const double b[][3], const double a[][2], doubl
         format!(
             r#"{cascade}
 /* Input i's low-pass, started at the steady state of its first sample. */
-static double echoleg_input(echoleg_state *s, int i, double v) {{
+static echoleg_real echoleg_input(echoleg_state *s, int i, echoleg_real v) {{
   return echoleg_sos({in_sections}, in_sos_b, in_sos_a, s->input_z[i], v, !s->started);
 }}
 "#
         )
     } else {
         format!(
-            "{cascade}/* No input filter: the inputs as they come. */\nstatic double echoleg_input(echoleg_state *s, int i, double v) {{\n  (void)s;\n  (void)i;\n  return v;\n}}\n"
+            "{cascade}/* No input filter: the inputs as they come. */\nstatic echoleg_real echoleg_input(echoleg_state *s, int i, echoleg_real v) {{\n  (void)s;\n  (void)i;\n  return v;\n}}\n"
         )
     };
     let input_reset = if in_sections > 0 {
@@ -679,21 +782,21 @@ void echoleg_reset(echoleg_state *s) {{
 }}
 
 /* Row o of a readout over the features [x; u] (u only when the model reads its inputs
-   directly), summed in double as the core does. */
+   directly), summed in echoleg_real (double as the core sums, unless float-only). */
 #define FEATURES {features}
-#define READOUT(w, b, o, acc) do {{ int f; acc = (double)(b)[o]; \
-  for (f = 0; f < FEATURES; f++) acc += (double)(w)[o][f] * ({direct_feature}); }} while (0)
+#define READOUT(w, b, o, acc) do {{ int f; acc = (echoleg_real)(b)[o]; \
+  for (f = 0; f < FEATURES; f++) acc += (echoleg_real)(w)[o][f] * ({direct_feature}); }} while (0)
 
 {input_filter}
 void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]) {{
   float z[ECHOLEG_UNITS + ECHOLEG_N_IN];
   float pre[ECHOLEG_UNITS];
   const float keep = 1.0f - leak;
-  double acc;
+  echoleg_real acc;
   int i, k, outside = 0;
   for (i = 0; i < ECHOLEG_UNITS; i++) z[i] = s->x[i];
   for (i = 0; i < ECHOLEG_N_IN; i++) {{
-    double u = (echoleg_input(s, i, (double)in[i]) - in_offset[i]) / in_scale[i];
+    echoleg_real u = (echoleg_input(s, i, (echoleg_real)in[i]) - in_offset[i]) / in_scale[i];
     if (u < in_lo[i] || u > in_hi[i]) outside = 1;
     z[ECHOLEG_UNITS + i] = (float)u;
   }}
@@ -704,7 +807,7 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
   }}
   for (i = 0; i < ECHOLEG_UNITS; i++) s->x[i] = leak * echoleg_tanh(pre[i] + bias[i]) + keep * s->x[i];
   for (i = 0; i < ECHOLEG_N_TARGETS; i++) {{
-    double v;
+    echoleg_real v;
     READOUT(grf_w, grf_b, i, acc);
     v = acc * out_scale[i] + out_offset[i];
     out[i] = (float)v;
@@ -740,24 +843,66 @@ void echoleg_step(echoleg_state *s, const float in[ECHOLEG_N_IN], float out[ECHO
         "  k = {after_terrain};\n  for (i = 0; i < ECHOLEG_N_TARGETS; i++)\n    if (contact_has[i]) out[k++] = (float)s->contact[i];\n  out[k] = (float)s->flags;\n"
     );
     c.push_str("  s->started = 1;\n}\n");
+    let zero = real(0.0);
+    let _ = write!(
+        c,
+        r#"
+void echoleg_loop_reset(echoleg_loop_state *s) {{
+  int i;
+  echoleg_reset(&s->model);
+  for (i = 0; i < ECHOLEG_N_IN; i++) s->sum[i] = {zero};
+  for (i = 0; i < ECHOLEG_N_OUT; i++) s->out[i] = 0.0f;
+  s->out[ECHOLEG_N_OUT - 1] = (float)ECHOLEG_FLAG_WARMUP;
+  s->phase = 0u;
+}}
 
-    let stack = 4 * (n + ni) + 4 * n + 8 * 3 + 4 * 2;
+int echoleg_loop_step(echoleg_loop_state *s, const float in[ECHOLEG_N_IN], float out[ECHOLEG_N_OUT]) {{
+  int i, stepped = 0;
+  for (i = 0; i < ECHOLEG_N_IN; i++) s->sum[i] += (echoleg_real)in[i];
+  if (++s->phase == ECHOLEG_DECIMATION) {{
+    float mean[ECHOLEG_N_IN];
+    for (i = 0; i < ECHOLEG_N_IN; i++) {{
+      mean[i] = (float)(s->sum[i] / (echoleg_real)ECHOLEG_DECIMATION);
+      s->sum[i] = {zero};
+    }}
+    echoleg_step(&s->model, mean, s->out);
+    s->phase = 0u;
+    stepped = 1;
+  }}
+  for (i = 0; i < ECHOLEG_N_OUT; i++) out[i] = s->out[i];
+  return stepped;
+}}
+"#
+    );
+
+    let real_bytes = if float_only { 4 } else { 8 };
+    // The loop's block mean beside the step's own.
+    let stack = 4 * (n + ni) + 4 * n + real_bytes * 3 + 4 * 2 + 4 * ni;
     let readout_bytes = |m: &LinearMap| 4 * m.outputs * (m.features + 1);
     let table_bytes = index_type.1 * nnz
         + 4 * nnz
         + 4 * (n + 1)
         + 4 * n
         + 4
-        + 8 * 2 * (ni + nt)
-        + 8 * 2 * ni
-        + 17 * nt
+        + real_bytes * 2 * (ni + nt)
+        + real_bytes * 2 * ni
+        + (1 + 2 * real_bytes) * nt
         + readout_bytes(&sensor.readout)
         + sensor.terrain.as_ref().map_or(0, readout_bytes)
-        + 8 * 5 * sections
-        + 8 * 5 * in_sections;
+        + real_bytes * 5 * sections
+        + real_bytes * 5 * in_sections;
     let cost = CCost {
         table_bytes,
-        state_bytes: 4 * n + 16 * sections.max(1) + 16 * ni * in_sections + 4 + 8 + nt + 4,
+        state_bytes: {
+            let model = 4 * n
+                + 2 * real_bytes * sections.max(1)
+                + 2 * real_bytes * ni * in_sections
+                + 4
+                + 8
+                + nt
+                + 4;
+            model + real_bytes * ni + 4 + 4 * nout
+        },
         stack_bytes: stack,
         macs_per_step: nnz
             + features * (nt + usize::from(sensor.terrain.is_some()))
@@ -793,8 +938,9 @@ fn demo() -> String {
 /// outputs as CSV on stdout (`t,<output 1>,…`, as `echoleg predict` writes them), the
 /// model restarted where a new run starts.
 const DEMO: &str = r#"/* echoleg_demo: runs the exported model over a CSV log on stdin, one row per sample
-   at ECHOLEG_SAMPLE_RATE_HZ, and writes t,<outputs> as CSV on stdout, a line at a time,
-   as `echoleg predict` does. The log is read as the core reads it: fields may be quoted
+   at ECHOLEG_LOOP_RATE_HZ (the model's rate, or the controller loop's the model was
+   exported for: echoleg_loop_step each row), and writes t,<outputs> as CSV on stdout, a
+   line at a time, as `echoleg predict` does. The log is read as the core reads it: fields may be quoted
    (commas, doubled quotes and line breaks inside), comment lines (#), blank lines and a
    units row under the header are skipped, and errors name the row as a line of the input.
    A log of several runs (a run column, or a time column that jumps back by more than half
@@ -925,7 +1071,7 @@ static int n_steps = 0, rate_checked = 0;
 /* 0 while the steps seen agree with the model's rate, or 1 after saying why not. A step
    a quarter off is refused at once; the median of the first RATE_STEPS within 1 %. */
 static int wrong_rate(long row, const char *column, double step) {
-  const double want = 1.0 / (double)ECHOLEG_SAMPLE_RATE_HZ;
+  const double want = 1.0 / (double)ECHOLEG_LOOP_RATE_HZ;
   double said = 0, off;
   int a, b;
   if (rate_checked) return 0;
@@ -945,7 +1091,7 @@ static int wrong_rate(long row, const char *column, double step) {
     if (off < 0.01 && off > -0.01) return 0;
     said = 1.0 / steps[RATE_STEPS / 2];
   }
-  fprintf(stderr, "echoleg_demo: stdin: row %ld: the time column '%s' says %.4g Hz, and the model runs at %.4g Hz: resample the log to %.4g Hz first (echoleg predict does), or train the model at %.4g Hz\n", row, column, said, (double)ECHOLEG_SAMPLE_RATE_HZ, (double)ECHOLEG_SAMPLE_RATE_HZ, said);
+  fprintf(stderr, "echoleg_demo: stdin: row %ld: the time column '%s' says %.4g Hz, and the exported model is called at %.4g Hz: resample the log to %.4g Hz first (echoleg predict does), or export for a %.4g Hz loop\n", row, column, said, (double)ECHOLEG_LOOP_RATE_HZ, (double)ECHOLEG_LOOP_RATE_HZ, said);
   return 1;
 }
 
@@ -954,7 +1100,7 @@ int main(int argc, char **argv) {
   int i, j, width, run_col, time_col, rate_col, have_run = 0, have_t, got;
   long row, rows = 0, in_run = 0;
   double t = 0, t_prev = 0, t_start = 0;
-  echoleg_state s;
+  echoleg_loop_state s;
   float in[ECHOLEG_N_IN], out[ECHOLEG_N_OUT];
   char *head;
   if (argc > 1 && strcmp(argv[1], "--names") == 0) {
@@ -1060,7 +1206,7 @@ int main(int argc, char **argv) {
       if (in_run > 0 && t > t_prev && wrong_rate(row, rate_name, t - t_prev)) return 1;
       t_prev = t;
     }
-    if (in_run == 0) echoleg_reset(&s);
+    if (in_run == 0) echoleg_loop_reset(&s);
     for (i = 0; i < ECHOLEG_N_IN; i++) {
       char *end;
       double v;
@@ -1075,8 +1221,8 @@ int main(int argc, char **argv) {
       }
       in[i] = (float)v;
     }
-    echoleg_step(&s, in, out);
-    printf("%.4f", (double)in_run++ / ECHOLEG_SAMPLE_RATE_HZ);
+    (void)echoleg_loop_step(&s, in, out);
+    printf("%.4f", (double)in_run++ / ECHOLEG_LOOP_RATE_HZ);
     for (i = 0; i < ECHOLEG_N_OUT; i++) printf(",%.9g", (double)out[i]);
     printf("\n");
     fflush(stdout);

@@ -251,7 +251,7 @@ fn the_demo_refuses_a_log_at_another_rate_naming_both() {
     let (ok, out, err) = run(&exe, at(100.0).as_bytes());
     assert!(!ok, "{out}");
     assert!(
-        err.contains("row 3") && err.contains("says 100 Hz") && err.contains("runs at 20 Hz"),
+        err.contains("row 3") && err.contains("says 100 Hz") && err.contains("called at 20 Hz"),
         "{err}"
     );
     // 20.5 Hz: each step within a quarter, the median of the first eight 2.5 % off.
@@ -795,4 +795,149 @@ fn the_sample_rate_macros_work_in_preprocessor_conditions() {
     let header = c::export(&sensor, "model.json", 20.0).unwrap().header;
     let probe = "#include \"echoleg_model.h\"\n#if ECHOLEG_SAMPLE_RATE_HZ != 20\n#error wrong rate\n#endif\nint x;\n";
     compiles("c-rate-hz", &header, probe).unwrap();
+}
+
+/// The same walk logged at `rate` Hz (each sample the mean of its 2 ms physics steps).
+fn walk_at(rate: f64) -> String {
+    use echoleg::sim::{SimParams, Simulator, to_csv};
+    let p = SimParams {
+        sample_period: 1.0 / rate,
+        seed: 5,
+        ..Default::default()
+    };
+    to_csv(&Simulator::new(p).unwrap().run(30.0).unwrap(), "flat")
+}
+
+#[test]
+fn a_500_hz_loop_gives_what_predict_gives_at_20_hz_a_block_later_and_holds_it() {
+    // The simulator's 20 Hz samples are the means of its 500 Hz steps, as the loop's blocks
+    // are: the exported loop run on the 500 Hz log steps the model on the 20 Hz log's rows.
+    let (slow, fast) = (walk_at(20.0), walk_at(500.0));
+    let sensor = exported_model(100, Method::Validated);
+    let options = c::COptions {
+        sample_rate: 20.0,
+        loop_rate: Some(500.0),
+        float_only: false,
+    };
+    let export = c::export_with(&sensor, "model.json", &options).unwrap();
+    assert!(export.header.contains("#define ECHOLEG_DECIMATION 25"));
+    let exe = build(&export, "loop500");
+    let (ok, out, err) = run(&exe, fast.as_bytes());
+    assert!(ok, "{err}");
+    let (_, rows) = parse(&out);
+    let table = Table::parse("slow.csv", slow.as_bytes()).unwrap();
+    let core = deploy::predict(&sensor, &table, 20.0).unwrap();
+    let (width, nt) = (core.names.len(), sensor.target_names.len());
+    let blocks = core.values.len() / width;
+    assert_eq!(rows.len(), 25 * blocks, "every 500 Hz row has its outputs");
+    // Block j's estimate is out at its last loop sample, 25 j + 24, and held until the next
+    // block's: before the first, the outputs read 0 and the warm-up flag.
+    let mut worst = 0.0f64;
+    for (i, row) in rows.iter().enumerate() {
+        let out = &row[1..];
+        if i < 24 {
+            assert!(out[..nt].iter().all(|v| *v == 0.0), "row {i}");
+            assert_eq!(*out.last().unwrap() as u8, echoleg::deploy::FLAG_WARMUP);
+            continue;
+        }
+        let j = (i + 1) / 25 - 1;
+        let want = &core.values[j * width..(j + 1) * width];
+        for k in 0..nt {
+            worst = worst.max((out[k] - want[k]).abs() / sensor.target_norm.scale[k]);
+        }
+    }
+    println!("500 Hz loop against predict at 20 Hz: worst difference {worst:.2e} (normalised)");
+    assert!(worst < 1e-3, "{worst}");
+    // End to end: the held estimate against the force measured at 500 Hz lags by the
+    // block's half (12 samples), its hold (12 on average) and the model's own delay.
+    let measured = Table::parse("fast.csv", fast.as_bytes()).unwrap();
+    let lag_ms = |k: usize| {
+        let column = measured.column(&sensor.target_names[k], "target").unwrap();
+        let force = measured.matrix(&[column]).unwrap();
+        let estimate: Vec<f64> = rows.iter().map(|r| r[1 + k]).collect();
+        let from = 25 * sensor.config.reservoir.washout;
+        let r_at = |lag: usize| {
+            echoleg::data::metrics::pearson_r(
+                &estimate[from + lag..],
+                &force[from..force.len() - lag],
+            )
+        };
+        let best = (0..100)
+            .max_by(|&a, &b| r_at(a).total_cmp(&r_at(b)))
+            .unwrap();
+        best as f64 * 2.0
+    };
+    for k in 0..nt {
+        let ms = lag_ms(k);
+        println!(
+            "{}: the loop's estimate lags the 500 Hz force by {ms} ms",
+            sensor.target_names[k]
+        );
+        // At least the block's half and its mean hold (48 ms), well under a stride.
+        assert!(
+            (40.0..=120.0).contains(&ms),
+            "{}: {ms} ms",
+            sensor.target_names[k]
+        );
+    }
+}
+
+/// `text` without its C comments.
+fn code_of(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("/*") {
+        out.push_str(&rest[..at]);
+        rest = rest[at..]
+            .find("*/")
+            .map_or("", |end| &rest[at + end + 2..]);
+    }
+    out + rest
+}
+
+#[test]
+fn a_float_only_export_has_no_double_compiles_with_double_promotion_an_error_and_agrees() {
+    let sensor = exported_model(100, Method::Validated);
+    let options = c::COptions {
+        float_only: true,
+        ..c::COptions::at(20.0)
+    };
+    let export = c::export_with(&sensor, "model.json", &options).unwrap();
+    for (name, text) in [("header", &export.header), ("source", &export.source)] {
+        let code = code_of(text);
+        assert!(!code.contains("double"), "{name} holds a double");
+    }
+    // A float promoted to double anywhere in the model is an error.
+    let dir = fresh_dir("float-only");
+    std::fs::write(dir.join("echoleg_model.h"), &export.header).unwrap();
+    std::fs::write(dir.join("echoleg_model.c"), &export.source).unwrap();
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = Command::new(&cc)
+        .args([
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Werror",
+        ])
+        .args(["-Wdouble-promotion", "-Wfloat-conversion", "-c"])
+        .arg(dir.join("echoleg_model.c"))
+        .arg("-o")
+        .arg(dir.join("echoleg_model.o"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Against the core's double sums, on every sample of the shipped logs.
+    let exe = build(&export, "float-only");
+    let worst = worst_difference(&sensor, &exe);
+    println!(
+        "float-only: worst difference {worst:.2e} (normalised); {}",
+        export.cost.summary()
+    );
+    assert!(worst < 1e-4, "{worst}");
 }
