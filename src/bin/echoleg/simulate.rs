@@ -25,6 +25,10 @@ pub struct Args {
     /// Sensor noise on logged torques (N·m, sd).
     #[arg(long, default_value_t = 0.0)]
     pub torque_noise: f64,
+    /// Samples a second: each is the mean of its 2 ms physics steps, so 500 logs every step
+    /// (a controller's loop) and 20, the default, their means over 50 ms.
+    #[arg(long, default_value_t = 20.0)]
+    pub sample_rate: f64,
     /// Solver substeps per 2 ms physics step (4 is rapier's default: slower, a little
     /// more accurate; docs/simulator.md measures both).
     #[arg(long, default_value_t = 2)]
@@ -61,6 +65,7 @@ impl TryFrom<&Args> for SimParams {
             seed: args.seed,
             torque_noise: args.torque_noise,
             substeps: args.substeps,
+            sample_period: 1.0 / args.sample_rate,
             ..Default::default()
         })
     }
