@@ -67,7 +67,7 @@ reproduce:
 	cargo build --release --bin echoleg
 	./target/release/echoleg reproduce --seeds 10 --out docs/RESULTS.md
 
-## Slopes from flat-only training on five simulated robots (docs/robots.md, ~5 min).
+## Five simulated robots: slopes from flat-only training, then every terrain's first run (docs/robots.md, ~3 min).
 robots:
 	cargo build --release --bin echoleg
 	python3 scripts/robots.py --out docs/robots.md
