@@ -28,6 +28,11 @@ fn exported_model(units: usize, method: Method) -> SoftSensor {
 
 /// Writes the export into a fresh folder and builds its demo with warnings as errors.
 fn build(export: &c::CExport, name: &str) -> PathBuf {
+    build_with(export, name, &[])
+}
+
+/// [`build`] with `flags` beside the usual warnings.
+fn build_with(export: &c::CExport, name: &str, flags: &[&str]) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("echoleg-c-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -49,6 +54,7 @@ fn build(export: &c::CExport, name: &str) -> PathBuf {
             "-pedantic",
             "-Werror",
         ])
+        .args(flags)
         .arg(dir.join("echoleg_model.c"))
         .arg(dir.join("echoleg_demo.c"))
         .arg("-o")
@@ -907,33 +913,13 @@ fn a_float_only_export_has_no_double_compiles_with_double_promotion_an_error_and
         let code = code_of(text);
         assert!(!code.contains("double"), "{name} holds a double");
     }
-    // A float promoted to double anywhere in the model is an error.
-    let dir = fresh_dir("float-only");
-    std::fs::write(dir.join("echoleg_model.h"), &export.header).unwrap();
-    std::fs::write(dir.join("echoleg_model.c"), &export.source).unwrap();
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let out = Command::new(&cc)
-        .args([
-            "-std=c99",
-            "-O2",
-            "-Wall",
-            "-Wextra",
-            "-pedantic",
-            "-Werror",
-        ])
-        .args(["-Wdouble-promotion", "-Wfloat-conversion", "-c"])
-        .arg(dir.join("echoleg_model.c"))
-        .arg("-o")
-        .arg(dir.join("echoleg_model.o"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    // A float promoted to double anywhere is an error, in the model and its demo.
+    let exe = build_with(
+        &export,
+        "float-only",
+        &["-Wdouble-promotion", "-Wfloat-conversion"],
     );
     // Against the core's double sums, on every sample of the shipped logs.
-    let exe = build(&export, "float-only");
     let worst = worst_difference(&sensor, &exe);
     println!(
         "float-only: worst difference {worst:.2e} (normalised); {}",
