@@ -1,6 +1,7 @@
 //! What turns logs into matrices and matrices into numbers.
 
 pub mod bag;
+pub mod calibration;
 pub mod contact;
 pub mod csv;
 pub mod faults;

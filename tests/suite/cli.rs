@@ -1197,3 +1197,101 @@ fn with_a_terrain_column_evaluate_trains_the_terrain_readout_and_scores_each_log
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["results"][0]["terrain"].is_null(), "{}", v["results"][0]);
 }
+
+#[test]
+fn foot_forces_in_counts_are_calibrated_to_newtons_from_the_robots_mass() {
+    // The shipped walk with each foot's force written as a Go1's raw counts would be.
+    let d = dir("counts");
+    let newtons = shipped_head(&d, "flat", 4000);
+    let text = std::fs::read_to_string(&newtons).unwrap();
+    let truth = [(20.0, 0.011), (35.0, 0.009), (12.0, 0.013), (28.0, 0.010)];
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let feet: Vec<usize> = (0..header.len())
+        .filter(|&i| header[i].ends_with("_grf"))
+        .collect();
+    let mut out = header
+        .iter()
+        .map(|h| h.replace("_grf", "_foot_force"))
+        .collect::<Vec<_>>()
+        .join(",");
+    out.push('\n');
+    for line in text.lines().skip(1) {
+        let mut cells: Vec<String> = line.split(',').map(String::from).collect();
+        for (k, &i) in feet.iter().enumerate() {
+            let (o, s) = truth[k];
+            cells[i] = format!("{:.2}", cells[i].parse::<f64>().unwrap() / s + o);
+        }
+        out += &(cells.join(",") + "\n");
+    }
+    let counts = d.join("counts.csv");
+    std::fs::write(&counts, out).unwrap();
+    let mass = echoleg::sim::SimParams::default().robot.total_mass();
+    let run = |log: &Path, targets: &str, extra: &[&str]| {
+        let args = [
+            &[
+                "evaluate",
+                "--train",
+                p(log),
+                "--inputs",
+                "*_hip2_tau,*_knee_tau",
+            ][..],
+            &["--targets", targets, "--json"],
+            extra,
+        ]
+        .concat();
+        let (ok, out, err) = echoleg(&args);
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let rmse: Vec<f64> = v["results"][0]["targets"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t["rmse"].as_f64().unwrap())
+            .collect();
+        (rmse, err)
+    };
+    let (want, _) = run(&newtons, "*_grf", &[]);
+    let m = format!("{mass}");
+    let (got, said) = run(&counts, "*_foot_force", &["--foot-force-mass", &m]);
+    // Each foot's calibration is said, and the errors are newtons again, as if logged so.
+    assert_eq!(
+        said.matches("(fitted on the training logs)").count(),
+        4,
+        "{said}"
+    );
+    for (g, w) in got.iter().zip(&want) {
+        assert!(
+            (g / w - 1.0).abs() < 0.1,
+            "RMSE {g} N calibrated against {w} N"
+        );
+    }
+    // Uncalibrated, the same errors are in counts: about 1 / scale times larger.
+    let (raw, _) = run(&counts, "*_foot_force", &[]);
+    assert!(raw[0] > 50.0 * want[0], "{raw:?} against {want:?}");
+    // Given, each foot's own.
+    let spec = truth.map(|(o, s)| format!("{o}:{s}")).join(",");
+    let (given, said) = run(
+        &counts,
+        "*_foot_force",
+        &["--foot-force-calibration", &spec],
+    );
+    assert_eq!(said.matches("(given)").count(), 4, "{said}");
+    for (g, w) in given.iter().zip(&want) {
+        assert!((g / w - 1.0).abs() < 0.02, "RMSE {g} N given against {w} N");
+    }
+    let (ok, _, err) = echoleg(&[
+        "evaluate",
+        "--train",
+        p(&counts),
+        "--inputs",
+        "*_knee_tau",
+        "--targets",
+        "*_foot_force",
+        "--foot-force-calibration",
+        "20:0.01",
+    ]);
+    assert!(
+        !ok && err.contains("--foot-force-calibration") && err.contains("4 foot force"),
+        "{err}"
+    );
+}

@@ -177,8 +177,7 @@ pub fn run(args: Args) -> Result<()> {
         ));
     }
     let split = logs.split;
-    let (train_set, tests) = logs.read()?;
-    let validate = logs.read_all(&validate)?;
+    let (train_set, validate, tests) = logs.read_with(&validate)?;
     let (tuned, config, method) = if tune {
         let (t, _) = search(&train_set, split, &config, &Grid::parse(&grid)?)?;
         let c = t.apply(&config);
