@@ -861,6 +861,7 @@ pub fn markdown(r: &Report, t: &Timings, command: &str) -> String {
     esn_variants_section(&mut s, r);
     validated_section(&mut s, r);
     fault_robustness_section(&mut s, r);
+    readout_bank_section(&mut s, r);
 
     let _ = writeln!(
         s,
@@ -1475,6 +1476,57 @@ fn angles_paragraph(s: &mut String, r: &Report) {
         } else {
             ""
         },
+    );
+}
+
+/// The bank of readouts under the FR fault against the single readouts.
+fn readout_bank_section(s: &mut String, r: &Report) {
+    let b = &r.readout_bank;
+    let _ = writeln!(
+        s,
+        "### A bank of readouts: one per fault condition, on the same reservoir\n\nBeside the healthy readouts, a GRF and a terrain readout trained on a harvest with FR's Hip2 and Knee reading `{}` over every training row, used wherever the fault mask says FR is out (a fault detector's answer, as the mask variant assumes); the healthy readouts elsewhere. Unlike a mask input, which can only shift the output, it changes the weights. Per-leg MSE over the FR fault windows (normalised units, mean over seeds), and the terrain accuracy with FR out over the slopes' test rows:\n\n| | {} | terrain |\n|---|{}---|",
+        r.default_fault_kind.name(),
+        b.legs.join(" | "),
+        "---|".repeat(b.legs.len())
+    );
+    let rows = [
+        ("trained without faults", &b.mse_plain, b.terrain[0]),
+        (
+            "trained with the paper's schedule",
+            &b.mse_trained,
+            b.terrain[1],
+        ),
+        (
+            "bank (FR readout under the fault)",
+            &b.mse_bank,
+            b.terrain[2],
+        ),
+    ];
+    for (name, mse, acc) in rows {
+        let cells: Vec<String> = mse.iter().map(|v| format!("{v:.4}")).collect();
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {:.1} % |",
+            cells.join(" | "),
+            acc * 100.0
+        );
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let (bank, trained) = (mean(&b.mse_bank), mean(&b.mse_trained));
+    let verdict = if bank < trained && b.terrain[2] > b.terrain[1] {
+        "wins on both"
+    } else if bank < trained {
+        "wins on the GRF, not on the terrain"
+    } else if b.terrain[2] > b.terrain[1] {
+        "wins on the terrain, not on the GRF"
+    } else {
+        "wins on neither"
+    };
+    let _ = writeln!(
+        s,
+        "\nAgainst the paper's fault-trained readout the bank {verdict}: mean MSE over the legs {bank:.4} against {trained:.4}, terrain {:.1} % against {:.1} % (the paper's 97.6 %).\n",
+        b.terrain[2] * 100.0,
+        b.terrain[1] * 100.0
     );
 }
 

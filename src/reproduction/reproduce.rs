@@ -355,6 +355,8 @@ pub struct Report {
     pub small_network: SmallEntry,
     /// The logs cut into 5 s runs: what each warm-up costs against the logs uncut.
     pub short_runs: Vec<super::short_runs::ShortRunsEntry>,
+    /// A bank of readouts on one reservoir under the FR fault.
+    pub readout_bank: BankEntry,
     /// Series for the figures, from the first seed.
     pub figures: Figures,
 }
@@ -476,8 +478,18 @@ fn train(
     faults: Option<FaultKind>,
     terrain: bool,
 ) -> Result<Trained> {
+    train_with(logs, config, &|d, end| schedule(d, end, faults), terrain)
+}
+
+/// [`train`] with each log's training faults from `faults(log, training rows)`.
+fn train_with(
+    logs: &Logs,
+    config: &TrainConfig,
+    faults: &dyn Fn(&Dataset, usize) -> Result<Vec<FaultWindow>>,
+    terrain: bool,
+) -> Result<Trained> {
     let flat_end = split_point(logs.flat.len(), paper::TRAIN_SPLIT)?;
-    let fs = schedule(&logs.flat, flat_end, faults)?;
+    let fs = faults(&logs.flat, flat_end)?;
     let (mut sensor, mut runs) = SoftSensor::train_parts(
         &[TrainPart {
             data: &logs.flat,
@@ -492,7 +504,7 @@ fn train(
         let mut slopes: Vec<(Run, &Dataset, usize)> = Vec::new();
         for d in [&logs.uphill, &logs.downhill] {
             let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
-            let r = sensor.run(d, &schedule(d, end, faults)?)?;
+            let r = sensor.run(d, &faults(d, end)?)?;
             slopes.push((r, d, end));
         }
         let parts: Vec<(&Run, &[Terrain], std::ops::Range<usize>)> =
@@ -610,11 +622,27 @@ fn terrain_accuracy(
     fault: &[usize],
     kind: FaultKind,
 ) -> Result<TerrainSeed> {
+    terrain_accuracy_by(logs, fault, kind, t, None)
+}
+
+/// [`terrain_accuracy`] with `under_fault`, where given, on the logs whose test rows are
+/// faulted and `t` on the others: a bank's readout for the fault where it is.
+fn terrain_accuracy_by(
+    logs: &Logs,
+    fault: &[usize],
+    kind: FaultKind,
+    t: &mut Trained,
+    mut under_fault: Option<&mut Trained>,
+) -> Result<TerrainSeed> {
     let mut pairs = Vec::new();
     let (mut filtered_all, mut target_all) = (Vec::new(), Vec::new());
     for d in [&logs.downhill, &logs.flat, &logs.uphill] {
         let end = split_point(d.len(), paper::TRAIN_SPLIT)?;
         let windows = slope_test_fault(d, logs, fault, kind, end);
+        let t = match under_fault.as_deref_mut() {
+            Some(f) if !windows.is_empty() => f,
+            _ => &mut *t,
+        };
         let run = t.sensor.run(d, &windows)?;
         let out = t.sensor.terrain_output(&run)?;
         // Causal filter over the whole run (as live), windows over the test rows only.
@@ -629,6 +657,99 @@ fn terrain_accuracy(
         filtered: filtered_all,
         target: target_all,
     })
+}
+
+/// A bank of readouts on one reservoir under the FR fault (issue 34, item 9): besides the
+/// healthy network's readouts, a GRF and a terrain readout trained on a harvest with FR's
+/// Hip2 and Knee out for every training row, chosen wherever the fault mask says FR is out.
+/// Against the same reservoir's readouts trained without faults and with the paper's
+/// schedule, over the same FR fault windows. Each entry is a mean over seeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BankEntry {
+    /// The targets' legs, in target order.
+    pub legs: Vec<String>,
+    /// Per-leg MSE over the FR fault windows (normalised): trained without faults.
+    pub mse_plain: Vec<f64>,
+    /// … trained with the paper's schedule.
+    pub mse_trained: Vec<f64>,
+    /// … the bank's FR readout.
+    pub mse_bank: Vec<f64>,
+    /// Terrain accuracy with FR out over the slopes' test rows: trained without faults,
+    /// with the paper's schedule, the bank (its FR readout on the faulted logs, the healthy
+    /// one on flat).
+    pub terrain: [f64; 3],
+}
+
+/// One seed's [`BankEntry`]: ([plain, trained, bank] per-leg MSE, terrain accuracies).
+type BankSeed = ([Vec<f64>; 3], [f64; 3]);
+
+/// The seeds' [`BankSeed`]s averaged.
+fn bank_entry(seeds: &[BankSeed], targets: &[String]) -> BankEntry {
+    let n = seeds.len().max(1) as f64;
+    let legs = targets.iter().map(|t| leg_of(t)).collect();
+    let mean_mse = |i: usize| -> Vec<f64> {
+        (0..targets.len())
+            .map(|k| {
+                seeds
+                    .iter()
+                    .map(|(m, _)| m[i].get(k).copied().unwrap_or(f64::NAN))
+                    .sum::<f64>()
+                    / n
+            })
+            .collect()
+    };
+    let terrain = [0, 1, 2].map(|i| seeds.iter().map(|(_, t)| t[i]).sum::<f64>() / n);
+    BankEntry {
+        legs,
+        mse_plain: mean_mse(0),
+        mse_trained: mean_mse(1),
+        mse_bank: mean_mse(2),
+        terrain,
+    }
+}
+
+fn bank_seed(
+    logs: &Logs,
+    config: &TrainConfig,
+    plain: &mut Trained,
+    trained: &mut Trained,
+    fr: &FrontRight,
+) -> Result<BankSeed> {
+    let kind = FaultKind::default();
+    let washout = config.reservoir.washout;
+    // FR out over every training row of every log.
+    let out = |_: &Dataset, end: usize| -> Result<Vec<FaultWindow>> {
+        Ok(vec![FaultWindow {
+            channels: fr.both.clone(),
+            start: 0,
+            end,
+            kind,
+            seed: 0,
+        }])
+    };
+    let mut bank = train_with(logs, config, &out, true)?;
+    let mut mse = [Vec::new(), Vec::new(), Vec::new()];
+    for (m, t) in mse.iter_mut().zip([&mut *plain, &mut *trained, &mut bank]) {
+        let runs = fault_runs(t, logs, washout, &fr.both, kind)?;
+        let nt = t.sensor.target_names.len();
+        *m = pooled_scores(&as_parts(&runs), nt)
+            .iter()
+            .map(|p| p.0)
+            .collect();
+    }
+    let accuracy = |s: TerrainSeed| s.confusion.accuracy();
+    let terrain = [
+        accuracy(terrain_accuracy(plain, logs, &fr.both, kind)?),
+        accuracy(terrain_accuracy(trained, logs, &fr.both, kind)?),
+        accuracy(terrain_accuracy_by(
+            logs,
+            &fr.both,
+            kind,
+            plain,
+            Some(&mut bank),
+        )?),
+    ];
+    Ok((mse, terrain))
 }
 
 /// A change to Table 1's network, to find what memory the reservoir lacks against a
@@ -1679,6 +1800,7 @@ pub fn reproduce(
         EsnVariant::ALL.iter().map(|_| Vec::new()).collect();
     let mut chosen: Vec<String> = Vec::new();
     let mut validated_seeds: Vec<FaultSeed> = Vec::new();
+    let mut bank: Vec<BankSeed> = Vec::new();
     let mut chosen_with_faults: Vec<String> = Vec::new();
     // [table1, default][seed][β]: healthy, FR and the other legs' MSE under the FR fault.
     let mut robust: [Vec<Vec<[f64; 3]>>; 2] = [Vec::new(), Vec::new()];
@@ -1739,6 +1861,8 @@ pub fn reproduce(
         // Terrain variants: the default kind's fault-trained network, under the FR fault.
         let mut faulty = default_trained
             .ok_or_else(|| Error::Internal("no network of the default fault kind".into()))?;
+        // A bank of readouts on the same reservoir, against it and the plain network.
+        bank.push(bank_seed(&l8, &config, &mut plain, &mut faulty, &fr)?);
         let h = terrain_harvest(&mut faulty, &l8, FaultKind::default(), &fr.both, washout)?;
         let mut missing = missing_trained
             .ok_or_else(|| Error::Internal("no network of the missing fault kind".into()))?;
@@ -1906,6 +2030,7 @@ pub fn reproduce(
         fault_robustness,
         terrain_variants,
         short_runs,
+        readout_bank: bank_entry(&bank, &l8.flat.target_names),
         seeds: seed_list,
         samples: PerTerrainCount {
             flat: l8.flat.len(),
