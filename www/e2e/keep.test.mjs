@@ -45,9 +45,10 @@ test('column names that are C code stay names in the C a shared model exports, a
   for (const f of ['echoleg_model', 'echoleg_demo']) {
     execFileSync(cc, ['-std=c99', '-Wall', '-Wextra', '-pedantic', '-Werror', '-c', join(dir, `${f}.c`), '-o', join(dir, `${f}.o`)]);
   }
-  // The object defines echoleg's five names and nothing else.
+  // The object defines echoleg's seven names (the step, the loop step, their resets, the
+  // names) and nothing else.
   const defined = execFileSync('nm', ['-P', '--defined-only', '-g', join(dir, 'echoleg_model.o')]).toString().trim().split('\n').map((l) => l.split(' ')[0]).sort();
-  assert.deepEqual(defined, ['echoleg_input_names', 'echoleg_model_name', 'echoleg_output_names', 'echoleg_reset', 'echoleg_step']);
+  assert.deepEqual(defined, ['echoleg_input_names', 'echoleg_loop_reset', 'echoleg_loop_step', 'echoleg_model_name', 'echoleg_output_names', 'echoleg_reset', 'echoleg_step']);
   execFileSync(cc, [join(dir, 'echoleg_model.o'), join(dir, 'echoleg_demo.o'), '-o', join(dir, 'demo'), '-lm']);
   const names = execFileSync(join(dir, 'demo'), ['--names']).toString();
   assert.ok(names.includes(`input,${csvField(attack)}\n`), names.slice(0, 300));
