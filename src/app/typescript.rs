@@ -11,7 +11,7 @@ use super::workbench::{DatasetSummary, Loaded, Snapshot};
 use crate::data::contact::{ContactScores, ContactThreshold};
 use crate::data::faults::{FaultKind, FaultKindInfo, FaultWindow};
 use crate::data::filter::InputFilter;
-use crate::data::legs::{Channel, Joint, Leg};
+use crate::data::legs::{Channel, Joint, Leg, Spelling};
 use crate::data::mapping::ColumnMapping;
 use crate::data::metrics::{Confusion, Scores};
 use crate::data::normalize::Scaling;
@@ -44,6 +44,7 @@ pub fn declarations() -> String {
         declare::<Leg>(&cfg),
         declare::<Joint>(&cfg),
         declare::<Channel>(&cfg),
+        declare::<Spelling>(&cfg),
         declare::<Terrain>(&cfg),
         declare::<Role>(&cfg),
         declare::<ColumnMapping>(&cfg),

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
 use super::session::{Evaluation, FileSummary, Session, TrainOptions};
-use crate::data::legs::{self, Channel};
+use crate::data::legs::{self, Channel, Spelling};
 use crate::data::mapping::ColumnMapping;
 use crate::data::read::read_table;
 use crate::error::{Error, Result};
@@ -81,6 +81,9 @@ pub struct Snapshot {
     /// live robot cannot run), or null.
     #[serde(rename = "liveMissing")]
     pub live_missing: Option<String>,
+    /// How the data name each leg and joint (the model's columns first, then the files'):
+    /// the page's labels.
+    pub spelling: Spelling,
 }
 
 /// Datasets, one active: the workbench behind the page.
@@ -209,6 +212,12 @@ impl Workbench {
                 .entry(n.clone())
                 .or_insert_with(|| legs::classify(n));
         }
+        let spelling = legs::spelling(
+            (input_names.iter().flatten())
+                .chain(target_names.iter().flatten())
+                .chain(files.iter().flat_map(|f| f.columns.iter()))
+                .map(String::as_str),
+        );
         let live = crate::sim::tick_columns();
         let live_missing = input_names
             .iter()
@@ -228,6 +237,7 @@ impl Workbench {
             evaluation,
             channels,
             live_missing,
+            spelling,
         }
     }
 

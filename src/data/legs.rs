@@ -159,6 +159,75 @@ pub fn classify(name: &str) -> Channel {
     c
 }
 
+/// How the columns `names` spell each leg and joint they name: the page labels legs and
+/// joints so (a Unitree log's hind right leg is `RR`, its knee `calf`), the first column of
+/// each deciding. A leg's short token is shown in capitals (`rr`: `RR`), as are ANYmal's
+/// joint acronyms (`KFE`); words as they are (`front left`, `calf`, `hip`); what no column
+/// names keeps echoleg's name.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
+pub struct Spelling {
+    /// Each leg's label, FL, FR, HL, HR (echoleg's order).
+    pub legs: [String; 4],
+    /// Each joint's label, Hip1, Hip2, Knee.
+    pub joints: [String; 3],
+}
+
+fn shown(token: &str) -> String {
+    if token.len() <= 3 {
+        token.to_uppercase()
+    } else {
+        token.to_string()
+    }
+}
+
+/// The [`Spelling`] of `names`.
+pub fn spelling<'a>(names: impl IntoIterator<Item = &'a str>) -> Spelling {
+    let mut legs: [Option<String>; 4] = Default::default();
+    let mut joints: [Option<String>; 3] = Default::default();
+    for name in names {
+        let t = tokens(name);
+        for (i, tok) in t.iter().enumerate() {
+            let next = t.get(i + 1).map(String::as_str);
+            let leg = leg_of_token(tok).map(|l| (l, shown(tok))).or_else(|| {
+                let n = next?;
+                match (end(tok), side(tok), end(n), side(n)) {
+                    (Some(f), _, _, Some(l)) | (_, Some(l), Some(f), _) => {
+                        Some((leg_of(f, l), format!("{tok} {n}")))
+                    }
+                    _ => None,
+                }
+            });
+            if let Some((l, label)) = leg {
+                let slot = &mut legs[Leg::ALL.iter().position(|x| *x == l).unwrap_or(0)];
+                slot.get_or_insert(label);
+            }
+            if let Some(j) = joint_of_token(tok) {
+                let k = match j {
+                    Joint::Hip1 => 0,
+                    Joint::Hip2 => 1,
+                    Joint::Knee => 2,
+                };
+                let label = if matches!(tok.as_str(), "haa" | "hfe" | "kfe") {
+                    tok.to_uppercase()
+                } else {
+                    tok.clone()
+                };
+                joints[k].get_or_insert(label);
+            }
+        }
+    }
+    let defaults = ["FL", "FR", "HL", "HR"];
+    let joint_defaults = ["hip1", "hip2", "knee"];
+    Spelling {
+        legs: std::array::from_fn(|i| legs[i].clone().unwrap_or_else(|| defaults[i].into())),
+        joints: std::array::from_fn(|i| {
+            joints[i]
+                .clone()
+                .unwrap_or_else(|| joint_defaults[i].into())
+        }),
+    }
+}
+
 /// The inputs of `leg` whose joint is one of `joints`, in order.
 pub fn channels(names: &[String], leg: Leg, joints: &[Joint]) -> Vec<usize> {
     names
@@ -198,6 +267,24 @@ pub fn fault_groups(input_names: &[String]) -> Vec<Vec<usize>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_labels_are_the_logs_own_names() {
+        let unitree = ["RR_calf_tau", "FR_thigh_q", "RL_hip_tau", "FL_calf_tau"];
+        let s = spelling(unitree);
+        assert_eq!(s.legs, ["FL", "FR", "RL", "RR"].map(String::from));
+        assert_eq!(s.joints, ["hip", "thigh", "calf"].map(String::from));
+        let anymal = spelling(["LH_KFE_effort", "RF_HFE_effort"]);
+        assert_eq!(anymal.legs, ["FL", "RF", "LH", "HR"].map(String::from));
+        assert_eq!(anymal.joints, ["hip1", "HFE", "KFE"].map(String::from));
+        let words = spelling(["front_left_thigh_effort", "rear_right_calf_effort"]);
+        assert_eq!(words.legs[0], "front left");
+        assert_eq!(words.legs[3], "rear right");
+        // echoleg's own names read as they are.
+        let own = spelling(["FL_hip1_tau", "HR_knee_tau"]);
+        assert_eq!(own.legs, ["FL", "FR", "HL", "HR"].map(String::from));
+        assert_eq!(own.joints, ["hip1", "hip2", "knee"].map(String::from));
+    }
 
     fn c(name: &str) -> (Option<Leg>, Option<Joint>) {
         let c = classify(name);

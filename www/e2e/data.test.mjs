@@ -27,6 +27,16 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   assert.match(await page.locator('#file-metrics').textContent(), /my_robot\.csv/);
+  // The page speaks the log's names: its legs and joints in the toggles, tables and faults.
+  assert.equal(await page.getByTestId('fault-HR').textContent(), 'rear right sensors');
+  assert.equal((await page.locator('#fault-HR-hip2-name').textContent()).trim(), 'thigh');
+  assert.equal((await page.locator('#fault-HR-hip1-name').textContent()).trim(), 'abad');
+  const legRow = await page.locator('#leg-metrics tr').filter({ has: page.getByTestId('metric-r-HL') }).locator('th').textContent();
+  assert.equal(legRow, 'rear left');
+  await page.getByTestId('fault-HR').click();
+  await page.waitForFunction(() => /Broken: rear right thigh \+ calf read zero\./.test(document.getElementById('fault-summary')?.textContent ?? ''));
+  await page.getByTestId('fault-HR').click();
+  await page.waitForFunction(() => /No sensor is broken/.test(document.getElementById('fault-summary')?.textContent ?? ''));
   // The simulated robot has none of these columns: Walk is off and says why.
   assert.equal(await page.getByTestId('live-button').isDisabled(), true);
   assert.match(await page.locator('#live-status').textContent(), /Walk is off: this model reads 'front_left_thigh_effort'/);

@@ -25,6 +25,23 @@ leg: Leg | null,
 joint: Joint | null, };
 
 /**
+ * How the columns `names` spell each leg and joint they name: the page labels legs and
+ * joints so (a Unitree log's hind right leg is `RR`, its knee `calf`), the first column of
+ * each deciding. A leg's short token is shown in capitals (`rr`: `RR`), as are ANYmal's
+ * joint acronyms (`KFE`); words as they are (`front left`, `calf`, `hip`); what no column
+ * names keeps echoleg's name.
+ */
+export type Spelling = { 
+/**
+ * Each leg's label, FL, FR, HL, HR (echoleg's order).
+ */
+legs: [string, string, string, string], 
+/**
+ * Each joint's label, Hip1, Hip2, Knee.
+ */
+joints: [string, string, string], };
+
+/**
  * Terrain classes and their readout targets.
  */
 export type Terrain = "downhill" | "flat" | "uphill";
@@ -872,7 +889,12 @@ channels: { [key in string]: Channel },
  * The first input of the model that the simulated robot does not produce (then the
  * live robot cannot run), or null.
  */
-liveMissing: string | null, };
+liveMissing: string | null, 
+/**
+ * How the data name each leg and joint (the model's columns first, then the files'):
+ * the page's labels.
+ */
+spelling: Spelling, };
 
 /**
  * Where a loaded log went.

@@ -3,7 +3,7 @@
  * windows from toggles, each leg's target, CSV of predictions, formatting. Which leg and
  * joint a column is comes from the core's classifier (`channelOf`), never from here.
  */
-import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scheme, Scores, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './messages';
+import type { BaselineKind, BaselineScores, Candidate, Channel, Choice, Evaluation, FaultKindName, FaultWindow, Joint, Leg, Role, Scheme, Scores, Spelling, Terrain, TerrainBaselines, TrainConfig, TrainOptions, ViewData } from './messages';
 
 export type { Joint, Leg };
 
@@ -20,6 +20,16 @@ export function everyValue<T extends string>() {
 export const LEGS = everyValue<Leg>()(['FL', 'FR', 'HL', 'HR']);
 /** The three joints of a leg. */
 export const JOINTS = everyValue<Joint>()(['hip1', 'hip2', 'knee']);
+
+/** A leg as the data name it (a Unitree log's hind right is `RR`), from the snapshot's spelling; echoleg's name before any data. */
+export function legLabel(leg: Leg, spelling: Spelling | undefined): string {
+  return spelling?.legs[LEGS.indexOf(leg)] ?? leg;
+}
+
+/** A joint as the data name it (`thigh`, `calf`, `KFE`), from the snapshot's spelling. */
+export function jointLabel(joint: Joint, spelling: Spelling | undefined): string {
+  return spelling?.joints[JOINTS.indexOf(joint)] ?? joint;
+}
 /** The core's file roles (`session::Role`) and terrain classes (`Terrain::LABELS`), to read a select's value without a cast. */
 export const ROLES = everyValue<Role>()(['train', 'test', 'validation', 'off']);
 export const TERRAINS = everyValue<Terrain>()(['downhill', 'flat', 'uphill']);
@@ -73,12 +83,13 @@ export function liveFaults(windows: FaultWindow[], fallback: FaultKindName): [nu
   return windows.flatMap((w) => w.channels.map((c): [number, FaultKindName] => [c, w.kind ?? fallback]));
 }
 
-/** "FR hip2 + knee read zero; HL knee reads frozen": the active faults in words. */
-export function describeFaults(toggles: FaultToggles): string {
+/** "FR hip2 + knee read zero; HL knee reads frozen": the active faults in words, legs and joints as `spelling` names them (a Unitree log: "RR thigh + calf read zero"). */
+export function describeFaults(toggles: FaultToggles, spelling?: Spelling): string {
   return LEGS.flatMap((leg) => {
     const f = toggles[leg];
     if (!f || f.joints.length === 0) return [];
-    return [`${leg} ${f.joints.join(' + ')} ${f.joints.length > 1 ? 'read' : 'reads'} ${f.kind}`];
+    const joints = f.joints.map((j) => jointLabel(j, spelling)).join(' + ');
+    return [`${legLabel(leg, spelling)} ${joints} ${f.joints.length > 1 ? 'read' : 'reads'} ${f.kind}`];
   }).join('; ');
 }
 

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { pickBuild } from '../src/wasm';
 import csvFields from '../../tests/fixtures/csv_fields.json';
 import { baselineSummary, choiceSummary, decodeShare, encodeShare, presetConfig, type ShareState, terrainBaselineSummary, csvField, describeFaults, downloadName, faultWindows, fmt, gunzip, legTargets, liveFaults, predictionsCsv, presetInputs, type ChannelOf, type FaultToggles } from '../src/logic';
-import type { Channel, Choice, Joint, Leg } from '../src/messages';
+import type { Channel, Choice, Joint, Leg, Spelling } from '../src/messages';
 
 const canonical = ['FL', 'FR', 'HL', 'HR'].flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => `${l}_${j}_tau`));
 
@@ -43,6 +43,9 @@ describe('faultWindows', () => {
     const w = faultWindows(inputs, channelOf, toggles, 0, 5);
     expect(liveFaults(w, 'zero')).toEqual([[1, 'frozen'], [6, 'noisy'], [7, 'noisy']]);
     expect(describeFaults(toggles)).toBe('FL knee reads frozen; HR hip2 + knee read noisy');
+    // In the data's own names: a Unitree log's hind right is RR, its joints thigh and calf.
+    const unitree = { legs: ['FL', 'FR', 'RL', 'RR'], joints: ['hip', 'thigh', 'calf'] } as Spelling;
+    expect(describeFaults(toggles, unitree)).toBe('FL calf reads frozen; RR thigh + calf read noisy');
   });
 });
 

@@ -1,5 +1,5 @@
 /** The Faults panel: which sensors of which leg are broken and what they read, and playback of the test data. */
-import { type FaultToggles, JOINTS, type Joint, LEGS, type Leg, describeFaults, faultWindows } from '../logic';
+import { type FaultToggles, JOINTS, type Joint, LEGS, type Leg, describeFaults, faultWindows, jointLabel, legLabel } from '../logic';
 import { type ModelCause, app, channelOf, kindNamed, modelChanged, on, run, send, showError } from '../store';
 import { $ } from '../ui';
 
@@ -40,7 +40,10 @@ export function buildFaults(): void {
       c.onchange = () => {
         if (app.toggles[leg]) void toggleLeg(leg, true);
       };
-      l.append(c, ` ${j}`);
+      const name = document.createElement('span');
+      name.id = `fault-${leg}-${j}-name`;
+      name.textContent = ` ${j}`;
+      l.append(c, name);
       box.append(l);
     }
     const kind = document.createElement('select');
@@ -107,7 +110,14 @@ export function wireFaults(): void {
 
 /** The Faults panel: which legs are broken, as the toggles say. */
 export function renderFaults(): void {
-  for (const leg of LEGS) $(`fault-${leg}`).setAttribute('aria-pressed', app.toggles[leg] ? 'true' : 'false');
-  const said = describeFaults(app.toggles);
+  const spelling = app.snap?.spelling;
+  for (const leg of LEGS) {
+    const b = $(`fault-${leg}`);
+    b.setAttribute('aria-pressed', app.toggles[leg] ? 'true' : 'false');
+    // The data's own names: a Unitree log's legs are FR/FL/RR/RL, its joints thigh and calf.
+    b.textContent = `${legLabel(leg, spelling)} sensors`;
+    for (const j of JOINTS) $(`fault-${leg}-${j}-name`).textContent = ` ${jointLabel(j, spelling)}`;
+  }
+  const said = describeFaults(app.toggles, spelling);
   $('fault-summary').textContent = said ? `Broken: ${said}.` : 'No sensor is broken.';
 }

@@ -37,7 +37,7 @@ export function wireKeep(): void {
   };
   $('export-csv').onclick = () => {
     if (app.view) {
-      const said = describeFaults(app.toggles);
+      const said = describeFaults(app.toggles, app.snap?.spelling);
       const faults = said ? { from: Math.max(app.faultStart, app.view.scoredFrom), text: said } : null;
       download(downloadName('echoleg-predictions', app.view.file, 'csv'), new Blob([predictionsCsv(app.view, faults)], { type: 'text/csv' }));
     }

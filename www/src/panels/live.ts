@@ -1,5 +1,5 @@
 /** The live robot: the simulator in the worker walks, the trained ESN estimates its GRFs a sample at a time. */
-import { BASELINE_LABELS, LEGS, faultWindows, fmt, legTargets, liveFaults, worstOverFiles } from '../logic';
+import { BASELINE_LABELS, LEGS, faultWindows, fmt, legLabel, legTargets, liveFaults, worstOverFiles } from '../logic';
 import { LiveView } from '../plots/live-view';
 import type { FaultKindName, LiveFrame, Snapshot } from '../messages';
 import { app, channelOf, client, kindNamed, on, run, send } from '../store';
@@ -36,7 +36,7 @@ export function renderLiveTable(f: LiveFrame): void {
     const threshold = worstOverFiles(app.snap?.evaluation ?? null, k, (t) => t.below_zero_threshold);
     const pulls = threshold !== null && est < threshold;
     rows.push([
-      { text: app.toggles[leg] ? `${leg} ⚠ sensors read ${app.toggles[leg]?.kind}` : leg, scope: 'row' },
+      { text: `${legLabel(leg, app.snap?.spelling)}${app.toggles[leg] ? ` ⚠ sensors read ${app.toggles[leg]?.kind}` : ''}`, scope: 'row' },
       fmt(f.actual[k], 1),
       { text: `${fmt(est, 1)}${pulls ? ' ⚠' : ''}`, title: pulls ? `Below ${fmt(threshold, 1)} N: a foot cannot pull on the ground` : '' },
       ...f.baselines.map((b) => ({ text: fmt(b.estimate[k], 1), className: 'baseline' })),

@@ -1,6 +1,6 @@
 /** The results: the GRF and terrain plots of the shown file, the scores with their baselines, and the PNG export. */
 import { renderConfusion } from '../confusion';
-import { LEGS, baselineSummary, fmt, legTargets, terrainBaselineSummary, worstOverFiles } from '../logic';
+import { LEGS, baselineSummary, fmt, legLabel, legTargets, terrainBaselineSummary, worstOverFiles } from '../logic';
 import { GrfPlots, type Span } from '../plots/grf';
 import { COLORS } from '../plots/palette';
 import { TerrainPlot } from '../plots/terrain';
@@ -68,7 +68,7 @@ export async function refreshView(): Promise<void> {
     order.map((i) => v.actual[i] ?? new Float64Array(v.time.length)),
     order.map((i) => v.predicted[i] ?? new Float64Array(v.time.length)),
     v.fir ? order.map((i) => v.fir?.[i] ?? new Float64Array(v.time.length).fill(NaN)) : null,
-    LEGS.map((l, k) => `${l} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${app.toggles[l] ? ` (sensors read ${app.toggles[l]?.kind})` : ''}`),
+    LEGS.map((l, k) => `${legLabel(l, app.snap?.spelling)} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${app.toggles[l] ? ` (sensors read ${app.toggles[l]?.kind})` : ''}`),
     spans(),
     windowRange(),
   );
@@ -128,7 +128,7 @@ export function renderMetrics(ev: Evaluation | null, targetNames: string[] | nul
   const legRows = LEGS.map((leg): CellLike[] => {
     const i = idx[leg];
     return [
-      { text: leg + (app.toggles[leg] ? ` ⚠ ${app.toggles[leg]?.kind}` : ''), scope: 'row' },
+      { text: legLabel(leg, app.snap?.spelling) + (app.toggles[leg] ? ` ⚠ ${app.toggles[leg]?.kind}` : ''), scope: 'row' },
       { text: fmt(ev ? ev.target_r[i] : null), testid: `metric-r-${leg}` },
       { text: fmt(ev?.baselines.fir?.targets[i]?.pearson_r), testid: `metric-fir-r-${leg}` },
       { text: fmt(ev?.baselines.physics_gated?.targets[i]?.pearson_r), testid: `metric-physics-r-${leg}` },
