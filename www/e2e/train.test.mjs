@@ -24,8 +24,13 @@ test('trains on the default data and every leg reaches R > 0.9', async () => {
   for (const l of LEGS) {
     assert.ok(await page.getByTestId(`grf-plot-${l}`).locator('canvas').count() > 0);
     // The FIR baseline's estimate is drawn beside the ESN's.
-    assert.match(await page.getByTestId(`grf-plot-${l}`).locator('.u-legend').textContent(), /actual.*ESN.*FIR baseline/);
+    assert.match(await page.getByTestId(`grf-plot-${l}`).locator('.u-legend').textContent(), /actual.*ESN.*FIR baseline.*gated statics/);
   }
+  // The gated statics are off until their legend entry is clicked, then drawn.
+  const statics = page.getByTestId('grf-plot-FL').locator('.u-legend .u-series').filter({ hasText: 'gated statics' });
+  assert.match(await statics.getAttribute('class'), /u-off/);
+  await statics.click();
+  assert.doesNotMatch(await statics.getAttribute('class'), /u-off/);
   assert.ok(await page.getByTestId('terrain-plot').locator('canvas').count() > 0);
   // Each leg's NMSE per file has the FIR's for the same leg beside it.
   for (const l of LEGS) assert.match(await page.locator('#leg-metrics tr').filter({ has: page.getByTestId(`metric-r-${l}`) }).textContent(), /0\.\d{4}\nFIR 0\.\d{4}/);

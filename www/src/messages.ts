@@ -23,6 +23,8 @@ export interface ViewData {
   fir: Float64Array[] | null;
   /** Samples of each input the FIR reads (0 without one). */
   firLags: number;
+  /** The gated physics baseline's estimate of each target (statics of the log's joint angles and torques, 0 in swing), or null where the log has no joint angles. */
+  statics: Float64Array[] | null;
   /** Raw, filtered, true target, window decision. */
   terrain: Float64Array[] | null;
   /** The terrain plot's y-range: at least −0.3 … 1.3, and all of the raw and filtered output. */

@@ -104,6 +104,7 @@ function view(s: Workbench, file: string, ev: Evaluation | null): ViewData {
   const fitted = s.baselines() as [BaselineKind, number][];
   const firLags = fitted.find(([k]) => k === 'fir')?.[1] ?? 0;
   const fir = firLags > 0 ? names.map((_, i) => s.baselineSeries(file, i, 'fir')) : null;
+  const statics = fitted.some(([k]) => k === 'physics_gated') ? names.map((_, i) => s.baselineSeries(file, i, 'physics_gated')) : null;
   const n = actual[0]?.length ?? 0;
   const { options } = s.config() as { options: TrainOptions };
   const time = new Float64Array(n);
@@ -133,7 +134,7 @@ function view(s: Workbench, file: string, ev: Evaluation | null): ViewData {
       }
   const warmUp = Math.min(n, result?.warm_up_lost ?? 0);
   const outOfRange = s.outOfRangeSpans(file);
-  return { file, time, targetNames: names, predicted, actual, fir, firLags, terrain, terrainRange: [lo, hi], scoredFrom, warmUp, outOfRange, terrainTrained };
+  return { file, time, targetNames: names, predicted, actual, fir, firLags, statics, terrain, terrainRange: [lo, hi], scoredFrom, warmUp, outOfRange, terrainTrained };
 }
 
 function teach(s: Workbench, file: string, count: number): TeachData {

@@ -66,6 +66,7 @@ describe('predictionsCsv and fmt', () => {
       actual: [Float64Array.from([3, 4])],
       fir: null,
       firLags: 0,
+      statics: null,
       terrain: null,
       terrainRange: [-0.3, 1.3],
       scoredFrom: 0,

@@ -68,6 +68,7 @@ export async function refreshView(): Promise<void> {
     order.map((i) => v.actual[i] ?? new Float64Array(v.time.length)),
     order.map((i) => v.predicted[i] ?? new Float64Array(v.time.length)),
     v.fir ? order.map((i) => v.fir?.[i] ?? new Float64Array(v.time.length).fill(NaN)) : null,
+    v.statics ? order.map((i) => v.statics?.[i] ?? new Float64Array(v.time.length).fill(NaN)) : null,
     LEGS.map((l, k) => `${legLabel(l, app.snap?.spelling)} — ${v.targetNames[order[k] ?? -1] ?? 'no target'}${app.toggles[l] ? ` (sensors read ${app.toggles[l]?.kind})` : ''}`),
     spans(),
     windowRange(),

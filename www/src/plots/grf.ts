@@ -27,16 +27,18 @@ export class GrfPlots {
   /**
    * Draws (or redraws) the plots over the time range `range` (s). `spans[i]` shades plot i.
    * `baseline` is the FIR baseline's estimate per plot, or null (its line is then hidden;
-   * a click on its legend entry hides or shows it).
+   * a click on its legend entry hides or shows it); `statics` the gated physics baseline's,
+   * or null, its line hidden until its legend entry is clicked.
    */
-  set(time: Float64Array, actual: Float64Array[], predicted: Float64Array[], baseline: Float64Array[] | null, titles: string[], spans: Span[][], range: [number, number]): void {
+  set(time: Float64Array, actual: Float64Array[], predicted: Float64Array[], baseline: Float64Array[] | null, statics: Float64Array[] | null, titles: string[], spans: Span[][], range: [number, number]): void {
     this.spans = spans;
     if (this.plots.length !== this.legs.length) this.build(titles);
     const none = new Float64Array(time.length).fill(NaN);
     this.plots.forEach((p, i) => {
-      p.setData([time, actual[i] ?? new Float64Array(time.length), predicted[i] ?? new Float64Array(time.length), baseline?.[i] ?? none], false);
+      p.setData([time, actual[i] ?? new Float64Array(time.length), predicted[i] ?? new Float64Array(time.length), baseline?.[i] ?? none, statics?.[i] ?? none], false);
       // Without a FIR the line goes; with one it comes back (the legend click toggles it too).
       if (baseline === null && p.series[3]?.show) p.setSeries(3, { show: false });
+      if (statics === null && p.series[4]?.show) p.setSeries(4, { show: false });
       const title = p.root.querySelector('.u-title');
       if (title) title.textContent = titles[i] ?? '';
     });
@@ -94,6 +96,7 @@ export class GrfPlots {
           { label: 'actual', stroke: COLORS.actual, width: 3, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
           { label: 'ESN', stroke: COLORS.predicted, width: 1.5, value: (_u, v) => (v === null ? '—' : v.toFixed(2)) },
           { label: 'FIR baseline', stroke: COLORS.baseline, width: 1.5, dash: [6, 4], value: (_u, v) => (v === null || !Number.isFinite(v) ? '—' : v.toFixed(2)) },
+          { label: 'gated statics', stroke: COLORS.statics, width: 1.5, dash: [2, 3], show: false, value: (_u, v) => (v === null || !Number.isFinite(v) ? '—' : v.toFixed(2)) },
         ],
         plugins: [shade(() => this.spans[i] ?? [], () => this.cursorAt)],
         hooks: {

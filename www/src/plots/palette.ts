@@ -6,6 +6,8 @@ export const COLORS = {
   predicted: '#0072B2',
   // The FIR baseline, dashed: a third line that must not be mistaken for the ESN's.
   baseline: '#CC79A7',
+  // The gated statics (the physics baseline), dotted: a fourth line, off until asked for.
+  statics: '#009E73',
   filtered: '#E69F00',
   raw: '#56B4E9',
   decision: '#009E73',
