@@ -12,6 +12,8 @@ const env = pageEnv();
 
 test('a CSV with foreign column names is mapped from its header and trains', async () => {
   const { page } = await open(env.browser, env.url);
+  // On the default data the lessons' quoted figures are the page's own: no note.
+  assert.equal(await page.locator('#faults-lesson-note').getAttribute('hidden'), '');
   const file = join(tmp, 'my_robot.csv');
   writeFileSync(file, foreignCsv(4000));
   await page.getByTestId('file-input').setInputFiles(file);
@@ -27,6 +29,11 @@ test('a CSV with foreign column names is mapped from its header and trains', asy
   const r = await allR(page);
   for (const l of LEGS) assert.ok(r[l] > 0.9, `${l}: R = ${r[l]}`);
   assert.match(await page.locator('#file-metrics').textContent(), /my_robot\.csv/);
+  // The lessons' texts quote the default data's figures, and now say so.
+  for (const id of ['faults-lesson-note', 'sweep-lesson-note']) {
+    assert.equal(await page.locator(`#${id}`).getAttribute('hidden'), null, id);
+    assert.match(await page.locator(`#${id}`).textContent(), /These figures are the default data's/);
+  }
   // The page speaks the log's names: its legs and joints in the toggles, tables and faults.
   assert.equal(await page.getByTestId('fault-HR').textContent(), 'rear right sensors');
   assert.equal((await page.locator('#fault-HR-hip2-name').textContent()).trim(), 'thigh');

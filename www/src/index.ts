@@ -15,6 +15,7 @@ import { DEMO_NAME, wireData } from './panels/data';
 import { wireKeep } from './panels/keep';
 import { wireResults } from './panels/results';
 import { buildFaults, showSharedFaults, wireFaults } from './panels/faults';
+import { wireLessonNotes } from './panels/lesson-notes';
 import { liveView, wireLive } from './panels/live';
 import { refreshTeach, wireReservoir } from './panels/reservoir';
 import { updateUrl, wireShare } from './panels/share';
@@ -65,6 +66,7 @@ async function start(): Promise<void> {
     await run('Mapping', () => send({ kind: 'setMapping', mapping }));
   }
   app.defaultInputs = app.snap?.mapping.inputs ?? [];
+  if (app.snap) app.defaultData = { id: app.snap.dataset, files: app.snap.files.map((f) => f.name) };
   if (app.snap) {
     const demo = app.snap.dataset;
     keptOf(demo).name = DEMO_NAME;
@@ -91,6 +93,7 @@ async function start(): Promise<void> {
 wireData();
 wireLive();
 wireFaults();
+wireLessonNotes();
 wireTrain();
 wireResults();
 wireReservoir();

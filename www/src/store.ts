@@ -104,6 +104,8 @@ export interface AppState {
   table1: { config: TrainConfig; options: TrainOptions } | null;
   /** The inputs the page maps by default (the 8 Hip2 + Knee torques of the default data). */
   defaultInputs: string[];
+  /** The default dataset's id and its files' names, as loaded at start: lesson texts that quote its figures say so elsewhere. */
+  defaultData: { id: number; files: string[] } | null;
   /** The Learn view, made once the core has said its lessons' sizes. */
   learn: Learn | null;
   /** The sample the playback cursor is at, or null while the playback is stopped. */
@@ -125,6 +127,7 @@ export const app: AppState = {
   readoutDefaults: null,
   table1: null,
   defaultInputs: [],
+  defaultData: null,
   learn: null,
   playhead: null,
 };
