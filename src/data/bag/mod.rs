@@ -91,8 +91,7 @@ struct Topic {
     topic: String,
     schema: String,
     /// `None`: a type echoleg does not read (said in the notes).
-    decoder: Option<Decoder>,
-    kind: Kind,
+    reader: Option<TopicReader>,
     messages: usize,
     /// Header stamps (decided at the first message) or log time.
     stamped: Option<bool>,
@@ -175,6 +174,88 @@ fn is_low_state(d: &Decoder) -> bool {
 /// `/a/b` → `a_b`.
 fn topic_prefix(topic: &str) -> String {
     topic.trim_start_matches('/').replace('/', "_")
+}
+
+/// One message read: its header stamp (ns) where it has one, and its columns.
+pub type Message = (Option<i64>, Vec<(String, f64)>);
+
+/// One topic's messages read into columns named as a bag's are: the one decoder for a bag
+/// and for a live stream's channel ([`crate::data::link`]).
+#[derive(Debug)]
+pub struct TopicReader {
+    kind: Kind,
+    decoder: Decoder,
+    /// The topic as a column prefix (`/fl/wrench` → `fl_wrench`).
+    prefix: String,
+}
+
+impl TopicReader {
+    /// The reader of `topic`, whose messages are `message_encoding` of the schema `schema`
+    /// (`schema_encoding`, its text `data`); none for a type echoleg does not read, an error
+    /// for one it reads in another encoding or whose schema does not parse.
+    pub fn new(
+        topic: &str,
+        schema: &str,
+        schema_encoding: &str,
+        message_encoding: &str,
+        data: &[u8],
+    ) -> std::result::Result<Option<Self>, String> {
+        let mut kind = kind_of(schema);
+        let ros2 = schema_encoding == "ros2msg" && message_encoding == "cdr";
+        if kind == Kind::Skipped {
+            // A Unitree LowState is known by its fields, whatever its package calls it:
+            // the Go2's unitree_go, the Go1's ros2_unitree_legged_msgs, a fork's own.
+            let low_state = ros2
+                && std::str::from_utf8(data)
+                    .ok()
+                    .and_then(|text| Decoder::new(schema, text).ok())
+                    .is_some_and(|d| is_low_state(&d));
+            if !low_state {
+                return Ok(None);
+            }
+            kind = Kind::UnitreeLowState;
+        }
+        if !ros2 {
+            return Err(format!(
+                "topic {topic} ({schema}) is encoded as {message_encoding} with a '{schema_encoding}' schema; echoleg reads ROS 2 messages (cdr messages, ros2msg schemas)"
+            ));
+        }
+        let text = std::str::from_utf8(data)
+            .map_err(|_| format!("topic {topic}: its schema {schema} is not UTF-8 text"))?;
+        let decoder = Decoder::new(schema, text)
+            .map_err(|e| format!("topic {topic}: its schema {schema} cannot be parsed: {e}"))?;
+        Ok(Some(Self {
+            kind,
+            decoder,
+            prefix: topic_prefix(topic),
+        }))
+    }
+
+    /// One message: its header stamp (ns) where it has a non-zero one, and its columns,
+    /// each a finite number within ±[`MAGNITUDE`] (else an error naming the column).
+    pub fn read(&self, payload: &[u8]) -> std::result::Result<Message, String> {
+        let value = self.decoder.decode(payload)?;
+        let stamp = match (
+            value.num("header.stamp.sec"),
+            value.num("header.stamp.nanosec"),
+        ) {
+            (Some(s), Some(ns)) if s != 0.0 || ns != 0.0 => {
+                Some(s as i64 * 1_000_000_000 + ns as i64)
+            }
+            _ => None,
+        };
+        let columns = columns(self.kind, &self.prefix, &value)?;
+        if let Some((column, v)) = columns
+            .iter()
+            .find(|(_, v)| !(v.is_finite() && v.abs() <= MAGNITUDE))
+        {
+            return Err(format!(
+                "has {column} = {}, not a finite number within ±{MAGNITUDE:e}",
+                crate::error::number(*v)
+            ));
+        }
+        Ok((stamp, columns))
+    }
 }
 
 /// Decoded bag: the columns' samples and what was read.
@@ -339,8 +420,7 @@ impl Bag {
         let mut topic = Topic {
             topic: channel.topic.clone(),
             schema: String::new(),
-            decoder: None,
-            kind: Kind::Skipped,
+            reader: None,
             messages: 0,
             stamped: None,
             first: f64::INFINITY,
@@ -358,40 +438,13 @@ impl Bag {
             )
         })?;
         topic.schema = schema.clone();
-        topic.kind = kind_of(schema);
-        let ros2 = encoding == "ros2msg" && channel.message_encoding == "cdr";
-        if topic.kind == Kind::Skipped {
-            // A Unitree LowState is known by its fields, whatever its package calls it:
-            // the Go2's unitree_go, the Go1's ros2_unitree_legged_msgs, a fork's own.
-            let low_state = ros2
-                && std::str::from_utf8(data)
-                    .ok()
-                    .and_then(|text| Decoder::new(schema, text).ok())
-                    .is_some_and(|d| is_low_state(&d));
-            if !low_state {
-                return Ok(topic);
-            }
-            topic.kind = Kind::UnitreeLowState;
-        }
-        if !ros2 {
-            return Err(format!(
-                "topic {} ({schema}) is encoded as {} with a '{encoding}' schema; echoleg reads ROS 2 bags (cdr messages, ros2msg schemas)",
-                channel.topic, channel.message_encoding
-            ));
-        }
-        let text = std::str::from_utf8(data).map_err(|_| {
-            format!(
-                "topic {}: its schema {schema} is not UTF-8 text",
-                channel.topic
-            )
-        })?;
-        let decoder = Decoder::new(schema, text).map_err(|e| {
-            format!(
-                "topic {}: its schema {schema} cannot be parsed: {e}",
-                channel.topic
-            )
-        })?;
-        topic.decoder = Some(decoder);
+        topic.reader = TopicReader::new(
+            &channel.topic,
+            schema,
+            encoding,
+            &channel.message_encoding,
+            data,
+        )?;
         Ok(topic)
     }
 
@@ -408,7 +461,7 @@ impl Bag {
         topic.messages += 1;
         let k = topic.messages;
         self.last = Some((topic.topic.clone(), k));
-        let Some(decoder) = &topic.decoder else {
+        let Some(reader) = &topic.reader else {
             return Ok(());
         };
         // Owned, so that the error path does not hold the topic borrowed.
@@ -421,16 +474,7 @@ impl Bag {
                 BAG_MESSAGE_BYTES / (1024 * 1024)
             )));
         }
-        let value = decoder.decode(data).map_err(at)?;
-        let stamp = match (
-            value.num("header.stamp.sec"),
-            value.num("header.stamp.nanosec"),
-        ) {
-            (Some(s), Some(ns)) if s != 0.0 || ns != 0.0 => {
-                Some(s as i64 * 1_000_000_000 + ns as i64)
-            }
-            _ => None,
-        };
+        let (stamp, columns) = reader.read(data).map_err(at)?;
         let stamped = *topic.stamped.get_or_insert(stamp.is_some());
         let t = match (stamped, stamp) {
             (true, Some(t)) => t,
@@ -448,17 +492,7 @@ impl Bag {
         }
         topic.first = topic.first.min(t);
         topic.last = topic.last.max(t);
-        let prefix = topic_prefix(&topic.topic);
-        let columns = columns(topic.kind, &prefix, &value).map_err(at)?;
-        if let Some((column, v)) = columns
-            .iter()
-            .find(|(_, v)| !(v.is_finite() && v.abs() <= MAGNITUDE))
-        {
-            return Err(at(format!(
-                "has {column} = {}, not a finite number within ±{MAGNITUDE:e}",
-                crate::error::number(*v)
-            )));
-        }
+        let prefix = reader.prefix.clone();
         self.samples += columns.len();
         if self.samples > BAG_SAMPLES {
             return Err(at(format!(
@@ -521,7 +555,7 @@ impl Bag {
         let mut skipped = Vec::new();
         for id in &self.order {
             let t = &self.topics[id];
-            if t.decoder.is_none() {
+            if t.reader.is_none() {
                 skipped.push(format!("{} ({})", t.topic, t.schema));
                 continue;
             }
