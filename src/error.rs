@@ -123,6 +123,9 @@ pub enum Error {
     /// The physics simulation failed (robot fell, invalid set-up).
     #[error("simulation: {0}")]
     Simulation(String),
+    /// A live robot's stream sent something it should not (`crate::data::link`).
+    #[error("robot link: {0}")]
+    Link(String),
 }
 
 /// `Result` with echoleg's [`Error`].
@@ -159,6 +162,7 @@ impl Error {
             Error::Numerical(_) => "numerical",
             Error::Model { .. } => "model",
             Error::Simulation(_) => "simulation",
+            Error::Link(_) => "link",
         }
     }
 

@@ -8,6 +8,7 @@ pub mod faults;
 pub mod filter;
 pub mod joints;
 pub mod legs;
+pub mod link;
 pub mod mapping;
 pub mod metrics;
 pub mod normalize;
