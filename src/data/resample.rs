@@ -33,9 +33,172 @@ pub fn grid_len(from: f64, to: f64, rate: f64) -> f64 {
     ((to - from) * rate + 1e-9).floor() + 1.0
 }
 
+/// Samples a column of [`OnlineResampler`] keeps at most (a column that floods drops its
+/// oldest).
+pub const ONLINE_HISTORY: usize = 4096;
+
+/// Columns arriving one message at a time (a live stream) onto the grid of a model's rate,
+/// causally: the row at time T is made once every column has a sample at or after T
+/// (linear between the two around T, as [`at`] does for a log; held where [`holds`]), or,
+/// where a column has gone quiet, once another column's samples are one grid step past T
+/// (then the quiet column's last value is held and the row counted as late). So no row
+/// waits for the future more than one grid step. A sample older than its column's last is
+/// dropped and counted.
+#[derive(Debug, Clone)]
+pub struct OnlineResampler {
+    names: Vec<String>,
+    period: f64,
+    /// Each column's samples from the one at or before the next row on (time, value),
+    /// oldest first, at most [`ONLINE_HISTORY`].
+    last: Vec<std::collections::VecDeque<(f64, f64)>>,
+    /// The first row's time and the next row's index.
+    start: Option<f64>,
+    row: u64,
+    newest: f64,
+    /// Rows made with a quiet column's value held.
+    pub late_rows: usize,
+    /// Samples dropped as older than their column's last.
+    pub dropped: usize,
+}
+
+impl OnlineResampler {
+    /// Rows of `names` at `rate` Hz, the first at the first sample's time.
+    pub fn new(names: &[String], rate: f64) -> crate::error::Result<Self> {
+        crate::limits::check_rate("rate", rate)?;
+        Ok(Self {
+            names: names.to_vec(),
+            period: 1.0 / rate,
+            last: vec![std::collections::VecDeque::new(); names.len()],
+            start: None,
+            row: 0,
+            newest: f64::NEG_INFINITY,
+            late_rows: 0,
+            dropped: 0,
+        })
+    }
+
+    /// One sample of column `name` at `t` seconds; a column not wanted is ignored.
+    pub fn push(&mut self, name: &str, t: f64, v: f64) {
+        let Some(k) = self.names.iter().position(|n| n == name) else {
+            return;
+        };
+        let h = &mut self.last[k];
+        if h.back().is_some_and(|&(t0, _)| t < t0) || !t.is_finite() {
+            self.dropped += 1;
+            return;
+        }
+        if h.len() == ONLINE_HISTORY {
+            h.pop_front();
+            self.dropped += 1;
+        }
+        h.push_back((t, v));
+        self.newest = self.newest.max(t);
+        self.start.get_or_insert(t);
+    }
+
+    fn next(&self) -> Option<f64> {
+        self.start.map(|s| s + self.row as f64 * self.period)
+    }
+
+    /// The next row (its time and one value a column) where it can be made, else none.
+    pub fn pop(&mut self) -> Option<(f64, Vec<f64>)> {
+        let t = self.next()?;
+        // Within a nanosecond of the grid counts as on it (a 40 Hz sample at 0.15 s).
+        let reached = |tl: f64| tl >= t - 1e-9;
+        let ready = (self.last.iter()).all(|h| h.back().is_some_and(|&(tl, _)| reached(tl)));
+        let quiet = !ready && self.newest >= t + self.period;
+        if !(ready || quiet) || self.last.iter().any(|h| h.is_empty()) {
+            return None;
+        }
+        let row = (self.last.iter().zip(&self.names))
+            .map(|(h, name)| {
+                // The samples around t: the last at or before it and the one after.
+                let j = h.iter().rposition(|(ts, _)| *ts <= t);
+                match j {
+                    Some(j) if j + 1 < h.len() && !holds(name) => {
+                        let ((t0, v0), (t1, v1)) = (h[j], h[j + 1]);
+                        if t1 > t0 {
+                            v0 + (v1 - v0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+                        } else {
+                            v1
+                        }
+                    }
+                    Some(j) => h[j].1,
+                    // A column that started after t: its first sample.
+                    None => h.front().map_or(f64::NAN, |s| s.1),
+                }
+            })
+            .collect();
+        if quiet {
+            self.late_rows += 1;
+        }
+        self.row += 1;
+        // Keep from the last sample at or before the next row on.
+        if let Some(next) = self.next() {
+            for h in &mut self.last {
+                while h.len() > 1 && h[1].0 <= next {
+                    h.pop_front();
+                }
+            }
+        }
+        Some((t, row))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_stream_at_two_rates_comes_out_on_the_models_grid_causally() {
+        let names = vec!["a".to_string(), "b".to_string()];
+        let mut r = OnlineResampler::new(&names, 20.0).unwrap();
+        let f = |t: f64| (3.0 * t).sin();
+        let mut rows = Vec::new();
+        // a at 100 Hz, b at 40 Hz, interleaved in time order, each popped as it comes.
+        let mut events: Vec<(f64, &str)> = (0..300).map(|i| (i as f64 / 100.0, "a")).collect();
+        events.extend((0..120).map(|i| (i as f64 / 40.0, "b")));
+        events.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (t, name) in events {
+            r.push(name, t, f(t));
+            while let Some((tr, row)) = r.pop() {
+                // Causal: a row is out only once its time has been reached.
+                assert!(tr <= t + 1e-12, "row {tr} before data at {t}");
+                rows.push((tr, row));
+            }
+        }
+        assert_eq!(rows.len(), 60);
+        for (t, row) in &rows {
+            assert!(
+                (t * 20.0 - (t * 20.0).round()).abs() < 1e-9,
+                "{t} on the grid"
+            );
+            for v in row {
+                // Linear between samples 10 or 25 ms apart: within 3 · (0.025)² / 8 · 9.
+                assert!((v - f(*t)).abs() < 1e-3, "{t}: {v} against {}", f(*t));
+            }
+        }
+        assert_eq!((r.late_rows, r.dropped), (0, 0));
+    }
+
+    #[test]
+    fn a_quiet_column_is_held_one_step_late_and_old_samples_are_dropped() {
+        let names = vec!["a".to_string(), "b".to_string()];
+        let mut r = OnlineResampler::new(&names, 20.0).unwrap();
+        r.push("a", 0.0, 1.0);
+        r.push("b", 0.0, 5.0);
+        assert_eq!(r.pop(), Some((0.0, vec![1.0, 5.0])));
+        // b goes quiet: a's samples up to 0.05 are not enough, one step more is.
+        r.push("a", 0.05, 2.0);
+        assert_eq!(r.pop(), None);
+        r.push("a", 0.1, 3.0);
+        assert_eq!(r.pop(), Some((0.05, vec![2.0, 5.0])));
+        assert_eq!(r.late_rows, 1);
+        r.push("a", 0.01, 9.0);
+        assert_eq!(r.dropped, 1);
+        r.push("ignored", 0.2, 1.0);
+        assert_eq!(r.dropped, 1);
+    }
 
     #[test]
     fn interpolates_between_samples_and_holds_when_asked() {
