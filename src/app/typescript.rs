@@ -6,12 +6,14 @@
 use ts_rs::{Config, TS};
 
 use super::lessons::{FaultPair, LessonSizes};
+use super::session::link::LinkCounts;
 use super::session::{Evaluation, FileResult, FileSummary, LiveStatus, Role, TrainOptions};
 use super::workbench::{DatasetSummary, Loaded, Snapshot};
 use crate::data::contact::{ContactScores, ContactThreshold};
 use crate::data::faults::{FaultKind, FaultKindInfo, FaultWindow};
 use crate::data::filter::InputFilter;
 use crate::data::legs::{Channel, Joint, Leg, Spelling};
+use crate::data::link::{ChannelInfo, LinkEvent};
 use crate::data::mapping::ColumnMapping;
 use crate::data::metrics::{Confusion, Scores};
 use crate::data::normalize::Scaling;
@@ -45,6 +47,9 @@ pub fn declarations() -> String {
         declare::<Joint>(&cfg),
         declare::<Channel>(&cfg),
         declare::<Spelling>(&cfg),
+        declare::<ChannelInfo>(&cfg),
+        declare::<LinkEvent>(&cfg),
+        declare::<LinkCounts>(&cfg),
         declare::<Terrain>(&cfg),
         declare::<Role>(&cfg),
         declare::<ColumnMapping>(&cfg),

@@ -98,14 +98,14 @@ pub enum LinkFrame {
     Time(u64),
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Channel {
     info: ChannelInfo,
     reader: Option<TopicReader>,
 }
 
 /// A connection's state: what the server announced and what this client subscribed to.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Link {
     server: Option<String>,
     channels: BTreeMap<u32, Channel>,

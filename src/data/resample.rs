@@ -55,6 +55,9 @@ pub struct OnlineResampler {
     start: Option<f64>,
     row: u64,
     newest: f64,
+    /// The first `required` columns must have a sample for a row; the others are NaN until
+    /// they have one, and hold rows back only from then on.
+    required: usize,
     /// Rows made with a quiet column's value held.
     pub late_rows: usize,
     /// Samples dropped as older than their column's last.
@@ -64,8 +67,20 @@ pub struct OnlineResampler {
 impl OnlineResampler {
     /// Rows of `names` at `rate` Hz, the first at the first sample's time.
     pub fn new(names: &[String], rate: f64) -> crate::error::Result<Self> {
+        Self::with_optional(names, names.len(), rate)
+    }
+
+    /// As [`OnlineResampler::new`], but only the first `required` columns hold a row
+    /// back before they come; the others (a measured force a stream may not carry) are NaN
+    /// until their first sample, and from then on hold rows back as the required do.
+    pub fn with_optional(
+        names: &[String],
+        required: usize,
+        rate: f64,
+    ) -> crate::error::Result<Self> {
         crate::limits::check_rate("rate", rate)?;
         Ok(Self {
+            required: required.min(names.len()),
             names: names.to_vec(),
             period: 1.0 / rate,
             last: vec![std::collections::VecDeque::new(); names.len()],
@@ -105,9 +120,15 @@ impl OnlineResampler {
         let t = self.next()?;
         // Within a nanosecond of the grid counts as on it (a 40 Hz sample at 0.15 s).
         let reached = |tl: f64| tl >= t - 1e-9;
-        let ready = (self.last.iter()).all(|h| h.back().is_some_and(|&(tl, _)| reached(tl)));
+        // An optional column holds rows back once it has come, as a required one does.
+        let needed = |k: usize, h: &std::collections::VecDeque<(f64, f64)>| {
+            k < self.required || !h.is_empty()
+        };
+        let ready = (self.last.iter().enumerate())
+            .filter(|(k, h)| needed(*k, h))
+            .all(|(_, h)| h.back().is_some_and(|&(tl, _)| reached(tl)));
         let quiet = !ready && self.newest >= t + self.period;
-        if !(ready || quiet) || self.last.iter().any(|h| h.is_empty()) {
+        if !(ready || quiet) || self.last[..self.required].iter().any(|h| h.is_empty()) {
             return None;
         }
         let row = (self.last.iter().zip(&self.names))
@@ -198,6 +219,12 @@ mod tests {
         assert_eq!(r.dropped, 1);
         r.push("ignored", 0.2, 1.0);
         assert_eq!(r.dropped, 1);
+        // An optional column never holds a row back, and reads NaN until it comes.
+        let mut o = OnlineResampler::with_optional(&names, 1, 20.0).unwrap();
+        o.push("a", 0.0, 1.0);
+        let (t, row) = o.pop().unwrap();
+        assert_eq!((t, row[0]), (0.0, 1.0));
+        assert!(row[1].is_nan());
     }
 
     #[test]

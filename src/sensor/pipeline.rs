@@ -711,6 +711,11 @@ impl LiveSensor {
         })
     }
 
+    /// Samples stepped since the start.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
     /// The last sample's flags: [`super::shift::FLAG_WARMUP`] while the reservoir is inside
     /// its washout, [`super::shift::FLAG_OUT_OF_RANGE`] when an input (as the reservoir
     /// read it, faults included) was beyond the training range.

@@ -223,6 +223,49 @@ impl WasmWorkbench {
         Ok(Float64Array::from(out.as_slice()))
     }
 
+    /// Starts a robot link for the current model (`crate::data::link`), from a zero state.
+    #[wasm_bindgen(js_name = linkStart)]
+    pub fn link_start(&mut self) -> Result<(), JsError> {
+        self.inner.session_mut().link_start().map_err(js_err)
+    }
+
+    /// A text frame of the robot's server: what it said (`LinkEvent`).
+    #[wasm_bindgen(js_name = linkText)]
+    pub fn link_text(&mut self, frame: &str) -> Result<JsValue, JsError> {
+        to_js(&self.inner.session_mut().link_text(frame).map_err(js_err)?)
+    }
+
+    /// The subscribe request for every channel echoleg reads: the text frame to send.
+    #[wasm_bindgen(js_name = linkSubscribe)]
+    pub fn link_subscribe(&mut self) -> Result<String, JsError> {
+        self.inner.session_mut().link_subscribe().map_err(js_err)
+    }
+
+    /// A binary frame of the robot's server, `faults` as for `liveStep`: the rows it
+    /// completes, one after another, each `[t, outputs…, measured targets…]`.
+    #[wasm_bindgen(js_name = linkBinary)]
+    pub fn link_binary(&mut self, frame: &[u8], faults: JsValue) -> Result<Float64Array, JsError> {
+        let faults: Vec<(usize, FaultKind)> = from_js(faults, "faults")?;
+        let rows = self
+            .inner
+            .session_mut()
+            .link_binary(frame, &faults)
+            .map_err(js_err)?;
+        Ok(Float64Array::from(rows.concat().as_slice()))
+    }
+
+    /// What the link has done since it started (`LinkCounts`).
+    #[wasm_bindgen(js_name = linkCounts)]
+    pub fn link_counts(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.session().link_counts().map_err(js_err)?)
+    }
+
+    /// Ends the link; the model and the files stay.
+    #[wasm_bindgen(js_name = linkStop)]
+    pub fn link_stop(&mut self) {
+        self.inner.session_mut().link_stop();
+    }
+
     /// The last live step's flags and contact (`LiveStatus`).
     #[wasm_bindgen(js_name = liveStatus)]
     pub fn live_status(&self) -> Result<JsValue, JsError> {

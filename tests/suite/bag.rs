@@ -125,6 +125,11 @@ const T0_NS: u64 = 1_734_000_000_000_000_000;
 /// and four WrenchStamped topics at 40 Hz, foreign names, each upsampled linearly from
 /// the 20 Hz log, so that resampling at 20 Hz gives the log back.
 fn robot_bag(csv: &Table, options: WriteOptions) -> Vec<u8> {
+    write_bag(options, &robot_topics(csv))
+}
+
+/// [`robot_bag`]'s topics.
+fn robot_topics(csv: &Table) -> Vec<Topic> {
     let col = |name: &str| {
         let i = csv.column(name, "test").unwrap();
         csv.matrix(&[i]).unwrap()
@@ -184,7 +189,7 @@ fn robot_bag(csv: &Table, options: WriteOptions) -> Vec<u8> {
                 .collect(),
         });
     }
-    write_bag(options, &topics)
+    topics
 }
 
 fn uphill() -> Table {
@@ -1150,4 +1155,121 @@ fn a_real_sized_bag() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/robot-1250s.mcap");
     std::fs::write(&path, &bytes).unwrap();
     println!("{}: {} bytes", path.display(), bytes.len());
+}
+
+#[test]
+fn a_robots_live_stream_estimates_what_predict_gives_on_its_bag() {
+    // The first 50 s of uphill.csv as the robot would stream it over foxglove_bridge: the
+    // bag's own topics and payloads, one binary frame a message in time order.
+    use echoleg::data::mapping::ColumnMapping;
+    let head = |name: &str, rows: usize| {
+        let text = String::from_utf8(common::shipped(name)).unwrap();
+        let lines: Vec<&str> = text.lines().take(rows + 1).collect();
+        Table::parse(&format!("{name}.csv"), (lines.join("\n") + "\n").as_bytes()).unwrap()
+    };
+    let mut s = Session::new();
+    let train = robot_bag(&head("flat", 3000), WriteOptions::default());
+    s.load("flat.mcap", &train).unwrap();
+    s.set_mapping(ColumnMapping::from_lists(
+        "*_hip2_joint_tau,*_knee_joint_tau",
+        "*_wrench_fz",
+        None,
+    ))
+    .unwrap();
+    s.train(&mut |_| true).unwrap();
+    let sensor = echoleg::sensor::model::load("m.json", &s.export_model().unwrap())
+        .unwrap()
+        .0;
+    let topics = robot_topics(&head("uphill", 1000));
+    s.link_start().unwrap();
+    s.link_text(r#"{"op":"serverInfo","name":"test bridge","capabilities":[]}"#)
+        .unwrap();
+    let channels: Vec<serde_json::Value> = topics
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            serde_json::json!({ "id": 10 + i, "topic": t.topic, "encoding": "cdr", "schemaName": t.schema.0, "schema": t.schema.1 })
+        })
+        .collect();
+    s.link_text(&serde_json::json!({ "op": "advertise", "channels": channels }).to_string())
+        .unwrap();
+    let sub: serde_json::Value = serde_json::from_str(&s.link_subscribe().unwrap()).unwrap();
+    let by_channel: BTreeMap<u64, u64> = sub["subscriptions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| (x["channelId"].as_u64().unwrap(), x["id"].as_u64().unwrap()))
+        .collect();
+    assert_eq!(by_channel.len(), topics.len(), "every topic is read");
+    let mut all: Vec<(u64, u32, &[u8])> = Vec::new();
+    for (i, t) in topics.iter().enumerate() {
+        let sub = by_channel[&(10 + i as u64)] as u32;
+        all.extend(t.messages.iter().map(|(ns, p)| (*ns, sub, p.as_slice())));
+    }
+    all.sort_by_key(|(ns, sub, _)| (*ns, *sub));
+    let mut rows = Vec::new();
+    for (ns, sub, payload) in all {
+        let mut frame = vec![0x01];
+        frame.extend(sub.to_le_bytes());
+        frame.extend(ns.to_le_bytes());
+        frame.extend(payload);
+        rows.extend(s.link_binary(&frame, &[]).unwrap());
+    }
+    // The same messages as a bag, read and predicted as a log.
+    let bag = read_table(
+        "up.mcap",
+        &write_bag(WriteOptions::default(), &topics),
+        20.0,
+    )
+    .unwrap();
+    let want = echoleg::deploy::predict(&sensor, &bag, 20.0).unwrap();
+    let nt = sensor.target_names.len();
+    let width = want.names.len();
+    // The last row waits for samples past it; every earlier one is out.
+    assert!(
+        rows.len() + 1 >= bag.rows() && rows.len() <= bag.rows(),
+        "{} rows of {}",
+        rows.len(),
+        bag.rows()
+    );
+    let mut worst = 0.0f64;
+    for (i, row) in rows.iter().enumerate() {
+        assert!(
+            (row[0] - i as f64 * 0.05).abs() < 1e-9,
+            "row {i} at {}",
+            row[0]
+        );
+        for k in 0..nt {
+            worst = worst.max((row[1 + k] - want.values[i * width + k]).abs());
+        }
+        // The measured force rides along after the estimates, as the bag resamples it.
+        assert_eq!(
+            row.len(),
+            1 + 2 * nt,
+            "no terrain readout: targets, then measured"
+        );
+        for (k, name) in sensor.target_names.iter().enumerate() {
+            let got = row[1 + nt + k];
+            if i == 0 {
+                // The first row is out with the first joint states, before any force came.
+                assert!(got.is_nan(), "{name}: {got}");
+                continue;
+            }
+            let bag_value = values(&bag, name)[i];
+            assert!(
+                (got - bag_value).abs() < 1e-6,
+                "{name} row {i}: {got} vs {bag_value}"
+            );
+        }
+    }
+    let counts = s.link_counts().unwrap();
+    assert_eq!(
+        (counts.rows, counts.late_rows, counts.dropped),
+        (rows.len(), 0, 0)
+    );
+    assert!(worst < 1e-3, "live against predict: {worst} N");
+    println!(
+        "live stream against predict on its bag: {} rows, worst {worst:.2e} N",
+        rows.len()
+    );
 }

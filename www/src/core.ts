@@ -42,6 +42,78 @@ legs: [string, string, string, string],
 joints: [string, string, string], };
 
 /**
+ * A channel the server advertised, and whether echoleg reads it.
+ */
+export type ChannelInfo = { 
+/**
+ * The server's channel id.
+ */
+id: number, 
+/**
+ * The topic.
+ */
+topic: string, 
+/**
+ * The message type (`sensor_msgs/msg/JointState`).
+ */
+schema_name: string, 
+/**
+ * The message encoding (`cdr` for ROS 2).
+ */
+encoding: string, 
+/**
+ * Why echoleg does not read it (a type it does not know, another encoding, a schema
+ * that does not parse); absent where it reads it.
+ */
+unread?: string, };
+
+/**
+ * What a text frame said.
+ */
+export type LinkEvent = { "kind": "serverInfo", 
+/**
+ * The server's name.
+ */
+name: string, 
+/**
+ * Whether the server takes client messages.
+ */
+publish: boolean, } | { "kind": "channels", 
+/**
+ * Every channel known, with whether it is read.
+ */
+channels: Array<ChannelInfo>, } | { "kind": "status", 
+/**
+ * Its level.
+ */
+level: number, 
+/**
+ * Its text.
+ */
+message: string, } | { "kind": "ignored", 
+/**
+ * The `op`.
+ */
+op: string, };
+
+/**
+ * What a link has done since it started: the page's status.
+ */
+export type LinkCounts = { 
+/**
+ * Rows stepped.
+ */
+rows: number, 
+/**
+ * Rows made with a quiet input's last value held.
+ */
+late_rows: number, 
+/**
+ * Samples dropped (older than their column's last, or past a column's history).
+ */
+dropped: number, };
+
+/**
  * Terrain classes and their readout targets.
  */
 export type Terrain = "downhill" | "flat" | "uphill";

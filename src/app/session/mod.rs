@@ -8,6 +8,7 @@
 //! `model_file` (export and import).
 
 mod files;
+pub mod link;
 mod live;
 mod model_file;
 mod teaching;
@@ -245,6 +246,8 @@ pub struct Session {
     scores: Option<Evaluation>,
     /// The model stepped live on the page's simulated robot, if started.
     live: Option<LiveSensor>,
+    /// The model stepped on a live robot's stream, if connected.
+    link: Option<Box<link::LinkState>>,
     /// Models without a reservoir fitted on the rows the GRF readout learned (with the
     /// same training faults), scored beside it; after a model import, on the session's
     /// training rows with the faults the model file records.

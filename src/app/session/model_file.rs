@@ -86,6 +86,7 @@ impl Session {
         self.fault_pair = None;
         self.harvested = harvested;
         self.live = None;
+        self.link = None;
         self.faults.clear();
         self.rescore()
     }

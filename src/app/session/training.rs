@@ -162,6 +162,7 @@ impl Session {
         self.config = config;
         self.harvested = harvested;
         self.live = None;
+        self.link = None;
         self.faults.clear();
         progress(1.0);
         self.rescore()

@@ -64,7 +64,7 @@ impl Value {
 }
 
 /// A message type compiled from a channel's schema, ready to decode payloads.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Decoder {
     main: MessageSpecification,
     /// Every type the main one uses, by `pkg/msg/Type` and `pkg/Type`.

@@ -181,7 +181,7 @@ pub type Message = (Option<i64>, Vec<(String, f64)>);
 
 /// One topic's messages read into columns named as a bag's are: the one decoder for a bag
 /// and for a live stream's channel ([`crate::data::link`]).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct TopicReader {
     kind: Kind,
     decoder: Decoder,
