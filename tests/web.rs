@@ -353,3 +353,108 @@ fn a_readout_config_from_javascript_holds_only_its_rules_parameters() {
         "{msg}"
     );
 }
+
+/// A JointState of `names` with efforts `tau`, stamped `ns`, as CDR (little-endian).
+fn joint_state(ns: u64, names: &[String], tau: &[f64]) -> Vec<u8> {
+    use re_cdr::{CdrWriter, LittleEndian};
+    let mut body = Vec::new();
+    {
+        let mut w: CdrWriter<'_, LittleEndian> = CdrWriter::new(&mut body);
+        w.write_i32((ns / 1_000_000_000) as i32);
+        w.write_u32((ns % 1_000_000_000) as u32);
+        w.write_string("base");
+        w.write_sequence_length(names.len());
+        for n in names {
+            w.write_string(n);
+        }
+        for x in [&[][..], &[], tau] {
+            w.write_sequence_length(x.len());
+            for &v in x {
+                w.write_f64(v);
+            }
+        }
+    }
+    let mut p = vec![0, 1, 0, 0];
+    p.extend(body);
+    p
+}
+
+#[wasm_bindgen_test]
+fn a_robot_link_steps_the_model_as_the_live_robot_does() {
+    // The simulated robot's torques as a foxglove_bridge would stream them: one JointState
+    // topic at 20 Hz, joints named so that their efforts are the model's input columns.
+    let mut sim = Simulation::new(0.0, 4).unwrap();
+    let csv = sim.csv(600).unwrap();
+    let mut s = WasmWorkbench::new();
+    s.load_log("sim.csv", csv.as_bytes()).unwrap();
+    s.train(None).unwrap();
+    let columns = Simulation::tick_columns();
+    let joints: Vec<String> = columns
+        .iter()
+        .filter_map(|c| c.strip_suffix("_tau").map(String::from))
+        .collect();
+    let tau_at: Vec<usize> = joints
+        .iter()
+        .map(|j| {
+            columns
+                .iter()
+                .position(|c| *c == format!("{j}_tau"))
+                .unwrap()
+        })
+        .collect();
+    s.link_start().unwrap();
+    let schema = "std_msgs/Header header\nstring[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort\n================================================================================\nMSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id";
+    let advertise = serde_json::json!({ "op": "advertise", "channels": [{ "id": 4, "topic": "/joint_states", "encoding": "cdr", "schemaName": "sensor_msgs/msg/JointState", "schema": schema }] });
+    s.link_text(&advertise.to_string()).unwrap();
+    let sub = s.link_subscribe().unwrap();
+    assert!(sub.contains(r#""channelId":4"#), "{sub}");
+    let none = || JsValue::from(js_sys::Array::new());
+    let rows: Vec<Vec<f64>> = (0..200).map(|_| sim.tick().unwrap().to_vec()).collect();
+    let mut streamed = Vec::new();
+    for (k, row) in rows.iter().enumerate() {
+        let tau: Vec<f64> = tau_at.iter().map(|&i| row[i]).collect();
+        let mut frame = vec![0x01];
+        frame.extend(0u32.to_le_bytes());
+        frame.extend((k as u64 * 50_000_000).to_le_bytes());
+        frame.extend(joint_state(
+            1_000_000_000 + k as u64 * 50_000_000,
+            &joints,
+            &tau,
+        ));
+        streamed.extend(s.link_binary(&frame, none()).unwrap().to_vec());
+    }
+    // Each message completes its row: [t, 4 estimates, 4 measured (none streamed: NaN)].
+    assert_eq!(streamed.len(), 200 * 9);
+    let counts = s.link_counts().unwrap();
+    assert_eq!(get(&counts, "rows").as_f64(), Some(200.0));
+    // The same rows through the simulated robot's live step give the same estimates.
+    s.live_start(columns).unwrap();
+    for (k, row) in rows.iter().enumerate() {
+        let est = s.live_step(row, none()).unwrap().to_vec();
+        let link = &streamed[k * 9..(k + 1) * 9];
+        assert!(
+            (link[0] - k as f64 * 0.05).abs() < 1e-9,
+            "row {k} at {}",
+            link[0]
+        );
+        for l in 0..4 {
+            assert!(
+                (link[1 + l] - est[l]).abs() < 1e-9,
+                "row {k} leg {l}: {} vs {}",
+                link[1 + l],
+                est[l]
+            );
+            assert!(link[5 + l].is_nan());
+        }
+    }
+    // A hostile frame is a JS error naming it, and the link goes on.
+    let e: JsValue = s.link_binary(&[0x09], none()).unwrap_err().into();
+    assert!(
+        get(&e, "message")
+            .as_string()
+            .unwrap()
+            .contains("opcode 0x09")
+    );
+    s.link_stop();
+    assert!(s.link_counts().is_err());
+}
