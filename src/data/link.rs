@@ -9,8 +9,8 @@
 //! an opcode byte, integers little-endian: 0x01 message data (u32 subscription id, u64
 //! receive time in ns, the payload), 0x02 time (u64 ns). Anything else, a truncated frame,
 //! a channel or subscription never announced, a payload past
-//! [`BAG_MESSAGE_BYTES`](crate::limits::BAG_MESSAGE_BYTES) or more channels than
-//! [`COLUMNS`](crate::limits::COLUMNS) is an error naming what and where, and changes
+//! [`BAG_MESSAGE_BYTES`] or more channels than
+//! [`COLUMNS`] is an error naming what and where, and changes
 //! nothing the link holds.
 
 use std::collections::BTreeMap;
