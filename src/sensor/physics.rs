@@ -42,6 +42,11 @@ pub const MAX_LENGTH: f64 = 10.0;
 /// The shank / thigh ratios a fitted geometry tries: 0.25 to 4 in 81 log steps.
 pub const RATIOS: usize = 81;
 
+/// At most this many (row, target) pairs, evenly spread, fit a geometry: the least
+/// squares' sums settle long before (the shipped flat log's 48 000 give the same lengths to
+/// 3 digits).
+pub const FIT_ROWS: usize = 20_000;
+
 /// Each joint's four columns in a run's `joints`: Hip2 τ, Knee τ, Hip2 q, Knee q.
 pub const JOINT_COLUMNS: usize = 4;
 
@@ -152,6 +157,14 @@ pub fn fit(
     if rows.is_empty() {
         return Ok(None);
     }
+    // The search's sums need no more than FIT_ROWS evenly spread rows (the given geometry
+    // reads them all: it only picks signs).
+    let step = if given.is_none() {
+        rows.len().div_ceil(FIT_ROWS)
+    } else {
+        1
+    };
+    let rows: Vec<(&[f64], f64)> = rows.into_iter().step_by(step.max(1)).collect();
     let ratios: Vec<f64> = match given {
         Some(g) => vec![g.shank / g.thigh],
         None => (0..RATIOS)

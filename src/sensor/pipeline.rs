@@ -1030,7 +1030,8 @@ pub fn fit_baselines(
 
 /// The FIR baseline of [`fit_baselines`] alone, for a score that compares with it only.
 pub fn fit_fir(sensor: &SoftSensor, parts: &[(&Run, std::ops::Range<usize>)]) -> Result<Baseline> {
-    fit_baselines(sensor, parts)?
+    // The learned ones only: the physics fit's geometry search is no use here.
+    Baseline::fit_all(parts, &sensor.input_names, &sensor.target_names)?
         .into_iter()
         .find(|b| b.kind == BaselineKind::Fir)
         .ok_or_else(|| Error::Internal("no FIR baseline was fitted".into()))
