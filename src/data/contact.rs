@@ -103,6 +103,14 @@ pub fn fit(estimate: &[f64], truth: &[f64], lo: f64, hi: f64) -> ContactThreshol
     )
 }
 
+/// [`fit`] for a target that is a force over its training rows (never below 0, not
+/// constant), else none: the one rule for which targets get a contact trigger.
+pub fn fit_force(estimate: &[f64], truth: &[f64]) -> Option<ContactThreshold> {
+    let lo = truth.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = truth.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (lo >= 0.0 && hi > lo).then(|| fit(estimate, truth, lo, hi))
+}
+
 /// (precision, recall, F1) of `est` against `truth`; NaN where undefined.
 fn counts(est: &[bool], truth: &[bool]) -> (f64, f64, f64) {
     let (mut tp, mut fp, mut fneg) = (0usize, 0usize, 0usize);

@@ -310,12 +310,16 @@ impl Baseline {
             physics: Some(physics),
         };
         let mut out = vec![of(BaselineKind::Physics, model(None))];
-        // Each target's gate from the estimate against the measured force on the same rows.
+        // Each target's gate from the estimate against the measured force on the same rows;
+        // each run's estimate made once for every target.
+        let estimates: Vec<Vec<f64>> = rows
+            .iter()
+            .map(|(run, _, _)| physics::estimate(&statics, run))
+            .collect();
         let gates: Option<Vec<ContactThreshold>> = (0..outputs)
             .map(|k| {
                 let (mut est, mut truth) = (Vec::new(), Vec::new());
-                for (run, a, z) in &rows {
-                    let e = physics::estimate(&statics, run);
+                for ((run, a, z), e) in rows.iter().zip(&estimates) {
                     if e.len() != run.truth.len() {
                         continue;
                     }
@@ -324,9 +328,7 @@ impl Baseline {
                         truth.push(orig(k, run.truth[t * outputs + k]));
                     }
                 }
-                let lo = truth.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = truth.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                (lo >= 0.0 && hi > lo).then(|| contact::fit(&est, &truth, lo, hi))
+                contact::fit_force(&est, &truth)
             })
             .collect();
         if let Some(g) = gates {

@@ -424,9 +424,7 @@ impl SoftSensor {
                         truth.push(orig(r.truth[i * nt + k]));
                     }
                 }
-                let lo = truth.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = truth.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                (lo >= 0.0 && hi > lo).then(|| contact::fit(&est, &truth, lo, hi))
+                contact::fit_force(&est, &truth)
             })
             .collect()
     }
