@@ -503,36 +503,54 @@ impl SoftSensor {
     /// sees what the sensor saw. Empty where a target's leg has no joints in the log.
     fn joint_rows(&self, data: &Dataset, inputs: &[f64]) -> Vec<f64> {
         let ni = self.input_names.len();
-        let legs: Option<Vec<_>> = self
-            .target_names
-            .iter()
-            .map(|name| {
-                let leg = legs::classify(name).leg?;
-                data.joints.iter().find(|j| j.leg == leg)
-            })
-            .collect();
         let t = data.len();
+        let legs = self.target_legs(|leg| data.joints.iter().find(|j| j.leg == leg));
         let Some(legs) = legs.filter(|l| l.iter().all(|j| j.values.len() == t * JOINT_COLUMNS))
         else {
             return Vec::new();
         };
-        let read_as_input: Vec<[Option<usize>; 2]> = legs
+        let as_input: Vec<[Option<usize>; 2]> = legs
             .iter()
-            .map(|j| [0, 1].map(|c| self.input_names.iter().position(|n| *n == j.names[c])))
+            .map(|j| self.torque_inputs([&j.names[0], &j.names[1]]))
             .collect();
         let mut out = Vec::with_capacity(t * legs.len() * JOINT_COLUMNS);
         for i in 0..t {
-            for (j, input) in legs.iter().zip(&read_as_input) {
-                let row = &j.values[i * JOINT_COLUMNS..(i + 1) * JOINT_COLUMNS];
-                for (c, &v) in row.iter().enumerate() {
-                    out.push(match input.get(c).copied().flatten() {
-                        Some(at) => self.input_norm.invert_one(at, inputs[i * ni + at]),
-                        None => v,
-                    });
-                }
+            let u = &inputs[i * ni..(i + 1) * ni];
+            for (j, as_input) in legs.iter().zip(&as_input) {
+                let mut row = [0.0; JOINT_COLUMNS];
+                row.copy_from_slice(&j.values[i * JOINT_COLUMNS..(i + 1) * JOINT_COLUMNS]);
+                out.extend(self.as_sensed(row, as_input, u));
             }
         }
         out
+    }
+
+    /// For each target, `find` of its leg; none where a target has no leg or `find` none.
+    fn target_legs<T>(&self, find: impl Fn(crate::data::legs::Leg) -> Option<T>) -> Option<Vec<T>> {
+        (self.target_names.iter())
+            .map(|name| find(legs::classify(name).leg?))
+            .collect()
+    }
+
+    /// The model inputs, where they are ones, of a leg's Hip2 and Knee torque columns.
+    fn torque_inputs(&self, torques: [&str; 2]) -> [Option<usize>; 2] {
+        torques.map(|name| self.input_names.iter().position(|n| n == name))
+    }
+
+    /// A leg's joints (Hip2 τ, Knee τ, Hip2 q, Knee q) with each torque that is a model
+    /// input replaced by what the sensor read of it in `u` (normalised, faulted).
+    fn as_sensed(
+        &self,
+        mut joints: [f64; JOINT_COLUMNS],
+        as_input: &[Option<usize>; 2],
+        u: &[f64],
+    ) -> [f64; JOINT_COLUMNS] {
+        for (j, input) in as_input.iter().enumerate() {
+            if let Some(at) = *input {
+                joints[j] = self.input_norm.invert_one(at, u[at]);
+            }
+        }
+        joints
     }
 
     /// Runs over `data` from a zero state (primed where its warm-up says so) and predicts
@@ -820,7 +838,7 @@ impl LiveSensor {
             self.sensor.target_norm.invert(last);
         }
         for (p, last) in &mut self.physics {
-            *last = p.step(row, &self.u, &self.sensor.input_norm);
+            *last = p.step(row, &self.u, &self.sensor);
         }
         let warmup = self.steps < self.sensor.config.reservoir.washout;
         let outside = (self.bounds.as_deref()).is_some_and(|b| super::shift::outside(&self.u, b));
@@ -862,15 +880,11 @@ impl LivePhysics {
     fn new(baseline: &Baseline, sensor: &SoftSensor, columns: &[String]) -> Option<Self> {
         let statics = *baseline.statics()?;
         let found = crate::data::joints::find(columns);
-        let cols: Vec<[usize; 4]> = (sensor.target_names.iter())
-            .map(|name| {
-                let leg = legs::classify(name).leg?;
-                found.iter().find(|(l, _)| *l == leg).map(|(_, c)| *c)
-            })
-            .collect::<Option<_>>()?;
+        let cols: Vec<[usize; 4]> =
+            sensor.target_legs(|leg| found.iter().find(|(l, _)| *l == leg).map(|(_, c)| *c))?;
         let inputs = cols
             .iter()
-            .map(|c| [0, 1].map(|j| sensor.input_names.iter().position(|n| *n == columns[c[j]])))
+            .map(|c| sensor.torque_inputs([&columns[c[0]], &columns[c[1]]]))
             .collect();
         Some(Self {
             kind: baseline.kind,
@@ -884,16 +898,13 @@ impl LivePhysics {
 
     /// Each target's estimate from one live row, original units; `u` holds the model's
     /// normalised (faulted) inputs of the same row.
-    fn step(&mut self, row: &[f64], u: &[f64], norm: &Normalizer) -> Vec<f64> {
+    fn step(&mut self, row: &[f64], u: &[f64], sensor: &SoftSensor) -> Vec<f64> {
         let mut out = Vec::with_capacity(self.cols.len());
         for (k, (cols, inputs)) in self.cols.iter().zip(&self.inputs).enumerate() {
-            let mut joints = cols.map(|c| row.get(c).copied().unwrap_or(f64::NAN));
-            for (j, input) in inputs.iter().enumerate() {
-                if let Some(at) = *input {
-                    joints[j] = norm.invert_one(at, u[at]);
-                }
-            }
-            let f = self.statics.vertical_force(&joints);
+            let raw = cols.map(|c| row.get(c).copied().unwrap_or(f64::NAN));
+            let f = self
+                .statics
+                .vertical_force(&sensor.as_sensed(raw, inputs, u));
             out.push(match &self.gates {
                 Some(g) => {
                     self.contact[k] = g[k].next(self.contact[k], f);
