@@ -712,7 +712,7 @@ fn bank_seed(
     logs: &Logs,
     config: &TrainConfig,
     plain: &mut Trained,
-    trained: &mut Trained,
+    default_kind: &FaultSeed,
     fr: &FrontRight,
 ) -> Result<BankSeed> {
     let kind = FaultKind::default();
@@ -728,20 +728,20 @@ fn bank_seed(
         }])
     };
     let mut bank = train_with(logs, config, &out, true)?;
-    let mut mse = [Vec::new(), Vec::new(), Vec::new()];
-    for (m, t) in mse.iter_mut().zip([&mut *plain, &mut *trained, &mut bank]) {
-        let runs = fault_runs(t, logs, washout, &fr.both, kind)?;
-        let nt = t.sensor.target_names.len();
-        *m = pooled_scores(&as_parts(&runs), nt)
-            .iter()
-            .map(|p| p.0)
-            .collect();
-    }
-    let accuracy = |s: TerrainSeed| s.confusion.accuracy();
+    let runs = fault_runs(&mut bank, logs, washout, &fr.both, kind)?;
+    let nt = bank.sensor.target_names.len();
+    let bank_mse = pooled_scores(&as_parts(&runs), nt)
+        .iter()
+        .map(|p| p.0)
+        .collect();
+    // The plain and the fault-trained networks' figures under the same fault are the
+    // default kind's Fig. 6 and terrain cases, already scored.
+    let [plain_mse, trained_mse] = default_kind.fig6.clone();
+    let accuracy = |s: &TerrainSeed| s.confusion.accuracy();
     let terrain = [
-        accuracy(terrain_accuracy(plain, logs, &fr.both, kind)?),
-        accuracy(terrain_accuracy(trained, logs, &fr.both, kind)?),
-        accuracy(terrain_accuracy_by(
+        accuracy(&default_kind.terrain[1]),
+        accuracy(&default_kind.terrain[2]),
+        accuracy(&terrain_accuracy_by(
             logs,
             &fr.both,
             kind,
@@ -749,7 +749,7 @@ fn bank_seed(
             Some(&mut bank),
         )?),
     ];
-    Ok((mse, terrain))
+    Ok(([plain_mse, trained_mse, bank_mse], terrain))
 }
 
 /// A change to Table 1's network, to find what memory the reservoir lacks against a
@@ -1862,7 +1862,12 @@ pub fn reproduce(
         let mut faulty = default_trained
             .ok_or_else(|| Error::Internal("no network of the default fault kind".into()))?;
         // A bank of readouts on the same reservoir, against it and the plain network.
-        bank.push(bank_seed(&l8, &config, &mut plain, &mut faulty, &fr)?);
+        let default_seed = FaultKind::ALL
+            .iter()
+            .position(|k| *k == FaultKind::default())
+            .and_then(|i| by_kind[i].last())
+            .ok_or_else(|| Error::Internal("no fault results of the default kind".into()))?;
+        bank.push(bank_seed(&l8, &config, &mut plain, default_seed, &fr)?);
         let h = terrain_harvest(&mut faulty, &l8, FaultKind::default(), &fr.both, washout)?;
         let mut missing = missing_trained
             .ok_or_else(|| Error::Internal("no network of the missing fault kind".into()))?;
