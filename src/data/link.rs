@@ -108,6 +108,10 @@ struct Channel {
 #[derive(Debug, Clone, Default)]
 pub struct Link {
     server: Option<String>,
+    /// Whether the server takes client messages (`clientPublish`).
+    publish: bool,
+    /// Client channel id → the topic this client advertised on it.
+    advertised: BTreeMap<u32, String>,
     channels: BTreeMap<u32, Channel>,
     /// Subscription id → channel id.
     subscriptions: BTreeMap<u32, u32>,
@@ -166,6 +170,7 @@ impl Link {
                     .and_then(|c| c.as_array())
                     .is_some_and(|c| c.iter().any(|x| x.as_str() == Some("clientPublish")));
                 self.server = Some(name.clone());
+                self.publish = publish;
                 Ok(LinkEvent::ServerInfo { name, publish })
             }
             "advertise" => {
@@ -292,6 +297,71 @@ impl Link {
         }
         self.next_subscription = next;
         Ok(serde_json::json!({ "op": "subscribe", "subscriptions": subs }).to_string())
+    }
+
+    /// Whether the server said it takes client messages.
+    pub fn can_publish(&self) -> bool {
+        self.publish
+    }
+
+    /// Advertises `topics` (topic, message type, `ros2msg` schema) as client channels, CDR
+    /// encoded, ids from 1: the text frame to send, and each topic's channel id. Refused
+    /// where the server did not offer `clientPublish`, and while topics are advertised.
+    pub fn advertise(&mut self, topics: &[(String, &str, String)]) -> Result<(String, Vec<u32>)> {
+        if !self.publish {
+            return Err(Error::Link(format!(
+                "the server {} does not take client messages (no 'clientPublish' capability)",
+                self.server.as_deref().unwrap_or("(not yet introduced)")
+            )));
+        }
+        if !self.advertised.is_empty() {
+            return Err(Error::Link(
+                "this client's topics are advertised already".into(),
+            ));
+        }
+        let ids: Vec<u32> = (1..=topics.len() as u32).collect();
+        let channels: Vec<serde_json::Value> = (topics.iter().zip(&ids))
+            .map(|((topic, schema_name, schema), id)| {
+                serde_json::json!({
+                    "id": id,
+                    "topic": topic,
+                    "encoding": "cdr",
+                    "schemaName": schema_name,
+                    "schema": schema,
+                    "schemaEncoding": "ros2msg",
+                })
+            })
+            .collect();
+        self.advertised = (ids.iter().copied())
+            .zip(topics.iter().map(|(t, _, _)| t.clone()))
+            .collect();
+        let frame = serde_json::json!({ "op": "advertise", "channels": channels }).to_string();
+        Ok((frame, ids))
+    }
+
+    /// Withdraws what [`Link::advertise`] announced: the text frame to send, none where
+    /// nothing was.
+    pub fn unadvertise(&mut self) -> Option<String> {
+        if self.advertised.is_empty() {
+            return None;
+        }
+        let ids: Vec<u32> = std::mem::take(&mut self.advertised).into_keys().collect();
+        Some(serde_json::json!({ "op": "unadvertise", "channelIds": ids }).to_string())
+    }
+
+    /// A client message data frame (opcode 0x01, u32 channel id, the payload) on a channel
+    /// this client advertised.
+    pub fn message(&self, channel: u32, payload: &[u8]) -> Result<Vec<u8>> {
+        if !self.advertised.contains_key(&channel) {
+            return Err(Error::Link(format!(
+                "client channel {channel} was never advertised"
+            )));
+        }
+        let mut frame = Vec::with_capacity(5 + payload.len());
+        frame.push(0x01);
+        frame.extend_from_slice(&channel.to_le_bytes());
+        frame.extend_from_slice(payload);
+        Ok(frame)
     }
 
     /// Reads a binary frame. An error names what was wrong and leaves the link as it was.
@@ -553,5 +623,39 @@ mod tests {
             .unwrap_err();
         assert!(e.to_string().contains("more than the"), "{e}");
         assert!(link.channels().is_empty());
+    }
+
+    #[test]
+    fn publishing_needs_the_servers_client_publish_and_frames_follow_the_spec() {
+        let topics = vec![(
+            "/echoleg/FR/grf".to_string(),
+            "geometry_msgs/msg/WrenchStamped",
+            WRENCH.to_string(),
+        )];
+        let mut link = Link::new();
+        link.text(r#"{"op":"serverInfo","name":"bridge","capabilities":["time"]}"#)
+            .unwrap();
+        let e = link.advertise(&topics).unwrap_err().to_string();
+        assert!(e.contains("bridge") && e.contains("clientPublish"), "{e}");
+        link.text(r#"{"op":"serverInfo","name":"bridge","capabilities":["clientPublish"]}"#)
+            .unwrap();
+        let (frame, ids) = link.advertise(&topics).unwrap();
+        assert_eq!(ids, vec![1]);
+        let v: serde_json::Value = serde_json::from_str(&frame).unwrap();
+        assert_eq!(v["op"], "advertise");
+        assert_eq!(v["channels"][0]["topic"], "/echoleg/FR/grf");
+        assert_eq!(v["channels"][0]["encoding"], "cdr");
+        assert_eq!(v["channels"][0]["schemaEncoding"], "ros2msg");
+        assert!(link.advertise(&topics).is_err(), "advertised twice");
+        let m = link.message(1, &[9, 8]).unwrap();
+        assert_eq!(m, vec![0x01, 1, 0, 0, 0, 9, 8]);
+        assert!(link.message(2, &[]).is_err());
+        let un: serde_json::Value = serde_json::from_str(&link.unadvertise().unwrap()).unwrap();
+        assert_eq!(
+            un,
+            serde_json::json!({ "op": "unadvertise", "channelIds": [1] })
+        );
+        assert!(link.unadvertise().is_none());
+        assert!(link.message(1, &[]).is_err());
     }
 }

@@ -18,6 +18,7 @@
 
 pub mod cdr;
 mod inflate;
+pub mod publish;
 
 use std::collections::HashMap;
 
