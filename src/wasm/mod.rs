@@ -223,10 +223,79 @@ impl WasmWorkbench {
         Ok(Float64Array::from(out.as_slice()))
     }
 
-    /// Starts a robot link for the current model (`crate::data::link`), from a zero state.
+    /// Starts a robot link for the current model (`crate::data::link`), from a zero state:
+    /// the columns it reads and the topics it would publish (`LinkPlan`).
     #[wasm_bindgen(js_name = linkStart)]
-    pub fn link_start(&mut self) -> Result<(), JsError> {
-        self.inner.session_mut().link_start().map_err(js_err)
+    pub fn link_start(&mut self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.session_mut().link_start().map_err(js_err)?)
+    }
+
+    /// Starts or stops publishing the estimates back: the text frame to send, or null.
+    #[wasm_bindgen(js_name = linkPublish)]
+    pub fn link_publish(&mut self, on: bool) -> Result<Option<String>, JsError> {
+        self.inner.session_mut().link_publish(on).map_err(js_err)
+    }
+
+    /// A batch of binary frames (an array of `Uint8Array`), `faults` as for `liveStep`:
+    /// what they did (`LinkUpdate`); a frame refused is named there, the rest still read.
+    #[wasm_bindgen(js_name = linkFrames)]
+    pub fn link_frames(
+        &mut self,
+        frames: js_sys::Array,
+        faults: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let faults: Vec<(usize, FaultKind)> = from_js(faults, "faults")?;
+        let frames: Vec<Vec<u8>> = frames
+            .iter()
+            .map(|f| js_sys::Uint8Array::new(&f).to_vec())
+            .collect();
+        to_js(
+            &self
+                .inner
+                .session_mut()
+                .link_frames(&frames, &faults)
+                .map_err(js_err)?,
+        )
+    }
+
+    /// The frames to send since the last call (an array of `Uint8Array`): the estimates
+    /// published back.
+    #[wasm_bindgen(js_name = linkOutbox)]
+    pub fn link_outbox(&mut self) -> Result<js_sys::Array, JsError> {
+        let out = self.inner.session_mut().link_outbox().map_err(js_err)?;
+        Ok(out
+            .iter()
+            .map(|f| JsValue::from(js_sys::Uint8Array::from(f.as_slice())))
+            .collect())
+    }
+
+    /// The latencies (ms) the page measured for its last batch's rows.
+    #[wasm_bindgen(js_name = linkLatencies)]
+    pub fn link_latencies(&mut self, ms: &[f64]) -> Result<(), JsError> {
+        self.inner.session_mut().link_latencies(ms).map_err(js_err)
+    }
+
+    /// The last 10 s as columns (an array of `Float64Array`): time, each output's
+    /// estimate, each target's measured force.
+    #[wasm_bindgen(js_name = linkWindow)]
+    pub fn link_window(&self) -> Result<js_sys::Array, JsError> {
+        let cols = self.inner.session().link_window().map_err(js_err)?;
+        Ok(cols
+            .iter()
+            .map(|c| JsValue::from(Float64Array::from(c.as_slice())))
+            .collect())
+    }
+
+    /// Starts recording what arrives.
+    #[wasm_bindgen(js_name = linkRecord)]
+    pub fn link_record(&mut self) -> Result<(), JsError> {
+        self.inner.session_mut().link_record().map_err(js_err)
+    }
+
+    /// Ends the recording: a CSV log of it, to load as a file.
+    #[wasm_bindgen(js_name = linkRecording)]
+    pub fn link_recording(&mut self) -> Result<String, JsError> {
+        self.inner.session_mut().link_recording().map_err(js_err)
     }
 
     /// A text frame of the robot's server: what it said (`LinkEvent`).

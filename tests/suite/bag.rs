@@ -1157,10 +1157,18 @@ fn a_real_sized_bag() {
     println!("{}: {} bytes", path.display(), bytes.len());
 }
 
-#[test]
-fn a_robots_live_stream_estimates_what_predict_gives_on_its_bag() {
-    // The first 50 s of uphill.csv as the robot would stream it over foxglove_bridge: the
-    // bag's own topics and payloads, one binary frame a message in time order.
+/// A session trained on the flat bag of the bag test's robot, linked to a bridge that
+/// advertises the robot's topics (with `clientPublish` where `publish`), and the first 50 s
+/// of uphill.csv as that bridge would stream it: the bag's own topics and payloads, one
+/// binary frame a message in time order.
+fn linked_robot(
+    publish: bool,
+) -> (
+    Session,
+    echoleg::sensor::SoftSensor,
+    Vec<Topic>,
+    Vec<Vec<u8>>,
+) {
     use echoleg::data::mapping::ColumnMapping;
     let head = |name: &str, rows: usize| {
         let text = String::from_utf8(common::shipped(name)).unwrap();
@@ -1182,8 +1190,15 @@ fn a_robots_live_stream_estimates_what_predict_gives_on_its_bag() {
         .0;
     let topics = robot_topics(&head("uphill", 1000));
     s.link_start().unwrap();
-    s.link_text(r#"{"op":"serverInfo","name":"test bridge","capabilities":[]}"#)
-        .unwrap();
+    let capabilities = if publish {
+        r#"["clientPublish"]"#
+    } else {
+        "[]"
+    };
+    s.link_text(&format!(
+        r#"{{"op":"serverInfo","name":"test bridge","capabilities":{capabilities}}}"#
+    ))
+    .unwrap();
     let channels: Vec<serde_json::Value> = topics
         .iter()
         .enumerate()
@@ -1207,13 +1222,25 @@ fn a_robots_live_stream_estimates_what_predict_gives_on_its_bag() {
         all.extend(t.messages.iter().map(|(ns, p)| (*ns, sub, p.as_slice())));
     }
     all.sort_by_key(|(ns, sub, _)| (*ns, *sub));
+    let frames = all
+        .into_iter()
+        .map(|(ns, sub, payload)| {
+            let mut frame = vec![0x01];
+            frame.extend(sub.to_le_bytes());
+            frame.extend(ns.to_le_bytes());
+            frame.extend(payload);
+            frame
+        })
+        .collect();
+    (s, sensor, topics, frames)
+}
+
+#[test]
+fn a_robots_live_stream_estimates_what_predict_gives_on_its_bag() {
+    let (mut s, sensor, topics, frames) = linked_robot(false);
     let mut rows = Vec::new();
-    for (ns, sub, payload) in all {
-        let mut frame = vec![0x01];
-        frame.extend(sub.to_le_bytes());
-        frame.extend(ns.to_le_bytes());
-        frame.extend(payload);
-        rows.extend(s.link_binary(&frame, &[]).unwrap());
+    for frame in &frames {
+        rows.extend(s.link_binary(frame, &[]).unwrap());
     }
     // The same messages as a bag, read and predicted as a log.
     let bag = read_table(
@@ -1272,4 +1299,137 @@ fn a_robots_live_stream_estimates_what_predict_gives_on_its_bag() {
         "live stream against predict on its bag: {} rows, worst {worst:.2e} N",
         rows.len()
     );
+}
+
+#[test]
+fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that_trains() {
+    use echoleg::data::bag::{TopicReader, publish};
+    use echoleg::data::metrics::{mse, pearson_r};
+    let (mut s, sensor, _, frames) = linked_robot(true);
+    let nt = sensor.target_names.len();
+    let advertise: serde_json::Value =
+        serde_json::from_str(&s.link_publish(true).unwrap().unwrap()).unwrap();
+    let topics: Vec<&str> = (advertise["channels"].as_array().unwrap().iter())
+        .map(|c| c["topic"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        topics,
+        [
+            "/echoleg/FL/grf",
+            "/echoleg/FR/grf",
+            "/echoleg/HL/grf",
+            "/echoleg/HR/grf"
+        ],
+        "the legs as the robot's names spell them, one topic a target"
+    );
+    assert!(s.link_publish(true).unwrap().is_none(), "once");
+    s.link_record().unwrap();
+    let mut rows = 0;
+    let mut sent = Vec::new();
+    for batch in frames.chunks(7) {
+        let update = s.link_frames(batch, &[]).unwrap();
+        assert!(update.errors.is_empty(), "{:?}", update.errors);
+        assert_eq!(update.completed_by.len(), update.rows);
+        assert!(
+            update
+                .completed_by
+                .iter()
+                .all(|&i| (i as usize) < batch.len())
+        );
+        rows += update.rows;
+        sent.extend(s.link_outbox().unwrap());
+    }
+    // The window holds the last 10 s: 200 rows at 20 Hz, columns time, estimates, measured.
+    let window = s.link_window().unwrap();
+    assert_eq!(window.len(), 1 + 2 * nt);
+    assert!(window.iter().all(|c| c.len() == 200));
+    let update = s.link_frames(&[], &[]).unwrap();
+    for k in 0..nt {
+        let want_r = pearson_r(&window[1 + k], &window[1 + nt + k]);
+        let want_rmse = mse(&window[1 + k], &window[1 + nt + k]).sqrt();
+        let got = update.scores[k];
+        assert_eq!(got.samples, 200);
+        assert!((got.r.unwrap() - want_r).abs() < 1e-12);
+        assert!((got.rmse.unwrap() - want_rmse).abs() < 1e-12);
+        assert!(want_r > 0.9, "{}: R {want_r}", sensor.target_names[k]);
+        println!(
+            "{}: last 10 s R {want_r:.3}, RMSE {want_rmse:.2} N",
+            sensor.target_names[k]
+        );
+    }
+    // Each row published one WrenchStamped a target, in target order, its force.z the
+    // estimate and its stamp the row's time on the input's clock.
+    let counts = update.counts;
+    assert_eq!(counts.published, counts.rows * nt);
+    assert_eq!(sent.len(), counts.rows * nt);
+    let reader = TopicReader::new(
+        "/echoleg/FL/grf",
+        publish::WRENCH_STAMPED,
+        "ros2msg",
+        "cdr",
+        publish::wrench_stamped_schema().as_bytes(),
+    )
+    .unwrap()
+    .unwrap();
+    let last_row = update.last.clone().unwrap();
+    let tail = &sent[sent.len() - nt..];
+    let mut stamps = Vec::new();
+    for (k, frame) in tail.iter().enumerate() {
+        assert_eq!(frame[0], 0x01);
+        assert_eq!(
+            u32::from_le_bytes(frame[1..5].try_into().unwrap()),
+            k as u32 + 1
+        );
+        let (stamp, columns) = reader.read(&frame[5..]).unwrap();
+        let fz = columns.iter().find(|(n, _)| n.ends_with("_fz")).unwrap().1;
+        assert!(
+            (fz - last_row[1 + k]).abs() < 1e-9,
+            "{fz} vs {}",
+            last_row[1 + k]
+        );
+        stamps.push(stamp.unwrap());
+    }
+    assert!(stamps.windows(2).all(|w| w[0] == w[1]));
+    let first = reader.read(&sent[0][5..]).unwrap().0.unwrap();
+    assert_eq!(
+        stamps[0] - first,
+        (last_row[0] * 1e9).round() as i64,
+        "the stamp advances with the row's time"
+    );
+    // Latency quantiles over what the page reported.
+    let ms: Vec<f64> = (1..=100).map(f64::from).collect();
+    s.link_latencies(&ms).unwrap();
+    let latency = s.link_frames(&[], &[]).unwrap().latency.unwrap();
+    assert_eq!(
+        (latency.p50_ms, latency.p99_ms, latency.max_ms, latency.rows),
+        (50.0, 99.0, 100.0, 100)
+    );
+    // What arrived is a log: loaded, it trains.
+    let csv = s.link_recording().unwrap();
+    let table = Table::parse("recorded.csv", csv.as_bytes()).unwrap();
+    let mut header = vec!["t".to_string()];
+    header.extend(sensor.input_names.iter().cloned());
+    header.extend(sensor.target_names.iter().cloned());
+    assert_eq!(table.header(), header.as_slice());
+    assert_eq!(
+        table.rows() + 1,
+        counts.rows,
+        "all but the first row, before any force came"
+    );
+    assert!(s.link_recording().is_err(), "the recording ended");
+    let mut again = Session::new();
+    again.load("recorded.csv", csv.as_bytes()).unwrap();
+    again
+        .set_mapping(echoleg::data::mapping::ColumnMapping::from_lists(
+            "*_hip2_joint_tau,*_knee_joint_tau",
+            "*_wrench_fz",
+            None,
+        ))
+        .unwrap();
+    again.train(&mut |_| true).unwrap();
+    assert_eq!(rows, counts.rows);
+    // Publishing stops with one unadvertise.
+    let un: serde_json::Value =
+        serde_json::from_str(&s.link_publish(false).unwrap().unwrap()).unwrap();
+    assert_eq!(un["op"], "unadvertise");
 }

@@ -1,11 +1,26 @@
 //! The model stepped on a live robot's stream ([`crate::data::link`]): frames in, the
 //! rows the online resampler completes stepped through the same live sensor as the
 //! simulated robot, each row's estimate out beside the measured force where the stream
-//! carries it.
+//! carries it; the scores of the last [`WINDOW_SECONDS`], the latency the page measured,
+//! the estimates published back as ROS 2 messages, and what arrived recorded as a file.
+
+use std::collections::VecDeque;
 
 use super::*;
+use crate::data::bag::publish;
+use crate::data::legs;
 use crate::data::link::{Link, LinkEvent, LinkFrame};
+use crate::data::metrics;
 use crate::data::resample::OnlineResampler;
+
+/// The span the live scores and the scrolling plot cover (s).
+pub const WINDOW_SECONDS: f64 = 10.0;
+
+/// Latencies kept for the quantiles: the last this many rows'.
+pub const LATENCIES: usize = 2000;
+
+/// Errors a batch reports by text (each names its channel); past these, only counted.
+const ERRORS_SHOWN: usize = 4;
 
 /// A link's state: the protocol, the resampler onto the model's rate, the live sensor.
 #[derive(Debug, Clone)]
@@ -15,7 +30,20 @@ pub(super) struct LinkState {
     live: LiveSensor,
     /// The first message's time (ns): rows are timed in seconds after it.
     origin: Option<i64>,
+    /// The resampled columns: the model's inputs, then its targets.
+    names: Vec<String>,
     inputs: usize,
+    /// The last [`WINDOW_SECONDS`] of rows: `[t, outputs…, measured targets…]`.
+    window: VecDeque<Vec<f64>>,
+    window_rows: usize,
+    latencies: VecDeque<f64>,
+    /// Each target's client channel, then the terrain's, while publishing.
+    published: Option<Vec<u32>>,
+    outbox: Vec<Vec<u8>>,
+    /// The rows as they arrived (before faults), while recording.
+    recording: Option<Vec<Vec<f64>>>,
+    errors: usize,
+    published_count: usize,
 }
 
 /// What a link has done since it started: the page's status.
@@ -27,27 +55,200 @@ pub struct LinkCounts {
     pub late_rows: usize,
     /// Samples dropped (older than their column's last, or past a column's history).
     pub dropped: usize,
+    /// Frames refused (a truncated frame, a message that does not decode, …).
+    pub errors: usize,
+    /// Messages published back.
+    pub published: usize,
+}
+
+/// One target's scores over the last [`WINDOW_SECONDS`] (null where the stream carries no
+/// measured force, or it is constant).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
+pub struct WindowScore {
+    /// Pearson's r of estimate and measured force.
+    pub r: Option<f64>,
+    /// RMSE in the target's own units.
+    pub rmse: Option<f64>,
+    /// Rows with a measured force in the window.
+    pub samples: usize,
+}
+
+/// The latency from a message's arrival on the page to its estimate back on the page,
+/// over the last [`LATENCIES`] rows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
+pub struct LinkLatency {
+    /// Median (ms).
+    pub p50_ms: f64,
+    /// 99th percentile (ms).
+    pub p99_ms: f64,
+    /// The largest (ms).
+    pub max_ms: f64,
+    /// Rows measured.
+    pub rows: usize,
+}
+
+/// What a batch of binary frames did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
+pub struct LinkUpdate {
+    /// Rows the batch completed.
+    pub rows: usize,
+    /// For each of those rows, the index (in the batch) of the frame that completed it: the
+    /// page times each row's latency from that frame's arrival.
+    pub completed_by: Vec<u32>,
+    /// The last row, `[t, outputs…, measured targets…]` (none before the first).
+    #[ts(type = "number[] | null")]
+    pub last: Option<Vec<f64>>,
+    /// Each target's scores over the window.
+    pub scores: Vec<WindowScore>,
+    /// The latency the page reported, once it has.
+    pub latency: Option<LinkLatency>,
+    /// What the link has done since it started.
+    pub counts: LinkCounts,
+    /// The first few frames this batch refused, each naming what and where.
+    pub errors: Vec<String>,
+    /// Rows recorded, while recording.
+    pub recorded: Option<usize>,
+}
+
+/// What the page shows of a link before any data: the columns and the topics it would
+/// publish.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
+pub struct LinkPlan {
+    /// The model's inputs, which every row needs.
+    pub inputs: Vec<String>,
+    /// The model's targets: the measured forces, where the stream carries them.
+    pub targets: Vec<String>,
+    /// The topic each target's estimate is published on, then the terrain's (if trained).
+    pub topics: Vec<String>,
+    /// The window's length (s).
+    pub window_seconds: f64,
+}
+
+/// A ROS name's token: letters, digits and `_` kept, anything else `_` (a column's name is
+/// data, never part of the protocol's syntax).
+fn ros_token(s: &str) -> String {
+    let t: String = s
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    match t.chars().next() {
+        Some(c) if c.is_ascii_alphabetic() => t,
+        _ => format!("t_{t}"),
+    }
+}
+
+/// Each target's topic and frame (`/echoleg/FR/grf`, `FR_foot`, the leg as the data spell
+/// it), then the terrain's topic if the model has a terrain readout.
+fn topics(sensor: &SoftSensor) -> (Vec<(String, String)>, Option<String>) {
+    let spelling = legs::spelling(
+        (sensor.input_names.iter())
+            .chain(&sensor.target_names)
+            .map(String::as_str),
+    );
+    let mut out: Vec<(String, String)> = Vec::new();
+    for name in &sensor.target_names {
+        let leg = legs::classify(name)
+            .leg
+            .and_then(|l| legs::Leg::ALL.iter().position(|x| *x == l))
+            .map(|i| ros_token(&spelling.legs[i]));
+        let token = match leg {
+            Some(l) if !out.iter().any(|(t, _)| *t == format!("/echoleg/{l}/grf")) => l,
+            _ => ros_token(name),
+        };
+        out.push((format!("/echoleg/{token}/grf"), format!("{token}_foot")));
+    }
+    let terrain = sensor
+        .terrain
+        .is_some()
+        .then(|| "/echoleg/terrain".to_string());
+    (out, terrain)
+}
+
+/// The `q`-quantile of sorted values (nearest rank).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let k = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[k - 1]
+}
+
+impl LinkState {
+    fn scores(&self, targets: usize) -> Vec<WindowScore> {
+        let start = 1 + targets + usize::from(self.live_has_terrain(targets));
+        (0..targets)
+            .map(|k| {
+                let (est, meas): (Vec<f64>, Vec<f64>) = (self.window.iter())
+                    .filter_map(|r| Some((*r.get(1 + k)?, *r.get(start + k)?)))
+                    .filter(|(_, m)| m.is_finite())
+                    .unzip();
+                let finite = |x: f64| x.is_finite().then_some(x);
+                WindowScore {
+                    r: finite(metrics::pearson_r(&est, &meas)),
+                    rmse: finite(metrics::mse(&est, &meas).sqrt()),
+                    samples: meas.len(),
+                }
+            })
+            .collect()
+    }
+
+    /// Whether the rows' outputs carry the terrain output after the targets.
+    fn live_has_terrain(&self, targets: usize) -> bool {
+        self.window
+            .front()
+            .is_some_and(|r| r.len() > 1 + 2 * targets)
+    }
+
+    fn latency(&self) -> Option<LinkLatency> {
+        if self.latencies.is_empty() {
+            return None;
+        }
+        let mut v: Vec<f64> = self.latencies.iter().copied().collect();
+        v.sort_by(f64::total_cmp);
+        Some(LinkLatency {
+            p50_ms: quantile(&v, 0.5),
+            p99_ms: quantile(&v, 0.99),
+            max_ms: v[v.len() - 1],
+            rows: v.len(),
+        })
+    }
 }
 
 impl Session {
     /// Starts a link for the current model, from a zero reservoir state: its rows carry
     /// the model's inputs, which hold a row back until they come, then its targets (the
-    /// measured force, NaN where the stream has none).
-    pub fn link_start(&mut self) -> Result<()> {
+    /// measured force, NaN where the stream has none). What replaces a link before stops
+    /// it (its recording is lost; [`Session::link_record`] keeps one).
+    pub fn link_start(&mut self) -> Result<LinkPlan> {
         let sensor = self.sensor()?;
         let mut names = sensor.input_names.clone();
         names.extend(sensor.target_names.iter().cloned());
         let inputs = sensor.input_names.len();
         let rate = self.options.sample_rate;
         let live = LiveSensor::new(sensor, &names)?;
+        let (targets, terrain) = topics(sensor);
+        let plan = LinkPlan {
+            inputs: sensor.input_names.clone(),
+            targets: sensor.target_names.clone(),
+            topics: (targets.into_iter().map(|(t, _)| t))
+                .chain(terrain)
+                .collect(),
+            window_seconds: WINDOW_SECONDS,
+        };
         self.link = Some(Box::new(LinkState {
             link: Link::new(),
             resampler: OnlineResampler::with_optional(&names, inputs, rate)?,
             live,
             origin: None,
+            names,
             inputs,
+            window: VecDeque::new(),
+            window_rows: (WINDOW_SECONDS * rate).round().max(2.0) as usize,
+            latencies: VecDeque::new(),
+            published: None,
+            outbox: Vec::new(),
+            recording: None,
+            errors: 0,
+            published_count: 0,
         }));
-        Ok(())
+        Ok(plan)
     }
 
     fn link_state(&mut self) -> Result<&mut LinkState> {
@@ -71,6 +272,35 @@ impl Session {
         link.subscribe(&ids)
     }
 
+    /// Starts (`on`) or stops publishing each estimate back: the advertise or unadvertise
+    /// frame to send (none where nothing changes). Refused where the server does not take
+    /// client messages.
+    pub fn link_publish(&mut self, on: bool) -> Result<Option<String>> {
+        let (targets, terrain) = topics(self.sensor()?);
+        let state = self.link_state()?;
+        if !on {
+            state.published = None;
+            state.outbox.clear();
+            return Ok(state.link.unadvertise());
+        }
+        if state.published.is_some() {
+            return Ok(None);
+        }
+        let wrench = publish::wrench_stamped_schema();
+        let mut list: Vec<(String, &str, String)> = (targets.into_iter())
+            .map(|(t, _)| (t, publish::WRENCH_STAMPED, wrench.clone()))
+            .collect();
+        list.extend(terrain.map(|t| (t, publish::FLOAT32, publish::float32_schema())));
+        let (frame, ids) = state.link.advertise(&list)?;
+        state.published = Some(ids);
+        Ok(Some(frame))
+    }
+
+    /// The frames to send since the last call: each estimate published back.
+    pub fn link_outbox(&mut self) -> Result<Vec<Vec<u8>>> {
+        Ok(std::mem::take(&mut self.link_state()?.outbox))
+    }
+
     /// A binary frame, with `faults` (model inputs and what they read) applied as on the
     /// simulated robot: each row it completes, `[t, outputs…, measured targets…]` (outputs
     /// as [`LiveSensor::step`] gives them). A frame that is not a sample gives none.
@@ -79,6 +309,7 @@ impl Session {
         frame: &[u8],
         faults: &[(usize, FaultKind)],
     ) -> Result<Vec<Vec<f64>>> {
+        let (targets, _) = topics(self.sensor()?);
         let state = self.link_state()?;
         let LinkFrame::Sample(sample) = state.link.binary(frame)? else {
             return Ok(Vec::new());
@@ -93,14 +324,150 @@ impl Session {
         }
         let mut out = Vec::new();
         while let Some((t, row)) = state.resampler.pop() {
+            if let Some(rec) = &mut state.recording
+                && (rec.len() + 1) * (row.len() + 1) <= crate::limits::CELLS
+            {
+                let mut r = Vec::with_capacity(row.len() + 1);
+                r.push(t);
+                r.extend_from_slice(&row);
+                rec.push(r);
+            }
             let estimate = state.live.step(&row, faults)?;
+            if let Some(ids) = &state.published {
+                let stamp = origin.saturating_add((t * 1e9).round() as i64);
+                for (k, id) in ids.iter().enumerate() {
+                    let payload = match (targets.get(k), estimate.get(k)) {
+                        (Some((_, frame_id)), Some(&v)) => {
+                            publish::wrench_stamped(stamp, frame_id, v)
+                        }
+                        (None, Some(&v)) => publish::float32(v),
+                        _ => continue,
+                    };
+                    state.outbox.push(state.link.message(*id, &payload)?);
+                    state.published_count += 1;
+                }
+            }
             let mut r = Vec::with_capacity(1 + estimate.len() + row.len() - state.inputs);
             r.push(t);
             r.extend(estimate);
             r.extend_from_slice(&row[state.inputs..]);
+            if state.window.len() == state.window_rows {
+                state.window.pop_front();
+            }
+            state.window.push_back(r.clone());
             out.push(r);
         }
         Ok(out)
+    }
+
+    /// A batch of binary frames, as [`Session::link_binary`] each: a frame it refuses is
+    /// counted and named (the first few) and the rest still read, so one bad message does
+    /// not stop the stream.
+    pub fn link_frames(
+        &mut self,
+        frames: &[Vec<u8>],
+        faults: &[(usize, FaultKind)],
+    ) -> Result<LinkUpdate> {
+        let targets = self.sensor()?.target_names.len();
+        self.link_state()?;
+        let mut completed_by = Vec::new();
+        let mut errors = Vec::new();
+        let mut last = None;
+        for (i, f) in frames.iter().enumerate() {
+            match self.link_binary(f, faults) {
+                Ok(rows) => {
+                    completed_by.extend(std::iter::repeat_n(i as u32, rows.len()));
+                    if let Some(r) = rows.into_iter().last() {
+                        last = Some(r);
+                    }
+                }
+                Err(e) => {
+                    self.link_state()?.errors += 1;
+                    if errors.len() < ERRORS_SHOWN {
+                        errors.push(e.to_string());
+                    }
+                }
+            }
+        }
+        let counts = self.link_counts()?;
+        let state = self.link_state()?;
+        Ok(LinkUpdate {
+            rows: completed_by.len(),
+            completed_by,
+            last: last.or_else(|| state.window.back().cloned()),
+            scores: state.scores(targets),
+            latency: state.latency(),
+            counts,
+            errors,
+            recorded: state.recording.as_ref().map(Vec::len),
+        })
+    }
+
+    /// The latencies (ms) the page measured for the rows of its last batch.
+    pub fn link_latencies(&mut self, ms: &[f64]) -> Result<()> {
+        let state = self.link_state()?;
+        for &v in ms.iter().filter(|v| v.is_finite() && **v >= 0.0) {
+            if state.latencies.len() == LATENCIES {
+                state.latencies.pop_front();
+            }
+            state.latencies.push_back(v);
+        }
+        Ok(())
+    }
+
+    /// The window's rows as columns: time (s), then each output's estimate, then each
+    /// target's measured force (NaN where none came), each [`WINDOW_SECONDS`] long at most.
+    pub fn link_window(&self) -> Result<Vec<Vec<f64>>> {
+        let s = self
+            .link
+            .as_deref()
+            .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))?;
+        let width = s.window.front().map_or(0, Vec::len);
+        Ok((0..width)
+            .map(|c| {
+                s.window
+                    .iter()
+                    .map(|r| r.get(c).copied().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect())
+    }
+
+    /// Starts recording what arrives (the resampled rows, before faults).
+    pub fn link_record(&mut self) -> Result<()> {
+        self.link_state()?.recording = Some(Vec::new());
+        Ok(())
+    }
+
+    /// Ends the recording: a CSV log of it, the model's inputs and measured targets at its
+    /// rate, `t` first, so that it loads and trains as any log (target columns the stream
+    /// never carried left out, as are the rows before a late target's first sample).
+    pub fn link_recording(&mut self) -> Result<String> {
+        let state = self.link_state()?;
+        let rows = state
+            .recording
+            .take()
+            .ok_or_else(|| Error::NotReady("press Record before keeping a recording".into()))?;
+        let columns: Vec<usize> = (0..=state.names.len())
+            .filter(|&c| c <= state.inputs || rows.iter().any(|r| r[c].is_finite()))
+            .collect();
+        let mut csv = String::from("t");
+        for &c in &columns[1..] {
+            csv.push(',');
+            csv.push_str(&crate::deploy::csv_field(&state.names[c - 1]));
+        }
+        csv.push('\n');
+        for r in rows
+            .iter()
+            .filter(|r| columns.iter().all(|&c| r[c].is_finite()))
+        {
+            csv.push_str(&format!("{:.6}", r[0]));
+            for &c in &columns[1..] {
+                csv.push_str(&format!(",{}", r[c]));
+            }
+            csv.push('\n');
+        }
+        Ok(csv)
     }
 
     /// What the link has done since it started.
@@ -113,6 +480,8 @@ impl Session {
             rows: s.live.steps(),
             late_rows: s.resampler.late_rows,
             dropped: s.resampler.dropped,
+            errors: s.errors,
+            published: s.published_count,
         })
     }
 
