@@ -406,8 +406,9 @@ fn a_robot_link_steps_the_model_as_the_live_robot_does() {
     let schema = "std_msgs/Header header\nstring[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort\n================================================================================\nMSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id";
     let advertise = serde_json::json!({ "op": "advertise", "channels": [{ "id": 4, "topic": "/joint_states", "encoding": "cdr", "schemaName": "sensor_msgs/msg/JointState", "schema": schema }] });
     s.link_text(&advertise.to_string()).unwrap();
-    let sub = s.link_subscribe().unwrap();
+    let sub = s.link_subscribe().unwrap().unwrap();
     assert!(sub.contains(r#""channelId":4"#), "{sub}");
+    assert!(s.link_subscribe().unwrap().is_none(), "subscribed once");
     let none = || JsValue::from(js_sys::Array::new());
     let rows: Vec<Vec<f64>> = (0..200).map(|_| sim.tick().unwrap().to_vec()).collect();
     let mut streamed = Vec::new();

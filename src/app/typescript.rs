@@ -6,7 +6,7 @@
 use ts_rs::{Config, TS};
 
 use super::lessons::{FaultPair, LessonSizes};
-use super::session::link::LinkCounts;
+use super::session::link::{LinkCounts, LinkLatency, LinkPlan, LinkUpdate, WindowScore};
 use super::session::{Evaluation, FileResult, FileSummary, LiveStatus, Role, TrainOptions};
 use super::workbench::{DatasetSummary, Loaded, Snapshot};
 use crate::data::contact::{ContactScores, ContactThreshold};
@@ -50,6 +50,10 @@ pub fn declarations() -> String {
         declare::<ChannelInfo>(&cfg),
         declare::<LinkEvent>(&cfg),
         declare::<LinkCounts>(&cfg),
+        declare::<WindowScore>(&cfg),
+        declare::<LinkLatency>(&cfg),
+        declare::<LinkUpdate>(&cfg),
+        declare::<LinkPlan>(&cfg),
         declare::<Terrain>(&cfg),
         declare::<Role>(&cfg),
         declare::<ColumnMapping>(&cfg),

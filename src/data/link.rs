@@ -299,6 +299,11 @@ impl Link {
         Ok(serde_json::json!({ "op": "subscribe", "subscriptions": subs }).to_string())
     }
 
+    /// Whether this client subscribed to channel `id`.
+    pub fn is_subscribed(&self, id: u32) -> bool {
+        self.subscriptions.values().any(|ch| *ch == id)
+    }
+
     /// Whether the server said it takes client messages.
     pub fn can_publish(&self) -> bool {
         self.publish

@@ -304,9 +304,10 @@ impl WasmWorkbench {
         to_js(&self.inner.session_mut().link_text(frame).map_err(js_err)?)
     }
 
-    /// The subscribe request for every channel echoleg reads: the text frame to send.
+    /// The subscribe request for every channel echoleg reads and has not subscribed to:
+    /// the text frame to send, or null.
     #[wasm_bindgen(js_name = linkSubscribe)]
-    pub fn link_subscribe(&mut self) -> Result<String, JsError> {
+    pub fn link_subscribe(&mut self) -> Result<Option<String>, JsError> {
         self.inner.session_mut().link_subscribe().map_err(js_err)
     }
 

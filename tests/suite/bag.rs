@@ -1208,7 +1208,8 @@ fn linked_robot(
         .collect();
     s.link_text(&serde_json::json!({ "op": "advertise", "channels": channels }).to_string())
         .unwrap();
-    let sub: serde_json::Value = serde_json::from_str(&s.link_subscribe().unwrap()).unwrap();
+    let sub: serde_json::Value =
+        serde_json::from_str(&s.link_subscribe().unwrap().unwrap()).unwrap();
     let by_channel: BTreeMap<u64, u64> = sub["subscriptions"]
         .as_array()
         .unwrap()
@@ -1339,9 +1340,11 @@ fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that
         rows += update.rows;
         sent.extend(s.link_outbox().unwrap());
     }
-    // The window holds the last 10 s: 200 rows at 20 Hz, columns time, estimates, measured.
+    // The window holds the last 10 s: 200 rows at 20 Hz, columns time, estimates, measured,
+    // whether a sensor was broken (none was).
     let window = s.link_window().unwrap();
-    assert_eq!(window.len(), 1 + 2 * nt);
+    assert_eq!(window.len(), 2 + 2 * nt);
+    assert!(window[1 + 2 * nt].iter().all(|&f| f == 0.0));
     assert!(window.iter().all(|c| c.len() == 200));
     let update = s.link_frames(&[], &[]).unwrap();
     for k in 0..nt {

@@ -111,7 +111,119 @@ late_rows: number,
 /**
  * Samples dropped (older than their column's last, or past a column's history).
  */
-dropped: number, };
+dropped: number, 
+/**
+ * Frames refused (a truncated frame, a message that does not decode, …).
+ */
+errors: number, 
+/**
+ * Messages published back.
+ */
+published: number, };
+
+/**
+ * One target's scores over the last [`WINDOW_SECONDS`] (null where the stream carries no
+ * measured force, or it is constant).
+ */
+export type WindowScore = { 
+/**
+ * Pearson's r of estimate and measured force.
+ */
+r: number | null, 
+/**
+ * RMSE in the target's own units.
+ */
+rmse: number | null, 
+/**
+ * Rows with a measured force in the window.
+ */
+samples: number, };
+
+/**
+ * The latency from a message's arrival on the page to its estimate back on the page,
+ * over the last [`LATENCIES`] rows.
+ */
+export type LinkLatency = { 
+/**
+ * Median (ms).
+ */
+p50_ms: number, 
+/**
+ * 99th percentile (ms).
+ */
+p99_ms: number, 
+/**
+ * The largest (ms).
+ */
+max_ms: number, 
+/**
+ * Rows measured.
+ */
+rows: number, };
+
+/**
+ * What a batch of binary frames did.
+ */
+export type LinkUpdate = { 
+/**
+ * Rows the batch completed.
+ */
+rows: number, 
+/**
+ * For each of those rows, the index (in the batch) of the frame that completed it: the
+ * page times each row's latency from that frame's arrival.
+ */
+completed_by: Array<number>, 
+/**
+ * The last row, `[t, outputs…, measured targets…]` (none before the first).
+ */
+last: number[] | null, 
+/**
+ * Each target's scores over the window.
+ */
+scores: Array<WindowScore>, 
+/**
+ * The latency the page reported, once it has.
+ */
+latency: LinkLatency | null, 
+/**
+ * What the link has done since it started.
+ */
+counts: LinkCounts, 
+/**
+ * The first few frames this batch refused, each naming what and where.
+ */
+errors: Array<string>, 
+/**
+ * Rows recorded, while recording.
+ */
+recorded: number | null, };
+
+/**
+ * What the page shows of a link before any data: the columns and the topics it would
+ * publish.
+ */
+export type LinkPlan = { 
+/**
+ * The model's inputs, which every row needs.
+ */
+inputs: Array<string>, 
+/**
+ * The model's targets: the measured forces, where the stream carries them.
+ */
+targets: Array<string>, 
+/**
+ * The topic each target's estimate is published on, then the terrain's (if trained).
+ */
+topics: Array<string>, 
+/**
+ * The window's length (s).
+ */
+window_seconds: number, 
+/**
+ * The WebSocket subprotocol to ask the server for.
+ */
+subprotocol: string, };
 
 /**
  * Terrain classes and their readout targets.

@@ -35,6 +35,8 @@ pub(super) struct LinkState {
     inputs: usize,
     /// The last [`WINDOW_SECONDS`] of rows: `[t, outputs…, measured targets…]`.
     window: VecDeque<Vec<f64>>,
+    /// Whether a sensor was broken at each of the window's rows.
+    faulted: VecDeque<bool>,
     window_rows: usize,
     latencies: VecDeque<f64>,
     /// Each target's client channel, then the terrain's, while publishing.
@@ -122,6 +124,8 @@ pub struct LinkPlan {
     pub topics: Vec<String>,
     /// The window's length (s).
     pub window_seconds: f64,
+    /// The WebSocket subprotocol to ask the server for.
+    pub subprotocol: String,
 }
 
 /// A ROS name's token: letters, digits and `_` kept, anything else `_` (a column's name is
@@ -231,6 +235,7 @@ impl Session {
                 .chain(terrain)
                 .collect(),
             window_seconds: WINDOW_SECONDS,
+            subprotocol: crate::data::link::SUBPROTOCOL.to_string(),
         };
         self.link = Some(Box::new(LinkState {
             link: Link::new(),
@@ -240,6 +245,7 @@ impl Session {
             names,
             inputs,
             window: VecDeque::new(),
+            faulted: VecDeque::new(),
             window_rows: (WINDOW_SECONDS * rate).round().max(2.0) as usize,
             latencies: VecDeque::new(),
             published: None,
@@ -262,14 +268,18 @@ impl Session {
         self.link_state()?.link.text(frame)
     }
 
-    /// Subscribes to every advertised channel echoleg reads: the text frame to send.
-    pub fn link_subscribe(&mut self) -> Result<String> {
+    /// Subscribes to every advertised channel echoleg reads and is not subscribed to yet:
+    /// the text frame to send, none where there is no such channel.
+    pub fn link_subscribe(&mut self) -> Result<Option<String>> {
         let link = &mut self.link_state()?.link;
         let ids: Vec<u32> = (link.channels().into_iter())
-            .filter(|c| c.unread.is_none())
+            .filter(|c| c.unread.is_none() && !link.is_subscribed(c.id))
             .map(|c| c.id)
             .collect();
-        link.subscribe(&ids)
+        if ids.is_empty() {
+            return Ok(None);
+        }
+        link.subscribe(&ids).map(Some)
     }
 
     /// Starts (`on`) or stops publishing each estimate back: the advertise or unadvertise
@@ -353,8 +363,10 @@ impl Session {
             r.extend_from_slice(&row[state.inputs..]);
             if state.window.len() == state.window_rows {
                 state.window.pop_front();
+                state.faulted.pop_front();
             }
             state.window.push_back(r.clone());
+            state.faulted.push_back(!faults.is_empty());
             out.push(r);
         }
         Ok(out)
@@ -416,21 +428,26 @@ impl Session {
     }
 
     /// The window's rows as columns: time (s), then each output's estimate, then each
-    /// target's measured force (NaN where none came), each [`WINDOW_SECONDS`] long at most.
+    /// target's measured force (NaN where none came), then 1 where a sensor was broken
+    /// (0 elsewhere), each [`WINDOW_SECONDS`] long at most; none before the first row.
     pub fn link_window(&self) -> Result<Vec<Vec<f64>>> {
         let s = self
             .link
             .as_deref()
             .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))?;
         let width = s.window.front().map_or(0, Vec::len);
-        Ok((0..width)
+        let mut cols: Vec<Vec<f64>> = (0..width)
             .map(|c| {
                 s.window
                     .iter()
                     .map(|r| r.get(c).copied().unwrap_or(f64::NAN))
                     .collect()
             })
-            .collect())
+            .collect();
+        if width > 0 {
+            cols.push(s.faulted.iter().map(|&f| f64::from(u8::from(f))).collect());
+        }
+        Ok(cols)
     }
 
     /// Starts recording what arrives (the resampled rows, before faults).
