@@ -38,12 +38,14 @@ function assets(single: boolean): Plugin {
 
 /**
  * A strict Content-Security-Policy. The single file needs inline script and style (that
- * is what it is made of) and a blob: worker; the served build needs neither.
+ * is what it is made of) and a blob: worker; the served build needs neither. Both may open
+ * WebSockets (ws:, wss:): the robot link connects to the server the user types, and to
+ * nothing else (docs/live.md, security).
  */
 function csp(single: boolean): Plugin {
   const policy = single
-    ? "default-src 'none'; script-src 'unsafe-inline' 'wasm-unsafe-eval'; worker-src blob:; connect-src data:; img-src data: blob:; style-src 'unsafe-inline'; base-uri 'none'; form-action 'none'"
-    : "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; connect-src 'self' data:; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'; base-uri 'none'; form-action 'none'; object-src 'none'";
+    ? "default-src 'none'; script-src 'unsafe-inline' 'wasm-unsafe-eval'; worker-src blob:; connect-src data: ws: wss:; img-src data: blob:; style-src 'unsafe-inline'; base-uri 'none'; form-action 'none'"
+    : "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; connect-src 'self' data: ws: wss:; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'; base-uri 'none'; form-action 'none'; object-src 'none'";
   return {
     name: 'echoleg-csp',
     transformIndexHtml: (html) =>

@@ -4,7 +4,7 @@
  * rebuild after the Wasm module traps (out of memory, a panic), so that one hostile file
  * never leaves the session unusable.
  */
-import type { Kind, Replies, Request, RequestOf, Response, Snapshot, WasmUrls } from './messages';
+import type { Kind, LinkNotice, Replies, Request, RequestOf, Response, Snapshot, WasmUrls } from './messages';
 
 type Pending = {
   resolve: (r: { snapshot: Snapshot; value: unknown }) => void;
@@ -61,6 +61,8 @@ export class EsnClient {
   private ready: Promise<void> = Promise.resolve();
   /** Set while a rebuild replays: a trap then fails the rebuild instead of starting another. */
   private rebuilding = false;
+  /** Where the worker's unasked notices go (the robot link's socket lives in the worker). */
+  onNotice: (n: LinkNotice) => void = () => undefined;
 
   /**
    * @param make starts a worker (the single-file build inlines it)
@@ -79,6 +81,10 @@ export class EsnClient {
     const w = this.make();
     w.onmessage = (e: MessageEvent<Response>) => {
       const m = e.data;
+      if (m.kind === 'notice') {
+        this.onNotice(m.notice);
+        return;
+      }
       const p = this.pending.get(m.id);
       if (!p) return;
       if (m.kind === 'progress') {

@@ -16,6 +16,7 @@ import { wireKeep } from './panels/keep';
 import { wireResults } from './panels/results';
 import { buildFaults, showSharedFaults, wireFaults } from './panels/faults';
 import { wireLessonNotes } from './panels/lesson-notes';
+import { wireLink } from './panels/link';
 import { liveView, wireLive } from './panels/live';
 import { refreshTeach, wireReservoir } from './panels/reservoir';
 import { updateUrl, wireShare } from './panels/share';
@@ -92,6 +93,7 @@ async function start(): Promise<void> {
 // fields follow it, the plots are drawn from both, then the lessons, and the link last.
 wireData();
 wireLive();
+wireLink();
 wireFaults();
 wireLessonNotes();
 wireTrain();

@@ -3,7 +3,7 @@
  * series the worker builds from typed arrays. The core's JSON shapes are generated from
  * the Rust types into `core.ts` (src/app/typescript.rs) and re-exported here.
  */
-import type { BaselineKind, CDownload, ColumnMapping, FaultKind, FaultKindInfo, FaultWindow, Grid, Leg, LessonSizes, Limits, LiveStatus, Loaded, RidgeReadout, RlsReadout, Role, Snapshot, Terrain, TrainConfig, TrainOptions, TrialScore } from './core';
+import type { BaselineKind, CDownload, ColumnMapping, FaultKind, FaultKindInfo, FaultWindow, Grid, Leg, LessonSizes, Limits, LinkEvent, LinkPlan, LinkUpdate, LiveStatus, Loaded, RidgeReadout, RlsReadout, Role, Snapshot, Terrain, TrainConfig, TrainOptions, TrialScore } from './core';
 
 export type * from './core';
 
@@ -201,6 +201,23 @@ export interface Requests {
   /** `faults`: [model input, what it reads] for every broken sensor. */
   liveTick: { samples: number; faults: [number, FaultKindName][] };
   liveStop: {};
+  /**
+   * Connects the worker to a robot's server at `url` for the current model (the core's
+   * `Session::link_start`); `faults` as for `liveTick`. The socket lives in the worker:
+   * what it hears comes back as `notice` messages.
+   */
+  linkConnect: { url: string; faults: [number, FaultKindName][] };
+  /** The broken sensors the link applies from now on. */
+  linkFaults: { faults: [number, FaultKindName][] };
+  /** Starts or stops publishing the estimates back. */
+  linkPublish: { on: boolean };
+  /** Closes the socket (a `closed` notice follows); the link's state stays until `linkStop`. */
+  linkDisconnect: {};
+  linkRecord: {};
+  /** Ends the recording: its CSV. */
+  linkRecording: {};
+  /** Ends the link's state in the core. */
+  linkStop: {};
   /** `leakRate`: the lesson's slider; the model's other parameters and draws. */
   lessonUpdate: { file: string; count: number; units: number[]; leakRate: number };
   lessonEcho: { file: string; spectralRadius: number; leakRate: number; seed: number };
@@ -240,6 +257,14 @@ export interface Replies {
   liveStart: RobotBody;
   liveTick: LiveFrame;
   liveStop: undefined;
+  linkConnect: LinkPlan;
+  linkFaults: undefined;
+  linkPublish: undefined;
+  /** Whether a socket was open (its `closed` notice follows). */
+  linkDisconnect: boolean;
+  linkRecord: undefined;
+  linkRecording: string;
+  linkStop: undefined;
   lessonUpdate: UpdateData;
   lessonEcho: EchoData;
   lessonMemory: MemoryData;
@@ -291,12 +316,37 @@ export interface LiveFrame {
   status: LiveStatus;
 }
 
+/** The robot link's last 10 s and what it has done, sent ten times a second while connected. */
+export interface LinkBatch {
+  /** Scores, latency and counts (its `rows` and `completed_by` are empty: the rows are counted in `counts`). */
+  update: LinkUpdate;
+  /** The last 10 s as columns (time, each output's estimate, each target's measured force, the fault flag). */
+  window: Float64Array[];
+  /** The window's stretches (s) with a sensor broken, from its last column. */
+  faultSpans: [number, number][];
+  /** Frames refused so far (the core's reason for the last in `lastError`). */
+  refused: number;
+  lastError: string | null;
+  /** Since the last frame came (ms). */
+  quietMs: number;
+}
+
+/** What the worker's socket to the robot heard, unasked. */
+export type LinkNotice =
+  | { type: 'opened' }
+  /** A text frame of the server's, read by the core. */
+  | { type: 'said'; event: LinkEvent }
+  | { type: 'update'; batch: LinkBatch }
+  | { type: 'closed'; code: number; reason: string };
+
 /** Worker → page. */
 export type Response =
   | { kind: 'ok'; id: number; snapshot: Snapshot; value?: unknown }
   /** `fatal`: the Wasm module trapped, and its instance can no longer be used. */
   | { kind: 'error'; id: number; message: string; fatal: boolean; errorKind: string | null }
-  | { kind: 'progress'; id: number; fraction: number };
+  | { kind: 'progress'; id: number; fraction: number }
+  /** Unasked: the robot link's socket heard something. */
+  | { kind: 'notice'; notice: LinkNotice };
 
 /** A request with its id. */
 export type Envelope = { id: number; request: Request };

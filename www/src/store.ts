@@ -10,7 +10,7 @@
  */
 import { Cancelled, EsnClient, WorkerRestarted } from './client';
 import type { Channel, ColumnMapping, FaultKindInfo, FaultKindName, Kind, Replies, Request, RequestOf, RidgeReadout, RlsReadout, Snapshot, TrainConfig, TrainOptions, ViewData } from './messages';
-import type { FaultToggles } from './logic';
+import { faultWindows, liveFaults, type FaultToggles } from './logic';
 import type { Learn } from './learn';
 import { makeWorker, wasmUrls } from 'virtual:echoleg-assets';
 import { EventBus, type Handler } from './events';
@@ -45,6 +45,8 @@ export interface StoreEvents {
   trainRequested: void;
   /** A step that held the page busy finished: a Train queued meanwhile may run. */
   idle: void;
+  /** Files to load as if dropped on the page (a recording of the robot link). */
+  addFiles: File[];
 }
 
 const bus = new EventBus<StoreEvents>();
@@ -199,6 +201,12 @@ export async function run<T>(what: string, f: () => Promise<T>): Promise<T | und
 export function kindNamed(name: string): FaultKindName {
   const k = app.faultKinds.find((f) => f.name === name) ?? app.faultKinds.find((f) => f.default);
   return k?.name ?? 'zero';
+}
+
+/** [model input, what it reads] for every broken sensor under the current toggles: what the live robot and the robot link apply. */
+export function brokenInputs(): [number, FaultKindName][] {
+  if (!app.snap?.inputNames) return [];
+  return liveFaults(faultWindows(app.snap.inputNames, channelOf, app.toggles, 0, 1), kindNamed(''));
 }
 
 /** The leg and joint of a name, from the core's classifier (carried by the snapshot). */

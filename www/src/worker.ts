@@ -3,9 +3,11 @@
  * receives a snapshot of the session's state after each one, so the page never blocks.
  */
 import { initEsn, Workbench, Simulation, wasmBytes } from './wasm';
+import { LinkSocket } from './link-socket';
 import type {
   BaselineKind,
   LiveStatus,
+  LinkPlan,
   BetaCurveData,
   BetaWeightsData,
   EchoData,
@@ -49,6 +51,9 @@ function lessonSizes(): LessonSizes {
 }
 /** The snapshot last sent: a live tick changes nothing in it, so it is sent again as is. */
 let lastSnapshot: Snapshot | null = null;
+
+/** The robot link's socket, while connected. */
+let linkSocket: LinkSocket | null = null;
 
 /** The live robot: the simulator and where the model's targets are in its rows. */
 let live: { sim: Simulation; slope: number; targetCols: number[]; targetNames: string[] } | null = null;
@@ -387,6 +392,43 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'liveStop':
         liveStop();
+        break;
+      case 'linkConnect': {
+        linkSocket?.close();
+        const plan = s.linkStart() as LinkPlan;
+        linkSocket = new LinkSocket(s, r.url, plan, r.faults, (notice) => post({ kind: 'notice', notice }, notice.type === 'update' ? buffers(notice.batch.window) : []));
+        value = reply(r.kind, plan);
+        snap = lastSnapshot;
+        break;
+      }
+      case 'linkFaults':
+        linkSocket?.setFaults(r.faults);
+        snap = lastSnapshot;
+        break;
+      case 'linkPublish': {
+        const frame = s.linkPublish(r.on);
+        if (frame) linkSocket?.send(frame);
+        snap = lastSnapshot;
+        break;
+      }
+      case 'linkDisconnect':
+        value = reply(r.kind, linkSocket !== null);
+        linkSocket?.close();
+        snap = lastSnapshot;
+        break;
+      case 'linkRecord':
+        s.linkRecord();
+        snap = lastSnapshot;
+        break;
+      case 'linkRecording':
+        value = reply(r.kind, s.linkRecording());
+        snap = lastSnapshot;
+        break;
+      case 'linkStop':
+        linkSocket?.close();
+        linkSocket = null;
+        s.linkStop();
+        snap = lastSnapshot;
         break;
       case 'lessonUpdate':
         value = reply(r.kind, lessonUpdate(s, r.file, r.count, r.units, r.leakRate));

@@ -229,6 +229,7 @@ export function wireData(): void {
     };
   }
   on('redraw', renderData);
+  on('addFiles', (files) => loadFiles(files));
 }
 
 /** The Data panel: datasets, files and the mapping. */

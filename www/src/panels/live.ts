@@ -1,8 +1,8 @@
 /** The live robot: the simulator in the worker walks, the trained ESN estimates its GRFs a sample at a time. */
-import { BASELINE_LABELS, LEGS, faultWindows, fmt, legLabel, legTargets, liveFaults, worstOverFiles } from '../logic';
+import { BASELINE_LABELS, LEGS, fmt, legLabel, legTargets, worstOverFiles } from '../logic';
 import { LiveView } from '../plots/live-view';
-import type { FaultKindName, LiveFrame, Snapshot } from '../messages';
-import { app, channelOf, client, kindNamed, on, run, send } from '../store';
+import type { LiveFrame, Snapshot } from '../messages';
+import { app, brokenInputs, channelOf, client, on, run, send } from '../store';
 import { $, type CellLike, table } from '../ui';
 
 export const liveState = { running: false, seed: 1 };
@@ -14,12 +14,6 @@ export const liveView = new LiveView({
   legend: $('live-legend'),
   select: $('live-view', HTMLSelectElement),
 });
-
-/** [model input, what it reads] for every broken sensor under the current toggles. */
-export function brokenInputs(): [number, FaultKindName][] {
-  if (!app.snap?.inputNames) return [];
-  return liveFaults(faultWindows(app.snap.inputNames, channelOf, app.toggles, 0, 1), kindNamed(''));
-}
 
 export function renderLiveTable(f: LiveFrame): void {
   const baselineTip = "The same (faulted) torques through a model without a reservoir, fitted on the ESN's training rows: FIR reads each input's last samples, linear the inputs now, static knee the leg's own knee torque; statics J⁻ᵀτ the leg's vertical force from the row's joint angles beside its torques (as the sensor read them), gated statics the same at 0 where its contact trigger says swing.";
