@@ -42,9 +42,14 @@ export function liveColours(page) {
 }
 
 
+/** The lines of a shipped log (`flat`, `uphill`, `downhill`), its header first. */
+export function logLines(log) {
+  return gunzipSync(readFileSync(join(root, `data/${log}.csv.gz`))).toString('utf8').trim().split('\n');
+}
+
 /** The lines of the shipped flat log, its header first. */
 export function flatLines() {
-  return gunzipSync(readFileSync(join(root, 'data/flat.csv.gz'))).toString('utf8').trim().split('\n');
+  return logLines('flat');
 }
 
 
@@ -70,15 +75,15 @@ export const HEADER_MSG = `${ROS_SEP}MSG: std_msgs/Header\nbuiltin_interfaces/Ti
 
 
 /**
- * The first `rows` rows of the default flat log as a robot records them, written with
- * MCAP's and Foxglove's own TypeScript writers (not echoleg's): one JointState topic of 12
- * joints at 100 Hz and a WrenchStamped topic a foot at 40 Hz, linear between the log's
- * 20 Hz samples, header stamps from a robot clock.
+ * The first `rows` rows of the default flat log (or `log`'s, from row `from`) as a robot
+ * records them, written with MCAP's and Foxglove's own TypeScript writers (not echoleg's):
+ * one JointState topic of 12 joints at `jointHz` (100) and a WrenchStamped topic a foot at
+ * `wrenchHz` (40), linear between the log's 20 Hz samples, header stamps from a robot clock.
  */
-export async function robotBag(rows) {
-  const lines = flatLines();
+export async function robotBag(rows, { log = 'flat', from = 0, jointHz = 100, wrenchHz = 40 } = {}) {
+  const lines = logLines(log);
   const head = lines[0].split(',');
-  const data = lines.slice(1, rows + 1).map((l) => l.split(','));
+  const data = lines.slice(1 + from, 1 + from + rows).map((l) => l.split(','));
   const col = (name) => data.map((r) => Number(r[head.indexOf(name)]));
   const legs = ['FL', 'FR', 'HL', 'HR'];
   const joints = legs.flatMap((l) => ['hip1', 'hip2', 'knee'].map((j) => [l, j]));
@@ -106,23 +111,25 @@ export async function robotBag(rows) {
   for (const l of legs) fc.push(await writer.registerChannel({ topic: `/robot/${l.toLowerCase()}_foot/wrench`, schemaId: ws, messageEncoding: 'cdr', metadata: new Map() }));
   const messages = [];
   const names = joints.map(([l, j]) => `${l.toLowerCase()}_${j}_joint`);
-  for (let k = 0; k <= (rows - 1) * 5; k++) {
-    const ns = t0 + BigInt(k) * 10_000_000n;
+  const jointEvery = jointHz / 20;
+  for (let k = 0; k <= (rows - 1) * jointEvery; k++) {
+    const ns = t0 + (BigInt(k) * 1_000_000_000n) / BigInt(jointHz);
     const w = new CdrWriter();
     stamp(w, ns);
     w.sequenceLength(names.length);
     for (const n of names) w.string(n);
-    w.float64Array(q.map((x) => at(x, k / 5)), true);
+    w.float64Array(q.map((x) => at(x, k / jointEvery)), true);
     w.float64Array([], true);
-    w.float64Array(tau.map((x) => at(x, k / 5)), true);
+    w.float64Array(tau.map((x) => at(x, k / jointEvery)), true);
     messages.push({ channelId: jc, logTime: ns + 300_000n, data: w.data });
   }
-  for (let k = 0; k <= (rows - 1) * 2; k++) {
-    const ns = t0 + BigInt(k) * 25_000_000n;
+  const wrenchEvery = wrenchHz / 20;
+  for (let k = 0; k <= (rows - 1) * wrenchEvery; k++) {
+    const ns = t0 + (BigInt(k) * 1_000_000_000n) / BigInt(wrenchHz);
     legs.forEach((_, i) => {
       const w = new CdrWriter();
       stamp(w, ns);
-      for (const v of [0, 0, at(grf[i], k / 2), 0, 0, 0]) w.float64(v);
+      for (const v of [0, 0, at(grf[i], k / wrenchEvery), 0, 0, 0]) w.float64(v);
       messages.push({ channelId: fc[i], logTime: ns + 900_000n, data: w.data });
     });
   }
