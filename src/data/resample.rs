@@ -228,6 +228,23 @@ mod tests {
     }
 
     #[test]
+    fn a_flood_while_an_input_never_comes_keeps_a_bounded_history_and_counts_the_drops() {
+        // 10 kHz of one column for 2 s, the other required column silent: no row can be
+        // made, and the flood's oldest samples go rather than the memory growing.
+        let names = vec!["a".to_string(), "b".to_string()];
+        let mut r = OnlineResampler::new(&names, 20.0).unwrap();
+        for k in 0..20_000 {
+            r.push("a", k as f64 * 1e-4, k as f64);
+            assert_eq!(r.pop(), None);
+        }
+        assert_eq!(r.last[0].len(), ONLINE_HISTORY);
+        assert_eq!(r.dropped, 20_000 - ONLINE_HISTORY);
+        // The silent column comes: rows resume from the history kept.
+        r.push("b", 2.0, 1.0);
+        assert!(r.pop().is_some());
+    }
+
+    #[test]
     fn interpolates_between_samples_and_holds_when_asked() {
         let (t, v) = ([0.0, 1.0, 3.0], [0.0, 10.0, 30.0]);
         let mut j = 0;

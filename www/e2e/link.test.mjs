@@ -56,6 +56,12 @@ async function bridge(bag) {
   });
   /** Seconds of the bag replayed so far. */
   out.elapsed = () => (out.started === null ? 0 : (performance.now() - out.started) / 1000);
+  /** Stops the replay: the server stays up and says nothing, as a stalled robot. */
+  out.pause = () => clearInterval(out.timer);
+  /** Sends `bytes` as a binary frame to every client, whatever the protocol says. */
+  out.raw = (bytes) => {
+    for (const c of wss.clients) c.send(Buffer.from(bytes));
+  };
   /** Kills the server: every connection cut without a close frame, as a crashed bridge. */
   out.kill = () => {
     clearInterval(out.timer);
@@ -142,8 +148,16 @@ test('a model trained on a bag of the robot estimates its live stream, publishes
   assert.match(await page.getByTestId('link-plot-FR').textContent(), /sensors off/);
   assert.match(await page.getByTestId('link-scores').textContent(), /FR ⚠ sensors read zero/);
   await page.getByTestId('link-plots').screenshot({ path: join(shots, 'link-fault.png') });
+  // The robot stalls: the status says how long it has been quiet.
+  b.pause();
+  await page.waitForFunction(() => /has sent nothing for [2-9] s/.test(document.querySelector('[data-testid=link-status]')?.textContent ?? ''), null, { timeout: 8000 });
+  // Hostile frames: an unknown opcode and a truncated message are refused by name, and the
+  // link goes on.
+  b.raw([0x09, 1, 2, 3]);
+  b.raw([0x01, 1, 0]);
+  await page.waitForFunction(() => /2 frames refused, the last: .*shorter than its 13-byte header/.test(document.querySelector('[data-testid=link-status]')?.textContent ?? ''), null, { timeout: 5000 });
+  assert.equal(await page.getByTestId('link-status').getAttribute('data-state'), 'connected');
   // The bridge dies: the status says closed, the files and the model stay.
-  await until(b, 24);
   b.kill();
   await page.waitForFunction(() => document.querySelector('[data-testid=link-status]')?.dataset.state === 'closed', null, { timeout: 10000 });
   assert.match(await page.getByTestId('link-status').textContent(), /^Closed: ws:\/\/127\.0\.0\.1:\d+\/, .*Your files and model are as they were/);
