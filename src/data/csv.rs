@@ -211,6 +211,133 @@ impl Table {
     }
 }
 
+/// Most bytes a line of a streamed CSV may have before its end comes: a row of
+/// [`COLUMNS`] numbers is far shorter.
+pub const LINE_BYTES: usize = 1024 * 1024;
+
+/// A CSV that arrives a piece at a time (a microcontroller's lines over a serial port): the
+/// first line that is neither blank nor a comment is the header (its delimiter sniffed as a
+/// log's is), every later line a record parsed by the same `csv` crate, each cell a number
+/// or NaN. A line that is not CSV or has another count of cells than the header is an
+/// error naming the stream and the line; the lines after it still read.
+#[derive(Debug, Clone)]
+pub struct CsvLines {
+    name: String,
+    header: Option<Vec<String>>,
+    delimiter: u8,
+    partial: String,
+    line: u32,
+}
+
+/// One record of a [`CsvLines`]: its 1-based line and each header's value.
+pub type CsvRecord = (u32, Vec<f64>);
+
+impl CsvLines {
+    /// A stream named `name` in errors, before its header.
+    pub fn new(name: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            header: None,
+            delimiter: b',',
+            partial: String::new(),
+            line: 0,
+        }
+    }
+
+    /// The stream's name in errors.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The header, once its line came.
+    pub fn header(&self) -> Option<&[String]> {
+        self.header.as_deref()
+    }
+
+    /// Reads `chunk`: the records its complete lines hold, in order, and an error for each
+    /// line that does not read (the others are kept).
+    pub fn push(&mut self, chunk: &str) -> (Vec<CsvRecord>, Vec<Error>) {
+        let (mut records, mut errors) = (Vec::new(), Vec::new());
+        self.partial.push_str(chunk);
+        while let Some(end) = self.partial.find('\n') {
+            let line: String = self.partial.drain(..=end).collect();
+            self.line = self.line.saturating_add(1);
+            match self.line_of(line.trim_end_matches(['\n', '\r'])) {
+                Ok(Some(r)) => records.push((self.line, r)),
+                Ok(None) => {}
+                Err(e) => errors.push(e),
+            }
+        }
+        if self.partial.len() > LINE_BYTES {
+            self.partial.clear();
+            errors.push(Error::File {
+                file: self.name.clone(),
+                message: format!(
+                    "line {} runs past {} MiB without an end; it is dropped",
+                    self.line + 1,
+                    LINE_BYTES / (1024 * 1024)
+                ),
+            });
+        }
+        (records, errors)
+    }
+
+    fn line_of(&mut self, text: &str) -> Result<Option<Vec<f64>>> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        if text.trim().is_empty() || text.as_bytes().starts_with(&[COMMENT]) {
+            return Ok(None);
+        }
+        let delimiter = match &self.header {
+            Some(_) => self.delimiter,
+            None => sniff_delimiter(text),
+        };
+        let mut rdr = csv::ReaderBuilder::new()
+            .delimiter(delimiter)
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(text.as_bytes());
+        let mut record = csv::StringRecord::new();
+        let at = |message: String| Error::File {
+            file: self.name.clone(),
+            message: format!("line {}: {message}", self.line),
+        };
+        rdr.read_record(&mut record)
+            .map_err(|e| at(format!("is not CSV ({e})")))?;
+        let Some(header) = &self.header else {
+            if record.len() > COLUMNS {
+                return Err(at(format!(
+                    "has {} columns, more than the {COLUMNS} a log may have",
+                    record.len()
+                )));
+            }
+            self.header = Some(record.iter().map(|h| h.trim().to_string()).collect());
+            self.delimiter = delimiter;
+            return Ok(None);
+        };
+        if record.len() != header.len() {
+            return Err(at(format!(
+                "has {} cells where the header has {}",
+                record.len(),
+                header.len()
+            )));
+        }
+        // A cell that is not a number (a label, a status word) is NaN: only the columns a
+        // model reads must be numbers, and their reader says so by name.
+        Ok(Some(
+            record
+                .iter()
+                .map(|cell| {
+                    cell.trim()
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite() && v.abs() <= crate::limits::MAGNITUDE)
+                        .unwrap_or(f64::NAN)
+                })
+                .collect(),
+        ))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -326,5 +453,34 @@ mod tests {
         assert!(t.notes().is_empty());
         // And a one-row file of text stays one row.
         assert_eq!(Table::parse("one.csv", b"a,b\nx,y\n").unwrap().rows(), 1);
+    }
+
+    #[test]
+    fn a_streamed_csv_reads_its_lines_as_they_complete_and_names_a_bad_one() {
+        let mut lines = CsvLines::new("serial");
+        let (r, e) = lines.push("# booted\nt;a_tau;");
+        assert!(r.is_empty() && e.is_empty());
+        assert_eq!(lines.header(), None);
+        let (r, e) = lines.push("b_tau\r\n0;1.5;2\n0.05;1.");
+        assert!(e.is_empty(), "{e:?}");
+        assert_eq!(lines.header().unwrap(), ["t", "a_tau", "b_tau"]);
+        assert_eq!(r, vec![(3, vec![0.0, 1.5, 2.0])]);
+        let (r, e) = lines.push("75;2.5\n0.1;x;3\n0.1;1\n0.15;1;1\n");
+        assert_eq!(r.len(), 3);
+        assert_eq!(r[0], (4, vec![0.05, 1.75, 2.5]));
+        assert_eq!(r[1].0, 5);
+        assert!(r[1].1[1].is_nan(), "a cell that is no number is NaN");
+        assert_eq!(r[2], (7, vec![0.15, 1.0, 1.0]));
+        let msgs: Vec<String> = e.iter().map(ToString::to_string).collect();
+        assert_eq!(msgs.len(), 1, "{msgs:?}");
+        let said = &msgs[0];
+        assert!(said.contains("serial") && said.contains("line 6"), "{said}");
+        assert!(said.contains("2 cells where the header has 3"), "{said}");
+        // A line that never ends is dropped at its limit, not kept growing.
+        let (_, e) = lines.push(&"9".repeat(LINE_BYTES + 1));
+        assert!(e[0].to_string().contains("without an end"), "{}", e[0]);
+        let (r, e) = lines.push("\n0.2;1;2\n");
+        assert_eq!(e.len(), 0);
+        assert_eq!(r, vec![(9, vec![0.2, 1.0, 2.0])]);
     }
 }

@@ -230,6 +230,33 @@ impl WasmWorkbench {
         to_js(&self.inner.session_mut().link_start().map_err(js_err)?)
     }
 
+    /// Starts a link that reads a CSV stream (a serial port's lines), named `name` in
+    /// errors: the columns it reads (`LinkPlan`).
+    #[wasm_bindgen(js_name = serialStart)]
+    pub fn serial_start(&mut self, name: &str) -> Result<JsValue, JsError> {
+        to_js(
+            &self
+                .inner
+                .session_mut()
+                .serial_start(name)
+                .map_err(js_err)?,
+        )
+    }
+
+    /// A piece of the serial link's CSV stream, `faults` as for `liveStep`: what its
+    /// complete lines did (`LinkUpdate`).
+    #[wasm_bindgen(js_name = linkSerial)]
+    pub fn link_serial(&mut self, text: &str, faults: JsValue) -> Result<JsValue, JsError> {
+        let faults: Vec<(usize, FaultKind)> = from_js(faults, "faults")?;
+        to_js(
+            &self
+                .inner
+                .session_mut()
+                .link_serial(text, &faults)
+                .map_err(js_err)?,
+        )
+    }
+
     /// Starts or stops publishing the estimates back: the text frame to send, or null.
     #[wasm_bindgen(js_name = linkPublish)]
     pub fn link_publish(&mut self, on: bool) -> Result<Option<String>, JsError> {

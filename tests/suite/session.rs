@@ -772,3 +772,77 @@ fn live_physics_baselines_estimate_what_their_batch_runs_do_on_a_simulated_log()
         "{gated_zero} of {all} gated to 0"
     );
 }
+
+#[test]
+fn a_serial_csv_stream_steps_the_model_as_the_live_robot_does_and_names_a_bad_cell() {
+    // The lines of a log as a microcontroller sends them, cut anywhere: each row's estimate
+    // is the live robot's on the same row.
+    let mut s = trained();
+    let text = log(300, 2.0);
+    s.live_start(&["t", "FL_knee_tau", "FR_knee_tau"].map(String::from))
+        .unwrap();
+    let want: Vec<Vec<f64>> = (text.lines().skip(1))
+        .map(|line| {
+            let v: Vec<f64> = line
+                .split(',')
+                .take(3)
+                .map(|x| x.parse().unwrap())
+                .collect();
+            s.live_step(&v, &[]).unwrap()
+        })
+        .collect();
+    let plan = s.serial_start("serial").unwrap();
+    assert_eq!(plan.targets, ["FL_grf", "FR_grf"]);
+    let mut rows = 0;
+    let bytes = text.as_bytes();
+    for chunk in bytes.chunks(29) {
+        let update = s
+            .link_serial(std::str::from_utf8(chunk).unwrap(), &[])
+            .unwrap();
+        assert!(update.errors.is_empty(), "{:?}", update.errors);
+        rows += update.rows;
+    }
+    // The last row waits for the line after it.
+    assert!(rows >= 299, "{rows} rows");
+    let window = s.link_window().unwrap();
+    let n = window[0].len();
+    for (i, t) in window[0].iter().enumerate() {
+        let k = (t / 0.05).round() as usize;
+        assert_eq!(k, rows - n + i);
+        for target in 0..2 {
+            assert!(
+                (window[1 + target][i] - want[k][target]).abs() < 1e-9,
+                "row {k}: {} vs {}",
+                window[1 + target][i],
+                want[k][target]
+            );
+            // The measured force rides along from the same line.
+            let measured: f64 = text
+                .lines()
+                .nth(1 + k)
+                .unwrap()
+                .split(',')
+                .nth(3 + target)
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!((window[3 + target][i] - measured).abs() < 1e-9);
+        }
+    }
+    // A model input that is not a number is named by line and column; the stream goes on.
+    let update = s.link_serial("15.0,oops,0.5,1,1,flat\n", &[]).unwrap();
+    assert_eq!(update.errors.len(), 1);
+    assert!(
+        update.errors[0].contains("serial: line 302: column 'FL_knee_tau'"),
+        "{}",
+        update.errors[0]
+    );
+    assert_eq!(update.counts.errors, 1);
+    // No server to publish to.
+    assert!(
+        s.link_publish(true)
+            .unwrap_err()
+            .to_string()
+            .contains("serial")
+    );
+}

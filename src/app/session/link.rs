@@ -8,10 +8,12 @@ use std::collections::VecDeque;
 
 use super::*;
 use crate::data::bag::publish;
+use crate::data::csv::CsvLines;
 use crate::data::legs;
 use crate::data::link::{Link, LinkEvent, LinkFrame};
 use crate::data::metrics;
 use crate::data::resample::OnlineResampler;
+use crate::data::table::TIME_COLUMNS;
 
 /// The span the live scores and the scrolling plot cover (s).
 pub const WINDOW_SECONDS: f64 = 10.0;
@@ -26,6 +28,10 @@ const ERRORS_SHOWN: usize = 4;
 #[derive(Debug, Clone)]
 pub(super) struct LinkState {
     link: Link,
+    /// The CSV stream's reader, for a serial link (whose `link` then stays silent).
+    serial: Option<CsvLines>,
+    /// Records of a serial stream read so far: their time where it has no time column.
+    serial_rows: u64,
     resampler: OnlineResampler,
     live: LiveSensor,
     /// The first message's time (ns): rows are timed in seconds after it.
@@ -168,6 +174,11 @@ fn topics(sensor: &SoftSensor) -> (Vec<(String, String)>, Option<String>) {
     (out, terrain)
 }
 
+/// The name a serial link's errors give its stream.
+fn lines_name(state: &LinkState) -> &str {
+    state.serial.as_ref().map_or("serial", CsvLines::name)
+}
+
 /// The `q`-quantile of sorted values (nearest rank).
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     let k = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
@@ -200,6 +211,56 @@ impl LinkState {
             .is_some_and(|r| r.len() > 1 + 2 * targets)
     }
 
+    /// Steps every row the resampler can make: recorded, estimated (with `faults`),
+    /// published where asked (`targets`: each target's topic and frame), kept in the window.
+    fn drain(
+        &mut self,
+        faults: &[(usize, FaultKind)],
+        targets: &[(String, String)],
+    ) -> Result<Vec<Vec<f64>>> {
+        let mut out = Vec::new();
+        while let Some((t, row)) = self.resampler.pop() {
+            if let Some(rec) = &mut self.recording
+                && (rec.len() + 1) * (row.len() + 1) <= crate::limits::CELLS
+            {
+                let mut r = Vec::with_capacity(row.len() + 1);
+                r.push(t);
+                r.extend_from_slice(&row);
+                rec.push(r);
+            }
+            let estimate = self.live.step(&row, faults)?;
+            if let Some(ids) = &self.published {
+                let stamp = self
+                    .origin
+                    .unwrap_or(0)
+                    .saturating_add((t * 1e9).round() as i64);
+                for (k, id) in ids.iter().enumerate() {
+                    let payload = match (targets.get(k), estimate.get(k)) {
+                        (Some((_, frame_id)), Some(&v)) => {
+                            publish::wrench_stamped(stamp, frame_id, v)
+                        }
+                        (None, Some(&v)) => publish::float32(v),
+                        _ => continue,
+                    };
+                    self.outbox.push(self.link.message(*id, &payload)?);
+                    self.published_count += 1;
+                }
+            }
+            let mut r = Vec::with_capacity(1 + estimate.len() + row.len() - self.inputs);
+            r.push(t);
+            r.extend(estimate);
+            r.extend_from_slice(&row[self.inputs..]);
+            if self.window.len() == self.window_rows {
+                self.window.pop_front();
+                self.faulted.pop_front();
+            }
+            self.window.push_back(r.clone());
+            self.faulted.push_back(!faults.is_empty());
+            out.push(r);
+        }
+        Ok(out)
+    }
+
     fn latency(&self) -> Option<LinkLatency> {
         if self.latencies.is_empty() {
             return None;
@@ -221,6 +282,18 @@ impl Session {
     /// measured force, NaN where the stream has none). What replaces a link before stops
     /// it (its recording is lost; [`Session::link_record`] keeps one).
     pub fn link_start(&mut self) -> Result<LinkPlan> {
+        self.start_link(None)
+    }
+
+    /// Starts a link that reads a CSV stream (a microcontroller's lines over a serial
+    /// port, named `name` in errors): a header line, then rows, each column named as in a
+    /// log. A row's time is its time column's ([`crate::data::table::TIME_COLUMNS`], in
+    /// seconds) where the header has one, else the row's index at the model's rate.
+    pub fn serial_start(&mut self, name: &str) -> Result<LinkPlan> {
+        self.start_link(Some(CsvLines::new(name)))
+    }
+
+    fn start_link(&mut self, serial: Option<CsvLines>) -> Result<LinkPlan> {
         let sensor = self.sensor()?;
         let mut names = sensor.input_names.clone();
         names.extend(sensor.target_names.iter().cloned());
@@ -239,6 +312,8 @@ impl Session {
         };
         self.link = Some(Box::new(LinkState {
             link: Link::new(),
+            serial,
+            serial_rows: 0,
             resampler: OnlineResampler::with_optional(&names, inputs, rate)?,
             live,
             origin: None,
@@ -296,6 +371,11 @@ impl Session {
         if state.published.is_some() {
             return Ok(None);
         }
+        if state.serial.is_some() {
+            return Err(Error::Link(
+                "a serial link has no server to publish the estimates to".into(),
+            ));
+        }
         let wrench = publish::wrench_stamped_schema();
         let mut list: Vec<(String, &str, String)> = (targets.into_iter())
             .map(|(t, _)| (t, publish::WRENCH_STAMPED, wrench.clone()))
@@ -332,44 +412,7 @@ impl Session {
         for (name, v) in &sample.columns {
             state.resampler.push(name, t, *v);
         }
-        let mut out = Vec::new();
-        while let Some((t, row)) = state.resampler.pop() {
-            if let Some(rec) = &mut state.recording
-                && (rec.len() + 1) * (row.len() + 1) <= crate::limits::CELLS
-            {
-                let mut r = Vec::with_capacity(row.len() + 1);
-                r.push(t);
-                r.extend_from_slice(&row);
-                rec.push(r);
-            }
-            let estimate = state.live.step(&row, faults)?;
-            if let Some(ids) = &state.published {
-                let stamp = origin.saturating_add((t * 1e9).round() as i64);
-                for (k, id) in ids.iter().enumerate() {
-                    let payload = match (targets.get(k), estimate.get(k)) {
-                        (Some((_, frame_id)), Some(&v)) => {
-                            publish::wrench_stamped(stamp, frame_id, v)
-                        }
-                        (None, Some(&v)) => publish::float32(v),
-                        _ => continue,
-                    };
-                    state.outbox.push(state.link.message(*id, &payload)?);
-                    state.published_count += 1;
-                }
-            }
-            let mut r = Vec::with_capacity(1 + estimate.len() + row.len() - state.inputs);
-            r.push(t);
-            r.extend(estimate);
-            r.extend_from_slice(&row[state.inputs..]);
-            if state.window.len() == state.window_rows {
-                state.window.pop_front();
-                state.faulted.pop_front();
-            }
-            state.window.push_back(r.clone());
-            state.faulted.push_back(!faults.is_empty());
-            out.push(r);
-        }
-        Ok(out)
+        state.drain(faults, &targets)
     }
 
     /// A batch of binary frames, as [`Session::link_binary`] each: a frame it refuses is
@@ -408,6 +451,72 @@ impl Session {
             completed_by,
             last: last.or_else(|| state.window.back().cloned()),
             scores: state.scores(targets),
+            latency: state.latency(),
+            counts,
+            errors,
+            recorded: state.recording.as_ref().map(Vec::len),
+        })
+    }
+
+    /// A piece of a serial link's CSV stream, `faults` as for [`Session::link_binary`]: what
+    /// its complete lines did (a line that does not read is named in `errors`, counted,
+    /// and the lines after it still read).
+    pub fn link_serial(&mut self, text: &str, faults: &[(usize, FaultKind)]) -> Result<LinkUpdate> {
+        let targets_n = self.sensor()?.target_names.len();
+        let (targets, _) = topics(self.sensor()?);
+        let rate = self.options.sample_rate;
+        let state = self.link_state()?;
+        let lines = state
+            .serial
+            .as_mut()
+            .ok_or_else(|| Error::Link("this link is not a serial one".into()))?;
+        let (records, refused) = lines.push(text);
+        let header = lines.header().map(<[String]>::to_vec).unwrap_or_default();
+        let time = header
+            .iter()
+            .position(|h| TIME_COLUMNS.iter().any(|n| h.eq_ignore_ascii_case(n)));
+        let mut errors: Vec<String> = refused.iter().map(ToString::to_string).collect();
+        state.errors += refused.len();
+        let mut rows = 0;
+        let mut last = None;
+        for (line, values) in records {
+            let t = match time {
+                Some(c) => values[c],
+                None => state.serial_rows as f64 / rate,
+            };
+            state.serial_rows += 1;
+            for (name, v) in header.iter().zip(&values) {
+                if v.is_nan() && state.names.contains(name) {
+                    // A column the model reads: named, and the cell left out (its last
+                    // value holds).
+                    state.errors += 1;
+                    errors.push(format!(
+                        "{}: line {line}: column '{name}' is not a finite number",
+                        lines_name(state)
+                    ));
+                    continue;
+                }
+                state.resampler.push(name, t, *v);
+            }
+            match state.drain(faults, &targets) {
+                Ok(out) => {
+                    rows += out.len();
+                    last = out.into_iter().last().or(last);
+                }
+                Err(e) => {
+                    state.errors += 1;
+                    errors.push(e.to_string());
+                }
+            }
+        }
+        errors.truncate(ERRORS_SHOWN);
+        let counts = self.link_counts()?;
+        let state = self.link_state()?;
+        Ok(LinkUpdate {
+            rows,
+            completed_by: Vec::new(),
+            last: last.or_else(|| state.window.back().cloned()),
+            scores: state.scores(targets_n),
             latency: state.latency(),
             counts,
             errors,
