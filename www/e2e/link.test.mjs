@@ -11,7 +11,7 @@ import { WebSocketServer } from 'ws';
 import { McapStreamReader } from '@mcap/core';
 import { CdrReader } from '@foxglove/cdr';
 import { pageEnv, open, train, shots, andRedraw } from './harness.mjs';
-import { LEGS, tmp, robotBag } from './helpers.mjs';
+import { LEGS, tmp, robotBag, logLines } from './helpers.mjs';
 
 const { FoxgloveServer } = wsProtocol;
 const env = pageEnv();
@@ -170,6 +170,59 @@ test('a model trained on a bag of the robot estimates its live stream, publishes
   await page.waitForFunction(() => /robot-link-1\.csv/.test(document.getElementById('file-list')?.textContent ?? ''));
   const rows = Number(await page.locator('#file-list tr > :nth-child(2)').first().textContent());
   assert.ok(rows >= 100 && rows <= 130, `${rows} rows recorded in 6 s at 20 Hz`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("a microcontroller's CSV lines over Web Serial are estimated as a log's rows", async () => {
+  const page = await env.browser.newPage({ viewport: { width: 1366, height: 768 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  // A fake port (Playwright's init script): the shipped uphill log's header and first 25 s,
+  // 256 bytes every 10 ms, lines cut anywhere, then the port closes.
+  const text = logLines('uphill').slice(0, 501).join('\n') + '\n';
+  await page.addInitScript((text) => {
+    const bytes = new TextEncoder().encode(text);
+    const port = {
+      open: async () => undefined,
+      close: async () => undefined,
+      readable: null,
+    };
+    Object.defineProperty(navigator, 'serial', {
+      configurable: true,
+      value: {
+        requestPort: async () => {
+          let at = 0;
+          port.readable = new ReadableStream({
+            start(c) {
+              const id = setInterval(() => {
+                c.enqueue(bytes.slice(at, at + 256));
+                at += 256;
+                if (at >= bytes.length) {
+                  clearInterval(id);
+                  c.close();
+                }
+              }, 10);
+            },
+          });
+          return port;
+        },
+      },
+    });
+  }, text);
+  await page.goto(env.url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+  await train(page);
+  assert.equal(await page.locator('#link-serial-row').isHidden(), false, 'offered where navigator.serial is');
+  await page.getByTestId('link-serial').click();
+  await page.waitForFunction(() => /^Closed: the serial port \(115200 baud\), the port closed/.test(document.querySelector('[data-testid=link-status]')?.textContent ?? ''), null, { timeout: 30000 });
+  const rows = Number(await page.getByTestId('link-latency').getAttribute('data-rows'));
+  assert.ok(rows >= 499, `${rows} rows of 500`);
+  for (const leg of LEGS) {
+    const r = Number(await page.getByTestId(`link-r-${leg}`).textContent());
+    assert.ok(r >= 0.9, `${leg}: R ${r} over the last 10 s of the serial stream`);
+  }
+  assert.match(await page.getByTestId('link-latency').textContent(), /0 frames refused/);
   assert.deepEqual(errors, []);
   await page.close();
 });

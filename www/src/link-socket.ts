@@ -29,6 +29,69 @@ export function faultSpans(window: Float64Array[]): [number, number][] {
   return out;
 }
 
+/**
+ * Tells the page the link's window, scores and counts; `refused` frames refused by the
+ * page's side of the link (counted into the core's), `lastFrame` when the last came (ms).
+ */
+function report(session: Workbench, faults: [number, FaultKindName][], refused: number, lastError: string | null, lastFrame: number, notify: (n: LinkNotice) => void, addRefused: boolean): void {
+  let update: LinkUpdate;
+  let window: Float64Array[];
+  try {
+    update = session.linkFrames([], faults) as LinkUpdate;
+    window = session.linkWindow() as Float64Array[];
+  } catch {
+    return; // the link was stopped under the feed
+  }
+  if (addRefused) update.counts.errors += refused;
+  notify({ type: 'update', batch: { update, window, faultSpans: faultSpans(window), refused, lastError, quietMs: performance.now() - lastFrame } });
+}
+
+/**
+ * A serial link's feed: the page reads the port (Web Serial needs its user gesture) and
+ * hands each piece of text here, where the core reads its lines as a CSV log's.
+ */
+export class SerialFeed {
+  private refused = 0;
+  private lastError: string | null = null;
+  private lastFrame = performance.now();
+  private readonly timer: ReturnType<typeof setInterval>;
+
+  constructor(
+    private readonly session: Workbench,
+    private faults: [number, FaultKindName][],
+    private readonly notify: (n: LinkNotice) => void,
+  ) {
+    this.timer = setInterval(() => report(this.session, this.faults, this.refused, this.lastError, this.lastFrame, this.notify, false), NOTICE_MS);
+  }
+
+  /** A piece of the stream, in arrival order. */
+  text(chunk: string): void {
+    const arrived = performance.now();
+    this.lastFrame = arrived;
+    try {
+      const u = this.session.linkSerial(chunk, this.faults) as LinkUpdate;
+      this.refused += u.errors.length;
+      this.lastError = u.errors[u.errors.length - 1] ?? this.lastError;
+      if (u.rows > 0) this.session.linkLatencies(new Float64Array(u.rows).fill(performance.now() - arrived));
+    } catch (e) {
+      this.refused++;
+      this.lastError = e instanceof Error ? e.message : String(e);
+    }
+  }
+
+  setFaults(faults: [number, FaultKindName][]): void {
+    this.faults = faults;
+  }
+
+  /** Ends the feed: a last report, then `closed` with `reason` (none: silently, when replaced). */
+  close(reason: string | null): void {
+    clearInterval(this.timer);
+    if (reason === null) return;
+    report(this.session, this.faults, this.refused, this.lastError, this.lastFrame, this.notify, false);
+    this.notify({ type: 'closed', code: 1000, reason });
+  }
+}
+
 /** One connection to a robot's server for the session's current model. */
 export class LinkSocket {
   private readonly ws: WebSocket;
@@ -88,16 +151,7 @@ export class LinkSocket {
 
   /** Tells the page the window, the scores and the counts. */
   private report(): void {
-    let update: LinkUpdate;
-    let window: Float64Array[];
-    try {
-      update = this.session.linkFrames([], this.faults) as LinkUpdate;
-      window = this.session.linkWindow() as Float64Array[];
-    } catch {
-      return; // the link was stopped under the socket
-    }
-    update.counts.errors += this.refused;
-    this.notify({ type: 'update', batch: { update, window, faultSpans: faultSpans(window), refused: this.refused, lastError: this.lastError, quietMs: performance.now() - this.lastFrame } });
+    report(this.session, this.faults, this.refused, this.lastError, this.lastFrame, this.notify, true);
   }
 
   /** The broken sensors applied from the next frame. */

@@ -207,6 +207,12 @@ export interface Requests {
    * what it hears comes back as `notice` messages.
    */
   linkConnect: { url: string; faults: [number, FaultKindName][] };
+  /** A serial link for the current model: the page reads the port and sends its text as `serialText`. */
+  serialStart: { name: string; faults: [number, FaultKindName][] };
+  /** A piece of the serial stream, in arrival order. */
+  serialText: { text: string };
+  /** The serial port closed (`reason`): a `closed` notice follows. */
+  serialEnd: { reason: string };
   /** The broken sensors the link applies from now on. */
   linkFaults: { faults: [number, FaultKindName][] };
   /** Starts or stops publishing the estimates back. */
@@ -258,6 +264,9 @@ export interface Replies {
   liveTick: LiveFrame;
   liveStop: undefined;
   linkConnect: LinkPlan;
+  serialStart: LinkPlan;
+  serialText: undefined;
+  serialEnd: undefined;
   linkFaults: undefined;
   linkPublish: undefined;
   /** Whether a socket was open (its `closed` notice follows). */

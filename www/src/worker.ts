@@ -3,7 +3,7 @@
  * receives a snapshot of the session's state after each one, so the page never blocks.
  */
 import { initEsn, Workbench, Simulation, wasmBytes } from './wasm';
-import { LinkSocket } from './link-socket';
+import { LinkSocket, SerialFeed } from './link-socket';
 import type {
   BaselineKind,
   LiveStatus,
@@ -54,6 +54,8 @@ let lastSnapshot: Snapshot | null = null;
 
 /** The robot link's socket, while connected. */
 let linkSocket: LinkSocket | null = null;
+/** A serial link's feed, while reading. */
+let serialFeed: SerialFeed | null = null;
 
 /** The live robot: the simulator and where the model's targets are in its rows. */
 let live: { sim: Simulation; slope: number; targetCols: number[]; targetNames: string[] } | null = null;
@@ -395,14 +397,36 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       case 'linkConnect': {
         linkSocket?.close();
+        serialFeed?.close(null);
+        serialFeed = null;
         const plan = s.linkStart() as LinkPlan;
         linkSocket = new LinkSocket(s, r.url, plan, r.faults, (notice) => post({ kind: 'notice', notice }, notice.type === 'update' ? buffers(notice.batch.window) : []));
         value = reply(r.kind, plan);
         snap = lastSnapshot;
         break;
       }
+      case 'serialStart': {
+        linkSocket?.close();
+        linkSocket = null;
+        serialFeed?.close(null);
+        const plan = s.serialStart(r.name) as LinkPlan;
+        serialFeed = new SerialFeed(s, r.faults, (notice) => post({ kind: 'notice', notice }, notice.type === 'update' ? buffers(notice.batch.window) : []));
+        value = reply(r.kind, plan);
+        snap = lastSnapshot;
+        break;
+      }
+      case 'serialText':
+        serialFeed?.text(r.text);
+        snap = lastSnapshot;
+        break;
+      case 'serialEnd':
+        serialFeed?.close(r.reason);
+        serialFeed = null;
+        snap = lastSnapshot;
+        break;
       case 'linkFaults':
         linkSocket?.setFaults(r.faults);
+        serialFeed?.setFaults(r.faults);
         snap = lastSnapshot;
         break;
       case 'linkPublish': {
@@ -412,7 +436,9 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         break;
       }
       case 'linkDisconnect':
-        value = reply(r.kind, linkSocket !== null);
+        value = reply(r.kind, linkSocket !== null || serialFeed !== null);
+        serialFeed?.close('closed by you');
+        serialFeed = null;
         linkSocket?.close();
         snap = lastSnapshot;
         break;
@@ -427,6 +453,8 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
       case 'linkStop':
         linkSocket?.close();
         linkSocket = null;
+        serialFeed?.close(null);
+        serialFeed = null;
         s.linkStop();
         snap = lastSnapshot;
         break;

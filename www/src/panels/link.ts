@@ -72,6 +72,79 @@ async function connect(): Promise<void> {
   plots.clear('Waiting for the robot’s first messages…');
 }
 
+/** The few members of Web Serial (navigator.serial) the link uses. */
+interface SerialPortLike {
+  open(options: { baudRate: number }): Promise<void>;
+  close(): Promise<void>;
+  readonly readable: ReadableStream<Uint8Array> | null;
+}
+interface SerialLike {
+  requestPort(): Promise<SerialPortLike>;
+}
+
+/** The browser's Web Serial, where it has one. */
+function webSerial(): SerialLike | null {
+  return (navigator as unknown as { serial?: SerialLike }).serial ?? null;
+}
+
+/** The serial port being read, while a serial link runs. */
+let serialPort: { port: SerialPortLike; reader: ReadableStreamDefaultReader<Uint8Array> } | null = null;
+
+/** Reads a serial port the user picks: its CSV lines go to the core as a log's lines do. */
+async function connectSerial(): Promise<void> {
+  const serial = webSerial();
+  if (!serial) return;
+  let port: SerialPortLike;
+  try {
+    port = await serial.requestPort();
+  } catch {
+    say('No serial port was chosen.', 'idle');
+    return;
+  }
+  const baud = Number($('link-baud', HTMLSelectElement).value);
+  try {
+    await port.open({ baudRate: baud });
+  } catch (e) {
+    say(`Could not open the serial port: ${e instanceof Error ? e.message : String(e)}`, 'closed');
+    return;
+  }
+  const name = `the serial port (${baud} baud)`;
+  Object.assign(link, { open: true, url: name, server: name, canPublish: false, closing: null });
+  try {
+    link.plan = await send({ kind: 'serialStart', name: 'serial port', faults: brokenInputs() });
+  } catch (e) {
+    link.open = false;
+    await port.close().catch(() => undefined);
+    say(`Could not start the link: ${e instanceof Error ? e.message : String(e)}`, 'closed');
+    renderControls();
+    return;
+  }
+  say(`Connected to ${name}: a CSV header line, then rows named as the model's columns.`, 'connected');
+  renderControls();
+  plots.clear('Waiting for the first rows…');
+  const readable = port.readable;
+  let reason = 'the port closed';
+  if (readable) {
+    const reader = readable.getReader();
+    serialPort = { port, reader };
+    const decoder = new TextDecoder();
+    try {
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        if (value) await send({ kind: 'serialText', text: decoder.decode(value, { stream: true }) });
+      }
+    } catch (e) {
+      reason = `the port failed: ${e instanceof Error ? e.message : String(e)}`;
+    } finally {
+      reader.releaseLock();
+      serialPort = null;
+    }
+  }
+  await port.close().catch(() => undefined);
+  await send({ kind: 'serialEnd', reason: link.closing ?? reason }).catch(() => closed(1000, reason));
+}
+
 /** What the worker's socket heard. */
 function notice(n: LinkNotice): void {
   if (n.type === 'opened') say(`Connected to ${link.url}; waiting for the server to introduce itself…`, 'connecting');
@@ -97,6 +170,11 @@ async function closed(code: number, reason: string): Promise<void> {
 function disconnect(why: string): void {
   if (!link.open) return;
   link.closing = why;
+  if (serialPort) {
+    // The read loop ends, then says so to the worker.
+    void serialPort.reader.cancel().catch(() => undefined);
+    return;
+  }
   // A worker rebuilt after a crash has no socket: no notice will come, so it is closed here.
   void send({ kind: 'linkDisconnect' })
     .catch(() => false)
@@ -246,6 +324,10 @@ function renderControls(): void {
   if (!connected()) pub.checked = false;
   pub.title = connected() && !link.canPublish ? 'The server does not take client messages (no clientPublish capability)' : '';
   $('link-record', HTMLButtonElement).disabled = !connected();
+  $('link-serial-row').hidden = webSerial() === null;
+  const serial = $('link-serial', HTMLButtonElement);
+  serial.disabled = connected() || !trained;
+  serial.title = !trained ? 'Train a model (or import one) first: the link estimates with it' : 'A microcontroller that prints CSV lines (a header line, then rows, named as the model\'s columns) over USB serial';
   if (!connected()) $('link-record').textContent = '● Record';
 }
 
@@ -257,6 +339,7 @@ export function wireLink(): void {
     if (cause === 'faults' && link.open) void send({ kind: 'linkFaults', faults: brokenInputs() }).catch(() => undefined);
   });
   $('link-connect').onclick = () => (connected() ? disconnect('closed by you') : void connect());
+  $('link-serial').onclick = () => void connectSerial();
   $('link-publish', HTMLInputElement).onchange = (e) => {
     if (e.target instanceof HTMLInputElement) void togglePublish(e.target.checked);
   };
