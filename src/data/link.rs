@@ -79,6 +79,8 @@ pub enum LinkEvent {
 /// One message's columns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinkSample {
+    /// The server's channel id.
+    pub channel: u32,
     /// The channel's topic.
     pub topic: String,
     /// When the server received it (ns, the server's clock).
@@ -102,6 +104,8 @@ pub enum LinkFrame {
 struct Channel {
     info: ChannelInfo,
     reader: Option<TopicReader>,
+    /// Its schema's encoding and text, as advertised: what a recording of it keeps.
+    schema: (String, String),
 }
 
 /// A connection's state: what the server announced and what this client subscribed to.
@@ -208,7 +212,14 @@ impl Link {
                         encoding,
                         unread,
                     };
-                    added.push((id, Channel { info, reader }));
+                    added.push((
+                        id,
+                        Channel {
+                            info,
+                            reader,
+                            schema: (schema_encoding, schema),
+                        },
+                    ));
                 }
                 let known = self.channels.len()
                     + added
@@ -297,6 +308,13 @@ impl Link {
         }
         self.next_subscription = next;
         Ok(serde_json::json!({ "op": "subscribe", "subscriptions": subs }).to_string())
+    }
+
+    /// Channel `id` as a recording keeps it: its info, its schema's encoding and text.
+    pub fn channel(&self, id: u32) -> Option<(&ChannelInfo, &str, &str)> {
+        self.channels
+            .get(&id)
+            .map(|c| (&c.info, c.schema.0.as_str(), c.schema.1.as_str()))
     }
 
     /// Whether this client subscribed to channel `id`.
@@ -415,6 +433,7 @@ impl Link {
                     ))
                 })?;
                 Ok(LinkFrame::Sample(LinkSample {
+                    channel: id,
                     topic: c.info.topic.clone(),
                     receive_ns,
                     stamp_ns,

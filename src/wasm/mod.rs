@@ -319,6 +319,12 @@ impl WasmWorkbench {
         self.inner.session_mut().link_record().map_err(js_err)
     }
 
+    /// The recording so far as an MCAP bag of the stream's messages (a Foxglove link's).
+    #[wasm_bindgen(js_name = linkRecordingMcap)]
+    pub fn link_recording_mcap(&self) -> Result<Vec<u8>, JsError> {
+        self.inner.session().link_recording_mcap().map_err(js_err)
+    }
+
     /// Ends the recording: a CSV log of it, to load as a file.
     #[wasm_bindgen(js_name = linkRecording)]
     pub fn link_recording(&mut self) -> Result<String, JsError> {

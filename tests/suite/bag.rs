@@ -1407,8 +1407,26 @@ fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that
         (latency.p50_ms, latency.p99_ms, latency.max_ms, latency.rows),
         (50.0, 99.0, 100.0, 100)
     );
+    // What arrived is a bag of the stream: every message of every channel, read back by
+    // the bag reader as the robot's own bag is.
+    let mcap = s.link_recording_mcap().unwrap();
+    let bag = read_table("recorded.mcap", &mcap, 20.0).unwrap();
+    for name in sensor.input_names.iter().chain(&sensor.target_names) {
+        assert!(bag.header().contains(name), "{name} in {:?}", bag.header());
+    }
+    assert!(
+        bag.header().len() > 1 + sensor.input_names.len() + nt,
+        "all the stream's columns"
+    );
+    assert!(
+        bag.rows().abs_diff(counts.rows) <= 2,
+        "{} rows of a {}-row stream",
+        bag.rows(),
+        counts.rows
+    );
     // What arrived is a log: loaded, it trains.
     let csv = s.link_recording().unwrap();
+    assert!(s.link_recording_mcap().is_err(), "the recording ended");
     let table = Table::parse("recorded.csv", csv.as_bytes()).unwrap();
     let mut header = vec!["t".to_string()];
     header.extend(sensor.input_names.iter().cloned());

@@ -50,8 +50,20 @@ pub(super) struct LinkState {
     outbox: Vec<Vec<u8>>,
     /// The rows as they arrived (before faults), while recording.
     recording: Option<Vec<Vec<f64>>>,
+    /// The messages as they arrived, while recording a Foxglove link.
+    raw: Option<RawRecording>,
     errors: usize,
     published_count: usize,
+}
+
+/// A Foxglove link's messages as they arrived: what an MCAP of the stream holds.
+#[derive(Debug, Clone, Default)]
+struct RawRecording {
+    /// Each channel recorded: topic, message type, schema encoding, schema, message encoding.
+    channels: std::collections::BTreeMap<u32, [String; 5]>,
+    /// (channel, the server's receive time in ns, the payload).
+    messages: Vec<(u32, u64, Vec<u8>)>,
+    bytes: usize,
 }
 
 /// What a link has done since it started: the page's status.
@@ -326,6 +338,7 @@ impl Session {
             published: None,
             outbox: Vec::new(),
             recording: None,
+            raw: None,
             errors: 0,
             published_count: 0,
         }));
@@ -404,6 +417,26 @@ impl Session {
         let LinkFrame::Sample(sample) = state.link.binary(frame)? else {
             return Ok(Vec::new());
         };
+        if let Some(raw) = &mut state.raw {
+            let payload = &frame[crate::data::link::MESSAGE_HEADER..];
+            // Past a log's size the recording stops growing; the rows' CSV goes on.
+            if raw.bytes + payload.len() <= crate::limits::LOG_BYTES {
+                if let Some((info, schema_encoding, schema)) = state.link.channel(sample.channel) {
+                    raw.channels.entry(sample.channel).or_insert_with(|| {
+                        [
+                            info.topic.clone(),
+                            info.schema_name.clone(),
+                            schema_encoding.to_string(),
+                            schema.to_string(),
+                            info.encoding.clone(),
+                        ]
+                    });
+                }
+                raw.messages
+                    .push((sample.channel, sample.receive_ns, payload.to_vec()));
+                raw.bytes += payload.len();
+            }
+        }
         let ns = sample
             .stamp_ns
             .unwrap_or_else(|| i64::try_from(sample.receive_ns).unwrap_or(i64::MAX));
@@ -559,10 +592,62 @@ impl Session {
         Ok(cols)
     }
 
-    /// Starts recording what arrives (the resampled rows, before faults).
+    /// Starts recording what arrives: the resampled rows (before faults), and on a
+    /// Foxglove link the messages themselves.
     pub fn link_record(&mut self) -> Result<()> {
-        self.link_state()?.recording = Some(Vec::new());
+        let state = self.link_state()?;
+        state.recording = Some(Vec::new());
+        state.raw = state.serial.is_none().then(RawRecording::default);
         Ok(())
+    }
+
+    /// The recording so far as an MCAP bag (ROS 2 profile, uncompressed chunks): every
+    /// message of a subscribed channel as it arrived, with its channel's schema, logged at
+    /// the server's receive time; it reads back as any bag. Call it before
+    /// [`Session::link_recording`], which ends the recording.
+    pub fn link_recording_mcap(&self) -> Result<Vec<u8>> {
+        let state = self
+            .link
+            .as_deref()
+            .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))?;
+        let raw = state.raw.as_ref().ok_or_else(|| {
+            Error::NotReady(if state.serial.is_some() {
+                "a serial link's recording is kept as CSV only".into()
+            } else {
+                "press Record before keeping a recording".into()
+            })
+        })?;
+        let fail = |e: mcap::McapError| Error::Serialize(format!("the recording as MCAP: {e}"));
+        let mut w = mcap::WriteOptions::new()
+            .compression(None)
+            .profile("ros2")
+            .library("echoleg")
+            .create(std::io::Cursor::new(Vec::with_capacity(raw.bytes + 4096)))
+            .map_err(fail)?;
+        let mut ids = std::collections::BTreeMap::new();
+        for (&id, [topic, schema_name, schema_encoding, schema, encoding]) in &raw.channels {
+            let schema_id = w
+                .add_schema(schema_name, schema_encoding, schema.as_bytes())
+                .map_err(fail)?;
+            let channel = w
+                .add_channel(schema_id, topic, encoding, &Default::default())
+                .map_err(fail)?;
+            ids.insert(id, channel);
+        }
+        for (sequence, (id, ns, payload)) in raw.messages.iter().enumerate() {
+            let Some(&channel_id) = ids.get(id) else {
+                continue;
+            };
+            let header = mcap::records::MessageHeader {
+                channel_id,
+                sequence: sequence as u32,
+                log_time: *ns,
+                publish_time: *ns,
+            };
+            w.write_to_known_channel(&header, payload).map_err(fail)?;
+        }
+        w.finish().map_err(fail)?;
+        Ok(w.into_inner().into_inner())
     }
 
     /// Ends the recording: a CSV log of it, the model's inputs and measured targets at its
@@ -574,6 +659,7 @@ impl Session {
             .recording
             .take()
             .ok_or_else(|| Error::NotReady("press Record before keeping a recording".into()))?;
+        state.raw = None;
         let columns: Vec<usize> = (0..=state.names.len())
             .filter(|&c| c <= state.inputs || rows.iter().any(|r| r[c].is_finite()))
             .collect();
