@@ -111,6 +111,9 @@ test('a model trained on a bag of the robot estimates its live stream, publishes
   await page.getByTestId('link-record').click();
   await page.waitForFunction(() => !document.querySelector('[data-testid=link-download]')?.hidden);
   assert.equal(await page.getByTestId('link-download').getAttribute('download'), 'robot-link-1.csv');
+  // The messages themselves as a bag (6 s of 900 messages a second).
+  assert.equal(await page.getByTestId('link-download-mcap').getAttribute('download'), 'robot-link-1.mcap');
+  assert.ok(Number(await page.getByTestId('link-download-mcap').getAttribute('data-bytes')) > 200_000);
   // After 20 s the last 10 s are scored: the estimate follows the measured force.
   await until(b, 21);
   const r = {};

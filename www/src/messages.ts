@@ -220,6 +220,8 @@ export interface Requests {
   /** Closes the socket (a `closed` notice follows); the link's state stays until `linkStop`. */
   linkDisconnect: {};
   linkRecord: {};
+  /** The recording so far as an MCAP bag of the stream's messages (a Foxglove link's). */
+  linkRecordingMcap: {};
   /** Ends the recording: its CSV. */
   linkRecording: {};
   /** Ends the link's state in the core. */
@@ -272,6 +274,7 @@ export interface Replies {
   /** Whether a socket was open (its `closed` notice follows). */
   linkDisconnect: boolean;
   linkRecord: undefined;
+  linkRecordingMcap: ArrayBuffer;
   linkRecording: string;
   linkStop: undefined;
   lessonUpdate: UpdateData;

@@ -446,6 +446,12 @@ self.onmessage = async (e: MessageEvent<Envelope>) => {
         s.linkRecord();
         snap = lastSnapshot;
         break;
+      case 'linkRecordingMcap': {
+        const bytes = s.linkRecordingMcap();
+        value = reply(r.kind, bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer);
+        snap = lastSnapshot;
+        break;
+      }
       case 'linkRecording':
         value = reply(r.kind, s.linkRecording());
         snap = lastSnapshot;

@@ -283,6 +283,8 @@ async function startRecording(): Promise<void> {
 async function stopRecording(): Promise<void> {
   link.recording = false;
   $('link-record').textContent = '● Record';
+  // A Foxglove link's messages as a bag too (a serial link has lines, not messages).
+  const mcap = link.url.startsWith('ws') ? await send({ kind: 'linkRecordingMcap' }).catch(() => null) : null;
   let csv: string;
   try {
     csv = await send({ kind: 'linkRecording' });
@@ -299,6 +301,16 @@ async function stopRecording(): Promise<void> {
   a.textContent = `Download ${name}`;
   a.hidden = false;
   link.recorded = file;
+  const m = $('link-download-mcap', HTMLAnchorElement);
+  if (m.href) URL.revokeObjectURL(m.href);
+  m.hidden = mcap === null;
+  if (mcap) {
+    const bag = `robot-link-${link.recordings}.mcap`;
+    m.href = URL.createObjectURL(new Blob([mcap], { type: 'application/octet-stream' }));
+    m.download = bag;
+    m.textContent = `Download ${bag} (the messages, ${(mcap.byteLength / 1024).toFixed(0)} KB)`;
+    m.dataset.bytes = String(mcap.byteLength);
+  }
   const add = $('link-add', HTMLButtonElement);
   add.hidden = false;
   add.textContent = `Load ${name} as a file`;
