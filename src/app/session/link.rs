@@ -186,6 +186,11 @@ fn topics(sensor: &SoftSensor) -> (Vec<(String, String)>, Option<String>) {
     (out, terrain)
 }
 
+/// The error of a link call before the link started.
+fn not_linked() -> Error {
+    Error::NotReady("connect to the robot after training".into())
+}
+
 /// The name a serial link's errors give its stream.
 fn lines_name(state: &LinkState) -> &str {
     state.serial.as_ref().map_or("serial", CsvLines::name)
@@ -346,9 +351,11 @@ impl Session {
     }
 
     fn link_state(&mut self) -> Result<&mut LinkState> {
-        self.link
-            .as_deref_mut()
-            .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))
+        self.link.as_deref_mut().ok_or_else(not_linked)
+    }
+
+    fn link_ref(&self) -> Result<&LinkState> {
+        self.link.as_deref().ok_or_else(not_linked)
     }
 
     /// A text frame of the server's.
@@ -573,10 +580,7 @@ impl Session {
     /// target's measured force (NaN where none came), then 1 where a sensor was broken
     /// (0 elsewhere), each [`WINDOW_SECONDS`] long at most; none before the first row.
     pub fn link_window(&self) -> Result<Vec<Vec<f64>>> {
-        let s = self
-            .link
-            .as_deref()
-            .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))?;
+        let s = self.link_ref()?;
         let width = s.window.front().map_or(0, Vec::len);
         let mut cols: Vec<Vec<f64>> = (0..width)
             .map(|c| {
@@ -606,10 +610,7 @@ impl Session {
     /// the server's receive time; it reads back as any bag. Call it before
     /// [`Session::link_recording`], which ends the recording.
     pub fn link_recording_mcap(&self) -> Result<Vec<u8>> {
-        let state = self
-            .link
-            .as_deref()
-            .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))?;
+        let state = self.link_ref()?;
         let raw = state.raw.as_ref().ok_or_else(|| {
             Error::NotReady(if state.serial.is_some() {
                 "a serial link's recording is kept as CSV only".into()
@@ -684,10 +685,7 @@ impl Session {
 
     /// What the link has done since it started.
     pub fn link_counts(&self) -> Result<LinkCounts> {
-        let s = self
-            .link
-            .as_deref()
-            .ok_or_else(|| Error::NotReady("connect to the robot after training".into()))?;
+        let s = self.link_ref()?;
         Ok(LinkCounts {
             rows: s.live.steps(),
             late_rows: s.resampler.late_rows,
