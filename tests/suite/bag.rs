@@ -1454,3 +1454,49 @@ fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that
         serde_json::from_str(&s.link_publish(false).unwrap().unwrap()).unwrap();
     assert_eq!(un["op"], "unadvertise");
 }
+
+#[test]
+fn a_robot_streamed_before_any_model_records_a_bag_that_trains_the_first_one() {
+    // The first contact with a robot: no model yet, so the link only records what it sends.
+    use echoleg::data::mapping::ColumnMapping;
+    let (_, _, topics, frames) = linked_robot(false);
+    let mut s = Session::new();
+    let plan = s.link_start().unwrap();
+    assert!(plan.inputs.is_empty() && plan.targets.is_empty());
+    s.link_text(r#"{"op":"serverInfo","name":"robot","capabilities":[]}"#)
+        .unwrap();
+    let channels: Vec<serde_json::Value> = (topics.iter().enumerate())
+        .map(|(i, t)| serde_json::json!({ "id": 10 + i, "topic": t.topic, "encoding": "cdr", "schemaName": t.schema.0, "schema": t.schema.1 }))
+        .collect();
+    s.link_text(&serde_json::json!({ "op": "advertise", "channels": channels }).to_string())
+        .unwrap();
+    // Subscription ids from 0 in channel order, as linked_robot's frames were made.
+    s.link_subscribe().unwrap().unwrap();
+    s.link_record().unwrap();
+    let update = s.link_frames(&frames, &[]).unwrap();
+    assert!(update.errors.is_empty(), "{:?}", update.errors);
+    assert_eq!(
+        (update.rows, update.counts.rows),
+        (0, 0),
+        "nothing to estimate with"
+    );
+    assert!(
+        s.link_recording().is_err(),
+        "no model: no CSV of its columns"
+    );
+    let bag = s.link_recording_mcap().unwrap();
+    s.link_stop();
+    // The recorded bag trains the first model.
+    s.load("recorded.mcap", &bag).unwrap();
+    s.set_mapping(ColumnMapping::from_lists(
+        "*_hip2_joint_tau,*_knee_joint_tau",
+        "*_wrench_fz",
+        None,
+    ))
+    .unwrap();
+    s.train(&mut |_| true).unwrap();
+    assert!(
+        s.export_model().is_ok(),
+        "a model trained on the recorded bag"
+    );
+}

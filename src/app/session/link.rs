@@ -33,7 +33,8 @@ pub(super) struct LinkState {
     /// Records of a serial stream read so far: their time where it has no time column.
     serial_rows: u64,
     resampler: OnlineResampler,
-    live: LiveSensor,
+    /// The model stepped on the rows; none where the link only records (no model yet).
+    live: Option<LiveSensor>,
     /// The first message's time (ns): rows are timed in seconds after it.
     origin: Option<i64>,
     /// The resampled columns: the model's inputs, then its targets.
@@ -245,7 +246,10 @@ impl LinkState {
                 r.extend_from_slice(&row);
                 rec.push(r);
             }
-            let estimate = self.live.step(&row, faults)?;
+            let Some(live) = &mut self.live else {
+                continue;
+            };
+            let estimate = live.step(&row, faults)?;
             if let Some(ids) = &self.published {
                 let stamp = self
                     .origin
@@ -296,8 +300,10 @@ impl LinkState {
 impl Session {
     /// Starts a link for the current model, from a zero reservoir state: its rows carry
     /// the model's inputs, which hold a row back until they come, then its targets (the
-    /// measured force, NaN where the stream has none). What replaces a link before stops
-    /// it (its recording is lost; [`Session::link_record`] keeps one).
+    /// measured force, NaN where the stream has none). Without a model the link reads and
+    /// records the robot's messages ([`Session::link_recording_mcap`]) and estimates
+    /// nothing. What replaces a link before stops it (its recording is lost;
+    /// [`Session::link_record`] keeps one).
     pub fn link_start(&mut self) -> Result<LinkPlan> {
         self.start_link(None)
     }
@@ -311,16 +317,26 @@ impl Session {
     }
 
     fn start_link(&mut self, serial: Option<CsvLines>) -> Result<LinkPlan> {
-        let sensor = self.sensor()?;
-        let mut names = sensor.input_names.clone();
-        names.extend(sensor.target_names.iter().cloned());
-        let inputs = sensor.input_names.len();
         let rate = self.options.sample_rate;
-        let live = LiveSensor::new(sensor, &names)?;
-        let (targets, terrain) = topics(sensor);
+        // Without a model a Foxglove link still reads and records the robot's messages:
+        // the bag to train the first model on.
+        let sensor = match (&self.sensor, &serial) {
+            (Some(s), _) => Some(s),
+            (None, None) => None,
+            (None, Some(_)) => Some(self.sensor()?),
+        };
+        let (mut names, inputs) = match sensor {
+            Some(s) => (s.input_names.clone(), s.input_names.len()),
+            None => (Vec::new(), 0),
+        };
+        if let Some(s) = sensor {
+            names.extend(s.target_names.iter().cloned());
+        }
+        let live = sensor.map(|s| LiveSensor::new(s, &names)).transpose()?;
+        let (targets, terrain) = sensor.map(topics).unwrap_or_default();
         let plan = LinkPlan {
-            inputs: sensor.input_names.clone(),
-            targets: sensor.target_names.clone(),
+            inputs: sensor.map(|s| s.input_names.clone()).unwrap_or_default(),
+            targets: sensor.map(|s| s.target_names.clone()).unwrap_or_default(),
             topics: (targets.into_iter().map(|(t, _)| t))
                 .chain(terrain)
                 .collect(),
@@ -419,7 +435,7 @@ impl Session {
         frame: &[u8],
         faults: &[(usize, FaultKind)],
     ) -> Result<Vec<Vec<f64>>> {
-        let (targets, _) = topics(self.sensor()?);
+        let (targets, _) = self.sensor.as_ref().map(topics).unwrap_or_default();
         let state = self.link_state()?;
         let LinkFrame::Sample(sample) = state.link.binary(frame)? else {
             return Ok(Vec::new());
@@ -463,7 +479,7 @@ impl Session {
         frames: &[Vec<u8>],
         faults: &[(usize, FaultKind)],
     ) -> Result<LinkUpdate> {
-        let targets = self.sensor()?.target_names.len();
+        let targets = self.sensor.as_ref().map_or(0, |s| s.target_names.len());
         self.link_state()?;
         let mut completed_by = Vec::new();
         let mut errors = Vec::new();
@@ -656,6 +672,12 @@ impl Session {
     /// never carried left out, as are the rows before a late target's first sample).
     pub fn link_recording(&mut self) -> Result<String> {
         let state = self.link_state()?;
+        if state.live.is_none() {
+            return Err(Error::NotReady(
+                "without a model the recording is the bag of the robot's messages (MCAP) only"
+                    .into(),
+            ));
+        }
         let rows = state
             .recording
             .take()
@@ -687,7 +709,7 @@ impl Session {
     pub fn link_counts(&self) -> Result<LinkCounts> {
         let s = self.link_ref()?;
         Ok(LinkCounts {
-            rows: s.live.steps(),
+            rows: s.live.as_ref().map_or(0, LiveSensor::steps),
             late_rows: s.resampler.late_rows,
             dropped: s.resampler.dropped,
             errors: s.errors,
