@@ -229,3 +229,29 @@ test("a microcontroller's CSV lines over Web Serial are estimated as a log's row
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('before any model the link records the robot as a bag that loads to train the first one', async () => {
+  const { page, errors } = await open(env.browser, env.url);
+  // The page has the default data but no model yet: Connect still works, to record.
+  assert.equal(await page.getByTestId('link-connect').isEnabled(), true);
+  const b = await bridge(await robotBag(200, { from: 9000, jointHz: 500, wrenchHz: 100 }));
+  await page.getByTestId('link-url').fill(b.url);
+  await page.getByTestId('link-connect').click();
+  await page.waitForFunction(() => /No model yet: Record the stream/.test(document.querySelector('[data-testid=link-status]')?.textContent ?? ''), null, { timeout: 10000 });
+  assert.equal(await page.getByTestId('link-publish').isDisabled(), true, 'nothing to publish without a model');
+  await until(b, 0.5);
+  await page.getByTestId('link-record').click();
+  await until(b, 6);
+  await page.getByTestId('link-record').click();
+  await page.waitForFunction(() => !document.querySelector('[data-testid=link-download-mcap]')?.hidden);
+  assert.equal(await page.getByTestId('link-download').isHidden(), true, 'no CSV of a model’s columns');
+  assert.equal(await page.getByTestId('link-download-mcap').getAttribute('download'), 'robot-link-1.mcap');
+  b.kill();
+  await page.waitForFunction(() => document.querySelector('[data-testid=link-status]')?.dataset.state === 'closed', null, { timeout: 10000 });
+  // The bag loads as the robot's own: a dataset of its columns, mapped from its header.
+  await andRedraw(page, () => page.getByTestId('link-add').click());
+  await page.waitForFunction(() => /robot-link-1\.mcap/.test(document.getElementById('file-list')?.textContent ?? ''), null, { timeout: 20000 });
+  assert.match(await page.locator('#map-targets').inputValue(), /robot_fl_foot_wrench_fz/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -40,6 +40,11 @@ function say(text: string, state: 'idle' | 'connecting' | 'connected' | 'closed'
   el.dataset.state = state;
 }
 
+/** What the status adds while the link runs without a model. */
+function noModel(): string {
+  return link.plan && link.plan.inputs.length === 0 ? ' No model yet: Record the stream, load its bag as a file and train on it, then connect again to estimate.' : '';
+}
+
 function connected(): boolean {
   return link.open;
 }
@@ -69,7 +74,7 @@ async function connect(): Promise<void> {
     renderControls();
     return;
   }
-  plots.clear('Waiting for the robot’s first messages…');
+  plots.clear(link.plan.inputs.length > 0 ? 'Waiting for the robot’s first messages…' : 'No model yet: nothing is estimated, but Record keeps the robot’s messages as a bag to train on.');
 }
 
 /** The few members of Web Serial (navigator.serial) the link uses. */
@@ -185,7 +190,7 @@ function said(ev: LinkEvent): void {
   if (ev.kind === 'serverInfo') {
     link.server = ev.name;
     link.canPublish = ev.publish;
-    say(`Connected to ${ev.name}${ev.publish ? ' (it takes client messages: the estimates can be published back)' : ''}.`, 'connected');
+    say(`Connected to ${ev.name}${ev.publish ? ' (it takes client messages: the estimates can be published back)' : ''}.${noModel()}`, 'connected');
     renderControls();
   } else if (ev.kind === 'channels') renderChannels(ev.channels);
   else if (ev.kind === 'status' && ev.level > 0) say(`${link.server ?? 'The server'} says (${ev.level === 1 ? 'warning' : 'error'}): ${ev.message}`, 'connected');
@@ -196,7 +201,7 @@ function updated(b: LinkBatch): void {
   const server = link.server ?? link.url;
   if (b.refused > 0) say(`Connected to ${server}; ${b.refused} frame${b.refused === 1 ? '' : 's'} refused, the last: ${b.lastError ?? ''}`, 'connected');
   else if (b.quietMs > QUIET_MS && link.server !== null) say(`Connected to ${server}, but it has sent nothing for ${(b.quietMs / 1000).toFixed(0)} s: is the robot publishing?`, 'connected');
-  else if (link.server !== null) say(`Connected to ${server}${link.canPublish ? ' (it takes client messages: the estimates can be published back)' : ''}.`, 'connected');
+  else if (link.server !== null) say(`Connected to ${server}${link.canPublish ? ' (it takes client messages: the estimates can be published back)' : ''}.${noModel()}`, 'connected');
   renderUpdate(b);
   drawWindow(b);
 }
@@ -283,37 +288,35 @@ async function startRecording(): Promise<void> {
 async function stopRecording(): Promise<void> {
   link.recording = false;
   $('link-record').textContent = '● Record';
-  // A Foxglove link's messages as a bag too (a serial link has lines, not messages).
+  // A Foxglove link's messages as a bag (a serial link has lines, not messages), and the
+  // model's columns as CSV where there is a model.
   const mcap = link.url.startsWith('ws') ? await send({ kind: 'linkRecordingMcap' }).catch(() => null) : null;
-  let csv: string;
-  try {
-    csv = await send({ kind: 'linkRecording' });
-  } catch (e) {
-    say(`The recording could not be kept: ${e instanceof Error ? e.message : String(e)}`, 'connected');
+  const csv = link.plan && link.plan.inputs.length > 0 ? await send({ kind: 'linkRecording' }).catch(() => null) : null;
+  if (csv === null && mcap === null) {
+    say('The recording could not be kept.', 'connected');
     return;
   }
-  const name = `robot-link-${++link.recordings}.csv`;
-  const file = new File([csv], name, { type: 'text/csv' });
-  const a = $('link-download', HTMLAnchorElement);
-  if (a.href) URL.revokeObjectURL(a.href);
-  a.href = URL.createObjectURL(file);
-  a.download = name;
-  a.textContent = `Download ${name}`;
-  a.hidden = false;
-  link.recorded = file;
-  const m = $('link-download-mcap', HTMLAnchorElement);
-  if (m.href) URL.revokeObjectURL(m.href);
-  m.hidden = mcap === null;
-  if (mcap) {
-    const bag = `robot-link-${link.recordings}.mcap`;
-    m.href = URL.createObjectURL(new Blob([mcap], { type: 'application/octet-stream' }));
-    m.download = bag;
-    m.textContent = `Download ${bag} (the messages, ${(mcap.byteLength / 1024).toFixed(0)} KB)`;
-    m.dataset.bytes = String(mcap.byteLength);
-  }
+  const n = ++link.recordings;
+  const show = (id: string, file: File | null, what: string): void => {
+    const a = $(id, HTMLAnchorElement);
+    if (a.href) URL.revokeObjectURL(a.href);
+    a.hidden = file === null;
+    if (!file) return;
+    a.href = URL.createObjectURL(file);
+    a.download = file.name;
+    a.textContent = `Download ${file.name} (${what}, ${(file.size / 1024).toFixed(0)} KB)`;
+    a.dataset.bytes = String(file.size);
+  };
+  const csvFile = csv === null ? null : new File([csv], `robot-link-${n}.csv`, { type: 'text/csv' });
+  const bagFile = mcap === null ? null : new File([mcap], `robot-link-${n}.mcap`, { type: 'application/octet-stream' });
+  show('link-download', csvFile, "the model's columns");
+  show('link-download-mcap', bagFile, 'the messages');
+  // The CSV where there is one (it trains on the model's columns); else the bag, whose
+  // columns are all of the robot's: the first model's training data.
+  link.recorded = csvFile ?? bagFile;
   const add = $('link-add', HTMLButtonElement);
   add.hidden = false;
-  add.textContent = `Load ${name} as a file`;
+  add.textContent = `Load ${link.recorded?.name ?? ''} as a file`;
 }
 
 async function togglePublish(on: boolean): Promise<void> {
@@ -329,10 +332,10 @@ function renderControls(): void {
   const trained = app.snap?.inputNames != null;
   const b = $('link-connect', HTMLButtonElement);
   b.textContent = connected() ? 'Disconnect' : 'Connect';
-  b.disabled = !connected() && !trained;
-  b.title = !trained && !connected() ? 'Train a model (or import one) first: the link estimates with it' : '';
+  b.disabled = false;
+  b.title = !trained && !connected() ? 'No model yet: the link reads and records the robot, to train the first model on; train (or import) one to estimate' : '';
   const pub = $('link-publish', HTMLInputElement);
-  pub.disabled = !connected() || !link.canPublish;
+  pub.disabled = !connected() || !link.canPublish || noModel() !== '';
   if (!connected()) pub.checked = false;
   pub.title = connected() && !link.canPublish ? 'The server does not take client messages (no clientPublish capability)' : '';
   $('link-record', HTMLButtonElement).disabled = !connected();
@@ -369,6 +372,6 @@ export function wireLink(): void {
   on('leaving', () => disconnect('the model changed (a new model, dataset or worker): connect again to estimate with it'));
   on('redraw', (s: Snapshot) => {
     renderControls();
-    if (!connected() && link.plan === null) plots.clear(s.inputNames ? 'Connect to a robot to see its estimate here.' : 'Train a model, then connect to a robot.');
+    if (!connected() && link.plan === null) plots.clear(s.inputNames ? 'Connect to a robot to see its estimate here.' : 'Connect to a robot: with a model its estimate is drawn here; without one, record it to train the first model on.');
   });
 }
