@@ -15,6 +15,11 @@ use crate::limits::{self, CELLS, COLUMNS, LOG_BYTES, MAGNITUDE, list_names};
 /// Column names (any case) of a log's time: where it jumps back, a new run starts.
 pub const TIME_COLUMNS: &[&str] = &["t", "time", "timestamp", "stamp", "time_s", "seconds"];
 
+/// Whether `name` names a log's time ([`TIME_COLUMNS`], any case).
+pub fn is_time_column(name: &str) -> bool {
+    TIME_COLUMNS.iter().any(|n| name.eq_ignore_ascii_case(n))
+}
+
 /// One column of a parsed log.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) enum Column {
@@ -540,10 +545,7 @@ impl Table {
     /// when it holds numbers: its index, its values, and whether every cell was a number
     /// (a bad cell reads NaN). Runs are cut by it; resampling needs it clean.
     pub(super) fn time_column(&self) -> Option<(usize, &[f64], bool)> {
-        let c = self
-            .header
-            .iter()
-            .position(|h| TIME_COLUMNS.iter().any(|n| h.eq_ignore_ascii_case(n)))?;
+        let c = self.header.iter().position(|h| is_time_column(h))?;
         match &self.columns[c] {
             Column::Numeric { values, bad } => Some((c, values.as_slice(), bad.is_none())),
             Column::Text { .. } => None,

@@ -13,7 +13,7 @@ use crate::data::legs;
 use crate::data::link::{Link, LinkEvent, LinkFrame};
 use crate::data::metrics;
 use crate::data::resample::OnlineResampler;
-use crate::data::table::TIME_COLUMNS;
+use crate::data::table::is_time_column;
 
 /// The span the live scores and the scrolling plot cover (s).
 pub const WINDOW_SECONDS: f64 = 10.0;
@@ -528,9 +528,7 @@ impl Session {
             .ok_or_else(|| Error::Link("this link is not a serial one".into()))?;
         let (records, refused) = lines.push(text);
         let header = lines.header().map(<[String]>::to_vec).unwrap_or_default();
-        let time = header
-            .iter()
-            .position(|h| TIME_COLUMNS.iter().any(|n| h.eq_ignore_ascii_case(n)));
+        let time = header.iter().position(|h| is_time_column(h));
         let mut errors: Vec<String> = refused.iter().map(ToString::to_string).collect();
         state.errors += refused.len();
         let mut rows = 0;
