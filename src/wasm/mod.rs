@@ -285,6 +285,12 @@ impl WasmWorkbench {
         )
     }
 
+    /// What the link holds now (`LinkUpdate`): the window's scores, latency, counts.
+    #[wasm_bindgen(js_name = linkUpdate)]
+    pub fn link_update(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.session().link_update().map_err(js_err)?)
+    }
+
     /// The frames to send since the last call (an array of `Uint8Array`): the estimates
     /// published back.
     #[wasm_bindgen(js_name = linkOutbox)]

@@ -1402,7 +1402,7 @@ fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that
     // Latency quantiles over what the page reported.
     let ms: Vec<f64> = (1..=100).map(f64::from).collect();
     s.link_latencies(&ms).unwrap();
-    let latency = s.link_frames(&[], &[]).unwrap().latency.unwrap();
+    let latency = s.link_update().unwrap().latency.unwrap();
     assert_eq!(
         (latency.p50_ms, latency.p99_ms, latency.max_ms, latency.rows),
         (50.0, 99.0, 100.0, 100)

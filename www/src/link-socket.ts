@@ -33,11 +33,11 @@ export function faultSpans(window: Float64Array[]): [number, number][] {
  * Tells the page the link's window, scores and counts; `refused` frames refused by the
  * page's side of the link (counted into the core's), `lastFrame` when the last came (ms).
  */
-function report(session: Workbench, faults: [number, FaultKindName][], refused: number, lastError: string | null, lastFrame: number, notify: (n: LinkNotice) => void, addRefused: boolean): void {
+function report(session: Workbench, refused: number, lastError: string | null, lastFrame: number, notify: (n: LinkNotice) => void, addRefused: boolean): void {
   let update: LinkUpdate;
   let window: Float64Array[];
   try {
-    update = session.linkFrames([], faults) as LinkUpdate;
+    update = session.linkUpdate() as LinkUpdate;
     window = session.linkWindow() as Float64Array[];
   } catch {
     return; // the link was stopped under the feed
@@ -61,7 +61,7 @@ export class SerialFeed {
     private faults: [number, FaultKindName][],
     private readonly notify: (n: LinkNotice) => void,
   ) {
-    this.timer = setInterval(() => report(this.session, this.faults, this.refused, this.lastError, this.lastFrame, this.notify, false), NOTICE_MS);
+    this.timer = setInterval(() => report(this.session, this.refused, this.lastError, this.lastFrame, this.notify, false), NOTICE_MS);
   }
 
   /** A piece of the stream, in arrival order. */
@@ -87,7 +87,7 @@ export class SerialFeed {
   close(reason: string | null): void {
     clearInterval(this.timer);
     if (reason === null) return;
-    report(this.session, this.faults, this.refused, this.lastError, this.lastFrame, this.notify, false);
+    report(this.session, this.refused, this.lastError, this.lastFrame, this.notify, false);
     this.notify({ type: 'closed', code: 1000, reason });
   }
 }
@@ -151,7 +151,7 @@ export class LinkSocket {
 
   /** Tells the page the window, the scores and the counts. */
   private report(): void {
-    report(this.session, this.faults, this.refused, this.lastError, this.lastFrame, this.notify, true);
+    report(this.session, this.refused, this.lastError, this.lastFrame, this.notify, true);
   }
 
   /** The broken sensors applied from the next frame. */

@@ -46,6 +46,9 @@ pub(super) struct LinkState {
     faulted: VecDeque<bool>,
     window_rows: usize,
     latencies: VecDeque<f64>,
+    /// Each target's topic and frame, then the terrain's topic: fixed by the model, so
+    /// worked out once rather than at every message.
+    topics: (Vec<(String, String)>, Option<String>),
     /// Each target's client channel, then the terrain's, while publishing.
     published: Option<Vec<u32>>,
     outbox: Vec<Vec<u8>>,
@@ -204,12 +207,13 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 }
 
 impl LinkState {
-    fn scores(&self, targets: usize) -> Vec<WindowScore> {
-        let start = 1 + targets + usize::from(self.live_has_terrain(targets));
+    fn scores(&self) -> Vec<WindowScore> {
+        let targets = self.targets();
         (0..targets)
             .map(|k| {
+                // A row ends with the measured targets, whatever outputs come before.
                 let (est, meas): (Vec<f64>, Vec<f64>) = (self.window.iter())
-                    .filter_map(|r| Some((*r.get(1 + k)?, *r.get(start + k)?)))
+                    .filter_map(|r| Some((*r.get(1 + k)?, *r.get(r.len() - targets + k)?)))
                     .filter(|(_, m)| m.is_finite())
                     .unzip();
                 let finite = |x: f64| x.is_finite().then_some(x);
@@ -222,20 +226,9 @@ impl LinkState {
             .collect()
     }
 
-    /// Whether the rows' outputs carry the terrain output after the targets.
-    fn live_has_terrain(&self, targets: usize) -> bool {
-        self.window
-            .front()
-            .is_some_and(|r| r.len() > 1 + 2 * targets)
-    }
-
     /// Steps every row the resampler can make: recorded, estimated (with `faults`),
-    /// published where asked (`targets`: each target's topic and frame), kept in the window.
-    fn drain(
-        &mut self,
-        faults: &[(usize, FaultKind)],
-        targets: &[(String, String)],
-    ) -> Result<Vec<Vec<f64>>> {
+    /// published where asked, kept in the window.
+    fn drain(&mut self, faults: &[(usize, FaultKind)]) -> Result<Vec<Vec<f64>>> {
         let mut out = Vec::new();
         while let Some((t, row)) = self.resampler.pop() {
             if let Some(rec) = &mut self.recording
@@ -256,7 +249,7 @@ impl LinkState {
                     .unwrap_or(0)
                     .saturating_add((t * 1e9).round() as i64);
                 for (k, id) in ids.iter().enumerate() {
-                    let payload = match (targets.get(k), estimate.get(k)) {
+                    let payload = match (self.topics.0.get(k), estimate.get(k)) {
                         (Some((_, frame_id)), Some(&v)) => {
                             publish::wrench_stamped(stamp, frame_id, v)
                         }
@@ -280,6 +273,42 @@ impl LinkState {
             out.push(r);
         }
         Ok(out)
+    }
+
+    /// The targets: the resampled columns after the inputs.
+    fn targets(&self) -> usize {
+        self.names.len() - self.inputs
+    }
+
+    fn counts(&self) -> LinkCounts {
+        LinkCounts {
+            rows: self.live.as_ref().map_or(0, LiveSensor::steps),
+            late_rows: self.resampler.late_rows,
+            dropped: self.resampler.dropped,
+            errors: self.errors,
+            published: self.published_count,
+        }
+    }
+
+    /// A [`LinkUpdate`] of `rows` rows (completed by `completed_by`'s frames, where frames
+    /// made them), the last of them `last` (else the window's), and `errors`.
+    fn update(
+        &self,
+        rows: usize,
+        completed_by: Vec<u32>,
+        last: Option<Vec<f64>>,
+        errors: Vec<String>,
+    ) -> LinkUpdate {
+        LinkUpdate {
+            rows,
+            completed_by,
+            last: last.or_else(|| self.window.back().cloned()),
+            scores: self.scores(),
+            latency: self.latency(),
+            counts: self.counts(),
+            errors,
+            recorded: self.recording.as_ref().map(Vec::len),
+        }
     }
 
     fn latency(&self) -> Option<LinkLatency> {
@@ -337,8 +366,8 @@ impl Session {
         let plan = LinkPlan {
             inputs: sensor.map(|s| s.input_names.clone()).unwrap_or_default(),
             targets: sensor.map(|s| s.target_names.clone()).unwrap_or_default(),
-            topics: (targets.into_iter().map(|(t, _)| t))
-                .chain(terrain)
+            topics: (targets.iter().map(|(t, _)| t.clone()))
+                .chain(terrain.clone())
                 .collect(),
             window_seconds: WINDOW_SECONDS,
             subprotocol: crate::data::link::SUBPROTOCOL.to_string(),
@@ -356,6 +385,7 @@ impl Session {
             faulted: VecDeque::new(),
             window_rows: (WINDOW_SECONDS * rate).round().max(2.0) as usize,
             latencies: VecDeque::new(),
+            topics: (targets, terrain),
             published: None,
             outbox: Vec::new(),
             recording: None,
@@ -397,7 +427,7 @@ impl Session {
     /// frame to send (none where nothing changes). Refused where the server does not take
     /// client messages.
     pub fn link_publish(&mut self, on: bool) -> Result<Option<String>> {
-        let (targets, terrain) = topics(self.sensor()?);
+        self.sensor()?;
         let state = self.link_state()?;
         if !on {
             state.published = None;
@@ -413,10 +443,13 @@ impl Session {
             ));
         }
         let wrench = publish::wrench_stamped_schema();
-        let mut list: Vec<(String, &str, String)> = (targets.into_iter())
-            .map(|(t, _)| (t, publish::WRENCH_STAMPED, wrench.clone()))
+        let (targets, terrain) = &state.topics;
+        let mut list: Vec<(String, &str, String)> = (targets.iter())
+            .map(|(t, _)| (t.clone(), publish::WRENCH_STAMPED, wrench.clone()))
             .collect();
-        list.extend(terrain.map(|t| (t, publish::FLOAT32, publish::float32_schema())));
+        list.extend(
+            (terrain.iter()).map(|t| (t.clone(), publish::FLOAT32, publish::float32_schema())),
+        );
         let (frame, ids) = state.link.advertise(&list)?;
         state.published = Some(ids);
         Ok(Some(frame))
@@ -435,7 +468,6 @@ impl Session {
         frame: &[u8],
         faults: &[(usize, FaultKind)],
     ) -> Result<Vec<Vec<f64>>> {
-        let (targets, _) = self.sensor.as_ref().map(topics).unwrap_or_default();
         let state = self.link_state()?;
         let LinkFrame::Sample(sample) = state.link.binary(frame)? else {
             return Ok(Vec::new());
@@ -468,7 +500,7 @@ impl Session {
         for (name, v) in &sample.columns {
             state.resampler.push(name, t, *v);
         }
-        state.drain(faults, &targets)
+        state.drain(faults)
     }
 
     /// A batch of binary frames, as [`Session::link_binary`] each: a frame it refuses is
@@ -479,7 +511,6 @@ impl Session {
         frames: &[Vec<u8>],
         faults: &[(usize, FaultKind)],
     ) -> Result<LinkUpdate> {
-        let targets = self.sensor.as_ref().map_or(0, |s| s.target_names.len());
         self.link_state()?;
         let mut completed_by = Vec::new();
         let mut errors = Vec::new();
@@ -500,26 +531,15 @@ impl Session {
                 }
             }
         }
-        let counts = self.link_counts()?;
-        let state = self.link_state()?;
-        Ok(LinkUpdate {
-            rows: completed_by.len(),
-            completed_by,
-            last: last.or_else(|| state.window.back().cloned()),
-            scores: state.scores(targets),
-            latency: state.latency(),
-            counts,
-            errors,
-            recorded: state.recording.as_ref().map(Vec::len),
-        })
+        let rows = completed_by.len();
+        Ok(self.link_ref()?.update(rows, completed_by, last, errors))
     }
 
     /// A piece of a serial link's CSV stream, `faults` as for [`Session::link_binary`]: what
     /// its complete lines did (a line that does not read is named in `errors`, counted,
     /// and the lines after it still read).
     pub fn link_serial(&mut self, text: &str, faults: &[(usize, FaultKind)]) -> Result<LinkUpdate> {
-        let targets_n = self.sensor()?.target_names.len();
-        let (targets, _) = topics(self.sensor()?);
+        self.sensor()?;
         let rate = self.options.sample_rate;
         let state = self.link_state()?;
         let lines = state
@@ -531,7 +551,7 @@ impl Session {
         let time = header.iter().position(|h| is_time_column(h));
         let mut errors: Vec<String> = refused.iter().map(ToString::to_string).collect();
         state.errors += refused.len();
-        let mut rows = 0;
+        let mut rows = 0usize;
         let mut last = None;
         for (line, values) in records {
             let t = match time {
@@ -552,7 +572,7 @@ impl Session {
                 }
                 state.resampler.push(name, t, *v);
             }
-            match state.drain(faults, &targets) {
+            match state.drain(faults) {
                 Ok(out) => {
                     rows += out.len();
                     last = out.into_iter().last().or(last);
@@ -564,18 +584,13 @@ impl Session {
             }
         }
         errors.truncate(ERRORS_SHOWN);
-        let counts = self.link_counts()?;
-        let state = self.link_state()?;
-        Ok(LinkUpdate {
-            rows,
-            completed_by: Vec::new(),
-            last: last.or_else(|| state.window.back().cloned()),
-            scores: state.scores(targets_n),
-            latency: state.latency(),
-            counts,
-            errors,
-            recorded: state.recording.as_ref().map(Vec::len),
-        })
+        Ok(state.update(rows, Vec::new(), last, errors))
+    }
+
+    /// What the link holds now: its window's scores, the latency, the counts, the last
+    /// row (no rows or errors of its own: those come with the frames that make them).
+    pub fn link_update(&self) -> Result<LinkUpdate> {
+        Ok(self.link_ref()?.update(0, Vec::new(), None, Vec::new()))
     }
 
     /// The latencies (ms) the page measured for the rows of its last batch.
@@ -705,14 +720,7 @@ impl Session {
 
     /// What the link has done since it started.
     pub fn link_counts(&self) -> Result<LinkCounts> {
-        let s = self.link_ref()?;
-        Ok(LinkCounts {
-            rows: s.live.as_ref().map_or(0, LiveSensor::steps),
-            late_rows: s.resampler.late_rows,
-            dropped: s.resampler.dropped,
-            errors: s.errors,
-            published: s.published_count,
-        })
+        Ok(self.link_ref()?.counts())
     }
 
     /// Ends the link (the model and files stay).
