@@ -1157,6 +1157,16 @@ fn a_real_sized_bag() {
     println!("{}: {} bytes", path.display(), bytes.len());
 }
 
+/// The bag test's robot mapped as the paper maps it: Hip2 and Knee torques in, each
+/// foot's vertical force out.
+fn robot_mapping() -> echoleg::data::mapping::ColumnMapping {
+    echoleg::data::mapping::ColumnMapping::from_lists(
+        "*_hip2_joint_tau,*_knee_joint_tau",
+        "*_wrench_fz",
+        None,
+    )
+}
+
 /// A session trained on the flat bag of the bag test's robot, linked to a bridge that
 /// advertises the robot's topics (with `clientPublish` where `publish`), and the first 50 s
 /// of uphill.csv as that bridge would stream it: the bag's own topics and payloads, one
@@ -1169,7 +1179,6 @@ fn linked_robot(
     Vec<Topic>,
     Vec<Vec<u8>>,
 ) {
-    use echoleg::data::mapping::ColumnMapping;
     let head = |name: &str, rows: usize| {
         let text = String::from_utf8(common::shipped(name)).unwrap();
         let lines: Vec<&str> = text.lines().take(rows + 1).collect();
@@ -1178,12 +1187,7 @@ fn linked_robot(
     let mut s = Session::new();
     let train = robot_bag(&head("flat", 3000), WriteOptions::default());
     s.load("flat.mcap", &train).unwrap();
-    s.set_mapping(ColumnMapping::from_lists(
-        "*_hip2_joint_tau,*_knee_joint_tau",
-        "*_wrench_fz",
-        None,
-    ))
-    .unwrap();
+    s.set_mapping(robot_mapping()).unwrap();
     s.train(&mut |_| true).unwrap();
     let sensor = echoleg::sensor::model::load("m.json", &s.export_model().unwrap())
         .unwrap()
@@ -1440,13 +1444,7 @@ fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that
     assert!(s.link_recording().is_err(), "the recording ended");
     let mut again = Session::new();
     again.load("recorded.csv", csv.as_bytes()).unwrap();
-    again
-        .set_mapping(echoleg::data::mapping::ColumnMapping::from_lists(
-            "*_hip2_joint_tau,*_knee_joint_tau",
-            "*_wrench_fz",
-            None,
-        ))
-        .unwrap();
+    again.set_mapping(robot_mapping()).unwrap();
     again.train(&mut |_| true).unwrap();
     assert_eq!(rows, counts.rows);
     // Publishing stops with one unadvertise.
@@ -1458,7 +1456,6 @@ fn a_linked_robot_gets_each_estimate_back_and_its_stream_records_into_a_log_that
 #[test]
 fn a_robot_streamed_before_any_model_records_a_bag_that_trains_the_first_one() {
     // The first contact with a robot: no model yet, so the link only records what it sends.
-    use echoleg::data::mapping::ColumnMapping;
     let (_, _, topics, frames) = linked_robot(false);
     let mut s = Session::new();
     let plan = s.link_start().unwrap();
@@ -1488,12 +1485,7 @@ fn a_robot_streamed_before_any_model_records_a_bag_that_trains_the_first_one() {
     s.link_stop();
     // The recorded bag trains the first model.
     s.load("recorded.mcap", &bag).unwrap();
-    s.set_mapping(ColumnMapping::from_lists(
-        "*_hip2_joint_tau,*_knee_joint_tau",
-        "*_wrench_fz",
-        None,
-    ))
-    .unwrap();
+    s.set_mapping(robot_mapping()).unwrap();
     s.train(&mut |_| true).unwrap();
     assert!(
         s.export_model().is_ok(),
